@@ -1,0 +1,46 @@
+// FrameSource: where camera frames come from (a list of image folders, a video file, or an
+// image-list file). First stage of the per-frame flow.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ratslam {
+
+//! Thrown for a missing folder or file, an empty source, or an unreadable image; what() names
+//! the path.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Frame {
+  cv::Mat image;       //!< 8-bit BGR (or grey) as decoded by OpenCV
+  std::size_t index;   //!< 0-based position in the stream
+  std::string name;    //!< file path, or "video:N"
+};
+
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  //! Next frame; false at the end. Throws InputError if an image cannot be decoded.
+  virtual bool next(Frame& frame) = 0;
+  //! Number of frames, when known in advance (image lists); -1 for a video.
+  virtual long long size() const = 0;
+};
+
+//! Images of several folders as one stream, folder by folder in the given order, each folder's
+//! files sorted by name (extensions: png jpg jpeg bmp tif tiff ppm pgm, case-insensitive).
+//! Throws InputError if a folder is missing or holds no images.
+std::unique_ptr<FrameSource> open_image_folders(const std::vector<std::string>& folders);
+//! A text file with one image path per line (relative paths are relative to the file's folder;
+//! blank lines and lines starting with # are skipped).
+std::unique_ptr<FrameSource> open_image_list(const std::string& list_file);
+//! A video file read with OpenCV's VideoCapture. Throws InputError if it cannot be opened.
+std::unique_ptr<FrameSource> open_video(const std::string& path);
+
+}  // namespace ratslam

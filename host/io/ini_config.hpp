@@ -1,0 +1,36 @@
+// Reading OpenRatSLAM's INI configuration files (sections [general], [ratslam],
+// [visual_odometry], [draw]) into a SystemConfig, and the built-in presets.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "slam/system_config.hpp"
+
+namespace ratslam {
+
+//! Thrown for a malformed file, an unknown section or key, or a bad value; what() names the
+//! file, the line and the key.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+//! Parses INI text. Keys absent from the text keep the values already in `base` (the OpenRatSLAM
+//! code defaults when `base` is default-constructed). Accepts `key=value` and `key = value`,
+//! CRLF line ends, blank and whitespace-only lines, `#`/`;` comments. The [draw] section's keys
+//! (viewer settings) are accepted and ignored. `source_name` appears in error messages.
+//! Validates the result (ParameterError is rethrown as ConfigError naming the key).
+SystemConfig parse_ini_config(const std::string& text, const std::string& source_name,
+                              SystemConfig base = SystemConfig{});
+
+//! Reads and parses a file; throws ConfigError if it cannot be read.
+SystemConfig load_ini_config(const std::string& path, SystemConfig base = SystemConfig{});
+
+//! Built-in presets: "stlucia", "irat", "oxford" (OpenRatSLAM's shipped configs) and "demo"
+//! (the generated route). Throws ConfigError naming the preset and listing the valid ones.
+SystemConfig preset_config(const std::string& name);
+std::vector<std::string> preset_names();
+
+}  // namespace ratslam

@@ -1,0 +1,76 @@
+// ExperienceMap: the topological-metric map of RatSLAM. Experiences (nodes) carry a map pose and
+// the view cell they were made with; directed links carry the odometry between them. Dead
+// reckoning accumulates between actions; relaxation makes poses agree with links after a loop.
+#pragma once
+
+#include <vector>
+
+#include "slam/experience_action.hpp"
+#include "slam/experience_map_params.hpp"
+
+namespace ratslam {
+
+struct Experience {
+  int id = 0;
+  double x = 0.0, y = 0.0;  //!< map position, m
+  double th = 0.0;          //!< map heading, rad in (-pi, pi]
+  int view_id = -1;         //!< view cell (template) it was created with
+  double time = 0.0;        //!< s since start, when created
+};
+
+//! Directed link from -> to, in from's frame.
+struct ExperienceLink {
+  int from = 0, to = 0;
+  double d = 0.0;            //!< distance, m
+  double heading_rad = 0.0;  //!< direction of `to` seen from `from`, relative to from.th
+  double facing_rad = 0.0;   //!< heading at `to` relative to from.th
+  double dt = 0.0;           //!< time between leaving `from` and reaching `to`, s
+};
+
+class ExperienceMap {
+ public:
+  explicit ExperienceMap(const ExperienceMapParams& params);
+
+  //! Dead reckoning over one frame: facing += vrot*dt (wrapped), then x/y += vtrans*dt along
+  //! the updated facing; time += dt.
+  void on_odometry(double vtrans, double vrot, double dt);
+
+  //! Applies a pose-cell action, then runs exp_loops relaxation passes. kCreateNode appends an
+  //! experience (id = size()) with view `view_id` at the dead-reckoned pose, linked from the
+  //! current one (if any); kCreateEdge links current -> dest (unless a link either way exists)
+  //! and switches to dest; kSetNode switches only. Returns false for kNone (nothing done).
+  bool apply(const ExperienceAction& action, int view_id);
+
+  //! One relaxation pass over all links (Gauss-Seidel, exp_correction).
+  void relax_once();
+
+  int current_id() const { return current_; }
+  const std::vector<Experience>& experiences() const { return experiences_; }
+  const std::vector<ExperienceLink>& links() const { return links_; }
+
+  //! Current robot pose in the map frame: current experience + accumulated dead reckoning.
+  double robot_x() const;
+  double robot_y() const;
+  double robot_th() const;
+
+ private:
+  bool link_exists(int a, int b) const;
+  void add_link(int from, int to, double rel_rad);
+
+  ExperienceMapParams params_;
+  std::vector<Experience> experiences_;
+  std::vector<ExperienceLink> links_;
+  std::vector<std::vector<int>> links_from_;  // per experience: indices into links_
+  int current_ = -1;
+  double accum_dx_ = 0.0, accum_dy_ = 0.0;  // dead reckoning since the current experience
+  double accum_dt_ = 0.0;                   // time since the current experience
+  double facing_ = 0.0;                     // rad
+  double time_ = 0.0;
+};
+
+//! Wraps an angle to (-pi, pi].
+double wrap_pi(double angle);
+//! Signed shortest angle from a to b: wrap_pi(b - a).
+double angle_difference(double from, double to);
+
+}  // namespace ratslam

@@ -1,0 +1,81 @@
+// PoseCellNetwork: the wrapped 3-D continuous attractor network of RatSLAM (x, y, heading).
+// Per frame: view injection (on_view), then the odometry step (excite, inhibit, global
+// inhibition, normalise, path integration, best-pose decoding). The dense step is the part the
+// compute issue moves to shaders; the grid layout is [th][y][x], contiguous.
+#pragma once
+
+#include <ostream>
+#include <vector>
+
+#include "slam/pose_cell_params.hpp"
+
+namespace ratslam {
+
+//! Sub-cell pose of the activity packet, in cells: x, y in [0, N), th in [0, Ntheta).
+struct PoseCellPose {
+  double x = 0.0;
+  double y = 0.0;
+  double th = 0.0;
+};
+
+inline void PrintTo(const PoseCellPose& p, std::ostream* os) {
+  *os << "PoseCellPose{" << p.x << ", " << p.y << ", " << p.th << "}";
+}
+
+class PoseCellNetwork {
+ public:
+  //! Starts with a single active cell = 1 at (floor(N/2), floor(N/2), floor(Ntheta/2)).
+  explicit PoseCellNetwork(const PoseCellParams& params);
+
+  //! View-cell input for this frame (OpenRatSLAM on_view_template): a new id stores the current
+  //! best pose for it; a known id not among the 10 newest injects energy at its stored pose
+  //! (rounded to the nearest cell, heading offset by relative_rad), scaled by its decay.
+  void on_view(int view_id, bool is_new, double relative_rad);
+
+  //! Odometry step over one frame: excitation, inhibition, global inhibition, normalisation,
+  //! translation by vtrans*dt metres along each layer's heading, rotation by vrot*dt rad, then
+  //! best-pose decoding. A translation of one cell or more per step is split into sub-steps of
+  //! under one cell (OpenRatSLAM's weights go negative there). Throws std::invalid_argument on
+  //! non-finite inputs or dt < 0.
+  void on_odometry(double vtrans, double vrot, double dt);
+
+  //! The packet's decoded pose after the last step (initially the start cell).
+  const PoseCellPose& best() const { return best_; }
+
+  //! Heading offset, in cells, of the last view message (rel_rad*Ntheta/(2pi); 0 for a new view
+  //! or when not panoramic). Feeds the experience decision.
+  double view_delta_th_cells() const { return vt_delta_pc_th_; }
+
+  //! The activity grid, [th][y][x]: index x + N*(y + N*th).
+  const std::vector<double>& activity() const { return cells_; }
+  std::vector<double>& mutable_activity() { return cells_; }
+
+  //! Runs only the attractor dynamics (excite, inhibit, global inhibit, normalise) on the grid.
+  void attractor_step();
+  //! Path integration only (translation then rotation); see on_odometry.
+  void path_integrate(double vtrans, double vrot, double dt);
+  //! Recomputes best() from the grid (argmax, then circular mean over the +-3 box).
+  void find_best();
+
+  const PoseCellParams& params() const { return params_; }
+
+ private:
+  struct ViewCellRecord {
+    double x, y, th;  // pose-cell pose stored when the view cell was created
+    double decay;
+  };
+
+  void translate_layers(double cells);  // |cells| < 1
+  void rotate_layers(double cells);
+
+  PoseCellParams params_;
+  std::vector<double> cells_;
+  std::vector<double> excite_weights_;   // w_e_dim^3, sums to 1
+  std::vector<double> inhibit_weights_;  // w_i_dim^3, sums to 1
+  std::vector<ViewCellRecord> views_;
+  int current_view_ = -1;
+  double vt_delta_pc_th_ = 0.0;
+  PoseCellPose best_;
+};
+
+}  // namespace ratslam

@@ -1,0 +1,54 @@
+#include "slam/system.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace ratslam {
+
+RatSlamSystem::RatSlamSystem(const SystemConfig& config)
+    : RatSlamSystem(config, std::make_unique<TemplateViewCells>(config.view)) {}
+
+RatSlamSystem::RatSlamSystem(const SystemConfig& config, std::unique_ptr<ViewCells> view_cells)
+    : config_((config.validate(), config)),
+      view_cells_(std::move(view_cells)),
+      pose_cells_(config.pose_cells),
+      selector_(config.pose_cells),
+      map_(config.experience_map) {
+  if (!view_cells_) throw std::invalid_argument("RatSlamSystem: view cells must not be null");
+}
+
+FrameResult RatSlamSystem::step(const cv::Mat& image, ChannelOrder order, const Motion& motion) {
+  if (!std::isfinite(motion.vtrans) || !std::isfinite(motion.vrot) || !std::isfinite(motion.dt))
+    throw std::invalid_argument("odometry of frame " + std::to_string(frames_) +
+                                " is not finite");
+  if (motion.dt < 0)
+    throw std::invalid_argument("odometry of frame " + std::to_string(frames_) +
+                                " has a negative time step");
+
+  FrameResult result;
+  result.frame = frames_;
+  time_ += motion.dt;
+  result.time = time_;
+
+  result.view = view_cells_->process(image, order);
+  pose_cells_.on_view(result.view.id, result.view.is_new, result.view.relative_rad);
+
+  // OpenRatSLAM runs the dynamics on every odometry message except the first.
+  if (frames_ > 0) pose_cells_.on_odometry(motion.vtrans, motion.vrot, motion.dt);
+  map_.on_odometry(motion.vtrans, motion.vrot, motion.dt);
+
+  result.action = selector_.select(pose_cells_.best(), result.view.id,
+                                   pose_cells_.view_delta_th_cells());
+  map_.apply(result.action, result.view.id);
+
+  result.experience_id = map_.current_id();
+  result.pose_cells = pose_cells_.best();
+  result.map_x = map_.robot_x();
+  result.map_y = map_.robot_y();
+  result.map_th = map_.robot_th();
+  ++frames_;
+  return result;
+}
+
+}  // namespace ratslam

@@ -1,0 +1,30 @@
+// SystemConfig: every parameter of the RatSLAM system, grouped by the component that uses it.
+// Filled from an OpenRatSLAM INI file or a preset by host/io/ini_config.hpp.
+#pragma once
+
+#include <string>
+
+#include "slam/experience_map_params.hpp"
+#include "slam/pose_cell_params.hpp"
+#include "slam/view_template_params.hpp"
+#include "slam/visual_odometry_params.hpp"
+
+namespace ratslam {
+
+struct SystemConfig {
+  std::string topic_root;  //!< `[general] topic_root` (ROS topic prefix; kept for bag input)
+  ViewTemplateParams view;
+  PoseCellParams pose_cells;
+  ExperienceMapParams experience_map;
+  VisualOdometryParams visual_odometry;
+
+  //! Validates every group; throws ParameterError naming the first bad key.
+  void validate() const {
+    view.validate();
+    pose_cells.validate();
+    experience_map.validate();
+    visual_odometry.validate();
+  }
+};
+
+}  // namespace ratslam

@@ -1,0 +1,42 @@
+// ViewCells: the local view cells of a front end. One frame in, one ViewMatch out: either a
+// stored view cell is recognised or a new one is created. Front ends (raw SAD here; HSI, Gist,
+// semantic later) implement this interface; the pose cells only see the ViewMatch.
+#pragma once
+
+#include <cstddef>
+#include <opencv2/core.hpp>
+
+#include "slam/view_match.hpp"
+#include "slam/view_template_encoder.hpp"
+#include "slam/view_template_matcher.hpp"
+
+namespace ratslam {
+
+class ViewCells {
+ public:
+  virtual ~ViewCells() = default;
+  //! Processes one camera frame (8-bit grey or colour in `order`).
+  virtual ViewMatch process(const cv::Mat& image, ChannelOrder order) = 0;
+  //! Number of view cells created so far.
+  virtual std::size_t size() const = 0;
+};
+
+//! OpenRatSLAM's local view cells: encode, SAD-match against all templates, and create a new
+//! template when the best error exceeds vt_match_threshold.
+class TemplateViewCells final : public ViewCells {
+ public:
+  explicit TemplateViewCells(const ViewTemplateParams& params);
+  ViewMatch process(const cv::Mat& image, ChannelOrder order) override;
+  std::size_t size() const override { return matcher_.size(); }
+
+  //! Matching decision on an already encoded template (used by process and by tests).
+  ViewMatch process_template(ViewTemplate templ);
+
+  const ViewTemplateMatcher& matcher() const { return matcher_; }
+
+ private:
+  ViewTemplateEncoder encoder_;
+  ViewTemplateMatcher matcher_;
+};
+
+}  // namespace ratslam

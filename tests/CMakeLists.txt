@@ -1,0 +1,16 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per X_test.cpp, mirroring the source tree (tests/slam/view_cells_test.cpp, ...).
+file(GLOB_RECURSE RATSLAM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(test_source ${RATSLAM_TEST_SOURCES})
+  get_filename_component(test_name ${test_source} NAME_WE)
+  add_executable(${test_name} ${test_source})
+  target_link_libraries(${test_name} PRIVATE ratslam_host GTest::gtest GTest::gtest_main)
+  target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${test_name} PRIVATE
+      RATSLAM_SHARED_DATA_DIR="${RATSLAM_SHARED_DATA_DIR}"
+      RATSLAM_CLI_PATH="$<TARGET_FILE:ratslam>")
+  add_dependencies(${test_name} ratslam)
+  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
+endforeach()
