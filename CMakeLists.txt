@@ -28,7 +28,8 @@ add_compile_options(-Wall -Wextra)
 file(GLOB RATSLAM_HOST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/host/slam/*.cpp
      ${CMAKE_SOURCE_DIR}/host/io/*.cpp
-     ${CMAKE_SOURCE_DIR}/host/synth/*.cpp)
+     ${CMAKE_SOURCE_DIR}/host/synth/*.cpp
+     ${CMAKE_SOURCE_DIR}/host/pipeline/*.cpp)
 add_library(ratslam_host STATIC ${RATSLAM_HOST_SOURCES})
 target_include_directories(ratslam_host PUBLIC ${CMAKE_SOURCE_DIR}/host)
 target_link_libraries(ratslam_host PUBLIC ${OpenCV_LIBS} Eigen3::Eigen TBB::tbb

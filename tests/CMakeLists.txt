@@ -11,6 +11,8 @@ foreach(test_source ${RATSLAM_TEST_SOURCES})
   target_compile_definitions(${test_name} PRIVATE
       RATSLAM_SHARED_DATA_DIR="${RATSLAM_SHARED_DATA_DIR}"
       RATSLAM_CLI_PATH="$<TARGET_FILE:ratslam>")
-  add_dependencies(${test_name} ratslam)
+  if(test_source MATCHES "/cli/")
+    add_dependencies(${test_name} ratslam)  # these tests run the program itself
+  endif()
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
 endforeach()

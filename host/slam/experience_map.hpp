@@ -37,8 +37,13 @@ class ExperienceMap {
 
   //! Applies a pose-cell action, then runs exp_loops relaxation passes. kCreateNode appends an
   //! experience (id = size()) with view `view_id` at the dead-reckoned pose, linked from the
-  //! current one (if any); kCreateEdge links current -> dest (unless a link either way exists)
-  //! and switches to dest; kSetNode switches only. Returns false for kNone (nothing done).
+  //! current one (if any); kCreateEdge links current -> dest (unless a link either way exists,
+  //! or dest is current) and switches to dest; kSetNode switches only. A switch resets the dead
+  //! reckoning and sets facing = dest.th + relative_rad; a switch to the current experience
+  //! changes nothing. Links hold the dead reckoning since the current experience (also on
+  //! kCreateEdge, as OpenRatSLAM), not the stored poses. Returns false for kNone (nothing done).
+  //! Throws std::invalid_argument if src_id (when >= 0) is not the current experience, if a
+  //! kCreateNode dest_id (when >= 0) is not size(), or a switch's dest_id is unknown.
   bool apply(const ExperienceAction& action, int view_id);
 
   //! One relaxation pass over all links (Gauss-Seidel, exp_correction).
@@ -56,6 +61,7 @@ class ExperienceMap {
  private:
   bool link_exists(int a, int b) const;
   void add_link(int from, int to, double rel_rad);
+  void switch_to(int dest, double rel_rad);
 
   ExperienceMapParams params_;
   std::vector<Experience> experiences_;

@@ -2,6 +2,14 @@
 // Per frame: view injection (on_view), then the odometry step (excite, inhibit, global
 // inhibition, normalise, path integration, best-pose decoding). The dense step is the part the
 // compute issue moves to shaders; the grid layout is [th][y][x], contiguous.
+//
+// Axis/heading convention (that of OpenRatSLAM's posecell_network.cpp, checked against its
+// rotate-shift-unrotate path integration): heading layer k stands for dir = k*2pi/Ntheta, and
+// translating by v cells moves the packet by (dx, dy) = (v sin(dir), v cos(dir)) in
+// (x = fastest array index, y = middle index). So layer 0 moves +y, layer Ntheta/4 moves +x,
+// layer Ntheta/2 moves -y. Positive vrot raises the heading index. The pose-cell frame is thus a
+// mirror image of the experience map's (x += v cos, y += v sin); only distances within the
+// pose-cell frame are used, and a mirror preserves them.
 #pragma once
 
 #include <ostream>
@@ -29,7 +37,10 @@ class PoseCellNetwork {
 
   //! View-cell input for this frame (OpenRatSLAM on_view_template): a new id stores the current
   //! best pose for it; a known id not among the 10 newest injects energy at its stored pose
-  //! (rounded to the nearest cell, heading offset by relative_rad), scaled by its decay.
+  //! (rounded to the nearest cell, heading offset by relative_rad), scaled by its decay. Every
+  //! message then restores every template's decay by pc_vt_restore (floor vt_active_decay).
+  //! Throws std::invalid_argument if is_new and view_id != count, if a known id is not below
+  //! count, or if relative_rad is not finite.
   void on_view(int view_id, bool is_new, double relative_rad);
 
   //! Odometry step over one frame: excitation, inhibition, global inhibition, normalisation,
@@ -51,6 +62,8 @@ class PoseCellNetwork {
   std::vector<double>& mutable_activity() { return cells_; }
 
   //! Runs only the attractor dynamics (excite, inhibit, global inhibit, normalise) on the grid.
+  //! If nothing survives global inhibition (sum 0, which OpenRatSLAM only asserts against), the
+  //! grid is reset to a single cell = 1 at best() rounded to the nearest cell.
   void attractor_step();
   //! Path integration only (translation then rotation); see on_odometry.
   void path_integrate(double vtrans, double vrot, double dt);
@@ -58,6 +71,13 @@ class PoseCellNetwork {
   void find_best();
 
   const PoseCellParams& params() const { return params_; }
+  //! The normalised kernels, [dth][dy][dx] on cubes of side pc_w_e_dim / pc_w_i_dim.
+  const std::vector<double>& excite_weights() const { return excite_weights_; }
+  const std::vector<double>& inhibit_weights() const { return inhibit_weights_; }
+
+  //! Most cells one odometry step may translate; beyond it on_odometry throws (the sub-steps
+  //! of under one cell would take unbounded time, and the packet would have wrapped many times).
+  static constexpr double kMaxTranslationCells = 1024.0;
 
  private:
   struct ViewCellRecord {
@@ -65,13 +85,28 @@ class PoseCellNetwork {
     double decay;
   };
 
-  void translate_layers(double cells);  // |cells| < 1
+  void translate_layers(double cells);  // |cells| < 1; signed
   void rotate_layers(double cells);
+  struct WrapTables {
+    std::vector<int> xy, th;  // entry i + o for cell i, kernel offset o: (i + o - side/2) mod N
+  };
+  static WrapTables make_wrap_tables(int side, int n, int nth);
+  void scatter(const std::vector<double>& src, const std::vector<double>& kernel, int side,
+               const WrapTables& wrap, std::vector<double>& dst) const;
+  void reset_to_best();
+  static void check_odometry(double vtrans, double vrot, double dt);
+  int index(int x, int y, int th) const { return x + n_ * (y + n_ * th); }
+
+  int n_ = 0;    // pc_dim_xy
+  int nth_ = 0;  // pc_dim_th
 
   PoseCellParams params_;
   std::vector<double> cells_;
   std::vector<double> excite_weights_;   // w_e_dim^3, sums to 1
   std::vector<double> inhibit_weights_;  // w_i_dim^3, sums to 1
+  WrapTables excite_wrap_, inhibit_wrap_;
+  std::vector<double> scratch_;                            // same size as cells_
+  std::vector<double> xy_sin_, xy_cos_, th_sin_, th_cos_;  // decoding lookups, angle 2pi(i+1)/N
   std::vector<ViewCellRecord> views_;
   int current_view_ = -1;
   double vt_delta_pc_th_ = 0.0;

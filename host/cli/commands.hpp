@@ -1,0 +1,13 @@
+// The subcommands of `ratslam`, one file each; main.cpp registers them.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace ratslam::cli {
+
+//! `ratslam demo`: generate the built-in route and run on it.
+void add_demo_command(CLI::App& app);
+//! `ratslam run`: run on images, a video or an image list.
+void add_run_command(CLI::App& app);
+
+}  // namespace ratslam::cli

@@ -1,0 +1,72 @@
+// `ratslam run`: the system on a user's sequence (image folders, a video or an image list).
+#include <spdlog/spdlog.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "io/ini_config.hpp"
+#include "pipeline/sequence_runner.hpp"
+
+namespace ratslam::cli {
+namespace {
+
+struct RunArguments {
+  std::string config_file;
+  std::string preset;
+  SequenceInput input;
+  std::string out_dir;
+  bool no_progress = false;
+  bool no_plots = false;
+};
+
+void execute(const RunArguments& args) {
+  SystemConfig config;
+  if (!args.config_file.empty()) {
+    config = load_ini_config(args.config_file);
+  } else {
+    const std::string preset = args.preset.empty() ? "stlucia" : args.preset;
+    if (args.preset.empty())
+      spdlog::info("no --config or --preset given: using the '{}' preset", preset);
+    config = preset_config(preset);
+  }
+  RunOptions options;
+  options.out_dir = args.out_dir;
+  options.progress = !args.no_progress;
+  options.plots = !args.no_plots;
+  const RunSummary s = run_sequence(config, args.input, options);
+  spdlog::info("{} frames, {} templates ({} frames recognised), {} experiences, {} links, "
+               "{} loop closures, {:.1f} frames/s; outputs in {}",
+               s.frames, s.templates, s.recognised_frames, s.experiences, s.links,
+               s.loop_closures, s.frames_per_second, args.out_dir);
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  auto args = std::make_shared<RunArguments>();
+  CLI::App* run = app.add_subcommand("run", "Run RatSLAM on an image sequence or video");
+  auto* config = run->add_option("--config", args->config_file,
+                                 "OpenRatSLAM INI config file (e.g. config_stlucia.txt)")
+                     ->check(CLI::ExistingFile);
+  auto* preset = run->add_option("--preset", args->preset,
+                                 "built-in parameter set: stlucia, irat, oxford or demo "
+                                 "(default stlucia)");
+  config->excludes(preset);
+  auto* images = run->add_option("--images", args->input.image_folders,
+                                 "image folder (repeat: several folders are one stream, in order)");
+  auto* video = run->add_option("--video", args->input.video, "video file");
+  auto* list = run->add_option("--image-list", args->input.image_list,
+                               "text file with one image path per line");
+  images->excludes(video)->excludes(list);
+  video->excludes(list);
+  run->add_option("--odometry", args->input.odometry_csv,
+                  "odometry CSV (time,vtrans,vrot per frame); default: visual odometry");
+  run->add_option("--out", args->out_dir, "output folder")->required();
+  run->add_flag("--no-progress", args->no_progress, "do not draw the progress line");
+  run->add_flag("--no-plots", args->no_plots, "skip map.png and templates.png");
+  run->callback([args] { execute(*args); });
+}
+
+}  // namespace ratslam::cli

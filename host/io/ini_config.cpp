@@ -1,0 +1,307 @@
+// OpenRatSLAM INI reader and the built-in presets. One table (kKeys) names every key the engine
+// understands, its section and the SystemConfig field it fills; parsing, duplicate detection and
+// type checking all go through that table, so adding a parameter means adding one row.
+#include "io/ini_config.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <type_traits>
+#include <utility>
+#include <variant>
+
+#include "slam/parameter_check.hpp"
+
+namespace ratslam {
+namespace {
+
+// A typed pointer into a SystemConfig; the variant alternative is the key's value type, so the
+// table cannot pair a key with a parser of the wrong type.
+using FieldRef = std::variant<int*, double*, bool*, std::string*>;
+
+struct KeyEntry {
+  const char* section;
+  const char* key;
+  FieldRef (*field)(SystemConfig&);
+};
+
+// Every key's name equals its struct field's name (OpenRatSLAM spelling).
+#define RATSLAM_INI_KEY(section, group, name)                                 \
+  KeyEntry {                                                                  \
+    section, #name, [](SystemConfig& c) -> FieldRef { return &c.group.name; } \
+  }
+
+const KeyEntry kKeys[] = {
+    {"general", "topic_root", [](SystemConfig& c) -> FieldRef { return &c.topic_root; }},
+
+    RATSLAM_INI_KEY("ratslam", view, image_crop_x_min),
+    RATSLAM_INI_KEY("ratslam", view, image_crop_x_max),
+    RATSLAM_INI_KEY("ratslam", view, image_crop_y_min),
+    RATSLAM_INI_KEY("ratslam", view, image_crop_y_max),
+    RATSLAM_INI_KEY("ratslam", view, template_x_size),
+    RATSLAM_INI_KEY("ratslam", view, template_y_size),
+    RATSLAM_INI_KEY("ratslam", view, vt_match_threshold),
+    RATSLAM_INI_KEY("ratslam", view, vt_shift_match),
+    RATSLAM_INI_KEY("ratslam", view, vt_step_match),
+    RATSLAM_INI_KEY("ratslam", view, vt_normalisation),
+    RATSLAM_INI_KEY("ratslam", view, vt_patch_normalise),
+    RATSLAM_INI_KEY("ratslam", view, vt_min_patch_normalisation_std),
+    RATSLAM_INI_KEY("ratslam", view, vt_panoramic),
+
+    RATSLAM_INI_KEY("ratslam", pose_cells, pc_dim_xy),
+    RATSLAM_INI_KEY("ratslam", pose_cells, pc_dim_th),
+    RATSLAM_INI_KEY("ratslam", pose_cells, pc_w_e_dim),
+    RATSLAM_INI_KEY("ratslam", pose_cells, pc_w_e_var),
+    RATSLAM_INI_KEY("ratslam", pose_cells, pc_w_i_dim),
+    RATSLAM_INI_KEY("ratslam", pose_cells, pc_w_i_var),
+    RATSLAM_INI_KEY("ratslam", pose_cells, pc_global_inhib),
+    RATSLAM_INI_KEY("ratslam", pose_cells, pc_cell_x_size),
+    RATSLAM_INI_KEY("ratslam", pose_cells, pc_vt_inject_energy),
+    RATSLAM_INI_KEY("ratslam", pose_cells, pc_vt_restore),
+    RATSLAM_INI_KEY("ratslam", pose_cells, vt_active_decay),
+    RATSLAM_INI_KEY("ratslam", pose_cells, exp_delta_pc_threshold),
+
+    RATSLAM_INI_KEY("ratslam", experience_map, exp_correction),
+    RATSLAM_INI_KEY("ratslam", experience_map, exp_loops),
+    RATSLAM_INI_KEY("ratslam", experience_map, exp_initial_em_deg),
+
+    RATSLAM_INI_KEY("visual_odometry", visual_odometry, vtrans_image_x_min),
+    RATSLAM_INI_KEY("visual_odometry", visual_odometry, vtrans_image_x_max),
+    RATSLAM_INI_KEY("visual_odometry", visual_odometry, vtrans_image_y_min),
+    RATSLAM_INI_KEY("visual_odometry", visual_odometry, vtrans_image_y_max),
+    RATSLAM_INI_KEY("visual_odometry", visual_odometry, vrot_image_x_min),
+    RATSLAM_INI_KEY("visual_odometry", visual_odometry, vrot_image_x_max),
+    RATSLAM_INI_KEY("visual_odometry", visual_odometry, vrot_image_y_min),
+    RATSLAM_INI_KEY("visual_odometry", visual_odometry, vrot_image_y_max),
+    RATSLAM_INI_KEY("visual_odometry", visual_odometry, camera_fov_deg),
+    RATSLAM_INI_KEY("visual_odometry", visual_odometry, camera_hz),
+    RATSLAM_INI_KEY("visual_odometry", visual_odometry, vtrans_scaling),
+    RATSLAM_INI_KEY("visual_odometry", visual_odometry, vtrans_max),
+    // max_shift_px is hard-coded in OpenRatSLAM (slen = 40), so it has no INI key.
+};
+
+#undef RATSLAM_INI_KEY
+
+// [draw] holds viewer settings only; any key there is accepted and ignored.
+const char* const kSections[] = {"general", "ratslam", "visual_odometry", "draw"};
+
+std::string trim(const std::string& s) {
+  const char* ws = " \t\r\n\f\v";
+  const auto b = s.find_first_not_of(ws);
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(ws);
+  return s.substr(b, e - b + 1);
+}
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+  return s;
+}
+
+class LineContext {
+ public:
+  LineContext(const std::string& source, int line) : source_(source), line_(line) {}
+  [[noreturn]] void fail(const std::string& what) const {
+    std::ostringstream os;
+    os << source_ << ":" << line_ << ": " << what;
+    throw ConfigError(os.str());
+  }
+  [[noreturn]] void bad_value(const std::string& key, const std::string& value,
+                              const std::string& expected) const {
+    fail("key '" + key + "': value '" + value + "' is not " + expected);
+  }
+
+ private:
+  const std::string& source_;
+  int line_;
+};
+
+// from_chars parses the whole token or we reject it: "1.5" for an int key, "3x" or "" fail.
+// A leading '+' is accepted because OpenRatSLAM's stream-based parsing accepts it.
+template <typename T>
+bool parse_number(const std::string& text, T& out) {
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  if (first != last && *first == '+') {
+    ++first;
+    if (first != last && *first == '-') return false;  // "+-5"
+  }
+  if (first == last) return false;
+  T value{};
+  const auto result = std::from_chars(first, last, value);
+  if (result.ec != std::errc() || result.ptr != last) return false;
+  out = value;
+  return true;
+}
+
+void assign(const FieldRef& field, const std::string& key, const std::string& value,
+            const LineContext& ctx) {
+  std::visit(
+      [&](auto* target) {
+        using T = std::remove_pointer_t<decltype(target)>;
+        if constexpr (std::is_same_v<T, int>) {
+          if (!parse_number(value, *target)) ctx.bad_value(key, value, "an integer");
+        } else if constexpr (std::is_same_v<T, double>) {
+          double v = 0.0;
+          if (!parse_number(value, v) || !std::isfinite(v)) {
+            ctx.bad_value(key, value, "a finite number");
+          }
+          *target = v;
+        } else if constexpr (std::is_same_v<T, bool>) {
+          // OpenRatSLAM files write flags as 0/1; true/false are accepted as well.
+          const std::string v = lower(value);
+          if (v == "1" || v == "true") {
+            *target = true;
+          } else if (v == "0" || v == "false") {
+            *target = false;
+          } else {
+            ctx.bad_value(key, value, "a boolean (0, 1, true, false)");
+          }
+        } else {
+          *target = value;
+        }
+      },
+      field);
+}
+
+const KeyEntry* find_key(const std::string& section, const std::string& key) {
+  for (const auto& entry : kKeys) {
+    if (section == entry.section && key == entry.key) return &entry;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+SystemConfig parse_ini_config(const std::string& text, const std::string& source_name,
+                              SystemConfig base) {
+  SystemConfig config = std::move(base);
+  std::string section;  // empty until the first [section] header
+  std::set<std::string> seen_sections;
+  std::set<std::string> seen_keys;  // "section/key"
+
+  std::istringstream in(text);
+  std::string raw;
+  int line_no = 0;
+  while (std::getline(in, raw)) {
+    ++line_no;
+    const LineContext ctx(source_name, line_no);
+    const std::string line = trim(raw);  // also drops the CR of CRLF files
+    if (line.empty() || line[0] == '#' || line[0] == ';') continue;
+
+    if (line[0] == '[') {
+      if (line.back() != ']') ctx.fail("malformed section header '" + line + "'");
+      section = trim(line.substr(1, line.size() - 2));
+      if (std::find(std::begin(kSections), std::end(kSections), section) == std::end(kSections)) {
+        ctx.fail("unknown section [" + section +
+                 "] (expected [general], [ratslam], [visual_odometry] or [draw])");
+      }
+      if (!seen_sections.insert(section).second) ctx.fail("duplicate section [" + section + "]");
+      continue;
+    }
+
+    const auto eq = line.find('=');
+    if (eq == std::string::npos) ctx.fail("expected 'key = value', got '" + line + "'");
+    const std::string key = trim(line.substr(0, eq));
+    const std::string value = trim(line.substr(eq + 1));
+    if (key.empty()) ctx.fail("missing key before '=' in '" + line + "'");
+    if (section.empty()) ctx.fail("key '" + key + "' appears before any [section]");
+    if (!seen_keys.insert(section + "/" + key).second) {
+      ctx.fail("duplicate key '" + key + "' in section [" + section + "]");
+    }
+    if (section == "draw") continue;
+
+    const KeyEntry* entry = find_key(section, key);
+    if (entry == nullptr) ctx.fail("unknown key '" + key + "' in section [" + section + "]");
+    assign(entry->field(config), key, value, ctx);
+  }
+
+  try {
+    config.validate();
+  } catch (const ParameterError& e) {
+    throw ConfigError(source_name + ": " + e.what());
+  }
+  return config;
+}
+
+SystemConfig load_ini_config(const std::string& path, SystemConfig base) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw ConfigError("cannot read config file '" + path + "'");
+  std::ostringstream contents;
+  contents << file.rdbuf();
+  if (file.bad()) throw ConfigError("error while reading config file '" + path + "'");
+  return parse_ini_config(contents.str(), path, std::move(base));
+}
+
+namespace {
+
+// The presets are INI text in OpenRatSLAM's own format, so each reads exactly like the config
+// file it reproduces and goes through the same parser and validation as a user's file.
+// Pose-cell wrap extent = pc_dim_xy * pc_cell_x_size: the network is a torus, so places farther
+// apart than this alias onto the same cells (the experience map tells them apart).
+struct Preset {
+  const char* name;
+  const char* ini;
+};
+
+const Preset kPresets[] = {
+    // config_stlucia.txt.in: 640x480, 10 Hz, visual odometry. Wrap extent 30 * 2 m = 60 m.
+    {"stlucia",
+     "[general]\ntopic_root=stlucia\n"
+     "[ratslam]\nimage_crop_x_min=40\nimage_crop_x_max=600\nimage_crop_y_min=150\n"
+     "image_crop_y_max=300\nvt_match_threshold=0.085\ntemplate_x_size=60\ntemplate_y_size=10\n"
+     "vt_shift_match=5\nvt_step_match=1\nvt_normalisation=0.4\npc_vt_restore=0.04\n"
+     "pc_cell_x_size=2\npc_dim_xy=30\nexp_delta_pc_threshold=1.0\npc_vt_inject_energy=0.15\n"
+     "vt_active_decay=1.0\nexp_loops=20\n"
+     "[visual_odometry]\nvtrans_image_x_min=195\nvtrans_image_x_max=475\n"
+     "vtrans_image_y_min=270\nvtrans_image_y_max=430\nvrot_image_x_min=195\n"
+     "vrot_image_x_max=475\nvrot_image_y_min=75\nvrot_image_y_max=240\ncamera_fov_deg=53\n"
+     "camera_hz=10\nvtrans_scaling=1000\nvtrans_max=20\n"},
+    // config_irataus.txt.in: 416x240, wheel odometry. Wrap extent 11 * 0.015 m = 0.165 m.
+    {"irat",
+     "[general]\ntopic_root=irat_red\n"
+     "[ratslam]\nimage_crop_y_max=150\ntemplate_x_size=60\ntemplate_y_size=20\n"
+     "vt_shift_match=4\nvt_step_match=1\nvt_match_threshold=0.03\nvt_active_decay=1.0\n"
+     "pc_dim_xy=11\npc_vt_inject_energy=0.1\npc_cell_x_size=0.015\n"
+     "exp_delta_pc_threshold=2\nexp_loops=20\nexp_initial_em_deg=140\n"},
+    // config_oxford_newcollege.txt.in: panoramic, odometry from the bag. Wrap extent 30 m.
+    {"oxford",
+     "[general]\ntopic_root=/newcollege/\n"
+     "[ratslam]\nvt_match_threshold=0.054\ntemplate_x_size=60\ntemplate_y_size=10\n"
+     "vt_panoramic=1\nvt_patch_normalise=2\npc_cell_x_size=1.0\npc_dim_xy=30\n"
+     "exp_delta_pc_threshold=2.0\npc_vt_inject_energy=0.2\nvt_active_decay=1.0\n"
+     "exp_loops=100\n"},
+    // The built-in synthetic route of `ratslam demo`: 320x120 images at 10 Hz, a 96 m loop
+    // driven twice at about 4 m/s, odometry from its CSV. Wrap extent 30 m, smaller than the
+    // loop, as on St Lucia: loop closure comes from view injection, not from the torus.
+    {"demo",
+     "[general]\ntopic_root=demo\n"
+     "[ratslam]\ntemplate_x_size=60\ntemplate_y_size=10\nvt_match_threshold=0.045\n"
+     "vt_shift_match=5\nvt_step_match=1\nvt_normalisation=0.4\npc_dim_xy=30\n"
+     "pc_cell_x_size=1.0\npc_vt_inject_energy=0.15\npc_vt_restore=0.04\n"
+     "vt_active_decay=1.0\nexp_delta_pc_threshold=1.0\nexp_loops=20\n"
+     "[visual_odometry]\ncamera_hz=10\n"},
+};
+
+}  // namespace
+
+std::vector<std::string> preset_names() {
+  std::vector<std::string> names;
+  for (const Preset& p : kPresets) names.emplace_back(p.name);
+  return names;
+}
+
+SystemConfig preset_config(const std::string& name) {
+  for (const Preset& p : kPresets)
+    if (name == p.name) return parse_ini_config(p.ini, "preset '" + name + "'");
+  std::string valid;
+  for (const auto& n : preset_names()) valid += (valid.empty() ? "" : ", ") + n;
+  throw ConfigError("unknown preset '" + name + "' (valid presets: " + valid + ")");
+}
+
+}  // namespace ratslam

@@ -1,0 +1,109 @@
+// Odometry CSV reader: `time,vtrans,vrot` rows, strictly checked so that a malformed file fails
+// with the line to fix instead of silently feeding bad speeds into the pose cells.
+#include "io/odometry_csv.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "io/frame_source.hpp"
+
+namespace ratslam {
+namespace {
+
+std::string trim(const std::string& s) {
+  const char* ws = " \t\r\n\f\v";
+  const auto b = s.find_first_not_of(ws);
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(ws);
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> split_fields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = line.find(',', start);
+    fields.push_back(trim(line.substr(start, comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return fields;
+}
+
+// The whole field must be a number ("1.5x" fails); a leading '+' is allowed.
+bool parse_double(const std::string& text, double& out) {
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  if (first != last && *first == '+') {
+    ++first;
+    if (first != last && *first == '-') return false;
+  }
+  if (first == last) return false;
+  const auto result = std::from_chars(first, last, out);
+  return result.ec == std::errc() && result.ptr == last;
+}
+
+}  // namespace
+
+std::vector<OdometrySample> parse_odometry_csv(const std::string& text,
+                                               const std::string& source_name) {
+  static const char* const kColumns[] = {"time", "vtrans", "vrot"};
+  std::vector<OdometrySample> samples;
+  std::istringstream in(text);
+  std::string raw;
+  int line_no = 0;
+  bool first_row = true;
+  auto fail = [&](const std::string& what) {
+    throw InputError(source_name + ":" + std::to_string(line_no) + ": " + what);
+  };
+
+  while (std::getline(in, raw)) {
+    ++line_no;
+    const std::string line = trim(raw);  // also drops the CR of CRLF files
+    if (line.empty()) continue;
+    const auto fields = split_fields(line);
+    const bool header = first_row && fields.size() == 3 && fields[0] == kColumns[0] &&
+                        fields[1] == kColumns[1] && fields[2] == kColumns[2];
+    first_row = false;
+    if (header) continue;
+    if (fields.size() != 3) {
+      fail("expected 3 columns (time,vtrans,vrot), found " + std::to_string(fields.size()));
+    }
+    double values[3];
+    for (int i = 0; i < 3; ++i) {
+      if (!parse_double(fields[i], values[i])) {
+        fail(std::string("column '") + kColumns[i] + "': '" + fields[i] + "' is not a number");
+      }
+      if (!std::isfinite(values[i])) {
+        fail(std::string("column '") + kColumns[i] + "': '" + fields[i] + "' is not finite");
+      }
+    }
+    const OdometrySample sample{values[0], values[1], values[2]};
+    if (!samples.empty()) {
+      const double prev = samples.back().time;
+      if (sample.time == prev) {
+        fail("time " + fields[0] + " repeats the previous row's (time must strictly increase)");
+      }
+      if (sample.time < prev) {
+        std::ostringstream os;
+        os << "negative time step: time " << fields[0] << " is before the previous row's " << prev;
+        fail(os.str());
+      }
+    }
+    samples.push_back(sample);
+  }
+  return samples;
+}
+
+std::vector<OdometrySample> load_odometry_csv(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError("cannot read odometry file '" + path + "'");
+  std::ostringstream contents;
+  contents << file.rdbuf();
+  if (file.bad()) throw InputError("error while reading odometry file '" + path + "'");
+  return parse_odometry_csv(contents.str(), path);
+}
+
+}  // namespace ratslam

@@ -1,0 +1,32 @@
+// PNG plots of a run, drawn with OpenCV: the experience map (the topological-metric map) and
+// the view-template plot (template id against frame, new vs re-recognised), the two figures
+// RatSLAM papers use to show loop closure. Files are written atomically.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "slam/experience_map.hpp"
+
+namespace ratslam {
+
+//! Experiences as dots and links as lines, equal-aspect, axes in metres, counts in the title.
+//! Any number of experiences (0 gives an empty, titled plot). Throws std::runtime_error if the
+//! file cannot be written.
+void write_experience_map_png(const std::vector<Experience>& experiences,
+                              const std::vector<ExperienceLink>& links, const std::string& path,
+                              int size_px = 800);
+
+struct TemplatePoint {
+  std::size_t frame;  //!< frame index
+  int template_id;    //!< view template active at that frame
+  bool is_new;        //!< created at this frame (false: an existing template was matched)
+};
+
+//! Template id against frame: new templates and matched ones in different colours, with axes,
+//! tick labels and a legend. Throws std::runtime_error if the file cannot be written.
+void write_template_plot_png(const std::vector<TemplatePoint>& points, const std::string& path,
+                             int width_px = 900, int height_px = 500);
+
+}  // namespace ratslam

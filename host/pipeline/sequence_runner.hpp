@@ -1,0 +1,49 @@
+// run_sequence: drives RatSlamSystem over a whole input (frame source + odometry) and writes
+// every output into one folder. Shared by `ratslam run` and `ratslam demo`.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "slam/system.hpp"
+#include "slam/system_config.hpp"
+
+namespace ratslam {
+
+//! Exactly one of image_folders / video / image_list is set.
+struct SequenceInput {
+  std::vector<std::string> image_folders;  //!< one stream, folder by folder
+  std::string video;                       //!< a video file
+  std::string image_list;                  //!< a text file of image paths
+  std::string odometry_csv;                //!< time,vtrans,vrot per frame; empty: visual odometry
+};
+
+struct RunOptions {
+  std::string out_dir;    //!< created if missing
+  bool progress = true;   //!< progress line on stderr (only drawn on a terminal)
+  bool plots = true;      //!< write map.png and templates.png
+  bool keep_results = false;  //!< fill RunSummary::results (one FrameResult per frame)
+};
+
+struct RunSummary {
+  std::size_t frames = 0;
+  std::size_t templates = 0;
+  std::size_t experiences = 0;
+  std::size_t links = 0;
+  std::size_t loop_closures = 0;  //!< frames whose action closed a loop (create edge)
+  std::size_t recognised_frames = 0;  //!< frames that matched a stored template
+  double seconds = 0.0;           //!< wall time of the SLAM loop (excluding output writing)
+  double frames_per_second = 0.0;
+  std::vector<FrameResult> results;  //!< per frame, when RunOptions::keep_results
+};
+
+//! Runs the system and writes into out_dir: frames.csv, experience_map.json, experiences.csv,
+//! links.csv, map.png, templates.png and summary.json. Every file is written under a temporary
+//! name and renamed only when complete, so a failed run leaves no complete-looking output.
+//! Throws InputError / ConfigError / std::runtime_error with a message naming the problem
+//! (missing input, unreadable image, odometry rows != frames, image size change, ...).
+RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
+                        const RunOptions& options);
+
+}  // namespace ratslam

@@ -1,0 +1,95 @@
+#include "slam/experience_action_selector.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace ratslam {
+namespace {
+
+constexpr double kTwoPi = 2.0 * M_PI;
+
+// Shortest distance between two coordinates on a ring of n cells.
+double ring_distance(double a, double b, double n) {
+  const double d = std::fmod(std::abs(a - b), n);
+  return std::min(d, n - d);
+}
+
+}  // namespace
+
+ExperienceActionSelector::ExperienceActionSelector(const PoseCellParams& params) : params_(params) {
+  params_.validate();
+}
+
+double ExperienceActionSelector::distance(const PoseCellPose& a, const PoseCellPose& b) const {
+  const double n = params_.pc_dim_xy, nth = params_.pc_dim_th;
+  const double dx = ring_distance(a.x, b.x, n);
+  const double dy = ring_distance(a.y, b.y, n);
+  const double dth = ring_distance(a.th, b.th, nth);
+  return std::sqrt(dx * dx + dy * dy + dth * dth);
+}
+
+ExperienceAction ExperienceActionSelector::select(const PoseCellPose& best, int view_id,
+                                                  double view_delta_th_cells) {
+  if (!std::isfinite(best.x) || !std::isfinite(best.y) || !std::isfinite(best.th) ||
+      !std::isfinite(view_delta_th_cells))
+    throw std::invalid_argument("ExperienceActionSelector::select: pose is not finite");
+
+  ExperienceAction action;
+  action.src_id = current_;
+  if (view_id < 0) return action;  // no view cell yet: nothing to anchor an experience to
+
+  const bool view_changed = view_id != previous_view_;
+  previous_view_ = view_id;
+  action.relative_rad = view_delta_th_cells * kTwoPi / params_.pc_dim_th;
+  if (static_cast<std::size_t>(view_id) >= experiences_of_view_.size())
+    experiences_of_view_.resize(static_cast<std::size_t>(view_id) + 1);
+
+  auto create_node = [&]() {
+    const int id = static_cast<int>(experiences_.size());
+    experiences_.push_back({best, view_id});
+    experiences_of_view_[view_id].push_back(id);
+    current_ = id;
+    action.type = ExperienceActionType::kCreateNode;
+    action.dest_id = id;
+    return action;
+  };
+
+  if (experiences_.empty()) return create_node();
+
+  // The stored poses are uncorrected; the heading of the current pose is taken back by the
+  // view's offset so that a panoramic view seen rotated still matches its experience.
+  PoseCellPose corrected = best;
+  const double nth = params_.pc_dim_th;
+  corrected.th = best.th - view_delta_th_cells;
+  corrected.th -= nth * std::floor(corrected.th / nth);
+
+  const std::vector<int>& candidates = experiences_of_view_[view_id];
+  if (candidates.empty()) return create_node();
+
+  const double delta_pc = distance(corrected, experiences_[current_].pose);
+  const double threshold = params_.exp_delta_pc_threshold;
+  if (!(delta_pc > threshold || view_changed)) return action;  // kNone
+
+  // Nearest other experience of this view; the current one is excluded (we are leaving it).
+  int nearest = -1;
+  double nearest_delta = std::numeric_limits<double>::max();
+  for (int id : candidates) {
+    if (id == current_) continue;
+    const double d = distance(corrected, experiences_[id].pose);
+    if (d < nearest_delta) {
+      nearest_delta = d;
+      nearest = id;
+    }
+  }
+  if (nearest >= 0 && nearest_delta < threshold) {
+    current_ = nearest;
+    action.type = ExperienceActionType::kCreateEdge;
+    action.dest_id = nearest;
+    return action;
+  }
+  return create_node();
+}
+
+}  // namespace ratslam

@@ -1,0 +1,171 @@
+#include "slam/experience_map.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace ratslam {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTwoPi = 2.0 * kPi;
+}  // namespace
+
+double wrap_pi(double angle) {
+  // Angles already in range come back bit-identical (no add/subtract round trip).
+  if (angle > -kPi && angle <= kPi) return angle;
+  if (!std::isfinite(angle)) return angle;  // NaN/inf propagate rather than loop or mislead
+  double r = std::fmod(angle, kTwoPi);      // exact, in (-2pi, 2pi)
+  if (r > kPi) {
+    r -= kTwoPi;
+  } else if (r <= -kPi) {
+    r += kTwoPi;
+  }
+  return r;
+}
+
+double angle_difference(double from, double to) { return wrap_pi(to - from); }
+
+ExperienceMap::ExperienceMap(const ExperienceMapParams& params) : params_(params) {
+  params_.validate();
+  facing_ = wrap_pi(params_.exp_initial_em_deg * kPi / 180.0);
+}
+
+void ExperienceMap::on_odometry(double vtrans, double vrot, double dt) {
+  // As OpenRatSLAM: turn first, then move along the updated facing.
+  facing_ = wrap_pi(facing_ + vrot * dt);
+  const double step = vtrans * dt;
+  accum_dx_ += step * std::cos(facing_);
+  accum_dy_ += step * std::sin(facing_);
+  accum_dt_ += dt;
+  time_ += dt;
+}
+
+bool ExperienceMap::link_exists(int a, int b) const {
+  // Both directions, each scanning its own experience's outgoing links (OpenRatSLAM scanned
+  // `from`'s count but indexed the current experience's list: defect 1).
+  for (int index : links_from_[a])
+    if (links_[index].to == b) return true;
+  for (int index : links_from_[b])
+    if (links_[index].to == a) return true;
+  return false;
+}
+
+void ExperienceMap::add_link(int from, int to, double rel_rad) {
+  // A self-link carries no information and would make relaxation move a node against itself.
+  if (from == to || link_exists(from, to)) return;
+  // As OpenRatSLAM, the link is the dead reckoning accumulated since leaving `from` (which is
+  // always the current experience), not the stored map positions: on a loop closure that
+  // odometry is the evidence, the difference of the two stored poses is the drift to remove.
+  const Experience& f = experiences_[from];
+  ExperienceLink link;
+  link.from = from;
+  link.to = to;
+  link.d = std::hypot(accum_dx_, accum_dy_);
+  link.heading_rad = angle_difference(f.th, std::atan2(accum_dy_, accum_dx_));
+  link.facing_rad = angle_difference(f.th, wrap_pi(facing_ + rel_rad));
+  link.dt = accum_dt_;  // time since leaving `from` (OpenRatSLAM: since start, defect 3)
+  links_from_[from].push_back(static_cast<int>(links_.size()));
+  links_.push_back(link);
+}
+
+void ExperienceMap::switch_to(int dest, double rel_rad) {
+  // Switching to the experience we are at keeps the dead reckoning, as OpenRatSLAM does.
+  if (dest == current_) return;
+  current_ = dest;
+  accum_dx_ = accum_dy_ = 0.0;
+  accum_dt_ = 0.0;
+  facing_ = wrap_pi(experiences_[dest].th + rel_rad);
+}
+
+bool ExperienceMap::apply(const ExperienceAction& action, int view_id) {
+  if (action.type == ExperienceActionType::kNone) return false;
+
+  const int size = static_cast<int>(experiences_.size());
+  // The selector numbers experiences exactly as this map does; a mismatch means the two have
+  // diverged, which would silently corrupt the map.
+  if (current_ >= 0 && action.src_id >= 0 && action.src_id != current_)
+    throw std::invalid_argument("experience action src_id " + std::to_string(action.src_id) +
+                                " is not the current experience " + std::to_string(current_));
+
+  switch (action.type) {
+    case ExperienceActionType::kCreateNode: {
+      if (action.dest_id >= 0 && action.dest_id != size)
+        throw std::invalid_argument("experience action creates id " +
+                                    std::to_string(action.dest_id) + ", expected " +
+                                    std::to_string(size));
+      Experience e;
+      e.id = size;
+      // The first experience sits at the origin plus whatever was driven before it
+      // (OpenRatSLAM read a zero-initialised slot to the same effect: defect 2).
+      const double base_x = current_ >= 0 ? experiences_[current_].x : 0.0;
+      const double base_y = current_ >= 0 ? experiences_[current_].y : 0.0;
+      e.x = base_x + accum_dx_;
+      e.y = base_y + accum_dy_;
+      e.th = wrap_pi(facing_);
+      e.view_id = view_id;
+      e.time = time_;
+      experiences_.push_back(e);
+      links_from_.emplace_back();
+      if (current_ >= 0) add_link(current_, e.id, 0.0);
+      // Always a real switch (e.id is never current), the first node included: OpenRatSLAM
+      // skipped the reset there because its current id already was 0, so the offset driven
+      // before the first node was counted again in the second.
+      switch_to(e.id, 0.0);
+      break;
+    }
+    case ExperienceActionType::kCreateEdge:
+    case ExperienceActionType::kSetNode: {
+      if (action.dest_id < 0 || action.dest_id >= size)
+        throw std::invalid_argument("experience action switches to unknown experience " +
+                                    std::to_string(action.dest_id));
+      if (action.type == ExperienceActionType::kCreateEdge)
+        add_link(current_, action.dest_id, action.relative_rad);
+      switch_to(action.dest_id, action.relative_rad);
+      break;
+    }
+    default:
+      throw std::invalid_argument("unknown experience action type " +
+                                  std::to_string(static_cast<int>(action.type)));
+  }
+
+  for (int i = 0; i < params_.exp_loops; ++i) relax_once();
+  return true;
+}
+
+void ExperienceMap::relax_once() {
+  const double c = params_.exp_correction;
+  // In place, experiences in id order and each one's links in insertion order (Gauss-Seidel
+  // as OpenRatSLAM), so results match the reference pass for pass.
+  for (std::size_t id = 0; id < experiences_.size(); ++id) {
+    for (int index : links_from_[id]) {
+      const ExperienceLink& link = links_[index];
+      Experience& from = experiences_[link.from];
+      Experience& to = experiences_[link.to];
+      // Where `from` says `to` should be; move both by equal and opposite amounts.
+      const double px = from.x + link.d * std::cos(from.th + link.heading_rad);
+      const double py = from.y + link.d * std::sin(from.th + link.heading_rad);
+      const double ex = (to.x - px) * c;
+      const double ey = (to.y - py) * c;
+      from.x += ex;
+      from.y += ey;
+      to.x -= ex;
+      to.y -= ey;
+      const double delta = angle_difference(from.th + link.facing_rad, to.th);
+      from.th = wrap_pi(from.th + delta * c);
+      to.th = wrap_pi(to.th - delta * c);
+    }
+  }
+}
+
+double ExperienceMap::robot_x() const {
+  return (current_ >= 0 ? experiences_[current_].x : 0.0) + accum_dx_;
+}
+
+double ExperienceMap::robot_y() const {
+  return (current_ >= 0 ? experiences_[current_].y : 0.0) + accum_dy_;
+}
+
+double ExperienceMap::robot_th() const { return facing_; }
+
+}  // namespace ratslam

@@ -1,0 +1,164 @@
+// The `ratslam` program as a user runs it: exit status, the one-line error, and no output file
+// left behind as if complete when a run fails.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <string>
+
+#include "support/temp_dir.hpp"
+
+namespace fs = std::filesystem;
+using ratslam::test::TempDir;
+
+namespace {
+
+struct CommandResult {
+  int status;
+  std::string err;
+};
+
+CommandResult run_cli(const std::string& args, const TempDir& dir) {
+  const std::string err_file = dir.str("stderr.txt");
+  const std::string command =
+      std::string(RATSLAM_CLI_PATH) + " " + args + " > /dev/null 2> " + err_file;
+  const int raw = std::system(command.c_str());
+  std::ifstream in(err_file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
+}
+
+void write_images(const fs::path& folder, int count) {
+  fs::create_directories(folder);
+  for (int i = 0; i < count; ++i) {
+    cv::Mat image(120, 160, CV_8UC3);
+    cv::randu(image, 0, 255);
+    cv::imwrite((folder / ("img_" + std::to_string(100 + i) + ".png")).string(), image);
+  }
+}
+
+void expect_no_complete_outputs(const fs::path& out) {
+  for (const char* name : {"frames.csv", "experience_map.json", "summary.json", "map.png",
+                           "templates.png", "frames.csv.partial"})
+    EXPECT_FALSE(fs::exists(out / name)) << name;
+}
+
+const char* kSmallConfig =
+    "[ratslam]\ntemplate_x_size=20\ntemplate_y_size=5\nvt_shift_match=2\nvt_step_match=1\n";
+
+}  // namespace
+
+TEST(RatslamCli, HelpOnEverySubcommandExitsZero) {
+  TempDir dir;
+  EXPECT_EQ(run_cli("--help", dir).status, 0);
+  EXPECT_EQ(run_cli("run --help", dir).status, 0);
+  EXPECT_EQ(run_cli("demo --help", dir).status, 0);
+}
+
+TEST(RatslamCli, NoSubcommandIsAnError) {
+  TempDir dir;
+  EXPECT_NE(run_cli("", dir).status, 0);
+}
+
+TEST(RatslamCli, MissingImageFolderNamesThePath) {
+  TempDir dir;
+  const CommandResult r =
+      run_cli("run --preset demo --images " + dir.str("no_such_folder") + " --out " +
+                  dir.str("out"),
+              dir);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("no_such_folder"), std::string::npos) << r.err;
+  expect_no_complete_outputs(dir.path() / "out");
+}
+
+TEST(RatslamCli, UnreadableImageNamesTheFileAndLeavesNoOutput) {
+  TempDir dir;
+  write_images(dir.path() / "images", 6);
+  std::ofstream(dir.path() / "images" / "img_103.png", std::ios::trunc) << "not a png at all";
+  std::ofstream(dir.str("config.txt")) << kSmallConfig;
+  const CommandResult r = run_cli("run --config " + dir.str("config.txt") + " --images " +
+                                      dir.str("images") + " --out " + dir.str("out"),
+                                  dir);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("img_103.png"), std::string::npos) << r.err;
+  expect_no_complete_outputs(dir.path() / "out");
+}
+
+TEST(RatslamCli, BadConfigValueNamesTheKey) {
+  TempDir dir;
+  write_images(dir.path() / "images", 3);
+  std::ofstream(dir.str("config.txt")) << kSmallConfig << "vt_step_match = 0\n";
+  const CommandResult r = run_cli("run --config " + dir.str("config.txt") + " --images " +
+                                      dir.str("images") + " --out " + dir.str("out"),
+                                  dir);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("vt_step_match"), std::string::npos) << r.err;
+  expect_no_complete_outputs(dir.path() / "out");
+}
+
+TEST(RatslamCli, UnknownConfigKeyNamesTheKey) {
+  TempDir dir;
+  write_images(dir.path() / "images", 3);
+  std::ofstream(dir.str("config.txt")) << kSmallConfig << "vt_match_treshold = 0.1\n";
+  const CommandResult r = run_cli("run --config " + dir.str("config.txt") + " --images " +
+                                      dir.str("images") + " --out " + dir.str("out"),
+                                  dir);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("vt_match_treshold"), std::string::npos) << r.err;
+}
+
+TEST(RatslamCli, OdometryRowCountMustMatchFrames) {
+  TempDir dir;
+  write_images(dir.path() / "images", 4);
+  std::ofstream(dir.str("config.txt")) << kSmallConfig;
+  std::ofstream(dir.str("odom.csv")) << "time,vtrans,vrot\n0,0,0\n0.1,1,0\n0.2,1,0\n";
+  const CommandResult r = run_cli("run --config " + dir.str("config.txt") + " --images " +
+                                      dir.str("images") + " --odometry " + dir.str("odom.csv") +
+                                      " --out " + dir.str("out"),
+                                  dir);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("3 rows"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("4 frames"), std::string::npos) << r.err;
+  expect_no_complete_outputs(dir.path() / "out");
+}
+
+TEST(RatslamCli, RunWritesEveryOutputWithTheDocumentedColumns) {
+  TempDir dir;
+  write_images(dir.path() / "a", 3);
+  write_images(dir.path() / "b", 2);
+  std::ofstream(dir.str("config.txt")) << kSmallConfig;
+  const CommandResult r =
+      run_cli("run --no-progress --config " + dir.str("config.txt") + " --images " + dir.str("a") +
+                  " --images " + dir.str("b") + " --out " + dir.str("out"),
+              dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const fs::path out = dir.path() / "out";
+  for (const char* name : {"frames.csv", "experience_map.json", "experiences.csv", "links.csv",
+                           "map.png", "templates.png", "summary.json"})
+    EXPECT_TRUE(fs::exists(out / name)) << name;
+  std::ifstream frames(out / "frames.csv");
+  std::string header, line;
+  std::getline(frames, header);
+  EXPECT_EQ(header.rfind("frame,time,template_id,template_new,match_error,experience_id,pc_x,pc_y,"
+                         "pc_th,map_x,map_y,map_th",
+                         0),
+            0u)
+      << header;
+  int rows = 0;
+  while (std::getline(frames, line)) ++rows;
+  EXPECT_EQ(rows, 5);  // both folders are one stream
+}
+
+TEST(RatslamCli, DemoRunsAndReportsRecognitions) {
+  TempDir dir;
+  const CommandResult r =
+      run_cli("demo --no-progress --frames-per-lap 60 --out " + dir.str("demo"), dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir.path() / "demo" / "map.png"));
+  EXPECT_TRUE(fs::exists(dir.path() / "demo" / "frames.csv"));
+  EXPECT_NE(r.err.find("recognised a first-lap template"), std::string::npos) << r.err;
+}

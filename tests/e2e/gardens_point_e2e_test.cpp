@@ -1,0 +1,39 @@
+// End to end on real data: Gardens Point Walking day_left followed by day_right as one stream
+// (lateral viewpoint change). Frame k of day_right shows the place of frame k of day_left; count
+// second-pass frames that recognised a first-pass template made within +-3 frames of k.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "io/ini_config.hpp"
+#include "pipeline/place_recognition_check.hpp"
+#include "pipeline/sequence_runner.hpp"
+#include "support/temp_dir.hpp"
+
+namespace ratslam {
+namespace {
+
+const std::filesystem::path kData =
+    std::filesystem::path(RATSLAM_SHARED_DATA_DIR) / "gardens_point_walking";
+
+TEST(GardensPointEndToEnd, DayRightRecognisesDayLeftPlaces) {
+  if (!std::filesystem::exists(kData / "day_left"))
+    GTEST_SKIP() << "dataset not found at " << kData;
+  test::TempDir dir;
+  SequenceInput input;
+  input.image_folders = {(kData / "day_left").string(), (kData / "day_right").string()};
+  RunOptions options;
+  options.out_dir = dir.str("out");
+  options.progress = false;
+  options.keep_results = true;
+  const RunSummary s = run_sequence(preset_config("gardens_point"), input, options);
+  ASSERT_EQ(s.frames, 400u);
+  const PlaceRecognitionCount count = count_lap_recognitions(s.results, 200, 3, false);
+  std::cout << "day_right: " << count.recognised << " of " << count.frames
+            << " frames recognised a day_left template, " << count.correct << " correct\n";
+  EXPECT_GE(count.correct, 20u);
+  EXPECT_GE(count.correct * 10, count.recognised * 6);  // at least 60% precision
+}
+
+}  // namespace
+}  // namespace ratslam

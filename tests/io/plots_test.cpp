@@ -1,0 +1,163 @@
+#include "io/plots.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using ratslam::Experience;
+using ratslam::ExperienceLink;
+using ratslam::TemplatePoint;
+
+namespace {
+
+class TempDir {
+ public:
+  TempDir() {
+    std::random_device rd;
+    path_ = fs::temp_directory_path() /
+            ("plots_test_" + std::to_string(rd()) + "_" + std::to_string(rd()));
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  bool has_partial() const {
+    for (const auto& e : fs::directory_iterator(path_))
+      if (e.path().string().find(".partial") != std::string::npos) return true;
+    return false;
+  }
+
+ private:
+  fs::path path_;
+};
+
+Experience exp_at(int id, double x, double y) {
+  Experience e;
+  e.id = id;
+  e.x = x;
+  e.y = y;
+  return e;
+}
+
+ExperienceLink link(int from, int to) {
+  ExperienceLink l;
+  l.from = from;
+  l.to = to;
+  return l;
+}
+
+cv::Mat load(const std::string& path) {
+  const cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
+  EXPECT_FALSE(img.empty()) << path;
+  return img;
+}
+
+int non_white(const cv::Mat& img) {
+  int n = 0;
+  for (auto it = img.begin<cv::Vec3b>(); it != img.end<cv::Vec3b>(); ++it)
+    if ((*it)[0] < 250 || (*it)[1] < 250 || (*it)[2] < 250) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST(ExperienceMapPng, WritesPngOfRequestedSize) {
+  TempDir dir;
+  const std::vector<Experience> exps{exp_at(0, 0, 0), exp_at(1, 10, 0), exp_at(2, 10, 5),
+                                     exp_at(3, 0, 5)};
+  const std::vector<ExperienceLink> links{link(0, 1), link(1, 2), link(2, 3), link(3, 0)};
+  ratslam::write_experience_map_png(exps, links, dir.file("map.png"));
+  EXPECT_EQ(load(dir.file("map.png")).size(), cv::Size(800, 800));
+  ratslam::write_experience_map_png(exps, links, dir.file("small.png"), 300);
+  EXPECT_EQ(load(dir.file("small.png")).size(), cv::Size(300, 300));
+  EXPECT_FALSE(dir.has_partial());
+}
+
+TEST(ExperienceMapPng, LinkIsDrawnBetweenItsExperiences) {
+  TempDir dir;
+  // Two experiences on a horizontal line: the link adds non-white pixels along one row band.
+  const std::vector<Experience> exps{exp_at(0, -20, 3), exp_at(1, 20, 3)};
+  ratslam::write_experience_map_png(exps, {}, dir.file("no_link.png"));
+  ratslam::write_experience_map_png(exps, {link(0, 1)}, dir.file("link.png"));
+  const cv::Mat without = load(dir.file("no_link.png"));
+  const cv::Mat with = load(dir.file("link.png"));
+  cv::Mat diff;
+  cv::absdiff(with, without, diff);
+  std::vector<cv::Point> changed;
+  cv::Mat grey;
+  cv::extractChannel(diff, grey, 0);
+  // Below the title (whose link count changes too).
+  cv::findNonZero(grey(cv::Rect(0, 50, grey.cols, grey.rows - 50)) > 30, changed);
+  for (cv::Point& p : changed) p.y += 50;
+  ASSERT_GT(changed.size(), 300u) << "a 40 m link spans most of the plot width";
+  const cv::Rect box = cv::boundingRect(changed);
+  EXPECT_GT(box.width, 500);
+  EXPECT_LT(box.height, 12);
+  for (const cv::Point& p : changed) {
+    const cv::Vec3b c = with.at<cv::Vec3b>(p);
+    EXPECT_TRUE(c[0] < 250 || c[1] < 250 || c[2] < 250);
+  }
+  // A link naming an unknown experience is skipped, not a crash.
+  EXPECT_NO_THROW(ratslam::write_experience_map_png(exps, {link(0, 7)}, dir.file("bad.png")));
+}
+
+TEST(ExperienceMapPng, EmptyAndSingleExperience) {
+  TempDir dir;
+  ratslam::write_experience_map_png({}, {}, dir.file("empty.png"));
+  const cv::Mat empty = load(dir.file("empty.png"));
+  EXPECT_EQ(empty.size(), cv::Size(800, 800));
+  EXPECT_GT(non_white(empty), 0) << "title and axes are drawn";
+  ratslam::write_experience_map_png({exp_at(0, 5, -2)}, {}, dir.file("one.png"));
+  EXPECT_EQ(load(dir.file("one.png")).size(), cv::Size(800, 800));
+  EXPECT_FALSE(dir.has_partial());
+}
+
+TEST(ExperienceMapPng, UnwritablePathThrows) {
+  TempDir dir;
+  EXPECT_THROW(ratslam::write_experience_map_png({}, {}, dir.file("missing/dir/map.png")),
+               std::runtime_error);
+}
+
+TEST(TemplatePlotPng, DrawsNewAndMatchedInDifferentColours) {
+  TempDir dir;
+  std::vector<TemplatePoint> points;
+  for (std::size_t f = 0; f < 100; ++f) points.push_back({f, static_cast<int>(f), true});
+  for (std::size_t f = 100; f < 200; ++f) points.push_back({f, static_cast<int>(f - 100), false});
+  ratslam::write_template_plot_png(points, dir.file("templates.png"));
+  const cv::Mat img = load(dir.file("templates.png"));
+  EXPECT_EQ(img.size(), cv::Size(900, 500));
+  int blueish = 0, reddish = 0;
+  for (auto it = img.begin<cv::Vec3b>(); it != img.end<cv::Vec3b>(); ++it) {
+    const cv::Vec3b c = *it;
+    if (c[0] > 150 && c[2] < 100) ++blueish;
+    if (c[2] > 180 && c[0] < 100) ++reddish;
+  }
+  EXPECT_GT(blueish, 200);
+  EXPECT_GT(reddish, 200);
+  ratslam::write_template_plot_png(points, dir.file("small.png"), 400, 300);
+  EXPECT_EQ(load(dir.file("small.png")).size(), cv::Size(400, 300));
+  EXPECT_FALSE(dir.has_partial());
+}
+
+TEST(TemplatePlotPng, EmptyInputIsFine) {
+  TempDir dir;
+  ratslam::write_template_plot_png({}, dir.file("empty.png"));
+  const cv::Mat img = load(dir.file("empty.png"));
+  EXPECT_EQ(img.size(), cv::Size(900, 500));
+  EXPECT_GT(non_white(img), 0);
+  EXPECT_FALSE(dir.has_partial());
+}
+
+TEST(TemplatePlotPng, UnwritablePathThrows) {
+  TempDir dir;
+  EXPECT_THROW(ratslam::write_template_plot_png({}, dir.file("missing/t.png")), std::runtime_error);
+}

@@ -1,0 +1,118 @@
+#include "slam/experience_action_selector.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace ratslam {
+namespace {
+
+using Type = ExperienceActionType;
+
+// Defaults: 21 x 21 x 36 cells, threshold 2 cells.
+PoseCellPose pose(double x, double y, double th) { return PoseCellPose{x, y, th}; }
+
+void expect_action(const ExperienceAction& a, Type type, int src, int dest) {
+  EXPECT_EQ(a.type, type);
+  EXPECT_EQ(a.src_id, src);
+  EXPECT_EQ(a.dest_id, dest);
+}
+
+TEST(ExperienceActionSelector, NoViewDoesNothing) {
+  ExperienceActionSelector s{PoseCellParams{}};
+  const auto a = s.select(pose(10, 10, 18), -1, 0.0);
+  EXPECT_EQ(a.type, Type::kNone);
+  EXPECT_EQ(s.size(), 0u);
+  EXPECT_EQ(s.current_experience(), -1);
+}
+
+TEST(ExperienceActionSelector, ScriptedRouteCreatesRevisitsAndBranches) {
+  ExperienceActionSelector s{PoseCellParams{}};
+  expect_action(s.select(pose(10, 10, 18), 0, 0.0), Type::kCreateNode, -1, 0);
+  // Same view, still within 2 cells of experience 0: nothing.
+  expect_action(s.select(pose(10, 10, 18), 0, 0.0), Type::kNone, 0, -1);
+  expect_action(s.select(pose(11, 10, 18), 0, 0.0), Type::kNone, 0, -1);
+  // Same view, 3 cells away and no other experience of it: a new node.
+  expect_action(s.select(pose(13, 10, 18), 0, 0.0), Type::kCreateNode, 0, 1);
+  // A view with no experience: a new node.
+  expect_action(s.select(pose(13.5, 10, 18), 1, 0.0), Type::kCreateNode, 1, 2);
+  // Back to view 0 near experience 0 (0.5 cells; experience 1 is 2.5 away): loop closure.
+  expect_action(s.select(pose(10.5, 10, 18), 0, 0.0), Type::kCreateEdge, 2, 0);
+  EXPECT_EQ(s.current_experience(), 0);
+  expect_action(s.select(pose(10.5, 10, 18), 0, 0.0), Type::kNone, 0, -1);
+  // View 0 far from both of its experiences (5 and sqrt(9 + 25) cells): a new node.
+  expect_action(s.select(pose(10, 15, 18), 0, 0.0), Type::kCreateNode, 0, 3);
+  EXPECT_EQ(s.size(), 4u);
+  EXPECT_EQ(s.current_experience(), 3);
+}
+
+TEST(ExperienceActionSelector, ViewChangeToAFarExperienceCreatesANode) {
+  ExperienceActionSelector s{PoseCellParams{}};
+  s.select(pose(10, 10, 18), 0, 0.0);                                                // exp 0
+  s.select(pose(10, 10, 18), 1, 0.0);                                                // exp 1
+  expect_action(s.select(pose(10, 13, 18), 0, 0.0), Type::kCreateNode, 1, 2);        // 3 away
+  expect_action(s.select(pose(10, 13, 18), 1, 0.0), Type::kCreateNode, 2, 3);        // 3 away
+  expect_action(s.select(pose(10.2, 10.2, 18.2), 1, 0.0), Type::kCreateEdge, 3, 1);  // d~0.35
+}
+
+TEST(ExperienceActionSelector, ThresholdIsStrictOnBothSides) {
+  ExperienceActionSelector s{PoseCellParams{}};
+  s.select(pose(10, 10, 18), 0, 0.0);
+  // Exactly 2 cells on the same view is not beyond the threshold: nothing.
+  expect_action(s.select(pose(12, 10, 18), 0, 0.0), Type::kNone, 0, -1);
+  s.select(pose(12, 10, 18), 1, 0.0);  // exp 1
+  // Exactly 2 cells from experience 0 after a view change is not within it: a new node.
+  expect_action(s.select(pose(12, 10, 18), 0, 0.0), Type::kCreateNode, 1, 2);
+}
+
+TEST(ExperienceActionSelector, DistancesWrapAroundTheTorus) {
+  ExperienceActionSelector s{PoseCellParams{}};
+  s.select(pose(0.5, 20.5, 0.5), 0, 0.0);
+  // 1 cell in each axis across the edges: sqrt(3) < 2, so nothing.
+  expect_action(s.select(pose(20.5, 0.5, 35.5), 0, 0.0), Type::kNone, 0, -1);
+  s.select(pose(5, 5, 5), 1, 0.0);  // exp 1
+  expect_action(s.select(pose(20.5, 0.5, 35.5), 0, 0.0), Type::kCreateEdge, 1, 0);
+}
+
+TEST(ExperienceActionSelector, ViewHeadingOffsetCorrectsThetaAndSetsRelativeRad) {
+  ExperienceActionSelector s{PoseCellParams{}};
+  s.select(pose(10, 10, 18), 0, 0.0);  // exp 0 stored at th 18
+  s.select(pose(10, 10, 18), 1, 0.0);  // exp 1
+  // The view is seen rotated by 5 cells: 23 - 5 = 18 matches experience 0.
+  const auto a = s.select(pose(10, 10, 23), 0, 5.0);
+  expect_action(a, Type::kCreateEdge, 1, 0);
+  EXPECT_NEAR(a.relative_rad, 5.0 * 2.0 * M_PI / 36.0, 1e-12);
+  // Without the offset the same pose is 5 cells away.
+  ExperienceActionSelector t{PoseCellParams{}};
+  t.select(pose(10, 10, 18), 0, 0.0);
+  t.select(pose(10, 10, 18), 1, 0.0);
+  expect_action(t.select(pose(10, 10, 23), 0, 0.0), Type::kCreateNode, 1, 2);
+  // The corrected heading wraps: 1 - 3 = -2 -> 34.
+  ExperienceActionSelector w{PoseCellParams{}};
+  w.select(pose(10, 10, 34), 0, 0.0);
+  w.select(pose(10, 10, 34), 1, 0.0);
+  expect_action(w.select(pose(10, 10, 1), 0, 3.0), Type::kCreateEdge, 1, 0);
+}
+
+TEST(ExperienceActionSelector, NodesStoreTheUncorrectedPose) {
+  ExperienceActionSelector s{PoseCellParams{}};
+  s.select(pose(10, 10, 18), 0, 0.0);
+  // A new view seen with an offset of 4 cells: its node stores th 22 as given.
+  expect_action(s.select(pose(10, 10, 22), 1, 4.0), Type::kCreateNode, 0, 1);
+  s.select(pose(10, 10, 22), 2, 0.0);  // exp 2
+  // Returning to view 1 with no offset at th 22 matches experience 1 exactly.
+  expect_action(s.select(pose(10, 10, 22), 1, 0.0), Type::kCreateEdge, 2, 1);
+}
+
+TEST(ExperienceActionSelector, RejectsNonFiniteInput) {
+  ExperienceActionSelector s{PoseCellParams{}};
+  EXPECT_THROW(s.select(pose(NAN, 0, 0), 0, 0.0), std::invalid_argument);
+  EXPECT_THROW(s.select(pose(0, 0, 0), 0, INFINITY), std::invalid_argument);
+  PoseCellParams bad;
+  bad.exp_delta_pc_threshold = -1.0;
+  EXPECT_THROW(ExperienceActionSelector{bad}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ratslam

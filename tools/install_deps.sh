@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs the Debian packages ratslam needs to build and test, skipping those already present
+# (so a machine that has them all needs no network). Run as root. docs/dependencies.md says
+# why each package is there.
+set -euo pipefail
+
+packages=(
+  cmake ninja-build g++ pkg-config
+  libopencv-dev libtbb-dev libeigen3-dev
+  libcli11-dev nlohmann-json3-dev libspdlog-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+echo "install_deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${missing[@]}"
