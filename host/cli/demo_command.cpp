@@ -41,13 +41,14 @@ void execute(const DemoArguments& args) {
 
   const PlaceRecognitionCount check =
       count_lap_recognitions(s.results, args.route.frames_per_lap, args.tolerance_frames);
-  spdlog::info("{} frames at {:.1f} frames/s: {} templates, {} experiences, {} links, "
-               "{} loop closures",
-               s.frames, s.frames_per_second, s.templates, s.experiences, s.links,
-               s.loop_closures);
-  spdlog::info("later laps: {} of {} frames recognised a first-lap template, {} of them at the "
-               "right place (+-{} frames)",
-               check.recognised, check.frames, check.correct, args.tolerance_frames);
+  spdlog::info(
+      "{} frames at {:.1f} frames/s: {} templates, {} experiences, {} links, "
+      "{} loop closures",
+      s.frames, s.frames_per_second, s.templates, s.experiences, s.links, s.loop_closures);
+  spdlog::info(
+      "later laps: {} of {} frames recognised a first-lap template, {} of them at the "
+      "right place (+-{} frames)",
+      check.recognised, check.frames, check.correct, args.tolerance_frames);
   spdlog::info("outputs in {}: frames.csv, experience_map.json, map.png, templates.png",
                args.out_dir);
 }

@@ -10,8 +10,9 @@
 #include "cli/commands.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"ratslam: brain-inspired SLAM (RatSLAM) with view cells, pose cells and an "
-               "experience map"};
+  CLI::App app{
+      "ratslam: brain-inspired SLAM (RatSLAM) with view cells, pose cells and an "
+      "experience map"};
   // Log lines go to stderr so stdout stays free for data.
   spdlog::set_default_logger(spdlog::stderr_color_mt("ratslam"));
   spdlog::set_pattern("%v");

@@ -36,10 +36,11 @@ void execute(const RunArguments& args) {
   options.progress = !args.no_progress;
   options.plots = !args.no_plots;
   const RunSummary s = run_sequence(config, args.input, options);
-  spdlog::info("{} frames, {} templates ({} frames recognised), {} experiences, {} links, "
-               "{} loop closures, {:.1f} frames/s; outputs in {}",
-               s.frames, s.templates, s.recognised_frames, s.experiences, s.links,
-               s.loop_closures, s.frames_per_second, args.out_dir);
+  spdlog::info(
+      "{} frames, {} templates ({} frames recognised), {} experiences, {} links, "
+      "{} loop closures, {:.1f} frames/s; outputs in {}",
+      s.frames, s.templates, s.recognised_frames, s.experiences, s.links, s.loop_closures,
+      s.frames_per_second, args.out_dir);
 }
 
 }  // namespace
@@ -50,9 +51,10 @@ void add_run_command(CLI::App& app) {
   auto* config = run->add_option("--config", args->config_file,
                                  "OpenRatSLAM INI config file (e.g. config_stlucia.txt)")
                      ->check(CLI::ExistingFile);
-  auto* preset = run->add_option("--preset", args->preset,
-                                 "built-in parameter set: stlucia, irat, oxford or demo "
-                                 "(default stlucia)");
+  auto* preset =
+      run->add_option("--preset", args->preset,
+                      "built-in parameter set: stlucia, irat, oxford, demo or gardens_point "
+                      "(default stlucia)");
   config->excludes(preset);
   auto* images = run->add_option("--images", args->input.image_folders,
                                  "image folder (repeat: several folders are one stream, in order)");

@@ -27,8 +27,9 @@ void AtomicFile::commit() {
   if (!ok) throw std::runtime_error("error while writing '" + temp_path_ + "'");
   std::error_code ec;
   std::filesystem::rename(temp_path_, path_, ec);
-  if (ec) throw std::runtime_error("cannot rename '" + temp_path_ + "' to '" + path_ + "': " +
-                                   ec.message());
+  if (ec)
+    throw std::runtime_error("cannot rename '" + temp_path_ + "' to '" + path_ +
+                             "': " + ec.message());
   committed_ = true;
 }
 

@@ -19,9 +19,9 @@ class InputError : public std::runtime_error {
 };
 
 struct Frame {
-  cv::Mat image;       //!< 8-bit BGR (or grey) as decoded by OpenCV
-  std::size_t index;   //!< 0-based position in the stream
-  std::string name;    //!< file path, or "video:N"
+  cv::Mat image;            //!< 8-bit BGR (or grey) as decoded by OpenCV
+  std::size_t index;        //!< 0-based position in the stream
+  std::string name;         //!< file path, or "video:N"
   std::size_t segment = 0;  //!< which folder of a multi-folder stream (a traversal); else 0
 };
 

@@ -286,6 +286,16 @@ const Preset kPresets[] = {
      "pc_cell_x_size=1.0\npc_vt_inject_energy=0.15\npc_vt_restore=0.04\n"
      "vt_active_decay=1.0\nexp_delta_pc_threshold=1.0\nexp_loops=20\n"
      "[visual_odometry]\ncamera_hz=10\n"},
+    // Gardens Point Walking (hand-held, 960x540 day / 640x360 night, no odometry: visual
+    // odometry). Template size, patch normalisation and threshold tuned on day_left ->
+    // day_right only (docs/results.md); no crop, so traversals of different sizes work.
+    {"gardens_point",
+     "[general]\ntopic_root=gardens_point\n"
+     "[ratslam]\ntemplate_x_size=32\ntemplate_y_size=16\nvt_match_threshold=0.105\n"
+     "vt_shift_match=5\nvt_step_match=1\nvt_patch_normalise=2\n"
+     "vt_min_patch_normalisation_std=0.002\npc_dim_xy=30\npc_cell_x_size=1\n"
+     "pc_vt_restore=0.04\nexp_delta_pc_threshold=1.0\nexp_loops=20\n"
+     "[visual_odometry]\ncamera_fov_deg=60\n"},
 };
 
 }  // namespace

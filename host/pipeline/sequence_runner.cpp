@@ -40,9 +40,8 @@ class MotionSource {
     }
     rows_ = load_odometry_csv(input.odometry_csv);
     if (frame_count >= 0 && static_cast<long long>(rows_.size()) != frame_count)
-      throw InputError("odometry '" + input.odometry_csv + "' has " +
-                       std::to_string(rows_.size()) + " rows but the input has " +
-                       std::to_string(frame_count) + " frames");
+      throw InputError("odometry '" + input.odometry_csv + "' has " + std::to_string(rows_.size()) +
+                       " rows but the input has " + std::to_string(frame_count) + " frames");
     source_ = input.odometry_csv;
   }
 
@@ -117,8 +116,8 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
     // 960x540 day run followed by its 640x360 night run) may bring another size.
     if (frame.index > 0 && frame.image.size() != size) {
       if (frame.segment == segment)
-        throw InputError("image '" + frame.name + "' is " + std::to_string(frame.image.cols) +
-                         "x" + std::to_string(frame.image.rows) + " but earlier frames are " +
+        throw InputError("image '" + frame.name + "' is " + std::to_string(frame.image.cols) + "x" +
+                         std::to_string(frame.image.rows) + " but earlier frames are " +
                          std::to_string(size.width) + "x" + std::to_string(size.height));
       motion.restart_visual_odometry(config);
     }
@@ -134,8 +133,7 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
     ++summary.frames;
     if (options.progress) progress.update(static_cast<long long>(summary.frames));
   }
-  summary.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (options.progress) progress.finish(static_cast<long long>(summary.frames));
   if (summary.frames == 0) throw InputError("the input holds no frames");
   motion.check_consumed(summary.frames);
@@ -147,8 +145,7 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
   summary.frames_per_second = summary.seconds > 0 ? summary.frames / summary.seconds : 0.0;
 
   write_experience_map_json(map, (out / "experience_map.json").string());
-  write_experience_map_csv(map, (out / "experiences.csv").string(),
-                           (out / "links.csv").string());
+  write_experience_map_csv(map, (out / "experiences.csv").string(), (out / "links.csv").string());
   if (options.plots) {
     write_experience_map_png(map.experiences(), map.links(), (out / "map.png").string());
     write_template_plot_png(template_points, (out / "templates.png").string());

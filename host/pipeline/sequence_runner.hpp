@@ -20,9 +20,9 @@ struct SequenceInput {
 };
 
 struct RunOptions {
-  std::string out_dir;    //!< created if missing
-  bool progress = true;   //!< progress line on stderr (only drawn on a terminal)
-  bool plots = true;      //!< write map.png and templates.png
+  std::string out_dir;        //!< created if missing
+  bool progress = true;       //!< progress line on stderr (only drawn on a terminal)
+  bool plots = true;          //!< write map.png and templates.png
   bool keep_results = false;  //!< fill RunSummary::results (one FrameResult per frame)
 };
 
@@ -31,9 +31,9 @@ struct RunSummary {
   std::size_t templates = 0;
   std::size_t experiences = 0;
   std::size_t links = 0;
-  std::size_t loop_closures = 0;  //!< frames whose action closed a loop (create edge)
+  std::size_t loop_closures = 0;      //!< frames whose action closed a loop (create edge)
   std::size_t recognised_frames = 0;  //!< frames that matched a stored template
-  double seconds = 0.0;           //!< wall time of the SLAM loop (excluding output writing)
+  double seconds = 0.0;               //!< wall time of the SLAM loop (excluding output writing)
   double frames_per_second = 0.0;
   std::vector<FrameResult> results;  //!< per frame, when RunOptions::keep_results
 };

@@ -20,8 +20,7 @@ RatSlamSystem::RatSlamSystem(const SystemConfig& config, std::unique_ptr<ViewCel
 
 FrameResult RatSlamSystem::step(const cv::Mat& image, ChannelOrder order, const Motion& motion) {
   if (!std::isfinite(motion.vtrans) || !std::isfinite(motion.vrot) || !std::isfinite(motion.dt))
-    throw std::invalid_argument("odometry of frame " + std::to_string(frames_) +
-                                " is not finite");
+    throw std::invalid_argument("odometry of frame " + std::to_string(frames_) + " is not finite");
   if (motion.dt < 0)
     throw std::invalid_argument("odometry of frame " + std::to_string(frames_) +
                                 " has a negative time step");
@@ -38,8 +37,8 @@ FrameResult RatSlamSystem::step(const cv::Mat& image, ChannelOrder order, const 
   if (frames_ > 0) pose_cells_.on_odometry(motion.vtrans, motion.vrot, motion.dt);
   map_.on_odometry(motion.vtrans, motion.vrot, motion.dt);
 
-  result.action = selector_.select(pose_cells_.best(), result.view.id,
-                                   pose_cells_.view_delta_th_cells());
+  result.action =
+      selector_.select(pose_cells_.best(), result.view.id, pose_cells_.view_delta_th_cells());
   map_.apply(result.action, result.view.id);
 
   result.experience_id = map_.current_id();

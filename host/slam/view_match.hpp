@@ -8,10 +8,10 @@ namespace ratslam {
 
 //! Result of matching one view against the stored view cells.
 struct ViewMatch {
-  int id = -1;                //!< view-cell (template) id that is now active; ids are 0,1,2,...
-  bool is_new = false;        //!< true when this frame created the view cell `id`
+  int id = -1;          //!< view-cell (template) id that is now active; ids are 0,1,2,...
+  bool is_new = false;  //!< true when this frame created the view cell `id`
   double error = std::numeric_limits<double>::infinity();  //!< best match error (mean |diff|);
-                                                            //!< infinity when nothing was compared
+                                                           //!< infinity when nothing was compared
   double relative_rad = 0.0;  //!< heading of the view relative to the stored one, rad in (-pi, pi]
                               //!< (panoramic mode only; 0 otherwise)
 };

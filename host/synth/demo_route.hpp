@@ -9,20 +9,20 @@
 namespace ratslam {
 
 struct DemoRouteParams {
-  int laps = 2;              //!< times the closed loop is driven
-  int frames_per_lap = 240;  //!< frames for one lap
-  double lap_length_m = 96;  //!< loop perimeter, m (a rounded rectangle)
-  double camera_hz = 10.0;   //!< frame rate, Hz
-  int image_width = 320;     //!< px
-  int image_height = 120;    //!< px
-  double pixel_noise = 4.0;  //!< std of additive Gaussian noise per pixel, grey levels
+  int laps = 2;                  //!< times the closed loop is driven
+  int frames_per_lap = 240;      //!< frames for one lap
+  double lap_length_m = 96;      //!< loop perimeter, m (a rounded rectangle)
+  double camera_hz = 10.0;       //!< frame rate, Hz
+  int image_width = 320;         //!< px
+  int image_height = 120;        //!< px
+  double pixel_noise = 4.0;      //!< std of additive Gaussian noise per pixel, grey levels
   double odometry_noise = 0.02;  //!< relative std of the speeds written to the CSV
-  unsigned seed = 7;         //!< seed of the scene and of every noise draw
+  unsigned seed = 7;             //!< seed of the scene and of every noise draw
 };
 
 struct DemoRoute {
-  std::string image_dir;      //!< folder with frame_00000.png, ...
-  std::string odometry_csv;   //!< time,vtrans,vrot
+  std::string image_dir;         //!< folder with frame_00000.png, ...
+  std::string odometry_csv;      //!< time,vtrans,vrot
   std::string ground_truth_csv;  //!< frame,x,y,th,place (place = frame index within its lap)
   std::vector<double> x, y, th;  //!< true pose per frame (m, m, rad)
 };

@@ -66,10 +66,8 @@ TEST(RatslamCli, NoSubcommandIsAnError) {
 
 TEST(RatslamCli, MissingImageFolderNamesThePath) {
   TempDir dir;
-  const CommandResult r =
-      run_cli("run --preset demo --images " + dir.str("no_such_folder") + " --out " +
-                  dir.str("out"),
-              dir);
+  const CommandResult r = run_cli(
+      "run --preset demo --images " + dir.str("no_such_folder") + " --out " + dir.str("out"), dir);
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("no_such_folder"), std::string::npos) << r.err;
   expect_no_complete_outputs(dir.path() / "out");
@@ -116,10 +114,10 @@ TEST(RatslamCli, OdometryRowCountMustMatchFrames) {
   write_images(dir.path() / "images", 4);
   std::ofstream(dir.str("config.txt")) << kSmallConfig;
   std::ofstream(dir.str("odom.csv")) << "time,vtrans,vrot\n0,0,0\n0.1,1,0\n0.2,1,0\n";
-  const CommandResult r = run_cli("run --config " + dir.str("config.txt") + " --images " +
-                                      dir.str("images") + " --odometry " + dir.str("odom.csv") +
-                                      " --out " + dir.str("out"),
-                                  dir);
+  const CommandResult r =
+      run_cli("run --config " + dir.str("config.txt") + " --images " + dir.str("images") +
+                  " --odometry " + dir.str("odom.csv") + " --out " + dir.str("out"),
+              dir);
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("3 rows"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("4 frames"), std::string::npos) << r.err;

@@ -30,8 +30,8 @@ TEST(DemoRouteEndToEnd, SecondLapRecognisesFirstLapAndClosesLoops) {
   const PlaceRecognitionCount count =
       count_lap_recognitions(s.results, static_cast<std::size_t>(params.frames_per_lap), 3);
   // Most of lap 2 must match lap 1's templates, and nearly all of those at the right place.
-  EXPECT_GE(count.recognised, count.frames / 2) << "recognised " << count.recognised << " of "
-                                                << count.frames;
+  EXPECT_GE(count.recognised, count.frames / 2)
+      << "recognised " << count.recognised << " of " << count.frames;
   EXPECT_GE(count.correct, count.recognised * 9 / 10)
       << count.correct << " correct of " << count.recognised;
   EXPECT_GE(s.loop_closures, 5u);

@@ -31,8 +31,9 @@ TEST(GardensPointEndToEnd, DayRightRecognisesDayLeftPlaces) {
   const PlaceRecognitionCount count = count_lap_recognitions(s.results, 200, 3, false);
   std::cout << "day_right: " << count.recognised << " of " << count.frames
             << " frames recognised a day_left template, " << count.correct << " correct\n";
-  EXPECT_GE(count.correct, 20u);
-  EXPECT_GE(count.correct * 10, count.recognised * 6);  // at least 60% precision
+  // Measured with the preset: 68 correct of 79 recognised (docs/results.md).
+  EXPECT_GE(count.correct, 55u);
+  EXPECT_GE(count.correct * 100, count.recognised * 75);  // precision at least 0.75
 }
 
 }  // namespace

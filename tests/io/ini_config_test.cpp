@@ -210,7 +210,8 @@ TEST(IniConfig, DemoPresetIsValidAndMatchesTheRoute) {
 
 TEST(IniConfig, PresetNamesAndUnknownPreset) {
   const auto names = preset_names();
-  ASSERT_EQ(names.size(), 4u);
+  ASSERT_EQ(names,
+            (std::vector<std::string>{"stlucia", "irat", "oxford", "demo", "gardens_point"}));
   for (const auto& n : names) EXPECT_NO_THROW(preset_config(n)) << n;
   try {
     preset_config("nowhere");
