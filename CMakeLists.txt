@@ -10,6 +10,18 @@ endif()
 
 option(RATSLAM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RATSLAM_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
+option(RATSLAM_ENGINE_ONLY
+       "Build only the engine's Vulkan backend and bench/vulkan_kernels_bench (bench/gpu.sh): \
+needs CMake, a C++17 compiler, the Vulkan headers and loader, and glslc; nothing else" OFF)
+
+if(RATSLAM_ENGINE_ONLY)
+  add_compile_options(-Wall -Wextra)
+  add_subdirectory(engine)
+  add_executable(vulkan_kernels_bench bench/vulkan_kernels_bench.cpp)
+  target_link_libraries(vulkan_kernels_bench PRIVATE ratslam_engine_vulkan)
+  target_include_directories(vulkan_kernels_bench PRIVATE ${CMAKE_SOURCE_DIR}/engine)
+  return()  # none of the host, test or benchmark dependencies below
+endif()
 
 # Where the third-party datasets live (tests that need them skip when absent).
 set(RATSLAM_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
@@ -24,15 +36,18 @@ find_package(spdlog REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 
+add_subdirectory(engine)
+
 # The RatSLAM system: view cells, pose cells, experience map, odometry, I/O, demo route.
 file(GLOB RATSLAM_HOST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/host/slam/*.cpp
      ${CMAKE_SOURCE_DIR}/host/io/*.cpp
      ${CMAKE_SOURCE_DIR}/host/synth/*.cpp
-     ${CMAKE_SOURCE_DIR}/host/pipeline/*.cpp)
+     ${CMAKE_SOURCE_DIR}/host/pipeline/*.cpp
+     ${CMAKE_SOURCE_DIR}/host/eval/*.cpp)
 add_library(ratslam_host STATIC ${RATSLAM_HOST_SOURCES})
 target_include_directories(ratslam_host PUBLIC ${CMAKE_SOURCE_DIR}/host)
-target_link_libraries(ratslam_host PUBLIC ${OpenCV_LIBS} Eigen3::Eigen TBB::tbb
+target_link_libraries(ratslam_host PUBLIC ratslam_engine ${OpenCV_LIBS} Eigen3::Eigen TBB::tbb
                                           nlohmann_json::nlohmann_json spdlog::spdlog)
 set_target_properties(ratslam_host PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -40,6 +55,9 @@ set_target_properties(ratslam_host PROPERTIES POSITION_INDEPENDENT_CODE ON)
 file(GLOB RATSLAM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/cli/*.cpp)
 add_executable(ratslam ${RATSLAM_CLI_SOURCES})
 target_link_libraries(ratslam PRIVATE ratslam_host CLI11::CLI11)
+
+# `cmake --install` and find_package(ratslam) -> ratslam::ratslam (see the file).
+include(cmake/ratslam_package.cmake)
 
 if(RATSLAM_BUILD_TESTS)
   enable_testing()

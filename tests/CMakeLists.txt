@@ -16,3 +16,6 @@ foreach(test_source ${RATSLAM_TEST_SOURCES})
   endif()
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# The CMake package: install the project, build a consumer against it.
+add_subdirectory(package)

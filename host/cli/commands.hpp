@@ -9,5 +9,9 @@ namespace ratslam::cli {
 void add_demo_command(CLI::App& app);
 //! `ratslam run`: run on images, a video or an image list.
 void add_run_command(CLI::App& app);
+//! `ratslam eval`: loop-closure precision/recall against ground truth.
+void add_eval_command(CLI::App& app);
+//! `ratslam report`: a self-contained HTML page of an evaluation.
+void add_report_command(CLI::App& app);
 
 }  // namespace ratslam::cli

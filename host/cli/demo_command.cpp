@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "cli/backend_option.hpp"
 #include "cli/commands.hpp"
 #include "io/ini_config.hpp"
 #include "pipeline/place_recognition_check.hpp"
@@ -17,6 +18,7 @@ namespace ratslam::cli {
 namespace {
 
 struct DemoArguments {
+  BackendChoice backend;
   std::string out_dir = "ratslam-demo";
   DemoRouteParams route;
   int tolerance_frames = 3;
@@ -37,6 +39,7 @@ void execute(const DemoArguments& args) {
   options.out_dir = args.out_dir;
   options.progress = !args.no_progress;
   options.keep_results = true;
+  args.backend.apply(options);
   const RunSummary s = run_sequence(preset_config("demo"), input, options);
 
   const PlaceRecognitionCount check =
@@ -73,6 +76,7 @@ void add_demo_command(CLI::App& app) {
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
   demo->add_flag("--no-progress", args->no_progress, "do not draw the progress line");
+  add_backend_option(demo, args->backend);
   demo->callback([args] { execute(*args); });
 }
 

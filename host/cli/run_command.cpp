@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/backend_option.hpp"
 #include "cli/commands.hpp"
 #include "io/ini_config.hpp"
 #include "pipeline/sequence_runner.hpp"
@@ -13,12 +14,15 @@ namespace ratslam::cli {
 namespace {
 
 struct RunArguments {
+  BackendChoice backend;
   std::string config_file;
   std::string preset;
   SequenceInput input;
   std::string out_dir;
   bool no_progress = false;
   bool no_plots = false;
+  bool openratslam_export = false;
+  double openratslam_map_period_s = 30.0;
 };
 
 void execute(const RunArguments& args) {
@@ -35,6 +39,9 @@ void execute(const RunArguments& args) {
   options.out_dir = args.out_dir;
   options.progress = !args.no_progress;
   options.plots = !args.no_plots;
+  options.openratslam_export = args.openratslam_export;
+  options.openratslam_map_period_s = args.openratslam_map_period_s;
+  args.backend.apply(options);
   const RunSummary s = run_sequence(config, args.input, options);
   spdlog::info(
       "{} frames, {} templates ({} frames recognised), {} experiences, {} links, "
@@ -67,7 +74,17 @@ void add_run_command(CLI::App& app) {
                   "odometry CSV (time,vtrans,vrot per frame); default: visual odometry");
   run->add_option("--out", args->out_dir, "output folder")->required();
   run->add_flag("--no-progress", args->no_progress, "do not draw the progress line");
+  add_backend_option(run, args->backend);
   run->add_flag("--no-plots", args->no_plots, "skip map.png and templates.png");
+  auto* export_flag = run->add_flag(
+      "--openratslam-export", args->openratslam_export,
+      "also write OpenRatSLAM's vt_id.dat, em_id.dat, pose.dat and map.dat (export_bagfile.sh "
+      "layout)");
+  run->add_option("--openratslam-map-period", args->openratslam_map_period_s,
+                  "seconds between map.dat snapshots (0: final map only)")
+      ->check(CLI::NonNegativeNumber)
+      ->needs(export_flag)
+      ->capture_default_str();
   run->callback([args] { execute(*args); });
 }
 

@@ -12,6 +12,8 @@
 #include <string>
 #include <utility>
 
+#include "io/text_trim.hpp"
+
 namespace ratslam {
 namespace {
 
@@ -24,14 +26,6 @@ bool has_image_extension(const fs::path& p) {
   static const char* const kExtensions[] = {".png", ".jpg",  ".jpeg", ".bmp",
                                             ".tif", ".tiff", ".ppm",  ".pgm"};
   return std::find(std::begin(kExtensions), std::end(kExtensions), ext) != std::end(kExtensions);
-}
-
-std::string trim(const std::string& s) {
-  const char* ws = " \t\r\n\f\v";
-  const auto b = s.find_first_not_of(ws);
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(ws);
-  return s.substr(b, e - b + 1);
 }
 
 //! A fixed list of image files, decoded on demand.
@@ -92,6 +86,35 @@ class VideoSource : public FrameSource {
 
 }  // namespace
 
+bool natural_less(const std::string& a, const std::string& b) {
+  std::size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    const bool da = std::isdigit(static_cast<unsigned char>(a[i])) != 0;
+    const bool db = std::isdigit(static_cast<unsigned char>(b[j])) != 0;
+    if (da && db) {
+      std::size_t ie = i, je = j;
+      while (ie < a.size() && std::isdigit(static_cast<unsigned char>(a[ie]))) ++ie;
+      while (je < b.size() && std::isdigit(static_cast<unsigned char>(b[je]))) ++je;
+      // Compare the numbers without converting (runs may exceed 64 bits): skip leading zeros,
+      // then a longer run is larger, then digit by digit.
+      std::size_t is = i, js = j;
+      while (is + 1 < ie && a[is] == '0') ++is;
+      while (js + 1 < je && b[js] == '0') ++js;
+      if (ie - is != je - js) return ie - is < je - js;
+      const int c = a.compare(is, ie - is, b, js, je - js);
+      if (c != 0) return c < 0;
+      i = ie;
+      j = je;
+      continue;
+    }
+    if (a[i] != b[j]) return static_cast<unsigned char>(a[i]) < static_cast<unsigned char>(b[j]);
+    ++i;
+    ++j;
+  }
+  if (a.size() - i != b.size() - j) return a.size() - i < b.size() - j;
+  return a < b;  // equal numbers spelt differently ("01" vs "1"): a fixed order
+}
+
 std::unique_ptr<FrameSource> open_image_folders(const std::vector<std::string>& folders) {
   if (folders.empty()) throw InputError("no image folder given");
   std::vector<std::string> files;
@@ -114,7 +137,7 @@ std::unique_ptr<FrameSource> open_image_folders(const std::vector<std::string>& 
     if (images.empty()) throw InputError("no images in folder '" + folder + "'");
     // Directory order is unspecified; datasets number their frames in the file name.
     std::sort(images.begin(), images.end(), [](const fs::path& a, const fs::path& b) {
-      return a.filename().string() < b.filename().string();
+      return natural_less(a.filename().string(), b.filename().string());
     });
     for (const auto& p : images) {
       files.push_back(p.string());
@@ -134,7 +157,7 @@ std::unique_ptr<FrameSource> open_image_list(const std::string& list_file) {
   int line_no = 0;
   while (std::getline(in, raw)) {
     ++line_no;
-    const std::string line = trim(raw);  // also drops the CR of CRLF files
+    const std::string line = trim_whitespace(raw);  // also drops the CR of CRLF files
     if (line.empty() || line[0] == '#') continue;
     fs::path p(line);
     if (p.is_relative()) p = base / p;

@@ -34,8 +34,12 @@ class FrameSource {
   virtual long long size() const = 0;
 };
 
+//! Name order with digit runs compared as numbers ("2.jpg" < "10.jpg"; "Image009" < "Image010"),
+//! then byte order; the order datasets number their frames in.
+bool natural_less(const std::string& a, const std::string& b);
+
 //! Images of several folders as one stream, folder by folder in the given order, each folder's
-//! files sorted by name (extensions: png jpg jpeg bmp tif tiff ppm pgm, case-insensitive).
+//! files sorted by name (natural_less) (extensions: png jpg jpeg bmp tif tiff ppm pgm, case-insensitive).
 //! Throws InputError if a folder is missing or holds no images.
 std::unique_ptr<FrameSource> open_image_folders(const std::vector<std::string>& folders);
 //! A text file with one image path per line (relative paths are relative to the file's folder;

@@ -14,6 +14,7 @@
 #include <utility>
 #include <variant>
 
+#include "io/text_trim.hpp"
 #include "slam/parameter_check.hpp"
 
 namespace ratslam {
@@ -88,14 +89,6 @@ const KeyEntry kKeys[] = {
 
 // [draw] holds viewer settings only; any key there is accepted and ignored.
 const char* const kSections[] = {"general", "ratslam", "visual_odometry", "draw"};
-
-std::string trim(const std::string& s) {
-  const char* ws = " \t\r\n\f\v";
-  const auto b = s.find_first_not_of(ws);
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(ws);
-  return s.substr(b, e - b + 1);
-}
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(),
@@ -191,12 +184,12 @@ SystemConfig parse_ini_config(const std::string& text, const std::string& source
   while (std::getline(in, raw)) {
     ++line_no;
     const LineContext ctx(source_name, line_no);
-    const std::string line = trim(raw);  // also drops the CR of CRLF files
+    const std::string line = trim_whitespace(raw);  // also drops the CR of CRLF files
     if (line.empty() || line[0] == '#' || line[0] == ';') continue;
 
     if (line[0] == '[') {
       if (line.back() != ']') ctx.fail("malformed section header '" + line + "'");
-      section = trim(line.substr(1, line.size() - 2));
+      section = trim_whitespace(line.substr(1, line.size() - 2));
       if (std::find(std::begin(kSections), std::end(kSections), section) == std::end(kSections)) {
         ctx.fail("unknown section [" + section +
                  "] (expected [general], [ratslam], [visual_odometry] or [draw])");
@@ -207,8 +200,8 @@ SystemConfig parse_ini_config(const std::string& text, const std::string& source
 
     const auto eq = line.find('=');
     if (eq == std::string::npos) ctx.fail("expected 'key = value', got '" + line + "'");
-    const std::string key = trim(line.substr(0, eq));
-    const std::string value = trim(line.substr(eq + 1));
+    const std::string key = trim_whitespace(line.substr(0, eq));
+    const std::string value = trim_whitespace(line.substr(eq + 1));
     if (key.empty()) ctx.fail("missing key before '=' in '" + line + "'");
     if (section.empty()) ctx.fail("key '" + key + "' appears before any [section]");
     if (!seen_keys.insert(section + "/" + key).second) {

@@ -8,24 +8,17 @@
 #include <sstream>
 
 #include "io/frame_source.hpp"
+#include "io/text_trim.hpp"
 
 namespace ratslam {
 namespace {
-
-std::string trim(const std::string& s) {
-  const char* ws = " \t\r\n\f\v";
-  const auto b = s.find_first_not_of(ws);
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(ws);
-  return s.substr(b, e - b + 1);
-}
 
 std::vector<std::string> split_fields(const std::string& line) {
   std::vector<std::string> fields;
   std::size_t start = 0;
   while (true) {
     const auto comma = line.find(',', start);
-    fields.push_back(trim(line.substr(start, comma - start)));
+    fields.push_back(trim_whitespace(line.substr(start, comma - start)));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
@@ -61,7 +54,7 @@ std::vector<OdometrySample> parse_odometry_csv(const std::string& text,
 
   while (std::getline(in, raw)) {
     ++line_no;
-    const std::string line = trim(raw);  // also drops the CR of CRLF files
+    const std::string line = trim_whitespace(raw);  // also drops the CR of CRLF files
     if (line.empty()) continue;
     const auto fields = split_fields(line);
     const bool header = first_row && fields.size() == 3 && fields[0] == kColumns[0] &&

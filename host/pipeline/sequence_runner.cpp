@@ -1,5 +1,7 @@
 #include "pipeline/sequence_runner.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <chrono>
 #include <filesystem>
 #include <memory>
@@ -12,6 +14,7 @@
 #include "io/frame_source.hpp"
 #include "io/frames_csv.hpp"
 #include "io/odometry_csv.hpp"
+#include "io/openratslam_export.hpp"
 #include "io/plots.hpp"
 #include "io/progress_bar.hpp"
 #include "slam/system.hpp"
@@ -22,9 +25,14 @@ namespace {
 
 std::unique_ptr<FrameSource> open_source(const SequenceInput& input) {
   const int given = (input.image_folders.empty() ? 0 : 1) + (input.video.empty() ? 0 : 1) +
-                    (input.image_list.empty() ? 0 : 1);
+                    (input.image_list.empty() ? 0 : 1) + (input.frame_source ? 1 : 0);
   if (given != 1)
     throw InputError("give exactly one input: image folders, a video, or an image list");
+  if (input.frame_source) {
+    std::unique_ptr<FrameSource> source = input.frame_source();
+    if (!source) throw InputError("the frame source factory returned no source");
+    return source;
+  }
   if (!input.image_folders.empty()) return open_image_folders(input.image_folders);
   if (!input.video.empty()) return open_video(input.video);
   return open_image_list(input.image_list);
@@ -96,7 +104,12 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
                         const RunOptions& options) {
   namespace fs = std::filesystem;
   if (options.out_dir.empty()) throw std::invalid_argument("no output folder given");
-  RatSlamSystem system(config);
+  std::shared_ptr<engine::ComputeBackend> backend =
+      engine::create_backend(options.backend, options.backend_options);
+  spdlog::info("compute backend: {}", backend->name());
+  RatSlamSystem system = options.make_view_cells
+                             ? RatSlamSystem(config, options.make_view_cells(config), backend)
+                             : RatSlamSystem(config, backend);
   std::unique_ptr<FrameSource> source = open_source(input);
   MotionSource motion(config, input, source->size());
 
@@ -104,6 +117,9 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
   const fs::path out(options.out_dir);
   FramesCsvWriter frames_csv((out / "frames.csv").string());
   std::vector<TemplatePoint> template_points;
+  std::optional<OpenRatSlamExporter> openratslam;
+  if (options.openratslam_export)
+    openratslam.emplace(out.string(), options.openratslam_map_period_s);
 
   RunSummary summary;
   ProgressBar progress(options.progress ? source->size() : 0, stderr);
@@ -126,6 +142,7 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
     const Motion m = motion.next(frame.index, frame.image);
     const FrameResult result = system.step(frame.image, ChannelOrder::kBGR, m);
     frames_csv.write(result);
+    if (openratslam) openratslam->add_frame(result, system.experience_map());
     template_points.push_back({result.frame, result.view.id, result.view.is_new});
     if (result.action.type == ExperienceActionType::kCreateEdge) ++summary.loop_closures;
     if (!result.view.is_new) ++summary.recognised_frames;
@@ -150,6 +167,7 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
     write_experience_map_png(map.experiences(), map.links(), (out / "map.png").string());
     write_template_plot_png(template_points, (out / "templates.png").string());
   }
+  if (openratslam) openratslam->commit(map);
   // frames.csv and summary.json last: their presence marks a run that completed.
   frames_csv.commit();
   write_file_atomically((out / "summary.json").string(), summary_json(summary).dump(1) + "\n");

@@ -3,20 +3,27 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "io/frame_source.hpp"
+#include "ratslam/engine/backend.hpp"
 #include "slam/system.hpp"
 #include "slam/system_config.hpp"
 
 namespace ratslam {
 
-//! Exactly one of image_folders / video / image_list is set.
+//! Exactly one of image_folders / video / image_list / frame_source is set.
 struct SequenceInput {
   std::vector<std::string> image_folders;  //!< one stream, folder by folder
   std::string video;                       //!< a video file
   std::string image_list;                  //!< a text file of image paths
   std::string odometry_csv;                //!< time,vtrans,vrot per frame; empty: visual odometry
+  //! A caller-made frame source (e.g. `ratslam eval`: folders in natural order, perturbed
+  //! frames); called once per run.
+  std::function<std::unique_ptr<FrameSource>()> frame_source;
 };
 
 struct RunOptions {
@@ -24,6 +31,14 @@ struct RunOptions {
   bool progress = true;       //!< progress line on stderr (only drawn on a terminal)
   bool plots = true;          //!< write map.png and templates.png
   bool keep_results = false;  //!< fill RunSummary::results (one FrameResult per frame)
+  //! Also write OpenRatSLAM's vt_id.dat, em_id.dat, pose.dat and map.dat (io/openratslam_export)
+  bool openratslam_export = false;
+  double openratslam_map_period_s = 30.0;  //!< map.dat snapshot period; <= 0: final map only
+  //! Where the template scan and the pose-cell step run (--backend, --device).
+  engine::BackendKind backend = engine::BackendKind::kCpu;
+  engine::BackendOptions backend_options;
+  //! The front end's view cells; empty: TemplateViewCells (the raw SAD front end).
+  std::function<std::unique_ptr<ViewCells>(const SystemConfig&)> make_view_cells;
 };
 
 struct RunSummary {
@@ -39,7 +54,8 @@ struct RunSummary {
 };
 
 //! Runs the system and writes into out_dir: frames.csv, experience_map.json, experiences.csv,
-//! links.csv, map.png, templates.png and summary.json. Every file is written under a temporary
+//! links.csv, map.png, templates.png and summary.json (and, with openratslam_export, vt_id.dat,
+//! em_id.dat, pose.dat and map.dat). Every file is written under a temporary
 //! name and renamed only when complete, so a failed run leaves no complete-looking output.
 //! Throws InputError / ConfigError / std::runtime_error with a message naming the problem
 //! (missing input, unreadable image, odometry rows != frames, image size change, ...).

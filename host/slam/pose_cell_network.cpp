@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace ratslam {
 namespace {
@@ -63,7 +64,11 @@ double circular_mean(const std::vector<double>& sums, const std::vector<double>&
 
 }  // namespace
 
-PoseCellNetwork::PoseCellNetwork(const PoseCellParams& params) : params_(params) {
+PoseCellNetwork::PoseCellNetwork(const PoseCellParams& params,
+                                 std::shared_ptr<engine::ComputeBackend> backend)
+    : params_(params),
+      backend_(backend ? std::move(backend)
+                       : engine::create_backend(engine::BackendKind::kCpu)) {
   params_.validate();
   n_ = params_.pc_dim_xy;
   nth_ = params_.pc_dim_th;
@@ -72,8 +77,14 @@ PoseCellNetwork::PoseCellNetwork(const PoseCellParams& params) : params_(params)
   scratch_.assign(cells, 0.0);
   excite_weights_ = gaussian_kernel(params_.pc_w_e_dim, params_.pc_w_e_var);
   inhibit_weights_ = gaussian_kernel(params_.pc_w_i_dim, params_.pc_w_i_var);
-  excite_wrap_ = make_wrap_tables(params_.pc_w_e_dim, n_, nth_);
-  inhibit_wrap_ = make_wrap_tables(params_.pc_w_i_dim, n_, nth_);
+  step_params_.dim_xy = n_;
+  step_params_.dim_th = nth_;
+  step_params_.excite_dim = params_.pc_w_e_dim;
+  step_params_.inhibit_dim = params_.pc_w_i_dim;
+  step_params_.excite_weights = excite_weights_;
+  step_params_.inhibit_weights = inhibit_weights_;
+  step_params_.global_inhibition = params_.pc_global_inhib;
+  step_params_.validate();
 
   auto lookups = [](int n, std::vector<double>& s, std::vector<double>& c) {
     s.resize(n);
@@ -145,56 +156,13 @@ void PoseCellNetwork::on_odometry(double vtrans, double vrot, double dt) {
   find_best();
 }
 
-PoseCellNetwork::WrapTables PoseCellNetwork::make_wrap_tables(int side, int n, int nth) {
-  // Lookups instead of a modulo in the innermost scatter loops.
-  WrapTables t;
-  const int half = side / 2;
-  for (int i = 0; i < n + side - 1; ++i) t.xy.push_back(wrap_index(i - half, n));
-  for (int i = 0; i < nth + side - 1; ++i) t.th.push_back(wrap_index(i - half, nth));
-  return t;
-}
-
-void PoseCellNetwork::scatter(const std::vector<double>& src, const std::vector<double>& kernel,
-                              int side, const WrapTables& wrap, std::vector<double>& dst) const {
-  std::fill(dst.begin(), dst.end(), 0.0);
-  const std::vector<int>& xy_wrap = wrap.xy;
-  const std::vector<int>& th_wrap = wrap.th;
-
-  const int plane = n_ * n_;
-  for (int th = 0; th < nth_; ++th)
-    for (int y = 0; y < n_; ++y)
-      for (int x = 0; x < n_; ++x) {
-        const double v = src[index(x, y, th)];
-        if (v == 0.0) continue;  // the packet is sparse: most cells are exactly zero
-        const double* w = kernel.data();
-        for (int dz = 0; dz < side; ++dz) {
-          double* layer = dst.data() + static_cast<std::size_t>(th_wrap[th + dz]) * plane;
-          for (int dy = 0; dy < side; ++dy) {
-            double* row = layer + static_cast<std::size_t>(xy_wrap[y + dy]) * n_;
-            for (int dx = 0; dx < side; ++dx) row[xy_wrap[x + dx]] += v * *w++;
-          }
-        }
-      }
-}
-
 void PoseCellNetwork::attractor_step() {
-  // Excite: A <- A (*) W_e.
-  scatter(cells_, excite_weights_, params_.pc_w_e_dim, excite_wrap_, scratch_);
-  cells_.swap(scratch_);
-  // Inhibit on the excited field, then global inhibition clamped at zero.
-  scatter(cells_, inhibit_weights_, params_.pc_w_i_dim, inhibit_wrap_, scratch_);
-  const double g = params_.pc_global_inhib;
-  double total = 0.0;
-  for (std::size_t i = 0; i < cells_.size(); ++i) {
-    const double v = cells_[i] - scratch_[i];
-    cells_[i] = v >= g ? v - g : 0.0;
-    total += cells_[i];
-  }
-  if (!(total > 0.0)) {
+  // Excite, inhibit, global inhibition and normalisation, in the backend.
+  backend_->posecell_step(cells_.data(), step_params_);
+  // Nothing survived global inhibition: the backend leaves all zeros; restart from the best pose
+  // instead of dividing by zero.
+  if (std::all_of(cells_.begin(), cells_.end(), [](double v) { return v == 0.0; }))
     reset_to_best();
-    return;
-  }
-  for (double& v : cells_) v /= total;
 }
 
 void PoseCellNetwork::reset_to_best() {

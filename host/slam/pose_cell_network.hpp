@@ -1,7 +1,8 @@
 // PoseCellNetwork: the wrapped 3-D continuous attractor network of RatSLAM (x, y, heading).
 // Per frame: view injection (on_view), then the odometry step (excite, inhibit, global
-// inhibition, normalise, path integration, best-pose decoding). The dense step is the part the
-// compute issue moves to shaders; the grid layout is [th][y][x], contiguous.
+// inhibition, normalise, path integration, best-pose decoding). The attractor dynamics run in
+// the compute backend (engine posecell_step); path integration, injection and decoding stay
+// here. The grid layout is [th][y][x], contiguous.
 //
 // Axis/heading convention (that of OpenRatSLAM's posecell_network.cpp, checked against its
 // rotate-shift-unrotate path integration): heading layer k stands for dir = k*2pi/Ntheta, and
@@ -12,9 +13,11 @@
 // pose-cell frame are used, and a mirror preserves them.
 #pragma once
 
+#include <memory>
 #include <ostream>
 #include <vector>
 
+#include "ratslam/engine/backend.hpp"
 #include "slam/pose_cell_params.hpp"
 
 namespace ratslam {
@@ -33,7 +36,9 @@ inline void PrintTo(const PoseCellPose& p, std::ostream* os) {
 class PoseCellNetwork {
  public:
   //! Starts with a single active cell = 1 at (floor(N/2), floor(N/2), floor(Ntheta/2)).
-  explicit PoseCellNetwork(const PoseCellParams& params);
+  //! backend runs the attractor step (null: a cpu backend of its own).
+  explicit PoseCellNetwork(const PoseCellParams& params,
+                           std::shared_ptr<engine::ComputeBackend> backend = nullptr);
 
   //! View-cell input for this frame (OpenRatSLAM on_view_template): a new id stores the current
   //! best pose for it; a known id not among the 10 newest injects energy at its stored pose
@@ -87,12 +92,6 @@ class PoseCellNetwork {
 
   void translate_layers(double cells);  // |cells| < 1; signed
   void rotate_layers(double cells);
-  struct WrapTables {
-    std::vector<int> xy, th;  // entry i + o for cell i, kernel offset o: (i + o - side/2) mod N
-  };
-  static WrapTables make_wrap_tables(int side, int n, int nth);
-  void scatter(const std::vector<double>& src, const std::vector<double>& kernel, int side,
-               const WrapTables& wrap, std::vector<double>& dst) const;
   void reset_to_best();
   static void check_odometry(double vtrans, double vrot, double dt);
   int index(int x, int y, int th) const { return x + n_ * (y + n_ * th); }
@@ -104,7 +103,8 @@ class PoseCellNetwork {
   std::vector<double> cells_;
   std::vector<double> excite_weights_;   // w_e_dim^3, sums to 1
   std::vector<double> inhibit_weights_;  // w_i_dim^3, sums to 1
-  WrapTables excite_wrap_, inhibit_wrap_;
+  std::shared_ptr<engine::ComputeBackend> backend_;
+  engine::PoseCellStepParams step_params_;  // kernels and sizes handed to the backend
   std::vector<double> scratch_;                            // same size as cells_
   std::vector<double> xy_sin_, xy_cos_, th_sin_, th_cos_;  // decoding lookups, angle 2pi(i+1)/N
   std::vector<ViewCellRecord> views_;

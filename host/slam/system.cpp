@@ -6,16 +6,25 @@
 
 namespace ratslam {
 
-RatSlamSystem::RatSlamSystem(const SystemConfig& config)
-    : RatSlamSystem(config, std::make_unique<TemplateViewCells>(config.view)) {}
+namespace {
+std::shared_ptr<engine::ComputeBackend> or_cpu(std::shared_ptr<engine::ComputeBackend> backend) {
+  return backend ? std::move(backend) : engine::create_backend(engine::BackendKind::kCpu);
+}
+}  // namespace
 
-RatSlamSystem::RatSlamSystem(const SystemConfig& config, std::unique_ptr<ViewCells> view_cells)
+RatSlamSystem::RatSlamSystem(const SystemConfig& config,
+                             std::shared_ptr<engine::ComputeBackend> backend)
+    : RatSlamSystem(config, nullptr, or_cpu(std::move(backend))) {}
+
+RatSlamSystem::RatSlamSystem(const SystemConfig& config, std::unique_ptr<ViewCells> view_cells,
+                             std::shared_ptr<engine::ComputeBackend> backend)
     : config_((config.validate(), config)),
-      view_cells_(std::move(view_cells)),
-      pose_cells_(config.pose_cells),
+      backend_(or_cpu(std::move(backend))),
+      view_cells_(view_cells ? std::move(view_cells)
+                             : std::make_unique<TemplateViewCells>(config.view, backend_)),
+      pose_cells_(config.pose_cells, backend_),
       selector_(config.pose_cells),
       map_(config.experience_map) {
-  if (!view_cells_) throw std::invalid_argument("RatSlamSystem: view cells must not be null");
 }
 
 FrameResult RatSlamSystem::step(const cv::Mat& image, ChannelOrder order, const Motion& motion) {

@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 #include <ostream>
 
+#include "ratslam/engine/backend.hpp"
 #include "slam/experience_action.hpp"
 #include "slam/experience_action_selector.hpp"
 #include "slam/experience_map.hpp"
@@ -33,9 +34,12 @@ struct FrameResult {
 class RatSlamSystem {
  public:
   //! Uses TemplateViewCells (the raw SAD front end). config is validated (throws ParameterError).
-  explicit RatSlamSystem(const SystemConfig& config);
+  //! backend: runs the template scan and the pose-cell step (null: the cpu backend).
+  explicit RatSlamSystem(const SystemConfig& config,
+                         std::shared_ptr<engine::ComputeBackend> backend = nullptr);
   //! With another front end's view cells.
-  RatSlamSystem(const SystemConfig& config, std::unique_ptr<ViewCells> view_cells);
+  RatSlamSystem(const SystemConfig& config, std::unique_ptr<ViewCells> view_cells,
+                std::shared_ptr<engine::ComputeBackend> backend = nullptr);
 
   //! Processes one frame with its motion (motion.dt = time since the previous frame; 0 on the
   //! first frame, which then runs no odometry step, as OpenRatSLAM skips its first message).
@@ -45,9 +49,11 @@ class RatSlamSystem {
   const PoseCellNetwork& pose_cells() const { return pose_cells_; }
   const ViewCells& view_cells() const { return *view_cells_; }
   const SystemConfig& config() const { return config_; }
+  const engine::ComputeBackend& backend() const { return *backend_; }
 
  private:
   SystemConfig config_;
+  std::shared_ptr<engine::ComputeBackend> backend_;
   std::unique_ptr<ViewCells> view_cells_;
   PoseCellNetwork pose_cells_;
   ExperienceActionSelector selector_;

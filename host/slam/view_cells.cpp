@@ -4,8 +4,9 @@
 
 namespace ratslam {
 
-TemplateViewCells::TemplateViewCells(const ViewTemplateParams& params)
-    : encoder_(params), matcher_(params) {}
+TemplateViewCells::TemplateViewCells(const ViewTemplateParams& params,
+                                     std::shared_ptr<engine::ComputeBackend> backend)
+    : encoder_(params), matcher_(params, std::move(backend)) {}
 
 ViewMatch TemplateViewCells::process(const cv::Mat& image, ChannelOrder order) {
   return process_template(encoder_.encode(image, order));

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <opencv2/core.hpp>
 
 #include "slam/view_match.hpp"
@@ -25,7 +26,9 @@ class ViewCells {
 //! template when the best error exceeds vt_match_threshold.
 class TemplateViewCells final : public ViewCells {
  public:
-  explicit TemplateViewCells(const ViewTemplateParams& params);
+  //! backend: where the templates live and the SAD scan runs (null: a cpu backend of its own).
+  explicit TemplateViewCells(const ViewTemplateParams& params,
+                             std::shared_ptr<engine::ComputeBackend> backend = nullptr);
   ViewMatch process(const cv::Mat& image, ChannelOrder order) override;
   std::size_t size() const override { return matcher_.size(); }
 

@@ -1,5 +1,6 @@
 #include "slam/view_template_matcher.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -12,95 +13,89 @@ constexpr double kPi = 3.14159265358979323846;
 // OpenRatSLAM widens the mean pre-filter by this much beyond vt_match_threshold.
 constexpr double kMeanFilterSlack = 0.005;
 
-void check_size(const ViewTemplate& templ, std::size_t expected, const char* what) {
-  if (templ.pixels.size() != expected) {
-    throw std::invalid_argument(std::string("ViewTemplateMatcher::") + what + ": template has " +
-                                std::to_string(templ.pixels.size()) + " values, expected " +
-                                std::to_string(expected));
-  }
-}
-
-// SAD of one row segment: a[0..n) against b[0..n).
-double row_sad(const double* a, const double* b, int n) {
-  double sum = 0.0;
-  for (int i = 0; i < n; ++i) sum += std::fabs(a[i] - b[i]);
-  return sum;
-}
-
-// Normal mode: query columns [S, X-S) against template columns [o, o+X-2S). Stops once the
-// partial sum exceeds `bound` (it can then only lose).
-double sad_shifted(const double* query, const double* templ, int cells_x, int cells_y, int shift,
-                   int offset, double bound) {
-  const int width = cells_x - 2 * shift;
-  double sum = 0.0;
-  for (int y = 0; y < cells_y && sum <= bound; ++y) {
-    const std::size_t row = static_cast<std::size_t>(y) * cells_x;
-    sum += row_sad(query + row + shift, templ + row + offset, width);
-  }
-  return sum;
-}
-
-// Panoramic mode: query column c against template column (c + o) mod X, all columns.
-double sad_circular(const double* query, const double* templ, int cells_x, int cells_y, int offset,
-                    double bound) {
-  const int head = cells_x - offset;  // columns before the template index wraps
-  double sum = 0.0;
-  for (int y = 0; y < cells_y && sum <= bound; ++y) {
-    const std::size_t row = static_cast<std::size_t>(y) * cells_x;
-    sum += row_sad(query + row, templ + row + offset, head);
-    sum += row_sad(query + row + head, templ + row, offset);
-  }
-  return sum;
+engine::SadShape shape_of(const ViewTemplateParams& p) {
+  engine::SadShape shape;
+  shape.width = p.template_x_size;
+  shape.height = p.template_y_size;
+  shape.shift = p.vt_panoramic ? 0 : p.vt_shift_match;
+  shape.step = p.vt_step_match;
+  shape.panoramic = p.vt_panoramic;
+  return shape;
 }
 
 }  // namespace
 
-ViewTemplateMatcher::ViewTemplateMatcher(const ViewTemplateParams& params) : params_(params) {
-  params_.validate();
+ViewTemplateMatcher::ViewTemplateMatcher(const ViewTemplateParams& params,
+                                         std::shared_ptr<engine::ComputeBackend> backend)
+    : params_((params.validate(), params)),
+      backend_(backend ? std::move(backend) : engine::create_backend(engine::BackendKind::kCpu)),
+      store_(backend_->create_sad_store(shape_of(params_))) {
+  // |mean - mean_t| > limit on means of X*Y values in [0,1] is |sum - sum_t| > limit*255*X*Y on
+  // the 8-bit sums; floor keeps a template whose difference equals the limit.
+  const double pixels = static_cast<double>(params_.template_x_size) * params_.template_y_size;
+  query_options_.max_sum_difference = static_cast<std::uint64_t>(
+      std::floor((params_.vt_match_threshold + kMeanFilterSlack) * 255.0 * pixels));
+}
+
+void ViewTemplateMatcher::check_size(const ViewTemplate& templ, const char* what) const {
+  const std::size_t expected =
+      static_cast<std::size_t>(params_.template_x_size) * params_.template_y_size;
+  if (templ.pixels.size() != expected)
+    throw std::invalid_argument(std::string("ViewTemplateMatcher::") + what + ": template has " +
+                                std::to_string(templ.pixels.size()) + " values, expected " +
+                                std::to_string(expected));
+}
+
+std::vector<std::uint8_t> ViewTemplateMatcher::quantise(const std::vector<double>& values) {
+  std::vector<std::uint8_t> bytes(values.size());
+  std::transform(values.begin(), values.end(), bytes.begin(), [](double v) {
+    return static_cast<std::uint8_t>(std::clamp(std::lround(v * 255.0), 0L, 255L));
+  });
+  return bytes;
 }
 
 TemplateMatch ViewTemplateMatcher::match(const ViewTemplate& query) const {
-  const int cells_x = params_.template_x_size;
-  const int cells_y = params_.template_y_size;
-  const int shift = params_.vt_shift_match;
-  const bool panoramic = params_.vt_panoramic;
-  check_size(query, static_cast<std::size_t>(cells_x) * cells_y, "match");
-
-  const int last_offset = panoramic ? cells_x - 1 : 2 * shift;
-  const double mean_limit = params_.vt_match_threshold + kMeanFilterSlack;
+  check_size(query, "match");
+  const std::vector<std::uint8_t> bytes = quantise(query.pixels);
+  const engine::SadMatch found = store_->match(bytes.data(), query_options_);
   TemplateMatch best;
-  double best_sad = std::numeric_limits<double>::infinity();
-  for (std::size_t id = 0; id < templates_.size(); ++id) {
-    const ViewTemplate& templ = templates_[id];  // by reference: no per-frame copies
-    if (std::fabs(query.mean - templ.mean) > mean_limit) continue;
-    for (int offset = 0; offset <= last_offset; offset += params_.vt_step_match) {
-      const double sad = panoramic ? sad_circular(query.pixels.data(), templ.pixels.data(), cells_x,
-                                                  cells_y, offset, best_sad)
-                                   : sad_shifted(query.pixels.data(), templ.pixels.data(), cells_x,
-                                                 cells_y, shift, offset, best_sad);
-      if (sad < best_sad) {  // strict: ties keep the earlier id and offset
-        best_sad = sad;
-        best.template_id = static_cast<int>(id);
-        best.offset = offset;
-      }
-    }
-  }
-  if (best.template_id < 0) return best;
-
-  const int compared_columns = panoramic ? cells_x : cells_x - 2 * shift;
-  best.error = best_sad / (static_cast<double>(compared_columns) * cells_y);
-  if (panoramic) {
-    best.relative_rad = 2.0 * kPi * best.offset / cells_x;
+  if (found.template_index < 0) return best;
+  best.template_id = static_cast<int>(found.template_index);
+  best.offset = found.offset;
+  best.error = found.sad / (255.0 * store_->shape().compared_pixels());
+  if (params_.vt_panoramic) {
+    best.relative_rad = 2.0 * kPi * found.offset / params_.template_x_size;
     if (best.relative_rad > kPi) best.relative_rad -= 2.0 * kPi;
   }
   return best;
 }
 
-int ViewTemplateMatcher::add(ViewTemplate templ) {
-  check_size(templ, static_cast<std::size_t>(params_.template_x_size) * params_.template_y_size,
-             "add");
-  templates_.push_back(std::move(templ));
-  return static_cast<int>(templates_.size()) - 1;
+int ViewTemplateMatcher::add(const ViewTemplate& templ) {
+  check_size(templ, "add");
+  const std::vector<std::uint8_t> bytes = quantise(templ.pixels);
+  const int id = static_cast<int>(store_->size());
+  store_->append(bytes.data(), 1);
+  pixels_.insert(pixels_.end(), bytes.begin(), bytes.end());
+  return id;
+}
+
+const std::uint8_t* ViewTemplateMatcher::pixels(int id) const {
+  if (id < 0 || static_cast<std::size_t>(id) >= size())
+    throw std::out_of_range("view template " + std::to_string(id) + " does not exist");
+  return pixels_.data() +
+         static_cast<std::size_t>(id) * params_.template_x_size * params_.template_y_size;
+}
+
+ViewTemplate ViewTemplateMatcher::at(int id) const {
+  const std::uint8_t* bytes = pixels(id);
+  const std::size_t count =
+      static_cast<std::size_t>(params_.template_x_size) * params_.template_y_size;
+  ViewTemplate templ;
+  templ.pixels.resize(count);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < count; ++i) sum += templ.pixels[i] = bytes[i] / 255.0;
+  templ.mean = sum / static_cast<double>(count);
+  return templ;
 }
 
 }  // namespace ratslam

@@ -1,12 +1,16 @@
-// ViewTemplateMatcher: the store of view templates and the SAD search of one query against
-// all of them (normal mode: +-vt_shift_match columns; panoramic: circular shifts).
-// The compute issue moves the scan behind the engine backends; this is the host reference.
+// ViewTemplateMatcher: the store of view templates and the SAD search of one query against all
+// of them (normal mode: +-vt_shift_match columns; panoramic: circular shifts). The scan runs in
+// the compute backend (engine/): templates are quantised to 8 bits (round(p*255)) and stay
+// resident there; the host keeps one copy of the bytes for export.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <limits>
+#include <memory>
 #include <vector>
 
+#include "ratslam/engine/backend.hpp"
 #include "slam/view_template_encoder.hpp"
 #include "slam/view_template_params.hpp"
 
@@ -16,28 +20,46 @@ namespace ratslam {
 struct TemplateMatch {
   int template_id = -1;  //!< -1 when no template was compared (empty store / all prefiltered)
   int offset = 0;        //!< best column offset o (normal: shift o - S; panoramic: o)
-  double error = std::numeric_limits<double>::infinity();  //!< mean |diff| per compared pixel
+  double error = std::numeric_limits<double>::infinity();  //!< mean |diff| per compared pixel,
+                                                            //!< in [0,1] (8-bit SAD / 255)
   double relative_rad = 0.0;  //!< panoramic: 2*pi*o/X wrapped to (-pi, pi]; else 0
 };
 
 class ViewTemplateMatcher {
  public:
-  explicit ViewTemplateMatcher(const ViewTemplateParams& params);
+  //! params are validated (ParameterError). backend: where templates live and the scan runs;
+  //! null creates a cpu backend of its own.
+  explicit ViewTemplateMatcher(const ViewTemplateParams& params,
+                               std::shared_ptr<engine::ComputeBackend> backend = nullptr);
 
-  //! Finds the best template for `query` (size X*Y). Templates whose mean differs from the
-  //! query's by more than vt_match_threshold + 0.005 are skipped. Ties go to the lowest id, then
-  //! the lowest offset. Exact: early exit only abandons offsets that cannot win.
+  //! Finds the best template for `query` (X*Y values in [0,1]). Templates whose mean differs from
+  //! the query's by more than vt_match_threshold + 0.005 are skipped (compared on 8-bit sums).
+  //! Ties go to the lowest id, then the lowest offset. Exact on every backend. Throws
+  //! std::invalid_argument if the query has the wrong size.
   TemplateMatch match(const ViewTemplate& query) const;
 
   //! Stores a template; returns its id (= previous size()).
-  int add(ViewTemplate templ);
+  int add(const ViewTemplate& templ);
 
-  std::size_t size() const { return templates_.size(); }
-  const ViewTemplate& at(int id) const { return templates_.at(static_cast<std::size_t>(id)); }
+  std::size_t size() const { return store_->size(); }
+  //! Template `id` as stored: values k/255. Throws std::out_of_range.
+  ViewTemplate at(int id) const;
+  //! The 8-bit pixels of template `id` (X*Y bytes, row-major).
+  const std::uint8_t* pixels(int id) const;
+
+  //! round(p*255) of each value, clamped to [0,255].
+  static std::vector<std::uint8_t> quantise(const std::vector<double>& values);
+
+  const engine::ComputeBackend& backend() const { return *backend_; }
 
  private:
+  void check_size(const ViewTemplate& templ, const char* what) const;
+
   ViewTemplateParams params_;
-  std::vector<ViewTemplate> templates_;
+  std::shared_ptr<engine::ComputeBackend> backend_;
+  std::unique_ptr<engine::SadTemplateStore> store_;
+  std::vector<std::uint8_t> pixels_;  // every template's bytes, contiguous
+  engine::SadQuery query_options_;
 };
 
 }  // namespace ratslam

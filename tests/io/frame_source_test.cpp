@@ -10,6 +10,9 @@
 #include <random>
 #include <string>
 
+#include "support/expect_error.hpp"
+#include "support/temp_dir.hpp"
+
 namespace ratslam {
 namespace {
 
@@ -17,17 +20,6 @@ namespace fs = std::filesystem;
 
 class FrameSourceTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::temp_directory_path() / ("ratslam_frame_source_test_" + std::string(info->name()) +
-                                         "_" + std::to_string(std::random_device{}()));
-    fs::create_directories(root_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(root_, ec);
-  }
-
   // Writes a grey image whose every pixel is `value`, so the frame order can be read back.
   std::string write_image(const fs::path& dir, const std::string& name, int value,
                           int channels = 1) {
@@ -48,18 +40,10 @@ class FrameSourceTest : public ::testing::Test {
     return values;
   }
 
-  template <typename Fn>
-  static void expect_input_error(Fn&& fn, const std::string& fragment) {
-    try {
-      fn();
-      FAIL() << "no InputError";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos)
-          << "'" << fragment << "' missing from: " << e.what();
-    }
-  }
-
-  fs::path root_;
+  // A fresh folder per test, named after it, removed when the test ends.
+  test::TempDir tmp_{std::string("ratslam_frame_source_test_") +
+                     ::testing::UnitTest::GetInstance()->current_test_info()->name()};
+  fs::path root_ = tmp_.path();
 };
 
 TEST_F(FrameSourceTest, FoldersAreConcatenatedInOrderAndSortedByName) {
@@ -78,6 +62,16 @@ TEST_F(FrameSourceTest, FoldersAreConcatenatedInOrderAndSortedByName) {
   EXPECT_EQ(read_values(*src), (std::vector<int>{10, 11, 12, 20, 21}));
   Frame f;
   EXPECT_FALSE(src->next(f));  // stays at the end
+}
+
+TEST_F(FrameSourceTest, UnpaddedFrameNumbersAreInNumericOrder) {
+  // RTAB-Map's samples are 1.jpg ... 84.jpg: byte order would put 10.jpg before 2.jpg.
+  const fs::path d = root_ / "samples";
+  write_image(d, "10.png", 110);
+  write_image(d, "2.png", 102);
+  write_image(d, "1.png", 101);
+  auto src = open_image_folders({d.string()});
+  EXPECT_EQ(read_values(*src), (std::vector<int>{101, 102, 110}));
 }
 
 TEST_F(FrameSourceTest, FrameNameIsThePathAndChannelsArePreserved) {
@@ -120,26 +114,26 @@ TEST_F(FrameSourceTest, CorruptImageNamesTheFile) {
   EXPECT_EQ(src->size(), 2);
   Frame f;
   ASSERT_TRUE(src->next(f));
-  expect_input_error([&] { src->next(f); }, bad.string());
+  EXPECT_ERROR_MENTIONING(InputError, src->next(f), bad.string());
 }
 
 TEST_F(FrameSourceTest, MissingFolderNotAFolderAndEmptyFolder) {
   const std::string missing = (root_ / "nope").string();
-  expect_input_error([&] { open_image_folders({missing}); }, missing);
+  EXPECT_ERROR_MENTIONING(InputError, open_image_folders({missing}), missing);
 
   const fs::path file = root_ / "file.png";
   write_image(root_, "file.png", 1);
-  expect_input_error([&] { open_image_folders({file.string()}); }, file.string());
+  EXPECT_ERROR_MENTIONING(InputError, open_image_folders({file.string()}), file.string());
 
   const fs::path empty = root_ / "empty";
   fs::create_directories(empty);
   std::ofstream(empty / "readme.txt") << "no images here";
-  expect_input_error([&] { open_image_folders({empty.string()}); }, empty.string());
+  EXPECT_ERROR_MENTIONING(InputError, open_image_folders({empty.string()}), empty.string());
 
   // The second folder is checked too, before any frame is read.
   const fs::path good = root_ / "good";
   write_image(good, "a.png", 1);
-  expect_input_error([&] { open_image_folders({good.string(), missing}); }, missing);
+  EXPECT_ERROR_MENTIONING(InputError, open_image_folders({good.string(), missing}), missing);
 
   EXPECT_THROW(open_image_folders({}), InputError);
 }
@@ -174,31 +168,24 @@ TEST_F(FrameSourceTest, ImageListWithRelativePathsCommentsAndCrlf) {
 
 TEST_F(FrameSourceTest, ImageListErrors) {
   const std::string missing_list = (root_ / "missing.txt").string();
-  expect_input_error([&] { open_image_list(missing_list); }, missing_list);
+  EXPECT_ERROR_MENTIONING(InputError, open_image_list(missing_list), missing_list);
 
   write_image(root_, "ok.png", 1);
   const fs::path list = root_ / "list.txt";
   std::ofstream(list) << "ok.png\n\nmissing_frame.png\n";
-  try {
-    open_image_list(list.string());
-    FAIL() << "no InputError";
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("missing_frame.png"), std::string::npos) << msg;
-    EXPECT_NE(msg.find(":3"), std::string::npos) << msg;
-  }
+  EXPECT_ERROR_MENTIONING(InputError, open_image_list(list.string()), {"missing_frame.png", ":3"});
 
   const fs::path empty_list = root_ / "empty.txt";
   std::ofstream(empty_list) << "# nothing\n\n";
-  expect_input_error([&] { open_image_list(empty_list.string()); }, empty_list.string());
+  EXPECT_ERROR_MENTIONING(InputError, open_image_list(empty_list.string()), empty_list.string());
 }
 
 TEST_F(FrameSourceTest, VideoErrorsAndSize) {
   const std::string missing = (root_ / "none.avi").string();
-  expect_input_error([&] { open_video(missing); }, missing);
+  EXPECT_ERROR_MENTIONING(InputError, open_video(missing), missing);
   const fs::path junk = root_ / "junk.avi";
   std::ofstream(junk) << "this is not a video";
-  expect_input_error([&] { open_video(junk.string()); }, junk.string());
+  EXPECT_ERROR_MENTIONING(InputError, open_video(junk.string()), junk.string());
 }
 
 TEST_F(FrameSourceTest, VideoFramesWhenAnEncoderIsAvailable) {
@@ -229,3 +216,15 @@ TEST_F(FrameSourceTest, VideoFramesWhenAnEncoderIsAvailable) {
 
 }  // namespace
 }  // namespace ratslam
+
+TEST(NaturalLess, ComparesDigitRunsAsNumbers) {
+  using ratslam::natural_less;
+  EXPECT_TRUE(natural_less("2.jpg", "10.jpg"));
+  EXPECT_FALSE(natural_less("10.jpg", "2.jpg"));
+  EXPECT_TRUE(natural_less("Image009.jpg", "Image010.jpg"));
+  EXPECT_TRUE(natural_less("a1b2", "a1b10"));
+  EXPECT_TRUE(natural_less("frame", "frame1"));
+  EXPECT_FALSE(natural_less("x.jpg", "x.jpg"));
+  EXPECT_TRUE(natural_less("01.jpg", "1.jpg") != natural_less("1.jpg", "01.jpg"));
+  EXPECT_TRUE(natural_less("99999999999999999999999.png", "100000000000000000000000.png"));
+}

@@ -8,6 +8,9 @@
 #include <fstream>
 #include <string>
 
+#include "support/expect_error.hpp"
+#include "support/temp_dir.hpp"
+
 namespace ratslam {
 namespace {
 
@@ -79,16 +82,10 @@ SystemConfig valid_base() {
 }
 
 // Expects parse_ini_config to throw ConfigError whose message contains every given fragment.
-void expect_error(const std::string& text, std::initializer_list<const char*> fragments) {
-  try {
-    parse_ini_config(text, "test.ini", valid_base());
-    FAIL() << "no ConfigError for:\n" << text;
-  } catch (const ConfigError& e) {
-    const std::string msg = e.what();
-    for (const char* f : fragments) {
-      EXPECT_NE(msg.find(f), std::string::npos) << "'" << f << "' missing from: " << msg;
-    }
-  }
+void expect_error(const std::string& text, std::initializer_list<std::string> fragments) {
+  SCOPED_TRACE("parsing:\n" + text);
+  test::expect_error_mentioning<ConfigError>(
+      [&] { parse_ini_config(text, "test.ini", valid_base()); }, fragments);
 }
 
 TEST(IniConfig, StLuciaFileGivesDocumentedValues) {
@@ -213,14 +210,8 @@ TEST(IniConfig, PresetNamesAndUnknownPreset) {
   ASSERT_EQ(names,
             (std::vector<std::string>{"stlucia", "irat", "oxford", "demo", "gardens_point"}));
   for (const auto& n : names) EXPECT_NO_THROW(preset_config(n)) << n;
-  try {
-    preset_config("nowhere");
-    FAIL();
-  } catch (const ConfigError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("nowhere"), std::string::npos);
-    EXPECT_NE(msg.find("stlucia"), std::string::npos);  // lists the valid ones
-  }
+  // The message lists the valid names.
+  EXPECT_ERROR_MENTIONING(ConfigError, preset_config("nowhere"), {"nowhere", "stlucia"});
 }
 
 TEST(IniConfig, CrlfWhitespaceAndCommentsAccepted) {
@@ -283,29 +274,18 @@ TEST(IniConfig, OutOfRangeValueNamesKeyAndSource) {
 }
 
 TEST(IniConfig, LoadMissingFileIsConfigError) {
-  try {
-    load_ini_config("/nonexistent/dir/cfg.ini");
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/cfg.ini"), std::string::npos);
-  }
+  EXPECT_ERROR_MENTIONING(ConfigError, load_ini_config("/nonexistent/dir/cfg.ini"),
+                          "/nonexistent/dir/cfg.ini");
 }
 
 TEST(IniConfig, LoadReportsPathInErrors) {
-  const auto path = std::filesystem::temp_directory_path() / "ratslam_ini_config_test_bad.ini";
+  const test::TempDir dir("ratslam_ini_config_test");
+  const std::string path = dir.str("bad.ini");
   {
     std::ofstream out(path, std::ios::binary);
     out << "[ratslam]\r\n\r\nbogus_key = 1\r\n";
   }
-  try {
-    load_ini_config(path.string());
-    FAIL();
-  } catch (const ConfigError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find(path.string() + ":3"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("bogus_key"), std::string::npos) << msg;
-  }
-  std::filesystem::remove(path);
+  EXPECT_ERROR_MENTIONING(ConfigError, load_ini_config(path), {path + ":3", "bogus_key"});
 }
 
 }  // namespace

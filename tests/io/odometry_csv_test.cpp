@@ -3,25 +3,20 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "io/frame_source.hpp"
+#include "support/expect_error.hpp"
+#include "support/temp_dir.hpp"
 
 namespace ratslam {
 namespace {
 
-void expect_error(const std::string& text, std::initializer_list<const char*> fragments) {
-  try {
-    parse_odometry_csv(text, "odo.csv");
-    FAIL() << "no InputError for:\n" << text;
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    for (const char* f : fragments) {
-      EXPECT_NE(msg.find(f), std::string::npos) << "'" << f << "' missing from: " << msg;
-    }
-  }
+void expect_error(const std::string& text, std::initializer_list<std::string> fragments) {
+  SCOPED_TRACE("parsing:\n" + text);
+  test::expect_error_mentioning<InputError>([&] { parse_odometry_csv(text, "odo.csv"); },
+                                            fragments);
 }
 
 TEST(OdometryCsv, ParsesHeaderRowsCrlfAndBlankLines) {
@@ -76,31 +71,21 @@ TEST(OdometryCsv, TimeMustStrictlyIncrease) {
 }
 
 TEST(OdometryCsv, LoadFileAndMissingFile) {
-  const auto path = std::filesystem::temp_directory_path() / "ratslam_odometry_csv_test.csv";
+  const test::TempDir dir("ratslam_odometry_csv_test");
+  const std::string path = dir.str("odometry.csv");
   {
     std::ofstream out(path, std::ios::binary);
     out << "time,vtrans,vrot\r\n0,1,0\r\n0.1,1,x\r\n";
   }
-  try {
-    load_odometry_csv(path.string());
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(path.string() + ":3"), std::string::npos) << e.what();
-  }
+  EXPECT_ERROR_MENTIONING(InputError, load_odometry_csv(path), path + ":3");
   {
     std::ofstream out(path, std::ios::binary);
     out << "time,vtrans,vrot\n0,1,0\n0.1,1,0.5\n";
   }
-  EXPECT_EQ(load_odometry_csv(path.string()).size(), 2u);
-  std::filesystem::remove(path);
+  EXPECT_EQ(load_odometry_csv(path).size(), 2u);
 
   const std::string missing = "/nonexistent/odometry.csv";
-  try {
-    load_odometry_csv(missing);
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(missing), std::string::npos);
-  }
+  EXPECT_ERROR_MENTIONING(InputError, load_odometry_csv(missing), missing);
 }
 
 }  // namespace

@@ -6,39 +6,25 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <random>
 #include <string>
 #include <vector>
+
+#include "support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using ratslam::Experience;
 using ratslam::ExperienceLink;
 using ratslam::TemplatePoint;
+using ratslam::test::TempDir;
 
 namespace {
 
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    path_ = fs::temp_directory_path() /
-            ("plots_test_" + std::to_string(rd()) + "_" + std::to_string(rd()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  bool has_partial() const {
-    for (const auto& e : fs::directory_iterator(path_))
-      if (e.path().string().find(".partial") != std::string::npos) return true;
-    return false;
-  }
-
- private:
-  fs::path path_;
-};
+// True if an unfinished atomic write (a *.partial file) was left in dir.
+bool has_partial(const TempDir& dir) {
+  for (const auto& e : fs::directory_iterator(dir.path()))
+    if (e.path().string().find(".partial") != std::string::npos) return true;
+  return false;
+}
 
 Experience exp_at(int id, double x, double y) {
   Experience e;
@@ -75,21 +61,21 @@ TEST(ExperienceMapPng, WritesPngOfRequestedSize) {
   const std::vector<Experience> exps{exp_at(0, 0, 0), exp_at(1, 10, 0), exp_at(2, 10, 5),
                                      exp_at(3, 0, 5)};
   const std::vector<ExperienceLink> links{link(0, 1), link(1, 2), link(2, 3), link(3, 0)};
-  ratslam::write_experience_map_png(exps, links, dir.file("map.png"));
-  EXPECT_EQ(load(dir.file("map.png")).size(), cv::Size(800, 800));
-  ratslam::write_experience_map_png(exps, links, dir.file("small.png"), 300);
-  EXPECT_EQ(load(dir.file("small.png")).size(), cv::Size(300, 300));
-  EXPECT_FALSE(dir.has_partial());
+  ratslam::write_experience_map_png(exps, links, dir.str("map.png"));
+  EXPECT_EQ(load(dir.str("map.png")).size(), cv::Size(800, 800));
+  ratslam::write_experience_map_png(exps, links, dir.str("small.png"), 300);
+  EXPECT_EQ(load(dir.str("small.png")).size(), cv::Size(300, 300));
+  EXPECT_FALSE(has_partial(dir));
 }
 
 TEST(ExperienceMapPng, LinkIsDrawnBetweenItsExperiences) {
   TempDir dir;
   // Two experiences on a horizontal line: the link adds non-white pixels along one row band.
   const std::vector<Experience> exps{exp_at(0, -20, 3), exp_at(1, 20, 3)};
-  ratslam::write_experience_map_png(exps, {}, dir.file("no_link.png"));
-  ratslam::write_experience_map_png(exps, {link(0, 1)}, dir.file("link.png"));
-  const cv::Mat without = load(dir.file("no_link.png"));
-  const cv::Mat with = load(dir.file("link.png"));
+  ratslam::write_experience_map_png(exps, {}, dir.str("no_link.png"));
+  ratslam::write_experience_map_png(exps, {link(0, 1)}, dir.str("link.png"));
+  const cv::Mat without = load(dir.str("no_link.png"));
+  const cv::Mat with = load(dir.str("link.png"));
   cv::Mat diff;
   cv::absdiff(with, without, diff);
   std::vector<cv::Point> changed;
@@ -107,23 +93,23 @@ TEST(ExperienceMapPng, LinkIsDrawnBetweenItsExperiences) {
     EXPECT_TRUE(c[0] < 250 || c[1] < 250 || c[2] < 250);
   }
   // A link naming an unknown experience is skipped, not a crash.
-  EXPECT_NO_THROW(ratslam::write_experience_map_png(exps, {link(0, 7)}, dir.file("bad.png")));
+  EXPECT_NO_THROW(ratslam::write_experience_map_png(exps, {link(0, 7)}, dir.str("bad.png")));
 }
 
 TEST(ExperienceMapPng, EmptyAndSingleExperience) {
   TempDir dir;
-  ratslam::write_experience_map_png({}, {}, dir.file("empty.png"));
-  const cv::Mat empty = load(dir.file("empty.png"));
+  ratslam::write_experience_map_png({}, {}, dir.str("empty.png"));
+  const cv::Mat empty = load(dir.str("empty.png"));
   EXPECT_EQ(empty.size(), cv::Size(800, 800));
   EXPECT_GT(non_white(empty), 0) << "title and axes are drawn";
-  ratslam::write_experience_map_png({exp_at(0, 5, -2)}, {}, dir.file("one.png"));
-  EXPECT_EQ(load(dir.file("one.png")).size(), cv::Size(800, 800));
-  EXPECT_FALSE(dir.has_partial());
+  ratslam::write_experience_map_png({exp_at(0, 5, -2)}, {}, dir.str("one.png"));
+  EXPECT_EQ(load(dir.str("one.png")).size(), cv::Size(800, 800));
+  EXPECT_FALSE(has_partial(dir));
 }
 
 TEST(ExperienceMapPng, UnwritablePathThrows) {
   TempDir dir;
-  EXPECT_THROW(ratslam::write_experience_map_png({}, {}, dir.file("missing/dir/map.png")),
+  EXPECT_THROW(ratslam::write_experience_map_png({}, {}, dir.str("missing/dir/map.png")),
                std::runtime_error);
 }
 
@@ -132,8 +118,8 @@ TEST(TemplatePlotPng, DrawsNewAndMatchedInDifferentColours) {
   std::vector<TemplatePoint> points;
   for (std::size_t f = 0; f < 100; ++f) points.push_back({f, static_cast<int>(f), true});
   for (std::size_t f = 100; f < 200; ++f) points.push_back({f, static_cast<int>(f - 100), false});
-  ratslam::write_template_plot_png(points, dir.file("templates.png"));
-  const cv::Mat img = load(dir.file("templates.png"));
+  ratslam::write_template_plot_png(points, dir.str("templates.png"));
+  const cv::Mat img = load(dir.str("templates.png"));
   EXPECT_EQ(img.size(), cv::Size(900, 500));
   int blueish = 0, reddish = 0;
   for (auto it = img.begin<cv::Vec3b>(); it != img.end<cv::Vec3b>(); ++it) {
@@ -143,21 +129,21 @@ TEST(TemplatePlotPng, DrawsNewAndMatchedInDifferentColours) {
   }
   EXPECT_GT(blueish, 200);
   EXPECT_GT(reddish, 200);
-  ratslam::write_template_plot_png(points, dir.file("small.png"), 400, 300);
-  EXPECT_EQ(load(dir.file("small.png")).size(), cv::Size(400, 300));
-  EXPECT_FALSE(dir.has_partial());
+  ratslam::write_template_plot_png(points, dir.str("small.png"), 400, 300);
+  EXPECT_EQ(load(dir.str("small.png")).size(), cv::Size(400, 300));
+  EXPECT_FALSE(has_partial(dir));
 }
 
 TEST(TemplatePlotPng, EmptyInputIsFine) {
   TempDir dir;
-  ratslam::write_template_plot_png({}, dir.file("empty.png"));
-  const cv::Mat img = load(dir.file("empty.png"));
+  ratslam::write_template_plot_png({}, dir.str("empty.png"));
+  const cv::Mat img = load(dir.str("empty.png"));
   EXPECT_EQ(img.size(), cv::Size(900, 500));
   EXPECT_GT(non_white(img), 0);
-  EXPECT_FALSE(dir.has_partial());
+  EXPECT_FALSE(has_partial(dir));
 }
 
 TEST(TemplatePlotPng, UnwritablePathThrows) {
   TempDir dir;
-  EXPECT_THROW(ratslam::write_template_plot_png({}, dir.file("missing/t.png")), std::runtime_error);
+  EXPECT_THROW(ratslam::write_template_plot_png({}, dir.str("missing/t.png")), std::runtime_error);
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "slam/parameter_check.hpp"
+#include "support/expect_error.hpp"
 
 namespace ratslam {
 namespace {
@@ -75,27 +76,18 @@ TEST(AngleDifference, SignedShortestWay) {
 
 // ---- parameters -----------------------------------------------------------------------------
 
-void expect_rejected(const ExperienceMapParams& p, const std::string& key) {
-  try {
-    p.validate();
-    FAIL() << "accepted bad " << key;
-  } catch (const ParameterError& e) {
-    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-  }
-}
-
 TEST(ExperienceMapParams, Validate) {
   ExperienceMapParams ok;
   EXPECT_NO_THROW(ok.validate());
   EXPECT_NO_THROW(params(-360, 0, 0.0).validate());
   EXPECT_NO_THROW(params(360, 100, 1.0).validate());
-  expect_rejected(params(0, 10, 1.5), "exp_correction");
-  expect_rejected(params(0, 10, -0.1), "exp_correction");
-  expect_rejected(params(0, 10, std::nan("")), "exp_correction");
-  expect_rejected(params(0, -1), "exp_loops");
-  expect_rejected(params(400), "exp_initial_em_deg");
-  expect_rejected(params(std::nan("")), "exp_initial_em_deg");
-  expect_rejected(params(HUGE_VAL), "exp_initial_em_deg");
+  EXPECT_ERROR_MENTIONING(ParameterError, params(0, 10, 1.5).validate(), "exp_correction");
+  EXPECT_ERROR_MENTIONING(ParameterError, params(0, 10, -0.1).validate(), "exp_correction");
+  EXPECT_ERROR_MENTIONING(ParameterError, params(0, 10, std::nan("")).validate(), "exp_correction");
+  EXPECT_ERROR_MENTIONING(ParameterError, params(0, -1).validate(), "exp_loops");
+  EXPECT_ERROR_MENTIONING(ParameterError, params(400).validate(), "exp_initial_em_deg");
+  EXPECT_ERROR_MENTIONING(ParameterError, params(std::nan("")).validate(), "exp_initial_em_deg");
+  EXPECT_ERROR_MENTIONING(ParameterError, params(HUGE_VAL).validate(), "exp_initial_em_deg");
   EXPECT_THROW(ExperienceMap(params(0, -1)), ParameterError);
 }
 
@@ -188,9 +180,8 @@ TEST(ExperienceMap, RejectsInconsistentActions) {
   EXPECT_EQ(map.experiences().size(), 1u);
 }
 
-// Square-ish drive used below: e0 (0,0,0) -> e1 (1,0,0) -> e2 (1,1,pi/2) -> e3 (0,1,pi); then a
-// left turn and 0.9 m south, 2 s after leaving e3.
-ExperienceMap drive_square(int loops) {
+// The start of both test drives below: e0 (0,0,0) -> e1 (1,0,0) -> e2 (1,1,pi/2), standing at e2.
+ExperienceMap drive_to_e2(int loops) {
   ExperienceMap map(params(0, loops));
   map.apply(create_node(-1, 0), 0);
   map.on_odometry(1.0, 0.0, 1.0);
@@ -198,6 +189,13 @@ ExperienceMap drive_square(int loops) {
   map.on_odometry(0.0, kPi / 2, 1.0);
   map.on_odometry(1.0, 0.0, 1.0);
   map.apply(create_node(1, 2), 2);
+  return map;
+}
+
+// Square-ish drive used below: e0 (0,0,0) -> e1 (1,0,0) -> e2 (1,1,pi/2) -> e3 (0,1,pi); then a
+// left turn and 0.9 m south, 2 s after leaving e3.
+ExperienceMap drive_square(int loops) {
+  ExperienceMap map = drive_to_e2(loops);
   map.on_odometry(0.0, kPi / 2, 1.0);
   map.on_odometry(1.0, 0.0, 1.0);
   map.apply(create_node(2, 3), 3);
@@ -277,13 +275,7 @@ TEST(ExperienceMap, SetNodeSwitchesWithoutLink) {
 // and driving only 1.2 m back to e0 (the true distance is sqrt 2): link 2 -> 0 has d = 1.2,
 // heading = facing = angle_difference(pi/2, -3pi/4) = 3pi/4.
 ExperienceMap triangle(int loops, double close_m = 1.2, double close_rel = 0.0) {
-  ExperienceMap map(params(0, loops));
-  map.apply(create_node(-1, 0), 0);
-  map.on_odometry(1.0, 0.0, 1.0);
-  map.apply(create_node(0, 1), 1);
-  map.on_odometry(0.0, kPi / 2, 1.0);
-  map.on_odometry(1.0, 0.0, 1.0);
-  map.apply(create_node(1, 2), 2);
+  ExperienceMap map = drive_to_e2(loops);
   map.on_odometry(0.0, 3 * kPi / 4, 1.0);
   map.on_odometry(close_m, 0.0, 1.0);
   map.apply(create_edge(2, 0, close_rel), 0);

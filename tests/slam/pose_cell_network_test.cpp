@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "slam/parameter_check.hpp"
+#include "support/expect_error.hpp"
 
 namespace ratslam {
 namespace {
@@ -50,55 +51,46 @@ double two_cell_mean(int i, double wi, double wj, int n) {
 
 TEST(PoseCellParams, DefaultsAreValid) { EXPECT_NO_THROW(defaults().validate()); }
 
-void expect_rejected(const PoseCellParams& p, const std::string& key) {
-  try {
-    p.validate();
-    FAIL() << "expected a ParameterError naming " << key;
-  } catch (const ParameterError& e) {
-    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-  }
-}
-
 TEST(PoseCellParams, RejectsOutOfRangeValuesNamingTheKey) {
   PoseCellParams p;
   p.pc_dim_xy = 0;
-  expect_rejected(p, "pc_dim_xy");
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "pc_dim_xy");
   p = defaults();
   p.pc_dim_th = -1;
-  expect_rejected(p, "pc_dim_th");
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "pc_dim_th");
   p = defaults();
   p.pc_w_e_dim = 6;  // even
-  expect_rejected(p, "pc_w_e_dim");
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "pc_w_e_dim");
   p = defaults();
   p.pc_dim_xy = 5;  // excitation cube (7) larger than the grid
-  expect_rejected(p, "pc_w_e_dim");
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "pc_w_e_dim");
   p = defaults();
   p.pc_w_i_dim = 0;
-  expect_rejected(p, "pc_w_i_dim");
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "pc_w_i_dim");
   p = defaults();
   p.pc_w_e_var = 0.0;
-  expect_rejected(p, "pc_w_e_var");
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "pc_w_e_var");
   p = defaults();
   p.pc_w_i_var = NAN;
-  expect_rejected(p, "pc_w_i_var");
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "pc_w_i_var");
   p = defaults();
   p.pc_global_inhib = -1e-9;
-  expect_rejected(p, "pc_global_inhib");
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "pc_global_inhib");
   p = defaults();
   p.pc_cell_x_size = 0.0;
-  expect_rejected(p, "pc_cell_x_size");
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "pc_cell_x_size");
   p = defaults();
   p.pc_vt_inject_energy = INFINITY;
-  expect_rejected(p, "pc_vt_inject_energy");
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "pc_vt_inject_energy");
   p = defaults();
   p.pc_vt_restore = -0.1;
-  expect_rejected(p, "pc_vt_restore");
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "pc_vt_restore");
   p = defaults();
   p.vt_active_decay = NAN;
-  expect_rejected(p, "vt_active_decay");
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "vt_active_decay");
   p = defaults();
   p.exp_delta_pc_threshold = 0.0;
-  expect_rejected(p, "exp_delta_pc_threshold");
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "exp_delta_pc_threshold");
   p = defaults();
   p.pc_dim_th = 0;
   EXPECT_THROW(PoseCellNetwork{p}, ParameterError);  // the constructor validates

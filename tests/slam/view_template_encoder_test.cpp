@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "slam/parameter_check.hpp"
+#include "support/expect_error.hpp"
 
 namespace ratslam {
 namespace {
@@ -217,13 +218,8 @@ TEST(ViewTemplateParams, StLuciaSettingsAreValid) {
 }
 
 TEST(ViewTemplateParams, ErrorsNameTheKey) {
-  auto expect_key = [](ViewTemplateParams p, const char* key) {
-    try {
-      p.validate();
-      ADD_FAILURE() << "no error for " << key;
-    } catch (const ParameterError& e) {
-      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-    }
+  auto expect_key = [](const ViewTemplateParams& p, const char* key) {
+    test::expect_error_mentioning<ParameterError>([&] { p.validate(); }, key);
   };
   ViewTemplateParams p = params_for(4, 2);
   auto with = [&](auto change) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "slam/parameter_check.hpp"
+#include "support/expect_error.hpp"
 
 namespace ratslam {
 namespace {
@@ -212,22 +213,12 @@ TEST(VisualOdometry, ColourAndGreyGiveTheSameSpeeds) {
 TEST(VisualOdometry, SizeChangeIsAnError) {
   VisualOdometry vo(small_params());
   vo.process(pattern_image(0, 100, 4));
-  try {
-    vo.process(pattern_image(0, 101, 4));
-    FAIL() << "accepted a size change";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("size"), std::string::npos) << e.what();
-  }
+  EXPECT_ERROR_MENTIONING(std::invalid_argument, vo.process(pattern_image(0, 101, 4)), "size");
 }
 
 void expect_process_error(const VisualOdometryParams& p, const std::string& key) {
   VisualOdometry vo(p);
-  try {
-    vo.process(pattern_image(0, 100, 4));
-    FAIL() << "accepted a bad " << key;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-  }
+  EXPECT_ERROR_MENTIONING(std::invalid_argument, vo.process(pattern_image(0, 100, 4)), key);
 }
 
 TEST(VisualOdometry, RegionsAreCheckedAgainstTheFirstFrame) {
@@ -246,42 +237,33 @@ TEST(VisualOdometry, RegionsAreCheckedAgainstTheFirstFrame) {
 
 // ---- parameters -----------------------------------------------------------------------------
 
-void expect_rejected(const VisualOdometryParams& p, const std::string& key) {
-  try {
-    p.validate();
-    FAIL() << "accepted bad " << key;
-  } catch (const ParameterError& e) {
-    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-  }
-}
-
 TEST(VisualOdometryParams, Validate) {
   EXPECT_NO_THROW(VisualOdometryParams().validate());
   VisualOdometryParams p;
   p.vtrans_image_x_min = -1;
-  expect_rejected(p, "vtrans_image_x_min");
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "vtrans_image_x_min");
   p = VisualOdometryParams();
   p.vtrans_image_y_min = 10;
   p.vtrans_image_y_max = 10;
-  expect_rejected(p, "vtrans_image_y_max");
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "vtrans_image_y_max");
   p = VisualOdometryParams();
   p.vrot_image_x_max = -2;
-  expect_rejected(p, "vrot_image_x_max");
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "vrot_image_x_max");
   p = VisualOdometryParams();
   p.camera_fov_deg = 0.0;
-  expect_rejected(p, "camera_fov_deg");
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "camera_fov_deg");
   p = VisualOdometryParams();
   p.camera_hz = std::nan("");
-  expect_rejected(p, "camera_hz");
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "camera_hz");
   p = VisualOdometryParams();
   p.vtrans_scaling = -1.0;
-  expect_rejected(p, "vtrans_scaling");
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "vtrans_scaling");
   p = VisualOdometryParams();
   p.vtrans_max = HUGE_VAL;
-  expect_rejected(p, "vtrans_max");
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "vtrans_max");
   p = VisualOdometryParams();
   p.max_shift_px = -1;
-  expect_rejected(p, "max_shift_px");
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "max_shift_px");
   EXPECT_THROW(VisualOdometry{p}, ParameterError);
 }
 

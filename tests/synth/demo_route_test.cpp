@@ -7,37 +7,21 @@
 #include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "support/expect_error.hpp"
+#include "support/temp_dir.hpp"
+
 namespace fs = std::filesystem;
 using ratslam::DemoRouteParams;
 using ratslam::generate_demo_route;
+using ratslam::test::TempDir;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-// A fresh folder under the system temp dir, removed with its contents at scope exit.
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    path_ = fs::temp_directory_path() /
-            ("demo_route_test_" + std::to_string(rd()) + "_" + std::to_string(rd()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 DemoRouteParams small_params() {
   DemoRouteParams p;
@@ -263,12 +247,8 @@ TEST(DemoRoute, UnwritableFolderThrowsNamingIt) {
   std::ofstream(blocker) << "x";
   DemoRouteParams p = small_params();
   p.frames_per_lap = 4;
-  try {
-    generate_demo_route(p, (blocker / "out").string());
-    FAIL() << "expected std::runtime_error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("a_file"), std::string::npos) << e.what();
-  }
+  EXPECT_ERROR_MENTIONING(std::runtime_error, generate_demo_route(p, (blocker / "out").string()),
+                          "a_file");
 }
 
 TEST(DemoRoute, RejectsBadParams) {

@@ -1,0 +1,16 @@
+# Google Benchmark programs: one executable per bench/X_bench.cpp, always optimised (-O3,
+# NDEBUG) whatever the build type, so figures are comparable between builds.
+find_package(benchmark REQUIRED)
+
+function(ratslam_add_benchmark source)
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ratslam_engine benchmark::benchmark)
+  target_compile_options(${name} PRIVATE -O3)
+  target_compile_definitions(${name} PRIVATE NDEBUG)
+endfunction()
+
+file(GLOB RATSLAM_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(bench_source ${RATSLAM_BENCH_SOURCES})
+  ratslam_add_benchmark(${bench_source})
+endforeach()

@@ -1,0 +1,89 @@
+// Batch view-template SAD: one query (or M queries) against every stored template, at every
+// column offset, on 8-bit pixels. The store is owned by a backend and stays resident there
+// (host arrays for reference/cpu, device buffers for vulkan); the host appends templates and
+// asks one question per frame.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <ostream>
+#include <vector>
+
+namespace ratslam::engine {
+
+//! Geometry of the templates and of the offsets searched.
+//!
+//! Normal mode: offsets o = 0, step, ... <= 2*shift; the query's columns [shift, width-shift)
+//! are compared with the template's columns [o, o + width - 2*shift), all rows.
+//! Panoramic mode: offsets o = 0, step, ... < width; query column c is compared with template
+//! column (c + o) mod width, all rows. Requires width >= 1, height >= 1, step >= 1, and in
+//! normal mode width > 2*shift.
+struct SadShape {
+  int width = 0;           //!< template columns X
+  int height = 0;          //!< template rows Y
+  int shift = 0;           //!< S, columns (normal mode)
+  int step = 1;            //!< offset step, columns
+  bool panoramic = false;  //!< circular offsets
+
+  int offset_count() const;      //!< number of offsets searched
+  int compared_pixels() const;   //!< pixels per comparison: (X-2S)*Y, or X*Y panoramic
+  void validate() const;         //!< throws std::invalid_argument naming the field
+};
+
+//! Per-query options.
+struct SadQuery {
+  //! Mean prefilter on integer pixel sums: template t is skipped when
+  //! |sum(query) - sum(template t)| > max_sum_difference (sum over all X*Y pixels). The
+  //! default never skips. OpenRatSLAM's rule |mean - mean_t| > thr + 0.005 becomes
+  //! floor((thr + 0.005) * 255 * X * Y).
+  std::uint64_t max_sum_difference = std::numeric_limits<std::uint64_t>::max();
+};
+
+//! Best over all templates. Ties go to the lowest template index, then the lowest offset.
+struct SadMatch {
+  static constexpr std::uint32_t kNoMatch = std::numeric_limits<std::uint32_t>::max();
+  std::int64_t template_index = -1;  //!< -1 if the store is empty or every template was skipped
+  int offset = 0;                    //!< best offset o (normal: relative shift o - shift)
+  std::uint32_t sad = kNoMatch;      //!< sum of |query - template| over the compared pixels
+  std::uint64_t templates_read = 0;  //!< templates whose pixels were read (pruning statistic)
+};
+
+inline void PrintTo(const SadMatch& m, std::ostream* os) {
+  *os << "SadMatch{index=" << m.template_index << ", offset=" << m.offset << ", sad=" << m.sad
+      << ", read=" << m.templates_read << "}";
+}
+
+//! Per-template results of one query: sad[t] = best SAD of template t over all offsets
+//! (kNoMatch if prefiltered), offset[t] = its lowest best offset.
+struct SadPerTemplate {
+  std::vector<std::uint32_t> sad;
+  std::vector<std::int32_t> offset;
+};
+
+class SadTemplateStore {
+ public:
+  virtual ~SadTemplateStore() = default;
+  const SadShape& shape() const { return shape_; }
+
+  //! Appends `count` templates, each width*height bytes row-major (x + y*width), contiguous.
+  //! Indices continue from size(). The pixels are copied; existing templates are not re-sent.
+  virtual void append(const std::uint8_t* pixels, std::size_t count) = 0;
+  virtual std::size_t size() const = 0;
+
+  //! Best template for one query (width*height bytes). Exact: identical result on every
+  //! backend. per_template, if not null, receives every template's best (resized to size()).
+  virtual SadMatch match(const std::uint8_t* query, const SadQuery& options,
+                         SadPerTemplate* per_template = nullptr) = 0;
+
+  //! Dense similarity matrix: out[i * size() + t] = best SAD of query i against template t
+  //! over all offsets (no prefilter). queries: count * width*height bytes.
+  virtual void similarity(const std::uint8_t* queries, std::size_t count,
+                          std::uint32_t* out) = 0;
+
+ protected:
+  explicit SadTemplateStore(const SadShape& shape) : shape_(shape) {}
+  SadShape shape_;
+};
+
+}  // namespace ratslam::engine

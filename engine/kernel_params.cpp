@@ -1,0 +1,45 @@
+// Validation and derived sizes of the kernels' parameter structs (sad_match.hpp,
+// posecell_step.hpp), shared by every backend.
+#include <stdexcept>
+#include <string>
+
+#include "ratslam/engine/posecell_step.hpp"
+#include "ratslam/engine/sad_match.hpp"
+
+namespace ratslam::engine {
+
+int SadShape::offset_count() const {
+  const int span = panoramic ? width - 1 : 2 * shift;  // largest offset allowed
+  return span / step + 1;
+}
+
+int SadShape::compared_pixels() const {
+  return panoramic ? width * height : (width - 2 * shift) * height;
+}
+
+void SadShape::validate() const {
+  auto fail = [](const std::string& what) { throw std::invalid_argument("SadShape: " + what); };
+  if (width < 1) fail("width must be >= 1");
+  if (height < 1) fail("height must be >= 1");
+  if (step < 1) fail("step must be >= 1");
+  if (shift < 0) fail("shift must be >= 0");
+  if (!panoramic && width <= 2 * shift) fail("width must exceed 2*shift in normal mode");
+  // SAD sums (at most 255 per pixel) must fit 32 bits.
+  if (static_cast<long long>(width) * height > 16'000'000) fail("template too large");
+}
+
+void PoseCellStepParams::validate() const {
+  auto fail = [](const std::string& what) {
+    throw std::invalid_argument("PoseCellStepParams: " + what);
+  };
+  if (dim_xy < 1 || dim_th < 1) fail("dimensions must be >= 1");
+  if (excite_dim < 1 || excite_dim % 2 == 0) fail("excite_dim must be odd and >= 1");
+  if (inhibit_dim < 1 || inhibit_dim % 2 == 0) fail("inhibit_dim must be odd and >= 1");
+  const auto cube = [](int d) { return static_cast<std::size_t>(d) * d * d; };
+  if (excite_weights.size() != cube(excite_dim)) fail("excite_weights must hold excite_dim^3");
+  if (inhibit_weights.size() != cube(inhibit_dim))
+    fail("inhibit_weights must hold inhibit_dim^3");
+  if (!(global_inhibition >= 0)) fail("global_inhibition must be >= 0");
+}
+
+}  // namespace ratslam::engine

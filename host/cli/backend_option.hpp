@@ -1,0 +1,34 @@
+// --backend and --device, shared by every subcommand that runs the system.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <string>
+
+#include "pipeline/sequence_runner.hpp"
+
+namespace ratslam::cli {
+
+struct BackendChoice {
+  std::string backend = "auto";
+  std::string device;
+  //! Copies the choice into run options (kind, device).
+  void apply(RunOptions& options) const {
+    options.backend = engine::parse_backend_kind(backend);
+    options.backend_options.vulkan_device = device;
+  }
+};
+
+inline void add_backend_option(CLI::App* command, BackendChoice& choice) {
+  command
+      ->add_option("--backend", choice.backend,
+                   "compute backend: auto (a Vulkan GPU if present, else cpu), cpu, vulkan "
+                   "(also on lavapipe), reference (scalar double loops)")
+      ->check(CLI::IsMember({"auto", "cpu", "vulkan", "reference"}))
+      ->capture_default_str();
+  command->add_option("--device", choice.device,
+                      "Vulkan device: index or part of its name (default: "
+                      "$RATSLAM_VULKAN_DEVICE, else the first discrete GPU)");
+}
+
+}  // namespace ratslam::cli

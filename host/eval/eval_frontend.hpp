@@ -1,0 +1,41 @@
+// Front ends under evaluation. A front end sees every frame once (add_frame) and can then replay
+// its view cells' matching decisions at any match threshold, exactly as a run with
+// vt_match_threshold = t would make them: template creation depends on the threshold, so each
+// threshold replays the whole sequence from an empty template store. Encoding does not depend on
+// the threshold, so it happens once. New front ends register in make_eval_frontend.
+#pragma once
+
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "slam/system_config.hpp"
+#include "slam/view_cells.hpp"
+#include "slam/view_match.hpp"
+
+namespace ratslam::eval {
+
+class EvalFrontEnd {
+ public:
+  virtual ~EvalFrontEnd() = default;
+  //! The front end's name as given to --frontend.
+  virtual std::string name() const = 0;
+  //! Takes the next frame of the stream (8-bit BGR or grey, as the frame source gives it).
+  virtual void add_frame(const cv::Mat& image) = 0;
+  //! One decision per frame added so far, made by fresh view cells at `threshold`.
+  virtual std::vector<ViewMatch> replay(double threshold) const = 0;
+  //! View cells for a full RatSLAM run at `threshold` (same decisions as replay).
+  virtual std::unique_ptr<ViewCells> make_view_cells(const SystemConfig& config,
+                                                     double threshold) const = 0;
+  //! The threshold the configuration itself uses.
+  virtual double configured_threshold() const = 0;
+};
+
+//! "raw": OpenRatSLAM's local view cells (crop, block average, normalisation, SAD over shifts).
+//! Throws std::invalid_argument naming the valid front ends for an unknown name.
+std::unique_ptr<EvalFrontEnd> make_eval_frontend(const std::string& name,
+                                                 const SystemConfig& config);
+std::vector<std::string> eval_frontend_names();
+
+}  // namespace ratslam::eval

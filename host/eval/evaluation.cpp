@@ -1,0 +1,252 @@
+#include "eval/evaluation.hpp"
+
+#include <spdlog/spdlog.h>
+#include <tbb/parallel_for.h>
+
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "eval/eval_frames.hpp"
+#include "eval/eval_frontend.hpp"
+#include "eval/image_quality.hpp"
+#include "eval/perturbation.hpp"
+#include "eval/threshold_sweep.hpp"
+#include "io/atomic_file.hpp"
+#include "pipeline/sequence_runner.hpp"
+
+namespace ratslam::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string safe_name(const std::string& s) {
+  std::string out;
+  for (char c : s)
+    out +=
+        (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
+  return out.empty() ? "config" : out;
+}
+
+std::string number(double v) {
+  std::ostringstream out;
+  out << std::setprecision(10) << v;
+  return out.str();
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+void write_pr_csv(const std::vector<PrPoint>& curve, const std::string& path) {
+  std::ostringstream out;
+  out << "threshold,precision,recall,f1,true_matches,false_matches,positives,view_cells\n";
+  for (const PrPoint& p : curve)
+    out << number(p.threshold) << "," << number(p.precision) << "," << number(p.recall) << ","
+        << number(p.f1) << "," << p.counts.true_matches << "," << p.counts.false_matches << ","
+        << p.counts.positives << "," << p.counts.view_cells << "\n";
+  write_file_atomically(path, out.str());
+}
+
+void write_frames_csv(const std::vector<EvalFrame>& frames, const std::vector<ViewMatch>& matches,
+                      const std::vector<FrameScore>& scores, const LoopGroundTruth& truth,
+                      const std::string& path) {
+  std::ostringstream out;
+  out << "frame,segment,image,template_id,template_new,match_error,reference_frame,outcome,"
+         "has_true_place\n";
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const ViewMatch& m = matches[f];
+    out << f << "," << frames[f].origin.segment << ","
+        << csv_field(frames[f].origin.folder + "/" + frames[f].origin.file) << "," << m.id << ","
+        << (m.is_new ? 1 : 0) << "," << (std::isfinite(m.error) ? number(m.error) : "inf") << ","
+        << scores[f].reference << "," << outcome_name(scores[f].outcome) << ","
+        << (truth.has_true_place(f) ? 1 : 0) << "\n";
+  }
+  write_file_atomically(path, out.str());
+}
+
+}  // namespace
+
+EvalResult run_evaluation(const EvalOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  if (options.out_dir.empty()) throw std::invalid_argument("no output folder given");
+  if (options.frontends.empty()) throw std::invalid_argument("no front end given");
+  if (options.configs.empty()) throw std::invalid_argument("no configuration given");
+  const std::vector<double> thresholds =
+      options.thresholds.empty() ? parse_thresholds(kDefaultThresholds) : options.thresholds;
+  const Perturbation perturbation = parse_perturbation(options.perturb);
+  const std::vector<EvalFrame> frames = list_eval_frames(options.image_folders);
+  std::vector<FrameOrigin> origins;
+  for (const EvalFrame& f : frames) origins.push_back(f.origin);
+  const LoopGroundTruth truth =
+      LoopGroundTruth::load(options.ground_truth, origins, options.tolerance, options.min_gap);
+
+  EvalResult result;
+  result.frames = frames.size();
+  result.positives = truth.positives();
+  result.ground_truth_kind =
+      truth.kind() == LoopGroundTruth::Kind::kTraversals ? "traversals" : "sequence";
+  result.tolerance = truth.tolerance();
+  result.min_gap = truth.min_gap();
+  result.perturbation = perturbation.describe();
+  spdlog::info("{} frames, {} with a true place to close a loop onto ({} ground truth)",
+               frames.size(), result.positives, result.ground_truth_kind);
+
+  // Every (front end, config) pair, each encoding every frame once.
+  struct Entry {
+    EvalConfigResult result;
+    SystemConfig config;
+    std::unique_ptr<EvalFrontEnd> frontend;
+  };
+  std::vector<Entry> entries;
+  std::set<std::string> names;
+  for (const std::string& fe : options.frontends) {
+    for (const EvalConfiguration& c : options.configs) {
+      Entry e;
+      e.config = c.config;
+      e.frontend = make_eval_frontend(fe, c.config);
+      e.result.frontend = fe;
+      e.result.config = c.label;
+      e.result.configured_threshold = e.frontend->configured_threshold();
+      std::string name = safe_name(fe + "_" + c.label);
+      for (int k = 2; names.count(name); ++k)
+        name = safe_name(fe + "_" + c.label) + "_" + std::to_string(k);
+      names.insert(name);
+      e.result.name = name;
+      entries.push_back(std::move(e));
+    }
+  }
+
+  const fs::path out(options.out_dir);
+  fs::create_directories(out);
+  {
+    std::unique_ptr<FrameSource> source = open_eval_frames(frames);
+    Frame frame;
+    double cosine = 0.0;
+    while (source->next(frame)) {
+      cv::Mat image = frame.image;
+      if (!perturbation.empty() && frame.segment >= options.perturb_from_segment) {
+        image = perturbation.apply(frame.image, frame.index);
+        cosine += cosine_similarity(frame.image, image);
+      } else {
+        cosine += 1.0;
+      }
+      result.image_quality.entropy += image_entropy(image);
+      result.image_quality.mean += pixel_mean(image);
+      result.image_quality.variance += pixel_variance(image);
+      for (Entry& e : entries) e.frontend->add_frame(image);
+    }
+    const double n = static_cast<double>(frames.size());
+    result.image_quality.entropy /= n;
+    result.image_quality.mean /= n;
+    result.image_quality.variance /= n;
+    result.image_quality.cosine_to_original = cosine / n;
+  }
+
+  for (Entry& e : entries) {
+    std::vector<PrPoint> curve(thresholds.size());
+    tbb::parallel_for(std::size_t{0}, thresholds.size(), [&](std::size_t i) {
+      curve[i] =
+          make_pr_point(thresholds[i], score_matches(e.frontend->replay(thresholds[i]), truth));
+    });
+    e.result.curve = curve;
+    e.result.summary = summarise_curve(curve);
+    const PrSummary& s = e.result.summary;
+    spdlog::info(
+        "{}: best F1 {:.3f} (P {:.3f}, R {:.3f}) at threshold {:.4g}, recall at 100% precision "
+        "{:.3f}, AUC {:.3f}, {} view cells",
+        e.result.name, s.best_f1, s.precision_at_best_f1, s.recall_at_best_f1,
+        s.threshold_at_best_f1, s.recall_at_100_precision, s.auc, s.view_cells);
+    write_pr_csv(curve, (out / ("pr_" + e.result.name + ".csv")).string());
+
+    const std::vector<ViewMatch> best = e.frontend->replay(s.threshold_at_best_f1);
+    std::vector<FrameScore> scores;
+    score_matches(best, truth, &scores);
+    write_frames_csv(frames, best, scores, truth,
+                     (out / ("frames_" + e.result.name + ".csv")).string());
+
+    if (!options.full_runs) continue;
+    SystemConfig config = e.config;
+    config.view.vt_match_threshold = s.threshold_at_best_f1;
+    SequenceInput input;
+    input.frame_source = [&frames, &perturbation, &options] {
+      return open_eval_frames(frames, perturbation, options.perturb_from_segment);
+    };
+    RunOptions run;
+    run.out_dir = (out / "runs" / e.result.name).string();
+    run.progress = false;
+    run.keep_results = true;
+    const EvalFrontEnd& fe = *e.frontend;
+    const double t = s.threshold_at_best_f1;
+    run.make_view_cells = [&fe, t](const SystemConfig& c) { return fe.make_view_cells(c, t); };
+    try {
+      const RunSummary rs = run_sequence(config, input, run);
+      for (std::size_t f = 0; f < rs.results.size(); ++f)
+        if (rs.results[f].view.id != best[f].id || rs.results[f].view.is_new != best[f].is_new)
+          throw std::logic_error("the full run's view cells differ from the replay at frame " +
+                                 std::to_string(f));
+      e.result.run_dir = "runs/" + e.result.name;
+    } catch (const std::logic_error&) {
+      throw;
+    } catch (const std::exception& ex) {
+      // The loop-closure numbers stand without the map; say why there is none.
+      e.result.run_error = ex.what();
+      spdlog::warn("{}: full run failed, no experience map: {}", e.result.name, ex.what());
+    }
+  }
+  for (Entry& e : entries) result.configs.push_back(std::move(e.result));
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_file_atomically((out / "summary.json").string(), eval_summary_json(result).dump(1) + "\n");
+  return result;
+}
+
+nlohmann::json eval_summary_json(const EvalResult& r) {
+  nlohmann::json configs = nlohmann::json::array();
+  for (const EvalConfigResult& c : r.configs) {
+    nlohmann::json curve = nlohmann::json::array();
+    for (const PrPoint& p : c.curve)
+      curve.push_back({{"threshold", p.threshold},
+                       {"precision", p.precision},
+                       {"recall", p.recall},
+                       {"f1", p.f1}});
+    const PrSummary& s = c.summary;
+    nlohmann::json j = {{"name", c.name},
+                        {"best_f1", s.best_f1},
+                        {"precision_at_best_f1", s.precision_at_best_f1},
+                        {"recall_at_best_f1", s.recall_at_best_f1},
+                        {"recall_at_100_precision", s.recall_at_100_precision},
+                        {"auc", s.auc},
+                        {"view_cells", s.view_cells},
+                        {"curve", curve},
+                        {"frontend", c.frontend},
+                        {"config", c.config},
+                        {"threshold_at_best_f1", s.threshold_at_best_f1},
+                        {"configured_threshold", c.configured_threshold},
+                        {"run_dir", c.run_dir}};
+    if (!c.run_error.empty()) j["run_error"] = c.run_error;
+    configs.push_back(j);
+  }
+  return {{"configs", configs},
+          {"frames", r.frames},
+          {"positives", r.positives},
+          {"ground_truth",
+           {{"kind", r.ground_truth_kind}, {"tolerance", r.tolerance}, {"min_gap", r.min_gap}}},
+          {"perturbation", r.perturbation},
+          {"image_quality",
+           {{"entropy", r.image_quality.entropy},
+            {"mean", r.image_quality.mean},
+            {"variance", r.image_quality.variance},
+            {"cosine_to_original", r.image_quality.cosine_to_original}}},
+          {"seconds", r.seconds}};
+}
+
+}  // namespace ratslam::eval

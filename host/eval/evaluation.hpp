@@ -1,0 +1,89 @@
+// `ratslam eval`: loop-closure precision and recall of one or more front ends and
+// configurations over a threshold sweep, against ground truth, on (optionally perturbed) frames.
+//
+// Per configuration (front end x config), each threshold t replays the view cells' decisions from
+// an empty template store, exactly what a run with vt_match_threshold = t decides (templates made
+// depend on t); the curve is scored with loop_closure_metrics. Then one full RatSLAM run at the
+// best-F1 threshold writes its outputs (experience map, frames.csv, plots) for the report.
+//
+// Outputs in out_dir:
+//   summary.json        {"configs": [{"name", "best_f1", "precision_at_best_f1",
+//                        "recall_at_best_f1", "recall_at_100_precision", "auc", "view_cells",
+//                        "curve": [{"threshold", "precision", "recall", "f1"}...], ...}...], ...}
+//   pr_NAME.csv threshold,precision,recall,f1,true_matches,false_matches,positives,view_cells
+//   frames_NAME.csv     per frame at the best-F1 threshold: frame,segment,image,template_id,
+//                       template_new,match_error,reference_frame,outcome,has_true_place
+//   runs/NAME/          the full run at the best-F1 threshold (`ratslam run` outputs)
+#pragma once
+
+#include <cstddef>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "eval/ground_truth.hpp"
+#include "eval/loop_closure_metrics.hpp"
+#include "slam/system_config.hpp"
+
+namespace ratslam::eval {
+
+struct EvalConfiguration {
+  std::string label;  //!< e.g. the preset name or the config file's stem
+  SystemConfig config;
+};
+
+//! The default sweep of the raw front end: 60 thresholds from 0.005 to 0.3 (mean |diff|).
+inline constexpr const char* kDefaultThresholds = "0.005:0.3:60";
+
+struct EvalOptions {
+  std::vector<std::string> image_folders;
+  std::string ground_truth;
+  long long tolerance = -1;  //!< < 0: 3 for traversals, 0 for a single sequence
+  std::size_t min_gap = 10;  //!< single sequence: matches closer than this many frames not counted
+  std::vector<std::string> frontends{"raw"};
+  std::vector<EvalConfiguration> configs;
+  std::string perturb;                   //!< perturbation spec (empty: none)
+  std::size_t perturb_from_segment = 0;  //!< perturb frames of this traversal and later ones
+  std::vector<double> thresholds;        //!< empty: kDefaultThresholds
+  std::string out_dir;
+  bool full_runs = true;  //!< run RatSLAM at each best-F1 threshold into out_dir/runs/NAME
+};
+
+struct EvalConfigResult {
+  std::string name;  //!< frontend_label, unique; names pr_NAME.csv
+  std::string frontend;
+  std::string config;
+  double configured_threshold = 0.0;
+  std::vector<PrPoint> curve;
+  PrSummary summary;
+  std::string run_dir;    //!< full run outputs relative to out_dir ("" when not run)
+  std::string run_error;  //!< why the full run failed ("" when it did not)
+};
+
+struct ImageQualitySummary {
+  double entropy = 0.0;             //!< mean over frames, bits
+  double mean = 0.0;                //!< mean over frames of the pixel mean
+  double variance = 0.0;            //!< mean over frames of the pixel variance
+  double cosine_to_original = 1.0;  //!< mean cosine similarity perturbed vs original
+};
+
+struct EvalResult {
+  std::size_t frames = 0;
+  std::size_t positives = 0;
+  std::string ground_truth_kind;  //!< "traversals" or "sequence"
+  long long tolerance = 0;
+  std::size_t min_gap = 0;
+  std::string perturbation;  //!< resolved spec
+  ImageQualitySummary image_quality;
+  std::vector<EvalConfigResult> configs;
+  double seconds = 0.0;
+};
+
+//! Runs the evaluation and writes every output (atomically). Throws GroundTruthError,
+//! InputError, ConfigError, PerturbationError or std::invalid_argument naming the problem.
+EvalResult run_evaluation(const EvalOptions& options);
+
+//! summary.json's document.
+nlohmann::json eval_summary_json(const EvalResult& result);
+
+}  // namespace ratslam::eval

@@ -1,0 +1,50 @@
+// `ratslam report`: one self-contained HTML page (inline SVG plots, no external resources) of an
+// evaluation folder written by run_evaluation: the summary table, the precision-recall curves of
+// every configuration, template id against frame with true and false loop closures coloured, and
+// the experience map of each configuration's full run (or of one given run folder).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "eval/loop_closure_metrics.hpp"
+
+namespace ratslam::eval {
+
+//! One frame of frames_NAME.csv, as far as the report needs it.
+struct ReportFrame {
+  std::size_t frame = 0;
+  std::size_t segment = 0;
+  int template_id = -1;
+  bool is_new = false;
+  std::string outcome;  //!< "new", "not_loop", "true", "false"
+};
+
+struct ReportMap {
+  std::vector<std::pair<double, double>> nodes;            //!< experience x, y
+  std::vector<std::pair<std::size_t, std::size_t>> links;  //!< node indices
+};
+
+//! Reads frames_NAME.csv. Throws std::runtime_error naming the file and line when malformed.
+std::vector<ReportFrame> read_report_frames(const std::string& path);
+//! Reads a run's experience_map.json. Throws std::runtime_error naming the file when malformed.
+ReportMap read_report_map(const std::string& path);
+
+//! SVG of PR curves: one polyline per curve (points with at least one loop closure, by recall).
+std::string pr_curves_svg(const std::vector<std::string>& names,
+                          const std::vector<std::vector<PrPoint>>& curves);
+//! SVG of template id against frame, coloured by outcome, traversal boundaries marked.
+std::string template_plot_svg(const std::vector<ReportFrame>& frames);
+//! SVG of the experience map (equal aspect): links as lines, experiences as dots.
+std::string experience_map_svg(const ReportMap& map);
+
+//! Builds the page from eval_dir (summary.json, pr_*.csv via summary, frames_*.csv, runs/*);
+//! run_dir, when not empty, supplies the experience map instead of the per-config runs.
+//! Throws std::runtime_error if summary.json is missing or malformed.
+std::string render_report_html(const std::string& eval_dir, const std::string& run_dir = "");
+
+//! render_report_html written atomically to out_path.
+void write_report(const std::string& eval_dir, const std::string& run_dir,
+                  const std::string& out_path);
+
+}  // namespace ratslam::eval

@@ -1,0 +1,85 @@
+// A whole run of the system on a real sequence gives the same templates, experiences and map on
+// every backend: the SAD is exact integer arithmetic everywhere; the pose-cell step is double on
+// reference/cpu and float on vulkan, so poses agree to a stated tolerance.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include "io/ini_config.hpp"
+#include "pipeline/sequence_runner.hpp"
+#include "support/temp_dir.hpp"
+
+namespace ratslam {
+namespace {
+
+const std::filesystem::path kImages =
+    std::filesystem::path(RATSLAM_SHARED_DATA_DIR) / "rtabmap_loop_samples" / "images";
+
+RunSummary run_on(engine::BackendKind kind, const test::TempDir& dir, const std::string& name) {
+  SequenceInput input;
+  input.image_folders = {kImages.string()};
+  RunOptions options;
+  options.out_dir = dir.str(name);
+  options.progress = false;
+  options.plots = false;
+  options.keep_results = true;
+  options.backend = kind;
+  options.backend_options.vulkan_validation = true;
+  return run_sequence(preset_config("gardens_point"), input, options);
+}
+
+void expect_same_run(const RunSummary& a, const RunSummary& b, double pose_tolerance) {
+  ASSERT_EQ(a.results.size(), b.results.size());
+  EXPECT_EQ(a.templates, b.templates);
+  EXPECT_EQ(a.experiences, b.experiences);
+  EXPECT_EQ(a.links, b.links);
+  for (std::size_t i = 0; i < a.results.size(); ++i) {
+    const FrameResult& x = a.results[i];
+    const FrameResult& y = b.results[i];
+    ASSERT_EQ(x.view.id, y.view.id) << "frame " << i;
+    ASSERT_EQ(x.view.is_new, y.view.is_new) << "frame " << i;
+    ASSERT_EQ(x.view.error, y.view.error) << "frame " << i;  // exact: integer SAD
+    ASSERT_EQ(x.experience_id, y.experience_id) << "frame " << i;
+    ASSERT_EQ(x.action.type, y.action.type) << "frame " << i;
+    EXPECT_NEAR(x.pose_cells.x, y.pose_cells.x, pose_tolerance) << "frame " << i;
+    EXPECT_NEAR(x.pose_cells.y, y.pose_cells.y, pose_tolerance) << "frame " << i;
+    EXPECT_NEAR(x.pose_cells.th, y.pose_cells.th, pose_tolerance) << "frame " << i;
+    EXPECT_NEAR(x.map_x, y.map_x, pose_tolerance) << "frame " << i;
+    EXPECT_NEAR(x.map_y, y.map_y, pose_tolerance) << "frame " << i;
+  }
+}
+
+class BackendEquivalence : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!std::filesystem::exists(kImages)) GTEST_SKIP() << "dataset not found at " << kImages;
+  }
+  test::TempDir dir_;
+};
+
+TEST_F(BackendEquivalence, CpuRunEqualsReferenceRun) {
+  const RunSummary cpu = run_on(engine::BackendKind::kCpu, dir_, "cpu");
+  const RunSummary reference = run_on(engine::BackendKind::kReference, dir_, "reference");
+  ASSERT_EQ(cpu.frames, 84u);
+  EXPECT_GT(cpu.recognised_frames, 0u);  // the comparison covers matches, not only new templates
+  expect_same_run(cpu, reference, 1e-9);
+}
+
+TEST_F(BackendEquivalence, VulkanRunEqualsCpuRun) {
+  RunSummary vulkan;
+  try {
+    vulkan = run_on(engine::BackendKind::kVulkan, dir_, "vulkan");
+  } catch (const engine::BackendUnavailable& e) {
+    const char* ci = std::getenv("CI");
+    if (ci != nullptr && std::string(ci) == "true") FAIL() << "CI must have lavapipe: " << e.what();
+    GTEST_SKIP() << e.what();
+  }
+  const RunSummary cpu = run_on(engine::BackendKind::kCpu, dir_, "cpu");
+  // Float pose cells on the GPU: decoded poses within 1e-4 cells / metres.
+  expect_same_run(cpu, vulkan, 1e-4);
+}
+
+}  // namespace
+}  // namespace ratslam

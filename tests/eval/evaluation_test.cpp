@@ -1,0 +1,167 @@
+#include "eval/evaluation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "eval/perturbation.hpp"
+#include "eval/threshold_sweep.hpp"
+#include "eval/tiny_traversals.hpp"
+#include "io/ini_config.hpp"
+#include "support/expect_error.hpp"
+#include "support/temp_dir.hpp"
+
+namespace ratslam::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+void expect_schema(const nlohmann::json& summary, std::size_t curve_points) {
+  ASSERT_TRUE(summary.contains("configs"));
+  for (const auto& c : summary["configs"]) {
+    for (const char* key : {"name", "best_f1", "precision_at_best_f1", "recall_at_best_f1",
+                            "recall_at_100_precision", "auc", "view_cells", "curve"})
+      EXPECT_TRUE(c.contains(key)) << key;
+    ASSERT_EQ(c["curve"].size(), curve_points);
+    for (const auto& p : c["curve"])
+      for (const char* key : {"threshold", "precision", "recall", "f1"})
+        EXPECT_TRUE(p.contains(key)) << key;
+  }
+}
+
+// Known answer: 12 places, lap_b repeats lap_a with small noise. Thresholds 0.0 (nothing
+// matches), 0.05 (every lap_b frame matches its own place) and 1.0 (everything matches
+// template 0: only lap_b's place 0 is right).
+TEST(RunEvaluation, TinyTraversalsKnownAnswer) {
+  test::TempDir dir;
+  const auto data = test::make_tiny_traversals(dir.path() / "data", 12);
+  EvalOptions o;
+  o.image_folders = {data.lap_a, data.lap_b};
+  o.ground_truth = data.ground_truth;
+  o.tolerance = 0;
+  o.configs = {{"tiny", test::tiny_config()}};
+  o.thresholds = {0.0, 0.05, 1.0};
+  o.out_dir = dir.str("out");
+  const EvalResult r = run_evaluation(o);
+  EXPECT_EQ(r.frames, 24u);
+  EXPECT_EQ(r.positives, 12u);
+  ASSERT_EQ(r.configs.size(), 1u);
+  const EvalConfigResult& c = r.configs[0];
+  EXPECT_EQ(c.name, "raw_tiny");
+  ASSERT_EQ(c.curve.size(), 3u);
+  EXPECT_EQ(c.curve[0].counts.true_matches + c.curve[0].counts.false_matches, 0u);
+  EXPECT_DOUBLE_EQ(c.curve[1].precision, 1.0);
+  EXPECT_DOUBLE_EQ(c.curve[1].recall, 1.0);
+  EXPECT_EQ(c.curve[1].counts.view_cells, 12u);
+  EXPECT_EQ(c.curve[2].counts.true_matches, 1u);
+  EXPECT_EQ(c.curve[2].counts.false_matches, 11u);
+  EXPECT_EQ(c.curve[2].counts.view_cells, 1u);
+  EXPECT_DOUBLE_EQ(c.summary.best_f1, 1.0);
+  EXPECT_DOUBLE_EQ(c.summary.threshold_at_best_f1, 0.05);
+  EXPECT_DOUBLE_EQ(c.summary.recall_at_100_precision, 1.0);
+  // Trapezoid over (recall 1/12, precision 1/12) and (1, 1), flat back to recall 0: no
+  // interpolation, so the low point at threshold 1.0 pulls the area down to 145/288.
+  EXPECT_DOUBLE_EQ(c.summary.auc, 145.0 / 288.0);
+  EXPECT_EQ(c.summary.view_cells, 12u);
+  EXPECT_TRUE(c.run_error.empty()) << c.run_error;
+
+  const fs::path out = o.out_dir;
+  const auto summary = read_json(out / "summary.json");
+  expect_schema(summary, 3);
+  EXPECT_EQ(summary["configs"][0]["name"], "raw_tiny");
+  EXPECT_DOUBLE_EQ(summary["configs"][0]["best_f1"].get<double>(), 1.0);
+  EXPECT_TRUE(fs::exists(out / "pr_raw_tiny.csv"));
+  EXPECT_TRUE(fs::exists(out / "frames_raw_tiny.csv"));
+  EXPECT_TRUE(fs::exists(out / "runs" / "raw_tiny" / "experience_map.json"));
+  std::ifstream pr(out / "pr_raw_tiny.csv");
+  std::string header;
+  std::getline(pr, header);
+  EXPECT_EQ(header,
+            "threshold,precision,recall,f1,true_matches,false_matches,positives,view_cells");
+}
+
+TEST(RunEvaluation, SeveralFrontEndConfigsSideBySideWithPerturbation) {
+  test::TempDir dir;
+  const auto data = test::make_tiny_traversals(dir.path() / "data", 6);
+  EvalOptions o;
+  o.image_folders = {data.lap_a, data.lap_b};
+  o.ground_truth = data.ground_truth;
+  SystemConfig coarse = test::tiny_config();
+  coarse.view.template_x_size = 8;
+  coarse.view.template_y_size = 4;
+  o.configs = {{"fine", test::tiny_config()}, {"coarse", coarse}, {"fine", test::tiny_config()}};
+  o.thresholds = parse_thresholds("0.02:0.2:4");
+  o.perturb = "noise:sigma=0.02,seed=1";
+  o.perturb_from_segment = 1;
+  o.full_runs = false;
+  o.out_dir = dir.str("out");
+  const EvalResult r = run_evaluation(o);
+  ASSERT_EQ(r.configs.size(), 3u);
+  EXPECT_EQ(r.configs[0].name, "raw_fine");
+  EXPECT_EQ(r.configs[1].name, "raw_coarse");
+  EXPECT_EQ(r.configs[2].name, "raw_fine_2");  // names stay unique
+  EXPECT_EQ(r.perturbation, "noise:sigma=0.02,seed=1");
+  EXPECT_LT(r.image_quality.cosine_to_original, 1.0);
+  EXPECT_GT(r.image_quality.entropy, 0.0);
+  // The same perturbation gives the same numbers again.
+  o.out_dir = dir.str("again");
+  const EvalResult again = run_evaluation(o);
+  for (std::size_t i = 0; i < 4; ++i)
+    EXPECT_EQ(again.configs[0].curve[i].counts.true_matches,
+              r.configs[0].curve[i].counts.true_matches);
+  expect_schema(read_json(dir.path() / "out" / "summary.json"), 4);
+}
+
+TEST(RunEvaluation, BadInputsAreNamed) {
+  test::TempDir dir;
+  const auto data = test::make_tiny_traversals(dir.path() / "data", 3);
+  EvalOptions o;
+  o.image_folders = {data.lap_a, data.lap_b};
+  o.ground_truth = data.ground_truth;
+  o.configs = {{"tiny", test::tiny_config()}};
+  o.out_dir = dir.str("out");
+  o.frontends = {"nope"};
+  EXPECT_ERROR_MENTIONING(std::invalid_argument, run_evaluation(o), "'nope'");
+  o.frontends = {"raw"};
+  o.perturb = "fog";
+  EXPECT_ERROR_MENTIONING(PerturbationError, run_evaluation(o), "fog");
+  o.perturb = "";
+  o.ground_truth = dir.str("missing.csv");
+  EXPECT_ERROR_MENTIONING(GroundTruthError, run_evaluation(o), "missing.csv");
+  EXPECT_FALSE(fs::exists(dir.path() / "out" / "summary.json"));
+}
+
+// Real data: Gardens Point day_left -> day_right with the gardens_point preset, a short sweep.
+TEST(RunEvaluation, GardensPointSummaryHasTheSchema) {
+  const fs::path data = fs::path(RATSLAM_SHARED_DATA_DIR) / "gardens_point_walking";
+  if (!fs::exists(data / "ground_truth.csv")) GTEST_SKIP() << "dataset not found at " << data;
+  test::TempDir dir;
+  EvalOptions o;
+  o.image_folders = {(data / "day_left").string(), (data / "day_right").string()};
+  o.ground_truth = (data / "ground_truth.csv").string();
+  o.configs = {{"gardens_point", preset_config("gardens_point")}};
+  o.thresholds = parse_thresholds("0.06:0.14:5");
+  o.full_runs = false;
+  o.out_dir = dir.str("out");
+  const EvalResult r = run_evaluation(o);
+  EXPECT_EQ(r.frames, 400u);
+  EXPECT_EQ(r.positives, 200u);
+  const auto summary = read_json(fs::path(o.out_dir) / "summary.json");
+  expect_schema(summary, 5);
+  const auto& c = summary["configs"][0];
+  std::cout << "gardens_point day_left->day_right: best F1 " << c["best_f1"] << ", AUC " << c["auc"]
+            << "\n";
+  // 0.42 with these 5 thresholds, 0.49 with the 60-point sweep of docs/results.md; a loose
+  // floor guards against regressions.
+  EXPECT_GT(c["best_f1"].get<double>(), 0.3);
+}
+
+}  // namespace
+}  // namespace ratslam::eval
