@@ -19,9 +19,6 @@ struct EvalFrame {
   FrameOrigin origin;
 };
 
-//! True when a sorts before b in natural order ("Image2" < "Image10").
-bool natural_less(const std::string& a, const std::string& b);
-
 //! The images of every folder, folder by folder, natural order within a folder. Throws
 //! InputError for a missing folder or one without images (png jpg jpeg bmp tif tiff ppm pgm).
 std::vector<EvalFrame> list_eval_frames(const std::vector<std::string>& folders);

@@ -38,16 +38,7 @@ class ImageFileSource : public FrameSource {
   bool next(Frame& frame) override {
     if (pos_ >= files_.size()) return false;
     const std::string& path = files_[pos_];
-    // IMREAD_ANYCOLOR keeps grey images single-channel and gives BGR otherwise; without
-    // IMREAD_ANYDEPTH the result is always 8-bit, and alpha channels are dropped.
-    cv::Mat image;
-    try {
-      image = cv::imread(path, cv::IMREAD_ANYCOLOR);
-    } catch (const cv::Exception& e) {
-      throw InputError("cannot decode image '" + path + "': " + e.what());
-    }
-    if (image.empty()) throw InputError("cannot read or decode image '" + path + "'");
-    frame.image = std::move(image);
+    frame.image = read_image(path);
     frame.index = pos_;
     frame.name = path;
     frame.segment = segments_.empty() ? 0 : segments_[pos_];
@@ -86,6 +77,19 @@ class VideoSource : public FrameSource {
 
 }  // namespace
 
+cv::Mat read_image(const std::string& path) {
+  // IMREAD_ANYCOLOR keeps grey images single-channel and gives BGR otherwise; without
+  // IMREAD_ANYDEPTH the result is always 8-bit, and alpha channels are dropped.
+  cv::Mat image;
+  try {
+    image = cv::imread(path, cv::IMREAD_ANYCOLOR);
+  } catch (const cv::Exception& e) {
+    throw InputError("cannot decode image '" + path + "': " + e.what());
+  }
+  if (image.empty()) throw InputError("cannot read or decode image '" + path + "'");
+  return image;
+}
+
 bool natural_less(const std::string& a, const std::string& b) {
   std::size_t i = 0, j = 0;
   while (i < a.size() && j < b.size()) {
@@ -103,6 +107,7 @@ bool natural_less(const std::string& a, const std::string& b) {
       if (ie - is != je - js) return ie - is < je - js;
       const int c = a.compare(is, ie - is, b, js, je - js);
       if (c != 0) return c < 0;
+      if (ie - i != je - j) return ie - i < je - j;  // same value: "1" before "01"
       i = ie;
       j = je;
       continue;
@@ -111,37 +116,38 @@ bool natural_less(const std::string& a, const std::string& b) {
     ++i;
     ++j;
   }
-  if (a.size() - i != b.size() - j) return a.size() - i < b.size() - j;
-  return a < b;  // equal numbers spelt differently ("01" vs "1"): a fixed order
+  return a.size() - i < b.size() - j;
+}
+
+std::vector<std::string> list_image_folder(const std::string& folder) {
+  std::error_code ec;
+  const fs::path dir(folder);
+  if (!fs::exists(dir, ec)) throw InputError("image folder '" + folder + "' does not exist");
+  if (!fs::is_directory(dir, ec)) throw InputError("'" + folder + "' is not a folder");
+  std::vector<std::string> names;
+  fs::directory_iterator it(dir, ec);
+  if (ec) throw InputError("cannot list image folder '" + folder + "': " + ec.message());
+  for (const auto& entry : it) {
+    // is_regular_file follows symlinks, so linked images are accepted.
+    if (entry.is_regular_file(ec) && has_image_extension(entry.path()))
+      names.push_back(entry.path().filename().string());
+  }
+  if (names.empty()) throw InputError("no images in folder '" + folder + "'");
+  // Directory order is unspecified; datasets number their frames in the file name.
+  std::sort(names.begin(), names.end(), natural_less);
+  std::vector<std::string> paths;
+  for (const auto& n : names) paths.push_back((dir / n).string());
+  return paths;
 }
 
 std::unique_ptr<FrameSource> open_image_folders(const std::vector<std::string>& folders) {
   if (folders.empty()) throw InputError("no image folder given");
   std::vector<std::string> files;
   std::vector<std::size_t> segments;
-  for (const auto& folder : folders) {
-    std::error_code ec;
-    const fs::path dir(folder);
-    if (!fs::exists(dir, ec)) throw InputError("image folder '" + folder + "' does not exist");
-    if (!fs::is_directory(dir, ec)) throw InputError("'" + folder + "' is not a folder");
-
-    std::vector<fs::path> images;
-    fs::directory_iterator it(dir, ec);
-    if (ec) throw InputError("cannot list image folder '" + folder + "': " + ec.message());
-    for (const auto& entry : it) {
-      // is_regular_file follows symlinks, so linked images are accepted.
-      if (entry.is_regular_file(ec) && has_image_extension(entry.path())) {
-        images.push_back(entry.path());
-      }
-    }
-    if (images.empty()) throw InputError("no images in folder '" + folder + "'");
-    // Directory order is unspecified; datasets number their frames in the file name.
-    std::sort(images.begin(), images.end(), [](const fs::path& a, const fs::path& b) {
-      return natural_less(a.filename().string(), b.filename().string());
-    });
-    for (const auto& p : images) {
-      files.push_back(p.string());
-      segments.push_back(static_cast<std::size_t>(&folder - folders.data()));
+  for (std::size_t s = 0; s < folders.size(); ++s) {
+    for (std::string& path : list_image_folder(folders[s])) {
+      files.push_back(std::move(path));
+      segments.push_back(s);
     }
   }
   return std::make_unique<ImageFileSource>(std::move(files), std::move(segments));

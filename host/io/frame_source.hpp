@@ -34,13 +34,21 @@ class FrameSource {
   virtual long long size() const = 0;
 };
 
-//! Name order with digit runs compared as numbers ("2.jpg" < "10.jpg"; "Image009" < "Image010"),
-//! then byte order; the order datasets number their frames in.
+//! Name order with digit runs compared as numbers ("2.jpg" < "10.jpg"; "Image009" < "Image010";
+//! the same value with fewer leading zeros first: "1" < "01"); the order datasets number their
+//! frames in.
 bool natural_less(const std::string& a, const std::string& b);
 
+//! The images of one folder (full paths) in natural_less order of their file names. Throws
+//! InputError if the folder is missing, not a folder, or holds no images.
+std::vector<std::string> list_image_folder(const std::string& folder);
+//! Decodes one image the way every frame source does: 8-bit, grey stays one channel, colour is
+//! BGR. Throws InputError naming the file if it cannot be read or decoded.
+cv::Mat read_image(const std::string& path);
+
 //! Images of several folders as one stream, folder by folder in the given order, each folder's
-//! files sorted by name (natural_less) (extensions: png jpg jpeg bmp tif tiff ppm pgm, case-insensitive).
-//! Throws InputError if a folder is missing or holds no images.
+//! files sorted by name (natural_less) (extensions: png jpg jpeg bmp tif tiff ppm pgm,
+//! case-insensitive). Throws InputError if a folder is missing or holds no images.
 std::unique_ptr<FrameSource> open_image_folders(const std::vector<std::string>& folders);
 //! A text file with one image path per line (relative paths are relative to the file's folder;
 //! blank lines and lines starting with # are skipped).

@@ -11,16 +11,6 @@
 namespace ratslam::eval {
 namespace {
 
-TEST(NaturalLess, NumbersCompareAsNumbers) {
-  EXPECT_TRUE(natural_less("2.jpg", "10.jpg"));
-  EXPECT_FALSE(natural_less("10.jpg", "2.jpg"));
-  EXPECT_TRUE(natural_less("Image009.jpg", "Image010.jpg"));
-  EXPECT_TRUE(natural_less("a.jpg", "b.jpg"));
-  EXPECT_TRUE(natural_less("img2", "img2a"));
-  EXPECT_TRUE(natural_less("1.jpg", "01.jpg"));  // equal value: fewer leading zeros first
-  EXPECT_FALSE(natural_less("5.jpg", "5.jpg"));
-}
-
 TEST(ListEvalFrames, FoldersInOrderNaturalOrderWithin) {
   test::TempDir dir;
   for (const char* folder : {"first", "second"}) {

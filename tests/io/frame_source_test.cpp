@@ -225,6 +225,8 @@ TEST(NaturalLess, ComparesDigitRunsAsNumbers) {
   EXPECT_TRUE(natural_less("a1b2", "a1b10"));
   EXPECT_TRUE(natural_less("frame", "frame1"));
   EXPECT_FALSE(natural_less("x.jpg", "x.jpg"));
-  EXPECT_TRUE(natural_less("01.jpg", "1.jpg") != natural_less("1.jpg", "01.jpg"));
+  EXPECT_TRUE(natural_less("1.jpg", "01.jpg"));  // same value: fewer leading zeros first
+  EXPECT_FALSE(natural_less("01.jpg", "1.jpg"));
+  EXPECT_TRUE(natural_less("img2", "img2a"));
   EXPECT_TRUE(natural_less("99999999999999999999999.png", "100000000000000000000000.png"));
 }

@@ -85,26 +85,31 @@ TEST(TemplateViewCells, StoresTheEncodedTemplate) {
   EXPECT_EQ(cells.matcher().at(0).mean, 0.5);
 }
 
+// Templates are matched on 8-bit levels: one pixel at level 128 against all zeros is an 8-bit
+// SAD of 128 over 8 pixels, an error of exactly 128 / (255 * 8). (The mean filter's limit,
+// floor((threshold + 0.005) * 255 * 8) = 138, keeps the template.)
+const double kOnePixelError = 128 / (255.0 * 8);
+const std::vector<double> kOnePixelQuery = {128 / 255.0, 0, 0, 0, 0, 0, 0, 0};
+
 TEST(TemplateViewCells, ErrorAtThresholdMatches) {
   ViewTemplateParams p = small_params();
   p.vt_shift_match = 0;
-  p.vt_match_threshold = 0.0625;
+  p.vt_match_threshold = kOnePixelError;  // error equal to the threshold
   TemplateViewCells cells(p);
   cells.process_template(make_template(std::vector<double>(8, 0.0)));
-  // SAD 0.5 over 8 pixels = 0.0625 exactly, equal to the threshold.
-  const std::vector<double> query = {0.5, 0, 0, 0, 0, 0, 0, 0};
-  expect_match(cells.process_template(make_template(query)), 0, false, 0.0625);
+  expect_match(cells.process_template(make_template(kOnePixelQuery)), 0, false, kOnePixelError);
+  EXPECT_EQ(cells.size(), 1u);
 }
 
 TEST(TemplateViewCells, ErrorJustAboveThresholdCreates) {
   ViewTemplateParams p = small_params();
   p.vt_shift_match = 0;
-  p.vt_match_threshold = std::nextafter(0.0625, 0.0);
+  p.vt_match_threshold = std::nextafter(kOnePixelError, 0.0);
   TemplateViewCells cells(p);
   cells.process_template(make_template(std::vector<double>(8, 0.0)));
-  const std::vector<double> query = {0.5, 0, 0, 0, 0, 0, 0, 0};
   // The reported error is the best one found, although it did not match.
-  expect_match(cells.process_template(make_template(query)), 1, true, 0.0625);
+  expect_match(cells.process_template(make_template(kOnePixelQuery)), 1, true, kOnePixelError);
+  EXPECT_EQ(cells.size(), 2u);
 }
 
 TEST(TemplateViewCells, AllPrefilteredCreatesWithInfiniteError) {

@@ -26,9 +26,9 @@ struct SadShape {
   int step = 1;            //!< offset step, columns
   bool panoramic = false;  //!< circular offsets
 
-  int offset_count() const;      //!< number of offsets searched
-  int compared_pixels() const;   //!< pixels per comparison: (X-2S)*Y, or X*Y panoramic
-  void validate() const;         //!< throws std::invalid_argument naming the field
+  int offset_count() const;     //!< number of offsets searched
+  int compared_pixels() const;  //!< pixels per comparison: (X-2S)*Y, or X*Y panoramic
+  void validate() const;        //!< throws std::invalid_argument naming the field
 };
 
 //! Per-query options.
@@ -44,7 +44,7 @@ struct SadQuery {
 struct SadMatch {
   static constexpr std::uint32_t kNoMatch = std::numeric_limits<std::uint32_t>::max();
   std::int64_t template_index = -1;  //!< -1 if the store is empty or every template was skipped
-  int offset = 0;                    //!< best offset o (normal: relative shift o - shift)
+  int offset = 0;                    //!< best offset o (normal mode: relative shift o - shift)
   std::uint32_t sad = kNoMatch;      //!< sum of |query - template| over the compared pixels
   std::uint64_t templates_read = 0;  //!< templates whose pixels were read (pruning statistic)
 };
@@ -78,8 +78,7 @@ class SadTemplateStore {
 
   //! Dense similarity matrix: out[i * size() + t] = best SAD of query i against template t
   //! over all offsets (no prefilter). queries: count * width*height bytes.
-  virtual void similarity(const std::uint8_t* queries, std::size_t count,
-                          std::uint32_t* out) = 0;
+  virtual void similarity(const std::uint8_t* queries, std::size_t count, std::uint32_t* out) = 0;
 
  protected:
   explicit SadTemplateStore(const SadShape& shape) : shape_(shape) {}
