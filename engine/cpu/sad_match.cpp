@@ -36,8 +36,17 @@ constexpr std::size_t kBlock = 64;   // templates per pruning block
 constexpr std::size_t kChunk = 128;  // bytes between early-exit checks
 constexpr std::size_t kGrain = 256;  // templates per task without pruning
 
+// Built twice, for AVX2 and for baseline x86-64, and picked at load time (GCC function
+// multi-versioning), so the binary stays portable and uses 32-byte psadbw where it can.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define RATSLAM_SAD_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define RATSLAM_SAD_CLONES
+#endif
+
 // sum |a[i] - b[i]| over n bytes (vectorised: psadbw).
-std::uint32_t run_sad(const std::uint8_t* a, const std::uint8_t* b, std::size_t n) {
+RATSLAM_SAD_CLONES std::uint32_t run_sad(const std::uint8_t* a, const std::uint8_t* b,
+                                         std::size_t n) {
   std::uint32_t sum = 0;
   for (std::size_t i = 0; i < n; ++i)
     sum += static_cast<std::uint32_t>(std::abs(static_cast<int>(a[i]) - static_cast<int>(b[i])));
@@ -45,8 +54,8 @@ std::uint32_t run_sad(const std::uint8_t* a, const std::uint8_t* b, std::size_t 
 }
 
 // run_sad, but gives up once the partial sum exceeds bound (then the result is > bound).
-std::uint32_t run_sad_bounded(const std::uint8_t* a, const std::uint8_t* b, std::size_t n,
-                              std::uint32_t bound) {
+RATSLAM_SAD_CLONES std::uint32_t run_sad_bounded(const std::uint8_t* a, const std::uint8_t* b,
+                                                 std::size_t n, std::uint32_t bound) {
   std::uint32_t sum = 0;
   std::size_t i = 0;
   for (; i + kChunk <= n; i += kChunk) {

@@ -45,9 +45,9 @@ void execute(const RunArguments& args) {
   const RunSummary s = run_sequence(config, args.input, options);
   spdlog::info(
       "{} frames, {} templates ({} frames recognised), {} experiences, {} links, "
-      "{} loop closures, {:.1f} frames/s; outputs in {}",
+      "{} loop closures, {:.1f} frames/s, {:.1f}% of stored templates read; outputs in {}",
       s.frames, s.templates, s.recognised_frames, s.experiences, s.links, s.loop_closures,
-      s.frames_per_second, args.out_dir);
+      s.frames_per_second, 100.0 * s.templates_read_fraction, args.out_dir);
 }
 
 }  // namespace

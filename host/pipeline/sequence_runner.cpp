@@ -94,6 +94,7 @@ nlohmann::json summary_json(const RunSummary& s) {
           {"links", s.links},
           {"loop_closures", s.loop_closures},
           {"recognised_frames", s.recognised_frames},
+          {"templates_read_fraction", s.templates_read_fraction},
           {"seconds", s.seconds},
           {"frames_per_second", s.frames_per_second}};
 }
@@ -157,6 +158,10 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
 
   const ExperienceMap& map = system.experience_map();
   summary.templates = system.view_cells().size();
+  const ViewScanStatistics scans = system.view_cells().scan_statistics();
+  if (scans.templates_scanned > 0)
+    summary.templates_read_fraction =
+        static_cast<double>(scans.templates_read) / static_cast<double>(scans.templates_scanned);
   summary.experiences = map.experiences().size();
   summary.links = map.links().size();
   summary.frames_per_second = summary.seconds > 0 ? summary.frames / summary.seconds : 0.0;

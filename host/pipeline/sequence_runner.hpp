@@ -48,7 +48,9 @@ struct RunSummary {
   std::size_t links = 0;
   std::size_t loop_closures = 0;      //!< frames whose action closed a loop (create edge)
   std::size_t recognised_frames = 0;  //!< frames that matched a stored template
-  double seconds = 0.0;               //!< wall time of the SLAM loop (excluding output writing)
+  //! Fraction of the stored templates the scans read (1 without pruning; exact either way).
+  double templates_read_fraction = 1.0;
+  double seconds = 0.0;  //!< wall time of the SLAM loop (excluding output writing)
   double frames_per_second = 0.0;
   std::vector<FrameResult> results;  //!< per frame, when RunOptions::keep_results
 };

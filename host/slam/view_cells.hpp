@@ -20,6 +20,8 @@ class ViewCells {
   virtual ViewMatch process(const cv::Mat& image, ChannelOrder order) = 0;
   //! Number of view cells created so far.
   virtual std::size_t size() const = 0;
+  //! How much of the store the scans read so far (front ends without a scan report zeros).
+  virtual ViewScanStatistics scan_statistics() const { return {}; }
 };
 
 //! OpenRatSLAM's local view cells: encode, SAD-match against all templates, and create a new
@@ -31,6 +33,7 @@ class TemplateViewCells final : public ViewCells {
                              std::shared_ptr<engine::ComputeBackend> backend = nullptr);
   ViewMatch process(const cv::Mat& image, ChannelOrder order) override;
   std::size_t size() const override { return matcher_.size(); }
+  ViewScanStatistics scan_statistics() const override { return matcher_.scan_statistics(); }
 
   //! Matching decision on an already encoded template (used by process and by tests).
   ViewMatch process_template(ViewTemplate templ);

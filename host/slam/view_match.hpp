@@ -16,6 +16,12 @@ struct ViewMatch {
                               //!< (panoramic mode only; 0 otherwise)
 };
 
+//! How much of the template store the scans read (exact pruning reads less than all of it).
+struct ViewScanStatistics {
+  unsigned long long templates_scanned = 0;  //!< templates stored at each scan, summed
+  unsigned long long templates_read = 0;     //!< templates whose pixels were actually read
+};
+
 inline void PrintTo(const ViewMatch& m, std::ostream* os) {
   *os << "ViewMatch{id=" << m.id << ", new=" << m.is_new << ", error=" << m.error
       << ", rel=" << m.relative_rad << "}";

@@ -58,6 +58,8 @@ TemplateMatch ViewTemplateMatcher::match(const ViewTemplate& query) const {
   check_size(query, "match");
   const std::vector<std::uint8_t> bytes = quantise(query.pixels);
   const engine::SadMatch found = store_->match(bytes.data(), query_options_);
+  statistics_.templates_scanned += store_->size();
+  statistics_.templates_read += found.templates_read;
   TemplateMatch best;
   if (found.template_index < 0) return best;
   best.template_id = static_cast<int>(found.template_index);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ratslam/engine/backend.hpp"
+#include "slam/view_match.hpp"
 #include "slam/view_template_encoder.hpp"
 #include "slam/view_template_params.hpp"
 
@@ -21,7 +22,7 @@ struct TemplateMatch {
   int template_id = -1;  //!< -1 when no template was compared (empty store / all prefiltered)
   int offset = 0;        //!< best column offset o (normal: shift o - S; panoramic: o)
   double error = std::numeric_limits<double>::infinity();  //!< mean |diff| per compared pixel,
-                                                            //!< in [0,1] (8-bit SAD / 255)
+                                                           //!< in [0,1] (8-bit SAD / 255)
   double relative_rad = 0.0;  //!< panoramic: 2*pi*o/X wrapped to (-pi, pi]; else 0
 };
 
@@ -52,6 +53,9 @@ class ViewTemplateMatcher {
 
   const engine::ComputeBackend& backend() const { return *backend_; }
 
+  //! Scan statistics since construction (all match() calls).
+  const ViewScanStatistics& scan_statistics() const { return statistics_; }
+
  private:
   void check_size(const ViewTemplate& templ, const char* what) const;
 
@@ -60,6 +64,7 @@ class ViewTemplateMatcher {
   std::unique_ptr<engine::SadTemplateStore> store_;
   std::vector<std::uint8_t> pixels_;  // every template's bytes, contiguous
   engine::SadQuery query_options_;
+  mutable ViewScanStatistics statistics_;
 };
 
 }  // namespace ratslam
