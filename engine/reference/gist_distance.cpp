@@ -5,29 +5,15 @@
 #include <string>
 #include <vector>
 
+#include "host_gist_store.hpp"
 #include "reference/reference_kernels.hpp"
 
 namespace ratslam::engine::reference {
 namespace {
 
-class GistVectors final : public GistStore {
+class GistVectors final : public HostGistStore {
  public:
-  explicit GistVectors(std::size_t dimension) : GistStore(dimension) {
-    if (dimension == 0) throw std::invalid_argument("GistStore: dimension must be >= 1");
-  }
-
-  void append(const float* vectors, std::size_t count) override {
-    values_.insert(values_.end(), vectors, vectors + count * dimension_);
-  }
-
-  void update(std::size_t index, const float* vector) override {
-    if (index >= size())
-      throw std::out_of_range("GistStore::update: index " + std::to_string(index) + " >= size " +
-                              std::to_string(size()));
-    std::copy(vector, vector + dimension_, values_.begin() + index * dimension_);
-  }
-
-  std::size_t size() const override { return values_.size() / dimension_; }
+  using HostGistStore::HostGistStore;
 
   GistMatch match(const float* query, std::vector<float>* distances) override {
     if (distances) distances->assign(size(), 0.0f);
@@ -48,9 +34,6 @@ class GistVectors final : public GistStore {
     }
     return best;
   }
-
- private:
-  std::vector<float> values_;  // size() vectors of dimension_ floats, back to back
 };
 
 }  // namespace
