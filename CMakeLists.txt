@@ -44,7 +44,8 @@ file(GLOB RATSLAM_HOST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/host/io/*.cpp
      ${CMAKE_SOURCE_DIR}/host/synth/*.cpp
      ${CMAKE_SOURCE_DIR}/host/pipeline/*.cpp
-     ${CMAKE_SOURCE_DIR}/host/eval/*.cpp)
+     ${CMAKE_SOURCE_DIR}/host/eval/*.cpp
+     ${CMAKE_SOURCE_DIR}/host/frontends/*.cpp)
 add_library(ratslam_host STATIC ${RATSLAM_HOST_SOURCES})
 target_include_directories(ratslam_host PUBLIC ${CMAKE_SOURCE_DIR}/host)
 target_link_libraries(ratslam_host PUBLIC ratslam_engine ${OpenCV_LIBS} Eigen3::Eigen TBB::tbb

@@ -7,7 +7,12 @@ function(ratslam_add_benchmark source)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ratslam_engine benchmark::benchmark)
   target_compile_options(${name} PRIVATE -O3)
-  target_compile_definitions(${name} PRIVATE NDEBUG)
+  target_compile_definitions(${name} PRIVATE NDEBUG
+      RATSLAM_SHARED_DATA_DIR="${RATSLAM_SHARED_DATA_DIR}")
+  # Benchmarks of host stages (front ends) need the host library as well.
+  if(TARGET ratslam_host)
+    target_link_libraries(${name} PRIVATE ratslam_host)
+  endif()
 endfunction()
 
 file(GLOB RATSLAM_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)

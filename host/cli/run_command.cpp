@@ -7,6 +7,8 @@
 
 #include "cli/backend_option.hpp"
 #include "cli/commands.hpp"
+#include "frontends/gsom_view_cells.hpp"
+#include "frontends/preprocessed_view_cells.hpp"
 #include "io/ini_config.hpp"
 #include "pipeline/sequence_runner.hpp"
 
@@ -23,6 +25,7 @@ struct RunArguments {
   bool no_plots = false;
   bool openratslam_export = false;
   double openratslam_map_period_s = 30.0;
+  std::string frontend = "raw";
 };
 
 void execute(const RunArguments& args) {
@@ -42,6 +45,23 @@ void execute(const RunArguments& args) {
   options.openratslam_export = args.openratslam_export;
   options.openratslam_map_period_s = args.openratslam_map_period_s;
   args.backend.apply(options);
+  if (args.frontend == "gist") {
+    // The GSOM weights live in the run's backend (--backend), like the SAD templates.
+    const engine::BackendKind kind = options.backend;
+    const engine::BackendOptions backend_options = options.backend_options;
+    options.make_view_cells = [kind,
+                               backend_options](const SystemConfig&) -> std::unique_ptr<ViewCells> {
+      return std::make_unique<frontends::GsomViewCells>(
+          frontends::GsomParams{},
+          std::shared_ptr<engine::ComputeBackend>(engine::create_backend(kind, backend_options)));
+    };
+  } else if (args.frontend != "raw") {
+    const std::string name = args.frontend;
+    options.make_view_cells = [name](const SystemConfig& c) -> std::unique_ptr<ViewCells> {
+      return std::make_unique<frontends::PreprocessedViewCells>(frontends::make_preprocessor(name),
+                                                                c.view);
+    };
+  }
   const RunSummary s = run_sequence(config, args.input, options);
   spdlog::info(
       "{} frames, {} templates ({} frames recognised), {} experiences, {} links, "
@@ -73,6 +93,12 @@ void add_run_command(CLI::App& app) {
   run->add_option("--odometry", args->input.odometry_csv,
                   "odometry CSV (time,vtrans,vrot per frame); default: visual odometry");
   run->add_option("--out", args->out_dir, "output folder")->required();
+  run->add_option(
+         "--frontend", args->frontend,
+         "image front end before the SAD templates: raw, hsi (Wu et al. 2022) or ft "
+         "(frequency-tuned saliency); gist: Gist + GSOM view cells instead of the templates")
+      ->check(CLI::IsMember({"raw", "hsi", "ft", "gist"}))
+      ->capture_default_str();
   run->add_flag("--no-progress", args->no_progress, "do not draw the progress line");
   add_backend_option(run, args->backend);
   run->add_flag("--no-plots", args->no_plots, "skip map.png and templates.png");

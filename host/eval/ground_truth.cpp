@@ -10,25 +10,12 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "io/text_fields.hpp"
+
 namespace ratslam::eval {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return "";
-  return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
-}
-
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) fields.push_back(trim(field));
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
 
 // Non-blank lines of a text file with their 1-based line numbers; the first is the header.
 std::vector<std::pair<int, std::string>> read_lines(const std::string& path) {
@@ -39,7 +26,7 @@ std::vector<std::pair<int, std::string>> read_lines(const std::string& path) {
   int number = 0;
   while (std::getline(in, raw)) {
     ++number;
-    const std::string line = trim(raw);
+    const std::string line = trim_whitespace(raw);
     if (!line.empty()) lines.emplace_back(number, line);
   }
   if (lines.empty()) throw GroundTruthError("ground truth '" + path + "' is empty");
@@ -61,7 +48,7 @@ std::string lower_extension(const std::string& path) {
 
 CorrespondenceTable read_correspondence_csv(const std::string& path) {
   const auto lines = read_lines(path);
-  const std::vector<std::string> header = split_csv(lines[0].second);
+  const std::vector<std::string> header = split_trimmed(lines[0].second, ',');
   if (header.size() < 2 || header[0] != "index")
     throw GroundTruthError(where(path, lines[0].first) +
                            ": expected a header 'index,<traversal>,...', got '" + lines[0].second +
@@ -74,7 +61,7 @@ CorrespondenceTable read_correspondence_csv(const std::string& path) {
   std::set<long long> seen;
   for (std::size_t i = 1; i < lines.size(); ++i) {
     const auto& [number, line] = lines[i];
-    const std::vector<std::string> fields = split_csv(line);
+    const std::vector<std::string> fields = split_trimmed(line, ',');
     if (fields.size() != header.size())
       throw GroundTruthError(where(path, number) + ": expected " + std::to_string(header.size()) +
                              " fields, got " + std::to_string(fields.size()));
@@ -93,7 +80,7 @@ CorrespondenceTable read_correspondence_csv(const std::string& path) {
 
 LoopPairList read_loop_pair_csv(const std::string& path) {
   const auto lines = read_lines(path);
-  const std::vector<std::string> header = split_csv(lines[0].second);
+  const std::vector<std::string> header = split_trimmed(lines[0].second, ',');
   if (header.size() != 2)
     throw GroundTruthError(where(path, lines[0].first) +
                            ": expected a header 'query_image,matching_image', got '" +
@@ -101,7 +88,7 @@ LoopPairList read_loop_pair_csv(const std::string& path) {
   LoopPairList list;
   for (std::size_t i = 1; i < lines.size(); ++i) {
     const auto& [number, line] = lines[i];
-    const std::vector<std::string> fields = split_csv(line);
+    const std::vector<std::string> fields = split_trimmed(line, ',');
     if (fields.size() != 2)
       throw GroundTruthError(where(path, number) + ": expected 2 fields, got " +
                              std::to_string(fields.size()));
@@ -252,7 +239,7 @@ LoopGroundTruth LoopGroundTruth::load(const std::string& path,
                     static_cast<std::size_t>(std::max<long long>(tolerance, 0)));
   }
   const auto lines = read_lines(path);
-  const std::vector<std::string> header = split_csv(lines[0].second);
+  const std::vector<std::string> header = split_trimmed(lines[0].second, ',');
   if (!header.empty() && header[0] == "index") {
     const CorrespondenceTable table = read_correspondence_csv(path);
     // Column of each traversal folder, then place of each (column, file name).

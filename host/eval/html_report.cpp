@@ -148,63 +148,61 @@ std::string legend(const std::vector<std::pair<std::string, std::string>>& items
   return s.str();
 }
 
-std::vector<PrPoint> read_pr_csv(const std::string& path) {
+// Calls parse(fields) for every data row of a CSV file with a header line; a row with fewer
+// than min_fields (or, if exact, other than min_fields) fields, or one whose parse throws, is an
+// error naming the file and line.
+template <typename Parse>
+void for_each_csv_row(const std::string& path, std::size_t min_fields, bool exact, Parse parse) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read '" + path + "'");
-  std::vector<PrPoint> curve;
   std::string line;
   int number = 0;
   while (std::getline(in, line)) {
     ++number;
     if (number == 1 || line.empty()) continue;
     const auto f = split_csv_line(line);
-    if (f.size() < 8)
-      throw std::runtime_error(path + ":" + std::to_string(number) + ": expected 8 fields");
+    if (f.size() < min_fields || (exact && f.size() != min_fields))
+      throw std::runtime_error(path + ":" + std::to_string(number) + ": expected " +
+                               std::to_string(min_fields) + " fields, got " +
+                               std::to_string(f.size()));
     try {
-      PrPoint p;
-      p.threshold = std::stod(f[0]);
-      p.precision = std::stod(f[1]);
-      p.recall = std::stod(f[2]);
-      p.f1 = std::stod(f[3]);
-      p.counts.true_matches = std::stoul(f[4]);
-      p.counts.false_matches = std::stoul(f[5]);
-      p.counts.positives = std::stoul(f[6]);
-      p.counts.view_cells = std::stoul(f[7]);
-      curve.push_back(p);
+      parse(f);
     } catch (const std::exception&) {
       throw std::runtime_error(path + ":" + std::to_string(number) + ": bad number");
     }
   }
+}
+
+std::vector<PrPoint> read_pr_csv(const std::string& path) {
+  std::vector<PrPoint> curve;
+  for_each_csv_row(path, 8, false, [&](const std::vector<std::string>& f) {
+    PrPoint p;
+    p.threshold = std::stod(f[0]);
+    p.precision = std::stod(f[1]);
+    p.recall = std::stod(f[2]);
+    p.f1 = std::stod(f[3]);
+    p.counts.true_matches = std::stoul(f[4]);
+    p.counts.false_matches = std::stoul(f[5]);
+    p.counts.positives = std::stoul(f[6]);
+    p.counts.view_cells = std::stoul(f[7]);
+    curve.push_back(p);
+  });
   return curve;
 }
 
 }  // namespace
 
 std::vector<ReportFrame> read_report_frames(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read '" + path + "'");
   std::vector<ReportFrame> frames;
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (number == 1 || line.empty()) continue;
-    const auto f = split_csv_line(line);
-    if (f.size() != 9)
-      throw std::runtime_error(path + ":" + std::to_string(number) + ": expected 9 fields, got " +
-                               std::to_string(f.size()));
-    try {
-      ReportFrame r;
-      r.frame = std::stoul(f[0]);
-      r.segment = std::stoul(f[1]);
-      r.template_id = std::stoi(f[3]);
-      r.is_new = f[4] == "1";
-      r.outcome = f[7];
-      frames.push_back(r);
-    } catch (const std::exception&) {
-      throw std::runtime_error(path + ":" + std::to_string(number) + ": bad number");
-    }
-  }
+  for_each_csv_row(path, 9, true, [&](const std::vector<std::string>& f) {
+    ReportFrame r;
+    r.frame = std::stoul(f[0]);
+    r.segment = std::stoul(f[1]);
+    r.template_id = std::stoi(f[3]);
+    r.is_new = f[4] == "1";
+    r.outcome = f[7];
+    frames.push_back(r);
+  });
   return frames;
 }
 

@@ -7,6 +7,8 @@
 #include <random>
 #include <sstream>
 
+#include "io/text_fields.hpp"
+
 namespace ratslam::eval {
 namespace {
 
@@ -24,21 +26,6 @@ std::uint64_t mix(std::uint64_t x) {
 // so this is the same on every platform, unlike std::normal_distribution).
 double uniform01(std::mt19937_64& engine) {
   return static_cast<double>(engine() >> 11) * (1.0 / 9007199254740992.0);
-}
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t");
-  if (b == std::string::npos) return "";
-  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
-}
-
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> parts;
-  std::string part;
-  std::istringstream in(s);
-  while (std::getline(in, part, sep)) parts.push_back(trim(part));
-  if (!s.empty() && s.back() == sep) parts.emplace_back();
-  return parts;
 }
 
 double parse_number(const std::string& step, const std::string& key, const std::string& text) {
@@ -158,18 +145,18 @@ std::string Perturbation::describe() const {
 
 Perturbation parse_perturbation(const std::string& spec) {
   std::vector<PerturbationStep> steps;
-  if (trim(spec).empty()) return Perturbation();
-  for (const std::string& text : split(spec, '+')) {
+  if (trim_whitespace(spec).empty()) return Perturbation();
+  for (const std::string& text : split_trimmed(spec, '+')) {
     if (text.empty()) throw PerturbationError("perturbation spec '" + spec + "' has an empty step");
     const auto colon = text.find(':');
-    const std::string kind = trim(text.substr(0, colon));
+    const std::string kind = trim_whitespace(text.substr(0, colon));
     std::vector<std::pair<std::string, std::string>> values;
     if (colon != std::string::npos) {
-      for (const std::string& kv : split(text.substr(colon + 1), ',')) {
+      for (const std::string& kv : split_trimmed(text.substr(colon + 1), ',')) {
         const auto eq = kv.find('=');
         if (eq == std::string::npos)
           throw PerturbationError("perturbation '" + text + "': '" + kv + "' is not KEY=VALUE");
-        values.emplace_back(trim(kv.substr(0, eq)), trim(kv.substr(eq + 1)));
+        values.emplace_back(trim_whitespace(kv.substr(0, eq)), trim_whitespace(kv.substr(eq + 1)));
       }
     }
     PerturbationStep step;

@@ -14,7 +14,7 @@
 #include <utility>
 #include <variant>
 
-#include "io/text_trim.hpp"
+#include "io/text_fields.hpp"
 #include "slam/parameter_check.hpp"
 
 namespace ratslam {

@@ -8,22 +8,10 @@
 #include <sstream>
 
 #include "io/frame_source.hpp"
-#include "io/text_trim.hpp"
+#include "io/text_fields.hpp"
 
 namespace ratslam {
 namespace {
-
-std::vector<std::string> split_fields(const std::string& line) {
-  std::vector<std::string> fields;
-  std::size_t start = 0;
-  while (true) {
-    const auto comma = line.find(',', start);
-    fields.push_back(trim_whitespace(line.substr(start, comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return fields;
-}
 
 // The whole field must be a number ("1.5x" fails); a leading '+' is allowed.
 bool parse_double(const std::string& text, double& out) {
@@ -56,7 +44,7 @@ std::vector<OdometrySample> parse_odometry_csv(const std::string& text,
     ++line_no;
     const std::string line = trim_whitespace(raw);  // also drops the CR of CRLF files
     if (line.empty()) continue;
-    const auto fields = split_fields(line);
+    const auto fields = split_trimmed(line, ',');
     const bool header = first_row && fields.size() == 3 && fields[0] == kColumns[0] &&
                         fields[1] == kColumns[1] && fields[2] == kColumns[2];
     first_row = false;

@@ -1,8 +1,10 @@
-// Whitespace trimming shared by the host text readers (INI, odometry CSV, image lists), so that
-// they all agree on what counts as blank: " \t\r\n\f\v", which also drops the CR of CRLF files.
+// Trimming and field splitting shared by the host's text readers (INI, odometry CSV, image lists,
+// ground truth, perturbation specs), so that they all agree on what counts as blank:
+// " \t\r\n\f\v", which also drops the CR of CRLF files.
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace ratslam {
 
@@ -13,6 +15,19 @@ inline std::string trim_whitespace(const std::string& s) {
   if (b == std::string::npos) return "";
   const auto e = s.find_last_not_of(ws);
   return s.substr(b, e - b + 1);
+}
+
+//! The fields of `line` split at every `separator`, each trimmed; "a,,b," gives {a, "", b, ""}.
+//! No quoting: the formats read with it have none.
+inline std::vector<std::string> split_trimmed(const std::string& line, char separator) {
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  while (true) {
+    const auto end = line.find(separator, start);
+    fields.push_back(trim_whitespace(line.substr(start, end - start)));
+    if (end == std::string::npos) return fields;
+    start = end + 1;
+  }
 }
 
 }  // namespace ratslam

@@ -70,9 +70,9 @@ TEST(EvalCli, ErrorsNameTheProblem) {
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("not a column"), std::string::npos) << r.output;
   r = run("eval --images " + data.lap_a + " --ground-truth " + data.ground_truth +
-          " --frontend raw,gist --config " + tiny_ini(dir) + " --out " + dir.str("o"));
+          " --frontend raw,bogus --config " + tiny_ini(dir) + " --out " + dir.str("o"));
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.output.find("'gist'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("'bogus'"), std::string::npos) << r.output;
   r = run("eval --images " + data.lap_a + " --ground-truth " + data.ground_truth +
           " --perturb gamma:g=-1 --config " + tiny_ini(dir) + " --out " + dir.str("o"));
   EXPECT_NE(r.status, 0);

@@ -44,8 +44,8 @@ TEST(RawFrontEnd, ReplayEqualsViewCellsAtEachThreshold) {
 }
 
 TEST(MakeEvalFrontend, UnknownNameListsTheValidOnes) {
-  EXPECT_ERROR_MENTIONING(std::invalid_argument, make_eval_frontend("hsi", SystemConfig{}),
-                          {"'hsi'", "raw"});
+  EXPECT_ERROR_MENTIONING(std::invalid_argument, make_eval_frontend("bogus", SystemConfig{}),
+                          {"'bogus'", "raw", "hsi", "ft"});
 }
 
 }  // namespace

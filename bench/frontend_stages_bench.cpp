@@ -1,0 +1,83 @@
+// Front-end stages on a real frame (Gardens Point night_right/Image100.jpg scaled to 640x360):
+//   BM_HsiStage       HSI + homomorphic filter on I + guided filter on S, back to grey
+//   BM_GistDescriptor the 512-float Gist descriptor (grey, 256x256, 4 scales x 8 orientations)
+// Before the benchmarks, prints the HSI paper's Table 2 ablation (entropy, mean, variance of the
+// grey result for none / guided only / homomorphic only / both) on the full-size frame.
+// Skips (exit 0 with a message) when the data set is absent.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "eval/image_quality.hpp"
+#include "frontends/gist_descriptor.hpp"
+#include "frontends/hsi_preprocessor.hpp"
+
+namespace {
+
+const std::filesystem::path kFrame = std::filesystem::path(RATSLAM_SHARED_DATA_DIR) /
+                                     "gardens_point_walking" / "night_right" / "Image100.jpg";
+
+cv::Mat frame_640x360() {
+  static const cv::Mat frame = [] {
+    cv::Mat img = cv::imread(kFrame.string(), cv::IMREAD_COLOR), small;
+    if (img.empty()) return small;
+    cv::resize(img, small, cv::Size(640, 360), 0, 0, cv::INTER_AREA);
+    return small;
+  }();
+  return frame;
+}
+
+void print_ablation() {
+  const cv::Mat img = cv::imread(kFrame.string(), cv::IMREAD_COLOR);
+  std::printf("HSI ablation on %s (%dx%d), grey result:\n", kFrame.c_str(), img.cols, img.rows);
+  std::printf("| filters | entropy (bits) | mean | variance |\n|---|---|---|---|\n");
+  const struct {
+    const char* name;
+    bool guided, homomorphic;
+  } rows[] = {{"none", false, false},
+              {"guided only", true, false},
+              {"homomorphic only", false, true},
+              {"both", true, true}};
+  for (const auto& r : rows) {
+    ratslam::frontends::HsiPreprocessorParams p;
+    p.use_guided = r.guided;
+    p.use_homomorphic = r.homomorphic;
+    ratslam::frontends::HsiPreprocessor stage(p);
+    const cv::Mat grey = stage.apply(img);
+    std::printf("| %s | %.3f | %.2f | %.1f |\n", r.name, ratslam::eval::image_entropy(grey),
+                ratslam::eval::pixel_mean(grey), ratslam::eval::pixel_variance(grey));
+  }
+}
+
+void BM_HsiStage(benchmark::State& state) {
+  const cv::Mat frame = frame_640x360();
+  ratslam::frontends::HsiPreprocessor stage;
+  stage.apply(frame);  // warm-up: caches the filter's transfer function and buffers
+  for (auto _ : state) benchmark::DoNotOptimize(stage.apply(frame));
+}
+BENCHMARK(BM_HsiStage)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_GistDescriptor(benchmark::State& state) {
+  const cv::Mat frame = frame_640x360();
+  const ratslam::frontends::GistDescriptor gist;
+  gist.compute(frame);
+  for (auto _ : state) benchmark::DoNotOptimize(gist.compute(frame));
+}
+BENCHMARK(BM_GistDescriptor)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (!std::filesystem::exists(kFrame)) {
+    std::printf("frontend_stages_bench: %s not found; nothing to measure\n", kFrame.c_str());
+    return 0;
+  }
+  print_ablation();
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,54 @@
+#include "frontends/gist_eval_frontend.hpp"
+
+#include <string>
+#include <vector>
+
+namespace ratslam::frontends {
+namespace {
+
+class GistEvalFrontEnd final : public eval::EvalFrontEnd {
+ public:
+  explicit GistEvalFrontEnd(const GsomParams& params) : params_(params), gist_(params.gist) {
+    params_.validate();
+  }
+
+  std::string name() const override { return "gist"; }
+
+  void add_frame(const cv::Mat& image) override {
+    std::vector<float> v = gist_.compute(image, ChannelOrder::kBGR);
+    normalise_l2(v);
+    descriptors_.push_back(std::move(v));
+  }
+
+  std::vector<ViewMatch> replay(double threshold) const override {
+    GsomParams p = params_;
+    p.novelty_threshold = threshold;
+    GsomViewCells cells(p);
+    std::vector<ViewMatch> matches;
+    matches.reserve(descriptors_.size());
+    for (const auto& v : descriptors_) matches.push_back(cells.process_descriptor(v));
+    return matches;
+  }
+
+  std::unique_ptr<ViewCells> make_view_cells(const SystemConfig& /*config*/,
+                                             double threshold) const override {
+    GsomParams p = params_;
+    p.novelty_threshold = threshold;
+    return std::make_unique<GsomViewCells>(p);
+  }
+
+  double configured_threshold() const override { return params_.novelty_threshold; }
+
+ private:
+  GsomParams params_;
+  GistDescriptor gist_;
+  std::vector<std::vector<float>> descriptors_;
+};
+
+}  // namespace
+
+std::unique_ptr<eval::EvalFrontEnd> make_gist_eval_frontend(const GsomParams& params) {
+  return std::make_unique<GistEvalFrontEnd>(params);
+}
+
+}  // namespace ratslam::frontends
