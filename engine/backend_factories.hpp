@@ -8,8 +8,8 @@
 
 namespace ratslam::engine {
 
-std::unique_ptr<ComputeBackend> create_reference_backend();                    // reference/
-std::unique_ptr<ComputeBackend> create_cpu_backend(const BackendOptions& o);   // cpu/
+std::unique_ptr<ComputeBackend> create_reference_backend();                   // reference/
+std::unique_ptr<ComputeBackend> create_cpu_backend(const BackendOptions& o);  // cpu/
 //! Throws BackendUnavailable if no usable Vulkan device (or no loader/driver) is present.
 //! If prefer_gpu_only, a CPU-type device (lavapipe) is rejected too.
 std::unique_ptr<ComputeBackend> create_vulkan_backend(const BackendOptions& o,

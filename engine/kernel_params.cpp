@@ -37,8 +37,7 @@ void PoseCellStepParams::validate() const {
   if (inhibit_dim < 1 || inhibit_dim % 2 == 0) fail("inhibit_dim must be odd and >= 1");
   const auto cube = [](int d) { return static_cast<std::size_t>(d) * d * d; };
   if (excite_weights.size() != cube(excite_dim)) fail("excite_weights must hold excite_dim^3");
-  if (inhibit_weights.size() != cube(inhibit_dim))
-    fail("inhibit_weights must hold inhibit_dim^3");
+  if (inhibit_weights.size() != cube(inhibit_dim)) fail("inhibit_weights must hold inhibit_dim^3");
   if (!(global_inhibition >= 0)) fail("global_inhibition must be >= 0");
 }
 

@@ -34,8 +34,8 @@ class PreprocessedViewCells final : public ViewCells {
   TemplateViewCells cells_;
 };
 
-//! `ratslam eval` front end ("raw", "hsi", "ft"): the preprocessor runs in add_frame (once per frame, before the
-//! one encode), replay is the raw front end's on the encoded templates.
+//! `ratslam eval` front end ("raw", "hsi", "ft"): the preprocessor runs in add_frame (once per
+//! frame, before the one encode), replay is the raw front end's on the encoded templates.
 std::unique_ptr<eval::EvalFrontEnd> make_preprocessed_eval_frontend(const std::string& name,
                                                                     const SystemConfig& config);
 

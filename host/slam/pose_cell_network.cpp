@@ -67,8 +67,7 @@ double circular_mean(const std::vector<double>& sums, const std::vector<double>&
 PoseCellNetwork::PoseCellNetwork(const PoseCellParams& params,
                                  std::shared_ptr<engine::ComputeBackend> backend)
     : params_(params),
-      backend_(backend ? std::move(backend)
-                       : engine::create_backend(engine::BackendKind::kCpu)) {
+      backend_(backend ? std::move(backend) : engine::create_backend(engine::BackendKind::kCpu)) {
   params_.validate();
   n_ = params_.pc_dim_xy;
   nth_ = params_.pc_dim_th;
@@ -161,8 +160,7 @@ void PoseCellNetwork::attractor_step() {
   backend_->posecell_step(cells_.data(), step_params_);
   // Nothing survived global inhibition: the backend leaves all zeros; restart from the best pose
   // instead of dividing by zero.
-  if (std::all_of(cells_.begin(), cells_.end(), [](double v) { return v == 0.0; }))
-    reset_to_best();
+  if (std::all_of(cells_.begin(), cells_.end(), [](double v) { return v == 0.0; })) reset_to_best();
 }
 
 void PoseCellNetwork::reset_to_best() {

@@ -105,7 +105,7 @@ class PoseCellNetwork {
   std::vector<double> inhibit_weights_;  // w_i_dim^3, sums to 1
   std::shared_ptr<engine::ComputeBackend> backend_;
   engine::PoseCellStepParams step_params_;  // kernels and sizes handed to the backend
-  std::vector<double> scratch_;                            // same size as cells_
+  std::vector<double> scratch_;             // same size as cells_
   std::vector<double> xy_sin_, xy_cos_, th_sin_, th_cos_;  // decoding lookups, angle 2pi(i+1)/N
   std::vector<ViewCellRecord> views_;
   int current_view_ = -1;

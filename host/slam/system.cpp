@@ -24,8 +24,7 @@ RatSlamSystem::RatSlamSystem(const SystemConfig& config, std::unique_ptr<ViewCel
                              : std::make_unique<TemplateViewCells>(config.view, backend_)),
       pose_cells_(config.pose_cells, backend_),
       selector_(config.pose_cells),
-      map_(config.experience_map) {
-}
+      map_(config.experience_map) {}
 
 FrameResult RatSlamSystem::step(const cv::Mat& image, ChannelOrder order, const Motion& motion) {
   if (!std::isfinite(motion.vtrans) || !std::isfinite(motion.vrot) || !std::isfinite(motion.dt))

@@ -10,10 +10,10 @@ namespace ratslam::engine {
 
 //! Grid layout [th][y][x]: index x + dim_xy*(y + dim_xy*th); every axis wraps.
 struct PoseCellStepParams {
-  int dim_xy = 0;  //!< cells along x and y
-  int dim_th = 0;  //!< cells along heading
-  int excite_dim = 0;  //!< excitation cube side (odd)
-  int inhibit_dim = 0; //!< inhibition cube side (odd)
+  int dim_xy = 0;                       //!< cells along x and y
+  int dim_th = 0;                       //!< cells along heading
+  int excite_dim = 0;                   //!< excitation cube side (odd)
+  int inhibit_dim = 0;                  //!< inhibition cube side (odd)
   std::vector<double> excite_weights;   //!< excite_dim^3, [dth][dy][dx], centred
   std::vector<double> inhibit_weights;  //!< inhibit_dim^3
   double global_inhibition = 0.0;
