@@ -15,20 +15,10 @@ namespace {
 
 using test::template_bytes;
 
-SadShape make_shape(int width, int height, int shift, int step, bool panoramic) {
-  SadShape shape;
-  shape.width = width;
-  shape.height = height;
-  shape.shift = shift;
-  shape.step = step;
-  shape.panoramic = panoramic;
-  return shape;
-}
-
 // The shapes of the comparisons: OpenRatSLAM's 60x10 +-5, an odd one with a step, panoramic.
 std::vector<SadShape> shapes() {
-  return {make_shape(60, 10, 5, 1, false), make_shape(17, 3, 2, 2, false),
-          make_shape(60, 10, 0, 5, true), make_shape(60, 10, 0, 1, true)};
+  return {test::sad_shape(60, 10, 5, 1, false), test::sad_shape(17, 3, 2, 2, false),
+          test::sad_shape(60, 10, 0, 5, true), test::sad_shape(60, 10, 0, 1, true)};
 }
 
 bool same_match(const SadMatch& a, const SadMatch& b) {
@@ -77,7 +67,7 @@ TEST_P(SadMatchTest, MatchesReferenceOnNoiseAtAwkwardSizes) {
 
 TEST_P(SadMatchTest, MatchesReferenceOnManyDriftingTemplates) {
   std::mt19937 rng(11);
-  const SadShape shape = make_shape(60, 10, 5, 1, false);
+  const SadShape shape = test::sad_shape(60, 10, 5, 1, false);
   const std::vector<std::uint8_t> pixels = test::drifting_templates(shape, 5000, rng);
   fill(shape, pixels);
   for (std::size_t t : {0, 4999})
@@ -106,7 +96,7 @@ TEST_P(SadMatchTest, FindsPlantedExactAndNearMatches) {
 
 TEST_P(SadMatchTest, PrefilterSkipsEverythingOrNothing) {
   std::mt19937 rng(3);
-  const SadShape shape = make_shape(17, 3, 2, 2, false);
+  const SadShape shape = test::sad_shape(17, 3, 2, 2, false);
   fill(shape, test::noise_pixels(127 * template_bytes(shape), rng, 0, 100));
   const auto query = test::noise_pixels(template_bytes(shape), rng, 155, 255);  // far brighter
   SadQuery strict;
@@ -123,7 +113,7 @@ TEST_P(SadMatchTest, PrefilterSkipsEverythingOrNothing) {
 }
 
 TEST_P(SadMatchTest, PrefilterKeepsATemplateExactlyAtTheThreshold) {
-  const SadShape shape = make_shape(4, 2, 1, 1, false);
+  const SadShape shape = test::sad_shape(4, 2, 1, 1, false);
   std::vector<std::uint8_t> templ(8, 10);
   fill(shape, templ);
   std::vector<std::uint8_t> query(8, 10);
@@ -136,7 +126,7 @@ TEST_P(SadMatchTest, PrefilterKeepsATemplateExactlyAtTheThreshold) {
 }
 
 TEST_P(SadMatchTest, EmptyStoreHasNoMatch) {
-  const SadShape shape = make_shape(60, 10, 5, 1, false);
+  const SadShape shape = test::sad_shape(60, 10, 5, 1, false);
   fill(shape, {});
   const std::vector<std::uint8_t> query(600, 9);
   const SadMatch m = actual_->match(query.data(), {});
@@ -149,7 +139,7 @@ TEST_P(SadMatchTest, EmptyStoreHasNoMatch) {
 
 // 4x2, shift 1: query columns 1..2 against template columns o..o+1, o = 0, 1, 2.
 TEST_P(SadMatchTest, HandComputedFourByTwo) {
-  const SadShape shape = make_shape(4, 2, 1, 1, false);
+  const SadShape shape = test::sad_shape(4, 2, 1, 1, false);
   const std::vector<std::uint8_t> templ = {10, 20, 30, 40,   // row 0
                                            50, 60, 70, 80};  // row 1
   const std::vector<std::uint8_t> query = {0, 21, 33, 0,     // compared: 21 33 / 64 69
@@ -168,7 +158,7 @@ TEST_P(SadMatchTest, HandComputedFourByTwo) {
 }
 
 TEST_P(SadMatchTest, PanoramicOffsetsWrapAround) {
-  const SadShape shape = make_shape(4, 2, 0, 1, true);
+  const SadShape shape = test::sad_shape(4, 2, 0, 1, true);
   const std::vector<std::uint8_t> templ = {1, 2, 3, 4, 5, 6, 7, 8};
   // Query column c = template column (c + 3) mod 4: {4,1,2,3 / 8,5,6,7}.
   const std::vector<std::uint8_t> query = {4, 1, 2, 3, 8, 5, 6, 7};
@@ -182,7 +172,7 @@ TEST_P(SadMatchTest, PanoramicOffsetsWrapAround) {
 }
 
 TEST_P(SadMatchTest, TiesGoToTheLowestIndexThenTheLowestOffset) {
-  const SadShape shape = make_shape(4, 1, 1, 1, false);
+  const SadShape shape = test::sad_shape(4, 1, 1, 1, false);
   // Template 1 and 2 equal; constant rows make every offset tie within a template.
   const std::vector<std::uint8_t> pixels = {90, 90, 90, 90,  // 0: SAD 2*40 = 80 everywhere
                                             60, 60, 60, 60,  // 1: SAD 2*10 = 20 everywhere
@@ -199,7 +189,7 @@ TEST_P(SadMatchTest, TiesGoToTheLowestIndexThenTheLowestOffset) {
 
 TEST_P(SadMatchTest, AppendingInPiecesEqualsAppendingAtOnce) {
   std::mt19937 rng(9);
-  const SadShape shape = make_shape(60, 10, 0, 5, true);
+  const SadShape shape = test::sad_shape(60, 10, 0, 5, true);
   const std::vector<std::uint8_t> pixels = test::drifting_templates(shape, 200, rng);
   expected_ = reference_->create_sad_store(shape);
   actual_ = backend_->create_sad_store(shape);
@@ -229,7 +219,8 @@ class CpuPruningTest : public testing::Test {
 
 TEST_F(CpuPruningTest, PrunedEqualsFullScanOnDriftingScenes) {
   std::mt19937 rng(42);
-  for (const SadShape& shape : {make_shape(60, 10, 5, 1, false), make_shape(60, 10, 0, 1, true)}) {
+  for (const SadShape& shape :
+       {test::sad_shape(60, 10, 5, 1, false), test::sad_shape(60, 10, 0, 1, true)}) {
     const std::size_t n = 1500;
     const auto pixels = test::drifting_templates(shape, n, rng);
     const auto pruned = store(true, shape, pixels), full = store(false, shape, pixels);
@@ -254,7 +245,7 @@ TEST_F(CpuPruningTest, PrunedEqualsFullScanOnDriftingScenes) {
 
 TEST_F(CpuPruningTest, PrunedEqualsFullScanOnNoiseDuplicatesAndPrefilter) {
   std::mt19937 rng(43);
-  const SadShape shape = make_shape(17, 3, 2, 2, false);
+  const SadShape shape = test::sad_shape(17, 3, 2, 2, false);
   auto pixels = test::noise_pixels(1000 * template_bytes(shape), rng);
   // Duplicates: ties between templates in different pruning blocks.
   std::copy_n(pixels.begin() + 900 * 51, 51, pixels.begin() + 5 * 51);

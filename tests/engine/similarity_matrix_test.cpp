@@ -14,16 +14,6 @@ namespace {
 
 using test::template_bytes;
 
-SadShape make_shape(int width, int height, int shift, int step, bool panoramic) {
-  SadShape shape;
-  shape.width = width;
-  shape.height = height;
-  shape.shift = shift;
-  shape.step = step;
-  shape.panoramic = panoramic;
-  return shape;
-}
-
 class SimilarityMatrixTest : public test::BackendTest {
  protected:
   // The matrix of `queries` against `templates` from the backend under test and the reference.
@@ -51,9 +41,9 @@ class SimilarityMatrixTest : public test::BackendTest {
 
 TEST_P(SimilarityMatrixTest, MatchesReferenceAtAwkwardSizes) {
   std::mt19937 rng(7767517);
-  const std::vector<SadShape> shapes = {make_shape(60, 10, 5, 1, false),
-                                        make_shape(17, 3, 2, 2, false),
-                                        make_shape(60, 10, 0, 5, true)};
+  const std::vector<SadShape> shapes = {test::sad_shape(60, 10, 5, 1, false),
+                                        test::sad_shape(17, 3, 2, 2, false),
+                                        test::sad_shape(60, 10, 0, 5, true)};
   for (const SadShape& shape : shapes)
     for (auto [m, n] :
          {std::pair<std::size_t, std::size_t>{1, 1}, {13, 127}, {5, 128}, {3, 1000}}) {
@@ -66,7 +56,7 @@ TEST_P(SimilarityMatrixTest, MatchesReferenceAtAwkwardSizes) {
 
 TEST_P(SimilarityMatrixTest, PlantedQueriesGiveZeroOnTheirTemplate) {
   std::mt19937 rng(8);
-  const SadShape shape = make_shape(17, 3, 2, 2, false);
+  const SadShape shape = test::sad_shape(17, 3, 2, 2, false);
   const auto templates = test::drifting_templates(shape, 300, rng);
   std::vector<std::uint8_t> queries;
   for (std::size_t t : {0, 150, 299}) {
@@ -85,7 +75,7 @@ TEST_P(SimilarityMatrixTest, PlantedQueriesGiveZeroOnTheirTemplate) {
 }
 
 TEST_P(SimilarityMatrixTest, NoQueriesOrNoTemplatesWriteNothing) {
-  const SadShape shape = make_shape(60, 10, 5, 1, false);
+  const SadShape shape = test::sad_shape(60, 10, 5, 1, false);
   auto store = backend_->create_sad_store(shape);
   std::vector<std::uint32_t> out(4, 7);
   const std::vector<std::uint8_t> query(600, 1);

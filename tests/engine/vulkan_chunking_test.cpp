@@ -19,16 +19,6 @@ namespace {
 
 using test::ScopedEnv;
 
-SadShape shape_of(int width, int height, int shift, int step, bool panoramic) {
-  SadShape shape;
-  shape.width = width;
-  shape.height = height;
-  shape.shift = shift;
-  shape.step = step;
-  shape.panoramic = panoramic;
-  return shape;
-}
-
 // Limits forced down: 1000-byte buffers (one 60x10 template per chunk... a handful of smaller
 // ones), 3 workgroups per dispatch, 4 invocations per workgroup.
 class ForcedLimitsTest : public testing::Test {
@@ -49,7 +39,8 @@ TEST_F(ForcedLimitsTest, SadMatchAndSimilarityEqualTheReferenceAcrossChunks) {
 
   std::mt19937 rng(7767517);
   for (const SadShape& shape :
-       {shape_of(17, 3, 2, 2, false), shape_of(9, 2, 0, 1, true), shape_of(60, 10, 5, 1, false)}) {
+       {test::sad_shape(17, 3, 2, 2, false), test::sad_shape(9, 2, 0, 1, true),
+        test::sad_shape(60, 10, 5, 1, false)}) {
     SCOPED_TRACE(testing::Message() << shape.width << "x" << shape.height);
     const std::size_t bytes = test::template_bytes(shape);
     auto want = reference_->create_sad_store(shape);
@@ -144,7 +135,7 @@ TEST(VulkanRealLimitsTest, PastTheWorkgroupCountLimit) {
   const auto d = vulkan_diagnostics(*backend);
   const std::size_t n = 70'000;
   ASSERT_GT(n, d->max_groups) << "the device allows " << d->max_groups << " workgroups";
-  const SadShape shape = shape_of(8, 2, 1, 1, false);
+  const SadShape shape = test::sad_shape(8, 2, 1, 1, false);
   auto reference = create_backend(BackendKind::kReference);
   auto want = reference->create_sad_store(shape);
   auto got = backend->create_sad_store(shape);
@@ -168,7 +159,7 @@ TEST(VulkanRealLimitsTest, PastTheStorageBufferRange) {
   BackendOptions options;
   RATSLAM_VULKAN_OR_SKIP(backend, options);
   const auto d = vulkan_diagnostics(*backend);
-  const SadShape shape = shape_of(60, 10, 0, 1, false);  // one offset: the upload dominates
+  const SadShape shape = test::sad_shape(60, 10, 0, 1, false);  // one offset: the upload dominates
   const std::size_t n = (140u << 20) / 600;
   ASSERT_GT(n * 600, d->max_buffer_bytes);
   std::mt19937 rng(140);

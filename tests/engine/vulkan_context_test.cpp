@@ -16,16 +16,6 @@ namespace {
 
 using test::ScopedEnv;
 
-SadShape shape_of(int width, int height, int shift, int step, bool panoramic) {
-  SadShape shape;
-  shape.width = width;
-  shape.height = height;
-  shape.shift = shift;
-  shape.step = step;
-  shape.panoramic = panoramic;
-  return shape;
-}
-
 PoseCellStepParams posecell_params(int dim_xy, int dim_th) {
   PoseCellStepParams p;
   p.dim_xy = dim_xy;
@@ -115,7 +105,8 @@ TEST(VulkanContextTest, ValidationLayerReportsNoErrorsAfterEveryKernel) {
   BackendOptions options;
   RATSLAM_VULKAN_OR_SKIP(backend, options);
   std::mt19937 rng(7767517);
-  for (const SadShape& shape : {shape_of(60, 10, 5, 1, false), shape_of(13, 3, 0, 2, true)}) {
+  for (const SadShape& shape :
+       {test::sad_shape(60, 10, 5, 1, false), test::sad_shape(13, 3, 0, 2, true)}) {
     auto store = backend->create_sad_store(shape);
     const auto pixels = test::noise_pixels(130 * test::template_bytes(shape), rng);
     store->append(pixels.data(), 130);
@@ -147,7 +138,7 @@ TEST(VulkanContextTest, GrowingBuffersKeepEarlierTemplates) {
   RATSLAM_VULKAN_OR_SKIP(backend, options);
   auto reference = create_backend(BackendKind::kReference);
   std::mt19937 rng(13);
-  const SadShape shape = shape_of(60, 10, 5, 1, false);
+  const SadShape shape = test::sad_shape(60, 10, 5, 1, false);
   auto want = reference->create_sad_store(shape);
   auto got = backend->create_sad_store(shape);
   auto want_gist = reference->create_gist_store(31);

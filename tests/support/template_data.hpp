@@ -12,6 +12,17 @@
 
 namespace ratslam::test {
 
+//! A SadShape in one expression.
+inline engine::SadShape sad_shape(int width, int height, int shift, int step, bool panoramic) {
+  engine::SadShape shape;
+  shape.width = width;
+  shape.height = height;
+  shape.shift = shift;
+  shape.step = step;
+  shape.panoramic = panoramic;
+  return shape;
+}
+
 inline std::size_t template_bytes(const engine::SadShape& shape) {
   return static_cast<std::size_t>(shape.width) * shape.height;
 }
