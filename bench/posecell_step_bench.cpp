@@ -17,29 +17,14 @@ namespace {
 
 using namespace ratslam::engine;
 
-std::vector<double> gaussian(int side, double sigma) {
-  std::vector<double> w;
-  const int c = side / 2;
-  double total = 0.0;
-  for (int k = 0; k < side; ++k)
-    for (int j = 0; j < side; ++j)
-      for (int i = 0; i < side; ++i) {
-        const double d2 = (i - c) * (i - c) + (j - c) * (j - c) + (k - c) * (k - c);
-        w.push_back(std::exp(-d2 / (2.0 * sigma * sigma)));
-        total += w.back();
-      }
-  for (double& v : w) v /= total;
-  return w;
-}
-
 PoseCellStepParams params() {
   PoseCellStepParams p;
   p.dim_xy = 30;
   p.dim_th = 36;
   p.excite_dim = 7;
   p.inhibit_dim = 5;
-  p.excite_weights = gaussian(7, 1.0);
-  p.inhibit_weights = gaussian(5, 2.0);
+  p.excite_weights = gaussian_kernel_3d(7, 1.0);
+  p.inhibit_weights = gaussian_kernel_3d(5, 2.0);
   p.global_inhibition = 0.00002;
   return p;
 }

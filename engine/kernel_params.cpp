@@ -1,5 +1,6 @@
 // Validation and derived sizes of the kernels' parameter structs (sad_match.hpp,
 // posecell_step.hpp), shared by every backend.
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -39,6 +40,25 @@ void PoseCellStepParams::validate() const {
   if (excite_weights.size() != cube(excite_dim)) fail("excite_weights must hold excite_dim^3");
   if (inhibit_weights.size() != cube(inhibit_dim)) fail("inhibit_weights must hold inhibit_dim^3");
   if (!(global_inhibition >= 0)) fail("global_inhibition must be >= 0");
+}
+
+std::vector<double> gaussian_kernel_3d(int side, double sigma) {
+  if (side < 1 || side % 2 == 0)
+    throw std::invalid_argument("gaussian_kernel_3d: side must be odd and >= 1");
+  if (!(sigma > 0)) throw std::invalid_argument("gaussian_kernel_3d: sigma must be > 0");
+  std::vector<double> w;
+  w.reserve(static_cast<std::size_t>(side) * side * side);
+  const int c = side / 2;
+  double total = 0.0;
+  for (int k = 0; k < side; ++k)
+    for (int j = 0; j < side; ++j)
+      for (int i = 0; i < side; ++i) {
+        const double d2 = (i - c) * (i - c) + (j - c) * (j - c) + (k - c) * (k - c);
+        w.push_back(std::exp(-d2 / (2.0 * sigma * sigma)));
+        total += w.back();
+      }
+  for (double& v : w) v /= total;
+  return w;
 }
 
 }  // namespace ratslam::engine

@@ -33,23 +33,6 @@ int round_to_cell(double v, int n) {
   return wrap_index(static_cast<long long>(std::floor(v + 0.5)), n);
 }
 
-// Normalised isotropic 3-D Gaussian on a cube of odd side, [dz][dy][dx].
-std::vector<double> gaussian_kernel(int side, double sigma) {
-  std::vector<double> w(static_cast<std::size_t>(side) * side * side);
-  const int c = side / 2;
-  double total = 0.0;
-  std::size_t next = 0;
-  for (int k = 0; k < side; ++k)
-    for (int j = 0; j < side; ++j)
-      for (int i = 0; i < side; ++i) {
-        const double d2 = (i - c) * (i - c) + (j - c) * (j - c) + (k - c) * (k - c);
-        w[next] = std::exp(-d2 / (2.0 * sigma * sigma));
-        total += w[next++];
-      }
-  for (double& v : w) v /= total;
-  return w;
-}
-
 // Circular mean of marginal sums s_i, with OpenRatSLAM's 1-based angles 2pi(i+1)/n.
 double circular_mean(const std::vector<double>& sums, const std::vector<double>& sin_lookup,
                      const std::vector<double>& cos_lookup) {
@@ -74,8 +57,8 @@ PoseCellNetwork::PoseCellNetwork(const PoseCellParams& params,
   const std::size_t cells = static_cast<std::size_t>(n_) * n_ * nth_;
   cells_.assign(cells, 0.0);
   scratch_.assign(cells, 0.0);
-  excite_weights_ = gaussian_kernel(params_.pc_w_e_dim, params_.pc_w_e_var);
-  inhibit_weights_ = gaussian_kernel(params_.pc_w_i_dim, params_.pc_w_i_var);
+  excite_weights_ = engine::gaussian_kernel_3d(params_.pc_w_e_dim, params_.pc_w_e_var);
+  inhibit_weights_ = engine::gaussian_kernel_3d(params_.pc_w_i_dim, params_.pc_w_i_var);
   step_params_.dim_xy = n_;
   step_params_.dim_th = nth_;
   step_params_.excite_dim = params_.pc_w_e_dim;

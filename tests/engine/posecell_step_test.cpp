@@ -16,21 +16,6 @@
 namespace ratslam::engine {
 namespace {
 
-std::vector<double> gaussian(int side, double sigma) {
-  std::vector<double> w;
-  const int c = side / 2;
-  double total = 0.0;
-  for (int k = 0; k < side; ++k)
-    for (int j = 0; j < side; ++j)
-      for (int i = 0; i < side; ++i) {
-        w.push_back(std::exp(-((i - c) * (i - c) + (j - c) * (j - c) + (k - c) * (k - c)) /
-                             (2.0 * sigma * sigma)));
-        total += w.back();
-      }
-  for (double& v : w) v /= total;
-  return w;
-}
-
 std::vector<double> random_kernel(int side, std::mt19937& rng) {  // not symmetric
   std::uniform_real_distribution<double> value(0.0, 1.0);
   std::vector<double> w(static_cast<std::size_t>(side) * side * side);
@@ -97,7 +82,7 @@ TEST_P(PosecellStepTest, SingleCellSpreadsAsTheKernelCentredOnIt) {
 // Excite 3^3, inhibit 3^3, global inhibition: the difference of Gaussians at the centre and
 // at a neighbour, summed by hand over the kernel entries that reach them.
 TEST_P(PosecellStepTest, SingleCellGivesTheHandComputedDifferenceOfGaussians) {
-  const auto we = gaussian(3, 1.0), wi = gaussian(3, 1.0);
+  const auto we = gaussian_kernel_3d(3, 1.0), wi = gaussian_kernel_3d(3, 1.0);
   const double inhibit_scale = 0.5, g = 0.001;
   std::vector<double> wi_scaled = wi;
   for (double& v : wi_scaled) v *= inhibit_scale;
@@ -132,7 +117,8 @@ TEST_P(PosecellStepTest, SingleCellGivesTheHandComputedDifferenceOfGaussians) {
 TEST_P(PosecellStepTest, ResultSumsToOne) {
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> value(0.0, 1.0);
-  const auto p = make_params(10, 8, gaussian(7, 1.0), 7, gaussian(5, 2.0), 5, 0.00002);
+  const auto p =
+      make_params(10, 8, gaussian_kernel_3d(7, 1.0), 7, gaussian_kernel_3d(5, 2.0), 5, 0.00002);
   std::vector<double> grid(10 * 10 * 8);
   for (double& v : grid) v = value(rng) < 0.05 ? value(rng) : 0.0;
   backend_->posecell_step(grid.data(), p);
@@ -159,7 +145,8 @@ TEST_P(PosecellStepTest, MatchesReferenceOnRandomGridsAndKernels) {
 }
 
 TEST_P(PosecellStepTest, MatchesReferenceOnARealisticPacket) {
-  const auto p = make_params(30, 36, gaussian(7, 1.0), 7, gaussian(5, 2.0), 5, 0.00002);
+  const auto p =
+      make_params(30, 36, gaussian_kernel_3d(7, 1.0), 7, gaussian_kernel_3d(5, 2.0), 5, 0.00002);
   std::vector<double> grid(30 * 30 * 36, 0.0);
   grid[cell(p, 29, 0, 35)] = 1.0;                // in a corner: the packet wraps on every axis
   auto cpu = create_backend(BackendKind::kCpu);  // grows the packet quickly, the same for all
@@ -168,7 +155,8 @@ TEST_P(PosecellStepTest, MatchesReferenceOnARealisticPacket) {
 }
 
 TEST_P(PosecellStepTest, AllInhibitedGridStaysZero) {
-  const auto p = make_params(5, 4, gaussian(3, 1.0), 3, gaussian(3, 1.0), 3, 10.0);
+  const auto p =
+      make_params(5, 4, gaussian_kernel_3d(3, 1.0), 3, gaussian_kernel_3d(3, 1.0), 3, 10.0);
   std::vector<double> grid(5 * 5 * 4, 0.01);
   backend_->posecell_step(grid.data(), p);
   EXPECT_EQ(grid, std::vector<double>(grid.size(), 0.0));
@@ -177,7 +165,7 @@ TEST_P(PosecellStepTest, AllInhibitedGridStaysZero) {
 }
 
 TEST_P(PosecellStepTest, RejectsBadParameters) {
-  auto p = make_params(5, 4, gaussian(3, 1.0), 3, gaussian(3, 1.0), 3, 0.0);
+  auto p = make_params(5, 4, gaussian_kernel_3d(3, 1.0), 3, gaussian_kernel_3d(3, 1.0), 3, 0.0);
   p.excite_dim = 4;
   std::vector<double> grid(5 * 5 * 4, 0.0);
   EXPECT_THROW(backend_->posecell_step(grid.data(), p), std::invalid_argument);

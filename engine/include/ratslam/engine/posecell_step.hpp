@@ -21,4 +21,9 @@ struct PoseCellStepParams {
   void validate() const;  //!< throws std::invalid_argument naming the field
 };
 
+//! The normalised isotropic 3-D Gaussian exp(-|d|^2/(2 sigma^2)) on a cube of odd `side`,
+//! [dth][dy][dx], summing to 1: the excitation and inhibition weights of the pose cells.
+//! Throws std::invalid_argument unless side is odd and >= 1 and sigma > 0.
+std::vector<double> gaussian_kernel_3d(int side, double sigma);
+
 }  // namespace ratslam::engine
