@@ -168,4 +168,25 @@ double ExperienceMap::robot_y() const {
 
 double ExperienceMap::robot_th() const { return facing_; }
 
+void ExperienceMap::add_object(const MapObject& object) {
+  if (object.experience_id < 0 || object.experience_id >= static_cast<int>(experiences_.size()))
+    throw std::invalid_argument("map object '" + object.label + "' names unknown experience " +
+                                std::to_string(object.experience_id));
+  if (!std::isfinite(object.bearing_rad) || !std::isfinite(object.range_m) ||
+      !std::isfinite(object.extent_m) || object.range_m < 0 || object.extent_m < 0)
+    throw std::invalid_argument("map object '" + object.label +
+                                "' has a non-finite or negative bearing, range or extent");
+  objects_.push_back(object);
+}
+
+MapObjectPlacement ExperienceMap::place(const MapObject& object) const {
+  const Experience& e = experiences_.at(static_cast<std::size_t>(object.experience_id));
+  MapObjectPlacement p;
+  p.th = wrap_pi(e.th + object.bearing_rad);
+  p.has_range = object.has_range;
+  p.x = e.x + (object.has_range ? object.range_m * std::cos(p.th) : 0.0);
+  p.y = e.y + (object.has_range ? object.range_m * std::sin(p.th) : 0.0);
+  return p;
+}
+
 }  // namespace ratslam

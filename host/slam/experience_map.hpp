@@ -3,6 +3,8 @@
 // reckoning accumulates between actions; relaxation makes poses agree with links after a loop.
 #pragma once
 
+#include <cstddef>
+#include <string>
 #include <vector>
 
 #include "slam/experience_action.hpp"
@@ -27,6 +29,26 @@ struct ExperienceLink {
   double dt = 0.0;           //!< time between leaving `from` and reaching `to`, s
 };
 
+//! An object seen from an experience (the semantic experience map). Its place is kept relative to
+//! the experience, so relaxation moves it with its experience.
+struct MapObject {
+  int experience_id = -1;    //!< experience it was seen from
+  std::string label;         //!< object type, e.g. "person"
+  double score = 0.0;        //!< detector confidence in [0, 1]
+  std::size_t frame = 0;     //!< frame it was seen in
+  double bearing_rad = 0.0;  //!< direction from the experience, relative to its heading (left +)
+  bool has_range = false;    //!< true: range_m/extent_m come from depth; false: a bearing only
+  double range_m = 0.0;      //!< distance from the experience to the object's centroid, m
+  double extent_m = 0.0;     //!< object size across the line of sight, m (0 without depth)
+};
+
+//! Where a MapObject lies in the map frame: a point (has_range) or a ray from (x, y) along th.
+struct MapObjectPlacement {
+  double x = 0.0, y = 0.0;  //!< object centroid (has_range) or the experience's position, m
+  double th = 0.0;          //!< map-frame direction of the line of sight, rad
+  bool has_range = false;
+};
+
 class ExperienceMap {
  public:
   explicit ExperienceMap(const ExperienceMapParams& params);
@@ -49,6 +71,13 @@ class ExperienceMap {
   //! One relaxation pass over all links (Gauss-Seidel, exp_correction).
   void relax_once();
 
+  //! Attaches an object to an experience. Throws std::invalid_argument for an unknown
+  //! experience id or a non-finite bearing/range, or a negative range or extent.
+  void add_object(const MapObject& object);
+  const std::vector<MapObject>& objects() const { return objects_; }
+  //! The object's place in the map frame, from its experience's current (relaxed) pose.
+  MapObjectPlacement place(const MapObject& object) const;
+
   int current_id() const { return current_; }
   const std::vector<Experience>& experiences() const { return experiences_; }
   const std::vector<ExperienceLink>& links() const { return links_; }
@@ -66,6 +95,7 @@ class ExperienceMap {
   ExperienceMapParams params_;
   std::vector<Experience> experiences_;
   std::vector<ExperienceLink> links_;
+  std::vector<MapObject> objects_;
   std::vector<std::vector<int>> links_from_;  // per experience: indices into links_
   int current_ = -1;
   double accum_dx_ = 0.0, accum_dy_ = 0.0;  // dead reckoning since the current experience

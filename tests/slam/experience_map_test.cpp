@@ -395,5 +395,69 @@ TEST(ExperienceMap, ZeroCorrectionFreezesTheMap) {
   expect_pose(map.experiences()[1], 1.0, 0.0, 0.0);
 }
 
+TEST(ExperienceMap, ObjectsFollowTheirExperienceThroughRelaxation) {
+  ExperienceMap map(params(0, 0));
+  map.on_odometry(1.0, 0.0, 1.0);
+  ASSERT_TRUE(map.apply(create_node(-1, 0), 0));  // experience 0 at (1, 0), facing east
+  MapObject chair;
+  chair.experience_id = 0;
+  chair.label = "chair";
+  chair.bearing_rad = kPi / 2;  // to the left of an east-facing experience: north
+  chair.has_range = true;
+  chair.range_m = 2.0;
+  map.add_object(chair);
+  MapObject ray = chair;
+  ray.has_range = false;
+  ray.range_m = 0.0;
+  map.add_object(ray);
+  ASSERT_EQ(map.objects().size(), 2u);
+
+  MapObjectPlacement p = map.place(map.objects()[0]);
+  EXPECT_TRUE(p.has_range);
+  EXPECT_NEAR(p.x, 1.0, kTol);
+  EXPECT_NEAR(p.y, 2.0, kTol);
+  EXPECT_NEAR(p.th, kPi / 2, kTol);
+  MapObjectPlacement r = map.place(map.objects()[1]);
+  EXPECT_FALSE(r.has_range);  // a bearing: the ray starts at the experience
+  EXPECT_NEAR(r.x, 1.0, kTol);
+  EXPECT_NEAR(r.y, 0.0, kTol);
+  EXPECT_NEAR(r.th, kPi / 2, kTol);
+
+  // A loop that moves experience 0 moves its object with it.
+  map.on_odometry(0.0, kPi / 2, 1.0);
+  map.on_odometry(1.0, 0.0, 1.0);
+  ASSERT_TRUE(map.apply(create_node(0, 1), 1));  // experience 1 at (1, 1), facing north
+  map.on_odometry(0.0, kPi / 2, 1.0);
+  map.on_odometry(1.0, 0.0, 1.0);
+  ASSERT_TRUE(map.apply(create_node(1, 2), 2));  // experience 2 at (0, 1), facing west
+  map.on_odometry(0.5, 0.0, 1.0);                // on west: the loop closes 1.5 m short
+  ASSERT_TRUE(map.apply(create_edge(2, 0, 0.0), 0));
+  for (int i = 0; i < 20; ++i) map.relax_once();
+  const Experience& e0 = map.experiences()[0];
+  ASSERT_GT(std::abs(e0.x - 1.0) + std::abs(e0.y), 1e-3);  // the loop did move experience 0
+  p = map.place(map.objects()[0]);
+  EXPECT_NEAR(p.x, e0.x + 2.0 * std::cos(e0.th + kPi / 2), kTol);
+  EXPECT_NEAR(p.y, e0.y + 2.0 * std::sin(e0.th + kPi / 2), kTol);
+}
+
+TEST(ExperienceMap, RejectsBadObjects) {
+  ExperienceMap map(params(0, 0));
+  MapObject object;
+  object.label = "person";
+  object.experience_id = 0;  // no experience yet
+  test::expect_error_mentioning<std::invalid_argument>([&] { map.add_object(object); },
+                                                       {"person", "experience 0"});
+  map.on_odometry(1.0, 0.0, 1.0);
+  ASSERT_TRUE(map.apply(create_node(-1, 0), 0));
+  object.range_m = -1.0;
+  test::expect_error_mentioning<std::invalid_argument>([&] { map.add_object(object); },
+                                                       {"person", "negative"});
+  object.range_m = 1.0;
+  object.bearing_rad = std::nan("");
+  test::expect_error_mentioning<std::invalid_argument>([&] { map.add_object(object); },
+                                                       {"non-finite"});
+  EXPECT_TRUE(map.objects().empty());
+}
+
 }  // namespace
 }  // namespace ratslam
