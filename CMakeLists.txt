@@ -33,6 +33,18 @@ find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(spdlog REQUIRED)
+# FFTW makes the Gist descriptor's DFTs ~6x faster than cv::dft; optional because it is GPL-2+
+# (docs/dependencies.md). Without it the Gist front end uses cv::dft.
+option(RATSLAM_WITH_FFTW "Use FFTW (single precision) for the Gist descriptor's DFTs" ON)
+if(RATSLAM_WITH_FFTW)
+  find_package(PkgConfig)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(FFTW3F fftw3f)
+  endif()
+  if(NOT FFTW3F_FOUND)
+    message(WARNING "fftw3f not found (Debian: libfftw3-dev): Gist uses cv::dft")
+  endif()
+endif()
 
 add_compile_options(-Wall -Wextra)
 
@@ -51,6 +63,13 @@ target_include_directories(ratslam_host PUBLIC ${CMAKE_SOURCE_DIR}/host)
 target_link_libraries(ratslam_host PUBLIC ratslam_engine ${OpenCV_LIBS} Eigen3::Eigen TBB::tbb
                                           nlohmann_json::nlohmann_json spdlog::spdlog)
 set_target_properties(ratslam_host PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(FFTW3F_FOUND)
+  # Full library paths, so the installed package needs no pkg-config lookup of its own.
+  target_link_libraries(ratslam_host PRIVATE ${FFTW3F_LINK_LIBRARIES})
+  target_include_directories(ratslam_host PRIVATE ${FFTW3F_INCLUDE_DIRS})
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/host/frontends/gist_transforms.cpp
+                              PROPERTIES COMPILE_DEFINITIONS RATSLAM_HAVE_FFTW)
+endif()
 
 # The command-line program: one file per subcommand.
 file(GLOB RATSLAM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/cli/*.cpp)

@@ -1,6 +1,7 @@
 // Front-end stages on a real frame (Gardens Point night_right/Image100.jpg scaled to 640x360):
 //   BM_HsiStage       HSI + homomorphic filter on I + guided filter on S, back to grey
-//   BM_GistDescriptor the 512-float Gist descriptor (grey, 256x256, 4 scales x 8 orientations)
+//   BM_GistDescriptor the 512-float Gist descriptor (grey, 256x256, 4 scales x 8 orientations),
+//                     /0 with the default DFT library (FFTW when built with it), /1 with cv::dft
 // Before the benchmarks, prints the HSI paper's Table 2 ablation (entropy, mean, variance of the
 // grey result for none / guided only / homomorphic only / both) on the full-size frame.
 // Skips (exit 0 with a message) when the data set is absent.
@@ -60,13 +61,17 @@ void BM_HsiStage(benchmark::State& state) {
 }
 BENCHMARK(BM_HsiStage)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Arg 0: the default DFT library (FFTW when built with it); arg 1: cv::dft.
 void BM_GistDescriptor(benchmark::State& state) {
   const cv::Mat frame = frame_640x360();
-  const ratslam::frontends::GistDescriptor gist;
-  gist.compute(frame);
+  ratslam::frontends::GistParams p;
+  if (state.range(0) == 1) p.fft = ratslam::frontends::FftLibrary::kOpenCv;
+  state.SetLabel(p.fft == ratslam::frontends::FftLibrary::kFftw ? "fftw" : "cv::dft");
+  const ratslam::frontends::GistDescriptor gist(p);
+  gist.compute(frame);  // warm-up: builds the filter bank and the DFT plans
   for (auto _ : state) benchmark::DoNotOptimize(gist.compute(frame));
 }
-BENCHMARK(BM_GistDescriptor)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GistDescriptor)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

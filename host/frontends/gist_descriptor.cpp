@@ -16,13 +16,6 @@ constexpr double kPi = 3.14159265358979323846;
 // Frequency of DFT bin i of an n-point axis, in cycles per image, unshifted FFT order.
 double bin_frequency(int i, int n) { return i < n / 2 ? i : i - n; }
 
-// A real transfer function stored twice (both channels) so it multiplies a CV_32FC2 spectrum.
-cv::Mat as_two_channel(const cv::Mat& real) {
-  cv::Mat out;
-  cv::merge(std::vector<cv::Mat>{real, real}, out);
-  return out;
-}
-
 cv::Mat gaussian_lowpass(int rows, int cols, double fc) {
   const double s2 = fc * fc / std::log(2.0);
   cv::Mat g(rows, cols, CV_32F);
@@ -33,7 +26,7 @@ cv::Mat gaussian_lowpass(int rows, int cols, double fc) {
       g.at<float>(v, u) = static_cast<float>(std::exp(-(fx * fx + fy * fy) / s2));
     }
   }
-  return as_two_channel(g);
+  return g;
 }
 
 cv::Mat gabor(int rows, int cols, int scale, int orientation, int n_orient) {
@@ -53,34 +46,7 @@ cv::Mat gabor(int rows, int cols, int scale, int orientation, int n_orient) {
       g.at<float>(v, u) = static_cast<float>(std::exp(-3.5 * radial - 2.0 * kPi * c * t * t));
     }
   }
-  return as_two_channel(g);
-}
-
-cv::Mat forward(const cv::Mat& real) {
-  cv::Mat spec;
-  cv::dft(real, spec, cv::DFT_COMPLEX_OUTPUT);
-  return spec;
-}
-
-// IDFT with the 1/N factor of a filtered spectrum; returns the complex result.
-cv::Mat inverse(const cv::Mat& spec) {
-  cv::Mat out;
-  cv::dft(spec, out, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_COMPLEX_OUTPUT);
-  return out;
-}
-
-cv::Mat real_part(const cv::Mat& complex) {
-  cv::Mat re;
-  cv::extractChannel(complex, re, 0);
-  return re;
-}
-
-cv::Mat modulus(const cv::Mat& complex) {
-  cv::Mat parts[2];
-  cv::split(complex, parts);
-  cv::Mat mag;
-  cv::magnitude(parts[0], parts[1], mag);
-  return mag;
+  return g;
 }
 
 }  // namespace
@@ -96,6 +62,8 @@ void GistParams::validate() const {
   if (blocks < 1) throw std::invalid_argument("gist: blocks must be >= 1");
   if (image_size > 0 && blocks > image_size)
     throw std::invalid_argument("gist: more blocks than pixels");
+  if (fft == FftLibrary::kFftw && !fftw_available())
+    throw std::invalid_argument("gist: fft = FFTW, but this build has no FFTW");
 }
 
 int GistParams::filter_count() const {
@@ -109,8 +77,9 @@ std::size_t GistParams::dimension() const {
 struct GistDescriptor::Bank {
   int rows = 0;
   int cols = 0;
-  cv::Mat prefilter;             // on the padded grid, CV_32FC2
-  std::vector<cv::Mat> filters;  // K Gabor transfer functions, CV_32FC2
+  std::unique_ptr<GistTransforms> transforms;
+  cv::Mat prefilter;             // on the padded grid, prepared for transforms->filter_even
+  std::vector<cv::Mat> filters;  // K Gabor transfer functions on the image grid, CV_32F
 };
 
 GistDescriptor::GistDescriptor(GistParams params) : params_(std::move(params)) {
@@ -125,7 +94,10 @@ const GistDescriptor::Bank& GistDescriptor::bank_for(int rows, int cols) const {
   auto bank = std::make_unique<Bank>();
   bank->rows = rows;
   bank->cols = cols;
-  bank->prefilter = gaussian_lowpass(rows + 2 * kPad, cols + 2 * kPad, params_.prefilter_fc);
+  const cv::Size padded(cols + 2 * kPad, rows + 2 * kPad);
+  bank->transforms = std::make_unique<GistTransforms>(padded, cv::Size(cols, rows), params_.fft);
+  bank->prefilter = bank->transforms->prepare_even_filter(
+      gaussian_lowpass(padded.height, padded.width, params_.prefilter_fc));
   for (std::size_t s = 0; s < params_.orientations_per_scale.size(); ++s) {
     const int n = params_.orientations_per_scale[s];
     for (int j = 0; j < n; ++j)
@@ -166,6 +138,7 @@ std::vector<float> GistDescriptor::compute(const cv::Mat& image, ChannelOrder or
   const Bank& bank = bank_for(rows, cols);
 
   // Prefilter: log, pad, whiten, local contrast normalisation (shared by the channels), crop.
+  const GistTransforms& dft = *bank.transforms;
   const std::size_t nc = planes.size();
   std::vector<cv::Mat> y(nc);
   cv::Mat mean = cv::Mat::zeros(rows + 2 * kPad, cols + 2 * kPad, CV_32F);
@@ -173,16 +146,12 @@ std::vector<float> GistDescriptor::compute(const cv::Mat& image, ChannelOrder or
     cv::Mat x;
     cv::log(planes[c] + 1.0f, x);
     cv::copyMakeBorder(x, x, kPad, kPad, kPad, kPad, cv::BORDER_REFLECT);
-    cv::Mat spec = forward(x);
-    cv::multiply(spec, bank.prefilter, spec);
-    y[c] = x - real_part(inverse(spec));
+    y[c] = x - dft.filter_even(x, bank.prefilter);
     mean += y[c];
   }
   mean /= static_cast<double>(nc);
-  cv::Mat spec = forward(mean.mul(mean));
-  cv::multiply(spec, bank.prefilter, spec);
   cv::Mat sigma;
-  cv::sqrt(modulus(inverse(spec)), sigma);
+  cv::sqrt(cv::abs(dft.filter_even(mean.mul(mean), bank.prefilter)), sigma);
   cv::Mat denom = sigma + 0.2f;
   const cv::Rect crop(kPad, kPad, cols, rows);
 
@@ -197,27 +166,20 @@ std::vector<float> GistDescriptor::compute(const cv::Mat& image, ChannelOrder or
   for (std::size_t c = 0; c < nc; ++c) {
     const cv::Mat whitened = y[c] / denom;
     const cv::Mat z = whitened(crop).clone();
-    const cv::Mat zspec = forward(z);
+    const cv::Mat zspec = dft.spectrum(z);
     cv::parallel_for_(cv::Range(0, nf), [&](const cv::Range& range) {
-      cv::Mat filtered(rows, cols, CV_32FC2);
       cv::Mat energy;
       std::vector<double> col_sums(static_cast<std::size_t>(nb) * nb);
       for (int k = range.start; k < range.end; ++k) {
-        // Spectrum times the (real) transfer function, IDFT, then the modulus summed per block.
-        const float* zs = zspec.ptr<float>();
-        const float* gk = bank.filters[k].ptr<float>();
-        float* fs = filtered.ptr<float>();
-        const std::size_t n2 = static_cast<std::size_t>(rows) * cols * 2;
-        for (std::size_t i = 0; i < n2; ++i) fs[i] = zs[i] * gk[i];
-        cv::dft(filtered, energy, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_COMPLEX_OUTPUT);
+        // |IDFT(spectrum x transfer function)| summed per block.
+        dft.filtered_magnitude(zspec, bank.filters[k], energy);
         std::fill(col_sums.begin(), col_sums.end(), 0.0);
         for (int by = 0; by < nb; ++by) {
           for (int yy = ny[by]; yy < ny[by + 1]; ++yy) {
             const float* e = energy.ptr<float>(yy);
             for (int bx = 0; bx < nb; ++bx) {
               float acc = 0.0f;
-              for (int xx = nx[bx]; xx < nx[bx + 1]; ++xx)
-                acc += std::sqrt(e[2 * xx] * e[2 * xx] + e[2 * xx + 1] * e[2 * xx + 1]);
+              for (int xx = nx[bx]; xx < nx[bx + 1]; ++xx) acc += e[xx];
               col_sums[static_cast<std::size_t>(bx) * nb + by] += acc;
             }
           }

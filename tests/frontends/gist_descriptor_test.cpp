@@ -37,6 +37,11 @@ std::vector<double> load_result(const fs::path& path) {
   return {std::istream_iterator<double>(in), std::istream_iterator<double>()};
 }
 
+std::vector<FftLibrary> libraries() {
+  if (fftw_available()) return {FftLibrary::kOpenCv, FftLibrary::kFftw};
+  return {FftLibrary::kOpenCv};
+}
+
 struct RefCase {
   const char* file;
   int blocks;
@@ -52,25 +57,45 @@ TEST(GistDescriptor, MatchesLearReferenceOutputs) {
                                       {"scene.ops_4_4_4.result", 4, {4, 4, 4}},
                                       {"scene.ops_8_8_8.result", 4, {8, 8, 8}}};
   for (const RefCase& rc : cases) {
-    SCOPED_TRACE(rc.file);
-    GistParams p;
-    p.image_size = 0;  // the references were computed on the 96x96 image as it is
-    p.blocks = rc.blocks;
-    p.orientations_per_scale = rc.orientations;
-    p.colour = true;
-    const GistDescriptor gist(p);
-    const std::vector<float> got = gist.compute(rgb, ChannelOrder::kRGB);
-    const std::vector<double> ref = load_result(kRefDir / rc.file);
-    ASSERT_EQ(got.size(), ref.size());
-    double worst = 0.0;
-    for (std::size_t i = 0; i < ref.size(); ++i) {
-      // README tolerance: |ref - got| <= 1e-4 + 1e-4 |got| (numpy assert_allclose rtol=atol=1e-4)
-      const double err = std::abs(ref[i] - got[i]);
-      worst = std::max(worst, err);
-      ASSERT_LE(err, 1e-4 + 1e-4 * std::abs(got[i])) << "index " << i;
+    for (FftLibrary library : libraries()) {
+      SCOPED_TRACE(std::string(rc.file) + (library == FftLibrary::kFftw ? " fftw" : " opencv"));
+      GistParams p;
+      p.fft = library;
+      p.image_size = 0;  // the references were computed on the 96x96 image as it is
+      p.blocks = rc.blocks;
+      p.orientations_per_scale = rc.orientations;
+      p.colour = true;
+      const GistDescriptor gist(p);
+      const std::vector<float> got = gist.compute(rgb, ChannelOrder::kRGB);
+      const std::vector<double> ref = load_result(kRefDir / rc.file);
+      ASSERT_EQ(got.size(), ref.size());
+      double worst = 0.0;
+      for (std::size_t i = 0; i < ref.size(); ++i) {
+        // README tolerance: |ref - got| <= 1e-4 + 1e-4 |got| (numpy assert_allclose rtol=atol=1e-4)
+        const double err = std::abs(ref[i] - got[i]);
+        worst = std::max(worst, err);
+        ASSERT_LE(err, 1e-4 + 1e-4 * std::abs(got[i])) << "index " << i;
+      }
+      RecordProperty(std::string("max_abs_err_") + rc.file, std::to_string(worst));
     }
-    RecordProperty(std::string("max_abs_err_") + rc.file, std::to_string(worst));
   }
+}
+
+// The two DFT libraries give the same descriptor up to float rounding.
+TEST(GistDescriptor, FftwAndOpenCvAgree) {
+  if (!fftw_available()) GTEST_SKIP() << "built without FFTW";
+  cv::Mat img(360, 640, CV_8UC3);
+  cv::randu(img, 0, 255);
+  GistParams p;
+  p.fft = FftLibrary::kOpenCv;
+  const std::vector<float> a = GistDescriptor(p).compute(img);
+  p.fft = FftLibrary::kFftw;
+  const std::vector<float> b = GistDescriptor(p).compute(img);
+  ASSERT_EQ(a.size(), b.size());
+  double max_a = 0.0;
+  for (float v : a) max_a = std::max(max_a, static_cast<double>(std::abs(v)));
+  ASSERT_GT(max_a, 0.01);  // a real texture, not an all-zero descriptor
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-5 * max_a) << i;
 }
 
 TEST(GistDescriptor, BgrInputEqualsRgbInputSwapped) {
@@ -140,6 +165,12 @@ TEST(GistDescriptor, ValidateRejectsBadParameters) {
   p = {};
   p.orientations_per_scale = {8, 0};
   EXPECT_THROW(p.validate(), std::invalid_argument);
+  p = {};
+  p.fft = FftLibrary::kFftw;
+  if (fftw_available())
+    EXPECT_NO_THROW(p.validate());
+  else
+    EXPECT_THROW(p.validate(), std::invalid_argument);
   EXPECT_NO_THROW(GistParams{}.validate());
 }
 
