@@ -67,8 +67,7 @@ if(FFTW3F_FOUND)
   # Full library paths, so the installed package needs no pkg-config lookup of its own.
   target_link_libraries(ratslam_host PRIVATE ${FFTW3F_LINK_LIBRARIES})
   target_include_directories(ratslam_host PRIVATE ${FFTW3F_INCLUDE_DIRS})
-  set_source_files_properties(${CMAKE_SOURCE_DIR}/host/frontends/gist_transforms.cpp
-                              PROPERTIES COMPILE_DEFINITIONS RATSLAM_HAVE_FFTW)
+  target_compile_definitions(ratslam_host PRIVATE RATSLAM_HAVE_FFTW)
 endif()
 
 # The command-line program: one file per subcommand.

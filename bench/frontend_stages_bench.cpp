@@ -1,5 +1,6 @@
 // Front-end stages on a real frame (Gardens Point night_right/Image100.jpg scaled to 640x360):
 //   BM_HsiStage       HSI + homomorphic filter on I + guided filter on S, back to grey
+//                     (/0 default DFT library, /1 cv::dft)
 //   BM_GistDescriptor the 512-float Gist descriptor (grey, 256x256, 4 scales x 8 orientations),
 //                     /0 with the default DFT library (FFTW when built with it), /1 with cv::dft
 // Before the benchmarks, prints the HSI paper's Table 2 ablation (entropy, mean, variance of the
@@ -53,13 +54,17 @@ void print_ablation() {
   }
 }
 
+// Arg 0: the default DFT library (FFTW when built with it); arg 1: cv::dft.
 void BM_HsiStage(benchmark::State& state) {
   const cv::Mat frame = frame_640x360();
-  ratslam::frontends::HsiPreprocessor stage;
+  ratslam::frontends::HsiPreprocessorParams p;
+  if (state.range(0) == 1) p.homomorphic.fft = ratslam::frontends::FftLibrary::kOpenCv;
+  state.SetLabel(p.homomorphic.fft == ratslam::frontends::FftLibrary::kFftw ? "fftw" : "cv::dft");
+  ratslam::frontends::HsiPreprocessor stage(p);
   stage.apply(frame);  // warm-up: caches the filter's transfer function and buffers
   for (auto _ : state) benchmark::DoNotOptimize(stage.apply(frame));
 }
-BENCHMARK(BM_HsiStage)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_HsiStage)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Arg 0: the default DFT library (FFTW when built with it); arg 1: cv::dft.
 void BM_GistDescriptor(benchmark::State& state) {

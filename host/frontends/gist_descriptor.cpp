@@ -62,8 +62,7 @@ void GistParams::validate() const {
   if (blocks < 1) throw std::invalid_argument("gist: blocks must be >= 1");
   if (image_size > 0 && blocks > image_size)
     throw std::invalid_argument("gist: more blocks than pixels");
-  if (fft == FftLibrary::kFftw && !fftw_available())
-    throw std::invalid_argument("gist: fft = FFTW, but this build has no FFTW");
+  check_fft_library(fft, "gist");
 }
 
 int GistParams::filter_count() const {
@@ -78,7 +77,6 @@ struct GistDescriptor::Bank {
   int rows = 0;
   int cols = 0;
   std::unique_ptr<GistTransforms> transforms;
-  cv::Mat prefilter;             // on the padded grid, prepared for transforms->filter_even
   std::vector<cv::Mat> filters;  // K Gabor transfer functions on the image grid, CV_32F
 };
 
@@ -95,9 +93,9 @@ const GistDescriptor::Bank& GistDescriptor::bank_for(int rows, int cols) const {
   bank->rows = rows;
   bank->cols = cols;
   const cv::Size padded(cols + 2 * kPad, rows + 2 * kPad);
-  bank->transforms = std::make_unique<GistTransforms>(padded, cv::Size(cols, rows), params_.fft);
-  bank->prefilter = bank->transforms->prepare_even_filter(
-      gaussian_lowpass(padded.height, padded.width, params_.prefilter_fc));
+  bank->transforms = std::make_unique<GistTransforms>(
+      gaussian_lowpass(padded.height, padded.width, params_.prefilter_fc), cv::Size(cols, rows),
+      params_.fft);
   for (std::size_t s = 0; s < params_.orientations_per_scale.size(); ++s) {
     const int n = params_.orientations_per_scale[s];
     for (int j = 0; j < n; ++j)
@@ -146,12 +144,12 @@ std::vector<float> GistDescriptor::compute(const cv::Mat& image, ChannelOrder or
     cv::Mat x;
     cv::log(planes[c] + 1.0f, x);
     cv::copyMakeBorder(x, x, kPad, kPad, kPad, kPad, cv::BORDER_REFLECT);
-    y[c] = x - dft.filter_even(x, bank.prefilter);
+    y[c] = x - dft.prefilter(x);
     mean += y[c];
   }
   mean /= static_cast<double>(nc);
   cv::Mat sigma;
-  cv::sqrt(cv::abs(dft.filter_even(mean.mul(mean), bank.prefilter)), sigma);
+  cv::sqrt(cv::abs(dft.prefilter(mean.mul(mean))), sigma);
   cv::Mat denom = sigma + 0.2f;
   const cv::Rect crop(kPad, kPad, cols, rows);
 

@@ -8,6 +8,7 @@ namespace ratslam::frontends {
 void HomomorphicParams::validate() const {
   if (!(d0 > 0.0) || !(c > 0.0) || !(r_low >= 0.0) || !(r_high >= 0.0))
     throw std::invalid_argument("homomorphic filter: need d0 > 0, c > 0, r_low, r_high >= 0");
+  check_fft_library(fft, "homomorphic filter");
 }
 
 double homomorphic_gain(const HomomorphicParams& p, double d) {
@@ -34,26 +35,14 @@ cv::Mat HomomorphicFilter::transfer_function(int rows, int cols) const {
 cv::Mat HomomorphicFilter::apply(const cv::Mat& intensity) {
   if (intensity.empty() || intensity.type() != CV_32FC1)
     throw std::invalid_argument("HomomorphicFilter::apply: need a non-empty CV_32FC1 plane");
-  if (cached_size_ != intensity.size()) {
-    // H is real and even, so its inverse DFT is a real image; the forward real DFT of that
-    // gives H in OpenCV's packed (CCS) layout, which mulSpectrums applies to the packed
-    // spectrum of the real log image: half the work of a complex DFT pair.
-    const cv::Mat h = transfer_function(intensity.rows, intensity.cols);
-    cv::Mat complex_h, impulse;
-    cv::merge(std::vector<cv::Mat>{h, cv::Mat::zeros(h.size(), CV_32FC1)}, complex_h);
-    cv::idft(complex_h, impulse, cv::DFT_SCALE | cv::DFT_REAL_OUTPUT);
-    cv::dft(impulse, cached_h_);
-    cached_size_ = intensity.size();
-  }
-  cv::Mat& z = log_;  // buffers reused between frames (page faults cost more than the maths)
+  if (!filter_ || filter_->size() != intensity.size())
+    filter_ = std::make_unique<RealEvenFilter>(transfer_function(intensity.rows, intensity.cols),
+                                               params_.fft);
+  cv::Mat& z = log_;  // buffer reused between frames (page faults cost more than the maths)
   intensity.convertTo(z, CV_32F, 255.0, 1.0);  // 1 + 255 I: ln stays finite at I = 0
   cv::log(z, z);                               // eq. 6
-  cv::Mat& spectrum = spectrum_;
-  cv::dft(z, spectrum);                                // eq. 7 (packed CCS)
-  cv::mulSpectrums(spectrum, cached_h_, spectrum, 0);  // eq. 10
-  cv::Mat filtered;
-  cv::idft(spectrum, filtered, cv::DFT_SCALE | cv::DFT_REAL_OUTPUT);  // eq. 11
-  cv::exp(filtered, filtered);                                        // eq. 12
+  cv::Mat filtered = filter_->apply(z);        // eq. 7, 10, 11 (H is real and even)
+  cv::exp(filtered, filtered);                 // eq. 12
   filtered.convertTo(filtered, CV_32F, 1.0 / 255.0, -1.0 / 255.0);
   if (params_.stretch) {
     // exp of the boosted high frequencies is heavy-tailed, so a min..max stretch would be set

@@ -2,7 +2,11 @@
 // H(u,v) = (R_h - R_l) [1 - exp(-c D(u,v)^2 / D_0^2)] + R_l, inverse DFT, exp.
 #pragma once
 
+#include <memory>
 #include <opencv2/core.hpp>
+
+#include "frontends/fft_library.hpp"
+#include "frontends/real_even_filter.hpp"
 
 namespace ratslam::frontends {
 
@@ -21,7 +25,10 @@ struct HomomorphicParams {
   //! so a display stretch must follow; false: only clamp to [0, 1].
   bool stretch = true;
   double stretch_sigmas = 2.5;
-  //! Throws std::invalid_argument unless d0 > 0, c > 0, r_low >= 0 and r_high >= 0.
+  //! The DFT library (fft_library.hpp): FFTW when the build has it, else cv::dft.
+  FftLibrary fft = default_fft_library();
+  //! Throws std::invalid_argument unless d0 > 0, c > 0, r_low >= 0 and r_high >= 0, and fft
+  //! is available.
   void validate() const;
 };
 
@@ -46,9 +53,8 @@ class HomomorphicFilter {
 
  private:
   HomomorphicParams params_;
-  cv::Size cached_size_;
-  cv::Mat log_, spectrum_;  // per-frame buffers, reused
-  cv::Mat cached_h_;        // H in the packed (CCS) layout of a real DFT
+  cv::Mat log_;                             // per-frame buffer, reused
+  std::unique_ptr<RealEvenFilter> filter_;  // H for the last image size
 };
 
 }  // namespace ratslam::frontends

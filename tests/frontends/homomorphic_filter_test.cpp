@@ -64,5 +64,19 @@ TEST(HomomorphicFilter, SuppressesIlluminationGradientAndIsDeterministic) {
   EXPECT_THROW(f.apply(cv::Mat(4, 4, CV_8UC1)), std::invalid_argument);
 }
 
+// FFTW and cv::dft paths give the same filtered image (to float rounding) at 640x360.
+TEST(HomomorphicFilter, FftLibrariesAgree) {
+  if (!fftw_available()) GTEST_SKIP() << "built without FFTW";
+  cv::Mat i(360, 640, CV_32FC1);
+  cv::randu(i, 0.0, 1.0);
+  HomomorphicParams p;
+  p.fft = FftLibrary::kOpenCv;
+  const cv::Mat a = HomomorphicFilter(p).apply(i);
+  p.fft = FftLibrary::kFftw;
+  const cv::Mat b = HomomorphicFilter(p).apply(i);
+  EXPECT_LT(cv::norm(a, b, cv::NORM_INF), 1e-4);
+  EXPECT_GT(cv::norm(a, i, cv::NORM_INF), 0.1);  // and it is a real filtering
+}
+
 }  // namespace
 }  // namespace ratslam::frontends

@@ -1,0 +1,90 @@
+#include "frontends/real_even_filter.hpp"
+
+#include <stdexcept>
+#include <vector>
+
+#ifdef RATSLAM_HAVE_FFTW
+#include <fftw3.h>
+#endif
+
+namespace ratslam::frontends {
+
+#ifdef RATSLAM_HAVE_FFTW
+struct RealEvenFilter::FftwPlans {
+  fftwf_plan r2c = nullptr, c2r = nullptr;
+
+  explicit FftwPlans(cv::Size size) {
+    // Planned on scratch buffers (FFTW_MEASURE overwrites them), executed on the callers'
+    // cv::Mat buffers: both are 64-byte aligned, which FFTW's new-array execution needs.
+    cv::Mat real(size, CV_32F), half(size.height, size.width / 2 + 1, CV_32FC2);
+    auto* spec = reinterpret_cast<fftwf_complex*>(half.ptr<float>());
+    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+    r2c = fftwf_plan_dft_r2c_2d(size.height, size.width, real.ptr<float>(), spec, FFTW_MEASURE);
+    c2r = fftwf_plan_dft_c2r_2d(size.height, size.width, spec, real.ptr<float>(), FFTW_MEASURE);
+    if (!r2c || !c2r) throw std::runtime_error("FFTW planning failed");
+  }
+  ~FftwPlans() {
+    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+    if (r2c) fftwf_destroy_plan(r2c);
+    if (c2r) fftwf_destroy_plan(c2r);
+  }
+};
+#else
+struct RealEvenFilter::FftwPlans {};
+#endif
+
+RealEvenFilter::RealEvenFilter(const cv::Mat& h, FftLibrary library)
+    : size_(h.size()), library_(library) {
+  if (h.empty() || h.type() != CV_32F)
+    throw std::invalid_argument("RealEvenFilter: the transfer function must be non-empty CV_32F");
+  check_fft_library(library, "RealEvenFilter");
+#ifdef RATSLAM_HAVE_FFTW
+  if (library == FftLibrary::kFftw) {
+    fftw_ = std::make_unique<FftwPlans>(size_);
+    prepared_h_ = h(cv::Rect(0, 0, size_.width / 2 + 1, size_.height)).clone();
+    return;
+  }
+#endif
+  // The inverse DFT of an even real H is a real image; its forward real DFT is H in cv::dft's
+  // packed (CCS) layout, which mulSpectrums applies to the packed spectrum of x.
+  cv::Mat complex_h, impulse;
+  cv::merge(std::vector<cv::Mat>{h, cv::Mat::zeros(h.size(), CV_32F)}, complex_h);
+  cv::idft(complex_h, impulse, cv::DFT_SCALE | cv::DFT_REAL_OUTPUT);
+  cv::dft(impulse, prepared_h_);
+}
+
+RealEvenFilter::~RealEvenFilter() = default;
+
+cv::Mat RealEvenFilter::apply(const cv::Mat& x) const {
+  if (x.type() != CV_32F || x.size() != size_)
+    throw std::invalid_argument("RealEvenFilter::apply: need a CV_32F image of the filter's size");
+  cv::Mat out;
+#ifdef RATSLAM_HAVE_FFTW
+  if (library_ == FftLibrary::kFftw) {
+    // New-array execution needs the planning buffers' alignment: a view may need a copy.
+    const bool aligned =
+        x.isContinuous() && fftwf_alignment_of(const_cast<float*>(x.ptr<float>())) == 0;
+    const cv::Mat in = aligned ? x : x.clone();
+    cv::Mat spec(prepared_h_.size(), CV_32FC2);
+    auto* s = reinterpret_cast<fftwf_complex*>(spec.ptr<float>());
+    fftwf_execute_dft_r2c(fftw_->r2c, const_cast<float*>(in.ptr<float>()), s);
+    const std::size_t n = prepared_h_.total();
+    const float* h = prepared_h_.ptr<float>();
+    for (std::size_t i = 0; i < n; ++i) {
+      s[i][0] *= h[i];
+      s[i][1] *= h[i];
+    }
+    out.create(size_, CV_32F);
+    fftwf_execute_dft_c2r(fftw_->c2r, s, out.ptr<float>());  // (destroys spec)
+    out *= 1.0 / static_cast<double>(size_.area());
+    return out;
+  }
+#endif
+  cv::Mat spec;
+  cv::dft(x, spec);
+  cv::mulSpectrums(spec, prepared_h_, spec, 0);
+  cv::idft(spec, out, cv::DFT_SCALE | cv::DFT_REAL_OUTPUT);
+  return out;
+}
+
+}  // namespace ratslam::frontends
