@@ -58,8 +58,8 @@ void execute(const RunArguments& args) {
   } else if (args.frontend != "raw") {
     const std::string name = args.frontend;
     options.make_view_cells = [name](const SystemConfig& c) -> std::unique_ptr<ViewCells> {
-      return std::make_unique<frontends::PreprocessedViewCells>(frontends::make_preprocessor(name),
-                                                                c.view);
+      return std::make_unique<frontends::PreprocessedViewCells>(
+          frontends::make_preprocessor(name, c), c.view);
     };
   }
   const RunSummary s = run_sequence(config, args.input, options);

@@ -5,12 +5,6 @@
 
 namespace ratslam::frontends {
 
-void HomomorphicParams::validate() const {
-  if (!(d0 > 0.0) || !(c > 0.0) || !(r_low >= 0.0) || !(r_high >= 0.0))
-    throw std::invalid_argument("homomorphic filter: need d0 > 0, c > 0, r_low, r_high >= 0");
-  check_fft_library(fft, "homomorphic filter");
-}
-
 double homomorphic_gain(const HomomorphicParams& p, double d) {
   return (p.r_high - p.r_low) * (1.0 - std::exp(-p.c * (d * d) / (p.d0 * p.d0))) + p.r_low;
 }

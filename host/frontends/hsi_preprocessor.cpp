@@ -11,7 +11,7 @@
 namespace ratslam::frontends {
 
 HsiPreprocessor::HsiPreprocessor(const HsiPreprocessorParams& params)
-    : params_(params), homomorphic_(params.homomorphic) {}
+    : params_((params.validate(), params)), homomorphic_(params.homomorphic) {}
 
 cv::Mat HsiPreprocessor::apply_colour(const cv::Mat& image) {
   cv::Mat bgr;

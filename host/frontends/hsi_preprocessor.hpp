@@ -6,18 +6,9 @@
 #include <opencv2/core.hpp>
 
 #include "frontends/homomorphic_filter.hpp"
+#include "frontends/hsi_params.hpp"
 
 namespace ratslam::frontends {
-
-struct HsiPreprocessorParams {
-  HomomorphicParams homomorphic;
-  bool use_homomorphic = true;  //!< false: I unchanged (ablation)
-  bool use_guided = true;       //!< false: S unchanged (ablation)
-  //! Guided filter window radius; the paper does not give one. 2 (5x5 windows).
-  int guided_radius = 2;
-  //! The paper's eps = 0.8, on S in [0, 1] (see guided_filter.hpp for the scale).
-  double guided_eps = 0.8;
-};
 
 class HsiPreprocessor {
  public:

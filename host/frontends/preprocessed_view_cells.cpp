@@ -10,9 +10,9 @@
 
 namespace ratslam::frontends {
 
-Preprocessor make_preprocessor(const std::string& name) {
+Preprocessor make_preprocessor(const std::string& name, const SystemConfig& config) {
   if (name == "hsi") {
-    auto stage = std::make_shared<HsiPreprocessor>();
+    auto stage = std::make_shared<HsiPreprocessor>(config.hsi);
     return [stage](const cv::Mat& bgr) { return stage->apply(bgr); };
   }
   if (name == "ft") return [](const cv::Mat& bgr) { return ft_saliency(bgr); };
@@ -40,7 +40,7 @@ class PreprocessedFrontEnd final : public eval::EvalFrontEnd {
  public:
   PreprocessedFrontEnd(std::string name, const SystemConfig& config)
       : name_(std::move(name)),
-        preprocess_(make_preprocessor(name_)),
+        preprocess_(make_preprocessor(name_, config)),
         params_(config.view),
         encoder_(config.view) {}
 
@@ -64,7 +64,7 @@ class PreprocessedFrontEnd final : public eval::EvalFrontEnd {
                                              double threshold) const override {
     ViewTemplateParams params = config.view;
     params.vt_match_threshold = threshold;
-    return std::make_unique<PreprocessedViewCells>(make_preprocessor(name_), params);
+    return std::make_unique<PreprocessedViewCells>(make_preprocessor(name_, config), params);
   }
 
   double configured_threshold() const override { return params_.vt_match_threshold; }

@@ -16,9 +16,9 @@ namespace ratslam::frontends {
 //! An 8-bit BGR frame in, an 8-bit image (grey or BGR) out.
 using Preprocessor = std::function<cv::Mat(const cv::Mat&)>;
 
-//! A fresh preprocessor for a named front end: "hsi" (HsiPreprocessor, default parameters),
+//! A fresh preprocessor for a named front end: "hsi" (HsiPreprocessor with config.hsi),
 //! "ft" (ft_saliency), "raw" (identity). Throws std::invalid_argument otherwise.
-Preprocessor make_preprocessor(const std::string& name);
+Preprocessor make_preprocessor(const std::string& name, const SystemConfig& config);
 
 class PreprocessedViewCells final : public ViewCells {
  public:

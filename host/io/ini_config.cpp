@@ -83,12 +83,24 @@ const KeyEntry kKeys[] = {
     RATSLAM_INI_KEY("visual_odometry", visual_odometry, vtrans_scaling),
     RATSLAM_INI_KEY("visual_odometry", visual_odometry, vtrans_max),
     // max_shift_px is hard-coded in OpenRatSLAM (slen = 40), so it has no INI key.
+
+    // [hsi] is ours (OpenRatSLAM has no HSI front end): frontends/hsi_params.hpp.
+    RATSLAM_INI_KEY("hsi", hsi.homomorphic, r_low),
+    RATSLAM_INI_KEY("hsi", hsi.homomorphic, r_high),
+    RATSLAM_INI_KEY("hsi", hsi.homomorphic, c),
+    RATSLAM_INI_KEY("hsi", hsi.homomorphic, d0),
+    RATSLAM_INI_KEY("hsi", hsi.homomorphic, stretch),
+    RATSLAM_INI_KEY("hsi", hsi.homomorphic, stretch_sigmas),
+    RATSLAM_INI_KEY("hsi", hsi, use_homomorphic),
+    RATSLAM_INI_KEY("hsi", hsi, use_guided),
+    RATSLAM_INI_KEY("hsi", hsi, guided_radius),
+    RATSLAM_INI_KEY("hsi", hsi, guided_eps),
 };
 
 #undef RATSLAM_INI_KEY
 
 // [draw] holds viewer settings only; any key there is accepted and ignored.
-const char* const kSections[] = {"general", "ratslam", "visual_odometry", "draw"};
+const char* const kSections[] = {"general", "ratslam", "visual_odometry", "hsi", "draw"};
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(),
@@ -192,7 +204,7 @@ SystemConfig parse_ini_config(const std::string& text, const std::string& source
       section = trim_whitespace(line.substr(1, line.size() - 2));
       if (std::find(std::begin(kSections), std::end(kSections), section) == std::end(kSections)) {
         ctx.fail("unknown section [" + section +
-                 "] (expected [general], [ratslam], [visual_odometry] or [draw])");
+                 "] (expected [general], [ratslam], [visual_odometry], [hsi] or [draw])");
       }
       if (!seen_sections.insert(section).second) ctx.fail("duplicate section [" + section + "]");
       continue;

@@ -1,5 +1,6 @@
 // Reading OpenRatSLAM's INI configuration files (sections [general], [ratslam],
-// [visual_odometry], [draw]) into a SystemConfig, and the built-in presets.
+// [visual_odometry], [draw]) into a SystemConfig, and the built-in presets. [hsi] (ours) holds
+// the HSI front end's parameters.
 #pragma once
 
 #include <stdexcept>

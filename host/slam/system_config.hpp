@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "frontends/hsi_params.hpp"
 #include "slam/experience_map_params.hpp"
 #include "slam/pose_cell_params.hpp"
 #include "slam/view_template_params.hpp"
@@ -17,6 +18,8 @@ struct SystemConfig {
   PoseCellParams pose_cells;
   ExperienceMapParams experience_map;
   VisualOdometryParams visual_odometry;
+  //! `[hsi]`: the HSI front end (--frontend hsi); unused by the other front ends.
+  frontends::HsiPreprocessorParams hsi;
 
   //! Validates every group; throws ParameterError naming the first bad key.
   void validate() const {
@@ -24,6 +27,7 @@ struct SystemConfig {
     pose_cells.validate();
     experience_map.validate();
     visual_odometry.validate();
+    hsi.validate();
   }
 };
 

@@ -67,7 +67,7 @@ TEST(PreprocessedEvalFrontEnd, ReplayMatchesAFullRunForHsiAndFt) {
       EXPECT_EQ(m.is_new, replayed[k].is_new) << name << " frame " << k;
     }
   }
-  EXPECT_THROW(make_preprocessor("bogus"), std::invalid_argument);
+  EXPECT_THROW(make_preprocessor("bogus", SystemConfig{}), std::invalid_argument);
 }
 
 }  // namespace

@@ -273,6 +273,31 @@ TEST(IniConfig, OutOfRangeValueNamesKeyAndSource) {
   expect_error("[ratslam]\ntemplate_x_size = 8\nvt_shift_match = 5\n", {"vt_shift_match"});
 }
 
+TEST(IniConfig, HsiSectionSetsTheHsiFrontEnd) {
+  const SystemConfig c = parse_ini_config(
+      "[hsi]\nd0 = 20\nr_low=0.25\nr_high=1.5\nc=2\nstretch=0\nstretch_sigmas=3\n"
+      "use_guided=0\nuse_homomorphic=1\nguided_radius=4\nguided_eps=0.01\n",
+      "test.ini", valid_base());
+  EXPECT_DOUBLE_EQ(c.hsi.homomorphic.d0, 20.0);
+  EXPECT_DOUBLE_EQ(c.hsi.homomorphic.r_low, 0.25);
+  EXPECT_DOUBLE_EQ(c.hsi.homomorphic.r_high, 1.5);
+  EXPECT_DOUBLE_EQ(c.hsi.homomorphic.c, 2.0);
+  EXPECT_FALSE(c.hsi.homomorphic.stretch);
+  EXPECT_DOUBLE_EQ(c.hsi.homomorphic.stretch_sigmas, 3.0);
+  EXPECT_FALSE(c.hsi.use_guided);
+  EXPECT_TRUE(c.hsi.use_homomorphic);
+  EXPECT_EQ(c.hsi.guided_radius, 4);
+  EXPECT_DOUBLE_EQ(c.hsi.guided_eps, 0.01);
+  // Without [hsi] the paper's defaults hold.
+  const SystemConfig d = parse_ini_config("[ratslam]\nexp_loops=3\n", "test.ini", valid_base());
+  EXPECT_DOUBLE_EQ(d.hsi.homomorphic.d0, 10.0);
+  EXPECT_EQ(d.hsi.guided_radius, 2);
+  expect_error("[hsi]\nd0 = 0\n", {"test.ini", "d0"});
+  expect_error("[hsi]\nguided_radius = 0\n", {"test.ini", "guided_radius"});
+  expect_error("[hsi]\nguided_eps = -1\n", {"test.ini", "guided_eps"});
+  expect_error("[hsi]\nvt_match_threshold = 0.1\n", {"test.ini:2", "vt_match_threshold"});
+}
+
 TEST(IniConfig, LoadMissingFileIsConfigError) {
   EXPECT_ERROR_MENTIONING(ConfigError, load_ini_config("/nonexistent/dir/cfg.ini"),
                           "/nonexistent/dir/cfg.ini");
