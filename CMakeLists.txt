@@ -46,10 +46,14 @@ file(GLOB RATSLAM_HOST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/host/pipeline/*.cpp
      ${CMAKE_SOURCE_DIR}/host/eval/*.cpp
      ${CMAKE_SOURCE_DIR}/host/frontends/*.cpp)
+# ROS 1 bag input (host/io/rosbag_source.cpp): its headers and libraries (see the file).
+include(cmake/rosbag_dependencies.cmake)
+ratslam_rosbag_compile(${CMAKE_SOURCE_DIR}/host/io/rosbag_source.cpp)
 add_library(ratslam_host STATIC ${RATSLAM_HOST_SOURCES})
 target_include_directories(ratslam_host PUBLIC ${CMAKE_SOURCE_DIR}/host)
 target_link_libraries(ratslam_host PUBLIC ratslam_engine ${OpenCV_LIBS} Eigen3::Eigen TBB::tbb
-                                          nlohmann_json::nlohmann_json spdlog::spdlog)
+                                          nlohmann_json::nlohmann_json spdlog::spdlog
+                                   PRIVATE ${RATSLAM_ROSBAG_LIBRARIES})
 set_target_properties(ratslam_host PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The command-line program: one file per subcommand.

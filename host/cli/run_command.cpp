@@ -1,4 +1,5 @@
-// `ratslam run`: the system on a user's sequence (image folders, a video or an image list).
+// `ratslam run`: the system on a user's sequence (image folders, a video, an image list or a
+// ROS 1 bag).
 #include <spdlog/spdlog.h>
 
 #include <memory>
@@ -26,6 +27,7 @@ struct RunArguments {
   bool openratslam_export = false;
   double openratslam_map_period_s = 30.0;
   std::string frontend = "raw";
+  bool topic_root_given = false;  //!< --topic-root given (else the config's topic_root)
 };
 
 void execute(const RunArguments& args) {
@@ -37,6 +39,11 @@ void execute(const RunArguments& args) {
     if (args.preset.empty())
       spdlog::info("no --config or --preset given: using the '{}' preset", preset);
     config = preset_config(preset);
+  }
+  SequenceInput input = args.input;
+  if (!input.bag.empty() && !args.topic_root_given) {
+    input.bag_topic_root = config.topic_root;
+    spdlog::info("bag topics under the config's topic_root '{}'", config.topic_root);
   }
   RunOptions options;
   options.out_dir = args.out_dir;
@@ -62,7 +69,7 @@ void execute(const RunArguments& args) {
                                                                 c.view);
     };
   }
-  const RunSummary s = run_sequence(config, args.input, options);
+  const RunSummary s = run_sequence(config, input, options);
   spdlog::info(
       "{} frames, {} templates ({} frames recognised), {} experiences, {} links, "
       "{} loop closures, {:.1f} frames/s, {:.1f}% of stored templates read; outputs in {}",
@@ -74,7 +81,8 @@ void execute(const RunArguments& args) {
 
 void add_run_command(CLI::App& app) {
   auto args = std::make_shared<RunArguments>();
-  CLI::App* run = app.add_subcommand("run", "Run RatSLAM on an image sequence or video");
+  CLI::App* run =
+      app.add_subcommand("run", "Run RatSLAM on an image sequence, a video or a ROS 1 bag");
   auto* config = run->add_option("--config", args->config_file,
                                  "OpenRatSLAM INI config file (e.g. config_stlucia.txt)")
                      ->check(CLI::ExistingFile);
@@ -88,10 +96,25 @@ void add_run_command(CLI::App& app) {
   auto* video = run->add_option("--video", args->input.video, "video file");
   auto* list = run->add_option("--image-list", args->input.image_list,
                                "text file with one image path per line");
-  images->excludes(video)->excludes(list);
-  video->excludes(list);
+  auto* bag = run->add_option("--bag", args->input.bag,
+                              "ROS 1 bag (OpenRatSLAM's datasets): images from "
+                              "<topic root>/camera/image[/compressed], odometry from "
+                              "<topic root>/odom");
+  run->add_option("--topic-root", args->input.bag_topic_root,
+                  "topic root of the bag's topics (default: the config's [general] topic_root)")
+      ->needs(bag)
+      ->each([args](const std::string&) { args->topic_root_given = true; });
+  run->add_flag("--visual-odometry", args->input.bag_visual_odometry,
+                "with --bag: ignore the bag's odometry and run visual odometry on its images "
+                "(camera-only bags such as St Lucia)")
+      ->needs(bag);
+  images->excludes(video)->excludes(list)->excludes(bag);
+  video->excludes(list)->excludes(bag);
+  list->excludes(bag);
   run->add_option("--odometry", args->input.odometry_csv,
-                  "odometry CSV (time,vtrans,vrot per frame); default: visual odometry");
+                  "odometry CSV (time,vtrans,vrot per frame); default: visual odometry (a bag "
+                  "brings its own)")
+      ->excludes(bag);
   run->add_option("--out", args->out_dir, "output folder")->required();
   run->add_option(
          "--frontend", args->frontend,

@@ -17,6 +17,7 @@
 #include "io/openratslam_export.hpp"
 #include "io/plots.hpp"
 #include "io/progress_bar.hpp"
+#include "io/rosbag_source.hpp"
 #include "slam/system.hpp"
 #include "slam/visual_odometry.hpp"
 
@@ -25,9 +26,17 @@ namespace {
 
 std::unique_ptr<FrameSource> open_source(const SequenceInput& input) {
   const int given = (input.image_folders.empty() ? 0 : 1) + (input.video.empty() ? 0 : 1) +
-                    (input.image_list.empty() ? 0 : 1) + (input.frame_source ? 1 : 0);
+                    (input.image_list.empty() ? 0 : 1) + (input.frame_source ? 1 : 0) +
+                    (input.bag.empty() ? 0 : 1);
   if (given != 1)
-    throw InputError("give exactly one input: image folders, a video, or an image list");
+    throw InputError("give exactly one input: image folders, a video, an image list or a bag");
+  if (!input.bag.empty()) {
+    if (!input.odometry_csv.empty())
+      throw InputError("a bag brings its own odometry: give no odometry CSV with it");
+    return std::make_unique<RosbagSequence>(
+        input.bag, input.bag_topic_root,
+        input.bag_visual_odometry ? OdometryTopic::kIgnore : OdometryTopic::kRequired);
+  }
   if (input.frame_source) {
     std::unique_ptr<FrameSource> source = input.frame_source();
     if (!source) throw InputError("the frame source factory returned no source");
@@ -38,10 +47,15 @@ std::unique_ptr<FrameSource> open_source(const SequenceInput& input) {
   return open_image_list(input.image_list);
 }
 
-// Motion for frame i: from the CSV rows, or from visual odometry on the image.
+// Motion for frame i: from the CSV rows, the bag's odometry, or visual odometry on the image.
 class MotionSource {
  public:
-  MotionSource(const SystemConfig& config, const SequenceInput& input, long long frame_count) {
+  MotionSource(const SystemConfig& config, const SequenceInput& input, const FrameSource& source) {
+    const long long frame_count = source.size();
+    if (!input.bag.empty() && !input.bag_visual_odometry) {
+      bag_ = &dynamic_cast<const RosbagSequence&>(source);
+      return;
+    }
     if (input.odometry_csv.empty()) {
       visual_.emplace(config.visual_odometry);
       return;
@@ -60,6 +74,7 @@ class MotionSource {
   }
 
   Motion next(std::size_t frame, const cv::Mat& image) {
+    if (bag_) return bag_->motion();
     if (visual_) {
       Motion m = visual_->process(image, ChannelOrder::kBGR);
       if (frame == 0) m.dt = 0.0;
@@ -76,12 +91,13 @@ class MotionSource {
   }
 
   void check_consumed(std::size_t frames) const {
-    if (!visual_ && frames != rows_.size())
+    if (!bag_ && !visual_ && frames != rows_.size())
       throw InputError("odometry '" + source_ + "' has " + std::to_string(rows_.size()) +
                        " rows but the input has " + std::to_string(frames) + " frames");
   }
 
  private:
+  const RosbagSequence* bag_ = nullptr;
   std::optional<VisualOdometry> visual_;
   std::vector<OdometrySample> rows_;
   std::string source_;
@@ -112,7 +128,7 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
                              ? RatSlamSystem(config, options.make_view_cells(config), backend)
                              : RatSlamSystem(config, backend);
   std::unique_ptr<FrameSource> source = open_source(input);
-  MotionSource motion(config, input, source->size());
+  MotionSource motion(config, input, *source);
 
   fs::create_directories(options.out_dir);
   const fs::path out(options.out_dir);
@@ -153,6 +169,11 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
   }
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (options.progress) progress.finish(static_cast<long long>(summary.frames));
+  if (const auto* bag = dynamic_cast<const RosbagSequence*>(source.get()))
+    spdlog::info(
+        "bag: {} frames from {} ({} odometry messages); {} frames outside the odometry's "
+        "time span skipped",
+        summary.frames, bag->image_topic(), bag->odometry_messages(), bag->skipped_frames());
   if (summary.frames == 0) throw InputError("the input holds no frames");
   motion.check_consumed(summary.frames);
 

@@ -15,7 +15,7 @@
 
 namespace ratslam {
 
-//! Exactly one of image_folders / video / image_list / frame_source is set.
+//! Exactly one of image_folders / video / image_list / frame_source / bag is set.
 struct SequenceInput {
   std::vector<std::string> image_folders;  //!< one stream, folder by folder
   std::string video;                       //!< a video file
@@ -24,6 +24,12 @@ struct SequenceInput {
   //! A caller-made frame source (e.g. `ratslam eval`: folders in natural order, perturbed
   //! frames); called once per run.
   std::function<std::unique_ptr<FrameSource>()> frame_source;
+  //! A ROS 1 bag (io/rosbag_source.hpp): frames and odometry from <bag_topic_root>/camera/...
+  //! and <bag_topic_root>/odom; odometry_csv must then be empty.
+  std::string bag;
+  std::string bag_topic_root;
+  //! Camera-only bags (St Lucia): ignore the odometry topic and run visual odometry.
+  bool bag_visual_odometry = false;
 };
 
 struct RunOptions {
