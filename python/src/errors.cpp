@@ -1,0 +1,17 @@
+// C++ errors arrive in Python as exceptions carrying the C++ message, which already names the
+// file, line, key or argument at fault. Bad configuration is a ValueError (ratslam.ConfigError);
+// unreadable or inconsistent input is ratslam.InputError (a RuntimeError). pybind11 itself maps
+// the other standard exceptions (std::invalid_argument, e.g. ParameterError, -> ValueError;
+// std::runtime_error -> RuntimeError).
+#include "bindings.hpp"
+#include "io/frame_source.hpp"
+#include "io/ini_config.hpp"
+
+namespace ratslam::python {
+
+void bind_errors(pybind11::module_& m) {
+  pybind11::register_exception<ConfigError>(m, "ConfigError", PyExc_ValueError);
+  pybind11::register_exception<InputError>(m, "InputError", PyExc_RuntimeError);
+}
+
+}  // namespace ratslam::python

@@ -1,0 +1,75 @@
+// ratslam.evaluate: `ratslam eval` from Python. Runs host/eval/evaluation (writing every output
+// into out_dir, as the command does) and returns summary.json's document as a dict.
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <filesystem>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "bindings.hpp"
+#include "eval/evaluation.hpp"
+#include "eval/threshold_sweep.hpp"
+#include "io/ini_config.hpp"
+
+namespace ratslam::python {
+namespace py = pybind11;
+
+void bind_evaluation(py::module_& m) {
+  m.def(
+      "evaluate",
+      [](const std::vector<std::string>& images, const std::string& ground_truth,
+         const std::string& out_dir, const std::vector<std::string>& presets,
+         const std::vector<std::string>& configs, const std::vector<std::string>& frontends,
+         const std::variant<std::string, std::vector<double>>& thresholds, long long tolerance,
+         std::size_t min_gap, const std::string& perturb, std::size_t perturb_from,
+         bool full_runs) {
+        eval::EvalOptions options;
+        options.image_folders = images;
+        options.ground_truth = ground_truth;
+        options.out_dir = out_dir;
+        options.frontends = frontends;
+        options.tolerance = tolerance;
+        options.min_gap = min_gap;
+        options.perturb = perturb;
+        options.perturb_from_segment = perturb_from;
+        options.full_runs = full_runs;
+        for (const std::string& f : configs)
+          options.configs.push_back({std::filesystem::path(f).stem().string(), load_ini_config(f)});
+        for (const std::string& p : presets) options.configs.push_back({p, preset_config(p)});
+        if (options.configs.empty()) throw py::value_error("give presets= or configs= (or both)");
+        if (const auto* spec = std::get_if<std::string>(&thresholds)) {
+          if (!spec->empty()) options.thresholds = eval::parse_thresholds(*spec);
+        } else {
+          options.thresholds = std::get<std::vector<double>>(thresholds);
+        }
+        std::string summary;
+        {
+          py::gil_scoped_release release;
+          summary = eval::eval_summary_json(eval::run_evaluation(options)).dump();
+        }
+        return py::module_::import("json").attr("loads")(summary);
+      },
+      py::kw_only(), py::arg("images"), py::arg("ground_truth"), py::arg("out_dir"),
+      py::arg("presets") = std::vector<std::string>{},
+      py::arg("configs") = std::vector<std::string>{},
+      py::arg("frontends") = std::vector<std::string>{"raw"}, py::arg("thresholds") = "",
+      py::arg("tolerance") = -1, py::arg("min_gap") = 10, py::arg("perturb") = "",
+      py::arg("perturb_from") = 0, py::arg("full_runs") = true,
+      R"(Loop-closure precision/recall over a threshold sweep, as `ratslam eval` does.
+
+images: image folders (traversals in order); ground_truth: correspondence CSV, pair CSV or
+matrix image; out_dir: where summary.json, pr_*.csv, frames_*.csv and runs/ go;
+presets / configs: parameter sets side by side (built-in names / INI files);
+frontends: 'raw', 'hsi', 'ft', 'gist'; thresholds: 'a:b:n', 't1,t2,...' or a list of floats
+('' : the default sweep); tolerance: places either side counted true (-1: 3 for traversals,
+0 for one sequence); min_gap: one sequence, nearer matches not counted; perturb: e.g.
+'noise:sigma=0.05,seed=3'; perturb_from: first perturbed traversal; full_runs: the full
+RatSLAM run at each best threshold.
+
+Returns summary.json as a dict: {'frames', 'positives', 'configs': [{'name', 'best_f1', ...,
+'curve': [...]}], ...}.)");
+}
+
+}  // namespace ratslam::python
