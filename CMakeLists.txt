@@ -33,6 +33,7 @@ find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(SQLite3 REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 
@@ -45,11 +46,13 @@ file(GLOB RATSLAM_HOST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/host/synth/*.cpp
      ${CMAKE_SOURCE_DIR}/host/pipeline/*.cpp
      ${CMAKE_SOURCE_DIR}/host/eval/*.cpp
-     ${CMAKE_SOURCE_DIR}/host/frontends/*.cpp)
+     ${CMAKE_SOURCE_DIR}/host/frontends/*.cpp
+     ${CMAKE_SOURCE_DIR}/host/store/*.cpp)
 add_library(ratslam_host STATIC ${RATSLAM_HOST_SOURCES})
 target_include_directories(ratslam_host PUBLIC ${CMAKE_SOURCE_DIR}/host)
 target_link_libraries(ratslam_host PUBLIC ratslam_engine ${OpenCV_LIBS} Eigen3::Eigen TBB::tbb
-                                          nlohmann_json::nlohmann_json spdlog::spdlog)
+                                          nlohmann_json::nlohmann_json spdlog::spdlog
+                                          SQLite::SQLite3)
 set_target_properties(ratslam_host PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The command-line program: one file per subcommand.

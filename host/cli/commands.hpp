@@ -9,6 +9,8 @@ namespace ratslam::cli {
 void add_demo_command(CLI::App& app);
 //! `ratslam run`: run on images, a video or an image list.
 void add_run_command(CLI::App& app);
+//! `ratslam localise`: match a sequence against a saved map without learning.
+void add_localise_command(CLI::App& app);
 //! `ratslam eval`: loop-closure precision/recall against ground truth.
 void add_eval_command(CLI::App& app);
 //! `ratslam report`: a self-contained HTML page of an evaluation.

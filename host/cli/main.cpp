@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "ratslam 0.1.0");
   ratslam::cli::add_demo_command(app);
   ratslam::cli::add_run_command(app);
+  ratslam::cli::add_localise_command(app);
   ratslam::cli::add_eval_command(app);
   ratslam::cli::add_report_command(app);
   try {

@@ -7,8 +7,7 @@
 
 #include "cli/backend_option.hpp"
 #include "cli/commands.hpp"
-#include "frontends/gsom_view_cells.hpp"
-#include "frontends/preprocessed_view_cells.hpp"
+#include "cli/frontend_option.hpp"
 #include "io/ini_config.hpp"
 #include "pipeline/sequence_runner.hpp"
 
@@ -26,6 +25,9 @@ struct RunArguments {
   bool openratslam_export = false;
   double openratslam_map_period_s = 30.0;
   std::string frontend = "raw";
+  std::string map_store;
+  std::size_t map_save_interval = 100;
+  bool resume = false;
 };
 
 void execute(const RunArguments& args) {
@@ -45,23 +47,18 @@ void execute(const RunArguments& args) {
   options.openratslam_export = args.openratslam_export;
   options.openratslam_map_period_s = args.openratslam_map_period_s;
   args.backend.apply(options);
-  if (args.frontend == "gist") {
-    // The GSOM weights live in the run's backend (--backend), like the SAD templates.
+  if (args.frontend != "raw") {
+    const std::string name = args.frontend;
     const engine::BackendKind kind = options.backend;
     const engine::BackendOptions backend_options = options.backend_options;
-    options.make_view_cells = [kind,
-                               backend_options](const SystemConfig&) -> std::unique_ptr<ViewCells> {
-      return std::make_unique<frontends::GsomViewCells>(
-          frontends::GsomParams{},
-          std::shared_ptr<engine::ComputeBackend>(engine::create_backend(kind, backend_options)));
-    };
-  } else if (args.frontend != "raw") {
-    const std::string name = args.frontend;
-    options.make_view_cells = [name](const SystemConfig& c) -> std::unique_ptr<ViewCells> {
-      return std::make_unique<frontends::PreprocessedViewCells>(frontends::make_preprocessor(name),
-                                                                c.view);
+    options.make_view_cells = [name, kind, backend_options](const SystemConfig& c) {
+      return make_front_end_view_cells(name, c, kind, backend_options);
     };
   }
+  options.front_end = args.frontend;
+  options.map_store = args.map_store;
+  options.map_save_interval = args.map_save_interval;
+  options.resume = args.resume;
   const RunSummary s = run_sequence(config, args.input, options);
   spdlog::info(
       "{} frames, {} templates ({} frames recognised), {} experiences, {} links, "
@@ -99,6 +96,17 @@ void add_run_command(CLI::App& app) {
          "(frequency-tuned saliency); gist: Gist + GSOM view cells instead of the templates")
       ->check(CLI::IsMember({"raw", "hsi", "ft", "gist"}))
       ->capture_default_str();
+  auto* map = run->add_option("--map", args->map_store,
+                              "SQLite map store to save the run into as it goes (must not exist "
+                              "unless --resume; docs/map-store.md)");
+  run->add_option("--map-save-interval", args->map_save_interval,
+                  "frames per map-store save (one transaction each)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}))
+      ->needs(map)
+      ->capture_default_str();
+  run->add_flag("--resume", args->resume,
+                "continue the run saved in --map (same input, configuration and front end)")
+      ->needs(map);
   run->add_flag("--no-progress", args->no_progress, "do not draw the progress line");
   add_backend_option(run, args->backend);
   run->add_flag("--no-plots", args->no_plots, "skip map.png and templates.png");

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace ratslam::frontends {
 
@@ -81,6 +84,107 @@ int GsomViewCells::grow(const std::vector<float>& v, const std::vector<float>& d
   return static_cast<int>(id);
 }
 
+std::size_t GsomViewCells::winner(const std::vector<float>& d) const {
+  std::size_t c = 0;  // eq. (6): ties go to the lowest id
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < neurons_.size(); ++i) {
+    const double o = objective(i, d);
+    if (o < best) {
+      best = o;
+      c = i;
+    }
+  }
+  return c;
+}
+
+ViewMatch GsomViewCells::recognise(const cv::Mat& image, ChannelOrder order) {
+  std::vector<float> v = gist_.compute(image, order);
+  normalise_l2(v);
+  ViewMatch m;
+  if (neurons_.empty()) return m;
+  std::vector<float> d;
+  store_->match(v.data(), &d);
+  const std::size_t c = winner(d);
+  m.error = d[c];
+  if (d[c] <= params_.novelty_threshold) m.id = static_cast<int>(c);
+  return m;
+}
+
+namespace {
+
+void put_u64(std::vector<std::uint8_t>& out, std::uint64_t v) {
+  const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
+  out.insert(out.end(), p, p + sizeof v);
+}
+
+// Reads one uint64 at `at`, advancing it; throws when the record is too short.
+std::uint64_t get_u64(const std::vector<std::uint8_t>& in, std::size_t& at) {
+  if (in.size() - at < sizeof(std::uint64_t))
+    throw std::invalid_argument("gsom neuron record is truncated");
+  std::uint64_t v = 0;
+  std::memcpy(&v, in.data() + at, sizeof v);
+  at += sizeof v;
+  return v;
+}
+
+}  // namespace
+
+ViewCellsState GsomViewCells::state(std::size_t first) const {
+  ViewCellsState state;
+  state.kind = "gsom";
+  state.first = first;
+  for (std::size_t i = first; i < neurons_.size(); ++i) {
+    const Neuron& n = neurons_[i];
+    std::vector<std::uint8_t> r;
+    put_u64(r, n.activations);
+    put_u64(r, n.grown_near);
+    put_u64(r, n.neighbours.size());
+    for (std::size_t p : n.neighbours) put_u64(r, p);
+    const auto* w = reinterpret_cast<const std::uint8_t*>(n.weights.data());
+    r.insert(r.end(), w, w + n.weights.size() * sizeof(float));
+    state.records.push_back(std::move(r));
+  }
+  return state;
+}
+
+void GsomViewCells::restore(const ViewCellsState& state) {
+  neurons_.clear();
+  store_ = backend_->create_gist_store(params_.gist.dimension());
+  if (state.kind != "gsom")
+    throw std::invalid_argument("view cells of kind '" + state.kind +
+                                "' cannot be restored as GSOM neurons");
+  if (state.first != 0) throw std::invalid_argument("view cells restore must start at cell 0");
+  const std::size_t dimension = store_->dimension();
+  std::vector<Neuron> neurons;
+  for (std::size_t i = 0; i < state.records.size(); ++i) {
+    const std::vector<std::uint8_t>& r = state.records[i];
+    std::size_t at = 0;
+    Neuron n;
+    n.activations = get_u64(r, at);
+    n.grown_near = get_u64(r, at);
+    const std::uint64_t count = get_u64(r, at);
+    if (count > state.records.size())
+      throw std::invalid_argument("gsom neuron " + std::to_string(i) + " has " +
+                                  std::to_string(count) + " neighbours, more than the neurons");
+    for (std::uint64_t k = 0; k < count; ++k) {
+      const std::uint64_t p = get_u64(r, at);
+      if (p >= state.records.size())
+        throw std::invalid_argument("gsom neuron " + std::to_string(i) +
+                                    " names unknown neighbour " + std::to_string(p));
+      n.neighbours.push_back(static_cast<std::size_t>(p));
+    }
+    if (r.size() - at != dimension * sizeof(float))
+      throw std::invalid_argument("gsom neuron " + std::to_string(i) + " has " +
+                                  std::to_string(r.size() - at) + " weight bytes, expected " +
+                                  std::to_string(dimension * sizeof(float)));
+    n.weights.resize(dimension);
+    std::memcpy(n.weights.data(), r.data() + at, dimension * sizeof(float));
+    neurons.push_back(std::move(n));
+  }
+  for (const Neuron& n : neurons) store_->append(n.weights.data(), 1);
+  neurons_ = std::move(neurons);
+}
+
 ViewMatch GsomViewCells::process_descriptor(const std::vector<float>& v) {
   if (v.size() != store_->dimension())
     throw std::invalid_argument("gsom: descriptor dimension mismatch");
@@ -92,15 +196,7 @@ ViewMatch GsomViewCells::process_descriptor(const std::vector<float>& v) {
   }
   std::vector<float> d;
   store_->match(v.data(), &d);  // eq. (5) for every neuron, in the backend
-  std::size_t c = 0;            // eq. (6): ties go to the lowest id
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < neurons_.size(); ++i) {
-    const double o = objective(i, d);
-    if (o < best) {
-      best = o;
-      c = i;
-    }
-  }
+  const std::size_t c = winner(d);
   m.error = d[c];
   if (d[c] > params_.novelty_threshold) {
     m.id = grow(v, d);

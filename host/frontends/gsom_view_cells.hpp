@@ -52,6 +52,15 @@ class GsomViewCells final : public ViewCells {
   //! Gist, L2 normalisation, then process_descriptor.
   ViewMatch process(const cv::Mat& image, ChannelOrder order) override;
   std::size_t size() const override { return neurons_.size(); }
+  //! The eq. (6) winner if its eq. (5) distance is within novelty_threshold, else id -1; no
+  //! adaptation, no growth.
+  ViewMatch recognise(const cv::Mat& image, ChannelOrder order) override;
+  //! Kind "gsom"; one record per neuron, native-endian: activations and grown_near (uint64
+  //! each), the neighbour count n (uint64), n neighbour ids (uint64), then the gist-dimension
+  //! float weights.
+  ViewCellsState state(std::size_t first = 0) const override;
+  bool cells_change() const override { return true; }
+  void restore(const ViewCellsState& state) override;
 
   //! One GSOM step on an already normalised descriptor of gist dimension (used by process, the
   //! eval front end and tests).
@@ -79,6 +88,8 @@ class GsomViewCells final : public ViewCells {
     std::size_t grown_near = 0;
   };
   int grow(const std::vector<float>& v, const std::vector<float>& distances);
+  //! The eq. (6) winner over the eq. (5) distances d of every neuron (neurons_ not empty).
+  std::size_t winner(const std::vector<float>& d) const;
 
   GsomParams params_;
   GistDescriptor gist_;

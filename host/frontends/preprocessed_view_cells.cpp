@@ -25,13 +25,21 @@ PreprocessedViewCells::PreprocessedViewCells(Preprocessor preprocess,
                                              std::shared_ptr<engine::ComputeBackend> backend)
     : preprocess_(std::move(preprocess)), cells_(params, std::move(backend)) {}
 
-ViewMatch PreprocessedViewCells::process(const cv::Mat& image, ChannelOrder order) {
+cv::Mat PreprocessedViewCells::preprocessed(const cv::Mat& image, ChannelOrder order) const {
   cv::Mat bgr = image;
   if (order == ChannelOrder::kRGB && image.channels() == 3)
     cv::cvtColor(image, bgr, cv::COLOR_RGB2BGR);
   else if (image.channels() == 4)
     cv::cvtColor(image, bgr, order == ChannelOrder::kRGB ? cv::COLOR_RGBA2BGR : cv::COLOR_BGRA2BGR);
-  return cells_.process(preprocess_(bgr), ChannelOrder::kBGR);
+  return preprocess_(bgr);
+}
+
+ViewMatch PreprocessedViewCells::process(const cv::Mat& image, ChannelOrder order) {
+  return cells_.process(preprocessed(image, order), ChannelOrder::kBGR);
+}
+
+ViewMatch PreprocessedViewCells::recognise(const cv::Mat& image, ChannelOrder order) {
+  return cells_.recognise(preprocessed(image, order), ChannelOrder::kBGR);
 }
 
 namespace {

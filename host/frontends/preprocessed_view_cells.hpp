@@ -28,8 +28,13 @@ class PreprocessedViewCells final : public ViewCells {
   ViewMatch process(const cv::Mat& image, ChannelOrder order) override;
   std::size_t size() const override { return cells_.size(); }
   ViewScanStatistics scan_statistics() const override { return cells_.scan_statistics(); }
+  ViewMatch recognise(const cv::Mat& image, ChannelOrder order) override;
+  ViewCellsState state(std::size_t first = 0) const override { return cells_.state(first); }
+  void restore(const ViewCellsState& state) override { cells_.restore(state); }
 
  private:
+  cv::Mat preprocessed(const cv::Mat& image, ChannelOrder order) const;
+
   Preprocessor preprocess_;
   TemplateViewCells cells_;
 };

@@ -293,6 +293,41 @@ const Preset kPresets[] = {
 
 }  // namespace
 
+std::vector<ConfigEntry> config_entries(const SystemConfig& config) {
+  SystemConfig copy = config;  // the table hands out mutable pointers; read them from a copy
+  std::vector<ConfigEntry> entries;
+  for (const auto& entry : kKeys) {
+    std::string value = std::visit(
+        [](auto* field) -> std::string {
+          using T = std::remove_pointer_t<decltype(field)>;
+          if constexpr (std::is_same_v<T, std::string>) {
+            return *field;
+          } else if constexpr (std::is_same_v<T, bool>) {
+            return *field ? "1" : "0";
+          } else {
+            char buffer[64];
+            const auto result = std::to_chars(buffer, buffer + sizeof buffer, *field);
+            return std::string(buffer, result.ptr);
+          }
+        },
+        entry.field(copy));
+    entries.push_back({entry.section, entry.key, std::move(value)});
+  }
+  return entries;
+}
+
+std::string format_ini_config(const SystemConfig& config) {
+  std::string text, section;
+  for (const ConfigEntry& e : config_entries(config)) {
+    if (e.section != section) {
+      section = e.section;
+      text += "[" + section + "]\n";
+    }
+    text += e.key + "=" + e.value + "\n";
+  }
+  return text;
+}
+
 std::vector<std::string> preset_names() {
   std::vector<std::string> names;
   for (const Preset& p : kPresets) names.emplace_back(p.name);

@@ -28,6 +28,16 @@ SystemConfig parse_ini_config(const std::string& text, const std::string& source
 //! Reads and parses a file; throws ConfigError if it cannot be read.
 SystemConfig load_ini_config(const std::string& path, SystemConfig base = SystemConfig{});
 
+//! One key of a SystemConfig and its value as INI text.
+struct ConfigEntry {
+  std::string section, key, value;
+};
+//! Every key parse_ini_config understands, with its value in `config`, in a fixed order. Numbers
+//! are written in the shortest form that reads back to the same value exactly.
+std::vector<ConfigEntry> config_entries(const SystemConfig& config);
+//! INI text holding every key; parse_ini_config reads it back to an identical SystemConfig.
+std::string format_ini_config(const SystemConfig& config);
+
 //! Built-in presets: "stlucia", "irat", "oxford" (OpenRatSLAM's shipped configs) and "demo"
 //! (the generated route). Throws ConfigError naming the preset and listing the valid ones.
 SystemConfig preset_config(const std::string& name);

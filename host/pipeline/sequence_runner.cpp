@@ -17,75 +17,13 @@
 #include "io/openratslam_export.hpp"
 #include "io/plots.hpp"
 #include "io/progress_bar.hpp"
+#include "pipeline/motion_source.hpp"
 #include "slam/system.hpp"
 #include "slam/visual_odometry.hpp"
+#include "store/map_store.hpp"
 
 namespace ratslam {
 namespace {
-
-std::unique_ptr<FrameSource> open_source(const SequenceInput& input) {
-  const int given = (input.image_folders.empty() ? 0 : 1) + (input.video.empty() ? 0 : 1) +
-                    (input.image_list.empty() ? 0 : 1) + (input.frame_source ? 1 : 0);
-  if (given != 1)
-    throw InputError("give exactly one input: image folders, a video, or an image list");
-  if (input.frame_source) {
-    std::unique_ptr<FrameSource> source = input.frame_source();
-    if (!source) throw InputError("the frame source factory returned no source");
-    return source;
-  }
-  if (!input.image_folders.empty()) return open_image_folders(input.image_folders);
-  if (!input.video.empty()) return open_video(input.video);
-  return open_image_list(input.image_list);
-}
-
-// Motion for frame i: from the CSV rows, or from visual odometry on the image.
-class MotionSource {
- public:
-  MotionSource(const SystemConfig& config, const SequenceInput& input, long long frame_count) {
-    if (input.odometry_csv.empty()) {
-      visual_.emplace(config.visual_odometry);
-      return;
-    }
-    rows_ = load_odometry_csv(input.odometry_csv);
-    if (frame_count >= 0 && static_cast<long long>(rows_.size()) != frame_count)
-      throw InputError("odometry '" + input.odometry_csv + "' has " + std::to_string(rows_.size()) +
-                       " rows but the input has " + std::to_string(frame_count) + " frames");
-    source_ = input.odometry_csv;
-  }
-
-  //! Visual odometry compares consecutive frames; a new traversal of another image size
-  //! starts it afresh (zero speed on that frame).
-  void restart_visual_odometry(const SystemConfig& config) {
-    if (visual_) visual_.emplace(config.visual_odometry);
-  }
-
-  Motion next(std::size_t frame, const cv::Mat& image) {
-    if (visual_) {
-      Motion m = visual_->process(image, ChannelOrder::kBGR);
-      if (frame == 0) m.dt = 0.0;
-      return m;
-    }
-    if (frame >= rows_.size())
-      throw InputError("odometry '" + source_ + "' has " + std::to_string(rows_.size()) +
-                       " rows but the input has more frames");
-    Motion m;
-    m.vtrans = rows_[frame].vtrans;
-    m.vrot = rows_[frame].vrot;
-    m.dt = frame == 0 ? 0.0 : rows_[frame].time - rows_[frame - 1].time;
-    return m;
-  }
-
-  void check_consumed(std::size_t frames) const {
-    if (!visual_ && frames != rows_.size())
-      throw InputError("odometry '" + source_ + "' has " + std::to_string(rows_.size()) +
-                       " rows but the input has " + std::to_string(frames) + " frames");
-  }
-
- private:
-  std::optional<VisualOdometry> visual_;
-  std::vector<OdometrySample> rows_;
-  std::string source_;
-};
 
 nlohmann::json summary_json(const RunSummary& s) {
   return {{"frames", s.frames},
@@ -101,6 +39,21 @@ nlohmann::json summary_json(const RunSummary& s) {
 
 }  // namespace
 
+std::unique_ptr<FrameSource> open_frame_source(const SequenceInput& input) {
+  const int given = (input.image_folders.empty() ? 0 : 1) + (input.video.empty() ? 0 : 1) +
+                    (input.image_list.empty() ? 0 : 1) + (input.frame_source ? 1 : 0);
+  if (given != 1)
+    throw InputError("give exactly one input: image folders, a video, or an image list");
+  if (input.frame_source) {
+    std::unique_ptr<FrameSource> source = input.frame_source();
+    if (!source) throw InputError("the frame source factory returned no source");
+    return source;
+  }
+  if (!input.image_folders.empty()) return open_image_folders(input.image_folders);
+  if (!input.video.empty()) return open_video(input.video);
+  return open_image_list(input.image_list);
+}
+
 RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
                         const RunOptions& options) {
   namespace fs = std::filesystem;
@@ -111,8 +64,8 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
   RatSlamSystem system = options.make_view_cells
                              ? RatSlamSystem(config, options.make_view_cells(config), backend)
                              : RatSlamSystem(config, backend);
-  std::unique_ptr<FrameSource> source = open_source(input);
-  MotionSource motion(config, input, source->size());
+  std::unique_ptr<FrameSource> source = open_frame_source(input);
+  MotionSource motion(config, input.odometry_csv, source->size());
 
   fs::create_directories(options.out_dir);
   const fs::path out(options.out_dir);
@@ -123,12 +76,68 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
     openratslam.emplace(out.string(), options.openratslam_map_period_s);
 
   RunSummary summary;
-  ProgressBar progress(options.progress ? source->size() : 0, stderr);
-  const auto start = std::chrono::steady_clock::now();
   Frame frame;
   cv::Size size;
   std::size_t segment = 0;
+  // The map store: a new one, or the saved run to continue (its frames are skipped below).
+  std::optional<store::MapStore> map_store;
+  std::vector<store::StoredFrame> saved_frames, unsaved_frames;
+  if (!options.map_store.empty()) {
+    if (options.map_save_interval == 0)
+      throw std::invalid_argument("the map store save interval must be at least 1 frame");
+    if (options.resume && options.openratslam_export)
+      throw std::invalid_argument("--openratslam-export cannot be combined with --resume");
+    if (options.resume && fs::exists(options.map_store)) {
+      map_store.emplace(store::MapStore::open(options.map_store, true));
+      map_store->check_same_run(config, options.front_end);
+      map_store->restore(system);
+      const store::SequenceProgress saved = map_store->load_progress();
+      if (saved.visual_odometry != motion.visual())
+        throw InputError(options.map_store + ": the saved run took its motion from " +
+                         (saved.visual_odometry ? "visual odometry" : "an odometry CSV") +
+                         ", this one from " + (motion.visual() ? "visual odometry" : "a CSV"));
+      try {
+        motion.restore_visual_state(saved.odometry);
+      } catch (const std::invalid_argument& e) {
+        throw store::MapStoreError(options.map_store + ": saved visual odometry: " + e.what());
+      }
+      size = cv::Size(saved.image_width, saved.image_height);
+      segment = saved.segment;
+      saved_frames = map_store->load_frames();
+      spdlog::info("resuming {} after its {} saved frames", options.map_store, saved_frames.size());
+    } else {
+      if (options.resume)
+        spdlog::info("{} does not exist: nothing to resume, starting a new map", options.map_store);
+      map_store.emplace(store::MapStore::create(options.map_store, config, options.front_end));
+    }
+  }
+  auto record = [&](const FrameResult& result) {
+    frames_csv.write(result);
+    template_points.push_back({result.frame, result.view.id, result.view.is_new});
+    if (result.action.type == ExperienceActionType::kCreateEdge) ++summary.loop_closures;
+    if (!result.view.is_new) ++summary.recognised_frames;
+    if (options.keep_results) summary.results.push_back(result);
+    ++summary.frames;
+  };
+  for (const store::StoredFrame& saved : saved_frames) record(saved.result);
+  auto save = [&]() {
+    map_store->save(system, unsaved_frames,
+                    {size.width, size.height, segment, motion.visual(), motion.visual_state()});
+    unsaved_frames.clear();
+  };
+
+  ProgressBar progress(options.progress ? source->size() : 0, stderr);
+  const auto start = std::chrono::steady_clock::now();
   while (source->next(frame)) {
+    const std::string file_name = fs::path(frame.name).filename().string();
+    if (frame.index < saved_frames.size()) {
+      // Already in the store: only check that the input is the one it was made from.
+      if (file_name != saved_frames[frame.index].name)
+        throw InputError("frame " + std::to_string(frame.index) + " is '" + file_name +
+                         "' but the map store's frame " + std::to_string(frame.index) + " was '" +
+                         saved_frames[frame.index].name + "': --resume needs the same input");
+      continue;
+    }
     // Within a traversal the image size must stay fixed; a new folder (e.g. Gardens Point's
     // 960x540 day run followed by its 640x360 night run) may bring another size.
     if (frame.index > 0 && frame.image.size() != size) {
@@ -142,15 +151,19 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
     segment = frame.segment;
     const Motion m = motion.next(frame.index, frame.image);
     const FrameResult result = system.step(frame.image, ChannelOrder::kBGR, m);
-    frames_csv.write(result);
+    record(result);
     if (openratslam) openratslam->add_frame(result, system.experience_map());
-    template_points.push_back({result.frame, result.view.id, result.view.is_new});
-    if (result.action.type == ExperienceActionType::kCreateEdge) ++summary.loop_closures;
-    if (!result.view.is_new) ++summary.recognised_frames;
-    if (options.keep_results) summary.results.push_back(result);
-    ++summary.frames;
+    if (map_store) {
+      unsaved_frames.push_back({result, file_name});
+      if (unsaved_frames.size() >= options.map_save_interval) save();
+    }
     if (options.progress) progress.update(static_cast<long long>(summary.frames));
   }
+  if (map_store && !unsaved_frames.empty()) save();
+  if (summary.frames < saved_frames.size())
+    throw InputError("the input has " + std::to_string(summary.frames) +
+                     " frames but the map store already holds " +
+                     std::to_string(saved_frames.size()) + ": --resume needs the same input");
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (options.progress) progress.finish(static_cast<long long>(summary.frames));
   if (summary.frames == 0) throw InputError("the input holds no frames");

@@ -39,6 +39,15 @@ struct RunOptions {
   engine::BackendOptions backend_options;
   //! The front end's view cells; empty: TemplateViewCells (the raw SAD front end).
   std::function<std::unique_ptr<ViewCells>(const SystemConfig&)> make_view_cells;
+  //! The front end's name (raw, hsi, ft, gist): recorded in the map store, checked on resume.
+  std::string front_end = "raw";
+  //! Map store (docs/map-store.md) saved every map_save_interval frames and after the last one;
+  //! empty: none. A new store must not exist yet (MapStoreError otherwise).
+  std::string map_store;
+  std::size_t map_save_interval = 100;  //!< frames per save transaction, >= 1
+  //! Continue the run saved in map_store: same input, configuration and front end; its frames
+  //! are skipped and the outputs cover the whole sequence. A missing store starts a new one.
+  bool resume = false;
 };
 
 struct RunSummary {
@@ -54,6 +63,9 @@ struct RunSummary {
   double frames_per_second = 0.0;
   std::vector<FrameResult> results;  //!< per frame, when RunOptions::keep_results
 };
+
+//! The frame source of `input`; throws InputError unless exactly one input is given.
+std::unique_ptr<FrameSource> open_frame_source(const SequenceInput& input);
 
 //! Runs the system and writes into out_dir: frames.csv, experience_map.json, experiences.csv,
 //! links.csv, map.png, templates.png and summary.json (and, with openratslam_export, vt_id.dat,

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace ratslam {
 namespace {
@@ -28,6 +29,58 @@ double ExperienceActionSelector::distance(const PoseCellPose& a, const PoseCellP
   const double dy = ring_distance(a.y, b.y, n);
   const double dth = ring_distance(a.th, b.th, nth);
   return std::sqrt(dx * dx + dy * dy + dth * dth);
+}
+
+int ExperienceActionSelector::nearest_experience(const PoseCellPose& best, int view_id,
+                                                 double view_delta_th_cells,
+                                                 double* distance_out) const {
+  if (view_id < 0 || static_cast<std::size_t>(view_id) >= experiences_of_view_.size()) return -1;
+  PoseCellPose corrected = best;
+  const double nth = params_.pc_dim_th;
+  corrected.th = best.th - view_delta_th_cells;
+  corrected.th -= nth * std::floor(corrected.th / nth);
+  int nearest = -1;
+  double nearest_delta = std::numeric_limits<double>::infinity();
+  for (int id : experiences_of_view_[view_id]) {
+    const double d = distance(corrected, experiences_[id].pose);
+    if (d < nearest_delta) {
+      nearest_delta = d;
+      nearest = id;
+    }
+  }
+  if (distance_out) *distance_out = nearest_delta;
+  return nearest;
+}
+
+ExperienceSelectorState ExperienceActionSelector::state() const {
+  return {experiences_, current_, previous_view_};
+}
+
+void ExperienceActionSelector::restore(const ExperienceSelectorState& state) {
+  std::vector<std::vector<int>> of_view;
+  for (std::size_t id = 0; id < state.experiences.size(); ++id) {
+    const Record& r = state.experiences[id];
+    if (r.view_id < 0 || !std::isfinite(r.pose.x) || !std::isfinite(r.pose.y) ||
+        !std::isfinite(r.pose.th))
+      throw std::invalid_argument("selector state: experience " + std::to_string(id) +
+                                  " has a negative view id or a non-finite pose");
+    if (static_cast<std::size_t>(r.view_id) >= of_view.size()) of_view.resize(r.view_id + 1);
+    of_view[r.view_id].push_back(static_cast<int>(id));  // ids ascending, as select() adds them
+  }
+  if (state.current < -1 || state.current >= static_cast<int>(state.experiences.size()))
+    throw std::invalid_argument("selector state: current experience " +
+                                std::to_string(state.current) + " does not exist");
+  if (state.previous_view < -1)
+    throw std::invalid_argument("selector state: previous view " +
+                                std::to_string(state.previous_view) + " is not a view cell");
+  // select() sizes the per-view lists up to every view it has seen, not only those with an
+  // experience; the size never changes a decision, so the smallest one that fits is enough.
+  if (state.previous_view >= 0 && static_cast<std::size_t>(state.previous_view) >= of_view.size())
+    of_view.resize(static_cast<std::size_t>(state.previous_view) + 1);
+  experiences_ = state.experiences;
+  experiences_of_view_ = std::move(of_view);
+  current_ = state.current;
+  previous_view_ = state.previous_view;
 }
 
 ExperienceAction ExperienceActionSelector::select(const PoseCellPose& best, int view_id,

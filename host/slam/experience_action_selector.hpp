@@ -11,6 +11,17 @@
 
 namespace ratslam {
 
+//! Everything an ExperienceActionSelector carries from frame to frame (the map store saves it).
+struct ExperienceSelectorState {
+  struct Experience {
+    PoseCellPose pose;  //!< pose-cell pose the experience was made at
+    int view_id = -1;   //!< its view cell
+  };
+  std::vector<Experience> experiences;  //!< by experience id
+  int current = -1;                     //!< current experience (-1 before the first)
+  int previous_view = -1;               //!< view cell of the last frame
+};
+
 class ExperienceActionSelector {
  public:
   explicit ExperienceActionSelector(const PoseCellParams& params);
@@ -23,14 +34,22 @@ class ExperienceActionSelector {
   //! experience of this view within the threshold -> kCreateEdge, else kCreateNode; else kNone.
   ExperienceAction select(const PoseCellPose& best, int view_id, double view_delta_th_cells);
 
+  //! Localisation without learning: the experience of view `view_id` nearest to `best` (heading
+  //! corrected as in select), whatever the distance; -1 if the view has none. `distance`
+  //! (if not null) receives the pose-cell distance to it.
+  int nearest_experience(const PoseCellPose& best, int view_id, double view_delta_th_cells,
+                         double* distance) const;
+
   int current_experience() const { return current_; }
   std::size_t size() const { return experiences_.size(); }
 
+  ExperienceSelectorState state() const;
+  //! Continues from a saved state. Throws std::invalid_argument (leaving the selector
+  //! unchanged) for a negative view id, a non-finite pose or a current experience it lacks.
+  void restore(const ExperienceSelectorState& state);
+
  private:
-  struct Record {
-    PoseCellPose pose;
-    int view_id;
-  };
+  using Record = ExperienceSelectorState::Experience;
   double distance(const PoseCellPose& a, const PoseCellPose& b) const;
 
   PoseCellParams params_;

@@ -158,6 +158,57 @@ void ExperienceMap::relax_once() {
   }
 }
 
+ExperienceMapState ExperienceMap::state() const {
+  return {experiences_, links_,    objects_, current_, accum_dx_,
+          accum_dy_,    accum_dt_, facing_,  time_};
+}
+
+void ExperienceMap::restore(const ExperienceMapState& state) {
+  const int size = static_cast<int>(state.experiences.size());
+  auto finite = [](double v) { return std::isfinite(v); };
+  for (int id = 0; id < size; ++id) {
+    const Experience& e = state.experiences[id];
+    if (e.id != id)
+      throw std::invalid_argument("experience map state: experience " + std::to_string(id) +
+                                  " has id " + std::to_string(e.id));
+    if (!finite(e.x) || !finite(e.y) || !finite(e.th) || !finite(e.time))
+      throw std::invalid_argument("experience map state: experience " + std::to_string(id) +
+                                  " has a non-finite pose or time");
+  }
+  std::vector<std::vector<int>> links_from(state.experiences.size());
+  for (std::size_t i = 0; i < state.links.size(); ++i) {
+    const ExperienceLink& l = state.links[i];
+    if (l.from < 0 || l.from >= size || l.to < 0 || l.to >= size)
+      throw std::invalid_argument("experience map state: link " + std::to_string(i) +
+                                  " joins unknown experiences " + std::to_string(l.from) + " -> " +
+                                  std::to_string(l.to));
+    if (!finite(l.d) || !finite(l.heading_rad) || !finite(l.facing_rad) || !finite(l.dt))
+      throw std::invalid_argument("experience map state: link " + std::to_string(i) +
+                                  " holds a non-finite value");
+    links_from[l.from].push_back(static_cast<int>(i));  // creation order, as add_link
+  }
+  for (const MapObject& o : state.objects)
+    if (o.experience_id < 0 || o.experience_id >= size)
+      throw std::invalid_argument("experience map state: object '" + o.label +
+                                  "' names unknown experience " + std::to_string(o.experience_id));
+  if (state.current < -1 || state.current >= size)
+    throw std::invalid_argument("experience map state: current experience " +
+                                std::to_string(state.current) + " does not exist");
+  if (!finite(state.accum_dx) || !finite(state.accum_dy) || !finite(state.accum_dt) ||
+      !finite(state.facing) || !finite(state.time))
+    throw std::invalid_argument("experience map state: dead reckoning is not finite");
+  experiences_ = state.experiences;
+  links_ = state.links;
+  objects_ = state.objects;
+  links_from_ = std::move(links_from);
+  current_ = state.current;
+  accum_dx_ = state.accum_dx;
+  accum_dy_ = state.accum_dy;
+  accum_dt_ = state.accum_dt;
+  facing_ = state.facing;
+  time_ = state.time;
+}
+
 double ExperienceMap::robot_x() const {
   return (current_ >= 0 ? experiences_[current_].x : 0.0) + accum_dx_;
 }

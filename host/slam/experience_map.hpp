@@ -49,6 +49,18 @@ struct MapObjectPlacement {
   bool has_range = false;
 };
 
+//! Everything an ExperienceMap holds and carries from frame to frame (the map store saves it).
+struct ExperienceMapState {
+  std::vector<Experience> experiences;  //!< by id
+  std::vector<ExperienceLink> links;    //!< in creation order (relaxation visits them so)
+  std::vector<MapObject> objects;
+  int current = -1;                       //!< current experience (-1 before the first)
+  double accum_dx = 0.0, accum_dy = 0.0;  //!< dead reckoning since the current experience, m
+  double accum_dt = 0.0;                  //!< time since the current experience, s
+  double facing = 0.0;                    //!< rad
+  double time = 0.0;                      //!< s since start
+};
+
 class ExperienceMap {
  public:
   explicit ExperienceMap(const ExperienceMapParams& params);
@@ -81,6 +93,13 @@ class ExperienceMap {
   int current_id() const { return current_; }
   const std::vector<Experience>& experiences() const { return experiences_; }
   const std::vector<ExperienceLink>& links() const { return links_; }
+
+  ExperienceMapState state() const;
+  //! Continues from a saved state: afterwards the map behaves exactly as the one that wrote it.
+  //! Throws std::invalid_argument (leaving the map unchanged) for experience ids out of order,
+  //! a link or object naming an unknown experience, a current experience it lacks, or a
+  //! non-finite value.
+  void restore(const ExperienceMapState& state);
 
   //! Current robot pose in the map frame: current experience + accumulated dead reckoning.
   double robot_x() const;

@@ -121,6 +121,41 @@ void PoseCellNetwork::on_view(int view_id, bool is_new, double relative_rad) {
   current_view_ = view_id;
 }
 
+PoseCellState PoseCellNetwork::state() const {
+  PoseCellState state;
+  state.activity = cells_;
+  state.views = views_;
+  state.current_view = current_view_;
+  state.view_delta_th_cells = vt_delta_pc_th_;
+  state.best = best_;
+  return state;
+}
+
+void PoseCellNetwork::restore(const PoseCellState& state) {
+  if (state.activity.size() != cells_.size())
+    throw std::invalid_argument("pose-cell state has " + std::to_string(state.activity.size()) +
+                                " cells, the network " + std::to_string(cells_.size()));
+  auto finite = [](double v) { return std::isfinite(v); };
+  const bool all_finite =
+      std::all_of(state.activity.begin(), state.activity.end(), finite) &&
+      std::all_of(state.views.begin(), state.views.end(),
+                  [&](const ViewCellRecord& v) {
+                    return finite(v.x) && finite(v.y) && finite(v.th) && finite(v.decay);
+                  }) &&
+      finite(state.view_delta_th_cells) && finite(state.best.x) && finite(state.best.y) &&
+      finite(state.best.th);
+  if (!all_finite) throw std::invalid_argument("pose-cell state holds a non-finite value");
+  if (state.current_view < -1 || state.current_view >= static_cast<int>(state.views.size()))
+    throw std::invalid_argument("pose-cell state's current view " +
+                                std::to_string(state.current_view) + " is not one of its " +
+                                std::to_string(state.views.size()) + " view cells");
+  cells_ = state.activity;
+  views_ = state.views;
+  current_view_ = state.current_view;
+  vt_delta_pc_th_ = state.view_delta_th_cells;
+  best_ = state.best;
+}
+
 void PoseCellNetwork::check_odometry(double vtrans, double vrot, double dt) {
   if (!std::isfinite(vtrans) || !std::isfinite(vrot) || !std::isfinite(dt))
     throw std::invalid_argument("PoseCellNetwork: odometry is not finite");

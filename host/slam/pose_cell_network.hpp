@@ -33,6 +33,19 @@ inline void PrintTo(const PoseCellPose& p, std::ostream* os) {
   *os << "PoseCellPose{" << p.x << ", " << p.y << ", " << p.th << "}";
 }
 
+//! Everything a PoseCellNetwork carries from frame to frame (the map store saves it).
+struct PoseCellState {
+  struct ViewCell {
+    double x = 0.0, y = 0.0, th = 0.0;  //!< pose-cell pose stored when the view cell was made
+    double decay = 0.0;                 //!< its injection decay
+  };
+  std::vector<double> activity;  //!< the grid, [th][y][x]
+  std::vector<ViewCell> views;   //!< per view cell, by id
+  int current_view = -1;         //!< view cell of the last message (-1 before the first)
+  double view_delta_th_cells = 0.0;
+  PoseCellPose best;
+};
+
 class PoseCellNetwork {
  public:
   //! Starts with a single active cell = 1 at (floor(N/2), floor(N/2), floor(Ntheta/2)).
@@ -76,6 +89,13 @@ class PoseCellNetwork {
   void find_best();
 
   const PoseCellParams& params() const { return params_; }
+
+  PoseCellState state() const;
+  //! Continues from a saved state: afterwards the network behaves exactly as the one that wrote
+  //! it. Throws std::invalid_argument (leaving the network unchanged) for a grid of another size,
+  //! a non-finite value, or a current view that is not a stored view cell.
+  void restore(const PoseCellState& state);
+
   //! The normalised kernels, [dth][dy][dx] on cubes of side pc_w_e_dim / pc_w_i_dim.
   const std::vector<double>& excite_weights() const { return excite_weights_; }
   const std::vector<double>& inhibit_weights() const { return inhibit_weights_; }
@@ -85,10 +105,7 @@ class PoseCellNetwork {
   static constexpr double kMaxTranslationCells = 1024.0;
 
  private:
-  struct ViewCellRecord {
-    double x, y, th;  // pose-cell pose stored when the view cell was created
-    double decay;
-  };
+  using ViewCellRecord = PoseCellState::ViewCell;
 
   void translate_layers(double cells);  // |cells| < 1; signed
   void rotate_layers(double cells);

@@ -1,7 +1,9 @@
 #include "slam/system.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace ratslam {
@@ -26,12 +28,18 @@ RatSlamSystem::RatSlamSystem(const SystemConfig& config, std::unique_ptr<ViewCel
       selector_(config.pose_cells),
       map_(config.experience_map) {}
 
-FrameResult RatSlamSystem::step(const cv::Mat& image, ChannelOrder order, const Motion& motion) {
+namespace {
+void check_motion(const Motion& motion, std::size_t frame) {
   if (!std::isfinite(motion.vtrans) || !std::isfinite(motion.vrot) || !std::isfinite(motion.dt))
-    throw std::invalid_argument("odometry of frame " + std::to_string(frames_) + " is not finite");
+    throw std::invalid_argument("odometry of frame " + std::to_string(frame) + " is not finite");
   if (motion.dt < 0)
-    throw std::invalid_argument("odometry of frame " + std::to_string(frames_) +
+    throw std::invalid_argument("odometry of frame " + std::to_string(frame) +
                                 " has a negative time step");
+}
+}  // namespace
+
+FrameResult RatSlamSystem::step(const cv::Mat& image, ChannelOrder order, const Motion& motion) {
+  check_motion(motion, frames_);
 
   FrameResult result;
   result.frame = frames_;
@@ -56,6 +64,71 @@ FrameResult RatSlamSystem::step(const cv::Mat& image, ChannelOrder order, const 
   result.map_th = map_.robot_th();
   ++frames_;
   return result;
+}
+
+LocalisationResult RatSlamSystem::localise(const cv::Mat& image, ChannelOrder order,
+                                           const Motion& motion, std::size_t frame) {
+  check_motion(motion, frame);
+  LocalisationResult result;
+  result.frame = frame;
+  result.view = view_cells_->recognise(image, order);
+  if (result.view.id >= 0) pose_cells_.on_view(result.view.id, false, result.view.relative_rad);
+  pose_cells_.on_odometry(motion.vtrans, motion.vrot, motion.dt);
+  result.pose_cells = pose_cells_.best();
+  result.pose_cell_distance = std::numeric_limits<double>::infinity();
+  if (result.view.id >= 0)
+    result.experience_id =
+        selector_.nearest_experience(result.pose_cells, result.view.id,
+                                     pose_cells_.view_delta_th_cells(), &result.pose_cell_distance);
+  if (result.experience_id >= 0) {
+    const Experience& e = map_.experiences()[result.experience_id];
+    result.map_x = e.x;
+    result.map_y = e.y;
+    result.map_th = e.th;
+  }
+  return result;
+}
+
+SystemState RatSlamSystem::state() const {
+  SystemState state;
+  state.frames = frames_;
+  state.time = time_;
+  state.view_cells = view_cells_->state();
+  state.pose_cells = pose_cells_.state();
+  state.selector = selector_.state();
+  state.map = map_.state();
+  return state;
+}
+
+void RatSlamSystem::restore(const SystemState& state) {
+  // The parts must describe one run: as many pose-cell view records as view cells, one selector
+  // record per experience with the same view, and every view id a stored view cell.
+  const std::size_t views = state.view_cells.records.size();
+  if (state.pose_cells.views.size() != views)
+    throw std::invalid_argument("saved state has " + std::to_string(views) +
+                                " view cells but pose-cell records for " +
+                                std::to_string(state.pose_cells.views.size()));
+  if (state.selector.experiences.size() != state.map.experiences.size())
+    throw std::invalid_argument("saved state has " + std::to_string(state.map.experiences.size()) +
+                                " experiences but selector records for " +
+                                std::to_string(state.selector.experiences.size()));
+  for (std::size_t i = 0; i < state.map.experiences.size(); ++i) {
+    const int view = state.map.experiences[i].view_id;
+    if (view != state.selector.experiences[i].view_id || view < 0 ||
+        static_cast<std::size_t>(view) >= views)
+      throw std::invalid_argument("saved experience " + std::to_string(i) + " has view cell " +
+                                  std::to_string(view) + ", which the saved view cells lack");
+  }
+  if (state.selector.current != state.map.current)
+    throw std::invalid_argument("saved selector and map disagree on the current experience");
+  if (!std::isfinite(state.time) || state.time < 0)
+    throw std::invalid_argument("saved time is not a finite, non-negative number");
+  view_cells_->restore(state.view_cells);
+  pose_cells_.restore(state.pose_cells);
+  selector_.restore(state.selector);
+  map_.restore(state.map);
+  frames_ = state.frames;
+  time_ = state.time;
 }
 
 }  // namespace ratslam

@@ -31,6 +31,27 @@ struct FrameResult {
   double map_x = 0.0, map_y = 0.0, map_th = 0.0;  //!< robot pose in the map frame
 };
 
+//! What one frame of `ratslam localise` found, matching against a map without learning.
+struct LocalisationResult {
+  std::size_t frame = 0;
+  double time = 0.0;       //!< s
+  ViewMatch view;          //!< id -1: no stored view cell close enough
+  int experience_id = -1;  //!< the view's experience nearest the pose-cell packet; -1: none
+  double pose_cell_distance = 0.0;  //!< pose-cell distance to it, cells (infinity: none)
+  PoseCellPose pose_cells;
+  double map_x = 0.0, map_y = 0.0, map_th = 0.0;  //!< that experience's map pose
+};
+
+//! The whole RatSLAM state between two frames (the map store saves and restores it).
+struct SystemState {
+  std::size_t frames = 0;  //!< frames stepped so far
+  double time = 0.0;       //!< s
+  ViewCellsState view_cells;
+  PoseCellState pose_cells;
+  ExperienceSelectorState selector;
+  ExperienceMapState map;
+};
+
 class RatSlamSystem {
  public:
   //! Uses TemplateViewCells (the raw SAD front end). config is validated (throws ParameterError).
@@ -45,9 +66,25 @@ class RatSlamSystem {
   //! first frame, which then runs no odometry step, as OpenRatSLAM skips its first message).
   FrameResult step(const cv::Mat& image, ChannelOrder order, const Motion& motion);
 
+  //! Localisation against the map without learning: the view cells only recognise (no new cell,
+  //! no adaptation), a recognised view injects into the pose cells, the pose cells integrate the
+  //! motion, and the recognised view's experience nearest the packet is reported. The map, the
+  //! view cells and the experience decisions are not changed; `frame` numbers the result.
+  LocalisationResult localise(const cv::Mat& image, ChannelOrder order, const Motion& motion,
+                              std::size_t frame);
+
+  SystemState state() const;
+  //! Continues from a saved state. Throws std::invalid_argument when a component rejects its
+  //! part or the parts disagree (view cell counts, experience counts, view ids); the system
+  //! must then not be used further.
+  void restore(const SystemState& state);
+
   const ExperienceMap& experience_map() const { return map_; }
   const PoseCellNetwork& pose_cells() const { return pose_cells_; }
   const ViewCells& view_cells() const { return *view_cells_; }
+  const ExperienceActionSelector& selector() const { return selector_; }
+  std::size_t frames() const { return frames_; }  //!< frames stepped so far
+  double time() const { return time_; }           //!< s
   const SystemConfig& config() const { return config_; }
   const engine::ComputeBackend& backend() const { return *backend_; }
 

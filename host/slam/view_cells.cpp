@@ -1,5 +1,6 @@
 #include "slam/view_cells.hpp"
 
+#include <stdexcept>
 #include <utility>
 
 namespace ratslam {
@@ -10,6 +11,44 @@ TemplateViewCells::TemplateViewCells(const ViewTemplateParams& params,
 
 ViewMatch TemplateViewCells::process(const cv::Mat& image, ChannelOrder order) {
   return process_template(encoder_.encode(image, order));
+}
+
+ViewMatch TemplateViewCells::recognise(const cv::Mat& image, ChannelOrder order) {
+  const TemplateMatch found = matcher_.match(encoder_.encode(image, order));
+  ViewMatch result;
+  result.error = found.error;
+  if (found.template_id >= 0 && found.error <= encoder_.params().vt_match_threshold) {
+    result.id = found.template_id;
+    result.relative_rad = found.relative_rad;
+  }
+  return result;
+}
+
+ViewCellsState TemplateViewCells::state(std::size_t first) const {
+  ViewCellsState state;
+  state.kind = "templates";
+  state.first = first;
+  const std::size_t bytes = static_cast<std::size_t>(encoder_.params().template_x_size) *
+                            encoder_.params().template_y_size;
+  for (std::size_t id = first; id < matcher_.size(); ++id) {
+    const std::uint8_t* pixels = matcher_.pixels(static_cast<int>(id));
+    state.records.emplace_back(pixels, pixels + bytes);
+  }
+  return state;
+}
+
+void TemplateViewCells::restore(const ViewCellsState& state) {
+  matcher_.clear();
+  if (state.kind != "templates")
+    throw std::invalid_argument("view cells of kind '" + state.kind +
+                                "' cannot be restored as templates");
+  if (state.first != 0) throw std::invalid_argument("view cells restore must start at cell 0");
+  try {
+    for (const std::vector<std::uint8_t>& record : state.records) matcher_.add_pixels(record);
+  } catch (...) {
+    matcher_.clear();
+    throw;
+  }
 }
 
 ViewMatch TemplateViewCells::process_template(ViewTemplate templ) {

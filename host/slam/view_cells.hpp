@@ -4,14 +4,26 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <opencv2/core.hpp>
+#include <string>
+#include <vector>
 
 #include "slam/view_match.hpp"
 #include "slam/view_template_encoder.hpp"
 #include "slam/view_template_matcher.hpp"
 
 namespace ratslam {
+
+//! The learned view cells as one byte record per cell, for the map store (host/store). Record i
+//! is cell first + i: TemplateViewCells writes the template's 8-bit pixels; GsomViewCells its
+//! neuron (gsom_view_cells.hpp says how).
+struct ViewCellsState {
+  std::string kind;       //!< which front end wrote the records: "templates" or "gsom"
+  std::size_t first = 0;  //!< id of records[0]
+  std::vector<std::vector<std::uint8_t>> records;
+};
 
 class ViewCells {
  public:
@@ -22,6 +34,19 @@ class ViewCells {
   virtual std::size_t size() const = 0;
   //! How much of the store the scans read so far (front ends without a scan report zeros).
   virtual ViewScanStatistics scan_statistics() const { return {}; }
+
+  //! Matching without learning (`ratslam localise`): the best stored cell, or id -1 when none is
+  //! close enough; nothing is created or adapted, and is_new is always false.
+  virtual ViewMatch recognise(const cv::Mat& image, ChannelOrder order) = 0;
+  //! The records of cells first, ..., size() - 1.
+  virtual ViewCellsState state(std::size_t first = 0) const = 0;
+  //! True when a cell's record can change after it was made (GSOM adapts its winner), so a store
+  //! must rewrite every record rather than append the new ones.
+  virtual bool cells_change() const { return false; }
+  //! Replaces every cell with those of `state` (first must be 0): afterwards the view cells
+  //! behave exactly as those that wrote it. Throws std::invalid_argument for another kind or a
+  //! record of the wrong size, and then holds no cells.
+  virtual void restore(const ViewCellsState& state) = 0;
 };
 
 //! OpenRatSLAM's local view cells: encode, SAD-match against all templates, and create a new
@@ -34,6 +59,10 @@ class TemplateViewCells final : public ViewCells {
   ViewMatch process(const cv::Mat& image, ChannelOrder order) override;
   std::size_t size() const override { return matcher_.size(); }
   ViewScanStatistics scan_statistics() const override { return matcher_.scan_statistics(); }
+
+  ViewMatch recognise(const cv::Mat& image, ChannelOrder order) override;
+  ViewCellsState state(std::size_t first = 0) const override;
+  void restore(const ViewCellsState& state) override;
 
   //! Matching decision on an already encoded template (used by process and by tests).
   ViewMatch process_template(ViewTemplate templ);

@@ -81,6 +81,25 @@ int ViewTemplateMatcher::add(const ViewTemplate& templ) {
   return id;
 }
 
+int ViewTemplateMatcher::add_pixels(const std::vector<std::uint8_t>& bytes) {
+  const std::size_t expected =
+      static_cast<std::size_t>(params_.template_x_size) * params_.template_y_size;
+  if (bytes.size() != expected)
+    throw std::invalid_argument("ViewTemplateMatcher::add_pixels: template has " +
+                                std::to_string(bytes.size()) + " bytes, expected " +
+                                std::to_string(expected));
+  const int id = static_cast<int>(store_->size());
+  store_->append(bytes.data(), 1);
+  pixels_.insert(pixels_.end(), bytes.begin(), bytes.end());
+  return id;
+}
+
+void ViewTemplateMatcher::clear() {
+  store_ = backend_->create_sad_store(shape_of(params_));
+  pixels_.clear();
+  statistics_ = {};
+}
+
 const std::uint8_t* ViewTemplateMatcher::pixels(int id) const {
   if (id < 0 || static_cast<std::size_t>(id) >= size())
     throw std::out_of_range("view template " + std::to_string(id) + " does not exist");

@@ -41,6 +41,11 @@ class ViewTemplateMatcher {
 
   //! Stores a template; returns its id (= previous size()).
   int add(const ViewTemplate& templ);
+  //! Stores a template given as its 8-bit pixels (X*Y bytes, as pixels() returns them): the map
+  //! store's restore. Returns its id. Throws std::invalid_argument for the wrong size.
+  int add_pixels(const std::vector<std::uint8_t>& bytes);
+  //! Removes every template (and the scan statistics).
+  void clear();
 
   std::size_t size() const { return store_->size(); }
   //! Template `id` as stored: values k/255. Throws std::out_of_range.

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <utility>
 
 namespace ratslam {
@@ -105,6 +106,44 @@ int VisualOdometry::best_shift(const std::vector<double>& current,
   return best;
 }
 
+std::pair<VisualOdometry::Region, VisualOdometry::Region> VisualOdometry::resolve_regions(
+    int cols, int rows) const {
+  const VisualOdometryParams& p = params_;
+  const Region trans{
+      p.vtrans_image_x_min,
+      resolve_axis("vtrans_image_", 'x', p.vtrans_image_x_min, p.vtrans_image_x_max, cols),
+      p.vtrans_image_y_min,
+      resolve_axis("vtrans_image_", 'y', p.vtrans_image_y_min, p.vtrans_image_y_max, rows)};
+  const Region rot{p.vrot_image_x_min,
+                   resolve_axis("vrot_image_", 'x', p.vrot_image_x_min, p.vrot_image_x_max, cols),
+                   p.vrot_image_y_min,
+                   resolve_axis("vrot_image_", 'y', p.vrot_image_y_min, p.vrot_image_y_max, rows)};
+  return {trans, rot};
+}
+
+VisualOdometryState VisualOdometry::state() const {
+  return {width_, height_, prev_trans_, prev_rot_};
+}
+
+void VisualOdometry::restore(const VisualOdometryState& state) {
+  if (state.width < 0 || state.height < 0) {
+    if (!state.previous_trans.empty() || !state.previous_rot.empty())
+      throw std::invalid_argument("visual odometry state: profiles without an image size");
+    *this = VisualOdometry(params_);
+    return;
+  }
+  const auto [trans, rot] = resolve_regions(state.width, state.height);
+  if (state.previous_trans.size() != static_cast<std::size_t>(trans.x_max - trans.x_min) ||
+      state.previous_rot.size() != static_cast<std::size_t>(rot.x_max - rot.x_min))
+    throw std::invalid_argument("visual odometry state: a profile does not match the regions");
+  trans_ = trans;
+  rot_ = rot;
+  width_ = state.width;
+  height_ = state.height;
+  prev_trans_ = state.previous_trans;
+  prev_rot_ = state.previous_rot;
+}
+
 Motion VisualOdometry::process(const cv::Mat& image, ChannelOrder order) {
   // Profiles sum the channels, so the channel order cannot change them.
   (void)order;
@@ -113,16 +152,7 @@ Motion VisualOdometry::process(const cv::Mat& image, ChannelOrder order) {
   if (first) {
     // Regions are resolved against the first frame (OpenRatSLAM read the image size before it
     // was known: defect 1).
-    const VisualOdometryParams& p = params_;
-    trans_ = {
-        p.vtrans_image_x_min,
-        resolve_axis("vtrans_image_", 'x', p.vtrans_image_x_min, p.vtrans_image_x_max, image.cols),
-        p.vtrans_image_y_min,
-        resolve_axis("vtrans_image_", 'y', p.vtrans_image_y_min, p.vtrans_image_y_max, image.rows)};
-    rot_ = {p.vrot_image_x_min,
-            resolve_axis("vrot_image_", 'x', p.vrot_image_x_min, p.vrot_image_x_max, image.cols),
-            p.vrot_image_y_min,
-            resolve_axis("vrot_image_", 'y', p.vrot_image_y_min, p.vrot_image_y_max, image.rows)};
+    std::tie(trans_, rot_) = resolve_regions(image.cols, image.rows);
     width_ = image.cols;
     height_ = image.rows;
   } else if (image.cols != width_ || image.rows != height_) {

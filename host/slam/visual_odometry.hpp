@@ -4,6 +4,7 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <utility>
 #include <vector>
 
 #include "slam/motion.hpp"
@@ -11,6 +12,13 @@
 #include "slam/visual_odometry_params.hpp"
 
 namespace ratslam {
+
+//! What a VisualOdometry carries from one frame to the next (the map store saves it).
+struct VisualOdometryState {
+  int width = -1, height = -1;         //!< px of the first frame; -1 before it
+  std::vector<double> previous_trans;  //!< the last frame's trans-region column profile
+  std::vector<double> previous_rot;    //!< the last frame's rot-region column profile
+};
 
 class VisualOdometry {
  public:
@@ -40,10 +48,17 @@ class VisualOdometry {
   static int best_shift(const std::vector<double>& current, const std::vector<double>& previous,
                         int max_shift, double* error);
 
+  VisualOdometryState state() const;
+  //! Continues from a saved state. Throws std::invalid_argument (leaving this unchanged) when
+  //! the regions do not fit the saved image size or a profile has the wrong length.
+  void restore(const VisualOdometryState& state);
+
  private:
   struct Region {
     int x_min, x_max, y_min, y_max;
   };
+  //! The trans and rot regions of params_ on an image of this size (throws naming the key).
+  std::pair<Region, Region> resolve_regions(int cols, int rows) const;
 
   VisualOdometryParams params_;
   Region trans_{}, rot_{};  // resolved on the first frame

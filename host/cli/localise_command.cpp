@@ -1,0 +1,81 @@
+// `ratslam localise`: a new sequence matched against a saved map (--map F.db) without learning.
+#include <spdlog/spdlog.h>
+
+#include <memory>
+#include <string>
+
+#include "cli/backend_option.hpp"
+#include "cli/commands.hpp"
+#include "cli/frontend_option.hpp"
+#include "io/ini_config.hpp"
+#include "pipeline/localise_runner.hpp"
+
+namespace ratslam::cli {
+namespace {
+
+struct LocaliseArguments {
+  BackendChoice backend;
+  std::string map_store;
+  std::string config_file;
+  std::string preset;
+  SequenceInput input;
+  std::string out_dir;
+  bool no_progress = false;
+};
+
+void execute(const LocaliseArguments& args) {
+  LocaliseOptions options;
+  options.map_store = args.map_store;
+  options.out_dir = args.out_dir;
+  options.progress = !args.no_progress;
+  if (!args.config_file.empty()) options.config = load_ini_config(args.config_file);
+  if (!args.preset.empty()) options.config = preset_config(args.preset);
+  RunOptions run_options;
+  args.backend.apply(run_options);
+  options.backend = run_options.backend;
+  options.backend_options = run_options.backend_options;
+  options.make_view_cells = [kind = options.backend, backend_options = options.backend_options](
+                                const std::string& name, const SystemConfig& config) {
+    return make_front_end_view_cells(name, config, kind, backend_options);
+  };
+  const LocaliseSummary s = localise_sequence(args.input, options);
+  spdlog::info(
+      "{} frames: {} recognised a view cell of the map ({} view cells, {} experiences), {} of "
+      "them an experience; outputs in {}",
+      s.frames, s.recognised_frames, s.map_view_cells, s.map_experiences, s.localised_frames,
+      args.out_dir);
+}
+
+}  // namespace
+
+void add_localise_command(CLI::App& app) {
+  auto args = std::make_shared<LocaliseArguments>();
+  CLI::App* cmd = app.add_subcommand(
+      "localise", "Match a sequence against a saved map (ratslam run --map) without learning");
+  cmd->add_option("--map", args->map_store, "the map store to localise in")
+      ->required()
+      ->check(CLI::ExistingFile);
+  auto* config = cmd->add_option("--config", args->config_file,
+                                 "OpenRatSLAM INI config; must equal the map's (default: the "
+                                 "map's own configuration)")
+                     ->check(CLI::ExistingFile);
+  auto* preset = cmd->add_option("--preset", args->preset,
+                                 "built-in parameter set; must equal "
+                                 "the map's configuration");
+  config->excludes(preset);
+  auto* images = cmd->add_option("--images", args->input.image_folders,
+                                 "image folder (repeat: several folders are one stream, in order)");
+  auto* video = cmd->add_option("--video", args->input.video, "video file");
+  auto* list = cmd->add_option("--image-list", args->input.image_list,
+                               "text file with one image path per line");
+  images->excludes(video)->excludes(list);
+  video->excludes(list);
+  cmd->add_option("--odometry", args->input.odometry_csv,
+                  "odometry CSV (time,vtrans,vrot per frame); default: visual odometry");
+  cmd->add_option("--out", args->out_dir, "output folder")->required();
+  cmd->add_flag("--no-progress", args->no_progress, "do not draw the progress line");
+  add_backend_option(cmd, args->backend);
+  cmd->callback([args] { execute(*args); });
+}
+
+}  // namespace ratslam::cli

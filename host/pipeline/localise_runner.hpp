@@ -1,0 +1,48 @@
+// localise_sequence: matches a new sequence against a saved map (host/store) without learning:
+// no view cell, experience or link is made and the store is only read. `ratslam localise`.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pipeline/sequence_runner.hpp"
+#include "slam/system.hpp"
+
+namespace ratslam {
+
+struct LocaliseOptions {
+  std::string map_store;  //!< the saved map (required)
+  std::string out_dir;    //!< created if missing
+  bool progress = true;
+  bool keep_results = false;  //!< fill LocaliseSummary::results
+  //! When set, must equal the store's configuration (MapStoreError naming the key otherwise);
+  //! unset: the store's configuration is used.
+  std::optional<SystemConfig> config;
+  engine::BackendKind backend = engine::BackendKind::kCpu;
+  engine::BackendOptions backend_options;
+  //! The view cells of a named front end (the store's: raw, hsi, ft, gist); empty: raw only.
+  std::function<std::unique_ptr<ViewCells>(const std::string& front_end, const SystemConfig&)>
+      make_view_cells;
+};
+
+struct LocaliseSummary {
+  std::size_t frames = 0;
+  std::size_t recognised_frames = 0;  //!< frames that matched a stored view cell
+  std::size_t localised_frames = 0;   //!< ... whose view cell has an experience
+  std::size_t map_view_cells = 0, map_experiences = 0;
+  double seconds = 0.0;
+  std::vector<LocalisationResult> results;  //!< per frame, when keep_results
+};
+
+//! Loads the map, runs RatSlamSystem::localise on every frame and writes into out_dir
+//! localisation.csv (frame,time,template_id,match_error,experience_id,pose_cell_distance,
+//! pc_x,pc_y,pc_th,map_x,map_y,map_th; -1 / inf where nothing was recognised) and
+//! localisation_summary.json, each under a temporary name and renamed when complete. Throws
+//! MapStoreError (store), InputError (input) or std::invalid_argument (odometry).
+LocaliseSummary localise_sequence(const SequenceInput& input, const LocaliseOptions& options);
+
+}  // namespace ratslam
