@@ -128,7 +128,9 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
 
   ProgressBar progress(options.progress ? source->size() : 0, stderr);
   const auto start = std::chrono::steady_clock::now();
+  std::size_t input_frames = 0;
   while (source->next(frame)) {
+    ++input_frames;
     const std::string file_name = fs::path(frame.name).filename().string();
     if (frame.index < saved_frames.size()) {
       // Already in the store: only check that the input is the one it was made from.
@@ -160,8 +162,8 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
     if (options.progress) progress.update(static_cast<long long>(summary.frames));
   }
   if (map_store && !unsaved_frames.empty()) save();
-  if (summary.frames < saved_frames.size())
-    throw InputError("the input has " + std::to_string(summary.frames) +
+  if (input_frames < saved_frames.size())
+    throw InputError("the input has " + std::to_string(input_frames) +
                      " frames but the map store already holds " +
                      std::to_string(saved_frames.size()) + ": --resume needs the same input");
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -11,7 +11,6 @@
 
 #include "frontends/gsom_view_cells.hpp"
 #include "frontends/preprocessed_view_cells.hpp"
-#include "pipeline/motion_source.hpp"
 #include "slam/experience_action_selector.hpp"
 #include "slam/experience_map.hpp"
 #include "slam/pose_cell_network.hpp"
@@ -25,22 +24,9 @@
 namespace ratslam {
 namespace {
 
+using test::load_route;
+using test::RouteFrame;
 using test::TempDir;
-
-struct RouteFrame {
-  cv::Mat image;
-  Motion motion;
-};
-
-std::vector<RouteFrame> load_route(const TempDir& dir) {
-  const DemoRoute route = generate_demo_route(test::small_route_params(), dir.str("route"));
-  std::unique_ptr<FrameSource> source = open_image_folders({route.image_dir});
-  MotionSource motion(preset_config("demo"), route.odometry_csv, source->size());
-  std::vector<RouteFrame> frames;
-  Frame f;
-  while (source->next(f)) frames.push_back({f.image.clone(), motion.next(f.index, f.image)});
-  return frames;
-}
 
 // Runs `split` frames on one system, restores its state into a fresh one and runs the rest on
 // both the original and the copy: every frame and the final state must agree exactly.
@@ -66,7 +52,8 @@ class SystemRestore : public testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir("ratslam_state");
-    frames_ = new std::vector<RouteFrame>(load_route(*dir_));
+    frames_ =
+        new std::vector<RouteFrame>(load_route(test::small_route_params(), dir_->str("route")));
   }
   static void TearDownTestSuite() {
     delete frames_;

@@ -12,6 +12,7 @@
 
 #include "io/frame_source.hpp"
 #include "io/ini_config.hpp"
+#include "pipeline/motion_source.hpp"
 #include "pipeline/sequence_runner.hpp"
 #include "slam/system.hpp"
 #include "synth/demo_route.hpp"
@@ -26,6 +27,23 @@ inline DemoRouteParams small_route_params() {
   p.image_width = 160;
   p.image_height = 60;
   return p;
+}
+
+struct RouteFrame {
+  cv::Mat image;
+  Motion motion;
+};
+
+//! Generates a route into `folder` and reads every frame with its CSV motion, in memory.
+inline std::vector<RouteFrame> load_route(const DemoRouteParams& params,
+                                          const std::string& folder) {
+  const DemoRoute route = generate_demo_route(params, folder);
+  std::unique_ptr<FrameSource> source = open_image_folders({route.image_dir});
+  MotionSource motion(preset_config("demo"), route.odometry_csv, source->size());
+  std::vector<RouteFrame> frames;
+  Frame f;
+  while (source->next(f)) frames.push_back({f.image.clone(), motion.next(f.index, f.image)});
+  return frames;
 }
 
 //! The frames of `inner`, failing with std::runtime_error when frame `fail_at` is asked for (as

@@ -1,0 +1,174 @@
+// `ratslam run --map` killed with SIGKILL at random moments, many times: every store it leaves
+// opens, passes SQLite's integrity check and resumes, and the finished map equals an
+// uninterrupted run's byte for byte. Plus `ratslam localise` and the store errors as a user
+// sees them (exit status 1, one line naming the problem).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "store/map_store.hpp"
+#include "store/sqlite_database.hpp"
+#include "support/temp_dir.hpp"
+#include "synth/demo_route.hpp"
+
+namespace fs = std::filesystem;
+using ratslam::test::TempDir;
+
+namespace {
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+//! Starts `ratslam args...` with stdout and stderr to `log`; returns its pid.
+pid_t start_cli(const std::vector<std::string>& args, const std::string& log) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    std::string program = RATSLAM_CLI_PATH;
+    argv.push_back(program.data());
+    std::vector<std::string> copy = args;
+    for (std::string& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    if (!freopen(log.c_str(), "w", stdout) || !freopen(log.c_str(), "a", stderr)) _exit(126);
+    execv(program.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+//! Waits for pid; its exit status, or -signal if a signal ended it.
+int wait_for(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
+
+int run_cli(const std::vector<std::string>& args, const std::string& log) {
+  return wait_for(start_cli(args, log));
+}
+
+std::string integrity(const std::string& path) {
+  ratslam::store::SqliteDatabase db(path, ratslam::store::SqliteDatabase::Mode::kReadOnly);
+  ratslam::store::SqliteStatement check = db.prepare("PRAGMA integrity_check");
+  std::string result;
+  while (check.step()) result += check.column_text(0);
+  return result;
+}
+
+class MapStoreCli : public testing::Test {
+ protected:
+  void SetUp() override {
+    ratslam::DemoRouteParams p;
+    p.laps = 3;
+    p.frames_per_lap = 200;
+    p.image_width = 160;
+    p.image_height = 60;
+    route_ = ratslam::generate_demo_route(p, dir_.str("route"));
+  }
+  std::vector<std::string> run_args(const std::string& out) const {
+    return {"run",        "--preset",          "demo",  "--images",    route_.image_dir,
+            "--odometry", route_.odometry_csv, "--out", dir_.str(out), "--no-progress",
+            "--no-plots", "--backend",         "cpu"};
+  }
+
+  TempDir dir_{"ratslam_store_cli"};
+  ratslam::DemoRoute route_;
+};
+
+TEST_F(MapStoreCli, KilledRunsLeaveStoresThatOpenAndResumeToTheSameMap) {
+  constexpr std::size_t kFrames = 600;
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(run_cli(run_args("reference"), dir_.str("reference.log")), 0)
+      << read_text(dir_.str("reference.log"));
+  const double reference_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  const std::string store = dir_.str("map.db");
+  std::vector<std::string> args = run_args("resumed");
+  args.insert(args.end(), {"--map", store, "--resume", "--map-save-interval", "7"});
+  std::mt19937 rng(20261215);  // seeded: the same kill moments each time
+  // Delays of 2% to 20% of an uninterrupted run, so most kills land mid-run at varied frames.
+  std::uniform_real_distribution<double> delay(0.02 * reference_s, 0.2 * reference_s);
+  std::set<std::size_t> frames_at_kills;
+  std::size_t previous = 0, killed_mid_run = 0;
+  for (int kill = 0; kill < 20; ++kill) {
+    SCOPED_TRACE("kill " + std::to_string(kill));
+    const pid_t pid = start_cli(args, dir_.str("kill.log"));
+    std::this_thread::sleep_for(std::chrono::duration<double>(delay(rng)));
+    ::kill(pid, SIGKILL);
+    const int status = wait_for(pid);
+    ASSERT_TRUE(status == -SIGKILL || status == 0) << status << read_text(dir_.str("kill.log"));
+    if (!fs::exists(store)) continue;  // killed before the new store was renamed into place
+    EXPECT_EQ(integrity(store), "ok");
+    const ratslam::store::MapStore opened = ratslam::store::MapStore::open(store, false);
+    EXPECT_GE(opened.frames(), previous);  // a committed save is never lost
+    previous = opened.frames();
+    if (status == -SIGKILL && opened.frames() < kFrames) {
+      ++killed_mid_run;
+      frames_at_kills.insert(opened.frames());
+    }
+  }
+  EXPECT_GE(killed_mid_run, 10u);
+  EXPECT_GE(frames_at_kills.size(), 5u);  // the kills hit many different points of the run
+
+  ASSERT_EQ(run_cli(args, dir_.str("final.log")), 0) << read_text(dir_.str("final.log"));
+  EXPECT_EQ(ratslam::store::MapStore::open(store, false).frames(), kFrames);
+  for (const char* file : {"experience_map.json", "experiences.csv", "links.csv", "frames.csv"})
+    EXPECT_EQ(read_text(dir_.path() / "resumed" / file),
+              read_text(dir_.path() / "reference" / file))
+        << file;
+}
+
+TEST_F(MapStoreCli, LocaliseReportsEveryFrameAndStoreErrorsAreOneLine) {
+  const std::string store = dir_.str("map.db");
+  std::vector<std::string> args = run_args("mapped");
+  args.insert(args.end(), {"--map", store});
+  ASSERT_EQ(run_cli(args, dir_.str("run.log")), 0) << read_text(dir_.str("run.log"));
+
+  // Running again onto the same store without --resume would overwrite it: refused.
+  EXPECT_EQ(run_cli(args, dir_.str("again.log")), 1);
+  EXPECT_NE(read_text(dir_.str("again.log")).find("already exists"), std::string::npos)
+      << read_text(dir_.str("again.log"));
+
+  ASSERT_EQ(run_cli({"localise", "--map", store, "--images", route_.image_dir, "--odometry",
+                     route_.odometry_csv, "--out", dir_.str("localised"), "--no-progress",
+                     "--backend", "cpu"},
+                    dir_.str("localise.log")),
+            0)
+      << read_text(dir_.str("localise.log"));
+  const std::string csv = read_text(dir_.path() / "localised" / "localisation.csv");
+  EXPECT_EQ(csv.rfind("frame,time,template_id,match_error,experience_id,", 0), 0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 601);
+
+  // A store of a newer format version: refused, naming the file and the version.
+  {
+    ratslam::store::SqliteDatabase db(store, ratslam::store::SqliteDatabase::Mode::kReadWrite);
+    db.exec("PRAGMA user_version = 7");
+  }
+  EXPECT_EQ(run_cli({"localise", "--map", store, "--images", route_.image_dir, "--out",
+                     dir_.str("localised2")},
+                    dir_.str("newer.log")),
+            1);
+  const std::string err = read_text(dir_.str("newer.log"));
+  EXPECT_NE(err.find("ratslam: error: " + store + ": map-store format version 7 is newer"),
+            std::string::npos)
+      << err;
+}
+
+}  // namespace

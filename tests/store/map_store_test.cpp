@@ -1,0 +1,443 @@
+// MapStore and run_sequence's --map / --resume: the saved state equals the live one field by
+// field, a resumed run equals an uninterrupted one exactly, localisation learns nothing, and
+// every kind of bad store is a MapStoreError naming the file and the problem.
+#include "store/map_store.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "frontends/gsom_view_cells.hpp"
+#include "io/ini_config.hpp"
+#include "pipeline/localise_runner.hpp"
+#include "pipeline/sequence_runner.hpp"
+#include "store/store_test_support.hpp"
+#include "support/expect_error.hpp"
+#include "support/temp_dir.hpp"
+
+namespace ratslam {
+namespace {
+
+namespace fs = std::filesystem;
+using store::MapStore;
+using store::MapStoreError;
+using test::TempDir;
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class MapStoreTest : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir("ratslam_map_store");
+    route_ = new DemoRoute(generate_demo_route(test::small_route_params(), dir_->str("route")));
+  }
+  static void TearDownTestSuite() {
+    delete route_;
+    delete dir_;
+  }
+
+  SequenceInput input() const {
+    SequenceInput in;
+    in.image_folders = {route_->image_dir};
+    in.odometry_csv = route_->odometry_csv;
+    return in;
+  }
+  //! The same input, failing when frame `fail_at` is read.
+  SequenceInput failing_input(std::size_t fail_at) const {
+    SequenceInput in;
+    in.odometry_csv = route_->odometry_csv;
+    const std::string folder = route_->image_dir;
+    in.frame_source = [folder, fail_at]() -> std::unique_ptr<FrameSource> {
+      return std::make_unique<test::FailingFrameSource>(open_image_folders({folder}), fail_at);
+    };
+    return in;
+  }
+  RunOptions options(const std::string& out) const {
+    RunOptions o;
+    o.out_dir = tmp_.str(out);
+    o.progress = false;
+    o.plots = false;
+    o.keep_results = true;
+    return o;
+  }
+
+  // A finished run's store with all 80 frames.
+  std::string mapped_store() {
+    RunOptions o = options("mapped");
+    o.map_store = tmp_.str("mapped.db");
+    o.map_save_interval = 9;
+    run_sequence(config_, input(), o);
+    return o.map_store;
+  }
+
+  static TempDir* dir_;
+  static DemoRoute* route_;
+  TempDir tmp_{"ratslam_map_store_case"};
+  SystemConfig config_ = preset_config("demo");
+};
+TempDir* MapStoreTest::dir_ = nullptr;
+DemoRoute* MapStoreTest::route_ = nullptr;
+
+TEST_F(MapStoreTest, SavedStateEqualsTheLiveSystemFieldByField) {
+  RunOptions o = options("out");
+  o.map_store = tmp_.str("map.db");
+  o.map_save_interval = 7;  // 80 frames: 11 full saves and a last one of 3
+  const RunSummary summary = run_sequence(config_, input(), o);
+
+  RatSlamSystem live(config_);
+  for (const test::RouteFrame& f : test::load_route(test::small_route_params(), tmp_.str("r")))
+    live.step(f.image, ChannelOrder::kBGR, f.motion);
+
+  const MapStore store = MapStore::open(o.map_store, false);
+  EXPECT_EQ(store.format_version(), store::kMapStoreFormatVersion);
+  EXPECT_EQ(store.front_end(), "raw");
+  EXPECT_EQ(store.frames(), 80u);
+  EXPECT_EQ(format_ini_config(store.config()), format_ini_config(config_));
+  const std::optional<SystemState> saved = store.load_state();
+  ASSERT_TRUE(saved);
+  test::expect_same_states(*saved, live.state());
+  const std::vector<store::StoredFrame> frames = store.load_frames();
+  ASSERT_EQ(frames.size(), summary.results.size());
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    test::expect_same_frames(frames[i].result, summary.results[i]);
+    EXPECT_EQ(frames[i].name, "frame_" + std::string(5 - std::to_string(i).size(), '0') +
+                                  std::to_string(i) + ".png");
+  }
+  const store::SequenceProgress progress = store.load_progress();
+  EXPECT_EQ(progress.image_width, 160);
+  EXPECT_EQ(progress.image_height, 60);
+  EXPECT_FALSE(progress.visual_odometry);
+}
+
+// The interrupted run saves every 5 frames, so it loses up to 4 frames, which the resume redoes.
+void expect_resume_equals_uninterrupted(const SystemConfig& config, const SequenceInput& full,
+                                        const SequenceInput& interrupted, RunOptions options,
+                                        const TempDir& tmp, const std::string& tag) {
+  RunOptions plain = options;
+  plain.out_dir = tmp.str(tag + "_plain");
+  const RunSummary expected = run_sequence(config, full, plain);
+
+  RunOptions first = options;
+  first.out_dir = tmp.str(tag + "_first");
+  first.map_store = tmp.str(tag + ".db");
+  first.map_save_interval = 5;
+  EXPECT_THROW(run_sequence(config, interrupted, first), std::runtime_error);
+
+  RunOptions resumed = first;
+  resumed.out_dir = tmp.str(tag + "_resumed");
+  resumed.resume = true;
+  const RunSummary got = run_sequence(config, full, resumed);
+  ASSERT_EQ(got.results.size(), expected.results.size());
+  for (std::size_t i = 0; i < got.results.size(); ++i)
+    test::expect_same_frames(got.results[i], expected.results[i]);
+  EXPECT_EQ(got.experiences, expected.experiences);
+  EXPECT_EQ(got.loop_closures, expected.loop_closures);
+  // The written map, node by node and link by link, and every frame row: byte for byte.
+  for (const char* file : {"experience_map.json", "experiences.csv", "links.csv", "frames.csv"})
+    EXPECT_EQ(read_text(fs::path(resumed.out_dir) / file),
+              read_text(fs::path(plain.out_dir) / file))
+        << file;
+}
+
+TEST_F(MapStoreTest, ResumeAfterAnInterruptionEqualsAnUninterruptedRun) {
+  // In the first lap, at a save boundary, and in the second lap (loop closures after it).
+  for (std::size_t fail_at : {3u, 13u, 40u, 66u}) {
+    SCOPED_TRACE("interrupted at frame " + std::to_string(fail_at));
+    expect_resume_equals_uninterrupted(config_, input(), failing_input(fail_at), options(""), tmp_,
+                                       "at" + std::to_string(fail_at));
+    const MapStore store = MapStore::open(tmp_.str("at" + std::to_string(fail_at) + ".db"), false);
+    EXPECT_EQ(store.frames(), 80u);
+  }
+}
+
+TEST_F(MapStoreTest, AnInterruptedRunKeepsItsLastSave) {
+  RunOptions o = options("out");
+  o.map_store = tmp_.str("map.db");
+  o.map_save_interval = 5;
+  EXPECT_THROW(run_sequence(config_, failing_input(23), o), std::runtime_error);
+  const MapStore store = MapStore::open(o.map_store, false);
+  EXPECT_EQ(store.frames(), 20u);  // saves after frames 5, 10, 15, 20; 21..23 were not saved
+  EXPECT_EQ(store.load_state()->frames, 20u);
+}
+
+TEST_F(MapStoreTest, ResumeWithVisualOdometryEqualsAnUninterruptedRun) {
+  SequenceInput full = input(), interrupted = failing_input(37);
+  full.odometry_csv.clear();
+  interrupted.odometry_csv.clear();
+  expect_resume_equals_uninterrupted(config_, full, interrupted, options(""), tmp_, "vo");
+}
+
+TEST_F(MapStoreTest, ResumeWithTheGistFrontEndEqualsAnUninterruptedRun) {
+  // Gist is slow: one lap of 20 frames, interrupted at 12.
+  DemoRouteParams p = test::small_route_params();
+  p.laps = 1;
+  p.frames_per_lap = 20;  // the generator's minimum
+  const DemoRoute route = generate_demo_route(p, tmp_.str("short"));
+  SequenceInput full;
+  full.image_folders = {route.image_dir};
+  full.odometry_csv = route.odometry_csv;
+  SequenceInput interrupted;
+  interrupted.odometry_csv = route.odometry_csv;
+  interrupted.frame_source = [folder = route.image_dir]() -> std::unique_ptr<FrameSource> {
+    return std::make_unique<test::FailingFrameSource>(open_image_folders({folder}), 12);
+  };
+  RunOptions o = options("");
+  o.front_end = "gist";
+  o.make_view_cells = [](const SystemConfig&) -> std::unique_ptr<ViewCells> {
+    return std::make_unique<frontends::GsomViewCells>();
+  };
+  expect_resume_equals_uninterrupted(config_, full, interrupted, o, tmp_, "gist");
+}
+
+TEST_F(MapStoreTest, LocaliseRecognisesTheMappedRouteAndLearnsNothing) {
+  const std::string path = mapped_store();
+  const std::string before = read_text(path);
+  const MapStore map = MapStore::open(path, false);
+  const std::vector<store::StoredFrame> mapped = map.load_frames();
+  const std::optional<SystemState> state = map.load_state();
+
+  LocaliseOptions o;
+  o.map_store = path;
+  o.out_dir = tmp_.str("localised");
+  o.progress = false;
+  o.keep_results = true;
+  const LocaliseSummary s = localise_sequence(input(), o);
+  EXPECT_EQ(s.frames, 80u);
+  EXPECT_EQ(s.map_view_cells, state->view_cells.records.size());
+  EXPECT_EQ(s.map_experiences, state->map.experiences.size());
+  // Every frame of the mapped route is in the map: the template it created (matched exactly)
+  // or the one it matched.
+  EXPECT_EQ(s.recognised_frames, 80u);
+  for (std::size_t i = 0; i < s.results.size(); ++i) {
+    const LocalisationResult& r = s.results[i];
+    if (mapped[i].result.view.is_new) {
+      EXPECT_EQ(r.view.id, mapped[i].result.view.id) << "frame " << i;
+      EXPECT_EQ(r.view.error, 0.0) << "frame " << i;
+    }
+    EXPECT_FALSE(r.view.is_new);
+    if (r.experience_id >= 0) {
+      const Experience& e = state->map.experiences[r.experience_id];
+      EXPECT_EQ(e.view_id, r.view.id);
+      EXPECT_EQ(r.map_x, e.x);
+    }
+  }
+  EXPECT_GT(s.localised_frames, 60u);
+  EXPECT_EQ(read_text(path), before);  // opened read-only: not a byte changed
+  const std::string csv = read_text(fs::path(o.out_dir) / "localisation.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 81);
+  EXPECT_TRUE(fs::exists(fs::path(o.out_dir) / "localisation_summary.json"));
+}
+
+TEST_F(MapStoreTest, LocaliseRejectsAnotherConfiguration) {
+  const std::string path = mapped_store();
+  LocaliseOptions o;
+  o.map_store = path;
+  o.out_dir = tmp_.str("localised");
+  o.progress = false;
+  o.config = preset_config("stlucia");
+  EXPECT_ERROR_MENTIONING(MapStoreError, localise_sequence(input(), o),
+                          {path, "different configuration"});
+  EXPECT_FALSE(fs::exists(fs::path(o.out_dir) / "localisation.csv"));
+}
+
+TEST_F(MapStoreTest, NewRunRefusesAnExistingStore) {
+  const std::string path = mapped_store();
+  RunOptions o = options("again");
+  o.map_store = path;
+  EXPECT_ERROR_MENTIONING(MapStoreError, run_sequence(config_, input(), o),
+                          {path, "already exists", "--resume"});
+  EXPECT_ERROR_MENTIONING(MapStoreError, MapStore::create(path, config_, "raw"), "already exists");
+}
+
+TEST_F(MapStoreTest, ResumeOfAMissingStoreStartsANewOne) {
+  RunOptions o = options("out");
+  o.map_store = tmp_.str("new.db");
+  o.resume = true;
+  EXPECT_EQ(run_sequence(config_, input(), o).frames, 80u);
+  EXPECT_EQ(MapStore::open(o.map_store, false).frames(), 80u);
+}
+
+TEST_F(MapStoreTest, ResumeWithAnotherConfigurationNamesTheKey) {
+  const std::string path = mapped_store();
+  SystemConfig other = config_;
+  other.view.vt_match_threshold = 0.05;
+  RunOptions o = options("resumed");
+  o.map_store = path;
+  o.resume = true;
+  EXPECT_ERROR_MENTIONING(MapStoreError, run_sequence(other, input(), o),
+                          {path, "different configuration", "vt_match_threshold", "0.045", "0.05"});
+  o.front_end = "hsi";
+  EXPECT_ERROR_MENTIONING(MapStoreError, run_sequence(config_, input(), o),
+                          {path, "front end 'raw'", "'hsi'"});
+}
+
+TEST_F(MapStoreTest, ResumeWithAnotherInputIsAnError) {
+  const std::string path = mapped_store();
+  // The same images under other names.
+  const fs::path renamed = tmp_.path() / "renamed";
+  fs::create_directories(renamed);
+  for (const auto& entry : fs::directory_iterator(route_->image_dir))
+    fs::copy_file(entry.path(), renamed / ("img_" + entry.path().filename().string()));
+  RunOptions o = options("resumed");
+  o.map_store = path;
+  o.resume = true;
+  SequenceInput in = input();
+  in.image_folders = {renamed.string()};
+  EXPECT_ERROR_MENTIONING(InputError, run_sequence(config_, in, o),
+                          {"frame 0", "img_frame_00000.png", "frame_00000.png", "same input"});
+
+  // The first 40 frames only: the store already holds more.
+  const fs::path half = tmp_.path() / "half";
+  fs::create_directories(half);
+  std::ifstream rows(route_->odometry_csv);
+  std::ofstream half_csv(tmp_.str("half.csv"));
+  std::string line;
+  std::getline(rows, line);
+  half_csv << line << "\n";
+  for (int i = 0; i < 40 && std::getline(rows, line); ++i) half_csv << line << "\n";
+  half_csv.close();
+  for (int i = 0; i < 40; ++i) {
+    const std::string name =
+        "frame_000" + std::string(i < 10 ? "0" : "") + std::to_string(i) + ".png";
+    fs::copy_file(fs::path(route_->image_dir) / name, half / name);
+  }
+  in.image_folders = {half.string()};
+  in.odometry_csv = tmp_.str("half.csv");
+  EXPECT_ERROR_MENTIONING(InputError, run_sequence(config_, in, o),
+                          {"40 frames", "already holds 80"});
+}
+
+TEST_F(MapStoreTest, MissingFileAndNotAStoreAreNamed) {
+  EXPECT_ERROR_MENTIONING(MapStoreError, MapStore::open(tmp_.str("none.db"), false),
+                          {"none.db", "no such map store"});
+  std::ofstream(tmp_.str("text.db")) << "this is not a database, just some text\n"
+                                     << std::string(200, 'x');
+  EXPECT_ERROR_MENTIONING(MapStoreError, MapStore::open(tmp_.str("text.db"), false),
+                          {"text.db", "not a ratslam map store"});
+  {
+    store::SqliteDatabase other(tmp_.str("other.db"), store::SqliteDatabase::Mode::kCreate);
+    other.exec("CREATE TABLE t(x INTEGER); INSERT INTO t VALUES(1);");
+  }
+  EXPECT_ERROR_MENTIONING(MapStoreError, MapStore::open(tmp_.str("other.db"), true),
+                          {"other.db", "not a ratslam map store", "application_id is 0"});
+}
+
+TEST_F(MapStoreTest, NewerFormatVersionIsRefused) {
+  const std::string path = mapped_store();
+  {
+    store::SqliteDatabase db(path, store::SqliteDatabase::Mode::kReadWrite);
+    db.exec("PRAGMA user_version = " + std::to_string(store::kMapStoreFormatVersion + 1));
+  }
+  EXPECT_ERROR_MENTIONING(MapStoreError, MapStore::open(path, false),
+                          {path, "format version 2", "newer", "up to version 1"});
+}
+
+// A damaged store: SQLite reports it on open (integrity check) or while reading it; either way
+// the error must be a MapStoreError naming the file and saying the store is damaged.
+void expect_damaged(const std::string& path) {
+  try {
+    const MapStore store = MapStore::open(path, false);
+    RatSlamSystem system(store.config());
+    store.restore(system);
+    store.load_frames();
+    ADD_FAILURE() << "a damaged store opened and loaded";
+  } catch (const MapStoreError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(path), std::string::npos) << msg;
+    EXPECT_TRUE(msg.find("integrity check") != std::string::npos ||
+                msg.find("damaged") != std::string::npos ||
+                msg.find("not a ratslam map store") != std::string::npos)
+        << msg;
+  }
+}
+
+TEST_F(MapStoreTest, TruncatedStoreIsAClearError) {
+  const std::string path = mapped_store();
+  const auto size = fs::file_size(path);
+  ASSERT_GT(size, 16u * 4096u);
+  for (double fraction : {0.9, 0.5, 0.1}) {
+    const std::string cut = tmp_.str("cut_" + std::to_string(fraction) + ".db");
+    fs::copy_file(path, cut);
+    fs::resize_file(cut, static_cast<std::uintmax_t>(size * fraction));
+    SCOPED_TRACE(cut);
+    expect_damaged(cut);
+  }
+  const std::string tiny = tmp_.str("tiny.db");
+  fs::copy_file(path, tiny);
+  fs::resize_file(tiny, 50);  // not even a whole SQLite header
+  expect_damaged(tiny);
+}
+
+TEST_F(MapStoreTest, CorruptedPagesAreAClearErrorOrUnused) {
+  const std::string path = mapped_store();
+  const MapStore original = MapStore::open(path, false);
+  const std::optional<SystemState> expected = original.load_state();
+  const auto size = fs::file_size(path);
+  const std::uintmax_t pages = size / 4096;
+  std::mt19937 rng(11);
+  int detected = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const std::string bad = tmp_.str("bad_" + std::to_string(trial) + ".db");
+    fs::copy_file(path, bad);
+    // Garbage over three whole pages after the header page. SQLite keeps no checksums, so only
+    // damage to the database's structure can be found: a b-tree or overflow page is reported by
+    // the integrity check; a page on the free list (the store's earlier saves) holds nothing.
+    std::fstream f(bad, std::ios::in | std::ios::out | std::ios::binary);
+    const std::uintmax_t first = 1 + rng() % (pages - 4);
+    f.seekp(static_cast<std::streamoff>(first * 4096));
+    for (int i = 0; i < 3 * 4096; ++i) f.put(static_cast<char>(rng()));
+    f.close();
+    SCOPED_TRACE(bad + ", pages " + std::to_string(first) + "..." + std::to_string(first + 2));
+    try {
+      const MapStore store = MapStore::open(bad, false);
+      const std::optional<SystemState> got = store.load_state();
+      ASSERT_TRUE(got);
+      test::expect_same_states(*got, *expected);  // only unused pages were hit
+      EXPECT_EQ(store.load_frames().size(), 80u);
+    } catch (const MapStoreError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(bad), std::string::npos) << msg;
+      EXPECT_TRUE(msg.find("integrity check") != std::string::npos ||
+                  msg.find("damaged") != std::string::npos)
+          << msg;
+      ++detected;
+    }
+  }
+  EXPECT_GE(detected, 3);  // the test must actually have damaged live pages
+}
+
+TEST_F(MapStoreTest, RowsThatDisagreeAreRejectedOnLoad) {
+  const std::string path = mapped_store();
+  {
+    store::SqliteDatabase db(path, store::SqliteDatabase::Mode::kReadWrite);
+    db.exec("DELETE FROM view_cells WHERE id = (SELECT MAX(id) FROM view_cells)");
+  }
+  const MapStore store = MapStore::open(path, false);
+  RatSlamSystem system(store.config());
+  EXPECT_ERROR_MENTIONING(MapStoreError, store.restore(system),
+                          {path, "does not fit", "pose-cell records"});
+  {
+    store::SqliteDatabase db(path, store::SqliteDatabase::Mode::kReadWrite);
+    db.exec("DELETE FROM frames WHERE frame = 3");
+  }
+  EXPECT_ERROR_MENTIONING(MapStoreError, MapStore::open(path, false),
+                          {path, "frames", "79 frames", "after 80"});
+  {
+    store::SqliteDatabase db(path, store::SqliteDatabase::Mode::kReadWrite);
+    db.exec("UPDATE meta SET value = 'nonsense_key=1' WHERE key = 'config'");
+  }
+  EXPECT_ERROR_MENTIONING(MapStoreError, MapStore::open(path, false),
+                          {path, "stored configuration", "nonsense_key"});
+}
+
+}  // namespace
+}  // namespace ratslam
