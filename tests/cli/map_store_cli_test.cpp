@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -27,6 +28,8 @@ namespace fs = std::filesystem;
 using ratslam::test::TempDir;
 
 namespace {
+
+constexpr std::size_t kFrames = 300;
 
 std::string read_text(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -75,8 +78,8 @@ class MapStoreCli : public testing::Test {
  protected:
   void SetUp() override {
     ratslam::DemoRouteParams p;
-    p.laps = 3;
-    p.frames_per_lap = 200;
+    p.laps = 2;
+    p.frames_per_lap = kFrames / 2;
     p.image_width = 160;
     p.image_height = 60;
     route_ = ratslam::generate_demo_route(p, dir_.str("route"));
@@ -91,41 +94,66 @@ class MapStoreCli : public testing::Test {
   ratslam::DemoRoute route_;
 };
 
+// Frames saved in `path` so far (0 while it does not exist yet), read as a concurrent reader.
+std::size_t saved_frames(const std::string& path) {
+  if (!fs::exists(path)) return 0;
+  try {
+    ratslam::store::SqliteDatabase db(path, ratslam::store::SqliteDatabase::Mode::kReadOnly);
+    return static_cast<std::size_t>(db.query_int("SELECT COUNT(*) FROM frames"));
+  } catch (const ratslam::store::SqliteError&) {
+    return 0;  // caught between the writer's steps; ask again
+  }
+}
+
 TEST_F(MapStoreCli, KilledRunsLeaveStoresThatOpenAndResumeToTheSameMap) {
-  constexpr std::size_t kFrames = 600;
-  const auto start = std::chrono::steady_clock::now();
   ASSERT_EQ(run_cli(run_args("reference"), dir_.str("reference.log")), 0)
       << read_text(dir_.str("reference.log"));
-  const double reference_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   const std::string store = dir_.str("map.db");
   std::vector<std::string> args = run_args("resumed");
   args.insert(args.end(), {"--map", store, "--resume", "--map-save-interval", "7"});
-  std::mt19937 rng(20261215);  // seeded: the same kill moments each time
-  // Delays of 2% to 20% of an uninterrupted run, so most kills land mid-run at varied frames.
-  std::uniform_real_distribution<double> delay(0.02 * reference_s, 0.2 * reference_s);
+  // 20 kill frames drawn with a fixed seed; each run is killed once its store holds that many
+  // frames, plus 0-40 ms, so kills land both just after a commit and inside the next one.
+  std::mt19937 rng(20261215);
+  std::uniform_int_distribution<std::size_t> frame(1, kFrames - 10);
+  std::uniform_int_distribution<int> extra_ms(0, 40);
+  std::vector<std::size_t> targets;
+  for (int i = 0; i < 20; ++i) targets.push_back(frame(rng));
+  std::sort(targets.begin(), targets.end());
+
   std::set<std::size_t> frames_at_kills;
   std::size_t previous = 0, killed_mid_run = 0;
-  for (int kill = 0; kill < 20; ++kill) {
-    SCOPED_TRACE("kill " + std::to_string(kill));
+  for (std::size_t kill = 0; kill < targets.size(); ++kill) {
+    SCOPED_TRACE("kill " + std::to_string(kill) + " at frame " + std::to_string(targets[kill]));
     const pid_t pid = start_cli(args, dir_.str("kill.log"));
-    std::this_thread::sleep_for(std::chrono::duration<double>(delay(rng)));
+    int status = 0;
+    bool exited = false;
+    while (saved_frames(store) < targets[kill]) {
+      if (waitpid(pid, &status, WNOHANG) == pid) {
+        exited = true;
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    ASSERT_FALSE(exited) << "the run ended before frame " << targets[kill] << ": "
+                         << read_text(dir_.str("kill.log"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(extra_ms(rng)));
     ::kill(pid, SIGKILL);
-    const int status = wait_for(pid);
+    status = wait_for(pid);
     ASSERT_TRUE(status == -SIGKILL || status == 0) << status << read_text(dir_.str("kill.log"));
-    if (!fs::exists(store)) continue;  // killed before the new store was renamed into place
+    ASSERT_TRUE(fs::exists(store));
     EXPECT_EQ(integrity(store), "ok");
     const ratslam::store::MapStore opened = ratslam::store::MapStore::open(store, false);
     EXPECT_GE(opened.frames(), previous);  // a committed save is never lost
+    EXPECT_GE(opened.frames(), targets[kill]);
     previous = opened.frames();
     if (status == -SIGKILL && opened.frames() < kFrames) {
       ++killed_mid_run;
       frames_at_kills.insert(opened.frames());
     }
   }
-  EXPECT_GE(killed_mid_run, 10u);
-  EXPECT_GE(frames_at_kills.size(), 5u);  // the kills hit many different points of the run
+  EXPECT_GE(killed_mid_run, 18u);
+  EXPECT_GE(frames_at_kills.size(), 10u);  // the kills hit many different points of the run
 
   ASSERT_EQ(run_cli(args, dir_.str("final.log")), 0) << read_text(dir_.str("final.log"));
   EXPECT_EQ(ratslam::store::MapStore::open(store, false).frames(), kFrames);
@@ -154,7 +182,7 @@ TEST_F(MapStoreCli, LocaliseReportsEveryFrameAndStoreErrorsAreOneLine) {
       << read_text(dir_.str("localise.log"));
   const std::string csv = read_text(dir_.path() / "localised" / "localisation.csv");
   EXPECT_EQ(csv.rfind("frame,time,template_id,match_error,experience_id,", 0), 0u);
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 601);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), static_cast<long>(kFrames) + 1);
 
   // A store of a newer format version: refused, naming the file and the version.
   {
