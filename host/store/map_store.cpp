@@ -217,7 +217,8 @@ void MapStore::check_same_run(const SystemConfig& config, const std::string& fro
     fail("made with front end '" + front_end_ + "', not '" + front_end + "'");
   const std::vector<ConfigEntry> stored = config_entries(config_), given = config_entries(config);
   for (std::size_t i = 0; i < stored.size(); ++i)
-    if (stored[i].value != given[i].value)
+    // topic_root only names ROS topics; it cannot change the map.
+    if (stored[i].key != "topic_root" && stored[i].value != given[i].value)
       fail("made with a different configuration: [" + stored[i].section + "] " + stored[i].key +
            " is " + stored[i].value + " in the store but " + given[i].value + " now");
 }

@@ -68,7 +68,8 @@ class MapStore {
   //! Frames saved so far (0 for a store that was never saved into).
   std::size_t frames() const { return frames_; }
 
-  //! Throws MapStoreError naming the first key whose value differs (or the front end).
+  //! Throws MapStoreError naming the first key whose value differs (or the front end);
+  //! `[general] topic_root` (a ROS topic prefix) is not compared.
   void check_same_run(const SystemConfig& config, const std::string& front_end) const;
 
   //! Saves the system after `frames.back()` in one transaction: the frames since the last save
