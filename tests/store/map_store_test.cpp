@@ -278,6 +278,11 @@ TEST_F(MapStoreTest, ResumeWithAnotherConfigurationNamesTheKey) {
   o.front_end = "hsi";
   EXPECT_ERROR_MENTIONING(MapStoreError, run_sequence(config_, input(), o),
                           {path, "front end 'raw'", "'hsi'"});
+  // A ROS topic prefix cannot change the map: not compared.
+  SystemConfig renamed = config_;
+  renamed.topic_root = "/elsewhere/";
+  o.front_end = "raw";
+  EXPECT_EQ(run_sequence(renamed, input(), o).frames, 80u);
 }
 
 TEST_F(MapStoreTest, ResumeWithAnotherInputIsAnError) {
