@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -418,6 +419,46 @@ TEST_F(MapStoreTest, CorruptedPagesAreAClearErrorOrUnused) {
     }
   }
   EXPECT_GE(detected, 3);  // the test must actually have damaged live pages
+}
+
+TEST_F(MapStoreTest, MapObjectsAreLoadedWithEveryFieldAndChecked) {
+  // No front end places objects yet, so the rows are written as a semantic front end's save
+  // would write them.
+  const std::string path = mapped_store();
+  {
+    store::SqliteDatabase db(path, store::SqliteDatabase::Mode::kReadWrite);
+    db.exec(
+        "INSERT INTO objects VALUES(0, 3, 'person', 0.75, 12, 0.25, 1, 4.5, 0.6);"
+        "INSERT INTO objects VALUES(1, 5, 'bench', 0.5, 30, -1.0, 0, 0.0, 0.0);");
+  }
+  const MapStore store = MapStore::open(path, false);
+  const std::optional<SystemState> state = store.load_state();
+  ASSERT_EQ(state->map.objects.size(), 2u);
+  const MapObject& o = state->map.objects[0];
+  EXPECT_EQ(o.experience_id, 3);
+  EXPECT_EQ(o.label, "person");
+  EXPECT_EQ(o.score, 0.75);
+  EXPECT_EQ(o.frame, 12u);
+  EXPECT_EQ(o.bearing_rad, 0.25);
+  EXPECT_TRUE(o.has_range);
+  EXPECT_EQ(o.range_m, 4.5);
+  EXPECT_EQ(o.extent_m, 0.6);
+  EXPECT_FALSE(state->map.objects[1].has_range);
+  RatSlamSystem system(store.config());
+  store.restore(system);
+  ASSERT_EQ(system.experience_map().objects().size(), 2u);
+  // Placed from its experience's saved pose.
+  const MapObjectPlacement p = system.experience_map().place(system.experience_map().objects()[0]);
+  const Experience& e = state->map.experiences[3];
+  EXPECT_DOUBLE_EQ(p.x, e.x + 4.5 * std::cos(wrap_pi(e.th + 0.25)));
+
+  {
+    store::SqliteDatabase db(path, store::SqliteDatabase::Mode::kReadWrite);
+    db.exec("INSERT INTO objects VALUES(2, 9999, 'ghost', 0.5, 30, 0.0, 0, 0.0, 0.0);");
+  }
+  const MapStore bad = MapStore::open(path, false);
+  RatSlamSystem fresh(bad.config());
+  EXPECT_ERROR_MENTIONING(MapStoreError, bad.restore(fresh), {path, "ghost", "9999"});
 }
 
 TEST_F(MapStoreTest, RowsThatDisagreeAreRejectedOnLoad) {
