@@ -45,6 +45,7 @@ if(RATSLAM_WITH_FFTW)
     message(WARNING "fftw3f not found (Debian: libfftw3-dev): Gist uses cv::dft")
   endif()
 endif()
+find_package(SQLite3 REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 
@@ -57,7 +58,8 @@ file(GLOB RATSLAM_HOST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/host/synth/*.cpp
      ${CMAKE_SOURCE_DIR}/host/pipeline/*.cpp
      ${CMAKE_SOURCE_DIR}/host/eval/*.cpp
-     ${CMAKE_SOURCE_DIR}/host/frontends/*.cpp)
+     ${CMAKE_SOURCE_DIR}/host/frontends/*.cpp
+     ${CMAKE_SOURCE_DIR}/host/store/*.cpp)
 # ROS 1 bag input (host/io/rosbag_source.cpp): its headers and libraries (see the file).
 include(cmake/rosbag_dependencies.cmake)
 ratslam_rosbag_compile(${CMAKE_SOURCE_DIR}/host/io/rosbag_source.cpp)
@@ -65,6 +67,7 @@ add_library(ratslam_host STATIC ${RATSLAM_HOST_SOURCES})
 target_include_directories(ratslam_host PUBLIC ${CMAKE_SOURCE_DIR}/host)
 target_link_libraries(ratslam_host PUBLIC ratslam_engine ${OpenCV_LIBS} Eigen3::Eigen TBB::tbb
                                           nlohmann_json::nlohmann_json spdlog::spdlog
+                                          SQLite::SQLite3
                                    PRIVATE ${RATSLAM_ROSBAG_LIBRARIES})
 set_target_properties(ratslam_host PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(FFTW3F_FOUND)
