@@ -27,7 +27,7 @@ endif()
 set(RATSLAM_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder holding the shared evaluation datasets")
 
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio dnn objdetect)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -45,7 +45,8 @@ file(GLOB RATSLAM_HOST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/host/synth/*.cpp
      ${CMAKE_SOURCE_DIR}/host/pipeline/*.cpp
      ${CMAKE_SOURCE_DIR}/host/eval/*.cpp
-     ${CMAKE_SOURCE_DIR}/host/frontends/*.cpp)
+     ${CMAKE_SOURCE_DIR}/host/frontends/*.cpp
+     ${CMAKE_SOURCE_DIR}/host/detection/*.cpp)
 add_library(ratslam_host STATIC ${RATSLAM_HOST_SOURCES})
 target_include_directories(ratslam_host PUBLIC ${CMAKE_SOURCE_DIR}/host)
 target_link_libraries(ratslam_host PUBLIC ratslam_engine ${OpenCV_LIBS} Eigen3::Eigen TBB::tbb
