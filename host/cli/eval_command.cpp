@@ -107,9 +107,10 @@ void add_eval_command(CLI::App& app) {
                   "single sequence: matches onto frames closer than this do not count")
       ->check(CLI::Range(1LL, 1000000LL))
       ->capture_default_str();
-  cmd->add_option("--frontend", o.frontends,
-                  "front end(s), comma separated (available: raw, hsi, ft, gist; gist sweeps the "
-                  "GSOM novelty threshold)")
+  cmd->add_option(
+         "--frontend", o.frontends,
+         "front end(s), comma separated (available: raw, hsi, ft, gist, semantic; gist sweeps "
+         "the GSOM novelty threshold; semantic uses the offline detectors)")
       ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--config", args->config_files,

@@ -7,6 +7,7 @@
 
 #include "cli/backend_option.hpp"
 #include "cli/commands.hpp"
+#include "cli/semantic_run_options.hpp"
 #include "frontends/gsom_view_cells.hpp"
 #include "frontends/preprocessed_view_cells.hpp"
 #include "io/ini_config.hpp"
@@ -26,6 +27,7 @@ struct RunArguments {
   bool openratslam_export = false;
   double openratslam_map_period_s = 30.0;
   std::string frontend = "raw";
+  frontends::SemanticRunOptions semantic;
 };
 
 void execute(const RunArguments& args) {
@@ -55,6 +57,8 @@ void execute(const RunArguments& args) {
           frontends::GsomParams{},
           std::shared_ptr<engine::ComputeBackend>(engine::create_backend(kind, backend_options)));
     };
+  } else if (args.frontend == "semantic") {
+    options.make_view_cells = frontends::semantic_view_cells_factory(args.semantic, options);
   } else if (args.frontend != "raw") {
     const std::string name = args.frontend;
     options.make_view_cells = [name](const SystemConfig& c) -> std::unique_ptr<ViewCells> {
@@ -96,9 +100,11 @@ void add_run_command(CLI::App& app) {
   run->add_option(
          "--frontend", args->frontend,
          "image front end before the SAD templates: raw, hsi (Wu et al. 2022) or ft "
-         "(frequency-tuned saliency); gist: Gist + GSOM view cells instead of the templates")
-      ->check(CLI::IsMember({"raw", "hsi", "ft", "gist"}))
+         "(frequency-tuned saliency); gist: Gist + GSOM view cells instead of the templates; "
+         "semantic: semantic-pixel templates (Deng et al. 2023) and objects on the map")
+      ->check(CLI::IsMember({"raw", "hsi", "ft", "gist", "semantic"}))
       ->capture_default_str();
+  frontends::add_semantic_run_options(run, args->semantic);
   run->add_flag("--no-progress", args->no_progress, "do not draw the progress line");
   add_backend_option(run, args->backend);
   run->add_flag("--no-plots", args->no_plots, "skip map.png and templates.png");

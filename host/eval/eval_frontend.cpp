@@ -4,10 +4,11 @@
 
 #include "frontends/gist_eval_frontend.hpp"
 #include "frontends/preprocessed_view_cells.hpp"
+#include "frontends/semantic_eval_frontend.hpp"
 
 namespace ratslam::eval {
 
-std::vector<std::string> eval_frontend_names() { return {"raw", "hsi", "ft", "gist"}; }
+std::vector<std::string> eval_frontend_names() { return {"raw", "hsi", "ft", "gist", "semantic"}; }
 
 std::unique_ptr<EvalFrontEnd> make_eval_frontend(const std::string& name,
                                                  const SystemConfig& config) {
@@ -15,6 +16,8 @@ std::unique_ptr<EvalFrontEnd> make_eval_frontend(const std::string& name,
   if (name == "raw" || name == "hsi" || name == "ft")
     return frontends::make_preprocessed_eval_frontend(name, config);
   if (name == "gist") return frontends::make_gist_eval_frontend();
+  // The offline detectors (HOG people + OpenCV cascades): nothing to download.
+  if (name == "semantic") return frontends::make_semantic_eval_frontend(config);
   std::string valid;
   for (const auto& n : eval_frontend_names()) valid += (valid.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown front end '" + name + "' (valid: " + valid + ")");

@@ -48,6 +48,13 @@ FrameResult RatSlamSystem::step(const cv::Mat& image, ChannelOrder order, const 
   result.action =
       selector_.select(pose_cells_.best(), result.view.id, pose_cells_.view_delta_th_cells());
   map_.apply(result.action, result.view.id);
+  // The semantic map: what the front end saw is attached where the robot now is.
+  if (map_.current_id() >= 0)
+    for (MapObject object : view_cells_->last_frame_objects()) {
+      object.experience_id = map_.current_id();
+      object.frame = frames_;
+      map_.add_object(object);
+    }
 
   result.experience_id = map_.current_id();
   result.pose_cells = pose_cells_.best();

@@ -6,7 +6,9 @@
 #include <cstddef>
 #include <memory>
 #include <opencv2/core.hpp>
+#include <vector>
 
+#include "slam/experience_map.hpp"
 #include "slam/view_match.hpp"
 #include "slam/view_template_encoder.hpp"
 #include "slam/view_template_matcher.hpp"
@@ -22,6 +24,10 @@ class ViewCells {
   virtual std::size_t size() const = 0;
   //! How much of the store the scans read so far (front ends without a scan report zeros).
   virtual ViewScanStatistics scan_statistics() const { return {}; }
+  //! Objects seen in the last processed frame, placed relative to the camera (experience_id is
+  //! left unset): RatSlamSystem attaches them to the experience current after that frame.
+  //! Front ends without a detector see none.
+  virtual std::vector<MapObject> last_frame_objects() const { return {}; }
 };
 
 //! OpenRatSLAM's local view cells: encode, SAD-match against all templates, and create a new

@@ -1,0 +1,149 @@
+#include "frontends/semantic_view_cells.hpp"
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+#include <utility>
+
+#include "slam/parameter_check.hpp"
+#include "slam/view_template_matcher.hpp"
+
+namespace ratslam::frontends {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kMeanFilterSlack = 0.005;  // OpenRatSLAM's widening of the mean prefilter
+
+engine::SadShape shape_of(const ViewTemplateParams& p) {
+  engine::SadShape shape;
+  shape.width = p.template_x_size;
+  shape.height = p.template_y_size;
+  shape.shift = p.vt_panoramic ? 0 : p.vt_shift_match;
+  shape.step = p.vt_step_match;
+  shape.panoramic = p.vt_panoramic;
+  return shape;
+}
+
+cv::Mat to_bgr(const cv::Mat& image, ChannelOrder order) {
+  cv::Mat bgr = image;
+  if (image.channels() == 1)
+    cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
+  else if (image.channels() == 4)
+    cv::cvtColor(image, bgr, order == ChannelOrder::kRGB ? cv::COLOR_RGBA2BGR : cv::COLOR_BGRA2BGR);
+  else if (order == ChannelOrder::kRGB)
+    cv::cvtColor(image, bgr, cv::COLOR_RGB2BGR);
+  return bgr;
+}
+
+}  // namespace
+
+void SemanticParams::validate() const {
+  check_rule(alpha >= 0 && std::isfinite(alpha), "semantic_alpha", "must be >= 0 and finite");
+  check_rule(beta > 0 && std::isfinite(beta), "semantic_beta", "must be > 0 and finite");
+  check_range("semantic_coarse_threshold", coarse_threshold, 0.0, 4.0);
+  check_range("semantic_recent_templates_excluded", recent_templates_excluded, 0, 1000000);
+  check_range("semantic_min_label_count", min_label_count, 0LL, 1000000000LL);
+  placement.validate();
+}
+
+SemanticViewCells::SemanticViewCells(const ViewTemplateParams& view, const SemanticParams& params,
+                                     std::shared_ptr<detection::ObjectDetector> detector,
+                                     std::shared_ptr<engine::ComputeBackend> backend,
+                                     DepthSource depth)
+    : view_((view.validate(), view)),
+      params_((params.validate(), params)),
+      encoder_(view_),
+      detector_(std::move(detector)),
+      backend_(backend ? std::move(backend) : engine::create_backend(engine::BackendKind::kCpu)),
+      store_(backend_->create_sad_store(shape_of(view_))),
+      depth_(std::move(depth)) {
+  const double pixels = static_cast<double>(view_.template_x_size) * view_.template_y_size;
+  query_options_.max_sum_difference = static_cast<std::uint64_t>(
+      std::floor((view_.vt_match_threshold + kMeanFilterSlack) * 255.0 * pixels));
+}
+
+ViewMatch SemanticViewCells::process(const cv::Mat& image, ChannelOrder order) {
+  if (!detector_) throw std::logic_error("SemanticViewCells::process needs a detector");
+  const cv::Mat bgr = to_bgr(image, order);
+  const std::size_t frame = frames_;
+  last_boxes_ = detector_->detect(bgr, frame);
+  const ViewMatch match =
+      process_template(encoder_.encode(bgr, ChannelOrder::kBGR), last_boxes_, bgr.size());
+  last_objects_.clear();
+  const cv::Mat depth = depth_ ? depth_(frame) : cv::Mat();
+  for (const detection::Detection& box : last_boxes_) {
+    MapObject o = depth.empty() ? place_from_bearing(box, bgr.size(), params_.placement)
+                                : place_from_depth(box, bgr.size(), depth, params_.placement);
+    o.frame = frame;
+    last_objects_.push_back(std::move(o));
+  }
+  return match;
+}
+
+ViewMatch SemanticViewCells::process_template(const ViewTemplate& templ,
+                                              const std::vector<detection::Detection>& boxes,
+                                              cv::Size image_size) {
+  ++frames_;
+  const std::size_t expected =
+      static_cast<std::size_t>(view_.template_x_size) * view_.template_y_size;
+  if (templ.pixels.size() != expected)
+    throw std::invalid_argument("SemanticViewCells: template has " +
+                                std::to_string(templ.pixels.size()) + " values, expected " +
+                                std::to_string(expected));
+  SemanticDescriptor query = make_semantic_descriptor(boxes, image_size, vocabulary_);
+  label_totals_.resize(vocabulary_.size(), 0);
+  for (std::size_t j = 0; j < query.counts.size(); ++j)
+    for (int q = 0; q < 4; ++q) label_totals_[j] += query.counts[j][q];
+  const std::vector<double> weights = label_weights(label_totals_, params_.min_label_count);
+
+  const std::size_t stored = descriptors_.size();
+  const std::size_t eligible =
+      stored > static_cast<std::size_t>(params_.recent_templates_excluded)
+          ? stored - static_cast<std::size_t>(params_.recent_templates_excluded)
+          : 0;
+  last_semantic_.assign(stored, -1.0);
+  bool any_candidate = false;
+  for (std::size_t t = 0; t < eligible; ++t) {
+    last_semantic_[t] = semantic_dissimilarity(query, descriptors_[t], weights);
+    any_candidate = any_candidate || last_semantic_[t] <= params_.coarse_threshold;
+  }
+
+  const std::vector<std::uint8_t> bytes = ViewTemplateMatcher::quantise(templ.pixels);
+  ViewMatch result;
+  if (any_candidate) {
+    engine::SadPerTemplate per;
+    const engine::SadMatch scan = store_->match(bytes.data(), query_options_, &per);
+    statistics_.templates_scanned += stored;
+    statistics_.templates_read += scan.templates_read;
+    const double norm = 255.0 * store_->shape().compared_pixels();
+    int best = -1;
+    double best_err = 0.0;
+    for (std::size_t t = 0; t < eligible; ++t) {
+      if (last_semantic_[t] > params_.coarse_threshold) continue;
+      if (per.sad[t] == engine::SadMatch::kNoMatch) continue;  // mean prefilter
+      const double err = params_.alpha * last_semantic_[t] + params_.beta * (per.sad[t] / norm);
+      if (best < 0 || err < best_err) {
+        best = static_cast<int>(t);
+        best_err = err;
+      }
+    }
+    if (best >= 0) {
+      result.error = best_err / params_.beta;
+      if (result.error <= view_.vt_match_threshold) {
+        result.id = best;
+        if (view_.vt_panoramic) {
+          result.relative_rad = 2.0 * kPi * per.offset[best] / view_.template_x_size;
+          if (result.relative_rad > kPi) result.relative_rad -= 2.0 * kPi;
+        }
+        return result;
+      }
+    }
+  }
+  store_->append(bytes.data(), 1);
+  descriptors_.push_back(std::move(query));
+  result.id = static_cast<int>(stored);
+  result.is_new = true;
+  return result;
+}
+
+}  // namespace ratslam::frontends
