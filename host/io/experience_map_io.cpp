@@ -24,7 +24,22 @@ nlohmann::json experience_map_to_json(const ExperienceMap& map) {
                      {"heading", l.heading_rad},
                      {"facing", l.facing_rad},
                      {"dt", l.dt}});
-  return {{"experiences", experiences}, {"links", links}};
+  nlohmann::json objects = nlohmann::json::array();
+  for (const MapObject& o : map.objects()) {
+    const MapObjectPlacement at = map.place(o);
+    objects.push_back({{"experience_id", o.experience_id},
+                       {"label", o.label},
+                       {"score", o.score},
+                       {"frame", o.frame},
+                       {"bearing", o.bearing_rad},
+                       {"has_range", o.has_range},
+                       {"range", o.range_m},
+                       {"extent", o.extent_m},
+                       {"x", at.x},
+                       {"y", at.y},
+                       {"th", at.th}});
+  }
+  return {{"experiences", experiences}, {"links", links}, {"objects", objects}};
 }
 
 void write_experience_map_json(const ExperienceMap& map, const std::string& path) {

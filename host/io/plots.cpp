@@ -122,7 +122,7 @@ std::string plural(std::size_t n, const char* word) {
 
 void write_experience_map_png(const std::vector<Experience>& experiences,
                               const std::vector<ExperienceLink>& links, const std::string& path,
-                              int size_px) {
+                              int size_px, const std::vector<PlottedObject>& objects) {
   check_size(size_px, size_px, "experience map plot");
   cv::Mat img(size_px, size_px, CV_8UC3, cv::Scalar(255, 255, 255));
   const cv::Rect area(kLeft, kTop, size_px - kLeft - kRight, size_px - kTop - kBottom);
@@ -133,7 +133,12 @@ void write_experience_map_png(const std::vector<Experience>& experiences,
     xmin = std::min(xmin, e.x), xmax = std::max(xmax, e.x);
     ymin = std::min(ymin, e.y), ymax = std::max(ymax, e.y);
   }
-  if (experiences.empty()) xmin = ymin = 0, xmax = ymax = 0;
+  for (const PlottedObject& o : objects)
+    if (o.place.has_range) {
+      xmin = std::min(xmin, o.place.x), xmax = std::max(xmax, o.place.x);
+      ymin = std::min(ymin, o.place.y), ymax = std::max(ymax, o.place.y);
+    }
+  if (experiences.empty() && xmin > xmax) xmin = ymin = 0, xmax = ymax = 0;
   // A 1 m floor on the extent keeps 0/1 experiences (or a straight line) drawable.
   const double cx = 0.5 * (xmin + xmax), cy = 0.5 * (ymin + ymax);
   const double span_x = std::max(1.0, xmax - xmin) * 1.08,
@@ -164,12 +169,47 @@ void write_experience_map_png(const std::vector<Experience>& experiences,
     cv::circle(plot, Axes::fixed(axes.to_px(experiences[0].x, experiences[0].y) - offset),
                (radius + 3) * 16, kStartColour, 2, cv::LINE_AA, 4);
 
-  const std::string title = "Experience map: " + plural(experiences.size(), "experience") + ", " +
-                            plural(links.size(), "link");
+  // Semantic objects: one colour per label, in order of first appearance.
+  std::vector<std::string> labels;
+  const cv::Scalar palette[] = {{0, 160, 0}, {200, 0, 200}, {0, 140, 255}, {160, 100, 0},
+                                {0, 0, 0},   {120, 60, 20}, {0, 200, 200}, {90, 90, 90}};
+  const double ray_m = 0.04 * std::max(half_w, half_h) * 2;
+  for (const PlottedObject& o : objects) {
+    auto it = std::find(labels.begin(), labels.end(), o.label);
+    if (it == labels.end()) it = labels.insert(labels.end(), o.label);
+    const cv::Scalar colour = palette[(it - labels.begin()) % 8];
+    if (o.place.has_range) {
+      const cv::Point2d c = axes.to_px(o.place.x, o.place.y) - offset;
+      cv::rectangle(plot, Axes::fixed(c - cv::Point2d(3, 3)), Axes::fixed(c + cv::Point2d(3, 3)),
+                    colour, cv::FILLED, cv::LINE_AA, 4);
+    } else {
+      const cv::Point2d a = axes.to_px(o.place.x, o.place.y) - offset;
+      const cv::Point2d b = axes.to_px(o.place.x + ray_m * std::cos(o.place.th),
+                                       o.place.y + ray_m * std::sin(o.place.th)) -
+                            offset;
+      cv::line(plot, Axes::fixed(a), Axes::fixed(b), colour, 1, cv::LINE_AA, 4);
+    }
+  }
+  for (std::size_t i = 0; i < labels.size(); ++i) {  // legend, top right of the plot area
+    const cv::Point at(area.x + area.width - 150, area.y + 18 + 18 * static_cast<int>(i));
+    cv::rectangle(img, cv::Rect(at.x, at.y - 9, 10, 10), palette[i % 8], cv::FILLED);
+    text(img, labels[i], {at.x + 16, at.y}, Align::kLeft);
+  }
+
+  std::string title = "Experience map: " + plural(experiences.size(), "experience") + ", " +
+                      plural(links.size(), "link");
+  if (!objects.empty()) title += ", " + plural(objects.size(), "object");
   text(img, title, {size_px / 2, 24}, Align::kCentre, 0.6, 1);
   if (experiences.empty())
     text(img, "(empty)", {area.x + area.width / 2, area.y + area.height / 2}, Align::kCentre, 0.6);
   save_png(img, path);
+}
+
+std::vector<PlottedObject> plotted_objects(const ExperienceMap& map) {
+  std::vector<PlottedObject> out;
+  out.reserve(map.objects().size());
+  for (const MapObject& o : map.objects()) out.push_back({map.place(o), o.label});
+  return out;
 }
 
 void write_template_plot_png(const std::vector<TemplatePoint>& points, const std::string& path,

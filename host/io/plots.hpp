@@ -11,12 +11,23 @@
 
 namespace ratslam {
 
+//! An object of the semantic map as plotted: its map-frame placement and its label.
+struct PlottedObject {
+  MapObjectPlacement place;
+  std::string label;
+};
+
 //! Experiences as dots and links as lines, equal-aspect, axes in metres, counts in the title.
+//! Objects (the semantic map), one colour per label with a legend: a square at the centroid when
+//! the range is known, a short ray along the line of sight otherwise.
 //! Any number of experiences (0 gives an empty, titled plot). Throws std::runtime_error if the
 //! file cannot be written.
 void write_experience_map_png(const std::vector<Experience>& experiences,
                               const std::vector<ExperienceLink>& links, const std::string& path,
-                              int size_px = 800);
+                              int size_px = 800, const std::vector<PlottedObject>& objects = {});
+
+//! Every object of the map, placed from its experience's relaxed pose.
+std::vector<PlottedObject> plotted_objects(const ExperienceMap& map);
 
 struct TemplatePoint {
   std::size_t frame;  //!< frame index

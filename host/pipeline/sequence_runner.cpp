@@ -169,7 +169,8 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
   write_experience_map_json(map, (out / "experience_map.json").string());
   write_experience_map_csv(map, (out / "experiences.csv").string(), (out / "links.csv").string());
   if (options.plots) {
-    write_experience_map_png(map.experiences(), map.links(), (out / "map.png").string());
+    write_experience_map_png(map.experiences(), map.links(), (out / "map.png").string(), 800,
+                             plotted_objects(map));
     write_template_plot_png(template_points, (out / "templates.png").string());
   }
   if (openratslam) openratslam->commit(map);
