@@ -109,8 +109,10 @@ void add_eval_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option(
          "--frontend", o.frontends,
-         "front end(s), comma separated (available: raw, hsi, ft, gist, semantic; gist sweeps "
-         "the GSOM novelty threshold; semantic uses the offline detectors)")
+         "front end(s), comma separated (available: raw, hsi, ft, gist, semantic, "
+         "semantic_nolabels; gist sweeps "
+         "the GSOM novelty threshold; semantic uses the offline detectors, semantic_nolabels "
+         "none)")
       ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--config", args->config_files,

@@ -22,9 +22,18 @@ std::vector<std::unique_ptr<ObjectDetector>> cascades(const std::string& dir) {
   return out;
 }
 
+// "none": sees nothing (the semantic view cells then reduce to SAD with the recent-template rule).
+class NoDetector final : public ObjectDetector {
+ public:
+  std::vector<Detection> detect(const cv::Mat&, std::size_t) override { return {}; }
+  std::string name() const override { return "none"; }
+};
+
 }  // namespace
 
-std::vector<std::string> detector_kinds() { return {"offline", "hog", "cascades", "yolo", "file"}; }
+std::vector<std::string> detector_kinds() {
+  return {"offline", "hog", "cascades", "yolo", "file", "none"};
+}
 
 std::vector<std::pair<std::string, std::string>> offline_cascades() {
   return {{"haarcascades/haarcascade_frontalface_default.xml", "face"},
@@ -42,6 +51,7 @@ std::unique_ptr<ObjectDetector> make_detector(const DetectorOptions& o) {
     all.insert(all.begin(), std::make_unique<HogPeopleDetector>());
     return std::make_unique<DetectorSet>(std::move(all));
   }
+  if (o.kind == "none") return std::make_unique<NoDetector>();
   if (o.kind == "yolo") return std::make_unique<DarknetYoloDetector>(o.yolo);
   if (o.kind == "file") {
     if (o.detections_file.empty())

@@ -12,7 +12,7 @@ namespace ratslam::detection {
 
 struct DetectorOptions {
   //! offline: HOG people + the cascades below; hog; cascades; yolo (needs yolo.*); file (needs
-  //! detections_file).
+  //! detections_file); none (no boxes: an ablation of the semantic term).
   std::string kind = "offline";
   YoloParams yolo;
   std::string detections_file;

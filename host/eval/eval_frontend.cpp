@@ -8,7 +8,9 @@
 
 namespace ratslam::eval {
 
-std::vector<std::string> eval_frontend_names() { return {"raw", "hsi", "ft", "gist", "semantic"}; }
+std::vector<std::string> eval_frontend_names() {
+  return {"raw", "hsi", "ft", "gist", "semantic", "semantic_nolabels"};
+}
 
 std::unique_ptr<EvalFrontEnd> make_eval_frontend(const std::string& name,
                                                  const SystemConfig& config) {
@@ -18,6 +20,12 @@ std::unique_ptr<EvalFrontEnd> make_eval_frontend(const std::string& name,
   if (name == "gist") return frontends::make_gist_eval_frontend();
   // The offline detectors (HOG people + OpenCV cascades): nothing to download.
   if (name == "semantic") return frontends::make_semantic_eval_frontend(config);
+  // Ablation: the same view cells with no detector (SAD + the recent-template rule only).
+  if (name == "semantic_nolabels") {
+    detection::DetectorOptions none;
+    none.kind = "none";
+    return frontends::make_semantic_eval_frontend(config, none);
+  }
   std::string valid;
   for (const auto& n : eval_frontend_names()) valid += (valid.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown front end '" + name + "' (valid: " + valid + ")");

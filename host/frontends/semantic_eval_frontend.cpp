@@ -19,7 +19,9 @@ class SemanticFrontEnd final : public eval::EvalFrontEnd {
         detector_(detection::make_detector(detector_options_)),
         encoder_(config.view) {}
 
-  std::string name() const override { return "semantic"; }
+  std::string name() const override {
+    return detector_options_.kind == "none" ? "semantic_nolabels" : "semantic";
+  }
 
   void add_frame(const cv::Mat& image) override {
     cv::Mat bgr = image;
