@@ -49,8 +49,12 @@ cv::Size read_input_size(const std::string& cfg) {
       continue;
     }
     if (!in_net) continue;
-    if (compact.rfind("width=", 0) == 0) width = std::stoi(compact.substr(6));
-    if (compact.rfind("height=", 0) == 0) height = std::stoi(compact.substr(7));
+    try {
+      if (compact.rfind("width=", 0) == 0) width = std::stoi(compact.substr(6));
+      if (compact.rfind("height=", 0) == 0) height = std::stoi(compact.substr(7));
+    } catch (const std::exception&) {
+      throw std::runtime_error("YOLO cfg '" + cfg + "': bad value in [net] line '" + compact + "'");
+    }
   }
   if (width <= 0 || height <= 0)
     throw std::runtime_error("YOLO cfg '" + cfg + "' has no positive width/height in [net]");
