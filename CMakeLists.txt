@@ -27,7 +27,7 @@ endif()
 set(RATSLAM_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder holding the shared evaluation datasets")
 
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio dnn objdetect)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -59,7 +59,8 @@ file(GLOB RATSLAM_HOST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/host/pipeline/*.cpp
      ${CMAKE_SOURCE_DIR}/host/eval/*.cpp
      ${CMAKE_SOURCE_DIR}/host/frontends/*.cpp
-     ${CMAKE_SOURCE_DIR}/host/store/*.cpp)
+     ${CMAKE_SOURCE_DIR}/host/store/*.cpp
+     ${CMAKE_SOURCE_DIR}/host/detection/*.cpp)
 # ROS 1 bag input (host/io/rosbag_source.cpp): its headers and libraries (see the file).
 include(cmake/rosbag_dependencies.cmake)
 ratslam_rosbag_compile(${CMAKE_SOURCE_DIR}/host/io/rosbag_source.cpp)

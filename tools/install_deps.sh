@@ -13,6 +13,7 @@ packages=(
   librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libroscpp-core-dev
   pybind11-dev python3-dev python3-numpy python3-pytest
   chromium
+  opencv-data
 )
 
 missing=()

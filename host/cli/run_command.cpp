@@ -9,6 +9,7 @@
 #include "cli/backend_option.hpp"
 #include "cli/commands.hpp"
 #include "cli/frontend_option.hpp"
+#include "cli/semantic_run_options.hpp"
 #include "io/ini_config.hpp"
 #include "pipeline/sequence_runner.hpp"
 
@@ -30,6 +31,7 @@ struct RunArguments {
   std::string map_store;
   std::size_t map_save_interval = 100;
   bool resume = false;
+  frontends::SemanticRunOptions semantic;
 };
 
 void execute(const RunArguments& args) {
@@ -54,7 +56,12 @@ void execute(const RunArguments& args) {
   options.openratslam_export = args.openratslam_export;
   options.openratslam_map_period_s = args.openratslam_map_period_s;
   args.backend.apply(options);
-  if (args.frontend != "raw") {
+  if (args.frontend == "semantic") {
+    if (!args.map_store.empty())
+      throw std::invalid_argument(
+          "--map: the semantic front end cannot be saved in a map store yet (docs/map-store.md)");
+    options.make_view_cells = frontends::semantic_view_cells_factory(args.semantic, options);
+  } else if (args.frontend != "raw") {
     const std::string name = args.frontend;
     const engine::BackendKind kind = options.backend;
     const engine::BackendOptions backend_options = options.backend_options;
@@ -116,8 +123,9 @@ void add_run_command(CLI::App& app) {
   run->add_option(
          "--frontend", args->frontend,
          "image front end before the SAD templates: raw, hsi (Wu et al. 2022) or ft "
-         "(frequency-tuned saliency); gist: Gist + GSOM view cells instead of the templates")
-      ->check(CLI::IsMember({"raw", "hsi", "ft", "gist"}))
+         "(frequency-tuned saliency); gist: Gist + GSOM view cells instead of the templates; "
+         "semantic: semantic-pixel templates (Deng et al. 2023) and objects on the map")
+      ->check(CLI::IsMember({"raw", "hsi", "ft", "gist", "semantic"}))
       ->capture_default_str();
   auto* map = run->add_option("--map", args->map_store,
                               "SQLite map store to save the run into as it goes (must not exist "
@@ -130,6 +138,7 @@ void add_run_command(CLI::App& app) {
   run->add_flag("--resume", args->resume,
                 "continue the run saved in --map (same input, configuration and front end)")
       ->needs(map);
+  frontends::add_semantic_run_options(run, args->semantic);
   run->add_flag("--no-progress", args->no_progress, "do not draw the progress line");
   add_backend_option(run, args->backend);
   run->add_flag("--no-plots", args->no_plots, "skip map.png and templates.png");

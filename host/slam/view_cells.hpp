@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "slam/experience_map.hpp"
 #include "slam/view_match.hpp"
 #include "slam/view_template_encoder.hpp"
 #include "slam/view_template_matcher.hpp"
@@ -47,6 +48,11 @@ class ViewCells {
   //! behave exactly as those that wrote it. Throws std::invalid_argument for another kind or a
   //! record of the wrong size, and then holds no cells.
   virtual void restore(const ViewCellsState& state) = 0;
+
+  //! Objects seen in the last processed frame, placed relative to the camera (experience_id is
+  //! left unset): RatSlamSystem attaches them to the experience current after that frame.
+  //! Front ends without a detector see none.
+  virtual std::vector<MapObject> last_frame_objects() const { return {}; }
 };
 
 //! OpenRatSLAM's local view cells: encode, SAD-match against all templates, and create a new
