@@ -35,6 +35,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(spdlog REQUIRED)
 
 add_compile_options(-Wall -Wextra)
+include(cmake/ratslam_sanitize.cmake)  # RATSLAM_SANITIZE: ASan + UBSan build, fuzzers
 
 add_subdirectory(engine)
 

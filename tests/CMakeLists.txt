@@ -19,3 +19,9 @@ endforeach()
 
 # The CMake package: install the project, build a consumer against it.
 add_subdirectory(package)
+
+if(RATSLAM_SANITIZE)
+  add_subdirectory(fuzz)  # the libFuzzer targets and their bounded runs
+else()
+  add_subdirectory(sanitized)  # sanitized_suite: this suite again under ASan + UBSan
+endif()

@@ -1,0 +1,35 @@
+# libFuzzer targets, built only in the sanitized build (RATSLAM_SANITIZE=ON, clang): one executable
+# per tests/fuzz/X_fuzzer.cpp (each defines LLVMFuzzerTestOneInput), linked with the host library
+# like the tests. Each also runs as a CTest test for a bounded time, starting from the seed corpus
+# tests/fuzz/corpus/X/ (if there is one); inputs it discovers go to <build>/tests/fuzz/X_corpus/,
+# crashes to <build>/tests/fuzz/X-crash-*. docs/reliability.md says how to run them longer.
+set(RATSLAM_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzzer runs as a CTest test")
+
+# Coverage feedback for libFuzzer inside the host library (the code under test), not only in the
+# small fuzzer sources.
+target_compile_options(ratslam_host PRIVATE -fsanitize=fuzzer-no-link)
+
+file(GLOB RATSLAM_FUZZER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzzer.cpp)
+foreach(fuzzer_source ${RATSLAM_FUZZER_SOURCES})
+  get_filename_component(fuzzer ${fuzzer_source} NAME_WE)
+  string(REGEX REPLACE "_fuzzer$" "" stem ${fuzzer})
+  add_executable(${fuzzer} ${fuzzer_source})
+  target_link_libraries(${fuzzer} PRIVATE ratslam_host)
+  target_include_directories(${fuzzer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
+
+  # The first folder is where libFuzzer writes new inputs; the seed corpus is only read.
+  set(work_corpus ${CMAKE_CURRENT_BINARY_DIR}/${stem}_corpus)
+  file(MAKE_DIRECTORY ${work_corpus})
+  set(corpora ${work_corpus})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${stem})
+    list(APPEND corpora ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${stem})
+  endif()
+  add_test(NAME ${fuzzer}
+           COMMAND ${fuzzer} -max_total_time=${RATSLAM_FUZZ_SECONDS} -rss_limit_mb=2048
+                   -timeout=10 -print_final_stats=1
+                   -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/${stem}- ${corpora})
+  set_tests_properties(${fuzzer} PROPERTIES LABELS fuzz
+                                            TIMEOUT 300)
+endforeach()

@@ -1,0 +1,12 @@
+# The sanitizer runtime options for every process of the sanitized build (its build-time test
+# discovery, the tests, the fuzzers). Include()d by run_sanitized_suite.cmake; use the same
+# values to run a sanitized binary by hand (docs/reliability.md).
+#
+# halt_on_error: the first report ends the process with a failure (with
+# -fno-sanitize-recover=all in the build, UBSan cannot continue either). detect_leaks: leaks
+# fail too; lsan_suppressions.txt names the only ones ignored, all inside third-party libraries.
+set(_suppressions "${CMAKE_CURRENT_LIST_DIR}/lsan_suppressions.txt")
+set(ENV{ASAN_OPTIONS}
+    "halt_on_error=1:detect_leaks=1:strict_string_checks=1:check_initialization_order=1:detect_stack_use_after_return=1")
+set(ENV{UBSAN_OPTIONS} "halt_on_error=1:print_stacktrace=1")
+set(ENV{LSAN_OPTIONS} "suppressions=${_suppressions}:print_suppressions=0")
