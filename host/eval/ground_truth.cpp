@@ -70,6 +70,9 @@ CorrespondenceTable read_correspondence_csv(const std::string& path) {
     const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), index);
     if (text.empty() || ec != std::errc() || ptr != text.data() + text.size())
       throw GroundTruthError(where(path, number) + ": index '" + text + "' is not an integer");
+    // Places are 0, 1, 2, ...; -1 means "unknown" inside LoopGroundTruth, so a negative index
+    // would silently drop the row from scoring.
+    if (index < 0) throw GroundTruthError(where(path, number) + ": index " + text + " is negative");
     if (!seen.insert(index).second)
       throw GroundTruthError(where(path, number) + ": index " + text + " appears twice");
     table.rows.emplace_back(index, std::vector<std::string>(fields.begin() + 1, fields.end()));
@@ -199,7 +202,8 @@ void LoopGroundTruth::compute_positives() {
       if (p < 0) continue;
       current.push_back(p);
       auto it = std::lower_bound(earlier.begin(), earlier.end(), p - tolerance_);
-      positive_[f] = it != earlier.end() && *it <= p + tolerance_;
+      // *it - p, not p + tolerance_: both are >= 0, so the difference cannot overflow.
+      positive_[f] = it != earlier.end() && *it - p <= tolerance_;
     }
     return;
   }

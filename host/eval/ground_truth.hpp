@@ -50,7 +50,7 @@ struct LoopPairList {
 };
 
 //! Reads `index,<name>,<name>...` rows. Throws GroundTruthError (file:line) for a missing or
-//! wrong header, a wrong field count, a bad or duplicate index.
+//! wrong header, a wrong field count, a bad, negative or duplicate index.
 CorrespondenceTable read_correspondence_csv(const std::string& path);
 //! Reads a two-column CSV with a header (`query_image,matching_image`). Throws GroundTruthError
 //! (file:line) for a wrong field count or an empty name.

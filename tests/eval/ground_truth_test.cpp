@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <limits>
 #include <opencv2/imgcodecs.hpp>
 
 #include "support/expect_error.hpp"
@@ -55,6 +56,9 @@ TEST(CorrespondenceCsv, MalformedFilesGiveTheLine) {
   EXPECT_ERROR_MENTIONING(GroundTruthError,
                           read_correspondence_csv(write(dir, "d.csv", "index,a\n0,x\n\n0,y\n")),
                           {"d.csv:4", "twice"});
+  EXPECT_ERROR_MENTIONING(GroundTruthError,
+                          read_correspondence_csv(write(dir, "f.csv", "index,a\n0,x\n-2,y\n")),
+                          {"f.csv:3", "index -2", "negative"});
   EXPECT_ERROR_MENTIONING(GroundTruthError, read_correspondence_csv(dir.str("missing.csv")),
                           "cannot read");
   EXPECT_ERROR_MENTIONING(GroundTruthError, read_correspondence_csv(write(dir, "e.csv", "\n")),
@@ -122,6 +126,16 @@ TEST(LoopGroundTruth, PlacesOnlyPartlyCoveredAreNotPositives) {
   EXPECT_EQ(t.positives(), 3u);
   EXPECT_TRUE(t.has_true_place(4));
   EXPECT_FALSE(t.has_true_place(5));
+}
+
+TEST(LoopGroundTruth, LargestPlaceIndexIsScoredWithoutOverflow) {
+  // Found with the ground-truth fuzzer's sanitized build: place + tolerance overflowed.
+  constexpr long long kMax = std::numeric_limits<long long>::max();
+  const auto t = LoopGroundTruth::traversals({0, 0, 1, 1}, {kMax - 5, kMax, kMax, kMax - 1}, 3);
+  EXPECT_EQ(t.positives(), 2u);
+  EXPECT_TRUE(t.correct(2, 1));
+  EXPECT_FALSE(t.correct(3, 0));  // kMax - 1 vs kMax - 5: 4 places apart
+  EXPECT_TRUE(t.correct(3, 1));
 }
 
 TEST(LoopGroundTruth, SequencePairsHonourMinimumGap) {
