@@ -14,7 +14,13 @@ foreach(test_source ${RATSLAM_TEST_SOURCES})
   if(test_source MATCHES "/cli/")
     add_dependencies(${test_name} ratslam)  # these tests run the program itself
   endif()
-  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
+  if(RATSLAM_SANITIZE)
+    # One CTest test per executable: each sanitized process start costs ~0.5 s of CPU (ASan
+    # setting up ~250 shared libraries), too much to pay per test case and per discovery.
+    add_test(NAME ${test_name} COMMAND ${test_name})
+  else()
+    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
+  endif()
 endforeach()
 
 # The CMake package: install the project, build a consumer against it.
