@@ -26,9 +26,11 @@ foreach(fuzzer_source ${RATSLAM_FUZZER_SOURCES})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${stem})
     list(APPEND corpora ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${stem})
   endif()
+  # -close_fd_mask=2: the code under test's own stderr (OpenCV prints a line for every image it
+  # cannot decode) is closed; libFuzzer's and the sanitizers' reports still come through.
   add_test(NAME ${fuzzer}
            COMMAND ${fuzzer} -max_total_time=${RATSLAM_FUZZ_SECONDS} -rss_limit_mb=2048
-                   -timeout=10 -print_final_stats=1
+                   -timeout=10 -print_final_stats=1 -close_fd_mask=2
                    -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/${stem}- ${corpora})
   set_tests_properties(${fuzzer} PROPERTIES LABELS fuzz
                                             TIMEOUT 300)
