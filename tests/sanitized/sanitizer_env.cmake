@@ -10,3 +10,12 @@ set(ENV{ASAN_OPTIONS}
     "halt_on_error=1:detect_leaks=1:strict_string_checks=1:check_initialization_order=1:detect_stack_use_after_return=1")
 set(ENV{UBSAN_OPTIONS} "halt_on_error=1:print_stacktrace=1")
 set(ENV{LSAN_OPTIONS} "suppressions=${_suppressions}:print_suppressions=0")
+
+# OpenCV's gPhoto2 capture backend (USB still cameras) probes for cameras whenever a file that is
+# not a readable video is opened with CAP_ANY (frame_source_test opens junk.avi), and libgphoto2's
+# camera autodetection leaks libusb's device list (libusb_get_device_list in
+# gp_port_usb_find_device, never freed). The stack passes through libgphoto2's dlopen()ed and
+# later unloaded port driver, so a LeakSanitizer suppression cannot name it reliably; instead the
+# backend, which never reads files, is switched off (OpenCV's documented
+# OPENCV_VIDEOIO_PRIORITY_<backend>=0). docs/reliability.md, "Third-party leaks".
+set(ENV{OPENCV_VIDEOIO_PRIORITY_GPHOTO2} 0)
