@@ -11,6 +11,10 @@
 // checkpoint. A plain program (not Google Benchmark): one long run is the measurement.
 //
 // Usage: long_run_bench [--checkpoints 10000,50000,100000] [--window 1000] [--seed 1]
+//                       [--exp-loops N]
+// --exp-loops overrides the relaxation passes per frame (default 10, OpenRatSLAM's). With 0 the
+// map stores exactly the same experiences and links (relaxation only moves them), so memory is
+// the same while time per frame leaves out relaxation, which is O(experiences) per pass.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -78,11 +82,14 @@ int main(int argc, char** argv) {
   std::vector<std::size_t> checkpoints = {10000, 50000, 100000};
   std::size_t window = 1000;
   unsigned seed = 1;
+  int exp_loops = -1;  // -1: the default
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--checkpoints")) {
       checkpoints = parse_list(argv[i + 1]);
     } else if (!std::strcmp(argv[i], "--window")) {
       window = std::stoul(argv[i + 1]);
+    } else if (!std::strcmp(argv[i], "--exp-loops")) {
+      exp_loops = std::stoi(argv[i + 1]);
     } else if (!std::strcmp(argv[i], "--seed")) {
       seed = static_cast<unsigned>(std::stoul(argv[i + 1]));
     } else {
@@ -98,12 +105,14 @@ int main(int argc, char** argv) {
   config.view.vt_shift_match = kShift;
   config.view.vt_step_match = 1;
   config.view.vt_match_threshold = 0.085;  // St Lucia's
-  ratslam::RatSlamSystem system(config);   // cpu backend
+  if (exp_loops >= 0) config.experience_map.exp_loops = exp_loops;
+  ratslam::RatSlamSystem system(config);  // cpu backend
 
   cv::RNG rng(seed);
   cv::Mat image(kTemplateHeight, kTemplateWidth, CV_8UC1);
   const Resident start = resident();
-  std::printf("start: rss %.1f MiB\n", start.current / 1048576.0);
+  std::printf("start: rss %.1f MiB, exp_loops %d\n", start.current / 1048576.0,
+              config.experience_map.exp_loops);
   std::printf("%10s %10s %11s %11s %13s %12s %12s %14s %14s\n", "templates", "experiences",
               "ms/frame", "cpu ms", "rss MiB", "peak MiB", "rss growth", "expected",
               "growth/expected");
