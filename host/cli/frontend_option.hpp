@@ -14,7 +14,8 @@
 namespace ratslam::cli {
 
 //! View cells of front end `name`; null for "raw" (RatSlamSystem then makes TemplateViewCells).
-//! The GSOM weights live in a backend of the run's kind, like the SAD templates.
+//! The GSOM weights and the HSI/FT templates live in a backend of the run's kind (--backend),
+//! like the raw front end's templates.
 inline std::unique_ptr<ViewCells> make_front_end_view_cells(
     const std::string& name, const SystemConfig& config, engine::BackendKind kind,
     const engine::BackendOptions& backend_options) {
@@ -23,8 +24,9 @@ inline std::unique_ptr<ViewCells> make_front_end_view_cells(
     return std::make_unique<frontends::GsomViewCells>(
         frontends::GsomParams{},
         std::shared_ptr<engine::ComputeBackend>(engine::create_backend(kind, backend_options)));
-  return std::make_unique<frontends::PreprocessedViewCells>(frontends::make_preprocessor(name, config),
-                                                            config.view);
+  return std::make_unique<frontends::PreprocessedViewCells>(
+      frontends::make_preprocessor(name, config), config.view,
+      std::shared_ptr<engine::ComputeBackend>(engine::create_backend(kind, backend_options)));
 }
 
 }  // namespace ratslam::cli
