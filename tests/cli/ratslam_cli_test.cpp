@@ -9,28 +9,15 @@
 #include <sstream>
 #include <string>
 
+#include "support/cli_runner.hpp"
 #include "support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
+using ratslam::test::CommandResult;
+using ratslam::test::run_cli;
 using ratslam::test::TempDir;
 
 namespace {
-
-struct CommandResult {
-  int status;
-  std::string err;
-};
-
-CommandResult run_cli(const std::string& args, const TempDir& dir) {
-  const std::string err_file = dir.str("stderr.txt");
-  const std::string command =
-      std::string(RATSLAM_CLI_PATH) + " " + args + " > /dev/null 2> " + err_file;
-  const int raw = std::system(command.c_str());
-  std::ifstream in(err_file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
-}
 
 void write_images(const fs::path& folder, int count) {
   fs::create_directories(folder);

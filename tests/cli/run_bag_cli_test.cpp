@@ -16,29 +16,16 @@
 #include "io/frame_source.hpp"
 #include "io/odometry_csv.hpp"
 #include "support/bag_writer.hpp"
+#include "support/cli_runner.hpp"
 #include "support/temp_dir.hpp"
 #include "synth/demo_route.hpp"
 
 namespace ratslam {
 namespace {
 
+using test::CommandResult;
+using test::run_cli;
 using test::TempDir;
-
-struct CommandResult {
-  int status;
-  std::string err;
-};
-
-CommandResult run_cli(const std::string& args, const TempDir& dir) {
-  const std::string err_file = dir.str("stderr.txt");
-  const std::string command =
-      std::string(RATSLAM_CLI_PATH) + " " + args + " > /dev/null 2> " + err_file;
-  const int raw = std::system(command.c_str());
-  std::ifstream in(err_file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
-}
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

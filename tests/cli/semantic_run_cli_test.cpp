@@ -12,28 +12,15 @@
 #include <sstream>
 #include <string>
 
+#include "support/cli_runner.hpp"
 #include "support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
+using ratslam::test::CommandResult;
+using ratslam::test::run_cli;
 using ratslam::test::TempDir;
 
 namespace {
-
-struct CommandResult {
-  int status;
-  std::string err;
-};
-
-CommandResult run_cli(const std::string& args, const TempDir& dir) {
-  const std::string err_file = dir.str("stderr.txt");
-  const std::string command =
-      std::string(RATSLAM_CLI_PATH) + " " + args + " > /dev/null 2> " + err_file;
-  const int raw = std::system(command.c_str());
-  std::ifstream in(err_file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
-}
 
 // 4 colour frames 160x120 and depth frames with a 1.5 m box (columns 100..119) on 4 m.
 void write_sequence(const TempDir& dir, int depth_frames) {
