@@ -12,17 +12,6 @@ namespace ratslam::frontends {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kMeanFilterSlack = 0.005;  // OpenRatSLAM's widening of the mean prefilter
-
-engine::SadShape shape_of(const ViewTemplateParams& p) {
-  engine::SadShape shape;
-  shape.width = p.template_x_size;
-  shape.height = p.template_y_size;
-  shape.shift = p.vt_panoramic ? 0 : p.vt_shift_match;
-  shape.step = p.vt_step_match;
-  shape.panoramic = p.vt_panoramic;
-  return shape;
-}
 
 cv::Mat to_bgr(const cv::Mat& image, ChannelOrder order) {
   cv::Mat bgr = image;
@@ -55,12 +44,9 @@ SemanticViewCells::SemanticViewCells(const ViewTemplateParams& view, const Seman
       encoder_(view_),
       detector_(std::move(detector)),
       backend_(backend ? std::move(backend) : engine::create_backend(engine::BackendKind::kCpu)),
-      store_(backend_->create_sad_store(shape_of(view_))),
-      depth_(std::move(depth)) {
-  const double pixels = static_cast<double>(view_.template_x_size) * view_.template_y_size;
-  query_options_.max_sum_difference = static_cast<std::uint64_t>(
-      std::floor((view_.vt_match_threshold + kMeanFilterSlack) * 255.0 * pixels));
-}
+      store_(backend_->create_sad_store(sad_shape_of(view_))),
+      query_options_(sad_query_of(view_)),
+      depth_(std::move(depth)) {}
 
 ViewMatch SemanticViewCells::process(const cv::Mat& image, ChannelOrder order) {
   if (!detector_) throw std::logic_error("SemanticViewCells::process needs a detector");

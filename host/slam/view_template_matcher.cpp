@@ -13,7 +13,9 @@ constexpr double kPi = 3.14159265358979323846;
 // OpenRatSLAM widens the mean pre-filter by this much beyond vt_match_threshold.
 constexpr double kMeanFilterSlack = 0.005;
 
-engine::SadShape shape_of(const ViewTemplateParams& p) {
+}  // namespace
+
+engine::SadShape sad_shape_of(const ViewTemplateParams& p) {
   engine::SadShape shape;
   shape.width = p.template_x_size;
   shape.height = p.template_y_size;
@@ -23,19 +25,22 @@ engine::SadShape shape_of(const ViewTemplateParams& p) {
   return shape;
 }
 
-}  // namespace
+engine::SadQuery sad_query_of(const ViewTemplateParams& p) {
+  // |mean - mean_t| > limit on means of X*Y values in [0,1] is |sum - sum_t| > limit*255*X*Y on
+  // the 8-bit sums; floor keeps a template whose difference equals the limit.
+  engine::SadQuery query;
+  const double pixels = static_cast<double>(p.template_x_size) * p.template_y_size;
+  query.max_sum_difference = static_cast<std::uint64_t>(
+      std::floor((p.vt_match_threshold + kMeanFilterSlack) * 255.0 * pixels));
+  return query;
+}
 
 ViewTemplateMatcher::ViewTemplateMatcher(const ViewTemplateParams& params,
                                          std::shared_ptr<engine::ComputeBackend> backend)
     : params_((params.validate(), params)),
       backend_(backend ? std::move(backend) : engine::create_backend(engine::BackendKind::kCpu)),
-      store_(backend_->create_sad_store(shape_of(params_))) {
-  // |mean - mean_t| > limit on means of X*Y values in [0,1] is |sum - sum_t| > limit*255*X*Y on
-  // the 8-bit sums; floor keeps a template whose difference equals the limit.
-  const double pixels = static_cast<double>(params_.template_x_size) * params_.template_y_size;
-  query_options_.max_sum_difference = static_cast<std::uint64_t>(
-      std::floor((params_.vt_match_threshold + kMeanFilterSlack) * 255.0 * pixels));
-}
+      store_(backend_->create_sad_store(sad_shape_of(params_))),
+      query_options_(sad_query_of(params_)) {}
 
 void ViewTemplateMatcher::check_size(const ViewTemplate& templ, const char* what) const {
   const std::size_t expected =
@@ -95,7 +100,7 @@ int ViewTemplateMatcher::add_pixels(const std::vector<std::uint8_t>& bytes) {
 }
 
 void ViewTemplateMatcher::clear() {
-  store_ = backend_->create_sad_store(shape_of(params_));
+  store_ = backend_->create_sad_store(sad_shape_of(params_));
   pixels_.clear();
   statistics_ = {};
 }

@@ -17,6 +17,11 @@
 
 namespace ratslam {
 
+//! The engine's SAD shape for these template parameters (panoramic: every shift).
+engine::SadShape sad_shape_of(const ViewTemplateParams& params);
+//! OpenRatSLAM's SAD query: the mean prefilter at vt_match_threshold + 0.005.
+engine::SadQuery sad_query_of(const ViewTemplateParams& params);
+
 //! Best match of a query over all stored templates.
 struct TemplateMatch {
   int template_id = -1;  //!< -1 when no template was compared (empty store / all prefiltered)
