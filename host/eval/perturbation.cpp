@@ -8,11 +8,10 @@
 #include <sstream>
 
 #include "io/text_fields.hpp"
+#include "slam/angle_constants.hpp"
 
 namespace ratslam::eval {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // SplitMix64: mixes seed and frame index into one well-spread engine seed.
 std::uint64_t mix(std::uint64_t x) {

@@ -7,11 +7,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "slam/angle_constants.hpp"
+
 namespace ratslam::frontends {
 namespace {
 
 constexpr int kPad = 5;  // prefilter padding, pixels on each side (LEAR)
-constexpr double kPi = 3.14159265358979323846;
 
 // Frequency of DFT bin i of an n-point axis, in cycles per image, unshifted FFT order.
 double bin_frequency(int i, int n) { return i < n / 2 ? i : i - n; }

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "slam/angle_constants.hpp"
+
 namespace ratslam::frontends {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kThird = kTwoPi / 3.0;  // 120 degrees
 
 // The sector formula of the inverse: the colour that is neither the minimum nor the leading one.

@@ -5,12 +5,11 @@
 #include <stdexcept>
 #include <vector>
 
+#include "slam/angle_constants.hpp"
 #include "slam/parameter_check.hpp"
 
 namespace ratslam::frontends {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 double focal_px(int width, const ObjectPlacementParams& p) {
   return (width / 2.0) / std::tan(p.horizontal_fov_deg * kPi / 360.0);

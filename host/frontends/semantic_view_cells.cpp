@@ -5,13 +5,12 @@
 #include <stdexcept>
 #include <utility>
 
+#include "slam/angle_constants.hpp"
 #include "slam/parameter_check.hpp"
 #include "slam/view_template_matcher.hpp"
 
 namespace ratslam::frontends {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 cv::Mat to_bgr(const cv::Mat& image, ChannelOrder order) {
   cv::Mat bgr = image;

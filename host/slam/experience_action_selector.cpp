@@ -6,10 +6,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "slam/angle_constants.hpp"
+
 namespace ratslam {
 namespace {
-
-constexpr double kTwoPi = 2.0 * M_PI;
 
 // Shortest distance between two coordinates on a ring of n cells.
 double ring_distance(double a, double b, double n) {

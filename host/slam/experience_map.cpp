@@ -4,12 +4,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "slam/angle_constants.hpp"
+
 namespace ratslam {
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2.0 * kPi;
-}  // namespace
+namespace {}  // namespace
 
 double wrap_pi(double angle) {
   // Angles already in range come back bit-identical (no add/subtract round trip).

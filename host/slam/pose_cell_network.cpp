@@ -6,10 +6,11 @@
 #include <string>
 #include <utility>
 
+#include "slam/angle_constants.hpp"
+
 namespace ratslam {
 namespace {
 
-constexpr double kTwoPi = 2.0 * M_PI;
 constexpr int kCellsToAverage = 3;  // find_best sums the +-3 box around the argmax
 // A view cell is only injected once it is older than the 10 newest (OpenRatSLAM's guard, with
 // signed arithmetic so that fewer than 11 templates inject nothing).

@@ -6,10 +6,11 @@
 #include <string>
 #include <utility>
 
+#include "slam/angle_constants.hpp"
+
 namespace ratslam {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // OpenRatSLAM widens the mean pre-filter by this much beyond vt_match_threshold.
 constexpr double kMeanFilterSlack = 0.005;
 

@@ -8,11 +8,11 @@
 #include <tuple>
 #include <utility>
 
+#include "slam/angle_constants.hpp"
+
 namespace ratslam {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 void check_image(const cv::Mat& image) {
   if (image.empty()) throw std::invalid_argument("visual odometry: empty image");

@@ -13,11 +13,10 @@
 #include <system_error>
 
 #include "io/atomic_file.hpp"
+#include "slam/angle_constants.hpp"
 
 namespace ratslam {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // The scene is designed for a 96 m lap and scaled uniformly to lap_length_m, so any lap length
 // renders the same pictures; all constants below are in these "design" metres.
