@@ -7,23 +7,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "vulkan/chunk_naming.hpp"
 #include "vulkan/vulkan_kernels.hpp"
 
 namespace ratslam::engine::vulkan {
 namespace {
 
-constexpr VkDeviceSize kStagingBytes = 16u << 20;
-
 struct GistPush {  // shaders/gist_distance.comp `Push`
   std::uint32_t group_base;
   std::uint32_t count;
 };
-
-std::uint64_t ceil_div(std::uint64_t a, std::uint64_t b) { return (a + b - 1) / b; }
-
-std::string chunk_name(const char* role, std::size_t chunk) {
-  return std::string("gist_distance.") + role + "[" + std::to_string(chunk) + "]";
-}
 
 std::size_t checked_dimension(std::size_t dimension) {
   if (dimension == 0) throw std::invalid_argument("GistStore: dimension must be >= 1");
@@ -63,11 +56,12 @@ void VulkanGistStore::append(const float* vectors, std::size_t count) {
       Chunk chunk;
       const std::size_t k = chunks_.size();
       chunk.first = size_;
-      chunk.vectors = GrowableBuffer(*context_, MemoryUse::kDevice, chunk_name("vectors", k), true);
-      chunk.distances =
-          GrowableBuffer(*context_, MemoryUse::kReadback, chunk_name("distances", k), false);
-      chunk.group_best =
-          GrowableBuffer(*context_, MemoryUse::kReadback, chunk_name("group_best", k), false);
+      chunk.vectors = GrowableBuffer(*context_, MemoryUse::kDevice,
+                                     chunk_buffer_name("gist_distance", "vectors", k), true);
+      chunk.distances = GrowableBuffer(*context_, MemoryUse::kReadback,
+                                       chunk_buffer_name("gist_distance", "distances", k), false);
+      chunk.group_best = GrowableBuffer(*context_, MemoryUse::kReadback,
+                                        chunk_buffer_name("gist_distance", "group_best", k), false);
       chunks_.push_back(std::move(chunk));
     }
     Chunk& chunk = chunks_.back();

@@ -7,12 +7,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "vulkan/chunk_naming.hpp"
 #include "vulkan/vulkan_kernels.hpp"
 
 namespace ratslam::engine::vulkan {
 namespace {
-
-constexpr VkDeviceSize kStagingBytes = 16u << 20;  // upload batch size
 
 struct SadMatchPush {  // shaders/sad_match.comp `Push`
   std::uint32_t group_base;
@@ -20,12 +19,6 @@ struct SadMatchPush {  // shaders/sad_match.comp `Push`
   std::uint32_t query_sum;
   std::uint32_t max_sum_difference;
 };
-
-std::uint64_t ceil_div(std::uint64_t a, std::uint64_t b) { return (a + b - 1) / b; }
-
-std::string chunk_name(const char* role, std::size_t chunk) {
-  return std::string("sad_match.") + role + "[" + std::to_string(chunk) + "]";
-}
 
 }  // namespace
 
@@ -87,16 +80,16 @@ void VulkanSadStore::append(const std::uint8_t* pixels, std::size_t count) {
       SadChunk chunk;
       const std::size_t k = chunks_.size();
       chunk.first = size_;
-      chunk.templates =
-          GrowableBuffer(*context_, MemoryUse::kDevice, chunk_name("templates", k), true);
-      chunk.sums =
-          GrowableBuffer(*context_, MemoryUse::kDevice, chunk_name("template_sums", k), true);
-      chunk.per_template =
-          GrowableBuffer(*context_, MemoryUse::kReadback, chunk_name("per_template", k), false);
-      chunk.group_best =
-          GrowableBuffer(*context_, MemoryUse::kReadback, chunk_name("group_best", k), false);
-      chunk.similarity =
-          GrowableBuffer(*context_, MemoryUse::kReadback, chunk_name("similarity", k), false);
+      chunk.templates = GrowableBuffer(*context_, MemoryUse::kDevice,
+                                       chunk_buffer_name("sad_match", "templates", k), true);
+      chunk.sums = GrowableBuffer(*context_, MemoryUse::kDevice,
+                                  chunk_buffer_name("sad_match", "template_sums", k), true);
+      chunk.per_template = GrowableBuffer(*context_, MemoryUse::kReadback,
+                                          chunk_buffer_name("sad_match", "per_template", k), false);
+      chunk.group_best = GrowableBuffer(*context_, MemoryUse::kReadback,
+                                        chunk_buffer_name("sad_match", "group_best", k), false);
+      chunk.similarity = GrowableBuffer(*context_, MemoryUse::kReadback,
+                                        chunk_buffer_name("sad_match", "similarity", k), false);
       chunks_.push_back(std::move(chunk));
     }
     SadChunk& chunk = chunks_.back();
