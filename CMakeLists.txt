@@ -48,6 +48,7 @@ endif()
 find_package(SQLite3 REQUIRED)
 
 add_compile_options(-Wall -Wextra)
+include(cmake/ratslam_build_speed.cmake)  # unity batches, lld
 include(cmake/ratslam_sanitize.cmake)  # RATSLAM_SANITIZE: ASan + UBSan build, fuzzers
 
 add_subdirectory(engine)

@@ -3,9 +3,24 @@ include(GoogleTest)
 
 # One executable per X_test.cpp, mirroring the source tree (tests/slam/view_cells_test.cpp, ...).
 file(GLOB_RECURSE RATSLAM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# GoogleTest, OpenCV's core and the common standard headers, precompiled once and reused by every
+# test program: parsing them was about half of a small test's compile time. (The first test
+# program builds the header; the others reuse it, so all share the same compile flags.)
+option(RATSLAM_TEST_PCH "Precompile the headers the test programs share" ON)
+set(RATSLAM_TEST_PCH_OWNER "")
 foreach(test_source ${RATSLAM_TEST_SOURCES})
   get_filename_component(test_name ${test_source} NAME_WE)
   add_executable(${test_name} ${test_source})
+  if(RATSLAM_TEST_PCH)
+    if(RATSLAM_TEST_PCH_OWNER STREQUAL "")
+      set(RATSLAM_TEST_PCH_OWNER ${test_name})
+      target_precompile_headers(${test_name} PRIVATE
+          <gtest/gtest.h> <opencv2/core.hpp> <cmath> <filesystem> <fstream> <random> <string>
+          <vector>)
+    else()
+      target_precompile_headers(${test_name} REUSE_FROM ${RATSLAM_TEST_PCH_OWNER})
+    endif()
+  endif()
   target_link_libraries(${test_name} PRIVATE ratslam_host GTest::gtest GTest::gtest_main)
   target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${test_name} PRIVATE

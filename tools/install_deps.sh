@@ -14,7 +14,7 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-pytest
   chromium
   opencv-data
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev lld
 )
 
 missing=()
