@@ -7,6 +7,7 @@
 #include "cli/backend_option.hpp"
 #include "cli/commands.hpp"
 #include "cli/frontend_option.hpp"
+#include "cli/semantic_run_options.hpp"
 #include "io/ini_config.hpp"
 #include "pipeline/localise_runner.hpp"
 
@@ -21,6 +22,7 @@ struct LocaliseArguments {
   SequenceInput input;
   std::string out_dir;
   bool no_progress = false;
+  detection::DetectorOptions detector;  //!< a semantic map's detector (kind: the map's if empty)
 };
 
 void execute(const LocaliseArguments& args) {
@@ -34,8 +36,13 @@ void execute(const LocaliseArguments& args) {
   args.backend.apply(run_options);
   options.backend = run_options.backend;
   options.backend_options = run_options.backend_options;
-  options.make_view_cells = [kind = options.backend, backend_options = options.backend_options](
-                                const std::string& name, const SystemConfig& config) {
+  options.make_view_cells = [kind = options.backend, backend_options = options.backend_options,
+                             detector = args.detector](const std::string& name,
+                                                       const SystemConfig& config,
+                                                       const std::string& settings) {
+    if (name == "semantic")
+      return frontends::semantic_localise_view_cells(detector, settings, config, kind,
+                                                     backend_options);
     return make_front_end_view_cells(name, config, kind, backend_options);
   };
   const LocaliseSummary s = localise_sequence(args.input, options);
@@ -75,6 +82,7 @@ void add_localise_command(CLI::App& app) {
   cmd->add_option("--out", args->out_dir, "output folder")->required();
   cmd->add_flag("--no-progress", args->no_progress, "do not draw the progress line");
   add_backend_option(cmd, args->backend);
+  frontends::add_semantic_localise_options(cmd, args->detector);
   cmd->callback([args] { execute(*args); });
 }
 

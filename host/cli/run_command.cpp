@@ -57,10 +57,9 @@ void execute(const RunArguments& args) {
   options.openratslam_map_period_s = args.openratslam_map_period_s;
   args.backend.apply(options);
   if (args.frontend == "semantic") {
-    if (!args.map_store.empty())
-      throw std::invalid_argument(
-          "--map: the semantic front end cannot be saved in a map store yet (docs/map-store.md)");
     options.make_view_cells = frontends::semantic_view_cells_factory(args.semantic, options);
+    options.front_end_settings =
+        frontends::format_semantic_store_settings(frontends::store_settings_of(args.semantic));
   } else if (args.frontend != "raw") {
     const std::string name = args.frontend;
     const engine::BackendKind kind = options.backend;

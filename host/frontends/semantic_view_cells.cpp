@@ -1,8 +1,12 @@
 #include "frontends/semantic_view_cells.hpp"
 
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "slam/parameter_check.hpp"
@@ -69,19 +73,167 @@ ViewMatch SemanticViewCells::process(const cv::Mat& image, ChannelOrder order) {
 ViewMatch SemanticViewCells::recognise(const cv::Mat& image, ChannelOrder order) {
   if (!detector_) throw std::logic_error("SemanticViewCells::recognise needs a detector");
   const cv::Mat bgr = to_bgr(image, order);
-  last_boxes_ = detector_->detect(bgr, frames_);
+  // Detector frame k is the k-th frame recognised (a localised sequence's own numbering).
+  last_boxes_ = detector_->detect(bgr, recognised_frames_++);
   last_objects_.clear();
   return decide(encoder_.encode(bgr, ChannelOrder::kBGR), last_boxes_, bgr.size(), false);
 }
 
-ViewCellsState SemanticViewCells::state(std::size_t) const {
-  throw std::logic_error(
-      "the semantic front end cannot be saved in a map store yet (its labels and label totals "
-      "have no store records)");
+namespace {
+
+// Little byte writer/reader for the state records (host byte order, as the store's blobs).
+template <typename T>
+void put(std::vector<std::uint8_t>& out, T value) {
+  const auto* p = reinterpret_cast<const std::uint8_t*>(&value);
+  out.insert(out.end(), p, p + sizeof value);
 }
 
-void SemanticViewCells::restore(const ViewCellsState&) {
-  throw std::logic_error("the semantic front end cannot be restored from a map store yet");
+class ByteReader {
+ public:
+  ByteReader(const std::vector<std::uint8_t>& bytes, std::string what)
+      : bytes_(bytes), what_(std::move(what)) {}
+  template <typename T>
+  T get() {
+    if (bytes_.size() - at_ < sizeof(T))
+      throw std::invalid_argument("semantic view cells state: " + what_ + " is truncated");
+    T value;
+    std::memcpy(&value, bytes_.data() + at_, sizeof value);
+    at_ += sizeof value;
+    return value;
+  }
+  std::string text(std::size_t length) {
+    if (bytes_.size() - at_ < length)
+      throw std::invalid_argument("semantic view cells state: " + what_ + " is truncated");
+    std::string s(reinterpret_cast<const char*>(bytes_.data() + at_), length);
+    at_ += length;
+    return s;
+  }
+  //! A count of items of at least `item_bytes` each: no more than the bytes left can hold.
+  std::size_t count(std::size_t item_bytes) {
+    const std::uint64_t n = get<std::uint64_t>();
+    if (n > (bytes_.size() - at_) / item_bytes)
+      throw std::invalid_argument("semantic view cells state: " + what_ + " is truncated (it " +
+                                  "claims " + std::to_string(n) + " entries, more than it holds)");
+    return static_cast<std::size_t>(n);
+  }
+  void expect_end() const {
+    if (at_ != bytes_.size())
+      throw std::invalid_argument("semantic view cells state: " + what_ + " has " +
+                                  std::to_string(bytes_.size() - at_) + " bytes too many");
+  }
+
+ private:
+  const std::vector<std::uint8_t>& bytes_;
+  std::string what_;
+  std::size_t at_ = 0;
+};
+
+}  // namespace
+
+ViewCellsState SemanticViewCells::state(std::size_t first) const {
+  ViewCellsState state;
+  state.kind = "semantic";
+  state.first = first;
+  const std::size_t bytes = static_cast<std::size_t>(view_.template_x_size) * view_.template_y_size;
+  for (std::size_t id = first; id < descriptors_.size(); ++id) {
+    const std::uint8_t* pixels = pixels_.data() + id * bytes;
+    state.records.emplace_back(pixels, pixels + bytes);
+    std::vector<std::uint8_t> annotation;
+    const SemanticDescriptor& d = descriptors_[id];
+    put<std::uint64_t>(annotation, d.counts.size());
+    for (const std::array<int, 4>& quadrants : d.counts)
+      for (int c : quadrants) put<std::int32_t>(annotation, c);
+    state.annotations.push_back(std::move(annotation));
+  }
+  put<std::uint64_t>(state.front_end, frames_);
+  put<std::uint64_t>(state.front_end, vocabulary_.size());
+  for (const std::string& name : vocabulary_.names()) {
+    put<std::uint64_t>(state.front_end, name.size());
+    state.front_end.insert(state.front_end.end(), name.begin(), name.end());
+  }
+  put<std::uint64_t>(state.front_end, label_totals_.size());
+  for (long long total : label_totals_) put<std::int64_t>(state.front_end, total);
+  return state;
+}
+
+void SemanticViewCells::restore(const ViewCellsState& state) {
+  // Empty first, so a rejected state leaves no templates (as the interface promises).
+  store_ = backend_->create_sad_store(sad_shape_of(view_));
+  pixels_.clear();
+  descriptors_.clear();
+  vocabulary_ = LabelVocabulary();
+  label_totals_.clear();
+  frames_ = 0;
+  last_semantic_.clear();
+  last_boxes_.clear();
+  last_objects_.clear();
+  if (state.kind != "semantic")
+    throw std::invalid_argument("view cells of kind '" + state.kind +
+                                "' cannot be restored as semantic templates");
+  if (state.first != 0) throw std::invalid_argument("view cells restore must start at cell 0");
+  if (state.annotations.size() != state.records.size())
+    throw std::invalid_argument("semantic view cells state: " +
+                                std::to_string(state.annotations.size()) + " label descriptors for " +
+                                std::to_string(state.records.size()) + " templates");
+
+  ByteReader front(state.front_end, "the front-end record");
+  const std::uint64_t frames = front.get<std::uint64_t>();
+  LabelVocabulary vocabulary;
+  const std::size_t labels = front.count(sizeof(std::uint64_t));
+  for (std::size_t j = 0; j < labels; ++j) {
+    const std::string name = front.text(front.count(1));
+    if (vocabulary.id(name) != static_cast<int>(j))
+      throw std::invalid_argument("semantic view cells state: label '" + name +
+                                  "' is in the vocabulary twice");
+  }
+  std::vector<long long> totals(front.count(sizeof(std::int64_t)));
+  if (totals.size() > labels)
+    throw std::invalid_argument("semantic view cells state: " + std::to_string(totals.size()) +
+                                " label totals for " + std::to_string(labels) + " labels");
+  for (long long& total : totals) {
+    total = front.get<std::int64_t>();
+    if (total < 0)
+      throw std::invalid_argument("semantic view cells state: a label total is negative");
+  }
+  front.expect_end();
+  if (frames < state.records.size())
+    throw std::invalid_argument("semantic view cells state: " + std::to_string(state.records.size()) +
+                                " templates from only " + std::to_string(frames) + " frames");
+
+  const std::size_t bytes = static_cast<std::size_t>(view_.template_x_size) * view_.template_y_size;
+  std::vector<std::uint8_t> pixels;
+  std::vector<SemanticDescriptor> descriptors;
+  for (std::size_t id = 0; id < state.records.size(); ++id) {
+    const std::string which = "template " + std::to_string(id);
+    if (state.records[id].size() != bytes)
+      throw std::invalid_argument("semantic view cells state: " + which + " has " +
+                                  std::to_string(state.records[id].size()) + " bytes, expected " +
+                                  std::to_string(bytes));
+    pixels.insert(pixels.end(), state.records[id].begin(), state.records[id].end());
+    ByteReader annotation(state.annotations[id], "the label descriptor of " + which);
+    SemanticDescriptor d;
+    d.counts.resize(annotation.count(4 * sizeof(std::int32_t)));
+    if (d.counts.size() > labels)
+      throw std::invalid_argument("semantic view cells state: " + which + " counts " +
+                                  std::to_string(d.counts.size()) + " label types of " +
+                                  std::to_string(labels));
+    for (std::array<int, 4>& quadrants : d.counts)
+      for (int& c : quadrants) {
+        c = annotation.get<std::int32_t>();
+        if (c < 0)
+          throw std::invalid_argument("semantic view cells state: " + which +
+                                      " has a negative label count");
+      }
+    annotation.expect_end();
+    descriptors.push_back(std::move(d));
+  }
+
+  if (!descriptors.empty()) store_->append(pixels.data(), descriptors.size());
+  pixels_ = std::move(pixels);
+  descriptors_ = std::move(descriptors);
+  vocabulary_ = std::move(vocabulary);
+  label_totals_ = std::move(totals);
+  frames_ = static_cast<std::size_t>(frames);
 }
 
 ViewMatch SemanticViewCells::process_template(const ViewTemplate& templ,
@@ -156,6 +308,7 @@ ViewMatch SemanticViewCells::decide(const ViewTemplate& templ,
     return result;
   }
   store_->append(bytes.data(), 1);
+  pixels_.insert(pixels_.end(), bytes.begin(), bytes.end());
   descriptors_.push_back(std::move(query));
   result.id = static_cast<int>(stored);
   result.is_new = true;

@@ -21,6 +21,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <opencv2/core.hpp>
@@ -75,10 +76,16 @@ class SemanticViewCells final : public ViewCells {
   ViewScanStatistics scan_statistics() const override { return statistics_; }
   std::vector<MapObject> last_frame_objects() const override { return last_objects_; }
   //! The fused decision without learning: every stored template is eligible, none is made.
+  //! The detector sees the recognised frames numbered 0, 1, 2, ... (their own sequence).
   ViewMatch recognise(const cv::Mat& image, ChannelOrder order) override;
-  //! Not yet storable: both throw std::logic_error saying so (`ratslam run --map` refuses the
-  //! semantic front end before it starts).
+  //! Kind "semantic". Record i: template first + i's X*Y 8-bit pixels (as TemplateViewCells).
+  //! Annotation i: its descriptor U, a uint64 type count n and n x 4 int32 counts (quadrants
+  //! lu, ld, ru, rd). front_end: uint64 frames learned from, uint64 vocabulary size V, V labels
+  //! (uint64 byte length, UTF-8 bytes) in type-id order, uint64 total count T <= V, T int64
+  //! totals c_j. All little-endian as on the host. The recent-template exclusion needs nothing
+  //! more: it depends only on the number of templates.
   ViewCellsState state(std::size_t first = 0) const override;
+  //! Throws std::invalid_argument naming the bad part (and then holds no templates).
   void restore(const ViewCellsState& state) override;
 
   //! The matching decision for an already encoded template and its boxes (image_size: the frame
@@ -103,6 +110,7 @@ class SemanticViewCells final : public ViewCells {
   std::shared_ptr<detection::ObjectDetector> detector_;
   std::shared_ptr<engine::ComputeBackend> backend_;
   std::unique_ptr<engine::SadTemplateStore> store_;
+  std::vector<std::uint8_t> pixels_;  // every template's 8-bit pixels, contiguous (for state())
   engine::SadQuery query_options_;
   DepthSource depth_;
   LabelVocabulary vocabulary_;
@@ -112,7 +120,8 @@ class SemanticViewCells final : public ViewCells {
   std::vector<detection::Detection> last_boxes_;
   std::vector<MapObject> last_objects_;
   ViewScanStatistics statistics_;
-  std::size_t frames_ = 0;
+  std::size_t frames_ = 0;             // frames learned from (process, process_template)
+  std::size_t recognised_frames_ = 0;  // frames recognise() was given
 };
 
 }  // namespace ratslam::frontends

@@ -31,7 +31,7 @@ LocaliseSummary localise_sequence(const SequenceInput& input, const LocaliseOpti
   spdlog::info("compute backend: {}", backend->name());
   std::unique_ptr<ViewCells> cells;
   if (options.make_view_cells) {
-    cells = options.make_view_cells(map.front_end(), config);
+    cells = options.make_view_cells(map.front_end(), config, map.front_end_settings());
   } else if (map.front_end() != "raw") {
     throw std::invalid_argument(options.map_store + ": made with front end '" + map.front_end() +
                                 "', which this caller cannot build");

@@ -24,8 +24,10 @@ struct LocaliseOptions {
   std::optional<SystemConfig> config;
   engine::BackendKind backend = engine::BackendKind::kCpu;
   engine::BackendOptions backend_options;
-  //! The view cells of a named front end (the store's: raw, hsi, ft, gist); empty: raw only.
-  std::function<std::unique_ptr<ViewCells>(const std::string& front_end, const SystemConfig&)>
+  //! The view cells of a named front end (the store's: raw, hsi, ft, gist, semantic), given the
+  //! store's configuration and front-end settings (MapStore::front_end_settings); empty: raw only.
+  std::function<std::unique_ptr<ViewCells>(const std::string& front_end, const SystemConfig&,
+                                           const std::string& front_end_settings)>
       make_view_cells;
 };
 

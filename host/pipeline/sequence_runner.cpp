@@ -106,6 +106,7 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
     if (options.resume && fs::exists(options.map_store)) {
       map_store.emplace(store::MapStore::open(options.map_store, true));
       map_store->check_same_run(config, options.front_end);
+      map_store->check_same_front_end_settings(options.front_end_settings);
       map_store->restore(system);
       const store::SequenceProgress saved = map_store->load_progress();
       if (saved.visual_odometry != motion.visual())
@@ -124,7 +125,8 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
     } else {
       if (options.resume)
         spdlog::info("{} does not exist: nothing to resume, starting a new map", options.map_store);
-      map_store.emplace(store::MapStore::create(options.map_store, config, options.front_end));
+      map_store.emplace(store::MapStore::create(options.map_store, config, options.front_end,
+                                                options.front_end_settings));
     }
   }
   auto record = [&](const FrameResult& result) {

@@ -46,8 +46,12 @@ struct RunOptions {
   engine::BackendOptions backend_options;
   //! The front end's view cells; empty: TemplateViewCells (the raw SAD front end).
   std::function<std::unique_ptr<ViewCells>(const SystemConfig&)> make_view_cells;
-  //! The front end's name (raw, hsi, ft, gist): recorded in the map store, checked on resume.
+  //! The front end's name (raw, hsi, ft, gist, semantic): recorded in the map store, checked on
+  //! resume.
   std::string front_end = "raw";
+  //! The front end's own parameters as "key = value" lines (semantic: semantic_store_settings),
+  //! recorded in the map store and checked on resume; empty for the others.
+  std::string front_end_settings;
   //! Map store (docs/map-store.md) saved every map_save_interval frames and after the last one;
   //! empty: none. A new store must not exist yet (MapStoreError otherwise).
   std::string map_store;

@@ -19,11 +19,17 @@ namespace ratslam {
 
 //! The learned view cells as one byte record per cell, for the map store (host/store). Record i
 //! is cell first + i: TemplateViewCells writes the template's 8-bit pixels; GsomViewCells its
-//! neuron (gsom_view_cells.hpp says how).
+//! neuron (gsom_view_cells.hpp says how); SemanticViewCells the template's pixels, with its
+//! label descriptor in annotations (semantic_view_cells.hpp says how).
 struct ViewCellsState {
-  std::string kind;       //!< which front end wrote the records: "templates" or "gsom"
+  std::string kind;       //!< which front end wrote the records: "templates", "gsom", "semantic"
   std::size_t first = 0;  //!< id of records[0]
   std::vector<std::vector<std::uint8_t>> records;
+  //! Empty, or one per record: what the front end keeps beside the cell (semantic: its labels).
+  std::vector<std::vector<std::uint8_t>> annotations;
+  //! What the front end's decisions depend on beyond its cells, always whole whatever `first`
+  //! is (semantic: label vocabulary, label totals, frames seen); empty for the others.
+  std::vector<std::uint8_t> front_end;
 };
 
 class ViewCells {

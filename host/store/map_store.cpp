@@ -13,34 +13,41 @@
 #include <utility>
 
 #include "io/ini_config.hpp"
+#include "store/row_checksum.hpp"
 
 namespace ratslam::store {
 namespace {
 
 namespace fs = std::filesystem;
 
-// The schema of format version 1 (docs/map-store.md describes every column).
+// The schema of format version 2 (docs/map-store.md describes every column). Every row ends in
+// its checksum (RowChecksum over the table name and the row's other values, in column order).
 const char* const kSchema = R"sql(
-CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL) WITHOUT ROWID;
+CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL, checksum INTEGER NOT NULL)
+                  WITHOUT ROWID;
 CREATE TABLE config(section TEXT NOT NULL, key TEXT NOT NULL, value TEXT NOT NULL,
-                    PRIMARY KEY(section, key)) WITHOUT ROWID;
-CREATE TABLE view_cells(id INTEGER PRIMARY KEY, data BLOB NOT NULL, mean REAL);
+                    checksum INTEGER NOT NULL, PRIMARY KEY(section, key)) WITHOUT ROWID;
+CREATE TABLE view_cells(id INTEGER PRIMARY KEY, data BLOB NOT NULL, mean REAL,
+                        annotation BLOB NOT NULL, checksum INTEGER NOT NULL);
 CREATE TABLE experiences(id INTEGER PRIMARY KEY, x REAL NOT NULL, y REAL NOT NULL,
                          th REAL NOT NULL, view_id INTEGER NOT NULL, time REAL NOT NULL,
-                         pc_x REAL NOT NULL, pc_y REAL NOT NULL, pc_th REAL NOT NULL);
+                         pc_x REAL NOT NULL, pc_y REAL NOT NULL, pc_th REAL NOT NULL,
+                         checksum INTEGER NOT NULL);
 CREATE TABLE links(id INTEGER PRIMARY KEY, from_id INTEGER NOT NULL, to_id INTEGER NOT NULL,
                    d REAL NOT NULL, heading_rad REAL NOT NULL, facing_rad REAL NOT NULL,
-                   dt REAL NOT NULL);
+                   dt REAL NOT NULL, checksum INTEGER NOT NULL);
 CREATE TABLE objects(id INTEGER PRIMARY KEY, experience_id INTEGER NOT NULL, label TEXT NOT NULL,
                      score REAL NOT NULL, frame INTEGER NOT NULL, bearing_rad REAL NOT NULL,
-                     has_range INTEGER NOT NULL, range_m REAL NOT NULL, extent_m REAL NOT NULL);
+                     has_range INTEGER NOT NULL, range_m REAL NOT NULL, extent_m REAL NOT NULL,
+                     checksum INTEGER NOT NULL);
 CREATE TABLE frames(frame INTEGER PRIMARY KEY, name TEXT NOT NULL, time REAL NOT NULL,
                     view_id INTEGER NOT NULL, view_is_new INTEGER NOT NULL, view_error REAL,
                     view_relative_rad REAL NOT NULL, action INTEGER NOT NULL,
                     action_src INTEGER NOT NULL, action_dest INTEGER NOT NULL,
                     action_relative_rad REAL NOT NULL, experience_id INTEGER NOT NULL,
                     pc_x REAL NOT NULL, pc_y REAL NOT NULL, pc_th REAL NOT NULL,
-                    map_x REAL NOT NULL, map_y REAL NOT NULL, map_th REAL NOT NULL);
+                    map_x REAL NOT NULL, map_y REAL NOT NULL, map_th REAL NOT NULL,
+                    checksum INTEGER NOT NULL);
 CREATE TABLE run_state(id INTEGER PRIMARY KEY CHECK (id = 1),
                        frames INTEGER NOT NULL, time REAL NOT NULL,
                        pose_cells BLOB NOT NULL, pose_cell_views BLOB NOT NULL,
@@ -53,7 +60,8 @@ CREATE TABLE run_state(id INTEGER PRIMARY KEY CHECK (id = 1),
                        image_height INTEGER NOT NULL, segment INTEGER NOT NULL,
                        visual_odometry INTEGER NOT NULL, vo_width INTEGER NOT NULL,
                        vo_height INTEGER NOT NULL, vo_previous_trans BLOB NOT NULL,
-                       vo_previous_rot BLOB NOT NULL);
+                       vo_previous_rot BLOB NOT NULL, view_cells_front_end BLOB NOT NULL,
+                       checksum INTEGER NOT NULL);
 )sql";
 
 // Blobs of doubles are the host's IEEE-754 bytes; the store records the byte order it used.
@@ -71,11 +79,109 @@ std::vector<std::uint8_t> to_blob(const std::vector<double>& values) {
 }
 
 std::string view_cell_kind(const std::string& front_end) {
-  return front_end == "gist" ? "gsom" : "templates";
+  if (front_end == "gist") return "gsom";
+  if (front_end == "semantic") return "semantic";
+  return "templates";
 }
 
-void bind_blob(SqliteStatement& s, int index, const std::vector<std::uint8_t>& bytes) {
-  s.bind_blob(index, bytes.data(), bytes.size());
+// Binds one row's values in column order and checksums them; run() binds the checksum as the
+// last parameter and runs the statement. One RowWriter per row.
+class RowWriter {
+ public:
+  RowWriter(SqliteStatement& statement, const char* table) : s_(statement), sum_(table) {}
+  RowWriter& integer(std::int64_t v) {
+    s_.bind(++index_, v);
+    sum_.add(v);
+    return *this;
+  }
+  RowWriter& real(double v) {
+    s_.bind(++index_, v);
+    sum_.add(v);
+    return *this;
+  }
+  RowWriter& text(const std::string& v) {
+    s_.bind(++index_, v);
+    sum_.add(v);
+    return *this;
+  }
+  RowWriter& blob(const std::vector<std::uint8_t>& v) {
+    s_.bind_blob(++index_, v.data(), v.size());
+    sum_.add_blob(v);
+    return *this;
+  }
+  RowWriter& null() {
+    s_.bind_null(++index_);
+    sum_.add_null();
+    return *this;
+  }
+  void run() {
+    s_.bind(++index_, sum_.value());
+    s_.run();
+  }
+
+ private:
+  SqliteStatement& s_;
+  RowChecksum sum_;
+  int index_ = 0;
+};
+
+// Reads one row's columns in order, checksumming what it reads; verify() compares the next
+// column, the stored checksum. Every column before it must have been read.
+class RowReader {
+ public:
+  RowReader(const SqliteStatement& statement, const char* table)
+      : s_(statement), table_(table), sum_(table) {}
+  std::int64_t integer() {
+    const std::int64_t v = s_.column_int(index_++);
+    sum_.add(v);
+    return v;
+  }
+  double real() {
+    const double v = s_.column_double(index_++);
+    sum_.add(v);
+    return v;
+  }
+  std::string text() {
+    std::string v = s_.column_text(index_++);
+    sum_.add(v);
+    return v;
+  }
+  std::vector<std::uint8_t> blob() {
+    std::vector<std::uint8_t> v = s_.column_blob(index_++);
+    sum_.add_blob(v);
+    return v;
+  }
+  //! Throws MapStoreError naming the table and `row` when the stored checksum differs.
+  void verify(const std::string& path, const std::string& row) const {
+    if (s_.is_null(index_) || s_.column_int(index_) != sum_.value())
+      throw MapStoreError(path + ": table " + table_ + ", " + row +
+                          ": checksum mismatch (the stored data was changed or damaged)");
+  }
+
+ private:
+  const SqliteStatement& s_;
+  std::string table_;
+  RowChecksum sum_;
+  int index_ = 0;
+};
+
+// "key = value" lines (front-end settings) as ordered pairs; blank lines are skipped.
+std::vector<std::pair<std::string, std::string>> settings_entries(const std::string& text) {
+  std::vector<std::pair<std::string, std::string>> entries;
+  std::size_t begin = 0;
+  while (begin < text.size()) {
+    std::size_t end = text.find('\n', begin);
+    if (end == std::string::npos) end = text.size();
+    const std::string line = text.substr(begin, end - begin);
+    begin = end + 1;
+    if (line.empty()) continue;
+    const std::size_t eq = line.find(" = ");
+    if (eq == std::string::npos)
+      entries.emplace_back(line, "");
+    else
+      entries.emplace_back(line.substr(0, eq), line.substr(eq + 3));
+  }
+  return entries;
 }
 
 std::int64_t as_int(std::size_t v) { return static_cast<std::int64_t>(v); }
@@ -87,7 +193,7 @@ MapStore::MapStore(SqliteDatabase db) : db_(std::move(db)) {}
 void MapStore::fail(const std::string& what) const { throw MapStoreError(path() + ": " + what); }
 
 MapStore MapStore::create(const std::string& path, const SystemConfig& config,
-                          const std::string& front_end) {
+                          const std::string& front_end, const std::string& front_end_settings) {
   std::error_code ec;
   if (fs::exists(path, ec))
     throw MapStoreError(path +
@@ -103,18 +209,20 @@ MapStore MapStore::create(const std::string& path, const SystemConfig& config,
       db.exec(kSchema);
       db.exec("PRAGMA application_id = " + std::to_string(kMapStoreApplicationId));
       db.exec("PRAGMA user_version = " + std::to_string(kMapStoreFormatVersion));
-      SqliteStatement meta = db.prepare("INSERT INTO meta(key, value) VALUES(?, ?)");
+      SqliteStatement meta = db.prepare("INSERT INTO meta(key, value, checksum) VALUES(?, ?, ?)");
       const std::pair<const char*, std::string> rows[] = {
           {"format_version", std::to_string(kMapStoreFormatVersion)},
           {"program", "ratslam 0.1.0"},
           {"front_end", front_end},
+          {"front_end_settings", front_end_settings},
           {"view_cell_kind", view_cell_kind(front_end)},
           {"byte_order", host_byte_order()},
           {"config", format_ini_config(config)}};
-      for (const auto& [key, value] : rows) meta.bind(1, std::string(key)).bind(2, value).run();
-      SqliteStatement entry = db.prepare("INSERT INTO config(section, key, value) VALUES(?, ?, ?)");
+      for (const auto& [key, value] : rows) RowWriter(meta, "meta").text(key).text(value).run();
+      SqliteStatement entry =
+          db.prepare("INSERT INTO config(section, key, value, checksum) VALUES(?, ?, ?, ?)");
       for (const ConfigEntry& e : config_entries(config))
-        entry.bind(1, e.section).bind(2, e.key).bind(3, e.value).run();
+        RowWriter(entry, "config").text(e.section).text(e.key).text(e.value).run();
       transaction.commit();
     }
     fs::rename(temp, path);
@@ -156,6 +264,12 @@ MapStore MapStore::open(const std::string& path, bool writable) {
   if (version < 1)
     throw MapStoreError(path + ": map-store format version " + std::to_string(version) +
                         " is not valid");
+  if (version < kMapStoreFormatVersion)
+    // Version 1 kept no checksums: nothing could tell its values are intact, so it is not read.
+    throw MapStoreError(path + ": map-store format version " + std::to_string(version) +
+                        " is older than this program reads (version " +
+                        std::to_string(kMapStoreFormatVersion) +
+                        ", which added row checksums); make the map again with this ratslam");
   try {
     // Catches a truncated file or damaged pages before any of it is trusted.
     SqliteStatement check = store.db_.prepare("PRAGMA integrity_check(10)");
@@ -181,14 +295,30 @@ MapStore MapStore::open(const std::string& path, bool writable) {
 
 void MapStore::read_header() {
   std::map<std::string, std::string> meta;
-  SqliteStatement rows = db_.prepare("SELECT key, value FROM meta");
-  while (rows.step()) meta[rows.column_text(0)] = rows.column_text(1);
-  for (const char* key : {"front_end", "byte_order", "config", "view_cell_kind"})
+  SqliteStatement rows = db_.prepare("SELECT key, value, checksum FROM meta");
+  while (rows.step()) {
+    RowReader row(rows, "meta");
+    const std::string key = row.text();
+    meta[key] = row.text();
+    row.verify(path(), "key '" + key + "'");
+  }
+  // Not read back (meta.config is), but what a user reads with SQL must be intact too.
+  SqliteStatement entries = db_.prepare("SELECT section, key, value, checksum FROM config");
+  while (entries.step()) {
+    RowReader row(entries, "config");
+    const std::string section = row.text();
+    const std::string key = row.text();
+    row.text();
+    row.verify(path(), "key [" + section + "] " + key);
+  }
+  for (const char* key :
+       {"front_end", "front_end_settings", "byte_order", "config", "view_cell_kind"})
     if (meta.find(key) == meta.end()) fail(std::string("table meta lacks '") + key + "'");
   if (meta["byte_order"] != host_byte_order())
     fail("written on a " + meta["byte_order"] + "-endian machine; this one is " +
          host_byte_order() + "-endian");
   front_end_ = meta["front_end"];
+  front_end_settings_ = meta["front_end_settings"];
   if (meta["view_cell_kind"] != view_cell_kind(front_end_))
     fail("front end '" + front_end_ + "' does not go with view cells of kind '" +
          meta["view_cell_kind"] + "'");
@@ -223,6 +353,26 @@ void MapStore::check_same_run(const SystemConfig& config, const std::string& fro
            " is " + stored[i].value + " in the store but " + given[i].value + " now");
 }
 
+void MapStore::check_same_front_end_settings(const std::string& front_end_settings) const {
+  const auto stored = settings_entries(front_end_settings_);
+  const auto given = settings_entries(front_end_settings);
+  auto find = [](const auto& entries, const std::string& key) {
+    return std::find_if(entries.begin(), entries.end(),
+                        [&key](const auto& e) { return e.first == key; });
+  };
+  for (const auto& [key, value] : stored) {
+    const auto it = find(given, key);
+    if (it == given.end())
+      fail("made with front-end setting " + key + " = " + value + ", which this run lacks");
+    if (it->second != value)
+      fail("made with different front-end settings: " + key + " is " + value +
+           " in the store but " + it->second + " now");
+  }
+  for (const auto& [key, value] : given)
+    if (find(stored, key) == stored.end())
+      fail("this run has front-end setting " + key + " = " + value + ", which the store lacks");
+}
+
 void MapStore::save(const RatSlamSystem& system, const std::vector<StoredFrame>& frames,
                     const SequenceProgress& progress) {
   if (!frames.empty() && frames.front().result.frame != frames_)
@@ -235,66 +385,106 @@ void MapStore::save(const RatSlamSystem& system, const std::vector<StoredFrame>&
     SqliteTransaction transaction(db_);
 
     SqliteStatement frame = db_.prepare(
-        "INSERT INTO frames VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+        "INSERT INTO frames VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     for (const StoredFrame& f : frames) {
       const FrameResult& r = f.result;
-      frame.bind(1, as_int(r.frame)).bind(2, f.name).bind(3, r.time);
-      frame.bind(4, std::int64_t{r.view.id}).bind(5, std::int64_t{r.view.is_new});
-      frame.bind(6, r.view.error).bind(7, r.view.relative_rad);
-      frame.bind(8, std::int64_t{static_cast<int>(r.action.type)});
-      frame.bind(9, std::int64_t{r.action.src_id}).bind(10, std::int64_t{r.action.dest_id});
-      frame.bind(11, r.action.relative_rad).bind(12, std::int64_t{r.experience_id});
-      frame.bind(13, r.pose_cells.x).bind(14, r.pose_cells.y).bind(15, r.pose_cells.th);
-      frame.bind(16, r.map_x).bind(17, r.map_y).bind(18, r.map_th);
-      frame.run();
+      RowWriter(frame, "frames")
+          .integer(as_int(r.frame))
+          .text(f.name)
+          .real(r.time)
+          .integer(r.view.id)
+          .integer(r.view.is_new)
+          .real(r.view.error)
+          .real(r.view.relative_rad)
+          .integer(static_cast<int>(r.action.type))
+          .integer(r.action.src_id)
+          .integer(r.action.dest_id)
+          .real(r.action.relative_rad)
+          .integer(r.experience_id)
+          .real(r.pose_cells.x)
+          .real(r.pose_cells.y)
+          .real(r.pose_cells.th)
+          .real(r.map_x)
+          .real(r.map_y)
+          .real(r.map_th)
+          .run();
     }
 
     // Templates never change once made: append the new ones. GSOM neurons adapt: rewrite all.
     const ViewCells& cells = system.view_cells();
     const std::size_t first = cells.cells_change() ? 0 : saved_view_cells_;
     const ViewCellsState view_state = cells.state(first);
-    SqliteStatement cell =
-        db_.prepare("INSERT OR REPLACE INTO view_cells(id, data, mean) VALUES(?, ?, ?)");
+    if (!view_state.annotations.empty() &&
+        view_state.annotations.size() != view_state.records.size())
+      fail("cannot save: the view cells gave " + std::to_string(view_state.annotations.size()) +
+           " annotations for " + std::to_string(view_state.records.size()) + " cells");
+    SqliteStatement cell = db_.prepare(
+        "INSERT OR REPLACE INTO view_cells(id, data, mean, annotation, checksum) "
+        "VALUES(?, ?, ?, ?, ?)");
+    const std::vector<std::uint8_t> no_annotation;
     for (std::size_t i = 0; i < view_state.records.size(); ++i) {
       const std::vector<std::uint8_t>& record = view_state.records[i];
-      cell.bind(1, as_int(first + i));
-      bind_blob(cell, 2, record);
-      if (view_state.kind == "templates" && !record.empty()) {
+      RowWriter row(cell, "view_cells");
+      row.integer(as_int(first + i)).blob(record);
+      // Templates (plain or semantic) are 8-bit pixels: their mean, for SQL readers.
+      if (view_state.kind != "gsom" && !record.empty()) {
         double sum = 0.0;
         for (std::uint8_t p : record) sum += p;
-        cell.bind(3, sum / (255.0 * static_cast<double>(record.size())));
+        row.real(sum / (255.0 * static_cast<double>(record.size())));
       } else {
-        cell.bind_null(3);
+        row.null();
       }
-      cell.run();
+      row.blob(view_state.annotations.empty() ? no_annotation : view_state.annotations[i]);
+      row.run();
     }
 
     const ExperienceMapState map = system.experience_map().state();
     const ExperienceSelectorState selector = system.selector().state();
     SqliteStatement experience =
-        db_.prepare("INSERT OR REPLACE INTO experiences VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?)");
+        db_.prepare("INSERT OR REPLACE INTO experiences VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     for (std::size_t i = 0; i < map.experiences.size(); ++i) {
       const Experience& e = map.experiences[i];
       const PoseCellPose& pc = selector.experiences.at(i).pose;
-      experience.bind(1, std::int64_t{e.id}).bind(2, e.x).bind(3, e.y).bind(4, e.th);
-      experience.bind(5, std::int64_t{e.view_id}).bind(6, e.time);
-      experience.bind(7, pc.x).bind(8, pc.y).bind(9, pc.th);
-      experience.run();
+      RowWriter(experience, "experiences")
+          .integer(e.id)
+          .real(e.x)
+          .real(e.y)
+          .real(e.th)
+          .integer(e.view_id)
+          .real(e.time)
+          .real(pc.x)
+          .real(pc.y)
+          .real(pc.th)
+          .run();
     }
-    SqliteStatement link = db_.prepare("INSERT INTO links VALUES(?, ?, ?, ?, ?, ?, ?)");
+    SqliteStatement link = db_.prepare("INSERT INTO links VALUES(?, ?, ?, ?, ?, ?, ?, ?)");
     for (std::size_t i = saved_links_; i < map.links.size(); ++i) {
       const ExperienceLink& l = map.links[i];
-      link.bind(1, as_int(i)).bind(2, std::int64_t{l.from}).bind(3, std::int64_t{l.to});
-      link.bind(4, l.d).bind(5, l.heading_rad).bind(6, l.facing_rad).bind(7, l.dt);
-      link.run();
+      RowWriter(link, "links")
+          .integer(as_int(i))
+          .integer(l.from)
+          .integer(l.to)
+          .real(l.d)
+          .real(l.heading_rad)
+          .real(l.facing_rad)
+          .real(l.dt)
+          .run();
     }
-    SqliteStatement object = db_.prepare("INSERT INTO objects VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    SqliteStatement object =
+        db_.prepare("INSERT INTO objects VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     for (std::size_t i = saved_objects_; i < map.objects.size(); ++i) {
       const MapObject& o = map.objects[i];
-      object.bind(1, as_int(i)).bind(2, std::int64_t{o.experience_id}).bind(3, o.label);
-      object.bind(4, o.score).bind(5, as_int(o.frame)).bind(6, o.bearing_rad);
-      object.bind(7, std::int64_t{o.has_range}).bind(8, o.range_m).bind(9, o.extent_m);
-      object.run();
+      RowWriter(object, "objects")
+          .integer(as_int(i))
+          .integer(o.experience_id)
+          .text(o.label)
+          .real(o.score)
+          .integer(as_int(o.frame))
+          .real(o.bearing_rad)
+          .integer(o.has_range)
+          .real(o.range_m)
+          .real(o.extent_m)
+          .run();
     }
 
     const PoseCellState pc = system.pose_cells().state();
@@ -302,25 +492,37 @@ void MapStore::save(const RatSlamSystem& system, const std::vector<StoredFrame>&
     for (const PoseCellState::ViewCell& v : pc.views)
       views.insert(views.end(), {v.x, v.y, v.th, v.decay});
     SqliteStatement state = db_.prepare(
-        "INSERT OR REPLACE INTO run_state VALUES(1, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-        "?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    state.bind(1, as_int(system.frames())).bind(2, system.time());
-    bind_blob(state, 3, to_blob(pc.activity));
-    bind_blob(state, 4, to_blob(views));
-    state.bind(5, std::int64_t{pc.current_view}).bind(6, pc.view_delta_th_cells);
-    state.bind(7, pc.best.x).bind(8, pc.best.y).bind(9, pc.best.th);
-    state.bind(10, std::int64_t{selector.current}).bind(11, std::int64_t{selector.previous_view});
-    state.bind(12, std::int64_t{map.current}).bind(13, map.accum_dx).bind(14, map.accum_dy);
-    state.bind(15, map.accum_dt).bind(16, map.facing).bind(17, map.time);
-    state.bind(18, std::int64_t{progress.image_width});
-    state.bind(19, std::int64_t{progress.image_height});
-    state.bind(20, as_int(progress.segment));
-    state.bind(21, std::int64_t{progress.visual_odometry});
-    state.bind(22, std::int64_t{progress.odometry.width});
-    state.bind(23, std::int64_t{progress.odometry.height});
-    bind_blob(state, 24, to_blob(progress.odometry.previous_trans));
-    bind_blob(state, 25, to_blob(progress.odometry.previous_rot));
-    state.run();
+        "INSERT OR REPLACE INTO run_state VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+        "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    RowWriter(state, "run_state")
+        .integer(1)
+        .integer(as_int(system.frames()))
+        .real(system.time())
+        .blob(to_blob(pc.activity))
+        .blob(to_blob(views))
+        .integer(pc.current_view)
+        .real(pc.view_delta_th_cells)
+        .real(pc.best.x)
+        .real(pc.best.y)
+        .real(pc.best.th)
+        .integer(selector.current)
+        .integer(selector.previous_view)
+        .integer(map.current)
+        .real(map.accum_dx)
+        .real(map.accum_dy)
+        .real(map.accum_dt)
+        .real(map.facing)
+        .real(map.time)
+        .integer(progress.image_width)
+        .integer(progress.image_height)
+        .integer(as_int(progress.segment))
+        .integer(progress.visual_odometry)
+        .integer(progress.odometry.width)
+        .integer(progress.odometry.height)
+        .blob(to_blob(progress.odometry.previous_trans))
+        .blob(to_blob(progress.odometry.previous_rot))
+        .blob(view_state.front_end)
+        .run();
 
     transaction.commit();
   } catch (const SqliteError& e) {
@@ -358,99 +560,170 @@ void expect_id(std::int64_t id, std::size_t expected, const char* table, const s
                         " where row " + std::to_string(expected) + " belongs");
 }
 
+std::size_t as_count(std::int64_t v) { return static_cast<std::size_t>(std::max<std::int64_t>(0, v)); }
+
+// The run_state row, every column, its checksum verified.
+struct RunStateRow {
+  std::size_t frames = 0;
+  double time = 0.0;
+  std::vector<std::uint8_t> pose_cells, pose_cell_views;
+  std::int64_t current_view = -1;
+  double view_delta_th_cells = 0.0, best_x = 0.0, best_y = 0.0, best_th = 0.0;
+  std::int64_t selector_current = -1, selector_previous_view = -1, map_current = -1;
+  double accum_dx = 0.0, accum_dy = 0.0, accum_dt = 0.0, facing = 0.0, map_time = 0.0;
+  std::int64_t image_width = 0, image_height = 0, segment = 0, visual_odometry = 0;
+  std::int64_t vo_width = 0, vo_height = 0;
+  std::vector<std::uint8_t> vo_previous_trans, vo_previous_rot, view_cells_front_end;
+};
+
+std::optional<RunStateRow> read_run_state(const SqliteDatabase& db) {
+  SqliteStatement statement = db.prepare("SELECT * FROM run_state WHERE id = 1");
+  if (!statement.step()) return std::nullopt;
+  RowReader row(statement, "run_state");
+  RunStateRow r;
+  row.integer();  // id, 1
+  r.frames = as_count(row.integer());
+  r.time = row.real();
+  r.pose_cells = row.blob();
+  r.pose_cell_views = row.blob();
+  r.current_view = row.integer();
+  r.view_delta_th_cells = row.real();
+  r.best_x = row.real();
+  r.best_y = row.real();
+  r.best_th = row.real();
+  r.selector_current = row.integer();
+  r.selector_previous_view = row.integer();
+  r.map_current = row.integer();
+  r.accum_dx = row.real();
+  r.accum_dy = row.real();
+  r.accum_dt = row.real();
+  r.facing = row.real();
+  r.map_time = row.real();
+  r.image_width = row.integer();
+  r.image_height = row.integer();
+  r.segment = row.integer();
+  r.visual_odometry = row.integer();
+  r.vo_width = row.integer();
+  r.vo_height = row.integer();
+  r.vo_previous_trans = row.blob();
+  r.vo_previous_rot = row.blob();
+  r.view_cells_front_end = row.blob();
+  row.verify(db.path(), "row 1");
+  return r;
+}
+
 }  // namespace
 
 std::optional<SystemState> MapStore::load_state() const {
   SystemState s;
   try {
     s.view_cells.kind = view_cell_kind(front_end_);
-    SqliteStatement cells = db_.prepare("SELECT id, data FROM view_cells ORDER BY id");
+    SqliteStatement cells =
+        db_.prepare("SELECT id, data, mean, annotation, checksum FROM view_cells ORDER BY id");
+    bool annotated = false;
     while (cells.step()) {
-      expect_id(cells.column_int(0), s.view_cells.records.size(), "view_cells", path());
-      s.view_cells.records.push_back(cells.column_blob(1));
+      RowReader row(cells, "view_cells");
+      const std::int64_t id = row.integer();
+      std::vector<std::uint8_t> data = row.blob();
+      row.real();  // mean: for SQL readers only
+      std::vector<std::uint8_t> annotation = row.blob();
+      row.verify(path(), "row " + std::to_string(id) + " (view cell " + std::to_string(id) + ")");
+      expect_id(id, s.view_cells.records.size(), "view_cells", path());
+      s.view_cells.records.push_back(std::move(data));
+      annotated = annotated || !annotation.empty();
+      s.view_cells.annotations.push_back(std::move(annotation));
     }
+    // Front ends that annotate nothing get no annotations (every one empty).
+    if (!annotated) s.view_cells.annotations.clear();
 
-    SqliteStatement experiences = db_.prepare(
-        "SELECT id, x, y, th, view_id, time, pc_x, pc_y, pc_th FROM experiences ORDER BY id");
+    SqliteStatement experiences = db_.prepare("SELECT * FROM experiences ORDER BY id");
     while (experiences.step()) {
-      expect_id(experiences.column_int(0), s.map.experiences.size(), "experiences", path());
+      RowReader row(experiences, "experiences");
+      const std::int64_t id = row.integer();
       Experience e;
       e.id = static_cast<int>(s.map.experiences.size());
-      e.x = experiences.column_double(1);
-      e.y = experiences.column_double(2);
-      e.th = experiences.column_double(3);
-      e.view_id = as_index(experiences.column_int(4), "experience view_id", path());
-      e.time = experiences.column_double(5);
-      s.map.experiences.push_back(e);
+      e.x = row.real();
+      e.y = row.real();
+      e.th = row.real();
+      const std::int64_t view_id = row.integer();
+      e.time = row.real();
       ExperienceSelectorState::Experience r;
-      r.pose = {experiences.column_double(6), experiences.column_double(7),
-                experiences.column_double(8)};
+      r.pose.x = row.real();
+      r.pose.y = row.real();
+      r.pose.th = row.real();
+      row.verify(path(), "row " + std::to_string(id) + " (experience " + std::to_string(id) + ")");
+      expect_id(id, s.map.experiences.size(), "experiences", path());
+      e.view_id = as_index(view_id, "experience view_id", path());
       r.view_id = e.view_id;
+      s.map.experiences.push_back(e);
       s.selector.experiences.push_back(r);
     }
 
-    SqliteStatement links = db_.prepare(
-        "SELECT id, from_id, to_id, d, heading_rad, facing_rad, dt FROM links ORDER BY id");
+    SqliteStatement links = db_.prepare("SELECT * FROM links ORDER BY id");
     while (links.step()) {
-      expect_id(links.column_int(0), s.map.links.size(), "links", path());
+      RowReader row(links, "links");
+      const std::int64_t id = row.integer();
+      const std::int64_t from = row.integer(), to = row.integer();
       ExperienceLink l;
-      l.from = as_index(links.column_int(1), "link from_id", path());
-      l.to = as_index(links.column_int(2), "link to_id", path());
-      l.d = links.column_double(3);
-      l.heading_rad = links.column_double(4);
-      l.facing_rad = links.column_double(5);
-      l.dt = links.column_double(6);
+      l.d = row.real();
+      l.heading_rad = row.real();
+      l.facing_rad = row.real();
+      l.dt = row.real();
+      row.verify(path(), "row " + std::to_string(id) + " (link " + std::to_string(id) + ")");
+      expect_id(id, s.map.links.size(), "links", path());
+      l.from = as_index(from, "link from_id", path());
+      l.to = as_index(to, "link to_id", path());
       s.map.links.push_back(l);
     }
 
-    SqliteStatement objects = db_.prepare(
-        "SELECT id, experience_id, label, score, frame, bearing_rad, has_range, range_m, "
-        "extent_m FROM objects ORDER BY id");
+    SqliteStatement objects = db_.prepare("SELECT * FROM objects ORDER BY id");
     while (objects.step()) {
-      expect_id(objects.column_int(0), s.map.objects.size(), "objects", path());
+      RowReader row(objects, "objects");
+      const std::int64_t id = row.integer();
+      const std::int64_t experience_id = row.integer();
       MapObject o;
-      o.experience_id = as_index(objects.column_int(1), "object experience_id", path());
-      o.label = objects.column_text(2);
-      o.score = objects.column_double(3);
-      o.frame = static_cast<std::size_t>(std::max<std::int64_t>(0, objects.column_int(4)));
-      o.bearing_rad = objects.column_double(5);
-      o.has_range = objects.column_int(6) != 0;
-      o.range_m = objects.column_double(7);
-      o.extent_m = objects.column_double(8);
+      o.label = row.text();
+      o.score = row.real();
+      o.frame = as_count(row.integer());
+      o.bearing_rad = row.real();
+      o.has_range = row.integer() != 0;
+      o.range_m = row.real();
+      o.extent_m = row.real();
+      row.verify(path(), "row " + std::to_string(id) + " (object " + std::to_string(id) + ")");
+      expect_id(id, s.map.objects.size(), "objects", path());
+      o.experience_id = as_index(experience_id, "object experience_id", path());
       s.map.objects.push_back(o);
     }
 
-    SqliteStatement state = db_.prepare(
-        "SELECT frames, time, pose_cells, pose_cell_views, current_view, view_delta_th_cells, "
-        "best_x, best_y, best_th, selector_current, selector_previous_view, map_current, "
-        "accum_dx, accum_dy, accum_dt, facing, map_time FROM run_state WHERE id = 1");
-    if (!state.step()) {
+    const std::optional<RunStateRow> state = read_run_state(db_);
+    if (!state) {
       // Never saved into: the state of a system that has seen no frame (empty tables).
       if (!s.view_cells.records.empty() || !s.map.experiences.empty())
         fail("holds view cells or experiences but no run_state row");
       return std::nullopt;
     }
-    s.frames = static_cast<std::size_t>(std::max<std::int64_t>(0, state.column_int(0)));
-    s.time = state.column_double(1);
-    s.pose_cells.activity = doubles_of(state.column_blob(2), "run_state.pose_cells", path());
+    s.frames = state->frames;
+    s.time = state->time;
+    s.pose_cells.activity = doubles_of(state->pose_cells, "run_state.pose_cells", path());
     const std::vector<double> views =
-        doubles_of(state.column_blob(3), "run_state.pose_cell_views", path());
+        doubles_of(state->pose_cell_views, "run_state.pose_cell_views", path());
     if (views.size() % 4 != 0)
       fail("run_state.pose_cell_views does not hold 4 numbers per view cell");
     for (std::size_t i = 0; i < views.size(); i += 4)
       s.pose_cells.views.push_back({views[i], views[i + 1], views[i + 2], views[i + 3]});
-    s.pose_cells.current_view = as_index(state.column_int(4), "run_state.current_view", path());
-    s.pose_cells.view_delta_th_cells = state.column_double(5);
-    s.pose_cells.best = {state.column_double(6), state.column_double(7), state.column_double(8)};
-    s.selector.current = as_index(state.column_int(9), "run_state.selector_current", path());
+    s.pose_cells.current_view = as_index(state->current_view, "run_state.current_view", path());
+    s.pose_cells.view_delta_th_cells = state->view_delta_th_cells;
+    s.pose_cells.best = {state->best_x, state->best_y, state->best_th};
+    s.selector.current = as_index(state->selector_current, "run_state.selector_current", path());
     s.selector.previous_view =
-        as_index(state.column_int(10), "run_state.selector_previous_view", path());
-    s.map.current = as_index(state.column_int(11), "run_state.map_current", path());
-    s.map.accum_dx = state.column_double(12);
-    s.map.accum_dy = state.column_double(13);
-    s.map.accum_dt = state.column_double(14);
-    s.map.facing = state.column_double(15);
-    s.map.time = state.column_double(16);
+        as_index(state->selector_previous_view, "run_state.selector_previous_view", path());
+    s.map.current = as_index(state->map_current, "run_state.map_current", path());
+    s.map.accum_dx = state->accum_dx;
+    s.map.accum_dy = state->accum_dy;
+    s.map.accum_dt = state->accum_dt;
+    s.map.facing = state->facing;
+    s.map.time = state->map_time;
+    s.view_cells.front_end = state->view_cells_front_end;
   } catch (const SqliteError& e) {
     fail(std::string("the map store is damaged: ") + e.what());
   }
@@ -470,19 +743,18 @@ void MapStore::restore(RatSlamSystem& system) const {
 SequenceProgress MapStore::load_progress() const {
   SequenceProgress p;
   try {
-    SqliteStatement state = db_.prepare(
-        "SELECT image_width, image_height, segment, visual_odometry, vo_width, vo_height, "
-        "vo_previous_trans, vo_previous_rot FROM run_state WHERE id = 1");
-    if (!state.step()) return p;
-    p.image_width = as_index(state.column_int(0), "run_state.image_width", path());
-    p.image_height = as_index(state.column_int(1), "run_state.image_height", path());
-    p.segment = static_cast<std::size_t>(std::max<std::int64_t>(0, state.column_int(2)));
-    p.visual_odometry = state.column_int(3) != 0;
-    p.odometry.width = as_index(state.column_int(4), "run_state.vo_width", path());
-    p.odometry.height = as_index(state.column_int(5), "run_state.vo_height", path());
+    const std::optional<RunStateRow> state = read_run_state(db_);
+    if (!state) return p;
+    p.image_width = as_index(state->image_width, "run_state.image_width", path());
+    p.image_height = as_index(state->image_height, "run_state.image_height", path());
+    p.segment = as_count(state->segment);
+    p.visual_odometry = state->visual_odometry != 0;
+    p.odometry.width = as_index(state->vo_width, "run_state.vo_width", path());
+    p.odometry.height = as_index(state->vo_height, "run_state.vo_height", path());
     p.odometry.previous_trans =
-        doubles_of(state.column_blob(6), "run_state.vo_previous_trans", path());
-    p.odometry.previous_rot = doubles_of(state.column_blob(7), "run_state.vo_previous_rot", path());
+        doubles_of(state->vo_previous_trans, "run_state.vo_previous_trans", path());
+    p.odometry.previous_rot =
+        doubles_of(state->vo_previous_rot, "run_state.vo_previous_rot", path());
   } catch (const SqliteError& e) {
     fail(std::string("the map store is damaged: ") + e.what());
   }
@@ -494,28 +766,36 @@ std::vector<StoredFrame> MapStore::load_frames() const {
   try {
     SqliteStatement rows = db_.prepare("SELECT * FROM frames ORDER BY frame");
     while (rows.step()) {
-      expect_id(rows.column_int(0), frames.size(), "frames", path());
+      RowReader row(rows, "frames");
+      const std::int64_t id = row.integer();
       StoredFrame f;
       FrameResult& r = f.result;
       r.frame = frames.size();
-      f.name = rows.column_text(1);
-      r.time = rows.column_double(2);
-      r.view.id = as_index(rows.column_int(3), "frame view_id", path());
-      r.view.is_new = rows.column_int(4) != 0;
-      r.view.error = rows.column_double(5);
-      r.view.relative_rad = rows.column_double(6);
-      const std::int64_t action = rows.column_int(7);
+      f.name = row.text();
+      r.time = row.real();
+      const std::int64_t view_id = row.integer();
+      r.view.is_new = row.integer() != 0;
+      r.view.error = row.real();
+      r.view.relative_rad = row.real();
+      const std::int64_t action = row.integer();
+      const std::int64_t src = row.integer(), dest = row.integer();
+      r.action.relative_rad = row.real();
+      const std::int64_t experience_id = row.integer();
+      r.pose_cells.x = row.real();
+      r.pose_cells.y = row.real();
+      r.pose_cells.th = row.real();
+      r.map_x = row.real();
+      r.map_y = row.real();
+      r.map_th = row.real();
+      row.verify(path(), "row " + std::to_string(id) + " (frame " + std::to_string(id) + ")");
+      expect_id(id, frames.size(), "frames", path());
+      r.view.id = as_index(view_id, "frame view_id", path());
       if (action < 0 || action > 3)
         fail("frame " + std::to_string(r.frame) + " has action " + std::to_string(action));
       r.action.type = static_cast<ExperienceActionType>(action);
-      r.action.src_id = as_index(rows.column_int(8), "frame action_src", path());
-      r.action.dest_id = as_index(rows.column_int(9), "frame action_dest", path());
-      r.action.relative_rad = rows.column_double(10);
-      r.experience_id = as_index(rows.column_int(11), "frame experience_id", path());
-      r.pose_cells = {rows.column_double(12), rows.column_double(13), rows.column_double(14)};
-      r.map_x = rows.column_double(15);
-      r.map_y = rows.column_double(16);
-      r.map_th = rows.column_double(17);
+      r.action.src_id = as_index(src, "frame action_src", path());
+      r.action.dest_id = as_index(dest, "frame action_dest", path());
+      r.experience_id = as_index(experience_id, "frame experience_id", path());
       frames.push_back(std::move(f));
     }
   } catch (const SqliteError& e) {

@@ -281,7 +281,10 @@ TEST_F(SemanticMap, RecogniseMatchesWithoutLearning) {
   EXPECT_EQ(unseen.id, -1);
   EXPECT_FALSE(unseen.is_new);
   EXPECT_EQ(cells.size(), 1u);
-  EXPECT_THROW(cells.state(), std::logic_error);  // not storable yet, and says so
+  // recognise learned nothing: the state still holds one template (learned from one frame).
+  const ViewCellsState state = cells.state();
+  EXPECT_EQ(state.records.size(), 1u);
+  EXPECT_EQ(state.front_end.at(0), 1u);
 }
 
 }  // namespace

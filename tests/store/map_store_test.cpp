@@ -16,6 +16,7 @@
 #include "io/ini_config.hpp"
 #include "pipeline/localise_runner.hpp"
 #include "pipeline/sequence_runner.hpp"
+#include "store/row_checksum.hpp"
 #include "store/store_test_support.hpp"
 #include "support/expect_error.hpp"
 #include "support/temp_dir.hpp"
@@ -33,6 +34,19 @@ std::string read_text(const fs::path& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+// An objects row as MapStore::save writes it: the values, then their RowChecksum.
+void insert_object(store::SqliteDatabase& db, std::int64_t id, std::int64_t experience,
+                   const std::string& label, double score, std::int64_t frame, double bearing,
+                   std::int64_t has_range, double range, double extent) {
+  store::SqliteStatement insert = db.prepare("INSERT INTO objects VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  store::RowChecksum sum("objects");
+  sum.add(id).add(experience).add(label).add(score).add(frame).add(bearing).add(has_range);
+  sum.add(range).add(extent);
+  insert.bind(1, id).bind(2, experience).bind(3, label).bind(4, score).bind(5, frame);
+  insert.bind(6, bearing).bind(7, has_range).bind(8, range).bind(9, extent).bind(10, sum.value());
+  insert.run();
 }
 
 class MapStoreTest : public testing::Test {
@@ -344,7 +358,7 @@ TEST_F(MapStoreTest, NewerFormatVersionIsRefused) {
     db.exec("PRAGMA user_version = " + std::to_string(store::kMapStoreFormatVersion + 1));
   }
   EXPECT_ERROR_MENTIONING(MapStoreError, MapStore::open(path, false),
-                          {path, "format version 2", "newer", "up to version 1"});
+                          {path, "format version 3", "newer", "up to version 2"});
 }
 
 // A damaged store: SQLite reports it on open (integrity check) or while reading it; either way
@@ -394,9 +408,9 @@ TEST_F(MapStoreTest, CorruptedPagesAreAClearErrorOrUnused) {
   for (int trial = 0; trial < 12; ++trial) {
     const std::string bad = tmp_.str("bad_" + std::to_string(trial) + ".db");
     fs::copy_file(path, bad);
-    // Garbage over three whole pages after the header page. SQLite keeps no checksums, so only
-    // damage to the database's structure can be found: a b-tree or overflow page is reported by
-    // the integrity check; a page on the free list (the store's earlier saves) holds nothing.
+    // Garbage over three whole pages after the header page: a b-tree or overflow page is
+    // reported by the integrity check or a row's checksum; a page on the free list (the store's
+    // earlier saves) holds nothing.
     std::fstream f(bad, std::ios::in | std::ios::out | std::ios::binary);
     const std::uintmax_t first = 1 + rng() % (pages - 4);
     f.seekp(static_cast<std::streamoff>(first * 4096));
@@ -422,14 +436,13 @@ TEST_F(MapStoreTest, CorruptedPagesAreAClearErrorOrUnused) {
 }
 
 TEST_F(MapStoreTest, MapObjectsAreLoadedWithEveryFieldAndChecked) {
-  // No front end places objects yet, so the rows are written as a semantic front end's save
-  // would write them.
+  // The raw front end places no objects: the rows are written as the semantic front end's
+  // save writes them, checksum included.
   const std::string path = mapped_store();
   {
     store::SqliteDatabase db(path, store::SqliteDatabase::Mode::kReadWrite);
-    db.exec(
-        "INSERT INTO objects VALUES(0, 3, 'person', 0.75, 12, 0.25, 1, 4.5, 0.6);"
-        "INSERT INTO objects VALUES(1, 5, 'bench', 0.5, 30, -1.0, 0, 0.0, 0.0);");
+    insert_object(db, 0, 3, "person", 0.75, 12, 0.25, 1, 4.5, 0.6);
+    insert_object(db, 1, 5, "bench", 0.5, 30, -1.0, 0, 0.0, 0.0);
   }
   const MapStore store = MapStore::open(path, false);
   const std::optional<SystemState> state = store.load_state();
@@ -454,7 +467,7 @@ TEST_F(MapStoreTest, MapObjectsAreLoadedWithEveryFieldAndChecked) {
 
   {
     store::SqliteDatabase db(path, store::SqliteDatabase::Mode::kReadWrite);
-    db.exec("INSERT INTO objects VALUES(2, 9999, 'ghost', 0.5, 30, 0.0, 0, 0.0, 0.0);");
+    insert_object(db, 2, 9999, "ghost", 0.5, 30, 0.0, 0, 0.0, 0.0);
   }
   const MapStore bad = MapStore::open(path, false);
   RatSlamSystem fresh(bad.config());
@@ -479,7 +492,11 @@ TEST_F(MapStoreTest, RowsThatDisagreeAreRejectedOnLoad) {
                           {path, "frames", "79 frames", "after 80"});
   {
     store::SqliteDatabase db(path, store::SqliteDatabase::Mode::kReadWrite);
-    db.exec("UPDATE meta SET value = 'nonsense_key=1' WHERE key = 'config'");
+    // With a matching checksum, so the configuration's own check is what rejects it.
+    store::SqliteStatement update = db.prepare("UPDATE meta SET value = ?, checksum = ? WHERE key = 'config'");
+    update.bind(1, std::string("nonsense_key=1"))
+        .bind(2, store::RowChecksum("meta").add(std::string("config")).add(std::string("nonsense_key=1")).value())
+        .run();
   }
   EXPECT_ERROR_MENTIONING(MapStoreError, MapStore::open(path, false),
                           {path, "stored configuration", "nonsense_key"});

@@ -11,6 +11,7 @@
 
 #include "frontends/gsom_view_cells.hpp"
 #include "frontends/preprocessed_view_cells.hpp"
+#include "frontends/semantic_view_cells.hpp"
 #include "slam/experience_action_selector.hpp"
 #include "slam/experience_map.hpp"
 #include "slam/pose_cell_network.hpp"
@@ -27,6 +28,22 @@ namespace {
 using test::load_route;
 using test::RouteFrame;
 using test::TempDir;
+
+// Boxes that depend on the place along a lap of the small route (frame % 40), as a detector
+// sees the same objects at the same places: a door early in the lap, a tree later, a bin now
+// and then (a rare label until it has been seen often enough).
+class LapBoxes final : public detection::ObjectDetector {
+ public:
+  std::vector<detection::Detection> detect(const cv::Mat&, std::size_t frame) override {
+    const std::size_t place = frame % 40;
+    std::vector<detection::Detection> boxes;
+    if (place < 15) boxes.push_back({"door", 30, 15, 10, 20, 0.9});
+    if (place >= 10 && place < 30) boxes.push_back({"tree", 120, 45, 16, 20, 0.7});
+    if (place % 9 == 0) boxes.push_back({"bin", 100, 20, 8, 8, 0.5});
+    return boxes;
+  }
+  std::string name() const override { return "lap-boxes"; }
+};
 
 // Runs `split` frames on one system, restores its state into a fresh one and runs the rest on
 // both the original and the copy: every frame and the final state must agree exactly.
@@ -100,6 +117,26 @@ TEST_F(SystemRestore, GsomFrontEndContinuesExactly) {
   const std::vector<RouteFrame> first(frames_->begin(), frames_->begin() + 25);
   expect_restore_continues_exactly(first, 15,
                                    [] { return std::make_unique<frontends::GsomViewCells>(); });
+}
+
+TEST_F(SystemRestore, SemanticFrontEndContinuesExactly) {
+  const SystemConfig config = preset_config("demo");
+  auto make_cells = [&] {
+    return std::make_unique<frontends::SemanticViewCells>(
+        config.view, frontends::SemanticParams{}, std::make_shared<LapBoxes>());
+  };
+  // The route must exercise what is restored: recognitions (semantic and SAD), objects.
+  RatSlamSystem whole(config, make_cells());
+  std::size_t recognised = 0;
+  for (const RouteFrame& f : *frames_)
+    recognised += !whole.step(f.image, ChannelOrder::kBGR, f.motion).view.is_new;
+  EXPECT_GT(recognised, 10u);
+  EXPECT_GT(whole.experience_map().objects().size(), 40u);
+  // Split in the first lap (labels still rare) and in the second (loop closures).
+  for (std::size_t split : {12u, 57u}) {
+    SCOPED_TRACE("split " + std::to_string(split));
+    expect_restore_continues_exactly(*frames_, split, make_cells);
+  }
 }
 
 TEST_F(SystemRestore, PartsThatDisagreeAreRejected) {
@@ -338,6 +375,79 @@ TEST(ViewCellsState, GsomNeuronsRestoreExactly) {
   bad = a.state();
   bad.records[1].resize(10);
   EXPECT_ERROR_MENTIONING(std::invalid_argument, b.restore(bad), "truncated");
+}
+
+TEST(ViewCellsState, SemanticTemplatesLabelsAndTotalsRestoreExactly) {
+  ViewTemplateParams params;
+  params.template_x_size = 20;
+  params.template_y_size = 5;
+  params.vt_shift_match = 2;
+  frontends::SemanticParams semantic;
+  semantic.recent_templates_excluded = 2;
+  semantic.min_label_count = 2;
+  auto detector = std::make_shared<LapBoxes>();
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < 8; ++i) {
+    cv::Mat m(50, 100, CV_8UC3);
+    cv::randu(m, 0, 255);
+    images.push_back(m);
+  }
+  frontends::SemanticViewCells a(params, semantic, detector);
+  std::size_t seen_again = 0;
+  for (int i = 0; i < 14; ++i) seen_again += !a.process(images[i % 8], ChannelOrder::kBGR).is_new;
+  ASSERT_GT(seen_again, 0u);  // some repeats were recognised, so decisions used the labels
+  ASSERT_EQ(a.vocabulary().size(), 3u);
+
+  frontends::SemanticViewCells b(params, semantic, detector);
+  b.restore(a.state());
+  ASSERT_EQ(b.size(), a.size());
+  EXPECT_EQ(b.state().records, a.state().records);
+  EXPECT_EQ(b.state().annotations, a.state().annotations);
+  EXPECT_EQ(b.state().front_end, a.state().front_end);
+  EXPECT_EQ(b.vocabulary().names(), a.vocabulary().names());
+  for (std::size_t t = 0; t < a.size(); ++t)
+    EXPECT_EQ(b.descriptor(static_cast<int>(t)).counts, a.descriptor(static_cast<int>(t)).counts);
+  const ViewCellsState tail = a.state(a.size() - 2);
+  EXPECT_EQ(tail.records.size(), 2u);
+  EXPECT_EQ(tail.annotations.size(), 2u);
+  EXPECT_EQ(tail.front_end, a.state().front_end);  // always whole
+
+  // Both continue exactly alike: the detector's frame numbers, the recent-template exclusion,
+  // the label weights from the totals and the SAD scan all came back.
+  for (int i = 0; i < 10; ++i) {
+    const cv::Mat& m = images[(3 * i) % 8];
+    const ViewMatch x = a.process(m, ChannelOrder::kBGR);
+    const ViewMatch y = b.process(m, ChannelOrder::kBGR);
+    EXPECT_EQ(x.id, y.id);
+    EXPECT_EQ(x.is_new, y.is_new);
+    EXPECT_EQ(x.error, y.error);
+    EXPECT_EQ(x.relative_rad, y.relative_rad);
+    EXPECT_EQ(a.last_semantic_errors(), b.last_semantic_errors());
+  }
+  EXPECT_EQ(b.state().front_end, a.state().front_end);
+  EXPECT_EQ(b.state().annotations, a.state().annotations);
+
+  const ViewCellsState good = a.state();
+  ViewCellsState bad = good;
+  bad.kind = "templates";
+  EXPECT_ERROR_MENTIONING(std::invalid_argument, b.restore(bad), "templates");
+  EXPECT_EQ(b.size(), 0u);  // a failed restore holds no templates
+  bad = good;
+  bad.records[2].pop_back();
+  EXPECT_ERROR_MENTIONING(std::invalid_argument, b.restore(bad), {"template 2", "99 bytes"});
+  bad = good;
+  bad.annotations.pop_back();
+  EXPECT_ERROR_MENTIONING(std::invalid_argument, b.restore(bad), "label descriptors for");
+  bad = good;
+  bad.annotations[1].pop_back();
+  EXPECT_ERROR_MENTIONING(std::invalid_argument, b.restore(bad),
+                          {"label descriptor of template 1", "truncated"});
+  bad = good;
+  bad.front_end.resize(12);
+  EXPECT_ERROR_MENTIONING(std::invalid_argument, b.restore(bad), "front-end record");
+  EXPECT_EQ(b.size(), 0u);
+  b.restore(good);
+  EXPECT_EQ(b.size(), a.size());
 }
 
 }  // namespace
