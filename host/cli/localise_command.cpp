@@ -36,15 +36,14 @@ void execute(const LocaliseArguments& args) {
   args.backend.apply(run_options);
   options.backend = run_options.backend;
   options.backend_options = run_options.backend_options;
-  options.make_view_cells = [kind = options.backend, backend_options = options.backend_options,
-                             detector = args.detector](const std::string& name,
-                                                       const SystemConfig& config,
-                                                       const std::string& settings) {
-    if (name == "semantic")
-      return frontends::semantic_localise_view_cells(detector, settings, config, kind,
-                                                     backend_options);
-    return make_front_end_view_cells(name, config, kind, backend_options);
-  };
+  options.make_view_cells =
+      [kind = options.backend, backend_options = options.backend_options, detector = args.detector](
+          const std::string& name, const SystemConfig& config, const std::string& settings) {
+        if (name == "semantic")
+          return frontends::semantic_localise_view_cells(detector, settings, config, kind,
+                                                         backend_options);
+        return make_front_end_view_cells(name, config, kind, backend_options);
+      };
   const LocaliseSummary s = localise_sequence(args.input, options);
   spdlog::info(
       "{} frames: {} recognised a view cell of the map ({} view cells, {} experiences), {} of "

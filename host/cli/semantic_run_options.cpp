@@ -151,8 +151,9 @@ std::unique_ptr<ViewCells> semantic_localise_view_cells(const detection::Detecto
   detection::DetectorOptions detector = given;
   if (detector.kind.empty()) detector.kind = settings.detector;
   if (detector.kind != settings.detector)
-    throw std::invalid_argument("--detector " + detector.kind + ": the map was made with detector '" +
-                                settings.detector + "', whose labels this one would not share");
+    throw std::invalid_argument("--detector " + detector.kind +
+                                ": the map was made with detector '" + settings.detector +
+                                "', whose labels this one would not share");
   detector.yolo.confidence_threshold = settings.yolo_confidence;
   detector.yolo.nms_threshold = settings.yolo_nms;
   return std::make_unique<SemanticViewCells>(

@@ -9,8 +9,8 @@
 #include <string>
 
 #include "detection/detector_factory.hpp"
-#include "frontends/semantic_view_cells.hpp"
 #include "frontends/semantic_store_settings.hpp"
+#include "frontends/semantic_view_cells.hpp"
 #include "pipeline/sequence_runner.hpp"
 
 namespace ratslam::frontends {

@@ -15,10 +15,10 @@ namespace ratslam::frontends {
 
 struct SemanticStoreSettings {
   SemanticParams params;
-  std::string detector = "offline";   //!< DetectorOptions::kind
-  double yolo_confidence = 0.25;      //!< YoloParams::confidence_threshold
-  double yolo_nms = 0.45;             //!< YoloParams::nms_threshold
-  bool depth_images = false;          //!< objects were placed from aligned depth images
+  std::string detector = "offline";  //!< DetectorOptions::kind
+  double yolo_confidence = 0.25;     //!< YoloParams::confidence_threshold
+  double yolo_nms = 0.45;            //!< YoloParams::nms_threshold
+  bool depth_images = false;         //!< objects were placed from aligned depth images
 };
 
 //! One "key = value" line per setting, numbers with 17 significant digits (exact round trip).

@@ -164,6 +164,7 @@ void SemanticViewCells::restore(const ViewCellsState& state) {
   vocabulary_ = LabelVocabulary();
   label_totals_.clear();
   frames_ = 0;
+  recognised_frames_ = 0;
   last_semantic_.clear();
   last_boxes_.clear();
   last_objects_.clear();
@@ -172,9 +173,9 @@ void SemanticViewCells::restore(const ViewCellsState& state) {
                                 "' cannot be restored as semantic templates");
   if (state.first != 0) throw std::invalid_argument("view cells restore must start at cell 0");
   if (state.annotations.size() != state.records.size())
-    throw std::invalid_argument("semantic view cells state: " +
-                                std::to_string(state.annotations.size()) + " label descriptors for " +
-                                std::to_string(state.records.size()) + " templates");
+    throw std::invalid_argument(
+        "semantic view cells state: " + std::to_string(state.annotations.size()) +
+        " label descriptors for " + std::to_string(state.records.size()) + " templates");
 
   ByteReader front(state.front_end, "the front-end record");
   const std::uint64_t frames = front.get<std::uint64_t>();
@@ -197,8 +198,9 @@ void SemanticViewCells::restore(const ViewCellsState& state) {
   }
   front.expect_end();
   if (frames < state.records.size())
-    throw std::invalid_argument("semantic view cells state: " + std::to_string(state.records.size()) +
-                                " templates from only " + std::to_string(frames) + " frames");
+    throw std::invalid_argument(
+        "semantic view cells state: " + std::to_string(state.records.size()) +
+        " templates from only " + std::to_string(frames) + " frames");
 
   const std::size_t bytes = static_cast<std::size_t>(view_.template_x_size) * view_.template_y_size;
   std::vector<std::uint8_t> pixels;

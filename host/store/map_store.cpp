@@ -560,7 +560,12 @@ void expect_id(std::int64_t id, std::size_t expected, const char* table, const s
                         " where row " + std::to_string(expected) + " belongs");
 }
 
-std::size_t as_count(std::int64_t v) { return static_cast<std::size_t>(std::max<std::int64_t>(0, v)); }
+std::size_t as_count(std::int64_t v) {
+  return static_cast<std::size_t>(std::max<std::int64_t>(0, v));
+}
+
+// Every SELECT below names its columns, in table order: a store whose table lacks one fails to
+// prepare (a named error) rather than reading past the row.
 
 // The run_state row, every column, its checksum verified.
 struct RunStateRow {
@@ -577,7 +582,12 @@ struct RunStateRow {
 };
 
 std::optional<RunStateRow> read_run_state(const SqliteDatabase& db) {
-  SqliteStatement statement = db.prepare("SELECT * FROM run_state WHERE id = 1");
+  SqliteStatement statement = db.prepare(
+      "SELECT id, frames, time, pose_cells, pose_cell_views, current_view, view_delta_th_cells, "
+      "best_x, best_y, best_th, selector_current, selector_previous_view, map_current, accum_dx, "
+      "accum_dy, accum_dt, facing, map_time, image_width, image_height, segment, "
+      "visual_odometry, vo_width, vo_height, vo_previous_trans, vo_previous_rot, "
+      "view_cells_front_end, checksum FROM run_state WHERE id = 1");
   if (!statement.step()) return std::nullopt;
   RowReader row(statement, "run_state");
   RunStateRow r;
@@ -636,7 +646,9 @@ std::optional<SystemState> MapStore::load_state() const {
     // Front ends that annotate nothing get no annotations (every one empty).
     if (!annotated) s.view_cells.annotations.clear();
 
-    SqliteStatement experiences = db_.prepare("SELECT * FROM experiences ORDER BY id");
+    SqliteStatement experiences = db_.prepare(
+        "SELECT id, x, y, th, view_id, time, pc_x, pc_y, pc_th, checksum FROM experiences ORDER "
+        "BY id");
     while (experiences.step()) {
       RowReader row(experiences, "experiences");
       const std::int64_t id = row.integer();
@@ -659,7 +671,9 @@ std::optional<SystemState> MapStore::load_state() const {
       s.selector.experiences.push_back(r);
     }
 
-    SqliteStatement links = db_.prepare("SELECT * FROM links ORDER BY id");
+    SqliteStatement links = db_.prepare(
+        "SELECT id, from_id, to_id, d, heading_rad, facing_rad, dt, checksum FROM links ORDER BY "
+        "id");
     while (links.step()) {
       RowReader row(links, "links");
       const std::int64_t id = row.integer();
@@ -676,7 +690,9 @@ std::optional<SystemState> MapStore::load_state() const {
       s.map.links.push_back(l);
     }
 
-    SqliteStatement objects = db_.prepare("SELECT * FROM objects ORDER BY id");
+    SqliteStatement objects = db_.prepare(
+        "SELECT id, experience_id, label, score, frame, bearing_rad, has_range, range_m, "
+        "extent_m, checksum FROM objects ORDER BY id");
     while (objects.step()) {
       RowReader row(objects, "objects");
       const std::int64_t id = row.integer();
@@ -764,7 +780,10 @@ SequenceProgress MapStore::load_progress() const {
 std::vector<StoredFrame> MapStore::load_frames() const {
   std::vector<StoredFrame> frames;
   try {
-    SqliteStatement rows = db_.prepare("SELECT * FROM frames ORDER BY frame");
+    SqliteStatement rows = db_.prepare(
+        "SELECT frame, name, time, view_id, view_is_new, view_error, view_relative_rad, action, "
+        "action_src, action_dest, action_relative_rad, experience_id, pc_x, pc_y, pc_th, map_x, "
+        "map_y, map_th, checksum FROM frames ORDER BY frame");
     while (rows.step()) {
       RowReader row(rows, "frames");
       const std::int64_t id = row.integer();

@@ -25,7 +25,9 @@ std::uint64_t fnv1a_64(const void* data, std::size_t bytes, std::uint64_t hash) 
   return hash;
 }
 
-void RowChecksum::feed(const void* data, std::size_t bytes) { hash_ = fnv1a_64(data, bytes, hash_); }
+void RowChecksum::feed(const void* data, std::size_t bytes) {
+  hash_ = fnv1a_64(data, bytes, hash_);
+}
 
 void RowChecksum::feed_u64(std::uint64_t v) {
   // Byte by byte, least significant first: the same hash on any host.

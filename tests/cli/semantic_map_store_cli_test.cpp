@@ -117,9 +117,8 @@ TEST_F(SemanticMapStoreCli, AResumedRunEqualsAnUninterruptedOneByteForByte) {
   ASSERT_EQ(stopped.status, 0) << stopped.err;
 
   // Other semantic settings than the store's: refused before anything is changed.
-  const CommandResult other =
-      run_cli(run_args("all.txt", odometry_, "other") + map_args + " --resume --semantic-alpha 0.5",
-              dir_);
+  const CommandResult other = run_cli(
+      run_args("all.txt", odometry_, "other") + map_args + " --resume --semantic-alpha 0.5", dir_);
   EXPECT_EQ(other.status, 1);
   EXPECT_NE(other.err.find("semantic_alpha"), std::string::npos) << other.err;
   EXPECT_NE(other.err.find("in the store but 0.5 now"), std::string::npos) << other.err;
@@ -152,10 +151,10 @@ TEST_F(SemanticMapStoreCli, AResumedRunEqualsAnUninterruptedOneByteForByte) {
 
   // Localise in the semantic map, the detector's boxes given again for this sequence: every
   // frame that made a template finds it again (same pixels, same labels).
-  const std::string localise =
-      "localise --map " + store + " --image-list " + dir_.str("all.txt") + " --odometry " +
-      odometry_ + " --detector file --detections " + dir_.str("boxes.csv") +
-      " --no-progress --backend cpu --out " + dir_.str("localised");
+  const std::string localise = "localise --map " + store + " --image-list " + dir_.str("all.txt") +
+                               " --odometry " + odometry_ + " --detector file --detections " +
+                               dir_.str("boxes.csv") + " --no-progress --backend cpu --out " +
+                               dir_.str("localised");
   const CommandResult localised = run_cli(localise, dir_);
   ASSERT_EQ(localised.status, 0) << localised.err;
   std::ifstream summary_file(dir_.path() / "localised" / "localisation_summary.json");
@@ -166,10 +165,10 @@ TEST_F(SemanticMapStoreCli, AResumedRunEqualsAnUninterruptedOneByteForByte) {
   EXPECT_GE(summary.at("recognised_frames").get<long>(), templates);
 
   // Another detector than the map's would not share its labels: refused, naming both.
-  const CommandResult hog = run_cli(
-      "localise --map " + store + " --image-list " + dir_.str("all.txt") + " --odometry " +
-          odometry_ + " --detector hog --no-progress --out " + dir_.str("hog"),
-      dir_);
+  const CommandResult hog =
+      run_cli("localise --map " + store + " --image-list " + dir_.str("all.txt") + " --odometry " +
+                  odometry_ + " --detector hog --no-progress --out " + dir_.str("hog"),
+              dir_);
   EXPECT_EQ(hog.status, 1);
   EXPECT_NE(hog.err.find("detector 'file'"), std::string::npos) << hog.err;
 }

@@ -116,8 +116,8 @@ class StoreChecksums : public testing::Test {
     check(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr), db);
     sqlite3_stmt* read = nullptr;
     const std::string where = " WHERE " + key + " = " + std::to_string(id);
-    check(sqlite3_prepare_v2(db, ("SELECT " + column + " FROM " + table + where).c_str(), -1,
-                             &read, nullptr),
+    check(sqlite3_prepare_v2(db, ("SELECT " + column + " FROM " + table + where).c_str(), -1, &read,
+                             nullptr),
           db);
     ASSERT_EQ(sqlite3_step(read), SQLITE_ROW);
     double value = sqlite3_column_double(read, 0);

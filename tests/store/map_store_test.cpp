@@ -40,7 +40,8 @@ std::string read_text(const fs::path& path) {
 void insert_object(store::SqliteDatabase& db, std::int64_t id, std::int64_t experience,
                    const std::string& label, double score, std::int64_t frame, double bearing,
                    std::int64_t has_range, double range, double extent) {
-  store::SqliteStatement insert = db.prepare("INSERT INTO objects VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  store::SqliteStatement insert =
+      db.prepare("INSERT INTO objects VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   store::RowChecksum sum("objects");
   sum.add(id).add(experience).add(label).add(score).add(frame).add(bearing).add(has_range);
   sum.add(range).add(extent);
@@ -493,9 +494,13 @@ TEST_F(MapStoreTest, RowsThatDisagreeAreRejectedOnLoad) {
   {
     store::SqliteDatabase db(path, store::SqliteDatabase::Mode::kReadWrite);
     // With a matching checksum, so the configuration's own check is what rejects it.
-    store::SqliteStatement update = db.prepare("UPDATE meta SET value = ?, checksum = ? WHERE key = 'config'");
+    store::SqliteStatement update =
+        db.prepare("UPDATE meta SET value = ?, checksum = ? WHERE key = 'config'");
     update.bind(1, std::string("nonsense_key=1"))
-        .bind(2, store::RowChecksum("meta").add(std::string("config")).add(std::string("nonsense_key=1")).value())
+        .bind(2, store::RowChecksum("meta")
+                     .add(std::string("config"))
+                     .add(std::string("nonsense_key=1"))
+                     .value())
         .run();
   }
   EXPECT_ERROR_MENTIONING(MapStoreError, MapStore::open(path, false),

@@ -122,8 +122,8 @@ TEST_F(SystemRestore, GsomFrontEndContinuesExactly) {
 TEST_F(SystemRestore, SemanticFrontEndContinuesExactly) {
   const SystemConfig config = preset_config("demo");
   auto make_cells = [&] {
-    return std::make_unique<frontends::SemanticViewCells>(
-        config.view, frontends::SemanticParams{}, std::make_shared<LapBoxes>());
+    return std::make_unique<frontends::SemanticViewCells>(config.view, frontends::SemanticParams{},
+                                                          std::make_shared<LapBoxes>());
   };
   // The route must exercise what is restored: recognitions (semantic and SAD), objects.
   RatSlamSystem whole(config, make_cells());
