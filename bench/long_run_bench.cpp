@@ -15,6 +15,11 @@
 // --exp-loops overrides the relaxation passes per frame (default 10, OpenRatSLAM's). With 0 the
 // map stores exactly the same experiences and links (relaxation only moves them), so memory is
 // the same while time per frame leaves out relaxation, which is O(experiences) per pass.
+//
+// At each checkpoint it also times relaxation alone: 10 passes (OpenRatSLAM's exp_loops) over a
+// copy of the map as it stands, so a run with --exp-loops 0 (which reaches 100k in a fraction of
+// the time) still measures what relaxation costs per frame at that size; the copy is released
+// before the next frame.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -113,9 +118,9 @@ int main(int argc, char** argv) {
   const Resident start = resident();
   std::printf("start: rss %.1f MiB, exp_loops %d\n", start.current / 1048576.0,
               config.experience_map.exp_loops);
-  std::printf("%10s %10s %11s %11s %13s %12s %12s %14s %14s\n", "templates", "experiences",
+  std::printf("%10s %10s %11s %11s %13s %12s %12s %14s %14s %16s\n", "templates", "experiences",
               "ms/frame", "cpu ms", "rss MiB", "peak MiB", "rss growth", "expected",
-              "growth/expected");
+              "growth/expected", "10 relax cpu ms");
 
   Resident first{};
   std::size_t first_templates = 0, first_experiences = 0;
@@ -139,6 +144,14 @@ int main(int argc, char** argv) {
     const double cpu_ms = 1000.0 * static_cast<double>(std::clock() - window_cpu_start) /
                           CLOCKS_PER_SEC / static_cast<double>(std::min(window, f + 1));
     const Resident now = resident();
+    double relax_ms = 0.0;
+    {
+      constexpr int kPasses = 10;
+      ratslam::ExperienceMap copy = system.experience_map();
+      const std::clock_t relax_start = std::clock();
+      for (int pass = 0; pass < kPasses; ++pass) copy.relax_once();
+      relax_ms = 1000.0 * static_cast<double>(std::clock() - relax_start) / CLOCKS_PER_SEC;
+    }
     const std::size_t templates = system.view_cells().size();
     const std::size_t experiences = system.experience_map().experiences().size();
     if (next == 0) {
@@ -149,10 +162,10 @@ int main(int argc, char** argv) {
     const double growth = static_cast<double>(now.current - first.current);
     const double expected =
         expected_bytes(templates, experiences) - expected_bytes(first_templates, first_experiences);
-    std::printf("%10zu %10zu %11.3f %11.3f %13.1f %12.1f %11.1fM %13.1fM %14s\n", templates,
+    std::printf("%10zu %10zu %11.3f %11.3f %13.1f %12.1f %11.1fM %13.1fM %14s %16.3f\n", templates,
                 experiences, ms, cpu_ms, now.current / 1048576.0, now.peak / 1048576.0,
                 growth / 1048576.0, expected / 1048576.0,
-                next == 0 ? "-" : std::to_string(growth / expected).substr(0, 5).c_str());
+                next == 0 ? "-" : std::to_string(growth / expected).substr(0, 5).c_str(), relax_ms);
     std::fflush(stdout);
     if (++next == checkpoints.size()) break;
   }
