@@ -1,6 +1,7 @@
 // Front-end stages on a real frame (Gardens Point night_right/Image100.jpg scaled to 640x360):
 //   BM_HsiStage       HSI + homomorphic filter on I + guided filter on S, back to grey
 //                     (/0 default DFT library, /1 cv::dft)
+//   BM_HsiStagePart   its parts on their own: /0 conversion + grey, /1 homomorphic, /2 guided
 //   BM_GistDescriptor the 512-float Gist descriptor (grey, 256x256, 4 scales x 8 orientations),
 //                     /0 with the default DFT library (FFTW when built with it), /1 with cv::dft
 // Before the benchmarks, prints the HSI paper's Table 2 ablation (entropy, mean, variance of the
@@ -15,6 +16,9 @@
 
 #include "eval/image_quality.hpp"
 #include "frontends/gist_descriptor.hpp"
+#include "frontends/guided_filter.hpp"
+#include "frontends/homomorphic_filter.hpp"
+#include "frontends/hsi_colour.hpp"
 #include "frontends/hsi_preprocessor.hpp"
 
 namespace {
@@ -65,6 +69,33 @@ void BM_HsiStage(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(stage.apply(frame));
 }
 BENCHMARK(BM_HsiStage)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The HSI stage's parts, each on its own (the stage fuses some of them, so they do not add up
+// exactly): /0 the conversion both ways and grey with both filters off, /1 the homomorphic
+// filter on I (default DFT library), /2 the guided filter on S (r = 2, eps = 0.8).
+void BM_HsiStagePart(benchmark::State& state) {
+  const cv::Mat frame = frame_640x360();
+  const ratslam::frontends::HsiImage hsi = ratslam::frontends::bgr_to_hsi(frame);
+  ratslam::frontends::HsiPreprocessorParams p;
+  p.use_guided = p.use_homomorphic = false;
+  ratslam::frontends::HsiPreprocessor conversion(p);
+  ratslam::frontends::HomomorphicFilter homomorphic(p.homomorphic);
+  const char* labels[] = {"conversion + grey", "homomorphic on I", "guided on S"};
+  state.SetLabel(labels[state.range(0)]);
+  auto run = [&] {
+    switch (state.range(0)) {
+      case 0:
+        return conversion.apply(frame);
+      case 1:
+        return homomorphic.apply(hsi.i);
+      default:
+        return ratslam::frontends::guided_filter(hsi.s, hsi.s, p.guided_radius, p.guided_eps);
+    }
+  };
+  run();  // warm-up
+  for (auto _ : state) benchmark::DoNotOptimize(run());
+}
+BENCHMARK(BM_HsiStagePart)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Arg 0: the default DFT library (FFTW when built with it); arg 1: cv::dft.
 void BM_GistDescriptor(benchmark::State& state) {

@@ -15,4 +15,10 @@ namespace ratslam::frontends {
 //! eps < 0.
 cv::Mat guided_filter(const cv::Mat& guide, const cv::Mat& input, int radius, double eps);
 
+//! The same, writing q into `out` (reallocated only when its size or type differs; it must not
+//! be `guide` or `input`). Passing one plane as both guide and input (the HSI front end's
+//! case) takes half the box-filter work.
+void guided_filter(const cv::Mat& guide, const cv::Mat& input, int radius, double eps,
+                   cv::Mat& out);
+
 }  // namespace ratslam::frontends

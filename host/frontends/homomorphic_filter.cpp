@@ -1,7 +1,13 @@
 #include "frontends/homomorphic_filter.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
 #include <cmath>
+#include <opencv2/core/hal/hal.hpp>
 #include <stdexcept>
+#include <vector>
 
 namespace ratslam::frontends {
 
@@ -26,31 +32,76 @@ cv::Mat HomomorphicFilter::transfer_function(int rows, int cols) const {
   return h;
 }
 
+void HomomorphicFilter::log_intensity(const float* intensity, float* z, int n) {
+  for (int x = 0; x < n; ++x) z[x] = 255.0f * intensity[x] + 1.0f;
+  cv::hal::log32f(z, z, n);  // OpenCV's vectorised ln (what cv::log runs)
+}
+
 cv::Mat HomomorphicFilter::apply(const cv::Mat& intensity) {
   if (intensity.empty() || intensity.type() != CV_32FC1)
     throw std::invalid_argument("HomomorphicFilter::apply: need a non-empty CV_32FC1 plane");
-  if (!filter_ || filter_->size() != intensity.size())
-    filter_ = std::make_unique<RealEvenFilter>(transfer_function(intensity.rows, intensity.cols),
-                                               params_.fft);
-  cv::Mat& z = log_;  // buffer reused between frames (page faults cost more than the maths)
-  intensity.convertTo(z, CV_32F, 255.0, 1.0);  // 1 + 255 I: ln stays finite at I = 0
-  cv::log(z, z);                               // eq. 6
-  cv::Mat filtered = filter_->apply(z);        // eq. 7, 10, 11 (H is real and even)
-  cv::exp(filtered, filtered);                 // eq. 12
-  filtered.convertTo(filtered, CV_32F, 1.0 / 255.0, -1.0 / 255.0);
+  // Buffers reused between frames (page faults cost more than the maths).
+  log_.create(intensity.size(), CV_32FC1);
+  for (int y = 0; y < intensity.rows; ++y)
+    log_intensity(intensity.ptr<float>(y), log_.ptr<float>(y), intensity.cols);
+  const OutputMap map = filter_log(log_, linear_);
+  cv::Mat out(intensity.size(), CV_32FC1);
+  for (int y = 0; y < out.rows; ++y) {
+    const float* in = linear_.ptr<float>(y);
+    float* o = out.ptr<float>(y);
+    for (int x = 0; x < out.cols; ++x) o[x] = map(in[x]);
+  }
+  return out;
+}
+
+HomomorphicFilter::OutputMap HomomorphicFilter::filter_log(const cv::Mat& log_intensity,
+                                                           cv::Mat& linear) {
+  if (log_intensity.empty() || log_intensity.type() != CV_32FC1)
+    throw std::invalid_argument("HomomorphicFilter::filter_log: need a non-empty CV_32FC1 plane");
+  if (!filter_ || filter_->size() != log_intensity.size())
+    filter_ = std::make_unique<RealEvenFilter>(
+        transfer_function(log_intensity.rows, log_intensity.cols), params_.fft);
+  filter_->apply(log_intensity, linear);  // eq. 7, 10, 11 (H is real and even)
+  // eq. 12 and the move back to [0, 1], in place, row by row; per-row sums for the stretch
+  // (added up in row order afterwards, so the result does not depend on the thread count).
+  const int rows = linear.rows, cols = linear.cols;
+  std::vector<double> row_sum(rows), row_sum_sq(rows);
+  tbb::parallel_for(tbb::blocked_range<int>(0, rows), [&](const tbb::blocked_range<int>& range) {
+    for (int y = range.begin(); y < range.end(); ++y) {
+      float* v = linear.ptr<float>(y);
+      cv::hal::exp32f(v, v, cols);
+      double sum = 0.0, sum_sq = 0.0;
+      for (int x = 0; x < cols; ++x) {
+        v[x] = (v[x] - 1.0f) * (1.0f / 255.0f);
+        sum += v[x];
+        sum_sq += static_cast<double>(v[x]) * v[x];
+      }
+      row_sum[y] = sum;
+      row_sum_sq[y] = sum_sq;
+    }
+  });
+  OutputMap map;
   if (params_.stretch) {
     // exp of the boosted high frequencies is heavy-tailed, so a min..max stretch would be set
     // by a few pixels: map mean -/+ stretch_sigmas standard deviations to 0 / 1 instead.
-    cv::Scalar mean, sd;
-    cv::meanStdDev(filtered, mean, sd);
-    const double span = 2.0 * params_.stretch_sigmas * sd[0];
-    if (span > 0.0)
-      filtered.convertTo(filtered, CV_32F, 1.0 / span, 0.5 - mean[0] / span);
-    else
-      filtered.setTo(0.5);
+    double sum = 0.0, sum_sq = 0.0;
+    for (int y = 0; y < rows; ++y) {
+      sum += row_sum[y];
+      sum_sq += row_sum_sq[y];
+    }
+    const double n = static_cast<double>(linear.total());
+    const double mean = sum / n;
+    const double sd = std::sqrt(std::max(sum_sq / n - mean * mean, 0.0));
+    const double span = 2.0 * params_.stretch_sigmas * sd;
+    if (span > 0.0) {
+      map.scale = static_cast<float>(1.0 / span);
+      map.offset = static_cast<float>(0.5 - mean / span);
+    } else {
+      map.scale = 0.0f;
+      map.offset = 0.5f;
+    }
   }
-  cv::min(cv::max(filtered, 0.0), 1.0, filtered);
-  return filtered;
+  return map;
 }
 
 }  // namespace ratslam::frontends

@@ -23,6 +23,25 @@ class HomomorphicFilter {
   //! The transfer function is cached per image size (not thread-safe).
   cv::Mat apply(const cv::Mat& intensity);
 
+  //! The map from the filter's linear output to the returned plane: stretch (or not), clamp.
+  struct OutputMap {
+    float scale = 1.0f;
+    float offset = 0.0f;
+    float operator()(float v) const {
+      const float w = scale * v + offset;
+      return w < 0.0f ? 0.0f : (w > 1.0f ? 1.0f : w);
+    }
+  };
+
+  //! eq. 6 for a row of n intensities: z = ln(1 + 255 i) (ln stays finite at i = 0).
+  static void log_intensity(const float* intensity, float* z, int n);
+
+  //! apply() in parts, for a caller that fuses the per-pixel passes with its own: from the
+  //! plane of log_intensity values, writes (exp(filtered) - 1) / 255 (eq. 7-12) into `linear`
+  //! (reused when it has the right size) and returns the map that turns those values into
+  //! apply()'s output. Same throws as apply().
+  OutputMap filter_log(const cv::Mat& log_intensity, cv::Mat& linear);
+
   //! The transfer function H for a rows x cols DFT, CV_32FC1, unshifted (zero frequency at
   //! (0, 0), distances taken with wrap-around).
   cv::Mat transfer_function(int rows, int cols) const;
@@ -31,7 +50,7 @@ class HomomorphicFilter {
 
  private:
   HomomorphicParams params_;
-  cv::Mat log_;                             // per-frame buffer, reused
+  cv::Mat log_, linear_;                    // per-frame buffers, reused
   std::unique_ptr<RealEvenFilter> filter_;  // H for the last image size
 };
 

@@ -3,6 +3,7 @@
 // back to RGB, then grey for the usual template pipeline and SAD matching.
 #pragma once
 
+#include <array>
 #include <opencv2/core.hpp>
 
 #include "frontends/homomorphic_filter.hpp"
@@ -22,9 +23,15 @@ class HsiPreprocessor {
   const HsiPreprocessorParams& params() const { return params_; }
 
  private:
+  //! Both passes over the image around the two filters; writes a fresh `out` of out_type
+  //! (CV_8UC3: the processed BGR image, CV_8UC1: its grey).
+  void run(const cv::Mat& image, int out_type, cv::Mat& out);
+
   HsiPreprocessorParams params_;
   HomomorphicFilter homomorphic_;
-  cv::Mat intensity_, saturation_, weights_;  // per-frame buffers, reused
+  // Per-frame planes (CV_32FC1), reused: S, ln(1 + 255 I), the filters' outputs.
+  cv::Mat saturation_, log_intensity_, filtered_i_, filtered_s_;
+  std::array<float, 766> log_of_sum_{};  // ln(1 + 255 I) for I = (b + g + r) / 765
 };
 
 }  // namespace ratslam::frontends

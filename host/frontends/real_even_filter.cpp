@@ -41,7 +41,9 @@ RealEvenFilter::RealEvenFilter(const cv::Mat& h, FftLibrary library)
 #ifdef RATSLAM_HAVE_FFTW
   if (library == FftLibrary::kFftw) {
     fftw_ = std::make_unique<FftwPlans>(size_);
-    prepared_h_ = h(cv::Rect(0, 0, size_.width / 2 + 1, size_.height)).clone();
+    // FFTW's inverse is unnormalised: the 1 / area goes into h, saving a pass per call.
+    h(cv::Rect(0, 0, size_.width / 2 + 1, size_.height))
+        .convertTo(prepared_h_, CV_32F, 1.0 / static_cast<double>(size_.area()));
     return;
   }
 #endif
@@ -56,16 +58,32 @@ RealEvenFilter::RealEvenFilter(const cv::Mat& h, FftLibrary library)
 RealEvenFilter::~RealEvenFilter() = default;
 
 cv::Mat RealEvenFilter::apply(const cv::Mat& x) const {
+  cv::Mat out;
+  apply(x, out);
+  return out;
+}
+
+void RealEvenFilter::apply(const cv::Mat& x, cv::Mat& out) const {
   if (x.type() != CV_32F || x.size() != size_)
     throw std::invalid_argument("RealEvenFilter::apply: need a CV_32F image of the filter's size");
-  cv::Mat out;
+  if (!out.empty() && out.data == x.data)
+    throw std::invalid_argument("RealEvenFilter::apply: out must not be x");
+  if (!out.isContinuous()) out.release();
+  out.create(size_, CV_32F);
 #ifdef RATSLAM_HAVE_FFTW
   if (library_ == FftLibrary::kFftw) {
-    // New-array execution needs the planning buffers' alignment: a view may need a copy.
-    const bool aligned =
-        x.isContinuous() && fftwf_alignment_of(const_cast<float*>(x.ptr<float>())) == 0;
-    const cv::Mat in = aligned ? x : x.clone();
-    cv::Mat spec(prepared_h_.size(), CV_32FC2);
+    // New-array execution needs the planning buffers' alignment (cv::Mat allocations are
+    // 64-byte aligned): a view may need a copy.
+    auto aligned = [](const cv::Mat& m) {
+      return m.isContinuous() && fftwf_alignment_of(const_cast<float*>(m.ptr<float>())) == 0;
+    };
+    const cv::Mat in = aligned(x) ? x : x.clone();
+    if (!aligned(out)) {
+      out.release();
+      out.create(size_, CV_32F);
+    }
+    thread_local cv::Mat spec;  // the half spectrum, kept between calls (several sizes share it)
+    spec.create(prepared_h_.size(), CV_32FC2);
     auto* s = reinterpret_cast<fftwf_complex*>(spec.ptr<float>());
     fftwf_execute_dft_r2c(fftw_->r2c, const_cast<float*>(in.ptr<float>()), s);
     const std::size_t n = prepared_h_.total();
@@ -74,17 +92,14 @@ cv::Mat RealEvenFilter::apply(const cv::Mat& x) const {
       s[i][0] *= h[i];
       s[i][1] *= h[i];
     }
-    out.create(size_, CV_32F);
     fftwf_execute_dft_c2r(fftw_->c2r, s, out.ptr<float>());  // (destroys spec)
-    out *= 1.0 / static_cast<double>(size_.area());
-    return out;
+    return;
   }
 #endif
-  cv::Mat spec;
+  thread_local cv::Mat spec;
   cv::dft(x, spec);
   cv::mulSpectrums(spec, prepared_h_, spec, 0);
   cv::idft(spec, out, cv::DFT_SCALE | cv::DFT_REAL_OUTPUT);
-  return out;
 }
 
 }  // namespace ratslam::frontends

@@ -26,12 +26,15 @@ class RealEvenFilter {
 
   //! x: CV_32F of size(); returns the filtered CV_32F image. Safe to call from several threads.
   cv::Mat apply(const cv::Mat& x) const;
+  //! The same, into `out` (reallocated only when it is not a continuous CV_32F image of size();
+  //! it must not be x). For callers that keep their buffers between frames.
+  void apply(const cv::Mat& x, cv::Mat& out) const;
 
  private:
   struct FftwPlans;
   cv::Size size_;
   FftLibrary library_;
-  cv::Mat prepared_h_;  // FFTW: columns 0..width/2 of h; OpenCV: h in CCS layout
+  cv::Mat prepared_h_;  // FFTW: columns 0..width/2 of h / area; OpenCV: h in CCS layout
   std::unique_ptr<FftwPlans> fftw_;
 };
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "frontends/hsi_reference.hpp"
+
 namespace ratslam::frontends {
 namespace {
 
@@ -34,6 +36,30 @@ TEST(GuidedFilter, LargeEpsApproachesTheBoxMeanAndIsDeterministic) {
   EXPECT_NEAR(cv::norm(guided_filter(c, c, 2, 0.8) - c, cv::NORM_INF), 0.0, 1e-6);
   EXPECT_THROW(guided_filter(p, p, 0, 0.1), std::invalid_argument);
   EXPECT_THROW(guided_filter(p, cv::Mat(8, 8, CV_32FC1), 2, 0.1), std::invalid_argument);
+}
+
+TEST(GuidedFilter, EqualsTheReferenceComputation) {
+  cv::RNG rng(9);
+  cv::Mat guide(45, 70, CV_32FC1), p(45, 70, CV_32FC1);
+  rng.fill(guide, cv::RNG::UNIFORM, 0.0, 1.0);
+  rng.fill(p, cv::RNG::UNIFORM, 0.0, 1.0);
+  for (const double eps : {0.8, 0.01, 1e-4}) {
+    for (const int radius : {1, 2, 4}) {
+      // Self-guided (one plane as both, the HSI front end's case) and with a separate guide.
+      EXPECT_LT(cv::norm(guided_filter(guide, guide, radius, eps),
+                         reference::guided_filter(guide, guide, radius, eps), cv::NORM_INF),
+                1e-5)
+          << "self-guided, eps " << eps << ", radius " << radius;
+      EXPECT_LT(cv::norm(guided_filter(guide, p, radius, eps),
+                         reference::guided_filter(guide, p, radius, eps), cv::NORM_INF),
+                1e-5)
+          << "eps " << eps << ", radius " << radius;
+    }
+  }
+  cv::Mat out;
+  guided_filter(guide, guide, 2, 0.8, out);  // the buffer form gives the same
+  EXPECT_EQ(cv::norm(out, guided_filter(guide, guide, 2, 0.8), cv::NORM_INF), 0.0);
+  EXPECT_THROW(guided_filter(guide, guide, 2, 0.8, guide), std::invalid_argument);
 }
 
 }  // namespace

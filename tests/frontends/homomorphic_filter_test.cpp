@@ -4,6 +4,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "frontends/hsi_reference.hpp"
+
 namespace ratslam::frontends {
 namespace {
 
@@ -76,6 +78,29 @@ TEST(HomomorphicFilter, FftLibrariesAgree) {
   const cv::Mat b = HomomorphicFilter(p).apply(i);
   EXPECT_LT(cv::norm(a, b, cv::NORM_INF), 1e-4);
   EXPECT_GT(cv::norm(a, i, cv::NORM_INF), 0.1);  // and it is a real filtering
+}
+
+// The optimised filter (half-spectrum transforms, fused exp/statistics pass, either DFT
+// library) against the whole-plane reference with a complex cv::dft, with and without the
+// stretch, on an odd-sized and a 640x360 random plane.
+TEST(HomomorphicFilter, EqualsTheReferenceComputation) {
+  cv::RNG rng(21);
+  for (const cv::Size size : {cv::Size(75, 41), cv::Size(640, 360)}) {
+    cv::Mat i(size, CV_32FC1);
+    rng.fill(i, cv::RNG::UNIFORM, 0.0, 1.0);
+    cv::GaussianBlur(i, i, cv::Size(7, 7), 0);  // some low frequencies to filter
+    for (const bool stretch : {true, false}) {
+      for (const FftLibrary library : {FftLibrary::kOpenCv, default_fft_library()}) {
+        HomomorphicParams p;
+        p.stretch = stretch;
+        p.fft = library;
+        const cv::Mat expected = reference::homomorphic_filter(i, p);
+        EXPECT_LT(cv::norm(HomomorphicFilter(p).apply(i), expected, cv::NORM_INF), 1e-4)
+            << size << (stretch ? " stretched" : " clamped only")
+            << (library == FftLibrary::kFftw ? " fftw" : " cv::dft");
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "eval/image_quality.hpp"
 #include "frontends/guided_filter.hpp"
 #include "frontends/hsi_colour.hpp"
+#include "frontends/hsi_reference.hpp"
 
 namespace ratslam::frontends {
 namespace {
@@ -69,6 +70,68 @@ TEST(HsiPreprocessor, DarkenedCopyMovesCloserToTheOriginal) {
   const double before = cv::norm(g0, g1, cv::NORM_L1);
   const double after = cv::norm(stage.apply(img), stage.apply(dark), cv::NORM_L1);
   EXPECT_LT(after, before);
+}
+
+// The optimised stage (fused passes, integer-unit weights, own box filter, FFTW) against the
+// reference computation written out plane by plane in hsi_reference.hpp, on a random image
+// with grey, black and white patches (the S = 0 cases). 8-bit rounding of values within float
+// rounding of a .5 boundary may go either way, so: at most 1 apart, and almost every value equal.
+TEST(HsiPreprocessor, EqualsTheReferenceComputation) {
+  cv::RNG rng(17);
+  for (const cv::Size size : {cv::Size(640, 360), cv::Size(101, 57)}) {
+    cv::Mat img(size, CV_8UC3);
+    rng.fill(img, cv::RNG::UNIFORM, 0, 256);
+    cv::GaussianBlur(img, img, cv::Size(3, 3), 0);
+    img(cv::Rect(0, 0, 20, 10)).setTo(cv::Scalar(90, 90, 90));
+    img(cv::Rect(20, 0, 20, 10)).setTo(cv::Scalar(0, 0, 0));
+    img(cv::Rect(40, 0, 20, 10)).setTo(cv::Scalar(255, 255, 255));
+    // Each filter on and off at the odd size; both on (the default) at 640x360.
+    for (int filters = size.width == 640 ? 3 : 0; filters < 4; ++filters) {
+      HsiPreprocessorParams p;
+      p.use_homomorphic = filters & 1;
+      p.use_guided = filters & 2;
+      HsiPreprocessor stage(p);
+      const cv::Mat got = stage.apply_colour(img);
+      const cv::Mat expected = reference::hsi_stage(img, p);
+      EXPECT_LE(cv::norm(got, expected, cv::NORM_INF), 1.0) << size << " filters " << filters;
+      cv::Mat differ;
+      cv::compare(got, expected, differ, cv::CMP_NE);
+      EXPECT_LT(cv::countNonZero(differ.reshape(1)), 0.001 * got.total() * 3)
+          << size << " filters " << filters;
+    }
+  }
+}
+
+// apply() fuses the grey conversion into the last pass: it must equal cvtColor of
+// apply_colour's image exactly.
+TEST(HsiPreprocessor, GreyEqualsCvtColorOfTheColourResult) {
+  cv::Mat img(90, 160, CV_8UC3);
+  cv::RNG(23).fill(img, cv::RNG::UNIFORM, 0, 256);  // unblurred: all channel combinations
+  for (int filters = 0; filters < 4; ++filters) {
+    HsiPreprocessorParams p;
+    p.use_homomorphic = filters & 1;
+    p.use_guided = filters & 2;
+    HsiPreprocessor stage(p);
+    cv::Mat grey;
+    cv::cvtColor(stage.apply_colour(img), grey, cv::COLOR_BGR2GRAY);
+    EXPECT_EQ(cv::norm(stage.apply(img), grey, cv::NORM_INF), 0.0) << "filters " << filters;
+  }
+}
+
+// With both filters off the stage is the identity on BGR, and its grey is cvtColor's: on every
+// one of the 2^24 colours (a 256x256 image per blue level).
+TEST(HsiPreprocessor, IdentityAndGreyOnEveryColour) {
+  HsiPreprocessorParams off;
+  off.use_homomorphic = off.use_guided = false;
+  HsiPreprocessor identity(off);
+  cv::Mat img(256, 256, CV_8UC3), grey;
+  for (int b = 0; b < 256; ++b) {
+    for (int g = 0; g < 256; ++g)
+      for (int r = 0; r < 256; ++r) img.at<cv::Vec3b>(g, r) = cv::Vec3b(b, g, r);
+    cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
+    ASSERT_EQ(cv::norm(identity.apply_colour(img), img, cv::NORM_INF), 0.0) << "blue " << b;
+    ASSERT_EQ(cv::norm(identity.apply(img), grey, cv::NORM_INF), 0.0) << "blue " << b;
+  }
 }
 
 }  // namespace
