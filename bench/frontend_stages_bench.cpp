@@ -1,6 +1,7 @@
 // Front-end stages on a real frame (Gardens Point night_right/Image100.jpg scaled to 640x360):
 //   BM_HsiStage       HSI + homomorphic filter on I + guided filter on S, back to grey
 //                     (/0 default DFT library, /1 cv::dft)
+//   BM_HsiStageOneThread  the same with TBB limited to one thread
 //   BM_HsiStagePart   its parts on their own: /0 conversion + grey, /1 homomorphic, /2 guided
 //   BM_GistDescriptor the 512-float Gist descriptor (grey, 256x256, 4 scales x 8 orientations),
 //                     /0 with the default DFT library (FFTW when built with it), /1 with cv::dft
@@ -8,6 +9,7 @@
 // grey result for none / guided only / homomorphic only / both) on the full-size frame.
 // Skips (exit 0 with a message) when the data set is absent.
 #include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -69,6 +71,13 @@ void BM_HsiStage(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(stage.apply(frame));
 }
 BENCHMARK(BM_HsiStage)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// BM_HsiStage on one thread (TBB limited to one; the stage's parallel loops then run serially).
+void BM_HsiStageOneThread(benchmark::State& state) {
+  const tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+  BM_HsiStage(state);
+}
+BENCHMARK(BM_HsiStageOneThread)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The HSI stage's parts, each on its own (the stage fuses some of them, so they do not add up
 // exactly): /0 the conversion both ways and grey with both filters off, /1 the homomorphic

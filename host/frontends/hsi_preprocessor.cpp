@@ -30,8 +30,15 @@ inline PixelSums pixel_sums(const uchar* bgr) {
   return p;
 }
 
-inline float saturation_of(const PixelSums& p) {  // eq. 3; 0 for black
-  return p.sum > 0 ? static_cast<float>(p.chroma) / static_cast<float>(p.sum) : 0.0f;
+// 1 / n for n = 0..765 (0 for n = 0): a multiply instead of a division per pixel.
+const std::array<float, 766> kReciprocal = [] {
+  std::array<float, 766> r{};
+  for (int n = 1; n < 766; ++n) r[n] = 1.0f / static_cast<float>(n);
+  return r;
+}();
+
+inline float saturation_of(const PixelSums& p) {  // eq. 3; 0 for black (chroma = sum = 0)
+  return static_cast<float>(p.chroma) * kReciprocal[p.sum];
 }
 
 constexpr float kIntensityPerSum = 1.0f / 765.0f;
@@ -64,7 +71,7 @@ void compose_row(const uchar* in, const float* pi, const float* ps,
     const float is = 255.0f * i * s;  // the output in 8-bit units: 255 i + is w_c
     uchar c[3];
     if (p.chroma > 0) {
-      const float per_unit = is / static_cast<float>(p.chroma);
+      const float per_unit = is * kReciprocal[p.chroma];
       for (int k = 0; k < 3; ++k)
         c[k] = cv::saturate_cast<uchar>(255.0f * i +
                                         per_unit * static_cast<float>(3 * p.v[k] - p.sum));
