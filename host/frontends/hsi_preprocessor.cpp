@@ -126,18 +126,21 @@ void HsiPreprocessor::run(const cv::Mat& image, int out_type, cv::Mat& out) {
   // Pass 1: S, and ln(1 + 255 I) for the homomorphic filter from a table over the 766 possible
   // channel sums. Buffers are kept between frames: fresh full-frame temporaries cost more in
   // page faults than the arithmetic.
-  saturation_.create(bgr.size(), CV_32FC1);
+  // (Pass 2 recomputes the pixel's own I and S, so a plane is only made for a filter.)
+  if (guided) saturation_.create(bgr.size(), CV_32FC1);
   if (homomorphic) log_intensity_.create(bgr.size(), CV_32FC1);
-  for_each_row(rows, [&](int y) {
-    const uchar* in = bgr.ptr<uchar>(y);
-    float* ps = saturation_.ptr<float>(y);
-    float* pz = homomorphic ? log_intensity_.ptr<float>(y) : nullptr;
-    for (int x = 0; x < cols; ++x) {
-      const PixelSums p = pixel_sums(in + 3 * x);
-      ps[x] = saturation_of(p);
-      if (pz) pz[x] = log_of_sum_[p.sum];
-    }
-  });
+  if (guided || homomorphic) {
+    for_each_row(rows, [&](int y) {
+      const uchar* in = bgr.ptr<uchar>(y);
+      float* ps = guided ? saturation_.ptr<float>(y) : nullptr;
+      float* pz = homomorphic ? log_intensity_.ptr<float>(y) : nullptr;
+      for (int x = 0; x < cols; ++x) {
+        const PixelSums p = pixel_sums(in + 3 * x);
+        if (ps) ps[x] = saturation_of(p);
+        if (pz) pz[x] = log_of_sum_[p.sum];
+      }
+    });
+  }
 
   // The two filters are independent (I and S): run them side by side.
   HomomorphicFilter::OutputMap intensity_map;
