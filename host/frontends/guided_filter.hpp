@@ -1,4 +1,4 @@
-// Guided filter (He, Sun & Tang, ECCV 2010), O(1) per pixel with box filters; used by Wu et
+// Guided filter (He, Sun & Tang, ECCV 2010) from box means (box_mean.hpp); used by Wu et
 // al. 2022 (eq. 13-18) on the saturation plane with S as its own guide.
 #pragma once
 
