@@ -17,7 +17,8 @@ class HsiPreprocessor {
 
   //! 8-bit BGR (CV_8UC3; CV_8UC1 is taken as grey BGR) -> processed 8-bit BGR.
   cv::Mat apply_colour(const cv::Mat& bgr);
-  //! apply_colour, then BGR -> grey (CV_8UC1).
+  //! apply_colour, then BGR -> grey (CV_8UC1): equal to cv::cvtColor(COLOR_BGR2GRAY) of it,
+  //! computed in the same last pass.
   cv::Mat apply(const cv::Mat& bgr);
 
   const HsiPreprocessorParams& params() const { return params_; }
