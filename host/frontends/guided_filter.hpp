@@ -1,4 +1,4 @@
-// Guided filter (He, Sun & Tang, ECCV 2010), O(1) per pixel with box filters; used by Wu et
+// Guided filter (He, Sun & Tang, ECCV 2010) from box means (box_mean.hpp); used by Wu et
 // al. 2022 (eq. 13-18) on the saturation plane with S as its own guide.
 #pragma once
 
@@ -14,5 +14,11 @@ namespace ratslam::frontends {
 //! data needs eps * 255^2. Throws std::invalid_argument for bad types/sizes, radius < 1 or
 //! eps < 0.
 cv::Mat guided_filter(const cv::Mat& guide, const cv::Mat& input, int radius, double eps);
+
+//! The same, writing q into `out` (reallocated only when its size or type differs; it must not
+//! be `guide` or `input`). Passing one plane as both guide and input (the HSI front end's
+//! case) takes half the box-filter work.
+void guided_filter(const cv::Mat& guide, const cv::Mat& input, int radius, double eps,
+                   cv::Mat& out);
 
 }  // namespace ratslam::frontends
