@@ -10,7 +10,7 @@
 namespace ratslam {
 namespace {
 
-void check_image(const cv::Mat& image) {
+void check_encoder_input(const cv::Mat& image) {
   if (image.empty()) throw std::invalid_argument("ViewTemplateEncoder: empty image");
   if (image.depth() != CV_8U) {
     throw std::invalid_argument("ViewTemplateEncoder: image must be 8-bit, got depth " +
@@ -132,7 +132,7 @@ ViewTemplateEncoder::ViewTemplateEncoder(const ViewTemplateParams& params) : par
 
 // The channel sum is the same for BGR and RGB, so the order needs no handling here.
 ViewTemplate ViewTemplateEncoder::encode(const cv::Mat& image, ChannelOrder /*order*/) const {
-  check_image(image);
+  check_encoder_input(image);
   const cv::Mat crop = image(crop_rect(params_, image.size()));
   const int cells_x = params_.template_x_size;
   const int cells_y = params_.template_y_size;

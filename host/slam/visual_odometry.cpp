@@ -14,7 +14,7 @@ namespace ratslam {
 
 namespace {
 
-void check_image(const cv::Mat& image) {
+void check_odometry_image(const cv::Mat& image) {
   if (image.empty()) throw std::invalid_argument("visual odometry: empty image");
   if (image.type() != CV_8UC1 && image.type() != CV_8UC3)
     throw std::invalid_argument("visual odometry: image must be 8-bit grey or 3-channel colour");
@@ -46,7 +46,7 @@ VisualOdometry::VisualOdometry(const VisualOdometryParams& params) : params_(par
 
 std::vector<double> VisualOdometry::column_profile(const cv::Mat& image, int x_min, int x_max,
                                                    int y_min, int y_max) {
-  check_image(image);
+  check_odometry_image(image);
   if (x_min < 0 || y_min < 0 || x_max > image.cols || y_max > image.rows || x_min >= x_max ||
       y_min >= y_max)
     throw std::invalid_argument("visual odometry: column profile region [" + std::to_string(x_min) +
@@ -147,7 +147,7 @@ void VisualOdometry::restore(const VisualOdometryState& state) {
 Motion VisualOdometry::process(const cv::Mat& image, ChannelOrder order) {
   // Profiles sum the channels, so the channel order cannot change them.
   (void)order;
-  check_image(image);
+  check_odometry_image(image);
   const bool first = width_ < 0;
   if (first) {
     // Regions are resolved against the first frame (OpenRatSLAM read the image size before it
