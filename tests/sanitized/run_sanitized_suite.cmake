@@ -25,6 +25,7 @@ run_step("configure ${BUILD_DIR}"
          "${CMAKE_COMMAND}" -S "${SOURCE_DIR}" -B "${BUILD_DIR}" -G "${GENERATOR}"
          "-DCMAKE_CXX_COMPILER=${CLANGXX}" -DCMAKE_BUILD_TYPE=Sanitize -DRATSLAM_SANITIZE=ON
          -DRATSLAM_BUILD_BENCHMARKS=OFF -DRATSLAM_BUILD_PYTHON=OFF
+         -DRATSLAM_UNITY_BUILD=ON  # half the compile time (cmake/ratslam_build_speed.cmake)
          "-DRATSLAM_SHARED_DATA_DIR=${SHARED_DATA_DIR}")
 run_step("build" "${CMAKE_COMMAND}" --build "${BUILD_DIR}")
 # Excluded: the package test (label `package`): it installs the build and compiles a consumer,
