@@ -8,6 +8,7 @@
 #include "cli/commands.hpp"
 #include "cli/frontend_option.hpp"
 #include "cli/semantic_run_options.hpp"
+#include "cli/sequence_input_options.hpp"
 #include "io/ini_config.hpp"
 #include "pipeline/localise_runner.hpp"
 
@@ -69,13 +70,7 @@ void add_localise_command(CLI::App& app) {
                                  "built-in parameter set; must equal "
                                  "the map's configuration");
   config->excludes(preset);
-  auto* images = cmd->add_option("--images", args->input.image_folders,
-                                 "image folder (repeat: several folders are one stream, in order)");
-  auto* video = cmd->add_option("--video", args->input.video, "video file");
-  auto* list = cmd->add_option("--image-list", args->input.image_list,
-                               "text file with one image path per line");
-  images->excludes(video)->excludes(list);
-  video->excludes(list);
+  add_sequence_input_options(cmd, args->input);
   cmd->add_option("--odometry", args->input.odometry_csv,
                   "odometry CSV (time,vtrans,vrot per frame); default: visual odometry");
   cmd->add_option("--out", args->out_dir, "output folder")->required();

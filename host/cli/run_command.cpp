@@ -10,6 +10,7 @@
 #include "cli/commands.hpp"
 #include "cli/frontend_option.hpp"
 #include "cli/semantic_run_options.hpp"
+#include "cli/sequence_input_options.hpp"
 #include "io/ini_config.hpp"
 #include "pipeline/sequence_runner.hpp"
 
@@ -94,11 +95,7 @@ void add_run_command(CLI::App& app) {
                       "built-in parameter set: stlucia, irat, oxford, demo or gardens_point "
                       "(default stlucia)");
   config->excludes(preset);
-  auto* images = run->add_option("--images", args->input.image_folders,
-                                 "image folder (repeat: several folders are one stream, in order)");
-  auto* video = run->add_option("--video", args->input.video, "video file");
-  auto* list = run->add_option("--image-list", args->input.image_list,
-                               "text file with one image path per line");
+  const SequenceInputOptions inputs = add_sequence_input_options(run, args->input);
   auto* bag = run->add_option("--bag", args->input.bag,
                               "ROS 1 bag (OpenRatSLAM's datasets): images from "
                               "<topic root>/camera/image[/compressed], odometry from "
@@ -111,9 +108,7 @@ void add_run_command(CLI::App& app) {
                 "with --bag: ignore the bag's odometry and run visual odometry on its images "
                 "(camera-only bags such as St Lucia)")
       ->needs(bag);
-  images->excludes(video)->excludes(list)->excludes(bag);
-  video->excludes(list)->excludes(bag);
-  list->excludes(bag);
+  inputs.exclude(bag);
   run->add_option("--odometry", args->input.odometry_csv,
                   "odometry CSV (time,vtrans,vrot per frame); default: visual odometry (a bag "
                   "brings its own)")
