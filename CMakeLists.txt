@@ -84,6 +84,10 @@ endif()
 file(GLOB RATSLAM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/cli/*.cpp)
 add_executable(ratslam ${RATSLAM_CLI_SOURCES})
 target_link_libraries(ratslam PRIVATE ratslam_host CLI11::CLI11)
+# One unity batch for the subcommands: each file otherwise compiles the header-only CLI11 again
+# (about 12 s of CPU per file); the program links the whole host anyway, so batching costs it
+# nothing (cmake/ratslam_build_speed.cmake says why the library itself is not batched).
+set_target_properties(ratslam PROPERTIES UNITY_BUILD ON)
 
 # `cmake --install` and find_package(ratslam) -> ratslam::ratslam (see the file).
 include(cmake/ratslam_package.cmake)
