@@ -157,6 +157,10 @@ class RowReader {
       throw MapStoreError(path + ": table " + table_ + ", " + row +
                           ": checksum mismatch (the stored data was changed or damaged)");
   }
+  //! For tables keyed 0, 1, 2, ...: verify() for row `id`, described as "<what> <id>", then
+  //! expect_id() that it is row `expected` of the table.
+  void verify_numbered(const std::string& path, std::int64_t id, const char* what,
+                       std::size_t expected) const;
 
  private:
   const SqliteStatement& s_;
@@ -560,6 +564,13 @@ void expect_id(std::int64_t id, std::size_t expected, const char* table, const s
                         " where row " + std::to_string(expected) + " belongs");
 }
 
+void RowReader::verify_numbered(const std::string& path, std::int64_t id, const char* what,
+                                std::size_t expected) const {
+  const std::string n = std::to_string(id);
+  verify(path, "row " + n + " (" + what + " " + n + ")");
+  expect_id(id, expected, table_.c_str(), path);
+}
+
 std::size_t as_count(std::int64_t v) {
   return static_cast<std::size_t>(std::max<std::int64_t>(0, v));
 }
@@ -637,8 +648,7 @@ std::optional<SystemState> MapStore::load_state() const {
       std::vector<std::uint8_t> data = row.blob();
       row.real();  // mean: for SQL readers only
       std::vector<std::uint8_t> annotation = row.blob();
-      row.verify(path(), "row " + std::to_string(id) + " (view cell " + std::to_string(id) + ")");
-      expect_id(id, s.view_cells.records.size(), "view_cells", path());
+      row.verify_numbered(path(), id, "view cell", s.view_cells.records.size());
       s.view_cells.records.push_back(std::move(data));
       annotated = annotated || !annotation.empty();
       s.view_cells.annotations.push_back(std::move(annotation));
@@ -663,8 +673,7 @@ std::optional<SystemState> MapStore::load_state() const {
       r.pose.x = row.real();
       r.pose.y = row.real();
       r.pose.th = row.real();
-      row.verify(path(), "row " + std::to_string(id) + " (experience " + std::to_string(id) + ")");
-      expect_id(id, s.map.experiences.size(), "experiences", path());
+      row.verify_numbered(path(), id, "experience", s.map.experiences.size());
       e.view_id = as_index(view_id, "experience view_id", path());
       r.view_id = e.view_id;
       s.map.experiences.push_back(e);
@@ -683,8 +692,7 @@ std::optional<SystemState> MapStore::load_state() const {
       l.heading_rad = row.real();
       l.facing_rad = row.real();
       l.dt = row.real();
-      row.verify(path(), "row " + std::to_string(id) + " (link " + std::to_string(id) + ")");
-      expect_id(id, s.map.links.size(), "links", path());
+      row.verify_numbered(path(), id, "link", s.map.links.size());
       l.from = as_index(from, "link from_id", path());
       l.to = as_index(to, "link to_id", path());
       s.map.links.push_back(l);
@@ -705,8 +713,7 @@ std::optional<SystemState> MapStore::load_state() const {
       o.has_range = row.integer() != 0;
       o.range_m = row.real();
       o.extent_m = row.real();
-      row.verify(path(), "row " + std::to_string(id) + " (object " + std::to_string(id) + ")");
-      expect_id(id, s.map.objects.size(), "objects", path());
+      row.verify_numbered(path(), id, "object", s.map.objects.size());
       o.experience_id = as_index(experience_id, "object experience_id", path());
       s.map.objects.push_back(o);
     }
@@ -806,8 +813,7 @@ std::vector<StoredFrame> MapStore::load_frames() const {
       r.map_x = row.real();
       r.map_y = row.real();
       r.map_th = row.real();
-      row.verify(path(), "row " + std::to_string(id) + " (frame " + std::to_string(id) + ")");
-      expect_id(id, frames.size(), "frames", path());
+      row.verify_numbered(path(), id, "frame", frames.size());
       r.view.id = as_index(view_id, "frame view_id", path());
       if (action < 0 || action > 3)
         fail("frame " + std::to_string(r.frame) + " has action " + std::to_string(action));
