@@ -62,7 +62,8 @@ file(GLOB RATSLAM_HOST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/host/eval/*.cpp
      ${CMAKE_SOURCE_DIR}/host/frontends/*.cpp
      ${CMAKE_SOURCE_DIR}/host/store/*.cpp
-     ${CMAKE_SOURCE_DIR}/host/detection/*.cpp)
+     ${CMAKE_SOURCE_DIR}/host/detection/*.cpp
+     ${CMAKE_SOURCE_DIR}/host/sequence_matching/*.cpp)
 # ROS 1 bag input (host/io/rosbag_source.cpp): its headers and libraries (see the file).
 include(cmake/rosbag_dependencies.cmake)
 ratslam_rosbag_compile(${CMAKE_SOURCE_DIR}/host/io/rosbag_source.cpp)

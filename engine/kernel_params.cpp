@@ -1,11 +1,12 @@
 // Validation and derived sizes of the kernels' parameter structs (sad_match.hpp,
-// posecell_step.hpp), shared by every backend.
+// posecell_step.hpp, sequence_search.hpp), shared by every backend.
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include "ratslam/engine/posecell_step.hpp"
 #include "ratslam/engine/sad_match.hpp"
+#include "ratslam/engine/sequence_search.hpp"
 
 namespace ratslam::engine {
 
@@ -59,6 +60,34 @@ std::vector<double> gaussian_kernel_3d(int side, double sigma) {
       }
   for (double& v : w) v /= total;
   return w;
+}
+
+}  // namespace ratslam::engine
+
+namespace ratslam::engine {
+
+void SequenceSearchParams::validate() const {
+  auto fail = [](const std::string& what) {
+    throw std::invalid_argument("SequenceSearchParams: " + what);
+  };
+  if (length < 1) fail("length must be >= 1 (got " + std::to_string(length) + ")");
+  if (speeds.empty()) fail("speeds must not be empty");
+  for (double v : speeds)
+    if (!std::isfinite(v) || v <= 0.0 || v > 16.0)
+      fail("each speed must be in (0, 16] (got " + std::to_string(v) + ")");
+  if (enhancement_radius < 0)
+    fail("enhancement_radius must be >= 0 (got " + std::to_string(enhancement_radius) + ")");
+  if (uniqueness_radius < 0)
+    fail("uniqueness_radius must be >= 0 (got " + std::to_string(uniqueness_radius) + ")");
+}
+
+std::vector<std::int32_t> SequenceSearchParams::line_offsets() const {
+  std::vector<std::int32_t> offsets;
+  offsets.reserve(speeds.size() * static_cast<std::size_t>(length));
+  for (double v : speeds)
+    for (int k = 0; k < length; ++k)
+      offsets.push_back(static_cast<std::int32_t>(std::floor(v * k + 0.5)));
+  return offsets;
 }
 
 }  // namespace ratslam::engine

@@ -15,6 +15,10 @@ class ReferenceBackend final : public ComputeBackend {
   std::unique_ptr<GistStore> create_gist_store(std::size_t dimension) override {
     return reference::make_gist_store(dimension);
   }
+  std::unique_ptr<SequenceSearch> create_sequence_search(
+      const SequenceSearchParams& params) override {
+    return reference::make_sequence_search(params);
+  }
   void posecell_step(double* grid, const PoseCellStepParams& params) override {
     reference::posecell_step(grid, params);
   }

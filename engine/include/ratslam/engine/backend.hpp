@@ -1,5 +1,5 @@
 // ComputeBackend: the one interface to the heavy kernels (batch SAD, Gist distance, similarity
-// matrix, pose-cell step). Chosen once per run (--backend reference|cpu|vulkan|auto); the rest
+// matrix, pose-cell step, sequence search). Chosen once per run (--backend reference|cpu|vulkan|auto); the rest
 // of the host never branches on it. The engine knows kernels, not RatSLAM.
 #pragma once
 
@@ -11,6 +11,7 @@
 #include "ratslam/engine/gist_distance.hpp"
 #include "ratslam/engine/posecell_step.hpp"
 #include "ratslam/engine/sad_match.hpp"
+#include "ratslam/engine/sequence_search.hpp"
 
 namespace ratslam::engine {
 
@@ -49,6 +50,10 @@ class ComputeBackend {
 
   virtual std::unique_ptr<SadTemplateStore> create_sad_store(const SadShape& shape) = 0;
   virtual std::unique_ptr<GistStore> create_gist_store(std::size_t dimension) = 0;
+  //! Resident columns + line search for sequence matching (sequence_search.hpp). Throws
+  //! std::invalid_argument for invalid params.
+  virtual std::unique_ptr<SequenceSearch> create_sequence_search(
+      const SequenceSearchParams& params) = 0;
 
   //! One attractor step on `grid` (dim_th*dim_xy*dim_xy values, layout in posecell_step.hpp),
   //! in place. The reference and cpu backends compute in double; vulkan in float (agrees within

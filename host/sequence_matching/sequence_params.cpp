@@ -1,0 +1,51 @@
+// Validation of `[sequence]` and the engine parameters it gives.
+#include "sequence_matching/sequence_params.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "slam/parameter_check.hpp"
+
+namespace ratslam::sequence_matching {
+
+void SequenceParams::validate() const {
+  check_range("sequence.length", length, 0, 1000);
+  check_rule(std::isfinite(speed_min) && speed_min > 0.0, "sequence.speed_min",
+             "must be > 0 (got " + std::to_string(speed_min) + ")");
+  check_range("sequence.speed_max", speed_max, speed_min, 16.0);
+  check_rule(std::isfinite(speed_step) && speed_step > 0.0, "sequence.speed_step",
+             "must be > 0 (got " + std::to_string(speed_step) + ")");
+  check_rule((speed_max - speed_min) / speed_step <= 1000.0, "sequence.speed_step",
+             "gives more than 1000 speeds from speed_min to speed_max");
+  check_range("sequence.enhancement_radius", enhancement_radius, 0, 100000);
+  check_range("sequence.uniqueness_radius", uniqueness_radius, 0, 100000);
+  check_rule(std::isfinite(uniqueness_threshold) && uniqueness_threshold >= 0.0,
+             "sequence.uniqueness_threshold",
+             "must be >= 0 (got " + std::to_string(uniqueness_threshold) + ")");
+  check_range("sequence.exclude_recent", exclude_recent, 0, 100000000);
+  if (length > 0)
+    check_rule(exclude_recent >= length, "sequence.exclude_recent",
+               "must be >= sequence.length (" + std::to_string(length) + "), got " +
+                   std::to_string(exclude_recent));
+}
+
+std::vector<double> SequenceParams::speeds() const {
+  std::vector<double> out;
+  for (int i = 0;; ++i) {
+    const double v = speed_min + i * speed_step;
+    if (v > speed_max + 1e-9 || i > 1000) break;
+    out.push_back(v);
+  }
+  return out;
+}
+
+engine::SequenceSearchParams SequenceParams::search_params() const {
+  engine::SequenceSearchParams p;
+  p.length = length;
+  p.speeds = speeds();
+  p.enhancement_radius = enhancement_radius;
+  p.uniqueness_radius = uniqueness_radius;
+  return p;
+}
+
+}  // namespace ratslam::sequence_matching
