@@ -10,6 +10,7 @@
 
 #include "cli/commands.hpp"
 #include "eval/evaluation.hpp"
+#include "eval/sequence_eval_frontend.hpp"
 #include "eval/threshold_sweep.hpp"
 #include "io/ini_config.hpp"
 
@@ -129,9 +130,14 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("--perturb-from", o.perturb_from_segment,
                   "perturb only this traversal (0-based --images index) and later ones")
       ->capture_default_str();
+  cmd->add_option("--sequence", o.sequence_length,
+                  "sequence view cells of this length over each front end (raw, hsi, ft, "
+                  "gist); the sweep is then over [sequence] uniqueness_threshold")
+      ->check(CLI::Range(1, 1000));
   cmd->add_option("--thresholds", args->thresholds,
                   std::string("match thresholds a:b:n or t1,t2,... (default ") +
-                      eval::kDefaultThresholds + ")");
+                      eval::kDefaultThresholds + "; with --sequence " +
+                      eval::kDefaultSequenceThresholds + ")");
   cmd->add_option("--out", o.out_dir, "output folder")->required();
   cmd->add_flag("--no-runs", args->no_runs,
                 "skip the full RatSLAM run at each best threshold (no experience maps)");

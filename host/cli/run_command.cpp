@@ -28,6 +28,7 @@ struct RunArguments {
   bool openratslam_export = false;
   double openratslam_map_period_s = 30.0;
   std::string frontend = "raw";
+  int sequence_length = 0;  //!< --sequence L (0: the config's [sequence] length)
   bool topic_root_given = false;  //!< --topic-root given (else the config's topic_root)
   std::string map_store;
   std::size_t map_save_interval = 100;
@@ -45,6 +46,11 @@ void execute(const RunArguments& args) {
       spdlog::info("no --config or --preset given: using the '{}' preset", preset);
     config = preset_config(preset);
   }
+  if (args.sequence_length > 0) config.sequence.length = args.sequence_length;
+  config.validate();
+  if (config.sequence.enabled() && args.frontend == "semantic")
+    throw std::invalid_argument("--sequence works with --frontend raw, hsi, ft or gist, not "
+                                "semantic");
   SequenceInput input = args.input;
   if (!input.bag.empty() && !args.topic_root_given) {
     input.bag_topic_root = config.topic_root;
@@ -61,7 +67,7 @@ void execute(const RunArguments& args) {
     options.make_view_cells = frontends::semantic_view_cells_factory(args.semantic, options);
     options.front_end_settings =
         frontends::format_semantic_store_settings(frontends::store_settings_of(args.semantic));
-  } else if (args.frontend != "raw") {
+  } else if (args.frontend != "raw" || config.sequence.enabled()) {
     const std::string name = args.frontend;
     const engine::BackendKind kind = options.backend;
     const engine::BackendOptions backend_options = options.backend_options;
@@ -132,6 +138,10 @@ void add_run_command(CLI::App& app) {
   run->add_flag("--resume", args->resume,
                 "continue the run saved in --map (same input, configuration and front end)")
       ->needs(map);
+  run->add_option("--sequence", args->sequence_length,
+                  "sequence view cells of this length (SeqSLAM-style sequence matching over the "
+                  "front end's descriptors; overrides [sequence] length)")
+      ->check(CLI::Range(1, 1000));
   frontends::add_semantic_run_options(run, args->semantic);
   run->add_flag("--no-progress", args->no_progress, "do not draw the progress line");
   add_backend_option(run, args->backend);

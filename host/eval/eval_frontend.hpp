@@ -24,13 +24,22 @@ class EvalFrontEnd {
   //! Takes the next frame of the stream (8-bit BGR or grey, as the frame source gives it).
   virtual void add_frame(const cv::Mat& image) = 0;
   //! One decision per frame added so far, made by fresh view cells at `threshold`.
-  virtual std::vector<ViewMatch> replay(double threshold) const = 0;
+  std::vector<ViewMatch> replay(double threshold) const { return replay(threshold, nullptr); }
+  //! The same, but frames k with (*skip)[k] never reach the view cells (a sequence match decided
+  //! them: SequenceEvalFrontEnd) and get a default ViewMatch; skip null or of size frames.
+  virtual std::vector<ViewMatch> replay(double threshold,
+                                        const std::vector<bool>* skip) const = 0;
   //! View cells for a full RatSLAM run at `threshold` (same decisions as replay).
   virtual std::unique_ptr<ViewCells> make_view_cells(const SystemConfig& config,
                                                      double threshold) const = 0;
   //! The threshold the configuration itself uses.
   virtual double configured_threshold() const = 0;
 };
+
+//! Whether replay's frame k is skipped (skip may be null).
+inline bool replay_skips(const std::vector<bool>* skip, std::size_t k) {
+  return skip && (*skip)[k];
+}
 
 //! "raw": OpenRatSLAM's local view cells (crop, block average, normalisation, SAD over shifts).
 //! Throws std::invalid_argument naming the valid front ends for an unknown name.

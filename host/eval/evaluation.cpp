@@ -15,6 +15,7 @@
 
 #include "eval/eval_frames.hpp"
 #include "eval/eval_frontend.hpp"
+#include "eval/sequence_eval_frontend.hpp"
 #include "eval/image_quality.hpp"
 #include "eval/perturbation.hpp"
 #include "eval/threshold_sweep.hpp"
@@ -81,8 +82,11 @@ EvalResult run_evaluation(const EvalOptions& options) {
   if (options.out_dir.empty()) throw std::invalid_argument("no output folder given");
   if (options.frontends.empty()) throw std::invalid_argument("no front end given");
   if (options.configs.empty()) throw std::invalid_argument("no configuration given");
+  const bool sequences = options.sequence_length > 0;
   const std::vector<double> thresholds =
-      options.thresholds.empty() ? parse_thresholds(kDefaultThresholds) : options.thresholds;
+      !options.thresholds.empty()
+          ? options.thresholds
+          : parse_thresholds(sequences ? kDefaultSequenceThresholds : kDefaultThresholds);
   const Perturbation perturbation = parse_perturbation(options.perturb);
   const std::vector<EvalFrame> frames = list_eval_frames(options.image_folders);
   std::vector<FrameOrigin> origins;
@@ -113,13 +117,21 @@ EvalResult run_evaluation(const EvalOptions& options) {
     for (const EvalConfiguration& c : options.configs) {
       Entry e;
       e.config = c.config;
-      e.frontend = make_eval_frontend(fe, c.config);
+      if (sequences) {
+        e.config.sequence.length = options.sequence_length;
+        e.config.validate();
+        e.frontend = make_sequence_eval_frontend(fe, e.config);
+      } else {
+        e.frontend = make_eval_frontend(fe, c.config);
+      }
       e.result.frontend = fe;
       e.result.config = c.label;
+      e.result.sequence_length = sequences ? options.sequence_length : 0;
       e.result.configured_threshold = e.frontend->configured_threshold();
-      std::string name = safe_name(fe + "_" + c.label);
-      for (int k = 2; names.count(name); ++k)
-        name = safe_name(fe + "_" + c.label) + "_" + std::to_string(k);
+      const std::string stem =
+          safe_name((sequences ? e.frontend->name() : fe) + "_" + c.label);
+      std::string name = stem;
+      for (int k = 2; names.count(name); ++k) name = stem + "_" + std::to_string(k);
       names.insert(name);
       e.result.name = name;
       entries.push_back(std::move(e));
@@ -176,7 +188,10 @@ EvalResult run_evaluation(const EvalOptions& options) {
 
     if (!options.full_runs) continue;
     SystemConfig config = e.config;
-    config.view.vt_match_threshold = s.threshold_at_best_f1;
+    if (sequences)  // the sweep was over uniqueness; the front end keeps its own threshold
+      config.sequence.uniqueness_threshold = s.threshold_at_best_f1;
+    else
+      config.view.vt_match_threshold = s.threshold_at_best_f1;
     SequenceInput input;
     input.frame_source = [&frames, &perturbation, &options] {
       return open_eval_frames(frames, perturbation, options.perturb_from_segment);
@@ -229,6 +244,7 @@ nlohmann::json eval_summary_json(const EvalResult& r) {
                         {"curve", curve},
                         {"frontend", c.frontend},
                         {"config", c.config},
+                        {"sequence_length", c.sequence_length},
                         {"threshold_at_best_f1", s.threshold_at_best_f1},
                         {"configured_threshold", c.configured_threshold},
                         {"run_dir", c.run_dir}};

@@ -44,7 +44,10 @@ struct EvalOptions {
   std::vector<EvalConfiguration> configs;
   std::string perturb;                   //!< perturbation spec (empty: none)
   std::size_t perturb_from_segment = 0;  //!< perturb frames of this traversal and later ones
-  std::vector<double> thresholds;        //!< empty: kDefaultThresholds
+  std::vector<double> thresholds;  //!< empty: kDefaultThresholds (kDefaultSequenceThresholds)
+  //! > 0: sequence view cells of this length over each front end (`--sequence L`); the sweep is
+  //! then over the uniqueness threshold, the front end keeping its configured threshold.
+  int sequence_length = 0;
   std::string out_dir;
   bool full_runs = true;  //!< run RatSLAM at each best-F1 threshold into out_dir/runs/NAME
 };
@@ -53,6 +56,7 @@ struct EvalConfigResult {
   std::string name;  //!< frontend_label, unique; names pr_NAME.csv
   std::string frontend;
   std::string config;
+  int sequence_length = 0;  //!< 0: the front end alone; else sequences of this length
   double configured_threshold = 0.0;
   std::vector<PrPoint> curve;
   PrSummary summary;

@@ -56,7 +56,12 @@ MatchCounts score_matches(const std::vector<ViewMatch>& matches, const LoopGroun
       if (m.id < 0 || static_cast<std::size_t>(m.id) >= creator.size())
         throw std::invalid_argument("score_matches: frame " + std::to_string(f) +
                                     " matched unknown template " + std::to_string(m.id));
-      const std::size_t ref = creator[static_cast<std::size_t>(m.id)];
+      if (m.frame >= static_cast<long long>(f))
+        throw std::invalid_argument("score_matches: frame " + std::to_string(f) +
+                                    " matched the later frame " + std::to_string(m.frame));
+      // A sequence match names the frame it recognised; others the template's first frame.
+      const std::size_t ref = m.frame >= 0 ? static_cast<std::size_t>(m.frame)
+                                           : creator[static_cast<std::size_t>(m.id)];
       score.reference = static_cast<long long>(ref);
       if (!truth.counts(f, ref)) {
         score.outcome = FrameOutcome::kNotLoop;

@@ -2,7 +2,8 @@
 // a precision-recall curve (best F1, recall at 100 % precision, area under the curve).
 //
 // One decision per frame: a frame that matched an existing template (not a new one) onto a
-// template made at frame r is a loop closure when the ground truth counts (q, r); it is a true
+// template made at frame r (or, for a sequence match, onto the frame r it names in
+// ViewMatch::frame) is a loop closure when the ground truth counts (q, r); it is a true
 // match when correct, a false one otherwise. Frames that created a template, or matched a template
 // the rule does not count (same traversal, or closer than min_gap), are no loop closure.
 //   precision = true / (true + false)   (1 when there is no loop closure at all: nothing false)

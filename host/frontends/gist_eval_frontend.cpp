@@ -20,13 +20,16 @@ class GistEvalFrontEnd final : public eval::EvalFrontEnd {
     descriptors_.push_back(std::move(v));
   }
 
-  std::vector<ViewMatch> replay(double threshold) const override {
+  std::vector<ViewMatch> replay(double threshold,
+                               const std::vector<bool>* skip) const override {
     GsomParams p = params_;
     p.novelty_threshold = threshold;
     GsomViewCells cells(p);
     std::vector<ViewMatch> matches;
     matches.reserve(descriptors_.size());
-    for (const auto& v : descriptors_) matches.push_back(cells.process_descriptor(v));
+    for (std::size_t k = 0; k < descriptors_.size(); ++k)
+      matches.push_back(eval::replay_skips(skip, k) ? ViewMatch{}
+                                                     : cells.process_descriptor(descriptors_[k]));
     return matches;
   }
 

@@ -58,13 +58,16 @@ class PreprocessedFrontEnd final : public eval::EvalFrontEnd {
     templates_.push_back(encoder_.encode(preprocess_(image), ChannelOrder::kBGR));
   }
 
-  std::vector<ViewMatch> replay(double threshold) const override {
+  std::vector<ViewMatch> replay(double threshold,
+                               const std::vector<bool>* skip) const override {
     ViewTemplateParams params = params_;
     params.vt_match_threshold = threshold;
     TemplateViewCells cells(params);
     std::vector<ViewMatch> matches;
     matches.reserve(templates_.size());
-    for (const ViewTemplate& t : templates_) matches.push_back(cells.process_template(t));
+    for (std::size_t k = 0; k < templates_.size(); ++k)
+      matches.push_back(eval::replay_skips(skip, k) ? ViewMatch{}
+                                                     : cells.process_template(templates_[k]));
     return matches;
   }
 

@@ -30,14 +30,19 @@ class SemanticFrontEnd final : public eval::EvalFrontEnd {
                        detector_->detect(bgr, frames_.size()), bgr.size()});
   }
 
-  std::vector<ViewMatch> replay(double threshold) const override {
+  std::vector<ViewMatch> replay(double threshold,
+                               const std::vector<bool>* skip) const override {
     ViewTemplateParams view = view_;
     view.vt_match_threshold = threshold;
     SemanticViewCells cells(view, params_, nullptr);
     std::vector<ViewMatch> matches;
     matches.reserve(frames_.size());
-    for (const Frame& f : frames_)
-      matches.push_back(cells.process_template(f.templ, f.boxes, f.size));
+    for (std::size_t k = 0; k < frames_.size(); ++k) {
+      const Frame& f = frames_[k];
+      matches.push_back(eval::replay_skips(skip, k)
+                            ? ViewMatch{}
+                            : cells.process_template(f.templ, f.boxes, f.size));
+    }
     return matches;
   }
 

@@ -14,6 +14,10 @@ struct ViewMatch {
                                                            //!< infinity when nothing was compared
   double relative_rad = 0.0;  //!< heading of the view relative to the stored one, rad in (-pi, pi]
                               //!< (panoramic mode only; 0 otherwise)
+  //! Sequence view cells: the earlier frame whose place the sequence match recognised (the
+  //! template `id` is the one active at that frame). -1: the match is to the frame that made
+  //! template `id`, as for every single-frame front end.
+  long long frame = -1;
 };
 
 //! How much of the template store the scans read (exact pruning reads less than all of it).
@@ -24,7 +28,7 @@ struct ViewScanStatistics {
 
 inline void PrintTo(const ViewMatch& m, std::ostream* os) {
   *os << "ViewMatch{id=" << m.id << ", new=" << m.is_new << ", error=" << m.error
-      << ", rel=" << m.relative_rad << "}";
+      << ", rel=" << m.relative_rad << ", frame=" << m.frame << "}";
 }
 
 }  // namespace ratslam

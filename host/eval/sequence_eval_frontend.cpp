@@ -1,0 +1,105 @@
+// Sequence view cells under evaluation: one search per frame, replays per uniqueness threshold.
+#include "eval/sequence_eval_frontend.hpp"
+
+#include <stdexcept>
+
+#include "frontends/gsom_view_cells.hpp"
+#include "frontends/preprocessed_view_cells.hpp"
+
+namespace ratslam::eval {
+namespace {
+
+using sequence_matching::SequenceDecision;
+
+class SequenceEvalFrontEnd final : public EvalFrontEnd {
+ public:
+  SequenceEvalFrontEnd(const std::string& frontend, const SystemConfig& config)
+      : frontend_(frontend),
+        config_(config),
+        inner_(make_eval_frontend(frontend, config)),
+        backend_(engine::create_backend(engine::BackendKind::kCpu)) {
+    config_.sequence.validate();
+    if (!config_.sequence.enabled())
+      throw std::invalid_argument("sequence evaluation: sequence.length must be > 0");
+    // The online view cells themselves do the search, so replay and the full run cannot differ:
+    // a frame-level probe whose inner front end is never asked (it recognises nothing itself).
+    probe_ = std::make_unique<sequence_matching::SequenceViewCells>(
+        std::make_unique<NeverRecognises>(),
+        sequence_matching::make_frame_descriptor_encoder(frontend, config_), config_.sequence,
+        backend_);
+  }
+
+  std::string name() const override { return frontend_ + "_seq" + std::to_string(length()); }
+
+  void add_frame(const cv::Mat& image) override {
+    inner_->add_frame(image);
+    probe_->process(image, ChannelOrder::kBGR);
+    decisions_.push_back(probe_->last_decision());
+  }
+
+  std::vector<ViewMatch> replay(double threshold, const std::vector<bool>* skip) const override {
+    if (skip) throw std::logic_error("sequence evaluation cannot be nested");
+    std::vector<bool> decided(decisions_.size());
+    for (std::size_t k = 0; k < decisions_.size(); ++k)
+      decided[k] = decisions_[k].recognised_at(threshold);
+    std::vector<ViewMatch> matches = inner_->replay(inner_->configured_threshold(), &decided);
+    for (std::size_t k = 0; k < matches.size(); ++k) {
+      if (!decided[k]) continue;
+      const auto j = static_cast<std::size_t>(decisions_[k].end);
+      ViewMatch m;
+      m.id = matches[j].id;  // the template active at frame j (j < k: already final)
+      m.frame = decisions_[k].end;
+      m.error = decisions_[k].score;
+      matches[k] = m;
+    }
+    return matches;
+  }
+
+  std::unique_ptr<ViewCells> make_view_cells(const SystemConfig& config,
+                                             double threshold) const override {
+    SystemConfig c = config;
+    c.sequence.uniqueness_threshold = threshold;
+    return std::make_unique<sequence_matching::SequenceViewCells>(
+        inner_->make_view_cells(config, inner_->configured_threshold()),
+        sequence_matching::make_frame_descriptor_encoder(frontend_, c), c.sequence, backend_);
+  }
+
+  double configured_threshold() const override { return config_.sequence.uniqueness_threshold; }
+
+ private:
+  // The probe's stand-in for the front end: every frame the sequence does not decide is "new".
+  class NeverRecognises final : public ViewCells {
+   public:
+    ViewMatch process(const cv::Mat&, ChannelOrder) override {
+      ViewMatch m;
+      m.id = static_cast<int>(count_++);
+      m.is_new = true;
+      return m;
+    }
+    std::size_t size() const override { return count_; }
+    ViewMatch recognise(const cv::Mat&, ChannelOrder) override { return {}; }
+    ViewCellsState state(std::size_t) const override { return {}; }
+    void restore(const ViewCellsState&) override { count_ = 0; }
+
+   private:
+    std::size_t count_ = 0;
+  };
+
+  int length() const { return config_.sequence.length; }
+
+  std::string frontend_;
+  SystemConfig config_;
+  std::unique_ptr<EvalFrontEnd> inner_;
+  std::shared_ptr<engine::ComputeBackend> backend_;
+  std::unique_ptr<sequence_matching::SequenceViewCells> probe_;
+  std::vector<SequenceDecision> decisions_;
+};
+
+}  // namespace
+
+std::unique_ptr<EvalFrontEnd> make_sequence_eval_frontend(const std::string& frontend,
+                                                          const SystemConfig& config) {
+  return std::make_unique<SequenceEvalFrontEnd>(frontend, config);
+}
+
+}  // namespace ratslam::eval

@@ -1,0 +1,103 @@
+// Packing of the sequence view cells' frames into ViewCellsState::front_end.
+#include "sequence_matching/sequence_state.hpp"
+
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace ratslam::sequence_matching {
+namespace {
+
+template <typename T>
+void put(std::vector<std::uint8_t>& out, const T& value) {
+  const auto* p = reinterpret_cast<const std::uint8_t*>(&value);
+  out.insert(out.end(), p, p + sizeof(T));
+}
+
+// Reads from a bounded record; every read checks what is left.
+class Reader {
+ public:
+  explicit Reader(const std::vector<std::uint8_t>& data) : data_(data) {}
+  template <typename T>
+  T get() {
+    T value;
+    std::memcpy(&value, take(sizeof(T)), sizeof(T));
+    return value;
+  }
+  const std::uint8_t* take(std::uint64_t count) {
+    if (count > data_.size() - at_)
+      throw std::invalid_argument("sequence view cells state: truncated (" +
+                                  std::to_string(data_.size()) + " bytes)");
+    const std::uint8_t* p = data_.data() + at_;
+    at_ += count;
+    return p;
+  }
+  bool done() const { return at_ == data_.size(); }
+
+ private:
+  const std::vector<std::uint8_t>& data_;
+  std::size_t at_ = 0;
+};
+
+}  // namespace
+
+std::vector<std::uint8_t> pack_sequence_state(const std::vector<std::uint8_t>& front_end,
+                                              const SequenceFrames& frames,
+                                              const DescriptorLayout& layout) {
+  std::vector<std::uint8_t> out;
+  put<std::uint64_t>(out, front_end.size());
+  out.insert(out.end(), front_end.begin(), front_end.end());
+  put<std::uint8_t>(out, layout.bytes ? 1 : 0);
+  put<std::uint64_t>(out, layout.size());
+  put<std::uint64_t>(out, frames.template_of_frame.size());
+  if (layout.bytes) {
+    out.insert(out.end(), frames.bytes.begin(), frames.bytes.end());
+  } else {
+    const auto* p = reinterpret_cast<const std::uint8_t*>(frames.values.data());
+    out.insert(out.end(), p, p + frames.values.size() * sizeof(float));
+  }
+  for (int id : frames.template_of_frame) put<std::int32_t>(out, id);
+  return out;
+}
+
+std::vector<std::uint8_t> unpack_sequence_state(const std::vector<std::uint8_t>& packed,
+                                                const DescriptorLayout& layout,
+                                                SequenceFrames* frames) {
+  Reader in(packed);
+  const auto own_size = in.get<std::uint64_t>();
+  const std::uint8_t* own = in.take(own_size);
+  std::vector<std::uint8_t> front_end(own, own + own_size);
+  const bool bytes = in.get<std::uint8_t>() == 1;
+  const auto size = in.get<std::uint64_t>();
+  if (bytes != layout.bytes || size != layout.size())
+    throw std::invalid_argument("sequence view cells state: descriptors of " +
+                                std::to_string(size) + (bytes ? " bytes" : " floats") +
+                                ", this front end makes " + std::to_string(layout.size()) +
+                                (layout.bytes ? " bytes" : " floats"));
+  const auto count = in.get<std::uint64_t>();
+  const std::uint64_t element = bytes ? 1 : sizeof(float);
+  if (size != 0 && count > packed.size() / (size * element))
+    throw std::invalid_argument("sequence view cells state: truncated (" +
+                                std::to_string(count) + " frames announced)");
+  const std::uint8_t* descriptors = in.take(count * size * element);
+  frames->bytes.clear();
+  frames->values.clear();
+  if (bytes) {
+    frames->bytes.assign(descriptors, descriptors + count * size);
+  } else {
+    frames->values.resize(count * size);
+    std::memcpy(frames->values.data(), descriptors, count * size * sizeof(float));
+  }
+  frames->template_of_frame.resize(count);
+  for (std::uint64_t i = 0; i < count; ++i) {
+    const auto id = in.get<std::int32_t>();
+    if (id < 0)
+      throw std::invalid_argument("sequence view cells state: frame " + std::to_string(i) +
+                                  " has template " + std::to_string(id));
+    frames->template_of_frame[i] = id;
+  }
+  if (!in.done()) throw std::invalid_argument("sequence view cells state: trailing bytes");
+  return front_end;
+}
+
+}  // namespace ratslam::sequence_matching

@@ -1,0 +1,33 @@
+// The sequence view cells' part of a saved state (ViewCellsState::front_end): the front end's own
+// front_end bytes, then every stored frame's descriptor and the template active at it.
+//
+// Layout, little-endian as the map store's byte order says: u64 length of the front end's
+// bytes, those bytes; u8 descriptor kind (1 = 8-bit, 0 = float); u64 descriptor size (bytes or
+// floats); u64 frame count F; F descriptors back to back; F int32 template ids.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "sequence_matching/frame_descriptor.hpp"
+
+namespace ratslam::sequence_matching {
+
+struct SequenceFrames {
+  std::vector<std::uint8_t> bytes;  //!< 8-bit layouts: F * size bytes
+  std::vector<float> values;        //!< float layouts: F * size floats
+  std::vector<int> template_of_frame;
+};
+
+//! front_end (the front end's own bytes) followed by the frames.
+std::vector<std::uint8_t> pack_sequence_state(const std::vector<std::uint8_t>& front_end,
+                                              const SequenceFrames& frames,
+                                              const DescriptorLayout& layout);
+//! Splits packed bytes into the front end's own bytes (returned) and the frames. Throws
+//! std::invalid_argument for a truncated record, another descriptor kind or size than `layout`,
+//! or a template id < 0.
+std::vector<std::uint8_t> unpack_sequence_state(const std::vector<std::uint8_t>& packed,
+                                                const DescriptorLayout& layout,
+                                                SequenceFrames* frames);
+
+}  // namespace ratslam::sequence_matching

@@ -1,0 +1,149 @@
+// Sequence view cells: the frame store, the online search and the decision rule.
+#include "sequence_matching/sequence_view_cells.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "sequence_matching/sequence_state.hpp"
+
+namespace ratslam::sequence_matching {
+namespace {
+
+std::unique_ptr<engine::SequenceSearch> make_search(engine::ComputeBackend& backend,
+                                                    const SequenceParams& params) {
+  params.validate();
+  if (!params.enabled())
+    throw std::invalid_argument("SequenceViewCells: sequence.length must be > 0");
+  return backend.create_sequence_search(params.search_params());
+}
+
+}  // namespace
+
+SequenceViewCells::SequenceViewCells(std::unique_ptr<ViewCells> inner,
+                                     std::unique_ptr<FrameDescriptorEncoder> encoder,
+                                     const SequenceParams& params,
+                                     std::shared_ptr<engine::ComputeBackend> backend)
+    : inner_(std::move(inner)),
+      encoder_(std::move(encoder)),
+      params_(params),
+      backend_(std::move(backend)),
+      store_(encoder_->layout(), backend_),
+      search_(make_search(*backend_, params_)) {
+  if (!inner_) throw std::invalid_argument("SequenceViewCells: no front-end view cells");
+}
+
+SequenceDecision SequenceViewCells::search(const FrameDescriptor& d, std::size_t end_limit) {
+  SequenceDecision decision;
+  const std::size_t n = store_.size();
+  if (n == 0) return decision;  // the first frame has nothing to compare with
+  column_.resize(n);
+  store_.column(d, column_.data());
+  search_->push_column(column_.data(), n);
+  const std::size_t window = 2 * static_cast<std::size_t>(params_.enhancement_radius) + 1;
+  if (search_->columns() < static_cast<std::size_t>(params_.length) || n < window ||
+      end_limit == 0)
+    return decision;
+  const engine::SequenceResult r = search_->search(0, end_limit);
+  decision.searched = true;
+  if (r.end < 0) return decision;
+  decision.end = r.end;
+  decision.score = r.score;
+  // Without a second candidate outside the uniqueness window nothing says the best is unique.
+  if (r.second_end < 0) return decision;
+  decision.has_second = true;
+  decision.uniqueness = (static_cast<double>(r.second_score) - r.score) / params_.length;
+  decision.recognised = decision.recognised_at(params_.uniqueness_threshold);
+  return decision;
+}
+
+ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {
+  const FrameDescriptor d = encoder_->encode(image, order);
+  const std::size_t t = store_.size();
+  const std::size_t exclude = static_cast<std::size_t>(params_.exclude_recent);
+  last_ = search(d, t > exclude ? t - exclude : 0);
+  ViewMatch match;
+  if (last_.recognised) {
+    const auto j = static_cast<std::size_t>(last_.end);
+    match.id = template_of_frame_[j];
+    match.error = column_[j];
+    match.frame = last_.end;
+  } else {
+    match = inner_->process(image, order);
+  }
+  append_frame(d, match.id);
+  return match;
+}
+
+ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order) {
+  const FrameDescriptor d = encoder_->encode(image, order);
+  if (!localising_) {  // the resident columns were the mapping run's: a new session starts
+    search_->clear();
+    localising_ = true;
+  }
+  last_ = search(d, store_.size());
+  if (!last_.recognised) return inner_->recognise(image, order);
+  const auto j = static_cast<std::size_t>(last_.end);
+  ViewMatch match;
+  match.id = template_of_frame_[j];
+  match.error = column_[j];
+  match.frame = last_.end;
+  return match;
+}
+
+void SequenceViewCells::append_frame(const FrameDescriptor& d, int template_id) {
+  store_.append(d);
+  if (encoder_->layout().bytes)
+    bytes_.insert(bytes_.end(), d.bytes.begin(), d.bytes.end());
+  else
+    values_.insert(values_.end(), d.values.begin(), d.values.end());
+  template_of_frame_.push_back(template_id);
+}
+
+ViewCellsState SequenceViewCells::state(std::size_t first) const {
+  ViewCellsState s = inner_->state(first);
+  SequenceFrames frames;
+  frames.bytes = bytes_;
+  frames.values = values_;
+  frames.template_of_frame = template_of_frame_;
+  s.front_end = pack_sequence_state(s.front_end, frames, encoder_->layout());
+  return s;
+}
+
+void SequenceViewCells::restore(const ViewCellsState& state) {
+  SequenceFrames frames;
+  ViewCellsState inner_state = state;
+  inner_state.front_end = unpack_sequence_state(state.front_end, encoder_->layout(), &frames);
+  inner_->restore(inner_state);
+  // A fresh store and search: the descriptors go back to the backend, and the newest L - 1
+  // columns are recomputed (a column of frame t holds its distances to frames 0 .. t-1, which do
+  // not depend on frames stored later).
+  store_ = DistanceColumnStore(encoder_->layout(), backend_);
+  search_ = make_search(*backend_, params_);
+  bytes_ = std::move(frames.bytes);
+  values_ = std::move(frames.values);
+  template_of_frame_ = std::move(frames.template_of_frame);
+  const std::size_t n = template_of_frame_.size();
+  if (n == 0) return;
+  if (encoder_->layout().bytes)
+    store_.append_bytes(bytes_.data(), n);
+  else
+    store_.append_values(values_.data(), n);
+  const std::size_t per = encoder_->layout().size();
+  const std::size_t keep = static_cast<std::size_t>(params_.length) - 1;
+  std::vector<float> full(n);
+  for (std::size_t t = std::max<std::size_t>(1, n > keep ? n - keep : 0); t < n; ++t) {
+    if (encoder_->layout().bytes)
+      store_.columns(bytes_.data() + t * per, 1, full.data());
+    else
+      store_.columns(values_.data() + t * per, 1, full.data());
+    search_->push_column(full.data(), t);
+  }
+  last_ = SequenceDecision{};
+  localising_ = false;
+}
+
+}  // namespace ratslam::sequence_matching

@@ -1,0 +1,94 @@
+// SequenceViewCells: sequence matching (SeqSLAM-style) in front of any front end's view cells.
+//
+// Every frame's descriptor is kept (not only the templates'): the search assumes a constant
+// number of stored entries per query frame along a line, which holds for frames (one per frame)
+// but not for templates, which are made only on novelty and so are spaced unevenly along the
+// route (docs/architecture.md, "Sequence view cells", says what that choice measured). A frame
+// t > 0 brings one distance column against frames 0 .. t-1 to the backend's SequenceSearch; once
+// L columns are resident, the ends j < t - exclude_recent are searched. When the best end is
+// unique enough ((second - best) / L >= uniqueness_threshold), the frame recognises frame j's
+// place: the ViewMatch is the template active at frame j (ViewMatch::frame = j) and the front
+// end's view cells do not see the frame. Otherwise (no decision yet, or not unique) the front
+// end's view cells decide as they do alone (match or novelty). Frames before the L-th, or with
+// fewer than 2R+1 or no searchable stored frames, get no sequence decision.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "ratslam/engine/backend.hpp"
+#include "sequence_matching/distance_column_store.hpp"
+#include "sequence_matching/frame_descriptor_encoder.hpp"
+#include "sequence_matching/sequence_params.hpp"
+#include "slam/view_cells.hpp"
+
+namespace ratslam::sequence_matching {
+
+//! What the sequence search found for one frame (whether or not it decided).
+struct SequenceDecision {
+  bool searched = false;            //!< L columns and a searchable range were there
+  long long end = -1;               //!< best end frame (-1 when not searched or none valid)
+  double score = 0.0;               //!< its score (sum of L enhanced values)
+  bool has_second = false;  //!< a candidate lies outside ±uniqueness_radius of `end`
+  double uniqueness = 0.0;  //!< (second - best) / L; 0 without a second candidate
+  bool recognised = false;  //!< recognised_at(the view cells' threshold): the frame matched `end`
+
+  //! The decision rule at uniqueness threshold u (eval replays it for every u).
+  bool recognised_at(double u) const { return has_second && uniqueness >= u; }
+};
+
+class SequenceViewCells final : public ViewCells {
+ public:
+  //! inner: the front end's own view cells; encoder: its descriptor; backend: where the
+  //! descriptors, the columns and the search live (not null). params are validated
+  //! (ParameterError); params.length must be > 0.
+  SequenceViewCells(std::unique_ptr<ViewCells> inner,
+                    std::unique_ptr<FrameDescriptorEncoder> encoder, const SequenceParams& params,
+                    std::shared_ptr<engine::ComputeBackend> backend);
+
+  ViewMatch process(const cv::Mat& image, ChannelOrder order) override;
+  std::size_t size() const override { return inner_->size(); }
+  ViewScanStatistics scan_statistics() const override { return inner_->scan_statistics(); }
+
+  //! Localisation against the stored frames (none are added): the same search over every stored
+  //! frame (no exclude_recent: the query is another session), else the front end's recognise().
+  ViewMatch recognise(const cv::Mat& image, ChannelOrder order) override;
+  //! The front end's records; front_end carries the front end's own front_end bytes, then every
+  //! stored frame's descriptor and the template active at it (sequence_state.cpp says how).
+  ViewCellsState state(std::size_t first = 0) const override;
+  bool cells_change() const override { return inner_->cells_change(); }
+  //! Restores the front end and the stored frames, and recomputes the newest L - 1 columns from
+  //! them, so the next frame decides exactly as in the run that saved the state.
+  void restore(const ViewCellsState& state) override;
+  std::vector<MapObject> last_frame_objects() const override {
+    return inner_->last_frame_objects();
+  }
+
+  //! The last processed (or recognised) frame's search.
+  const SequenceDecision& last_decision() const { return last_; }
+  const SequenceParams& params() const { return params_; }
+  std::size_t frames() const { return template_of_frame_.size(); }
+
+ private:
+  //! Pushes the column of `d` against the stored frames, and searches [0, end_limit).
+  SequenceDecision search(const FrameDescriptor& d, std::size_t end_limit);
+  void append_frame(const FrameDescriptor& d, int template_id);
+  void clear_frames();
+
+  std::unique_ptr<ViewCells> inner_;
+  std::unique_ptr<FrameDescriptorEncoder> encoder_;
+  SequenceParams params_;
+  std::shared_ptr<engine::ComputeBackend> backend_;
+  DistanceColumnStore store_;
+  std::unique_ptr<engine::SequenceSearch> search_;
+  std::vector<std::uint8_t> bytes_;  // every stored frame's descriptor (8-bit layouts)
+  std::vector<float> values_;        // every stored frame's descriptor (float layouts)
+  std::vector<int> template_of_frame_;
+  std::vector<float> column_;
+  SequenceDecision last_;
+  bool localising_ = false;  // recognise() has cleared the mapping run's columns
+};
+
+}  // namespace ratslam::sequence_matching

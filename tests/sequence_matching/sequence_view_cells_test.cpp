@@ -1,0 +1,254 @@
+// Sequence view cells on a generated route whose single frames are ambiguous (each place looks
+// exactly like several others) but whose sequences are not; the state round trip; the decision
+// rule's edges.
+#include "sequence_matching/sequence_view_cells.hpp"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/core.hpp>
+#include <random>
+#include <vector>
+
+#include "eval/sequence_eval_frontend.hpp"
+#include "sequence_matching/sequence_state.hpp"
+#include "slam/parameter_check.hpp"
+#include "support/expect_error.hpp"
+
+namespace ratslam::sequence_matching {
+namespace {
+
+constexpr int kPlaces = 120;   // places per lap
+constexpr int kTextures = 16;  // distinct looks: every place has ~7 exact twins
+
+// The look of each place: a random walk over kTextures, so single frames repeat all along the
+// route while runs of several places are unique.
+std::vector<int> place_looks() {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> pick(0, kTextures - 1);
+  std::vector<int> looks(kPlaces);
+  for (int& l : looks) l = pick(rng);
+  return looks;
+}
+
+// Texture k: 64x32 grey blocks; a lap adds a little noise so laps are not pixel-identical.
+cv::Mat frame_of(int texture, int lap, int place) {
+  std::mt19937 look(100 + texture);
+  std::mt19937 noise(1000 * lap + place);
+  std::uniform_int_distribution<int> level(30, 220), jitter(-4, 4);
+  cv::Mat image(32, 64, CV_8UC1);
+  for (int by = 0; by < 4; ++by)
+    for (int bx = 0; bx < 8; ++bx) {
+      const int v = level(look);
+      for (int y = by * 8; y < by * 8 + 8; ++y)
+        for (int x = bx * 8; x < bx * 8 + 8; ++x)
+          image.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>(v + jitter(noise));
+    }
+  return image;
+}
+
+SystemConfig route_config(int length) {
+  SystemConfig c;
+  c.view.template_x_size = 16;
+  c.view.template_y_size = 8;
+  c.view.vt_shift_match = 0;
+  c.view.vt_step_match = 1;
+  c.view.vt_match_threshold = 0.05;
+  c.sequence.length = length;
+  c.sequence.enhancement_radius = 5;
+  c.sequence.uniqueness_radius = 5;
+  c.sequence.exclude_recent = 30;
+  c.sequence.uniqueness_threshold = 1.05;
+  return c;
+}
+
+std::shared_ptr<engine::ComputeBackend> cpu() {
+  return std::shared_ptr<engine::ComputeBackend>(
+      engine::create_backend(engine::BackendKind::kCpu));
+}
+
+std::unique_ptr<SequenceViewCells> make_cells(const SystemConfig& c) {
+  auto backend = cpu();
+  return std::make_unique<SequenceViewCells>(
+      std::make_unique<TemplateViewCells>(c.view, backend),
+      make_frame_descriptor_encoder("raw", c), c.sequence, backend);
+}
+
+// Two laps of the route.
+std::vector<cv::Mat> two_laps() {
+  const std::vector<int> looks = place_looks();
+  std::vector<cv::Mat> frames;
+  for (int lap = 0; lap < 2; ++lap)
+    for (int p = 0; p < kPlaces; ++p) frames.push_back(frame_of(looks[p], lap, p));
+  return frames;
+}
+
+TEST(SequenceViewCells, FindsEveryRevisitWherePlainSadCannot) {
+  const SystemConfig c = route_config(14);
+  const std::vector<cv::Mat> frames = two_laps();
+  auto cells = make_cells(c);
+  TemplateViewCells plain(c.view, cpu());
+  std::vector<int> template_frame;  // plain: template id -> frame that made it
+  int sequence_correct = 0, sequence_wrong = 0, plain_correct = 0;
+  for (int f = 0; f < static_cast<int>(frames.size()); ++f) {
+    const ViewMatch m = cells->process(frames[f], ChannelOrder::kBGR);
+    const ViewMatch p = plain.process(frames[f], ChannelOrder::kBGR);
+    if (p.is_new) template_frame.push_back(f);
+    if (f < kPlaces) {
+      // Within the first lap nothing is older than exclude_recent and alike in sequence.
+      EXPECT_EQ(m.frame, -1) << "frame " << f;
+      continue;
+    }
+    const int place = f - kPlaces;
+    if (m.frame >= 0) (m.frame == place ? sequence_correct : sequence_wrong)++;
+    if (!p.is_new && template_frame[p.id] == place) ++plain_correct;
+  }
+  // Every second-lap frame whose whole sequence lies in the second lap is recognised at its
+  // place; none anywhere is recognised at a wrong one.
+  EXPECT_GE(sequence_correct, kPlaces - (c.sequence.length - 1));
+  EXPECT_EQ(sequence_wrong, 0);
+  // A single frame's nearest template is one of ~10 identical looks: mostly the wrong place.
+  EXPECT_LT(plain_correct, kPlaces / 3);
+}
+
+TEST(SequenceViewCells, RecognisedFramesFeedTheTemplateActiveThere) {
+  const SystemConfig c = route_config(14);
+  const std::vector<cv::Mat> frames = two_laps();
+  auto cells = make_cells(c);
+  std::vector<int> active;  // template active at each frame
+  for (const cv::Mat& f : frames) {
+    const ViewMatch m = cells->process(f, ChannelOrder::kBGR);
+    if (m.frame >= 0) {
+      EXPECT_FALSE(m.is_new);
+      EXPECT_EQ(m.id, active[m.frame]);
+      EXPECT_EQ(cells->last_decision().end, m.frame);
+      EXPECT_GE(cells->last_decision().uniqueness, c.sequence.uniqueness_threshold);
+    }
+    active.push_back(m.id);
+  }
+  EXPECT_EQ(cells->frames(), frames.size());
+}
+
+TEST(SequenceViewCells, NoDecisionBeforeLColumns) {
+  SystemConfig c = route_config(14);
+  c.sequence.exclude_recent = 14;
+  c.sequence.enhancement_radius = 0;
+  auto cells = make_cells(c);
+  const std::vector<cv::Mat> frames = two_laps();
+  // Frame t brings its column only when t >= 1, so the L-th column comes with frame L, and an
+  // end is searchable once t > exclude_recent.
+  for (int f = 0; f <= 14; ++f) {
+    cells->process(frames[f], ChannelOrder::kBGR);
+    EXPECT_FALSE(cells->last_decision().searched) << "frame " << f;
+  }
+  cells->process(frames[15], ChannelOrder::kBGR);
+  EXPECT_TRUE(cells->last_decision().searched);  // 15 stored frames, 15 - 14 = 1 end
+  EXPECT_FALSE(cells->last_decision().has_second);  // and no second one to be unique against
+  EXPECT_FALSE(cells->last_decision().recognised);
+}
+
+TEST(SequenceViewCells, ResumedStateDecidesExactlyAsAnUninterruptedRun) {
+  const SystemConfig c = route_config(14);
+  const std::vector<cv::Mat> frames = two_laps();
+  auto whole = make_cells(c);
+  std::vector<ViewMatch> expected;
+  for (const cv::Mat& f : frames) expected.push_back(whole->process(f, ChannelOrder::kBGR));
+
+  auto first = make_cells(c);
+  const std::size_t stop = kPlaces + 20;  // in the middle of the recognised second lap
+  for (std::size_t f = 0; f < stop; ++f) first->process(frames[f], ChannelOrder::kBGR);
+  const ViewCellsState saved = first->state();
+  auto resumed = make_cells(c);
+  resumed->restore(saved);
+  EXPECT_EQ(resumed->frames(), stop);
+  for (std::size_t f = stop; f < frames.size(); ++f) {
+    const ViewMatch m = resumed->process(frames[f], ChannelOrder::kBGR);
+    EXPECT_EQ(m.id, expected[f].id) << "frame " << f;
+    EXPECT_EQ(m.is_new, expected[f].is_new) << "frame " << f;
+    EXPECT_EQ(m.frame, expected[f].frame) << "frame " << f;
+  }
+}
+
+TEST(SequenceViewCells, LocalisesASecondSessionWithoutLearning) {
+  const SystemConfig c = route_config(14);
+  const std::vector<cv::Mat> frames = two_laps();
+  auto cells = make_cells(c);
+  for (int f = 0; f < kPlaces; ++f) cells->process(frames[f], ChannelOrder::kBGR);
+  const std::size_t templates = cells->size();
+  int correct = 0, wrong = 0;
+  for (int f = kPlaces; f < 2 * kPlaces; ++f) {
+    const ViewMatch m = cells->recognise(frames[f], ChannelOrder::kBGR);
+    EXPECT_FALSE(m.is_new);
+    if (m.frame >= 0) (m.frame == f - kPlaces ? correct : wrong)++;
+  }
+  EXPECT_EQ(cells->size(), templates);
+  EXPECT_EQ(cells->frames(), static_cast<std::size_t>(kPlaces));
+  EXPECT_GE(correct, kPlaces - 13);  // the first L - 1 queries have no sequence yet
+  EXPECT_EQ(wrong, 0);
+}
+
+TEST(SequenceEvalFrontEnd, ReplayDecidesAsTheOnlineViewCells) {
+  SystemConfig c = route_config(14);
+  const std::vector<cv::Mat> frames = two_laps();
+  auto eval_frontend = eval::make_sequence_eval_frontend("raw", c);
+  for (const cv::Mat& f : frames) eval_frontend->add_frame(f);
+  for (double u : {0.0, 0.5, 1.05, 100.0}) {
+    c.sequence.uniqueness_threshold = u;
+    auto online = make_cells(c);
+    const std::vector<ViewMatch> replayed = eval_frontend->replay(u);
+    ASSERT_EQ(replayed.size(), frames.size());
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      const ViewMatch m = online->process(frames[f], ChannelOrder::kBGR);
+      ASSERT_EQ(replayed[f].id, m.id) << "u " << u << " frame " << f;
+      ASSERT_EQ(replayed[f].is_new, m.is_new) << "u " << u << " frame " << f;
+      ASSERT_EQ(replayed[f].frame, m.frame) << "u " << u << " frame " << f;
+    }
+  }
+}
+
+TEST(SequenceParams, ErrorsNameTheKeyAndValue) {
+  SequenceParams p;
+  p.length = 10;
+  p.speed_min = -1;
+  test::expect_error_mentioning<ParameterError>([&] { p.validate(); }, {"sequence.speed_min"});
+  p = SequenceParams{};
+  p.length = 10;
+  p.speed_max = 0.5;  // below speed_min: an empty range
+  test::expect_error_mentioning<ParameterError>([&] { p.validate(); },
+                                                {"sequence.speed_max", "0.5"});
+  p = SequenceParams{};
+  p.length = 60;  // exclude_recent 50 < L
+  test::expect_error_mentioning<ParameterError>([&] { p.validate(); },
+                                                {"sequence.exclude_recent", "60"});
+  p = SequenceParams{};
+  p.speed_min = 0.8;
+  p.speed_max = 1.2;
+  p.speed_step = 0.1;
+  EXPECT_EQ(p.speeds().size(), 5u);  // 0.8 .. 1.2 inclusive, whatever the rounding
+}
+
+TEST(SequenceState, RoundTripsAndRefusesDamage) {
+  DescriptorLayout layout;
+  layout.bytes = true;
+  layout.sad_shape.width = 2;
+  layout.sad_shape.height = 1;
+  SequenceFrames frames;
+  frames.bytes = {1, 2, 3, 4, 5, 6};
+  frames.template_of_frame = {0, 0, 1};
+  const std::vector<std::uint8_t> own = {9, 8};
+  const std::vector<std::uint8_t> packed = pack_sequence_state(own, frames, layout);
+  SequenceFrames back;
+  EXPECT_EQ(unpack_sequence_state(packed, layout, &back), own);
+  EXPECT_EQ(back.bytes, frames.bytes);
+  EXPECT_EQ(back.template_of_frame, frames.template_of_frame);
+
+  std::vector<std::uint8_t> cut(packed.begin(), packed.end() - 1);
+  test::expect_error_mentioning<std::invalid_argument>(
+      [&] { unpack_sequence_state(cut, layout, &back); }, {"truncated"});
+  DescriptorLayout other = layout;
+  other.sad_shape.width = 3;
+  test::expect_error_mentioning<std::invalid_argument>(
+      [&] { unpack_sequence_state(packed, other, &back); }, {"2 bytes", "3 bytes"});
+}
+
+}  // namespace
+}  // namespace ratslam::sequence_matching
