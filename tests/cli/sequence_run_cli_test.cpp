@@ -1,0 +1,172 @@
+// `ratslam run --sequence L` and `ratslam eval --sequence L` as a user runs them: a run stopped
+// part way and resumed from its map store equals an uninterrupted one byte for byte; localise
+// recognises a saved sequence map; eval sweeps the uniqueness threshold; bad [sequence] values
+// and unsupported front ends are one-line errors naming the value.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "support/cli_runner.hpp"
+#include "support/temp_dir.hpp"
+#include "synth/demo_route.hpp"
+
+namespace fs = std::filesystem;
+using ratslam::test::CommandResult;
+using ratslam::test::run_cli;
+using ratslam::test::TempDir;
+
+namespace {
+
+constexpr int kFramesPerLap = 100;
+constexpr int kFrames = 2 * kFramesPerLap;
+constexpr int kInterruptedAfter = 140;  // inside the second lap, after it started recognising
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) lines.push_back(line);
+  return lines;
+}
+
+class SequenceRunCli : public testing::Test {
+ protected:
+  void SetUp() override {
+    ratslam::DemoRouteParams p;
+    p.laps = 2;
+    p.frames_per_lap = kFramesPerLap;
+    p.image_width = 160;
+    p.image_height = 60;
+    const ratslam::DemoRoute route = ratslam::generate_demo_route(p, dir_.str("route"));
+    odometry_ = route.odometry_csv;
+    image_dir_ = route.image_dir;
+    std::vector<std::string> images;
+    for (const auto& entry : fs::directory_iterator(route.image_dir))
+      images.push_back(entry.path().string());
+    std::sort(images.begin(), images.end());
+    ASSERT_EQ(images.size(), static_cast<std::size_t>(kFrames));
+    std::ofstream all(dir_.str("all.txt")), first(dir_.str("first.txt"));
+    for (int i = 0; i < kFrames; ++i) {
+      all << images[i] << '\n';
+      if (i < kInterruptedAfter) first << images[i] << '\n';
+    }
+    const std::vector<std::string> odometry = lines_of(read_text(odometry_));
+    std::ofstream first_odometry(dir_.str("first.csv"));
+    for (int i = 0; i <= kInterruptedAfter; ++i) first_odometry << odometry[i] << '\n';
+    // The loop ground truth as a pair list: each second-lap frame shows its first-lap place.
+    std::ofstream pairs(dir_.str("pairs.csv"));
+    pairs << "query_image,matching_image\n";
+    for (int i = kFramesPerLap; i < kFrames; ++i)
+      pairs << fs::path(images[i]).filename().string() << ','
+            << fs::path(images[i - kFramesPerLap]).filename().string() << '\n';
+  }
+
+  std::string run_args(const std::string& list, const std::string& odometry,
+                       const std::string& out) const {
+    return "run --preset demo --sequence 10 --image-list " + dir_.str(list) + " --odometry " +
+           odometry + " --no-progress --no-plots --backend cpu --out " + dir_.str(out);
+  }
+
+  TempDir dir_{"ratslam_sequence_cli"};
+  std::string odometry_, image_dir_;
+};
+
+TEST_F(SequenceRunCli, AResumedRunEqualsAnUninterruptedOneAndLocaliseRecognisesIt) {
+  const CommandResult reference = run_cli(run_args("all.txt", odometry_, "reference"), dir_);
+  ASSERT_EQ(reference.status, 0) << reference.err;
+
+  const std::string store = dir_.str("map.db");
+  const std::string map_args = " --map " + store + " --map-save-interval 9";
+  const CommandResult stopped =
+      run_cli(run_args("first.txt", dir_.str("first.csv"), "partial") + map_args, dir_);
+  ASSERT_EQ(stopped.status, 0) << stopped.err;
+  // Another sequence length than the store's: refused, naming the key.
+  const CommandResult other = run_cli(
+      "run --preset demo --sequence 12 --image-list " + dir_.str("all.txt") + " --odometry " +
+          odometry_ + " --no-progress --no-plots --backend cpu --out " + dir_.str("other") +
+          map_args + " --resume",
+      dir_);
+  EXPECT_EQ(other.status, 1);
+  EXPECT_NE(other.err.find("length"), std::string::npos) << other.err;
+
+  const CommandResult resumed =
+      run_cli(run_args("all.txt", odometry_, "resumed") + map_args + " --resume", dir_);
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  for (const char* file : {"experience_map.json", "experiences.csv", "links.csv", "frames.csv"})
+    EXPECT_EQ(read_text(dir_.path() / "resumed" / file),
+              read_text(dir_.path() / "reference" / file))
+        << file;
+
+  // The comparison covers sequence matches on both sides of the stop: the second lap is
+  // recognised frame after frame (frames.csv's template ids repeat first-lap ones).
+  const nlohmann::json summary =
+      nlohmann::json::parse(read_text(dir_.path() / "reference" / "summary.json"));
+  EXPECT_GE(summary.at("recognised_frames").get<int>(), kFramesPerLap - 10);
+
+  const CommandResult localised = run_cli("localise --map " + store + " --images " + image_dir_ +
+                                              " --odometry " + odometry_ +
+                                              " --no-progress --backend cpu --out " +
+                                              dir_.str("loc"),
+                                          dir_);
+  ASSERT_EQ(localised.status, 0) << localised.err;
+  const std::vector<std::string> rows = lines_of(read_text(dir_.path() / "loc" / "localisation.csv"));
+  ASSERT_EQ(rows.size(), static_cast<std::size_t>(kFrames) + 1);
+  std::size_t recognised = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i)
+    if (rows[i].find(",-1,") == std::string::npos) ++recognised;
+  EXPECT_GE(recognised, static_cast<std::size_t>(kFrames) - 20);
+}
+
+TEST_F(SequenceRunCli, EvalSweepsTheUniquenessThreshold) {
+  const CommandResult r =
+      run_cli("eval --images " + image_dir_ + " --ground-truth " + dir_.str("pairs.csv") +
+                  " --tolerance 3 --preset demo --sequence 10 --thresholds 0:2:11 --out " +
+                  dir_.str("eval"),
+              dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json summary =
+      nlohmann::json::parse(read_text(dir_.path() / "eval" / "summary.json"));
+  const nlohmann::json& config = summary.at("configs").at(0);
+  EXPECT_EQ(config.at("name").get<std::string>(), "raw_seq10_demo");
+  EXPECT_EQ(config.at("sequence_length").get<int>(), 10);
+  EXPECT_EQ(config.at("curve").size(), 11u);
+  EXPECT_GE(config.at("best_f1").get<double>(), 0.8);
+  EXPECT_TRUE(fs::exists(dir_.path() / "eval" / "runs" / "raw_seq10_demo" / "map.png") ||
+              fs::exists(dir_.path() / "eval" / "runs" / "raw_seq10_demo" / "frames.csv"));
+}
+
+TEST_F(SequenceRunCli, BadSequenceSettingsAreOneLineErrors) {
+  std::ofstream(dir_.str("bad.ini"))
+      << "[ratslam]\ntemplate_x_size=60\ntemplate_y_size=10\nvt_shift_match=5\n"
+      << "[sequence]\nlength=10\nspeed_min=1.5\nspeed_max=1.0\n";
+  const CommandResult bad =
+      run_cli("run --config " + dir_.str("bad.ini") + " --images " + image_dir_ +
+                  " --odometry " + odometry_ + " --no-progress --out " + dir_.str("bad"),
+              dir_);
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find("sequence.speed_max"), std::string::npos) << bad.err;
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+
+  const CommandResult semantic =
+      run_cli("run --preset demo --frontend semantic --sequence 10 --images " + image_dir_ +
+                  " --odometry " + odometry_ + " --no-progress --out " + dir_.str("sem"),
+              dir_);
+  EXPECT_EQ(semantic.status, 1);
+  EXPECT_NE(semantic.err.find("--sequence"), std::string::npos) << semantic.err;
+  EXPECT_NE(semantic.err.find("semantic"), std::string::npos) << semantic.err;
+}
+
+}  // namespace
