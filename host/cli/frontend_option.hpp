@@ -1,15 +1,12 @@
-// The view cells of a named front end (--frontend raw|hsi|ft|gist, --sequence L), shared by `ratslam run` and
-// `ratslam localise` (which takes the name from the map store).
+// The view cells of a named front end (--frontend raw|hsi|ft|gist, --sequence L), shared by
+// `ratslam run` and `ratslam localise` (which takes the name from the map store).
 #pragma once
 
 #include <memory>
 #include <string>
 
-#include "frontends/gsom_view_cells.hpp"
-#include "frontends/preprocessed_view_cells.hpp"
+#include "pipeline/view_cells_factory.hpp"
 #include "ratslam/engine/backend.hpp"
-#include "sequence_matching/frame_descriptor_encoder.hpp"
-#include "sequence_matching/sequence_view_cells.hpp"
 #include "slam/system_config.hpp"
 #include "slam/view_cells.hpp"
 
@@ -23,20 +20,7 @@ inline std::unique_ptr<ViewCells> make_front_end_view_cells(
     const std::string& name, const SystemConfig& config, engine::BackendKind kind,
     const engine::BackendOptions& backend_options) {
   if (name == "raw" && !config.sequence.enabled()) return nullptr;
-  const std::shared_ptr<engine::ComputeBackend> backend(
-      engine::create_backend(kind, backend_options));
-  std::unique_ptr<ViewCells> cells;
-  if (name == "raw")
-    cells = std::make_unique<TemplateViewCells>(config.view, backend);
-  else if (name == "gist")
-    cells = std::make_unique<frontends::GsomViewCells>(frontends::GsomParams{}, backend);
-  else
-    cells = std::make_unique<frontends::PreprocessedViewCells>(
-        frontends::make_preprocessor(name, config), config.view, backend);
-  if (!config.sequence.enabled()) return cells;
-  return std::make_unique<sequence_matching::SequenceViewCells>(
-      std::move(cells), sequence_matching::make_frame_descriptor_encoder(name, config),
-      config.sequence, backend);
+  return make_view_cells(name, config, engine::create_backend(kind, backend_options));
 }
 
 }  // namespace ratslam::cli

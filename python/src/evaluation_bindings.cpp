@@ -24,7 +24,7 @@ void bind_evaluation(py::module_& m) {
          const std::vector<std::string>& configs, const std::vector<std::string>& frontends,
          const std::variant<std::string, std::vector<double>>& thresholds, long long tolerance,
          std::size_t min_gap, const std::string& perturb, std::size_t perturb_from,
-         bool full_runs) {
+         bool full_runs, int sequence) {
         eval::EvalOptions options;
         options.image_folders = images;
         options.ground_truth = ground_truth;
@@ -35,6 +35,9 @@ void bind_evaluation(py::module_& m) {
         options.perturb = perturb;
         options.perturb_from_segment = perturb_from;
         options.full_runs = full_runs;
+        if (sequence < 0)
+          throw py::value_error("sequence must be >= 0, got " + std::to_string(sequence));
+        options.sequence_length = sequence;
         for (const std::string& f : configs)
           options.configs.push_back({std::filesystem::path(f).stem().string(), load_ini_config(f)});
         for (const std::string& p : presets) options.configs.push_back({p, preset_config(p)});
@@ -56,7 +59,7 @@ void bind_evaluation(py::module_& m) {
       py::arg("configs") = std::vector<std::string>{},
       py::arg("frontends") = std::vector<std::string>{"raw"}, py::arg("thresholds") = "",
       py::arg("tolerance") = -1, py::arg("min_gap") = 10, py::arg("perturb") = "",
-      py::arg("perturb_from") = 0, py::arg("full_runs") = true,
+      py::arg("perturb_from") = 0, py::arg("full_runs") = true, py::arg("sequence") = 0,
       R"(Loop-closure precision/recall over a threshold sweep, as `ratslam eval` does.
 
 images: image folders (traversals in order); ground_truth: correspondence CSV, pair CSV or
@@ -66,7 +69,8 @@ frontends: 'raw', 'hsi', 'ft', 'gist'; thresholds: 'a:b:n', 't1,t2,...' or a lis
 ('' : the default sweep); tolerance: places either side counted true (-1: 3 for traversals,
 0 for one sequence); min_gap: one sequence, nearer matches not counted; perturb: e.g.
 'noise:sigma=0.05,seed=3'; perturb_from: first perturbed traversal; full_runs: the full
-RatSLAM run at each best threshold.
+RatSLAM run at each best threshold; sequence: L > 0 evaluates sequence view cells of length L
+over each front end, sweeping the uniqueness threshold.
 
 Returns summary.json as a dict: {'frames', 'positives', 'configs': [{'name', 'best_f1', ...,
 'curve': [...]}], ...}.)");

@@ -12,6 +12,7 @@
 #include "image_array.hpp"
 #include "io/ini_config.hpp"
 #include "ratslam/engine/backend.hpp"
+#include "pipeline/view_cells_factory.hpp"
 #include "slam/system.hpp"
 
 namespace ratslam::python {
@@ -48,6 +49,11 @@ class System {
  public:
   System(const SystemConfig& config, const std::string& backend, const std::string& device)
       : system_(config, make_backend(backend, device)) {}
+  //! With front end `frontend` and, when sequence > 0, sequence view cells of that length.
+  System(SystemConfig config, const std::string& backend, const std::string& device,
+         const std::string& frontend, int sequence)
+      : system_(make_system(std::move(config), make_backend(backend, device), frontend,
+                            sequence)) {}
 
   FrameResult step(const py::array& image, double vtrans, double vrot, double dt, bool rgb) {
     check_finite(vtrans, "vtrans");
@@ -91,6 +97,16 @@ class System {
   const RatSlamSystem& system() const { return system_; }
 
  private:
+  static RatSlamSystem make_system(SystemConfig config,
+                                   std::shared_ptr<engine::ComputeBackend> backend,
+                                   const std::string& frontend, int sequence) {
+    if (sequence < 0) throw py::value_error("sequence must be >= 0, got " + std::to_string(sequence));
+    if (sequence > 0) config.sequence.length = sequence;
+    config.validate();
+    if (frontend == "raw" && !config.sequence.enabled()) return RatSlamSystem(config, backend);
+    return RatSlamSystem(config, make_view_cells(frontend, config, backend), backend);
+  }
+
   RatSlamSystem system_;
   std::size_t frames_ = 0;
   cv::Size size_;
@@ -112,6 +128,10 @@ void bind_system(py::module_& m) {
       .def_property_readonly(
           "is_new", [](const FrameResult& r) { return r.view.is_new; },
           "True when this frame created the view cell")
+      .def_property_readonly(
+          "matched_frame", [](const FrameResult& r) { return r.view.frame; },
+          "sequence view cells: the earlier frame whose place was recognised (-1: none, or the "
+          "match is to the frame that made view_id)")
       .def_property_readonly(
           "match_error", [](const FrameResult& r) { return r.view.error; },
           "best match error (mean |diff|; inf when nothing was compared)")
@@ -147,16 +167,21 @@ void bind_system(py::module_& m) {
   py::class_<System>(m, "System",
                      "The RatSLAM system: feed it frames with their odometry, one at a time.")
       .def(py::init([](const std::string& preset, const std::string& config,
-                       const std::string& backend, const std::string& device) {
+                       const std::string& backend, const std::string& device,
+                       const std::string& frontend, int sequence) {
              if (preset.empty() == config.empty())
                throw py::value_error("give exactly one of preset= or config=");
              return std::make_unique<System>(
-                 config.empty() ? preset_config(preset) : load_ini_config(config), backend, device);
+                 config.empty() ? preset_config(preset) : load_ini_config(config), backend, device,
+                 frontend, sequence);
            }),
            py::kw_only(), py::arg("preset") = "", py::arg("config") = "",
-           py::arg("backend") = "cpu", py::arg("device") = "",
+           py::arg("backend") = "cpu", py::arg("device") = "", py::arg("frontend") = "raw",
+           py::arg("sequence") = 0,
            "System(preset='demo') or System(config='config_irat.txt'); backend: 'cpu', "
-           "'reference', 'vulkan' or 'auto'; device: Vulkan device index or name part.")
+           "'reference', 'vulkan' or 'auto'; device: Vulkan device index or name part; "
+           "frontend: 'raw', 'hsi', 'ft' or 'gist'; sequence: L > 0 for sequence view cells of "
+           "length L (the config's [sequence] section gives the rest).")
       .def_static(
           "from_preset",
           [](const std::string& name, const std::string& backend) {

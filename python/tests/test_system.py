@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import ratslam
-from conftest import block_texture
+from conftest import TINY_CONFIG, block_texture
 
 
 def test_presets_are_listed_and_build_a_system():
@@ -152,3 +152,48 @@ def test_bad_frames_and_odometry_raise_naming_the_problem(tiny_config):
 def test_unknown_backend_raises_value_error():
     with pytest.raises(ValueError, match="gpu9"):
         ratslam.System(preset="demo", backend="gpu9")
+
+
+def test_sequence_view_cells_recognise_a_repeated_route_whose_single_frames_repeat(tmp_path):
+    # 8 looks over 80 places: every place looks exactly like ~9 others, so a single frame
+    # cannot tell them apart; a run of 12 places can.
+    rng = np.random.default_rng(5)
+    looks = [block_texture(rng) for _ in range(8)]
+    route = rng.integers(0, 8, size=80)
+    config = tmp_path / "seq.txt"
+    config.write_text(TINY_CONFIG.replace("vt_shift_match=1", "vt_shift_match=0") +
+                      "[sequence]\nuniqueness_threshold=0.8\nenhancement_radius=5\n"
+                      "uniqueness_radius=5\nexclude_recent=30\n")
+    system = ratslam.System(config=str(config), sequence=12)
+    plain = ratslam.System(config=str(config))
+    made_at = {}  # plain: template id -> frame that made it
+    recognised_right = wrong = plain_right = 0
+    for lap in range(2):
+        for place, look in enumerate(route):
+            frame = lap * len(route) + place
+            noise = rng.integers(-2, 3, size=looks[look].shape)
+            image = np.clip(looks[look].astype(np.int16) + noise, 0, 255).astype(np.uint8)
+            r = system.step(image, 1.0, 0.0, 0.1)
+            p = plain.step(image, 1.0, 0.0, 0.1)
+            if p.is_new:
+                made_at[p.view_id] = frame
+            if lap == 0:
+                assert r.matched_frame == -1
+                continue
+            if r.matched_frame >= 0:
+                if r.matched_frame == place:
+                    recognised_right += 1
+                else:
+                    wrong += 1
+            if not p.is_new and made_at[p.view_id] == place:
+                plain_right += 1
+    assert recognised_right >= 80 - 11 - 5  # all but the first L - 1 and a few
+    assert wrong == 0
+    assert plain_right < 20  # a single frame's template is one of ~10 places
+
+
+def test_sequence_length_must_not_be_negative():
+    with pytest.raises(ValueError, match="sequence"):
+        ratslam.System(preset="demo", sequence=-1)
+    with pytest.raises(ValueError, match="front end"):
+        ratslam.System(preset="demo", frontend="nope", sequence=10)
