@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   ratslam::cli::add_run_command(app);
   ratslam::cli::add_localise_command(app);
   ratslam::cli::add_eval_command(app);
+  ratslam::cli::add_match_command(app);
   ratslam::cli::add_report_command(app);
   try {
     app.parse(argc, argv);

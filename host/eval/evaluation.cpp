@@ -47,16 +47,6 @@ std::string csv_field(const std::string& s) {
   return out + "\"";
 }
 
-void write_pr_csv(const std::vector<PrPoint>& curve, const std::string& path) {
-  std::ostringstream out;
-  out << "threshold,precision,recall,f1,true_matches,false_matches,positives,view_cells\n";
-  for (const PrPoint& p : curve)
-    out << number(p.threshold) << "," << number(p.precision) << "," << number(p.recall) << ","
-        << number(p.f1) << "," << p.counts.true_matches << "," << p.counts.false_matches << ","
-        << p.counts.positives << "," << p.counts.view_cells << "\n";
-  write_file_atomically(path, out.str());
-}
-
 void write_frames_csv(const std::vector<EvalFrame>& frames, const std::vector<ViewMatch>& matches,
                       const std::vector<FrameScore>& scores, const LoopGroundTruth& truth,
                       const std::string& path) {
@@ -75,6 +65,16 @@ void write_frames_csv(const std::vector<EvalFrame>& frames, const std::vector<Vi
 }
 
 }  // namespace
+
+void write_pr_csv(const std::vector<PrPoint>& curve, const std::string& path) {
+  std::ostringstream out;
+  out << "threshold,precision,recall,f1,true_matches,false_matches,positives,view_cells\n";
+  for (const PrPoint& p : curve)
+    out << number(p.threshold) << "," << number(p.precision) << "," << number(p.recall) << ","
+        << number(p.f1) << "," << p.counts.true_matches << "," << p.counts.false_matches << ","
+        << p.counts.positives << "," << p.counts.view_cells << "\n";
+  write_file_atomically(path, out.str());
+}
 
 EvalResult run_evaluation(const EvalOptions& options) {
   const auto start = std::chrono::steady_clock::now();

@@ -83,6 +83,10 @@ struct EvalResult {
 //! InputError, ConfigError, PerturbationError or std::invalid_argument naming the problem.
 EvalResult run_evaluation(const EvalOptions& options);
 
+//! Writes pr_NAME.csv (header threshold,precision,recall,f1,true_matches,false_matches,
+//! positives,view_cells; one row per point) atomically; `ratslam match` writes the same file.
+void write_pr_csv(const std::vector<PrPoint>& curve, const std::string& path);
+
 //! summary.json's document.
 nlohmann::json eval_summary_json(const EvalResult& result);
 

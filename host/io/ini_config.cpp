@@ -95,12 +95,23 @@ const KeyEntry kKeys[] = {
     RATSLAM_INI_KEY("hsi", hsi, use_guided),
     RATSLAM_INI_KEY("hsi", hsi, guided_radius),
     RATSLAM_INI_KEY("hsi", hsi, guided_eps),
+
+    // [sequence] is ours too: sequence_matching/sequence_params.hpp.
+    RATSLAM_INI_KEY("sequence", sequence, length),
+    RATSLAM_INI_KEY("sequence", sequence, speed_min),
+    RATSLAM_INI_KEY("sequence", sequence, speed_max),
+    RATSLAM_INI_KEY("sequence", sequence, speed_step),
+    RATSLAM_INI_KEY("sequence", sequence, enhancement_radius),
+    RATSLAM_INI_KEY("sequence", sequence, uniqueness_radius),
+    RATSLAM_INI_KEY("sequence", sequence, uniqueness_threshold),
+    RATSLAM_INI_KEY("sequence", sequence, exclude_recent),
 };
 
 #undef RATSLAM_INI_KEY
 
 // [draw] holds viewer settings only; any key there is accepted and ignored.
-const char* const kSections[] = {"general", "ratslam", "visual_odometry", "hsi", "draw"};
+const char* const kSections[] = {"general", "ratslam", "visual_odometry", "hsi", "sequence",
+                                 "draw"};
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(),
@@ -204,7 +215,8 @@ SystemConfig parse_ini_config(const std::string& text, const std::string& source
       section = trim_whitespace(line.substr(1, line.size() - 2));
       if (std::find(std::begin(kSections), std::end(kSections), section) == std::end(kSections)) {
         ctx.fail("unknown section [" + section +
-                 "] (expected [general], [ratslam], [visual_odometry], [hsi] or [draw])");
+                 "] (expected [general], [ratslam], [visual_odometry], [hsi], [sequence] or "
+                 "[draw])");
       }
       if (!seen_sections.insert(section).second) ctx.fail("duplicate section [" + section + "]");
       continue;

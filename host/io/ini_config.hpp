@@ -1,6 +1,6 @@
 // Reading OpenRatSLAM's INI configuration files (sections [general], [ratslam],
 // [visual_odometry], [draw]) into a SystemConfig, and the built-in presets. [hsi] (ours) holds
-// the HSI front end's parameters.
+// the HSI front end's parameters, [sequence] (ours) those of sequence matching.
 #pragma once
 
 #include <stdexcept>

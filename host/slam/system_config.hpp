@@ -5,6 +5,7 @@
 #include <string>
 
 #include "frontends/hsi_params.hpp"
+#include "sequence_matching/sequence_params.hpp"
 #include "slam/experience_map_params.hpp"
 #include "slam/pose_cell_params.hpp"
 #include "slam/view_template_params.hpp"
@@ -20,6 +21,8 @@ struct SystemConfig {
   VisualOdometryParams visual_odometry;
   //! `[hsi]`: the HSI front end (--frontend hsi); unused by the other front ends.
   frontends::HsiPreprocessorParams hsi;
+  //! `[sequence]`: sequence matching (`ratslam match`, `--sequence L`); off by default (length 0).
+  sequence_matching::SequenceParams sequence;
 
   //! Validates every group; throws ParameterError naming the first bad key.
   void validate() const {
@@ -28,6 +31,7 @@ struct SystemConfig {
     experience_map.validate();
     visual_odometry.validate();
     hsi.validate();
+    sequence.validate();
   }
 };
 

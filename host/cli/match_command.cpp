@@ -1,0 +1,354 @@
+// `ratslam match`: batch sequence matching (SeqSLAM-style) of a query traversal against a
+// reference traversal (host/sequence_matching/batch_sequence_matcher.hpp), with precision-recall
+// over a uniqueness sweep when ground truth is given (the same summary.json and pr_NAME.csv as
+// `ratslam eval`, so `ratslam report` renders it).
+//
+// Outputs in --out, all written at the end and atomically, so a failed match leaves none:
+//   matches.csv            query,reference,score,uniqueness,matched,second_reference
+//                          (reference -1: no decision, the first L-1 queries)
+//   difference_matrix.png  the distance matrix, queries down, references across, declared
+//                          matches as dots (green true, red false with ground truth)
+//   summary.json           counts, the [sequence] settings, stage timings; with --ground-truth
+//                          eval's "configs" entry (best F1, recall at 100 % precision, AUC, curve)
+//   pr_NAME.csv            with --ground-truth: the uniqueness sweep, eval's format
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli/backend_option.hpp"
+#include "cli/commands.hpp"
+#include "eval/evaluation.hpp"
+#include "eval/threshold_sweep.hpp"
+#include "io/atomic_file.hpp"
+#include "io/frame_source.hpp"
+#include "io/ini_config.hpp"
+#include "io/progress_bar.hpp"
+#include "sequence_matching/batch_difference_image.hpp"
+#include "sequence_matching/batch_match_scoring.hpp"
+#include "sequence_matching/batch_sequence_matcher.hpp"
+#include "sequence_matching/frame_descriptor_encoder.hpp"
+
+namespace ratslam::cli {
+namespace {
+
+namespace fs = std::filesystem;
+namespace sm = sequence_matching;
+using Clock = std::chrono::steady_clock;
+
+//! The sequence length when neither --sequence nor the config's [sequence] length sets one.
+constexpr int kDefaultSequenceLength = 10;
+//! The preset used without --config or --preset: it has no pixel crop, so any image size works.
+constexpr const char* kDefaultPreset = "gardens_point";
+
+struct MatchArguments {
+  std::string reference_dir, query_dir, out_dir, ground_truth;
+  long long tolerance = -1;
+  std::string frontend = "raw";
+  int sequence_length = 0;  // 0: the config's [sequence] length, else kDefaultSequenceLength
+  std::string config_file, preset, thresholds;
+  BackendChoice backend;
+  bool no_progress = false;
+};
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::string number(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream out;
+  out << std::setprecision(9) << v;
+  return out.str();
+}
+
+std::string size_text(const cv::Mat& m) {
+  return std::to_string(m.cols) + "x" + std::to_string(m.rows);
+}
+
+bool full_image_crop(const ViewTemplateParams& v) {
+  return v.image_crop_x_min == 0 && v.image_crop_x_max == -1 && v.image_crop_y_min == 0 &&
+         v.image_crop_y_max == -1;
+}
+
+// Reference and query images must give comparable descriptors: the same size, or (with no
+// pixel crop, so the block averages cover the same field of view) the same aspect ratio, as
+// Gardens Point's 960x540 days and 640x360 night.
+void check_compatible_sizes(const std::string& reference_image, const cv::Mat& reference,
+                            const std::string& query_image, const cv::Mat& query,
+                            const SystemConfig& config) {
+  if (reference.size() == query.size()) return;
+  const double a = static_cast<double>(reference.cols) / reference.rows;
+  const double b = static_cast<double>(query.cols) / query.rows;
+  if (full_image_crop(config.view) && std::abs(a - b) <= 0.01 * a) {
+    spdlog::info(
+        "reference images {} and query images {} differ in size but not in shape: both "
+        "are block-averaged to the same template",
+        size_text(reference), size_text(query));
+    return;
+  }
+  throw InputError("reference and query images differ in size: " + size_text(reference) + " ('" +
+                   reference_image + "') against " + size_text(query) + " ('" + query_image + "')" +
+                   (full_image_crop(config.view)
+                        ? std::string(" and in aspect ratio")
+                        : std::string(" and the config crops pixels ([ratslam] image_crop_*)")));
+}
+
+// Every image of one folder decoded and encoded in order; all must have the first one's size.
+std::vector<sm::FrameDescriptor> encode_folder(const std::vector<std::string>& images,
+                                               const sm::FrameDescriptorEncoder& encoder,
+                                               ProgressBar* bar, long long* done) {
+  std::vector<sm::FrameDescriptor> out;
+  out.reserve(images.size());
+  cv::Size size;
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    const cv::Mat image = read_image(images[i]);
+    if (i == 0) size = image.size();
+    if (image.size() != size)
+      throw InputError("image '" + images[i] + "' is " + size_text(image) + ", but '" + images[0] +
+                       "' in the same folder is " + std::to_string(size.width) + "x" +
+                       std::to_string(size.height));
+    try {
+      out.push_back(encoder.encode(image, ChannelOrder::kBGR));
+    } catch (const std::invalid_argument& e) {
+      throw InputError("cannot encode '" + images[i] + "': " + e.what());
+    }
+    if (bar) bar->update(++*done);
+  }
+  return out;
+}
+
+SystemConfig resolve_config(const MatchArguments& args, std::string* label) {
+  if (!args.config_file.empty() && !args.preset.empty())
+    throw std::invalid_argument("give --config or --preset, not both");
+  SystemConfig config;
+  if (!args.config_file.empty()) {
+    config = load_ini_config(args.config_file);
+    *label = fs::path(args.config_file).stem().string();
+  } else {
+    *label = args.preset.empty() ? kDefaultPreset : args.preset;
+    if (args.preset.empty())
+      spdlog::info("no --config or --preset given: using the '{}' preset", kDefaultPreset);
+    config = preset_config(*label);
+  }
+  sm::SequenceParams& s = config.sequence;
+  if (args.sequence_length > 0) s.length = args.sequence_length;
+  if (s.length == 0) s.length = kDefaultSequenceLength;
+  // exclude_recent is for online matching within one traversal; batch matching has two.
+  s.exclude_recent = std::max(s.exclude_recent, s.length);
+  s.validate();  // ParameterError names the key
+  return config;
+}
+
+std::string safe_name(std::string s) {
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+  return s;
+}
+
+std::string matches_csv(const std::vector<sm::SequenceMatch>& matches, double threshold) {
+  std::ostringstream out;
+  out << "query,reference,score,uniqueness,matched,second_reference\n";
+  for (std::size_t q = 0; q < matches.size(); ++q) {
+    const sm::SequenceMatch& m = matches[q];
+    out << q << "," << m.reference << "," << number(m.score) << "," << number(m.uniqueness) << ","
+        << (m.declared(threshold) ? 1 : 0) << "," << m.second_end << "\n";
+  }
+  return out.str();
+}
+
+void execute(const MatchArguments& args) {
+  const auto start = Clock::now();
+  std::string label;
+  const SystemConfig config = resolve_config(args, &label);
+  const sm::SequenceParams& seq = config.sequence;
+  const engine::SequenceSearchParams search = seq.search_params();
+  const std::unique_ptr<sm::FrameDescriptorEncoder> encoder =
+      sm::make_frame_descriptor_encoder(args.frontend, config);
+  std::vector<double> thresholds;
+  if (!args.thresholds.empty()) thresholds = eval::parse_thresholds(args.thresholds);
+
+  const std::vector<std::string> reference_images = list_image_folder(args.reference_dir);
+  const std::vector<std::string> query_images = list_image_folder(args.query_dir);
+  sm::BatchSequenceMatcher::check_fits(search, reference_images.size(), query_images.size());
+  check_compatible_sizes(reference_images[0], read_image(reference_images[0]), query_images[0],
+                         read_image(query_images[0]), config);
+  // Ground truth before the work, so a wrong file fails at once.
+  std::unique_ptr<eval::LoopGroundTruth> truth;
+  if (!args.ground_truth.empty())
+    truth = std::make_unique<eval::LoopGroundTruth>(sm::load_batch_ground_truth(
+        args.ground_truth, reference_images, query_images, args.tolerance));
+
+  std::shared_ptr<engine::ComputeBackend> backend(engine::create_backend(
+      engine::parse_backend_kind(args.backend.backend), {args.backend.device}));
+  spdlog::info(
+      "match: {} reference and {} query images, front end {}, config {}, L = {}, "
+      "backend {}",
+      reference_images.size(), query_images.size(), args.frontend, label, seq.length,
+      backend->name());
+
+  // Stage 1: decode and encode every image.
+  const auto encode_start = Clock::now();
+  std::unique_ptr<ProgressBar> bar;
+  long long done = 0;
+  if (!args.no_progress)
+    bar = std::make_unique<ProgressBar>(
+        static_cast<long long>(reference_images.size() + query_images.size()));
+  const auto references = encode_folder(reference_images, *encoder, bar.get(), &done);
+  const auto queries = encode_folder(query_images, *encoder, bar.get(), &done);
+  if (bar) bar->finish(done);
+  const double encode_s = seconds_since(encode_start);
+
+  // Stage 2: the difference matrix in tiles and the sequence search of every query.
+  const auto match_start = Clock::now();
+  sm::BatchSequenceMatcher matcher(encoder->layout(), backend, search);
+  matcher.add_references(references);
+  sm::BatchDifferenceImage image(queries.size(), references.size());
+  if (!args.no_progress)
+    bar = std::make_unique<ProgressBar>(static_cast<long long>(queries.size()));
+  const auto matches = matcher.match(
+      queries,
+      [&image](std::size_t first, const float* rows, std::size_t count) {
+        image.add_rows(first, rows, count);
+      },
+      [&bar](std::size_t n) {
+        if (bar) bar->update(static_cast<long long>(n));
+      });
+  if (bar) bar->finish(static_cast<long long>(queries.size()));
+  const double match_s = seconds_since(match_start);
+  const sm::BatchMatchTimings& t = matcher.timings();
+  std::size_t decided = 0, declared = 0;
+  for (const sm::SequenceMatch& m : matches) {
+    decided += m.decided() ? 1 : 0;
+    declared += m.declared(seq.uniqueness_threshold) ? 1 : 0;
+  }
+  spdlog::info(
+      "stages: load + encode {:.3f} s, difference matrix {:.3f} s, sequence search "
+      "{:.3f} s (matching {:.3f} s in all); {} decided, {} declared at uniqueness >= {}",
+      encode_s, t.difference_matrix_s, t.sequence_search_s, match_s, decided, declared,
+      seq.uniqueness_threshold);
+
+  // Stage 3: the sweep against ground truth.
+  eval::EvalResult result;
+  result.frames = queries.size();
+  const std::string name =
+      safe_name(args.frontend + "_" + label + "_L" + std::to_string(seq.length));
+  if (truth) {
+    if (thresholds.empty()) thresholds = sm::exact_uniqueness_thresholds(matches);
+    if (thresholds.empty()) thresholds = {seq.uniqueness_threshold};
+    eval::EvalConfigResult c;
+    c.name = name;
+    c.frontend = args.frontend;
+    c.config = label;
+    c.configured_threshold = seq.uniqueness_threshold;
+    c.curve = sm::sweep_uniqueness(matches, *truth, references.size(), thresholds);
+    c.summary = eval::summarise_curve(c.curve);
+    result.positives = truth->positives();
+    result.ground_truth_kind = "traversals";
+    result.tolerance = truth->tolerance();
+    result.configs.push_back(std::move(c));
+  }
+  result.seconds = seconds_since(start);
+
+  // Outputs, only now that everything has succeeded.
+  fs::create_directories(args.out_dir);
+  const fs::path out(args.out_dir);
+  std::vector<sm::BatchDifferenceImage::Dot> dots;
+  for (std::size_t q = 0; q < matches.size(); ++q) {
+    if (!matches[q].declared(seq.uniqueness_threshold)) continue;
+    sm::BatchDifferenceImage::Dot d;
+    d.query = q;
+    d.reference = static_cast<std::size_t>(matches[q].reference);
+    if (truth)
+      d.kind = sm::batch_match_correct(*truth, references.size(), q, d.reference)
+                   ? sm::BatchDifferenceImage::Dot::Kind::kTrue
+                   : sm::BatchDifferenceImage::Dot::Kind::kFalse;
+    dots.push_back(d);
+  }
+  image.write_png(dots,
+                  std::to_string(queries.size()) + " queries x " +
+                      std::to_string(references.size()) + " references, L=" +
+                      std::to_string(seq.length) + ", " + std::to_string(declared) + " matches",
+                  (out / "difference_matrix.png").string());
+  if (truth) eval::write_pr_csv(result.configs[0].curve, (out / ("pr_" + name + ".csv")).string());
+  write_file_atomically((out / "matches.csv").string(),
+                        matches_csv(matches, seq.uniqueness_threshold));
+  nlohmann::json summary = eval::eval_summary_json(result);
+  if (!truth) summary.erase("ground_truth");
+  summary["command"] = "match";
+  summary["reference"] = args.reference_dir;
+  summary["query"] = args.query_dir;
+  summary["references"] = references.size();
+  summary["queries"] = queries.size();
+  summary["decided"] = decided;
+  summary["declared"] = declared;
+  summary["backend"] = backend->name();
+  summary["sequence"] = {{"length", seq.length},
+                         {"speeds", seq.speeds()},
+                         {"enhancement_radius", seq.enhancement_radius},
+                         {"uniqueness_radius", seq.uniqueness_radius},
+                         {"uniqueness_threshold", seq.uniqueness_threshold}};
+  summary["timings"] = {{"load_encode_s", encode_s},
+                        {"difference_matrix_s", t.difference_matrix_s},
+                        {"sequence_search_s", t.sequence_search_s},
+                        {"matching_s", match_s}};
+  write_file_atomically((out / "summary.json").string(), summary.dump(1) + "\n");
+
+  if (truth) {
+    const eval::EvalConfigResult& c = result.configs[0];
+    std::printf("%-32s %8s %8s %8s %8s %8s %10s\n", "name", "best_f1", "P@bestF1", "R@bestF1",
+                "R@P100", "AUC", "uniq@F1");
+    std::printf("%-32s %8.3f %8.3f %8.3f %8.3f %8.3f %10.4f\n", c.name.c_str(), c.summary.best_f1,
+                c.summary.precision_at_best_f1, c.summary.recall_at_best_f1,
+                c.summary.recall_at_100_precision, c.summary.auc, c.summary.threshold_at_best_f1);
+  }
+  spdlog::info("outputs in {} ({:.1f} s)", args.out_dir, seconds_since(start));
+}
+
+}  // namespace
+
+void add_match_command(CLI::App& app) {
+  auto args = std::make_shared<MatchArguments>();
+  CLI::App* cmd = app.add_subcommand(
+      "match",
+      "Batch sequence matching (SeqSLAM-style) of a query traversal against a reference "
+      "traversal, with precision-recall against ground truth");
+  cmd->add_option("--reference", args->reference_dir, "reference image folder (natural order)")
+      ->required();
+  cmd->add_option("--query", args->query_dir, "query image folder (natural order)")->required();
+  cmd->add_option("--out", args->out_dir, "output folder")->required();
+  cmd->add_option("--ground-truth", args->ground_truth,
+                  "correspondence CSV (index,<reference folder>,<query folder>,...)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--tolerance", args->tolerance,
+                  "places either side that still count as the true place (default 3)")
+      ->check(CLI::Range(0LL, 100000LL));
+  cmd->add_option("--frontend", args->frontend,
+                  "front end whose descriptor is matched: raw, hsi, ft, gist")
+      ->capture_default_str();
+  cmd->add_option("--sequence", args->sequence_length,
+                  "sequence length L (overrides [sequence] length; default " +
+                      std::to_string(kDefaultSequenceLength) + ")")
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--config", args->config_file,
+                  "INI config ([ratslam] template settings, [sequence] settings)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--preset", args->preset,
+                  std::string("built-in parameter set (default ") + kDefaultPreset + ")");
+  add_backend_option(cmd, args->backend);
+  cmd->add_flag("--no-progress", args->no_progress, "no progress bar");
+  cmd->add_option("--thresholds", args->thresholds,
+                  "uniqueness thresholds a:b:n or t1,t2,... (default: every distinct uniqueness, "
+                  "the exact curve)");
+  cmd->callback([args] { execute(*args); });
+}
+
+}  // namespace ratslam::cli

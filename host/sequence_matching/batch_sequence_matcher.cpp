@@ -1,0 +1,131 @@
+// Batch sequence matching: difference-matrix tiles on the backend, then the sequence search of
+// every query in order.
+#include "sequence_matching/batch_sequence_matcher.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace ratslam::sequence_matching {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+double sequence_uniqueness(float best, float second, int length) {
+  if (!std::isfinite(best)) return 0.0;
+  if (!std::isfinite(second)) return std::numeric_limits<double>::infinity();
+  return (static_cast<double>(second) - best) / length;
+}
+
+BatchSequenceMatcher::BatchSequenceMatcher(const DescriptorLayout& layout,
+                                           std::shared_ptr<engine::ComputeBackend> backend,
+                                           const engine::SequenceSearchParams& params,
+                                           std::size_t tile_queries)
+    : store_(layout, backend),
+      backend_(std::move(backend)),
+      params_((params.validate(), params)),
+      tile_queries_(tile_queries) {}
+
+void BatchSequenceMatcher::add_references(const std::vector<FrameDescriptor>& references) {
+  for (const FrameDescriptor& d : references) store_.append(d);
+}
+
+void BatchSequenceMatcher::check_fits(const engine::SequenceSearchParams& params,
+                                      std::size_t references, std::size_t queries) {
+  if (references == 0) throw std::invalid_argument("sequence matching: no reference frames");
+  if (static_cast<std::size_t>(params.length) > queries)
+    throw std::invalid_argument("sequence.length " + std::to_string(params.length) +
+                                " is longer than the " + std::to_string(queries) + " query frames");
+  // A window wider than the column would be truncated on both sides everywhere: every entry
+  // would be normalised by the same whole-column statistics, which is not local enhancement.
+  const std::size_t window = 2 * static_cast<std::size_t>(params.enhancement_radius) + 1;
+  if (window > references)
+    throw std::invalid_argument(
+        "sequence.enhancement_radius " + std::to_string(params.enhancement_radius) +
+        ": the window 2R+1 = " + std::to_string(window) + " is wider than the " +
+        std::to_string(references) + " reference frames");
+}
+
+std::size_t BatchSequenceMatcher::tile_queries_for(std::size_t references) {
+  constexpr std::size_t kMaxValues = std::size_t{1} << 24;
+  constexpr std::size_t kMaxRows = 512;
+  return std::clamp<std::size_t>(kMaxValues / std::max<std::size_t>(references, 1), 1, kMaxRows);
+}
+
+std::vector<SequenceMatch> BatchSequenceMatcher::match(
+    const std::vector<FrameDescriptor>& queries, const DifferenceRowsSink& rows,
+    const std::function<void(std::size_t)>& progress) {
+  const std::size_t n = store_.size();
+  check_fits(params_, n, queries.size());
+  timings_ = {};
+  const DescriptorLayout& layout = store_.layout();
+  const std::size_t tile = tile_queries_ ? tile_queries_ : tile_queries_for(n);
+  std::unique_ptr<engine::SequenceSearch> search = backend_->create_sequence_search(params_);
+
+  std::vector<SequenceMatch> out(queries.size());
+  std::vector<float> distances;
+  std::vector<std::uint8_t> packed_bytes;
+  std::vector<float> packed_values;
+  for (std::size_t first = 0; first < queries.size(); first += tile) {
+    const std::size_t count = std::min(tile, queries.size() - first);
+    // The tile's descriptors back to back, as the store's batch kernel takes them.
+    const auto tile_start = Clock::now();
+    const std::size_t size = layout.size();
+    const void* packed = nullptr;
+    if (layout.bytes) {
+      packed_bytes.resize(count * size);
+      for (std::size_t q = 0; q < count; ++q) {
+        const auto& b = queries[first + q].bytes;
+        if (b.size() != size)
+          throw std::invalid_argument("sequence matching: query " + std::to_string(first + q) +
+                                      " has " + std::to_string(b.size()) + " values, expected " +
+                                      std::to_string(size));
+        std::copy(b.begin(), b.end(), packed_bytes.begin() + static_cast<std::ptrdiff_t>(q * size));
+      }
+      packed = packed_bytes.data();
+    } else {
+      packed_values.resize(count * size);
+      for (std::size_t q = 0; q < count; ++q) {
+        const auto& v = queries[first + q].values;
+        if (v.size() != size)
+          throw std::invalid_argument("sequence matching: query " + std::to_string(first + q) +
+                                      " has " + std::to_string(v.size()) + " values, expected " +
+                                      std::to_string(size));
+        std::copy(v.begin(), v.end(),
+                  packed_values.begin() + static_cast<std::ptrdiff_t>(q * size));
+      }
+      packed = packed_values.data();
+    }
+    distances.resize(count * n);
+    store_.columns(packed, count, distances.data());
+    timings_.difference_matrix_s += seconds_since(tile_start);
+    if (rows) rows(first, distances.data(), count);
+
+    const auto search_start = Clock::now();
+    for (std::size_t q = 0; q < count; ++q) {
+      search->push_column(distances.data() + q * n, n);
+      if (search->columns() < static_cast<std::size_t>(params_.length)) continue;
+      const engine::SequenceResult r = search->search(0, n);
+      SequenceMatch& m = out[first + q];
+      if (r.end < 0) continue;  // no valid line anywhere: no decision
+      m.reference = r.end;
+      m.second_end = r.second_end;
+      m.score = r.score;
+      m.second_score = r.second_score;
+      m.uniqueness = sequence_uniqueness(r.score, r.second_score, params_.length);
+    }
+    timings_.sequence_search_s += seconds_since(search_start);
+    if (progress) progress(first + count);
+  }
+  return out;
+}
+
+}  // namespace ratslam::sequence_matching

@@ -1,0 +1,96 @@
+// BatchSequenceMatcher: SeqSLAM-style matching of a whole query traversal against a whole
+// reference traversal (`ratslam match`). The reference descriptors live in a DistanceColumnStore;
+// the difference matrix (queries x references) is computed a tile of query rows at a time, so
+// memory stays bounded however long the traversals are; each query's row (its distance column
+// over the references) is pushed, in query order, into the backend's SequenceSearch and every
+// reference is searched as a candidate end.
+//
+// Online in the queries: the decision of query q uses only queries q-L+1 .. q, so the first L-1
+// queries get no decision (SequenceMatch::decided() is false for them). A match is declared when
+// its uniqueness (second score - best score) / L reaches the threshold (sequence_params.hpp).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "ratslam/engine/backend.hpp"
+#include "sequence_matching/distance_column_store.hpp"
+#include "sequence_matching/frame_descriptor.hpp"
+
+namespace ratslam::sequence_matching {
+
+//! The decision of one query.
+struct SequenceMatch {
+  std::int64_t reference = -1;   //!< best end (reference index); -1: no decision
+  std::int64_t second_end = -1;  //!< where the second score is (-1: no candidate outside ±radius)
+  float score = std::numeric_limits<float>::infinity();         //!< best score (lower is better)
+  float second_score = std::numeric_limits<float>::infinity();  //!< best outside ±radius
+  //! (second_score - score) / L in z-scores per frame; +infinity when there is no second
+  //! candidate (nothing to confuse the best with); 0 without a decision.
+  double uniqueness = 0.0;
+
+  bool decided() const { return reference >= 0; }
+  //! A match is declared at `threshold` when decided and uniqueness >= threshold.
+  bool declared(double threshold) const { return decided() && uniqueness >= threshold; }
+};
+
+//! Receives the rows of the difference matrix as they are computed (for the heat map):
+//! `count` rows from query `first`, references() values each, row-major.
+using DifferenceRowsSink =
+    std::function<void(std::size_t first, const float* rows, std::size_t count)>;
+
+//! Seconds spent in each stage of match() (wall clock).
+struct BatchMatchTimings {
+  double difference_matrix_s = 0.0;  //!< distance tiles on the backend
+  double sequence_search_s = 0.0;    //!< contrast enhancement + line search
+};
+
+class BatchSequenceMatcher {
+ public:
+  //! params: the engine's search parameters (validated here; std::invalid_argument naming the
+  //! field). tile_queries: query rows per difference-matrix tile; 0 chooses
+  //! tile_queries_for(references) at match time.
+  BatchSequenceMatcher(const DescriptorLayout& layout,
+                       std::shared_ptr<engine::ComputeBackend> backend,
+                       const engine::SequenceSearchParams& params, std::size_t tile_queries = 0);
+
+  //! Appends reference descriptors (in traversal order). Throws std::invalid_argument for a
+  //! descriptor of the wrong kind or size.
+  void add_references(const std::vector<FrameDescriptor>& references);
+  std::size_t references() const { return store_.size(); }
+  const engine::SequenceSearchParams& params() const { return params_; }
+
+  //! Throws std::invalid_argument naming the value when `queries` queries cannot be matched
+  //! against `references` references: no references, a sequence longer than the queries, or an
+  //! enhancement window 2R+1 wider than the references.
+  static void check_fits(const engine::SequenceSearchParams& params, std::size_t references,
+                         std::size_t queries);
+  //! Query rows per tile: at most 512, and at most 2^24 matrix values (64 MiB of floats).
+  static std::size_t tile_queries_for(std::size_t references);
+
+  //! One decision per query, in order (check_fits first). `rows`, if set, sees every tile of
+  //! the difference matrix; `progress`, if set, is called with the queries done so far.
+  std::vector<SequenceMatch> match(const std::vector<FrameDescriptor>& queries,
+                                   const DifferenceRowsSink& rows = {},
+                                   const std::function<void(std::size_t)>& progress = {});
+
+  //! The stage times of the last match().
+  const BatchMatchTimings& timings() const { return timings_; }
+
+ private:
+  DistanceColumnStore store_;
+  std::shared_ptr<engine::ComputeBackend> backend_;
+  engine::SequenceSearchParams params_;
+  std::size_t tile_queries_;
+  BatchMatchTimings timings_;
+};
+
+//! Uniqueness of a search result: (second - best) / length, +infinity when second is infinite,
+//! 0 when there is no best.
+double sequence_uniqueness(float best, float second, int length);
+
+}  // namespace ratslam::sequence_matching

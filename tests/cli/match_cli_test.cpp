@@ -1,0 +1,192 @@
+// `ratslam match` as a user runs it: outputs that parse, summary.json's fields, `ratslam report`
+// on the result, and the errors that name the problem and leave no output behind.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sequence_matching/repeating_route.hpp"
+#include "support/temp_dir.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status;
+  std::string output;
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(RATSLAM_CLI_PATH) + " " + args + " 2>&1";
+  Result r{0, ""};
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return {-1, "popen failed"};
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, pipe)) r.output += buf;
+  r.status = pclose(pipe);
+  return r;
+}
+
+// 16x8 templates without shifts, and a [sequence] section for the 60-frame route.
+std::string route_ini(const ratslam::test::TempDir& dir, const std::string& extra = "") {
+  const std::string path = dir.str("route.ini");
+  std::ofstream(path) << "[ratslam]\ntemplate_x_size=16\ntemplate_y_size=8\nvt_shift_match=0\n"
+                         "vt_step_match=1\n[sequence]\nlength=8\nenhancement_radius=5\n"
+                         "uniqueness_radius=2\nuniqueness_threshold=0.1\n"
+                      << extra;
+  return path;
+}
+
+std::vector<std::vector<std::string>> read_csv(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::stringstream ss(line);
+    std::string f;
+    while (std::getline(ss, f, ',')) fields.push_back(f);
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
+class MatchCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    route_ = ratslam::test::save_repeating_route(ratslam::test::make_repeating_route(60, 4, 6),
+                                                 dir_.path() / "data");
+  }
+  std::string base(const std::string& out) const {
+    return "match --reference " + route_.reference + " --query " + route_.query + " --out " + out +
+           " --backend cpu --no-progress";
+  }
+  ratslam::test::TempDir dir_;
+  ratslam::test::SavedRoute route_;
+};
+
+TEST_F(MatchCli, WritesMatchesMatrixSummaryAndAReport) {
+  const std::string out = dir_.str("out");
+  const Result r = run(base(out) + " --config " + route_ini(dir_) + " --ground-truth " +
+                       route_.ground_truth + " --tolerance 0");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("difference matrix"), std::string::npos) << r.output;
+
+  const auto rows = read_csv(fs::path(out) / "matches.csv");
+  ASSERT_EQ(rows.size(), 61u);
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"query", "reference", "score", "uniqueness",
+                                               "matched", "second_reference"}));
+  for (std::size_t q = 0; q < 60; ++q) {
+    const auto& f = rows[q + 1];
+    ASSERT_EQ(f.size(), 6u);
+    EXPECT_EQ(f[0], std::to_string(q));
+    if (q < 7) {  // L - 1 = 7 queries without a decision
+      EXPECT_EQ(f[1], "-1") << q;
+      EXPECT_EQ(f[4], "0") << q;
+    } else {
+      EXPECT_EQ(f[1], std::to_string(q)) << "query " << q;
+      EXPECT_EQ(f[4], "1") << "query " << q;
+      EXPECT_GT(std::stod(f[3]), 0.1);
+    }
+  }
+  const cv::Mat png = cv::imread((fs::path(out) / "difference_matrix.png").string());
+  EXPECT_FALSE(png.empty());
+
+  std::ifstream in(fs::path(out) / "summary.json");
+  const auto s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["command"], "match");
+  EXPECT_EQ(s["references"], 60);
+  EXPECT_EQ(s["queries"], 60);
+  EXPECT_EQ(s["decided"], 53);
+  EXPECT_EQ(s["declared"], 53);
+  EXPECT_EQ(s["positives"], 60);
+  EXPECT_EQ(s["sequence"]["length"], 8);
+  EXPECT_EQ(s["sequence"]["speeds"].size(), 5u);
+  EXPECT_TRUE(s["timings"].contains("difference_matrix_s"));
+  EXPECT_TRUE(s["timings"].contains("sequence_search_s"));
+  ASSERT_EQ(s["configs"].size(), 1u);
+  const auto& c = s["configs"][0];
+  EXPECT_EQ(c["name"], "raw_route_L8");
+  // Every decided query is right: precision 1, recall 53 / 60.
+  EXPECT_NEAR(c["recall_at_100_precision"].get<double>(), 53.0 / 60.0, 1e-9);
+  EXPECT_NEAR(c["best_f1"].get<double>(), 2 * (53.0 / 60.0) / (1 + 53.0 / 60.0), 1e-9);
+  EXPECT_GT(c["auc"].get<double>(), 0.8);
+  EXPECT_TRUE(fs::exists(fs::path(out) / "pr_raw_route_L8.csv"));
+
+  const std::string html = dir_.str("report.html");
+  const Result rep = run("report --eval " + out + " --out " + html);
+  ASSERT_EQ(rep.status, 0) << rep.output;
+  EXPECT_GT(fs::file_size(html), 1000u);
+}
+
+TEST_F(MatchCli, SequenceOptionOverridesTheConfigAndNoTruthStillWritesMatches) {
+  const std::string out = dir_.str("out");
+  const Result r = run(base(out) + " --config " + route_ini(dir_) + " --sequence 12");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto rows = read_csv(fs::path(out) / "matches.csv");
+  ASSERT_EQ(rows.size(), 61u);
+  EXPECT_EQ(rows[11][1], "-1");  // query 10: fewer than 12 frames
+  EXPECT_EQ(rows[12][1], "11");
+  std::ifstream in(fs::path(out) / "summary.json");
+  const auto s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["sequence"]["length"], 12);
+  EXPECT_TRUE(s["configs"].empty());
+  EXPECT_FALSE(fs::exists(fs::path(out) / "pr_raw_route_L12.csv"));
+}
+
+// Each failure names the value and leaves no output that looks complete.
+TEST_F(MatchCli, ErrorsNameTheProblemAndWriteNothing) {
+  const std::string out = dir_.str("out");
+  auto expect_failure = [&](const std::string& args, const std::string& needle) {
+    const Result r = run(args);
+    EXPECT_NE(r.status, 0) << args;
+    EXPECT_NE(r.output.find(needle), std::string::npos) << args << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(fs::path(out) / "matches.csv")) << args;
+    EXPECT_FALSE(fs::exists(fs::path(out) / "summary.json")) << args;
+  };
+  const std::string ini = route_ini(dir_);
+  fs::create_directories(dir_.path() / "empty");
+  expect_failure("match --reference " + dir_.str("missing") + " --query " + route_.query +
+                     " --out " + out + " --config " + ini,
+                 "missing");
+  expect_failure("match --reference " + dir_.str("empty") + " --query " + route_.query + " --out " +
+                     out + " --config " + ini,
+                 "empty");
+  expect_failure(base(out) + " --config " + ini + " --sequence 61", "sequence.length 61");
+  expect_failure(base(out) + " --config " + route_ini(dir_, "") + " --frontend bogus", "'bogus'");
+  {
+    ratslam::test::TempDir wide;
+    const std::string path = wide.str("wide.ini");
+    std::ofstream(path) << "[ratslam]\ntemplate_x_size=16\ntemplate_y_size=8\nvt_shift_match=0\n"
+                           "[sequence]\nenhancement_radius=30\n";
+    expect_failure(base(out) + " --config " + path, "2R+1 = 61");
+    std::ofstream(path) << "[ratslam]\ntemplate_x_size=16\ntemplate_y_size=8\nvt_shift_match=0\n"
+                           "[sequence]\nspeed_min=1.2\nspeed_max=0.8\n";
+    expect_failure(base(out) + " --config " + path, "speed_max");
+    std::ofstream(path) << "[ratslam]\ntemplate_x_size=16\ntemplate_y_size=8\nvt_shift_match=0\n"
+                           "[sequence]\nspeed_min=-1\n";
+    expect_failure(base(out) + " --config " + path, "speed_min");
+  }
+  // Query images of another shape than the references.
+  const fs::path odd = dir_.path() / "odd";
+  fs::create_directories(odd);
+  for (int i = 0; i < 20; ++i)
+    cv::imwrite((odd / ("f" + std::to_string(i) + ".png")).string(),
+                cv::Mat(48, 48, CV_8UC1, cv::Scalar(i * 10)));
+  expect_failure("match --reference " + route_.reference + " --query " + odd.string() + " --out " +
+                     out + " --config " + ini,
+                 "differ in size: 64x32");
+  // A ground truth that does not name the folders.
+  const std::string other_gt = dir_.str("other.csv");
+  std::ofstream(other_gt) << "index,summer,winter\n0,summer/a.png,winter/a.png\n";
+  expect_failure(base(out) + " --config " + ini + " --ground-truth " + other_gt, "not a column");
+}
+
+}  // namespace
