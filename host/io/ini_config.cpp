@@ -96,7 +96,7 @@ const KeyEntry kKeys[] = {
     RATSLAM_INI_KEY("hsi", hsi, guided_radius),
     RATSLAM_INI_KEY("hsi", hsi, guided_eps),
 
-    // [sequence] is ours too: sequence matching, sequence_matching/sequence_params.hpp.
+    // [sequence] is ours too: sequence_matching/sequence_params.hpp.
     RATSLAM_INI_KEY("sequence", sequence, length),
     RATSLAM_INI_KEY("sequence", sequence, speed_min),
     RATSLAM_INI_KEY("sequence", sequence, speed_max),
@@ -215,7 +215,8 @@ SystemConfig parse_ini_config(const std::string& text, const std::string& source
       section = trim_whitespace(line.substr(1, line.size() - 2));
       if (std::find(std::begin(kSections), std::end(kSections), section) == std::end(kSections)) {
         ctx.fail("unknown section [" + section +
-                 "] (expected [general], [ratslam], [visual_odometry], [hsi], [sequence] or [draw])");
+                 "] (expected [general], [ratslam], [visual_odometry], [hsi], [sequence] or "
+                 "[draw])");
       }
       if (!seen_sections.insert(section).second) ctx.fail("duplicate section [" + section + "]");
       continue;

@@ -21,7 +21,7 @@ struct SystemConfig {
   VisualOdometryParams visual_odometry;
   //! `[hsi]`: the HSI front end (--frontend hsi); unused by the other front ends.
   frontends::HsiPreprocessorParams hsi;
-  //! `[sequence]`: sequence matching (--sequence L, ratslam match); off while length is 0.
+  //! `[sequence]`: sequence matching (`ratslam match`, `--sequence L`); off by default (length 0).
   sequence_matching::SequenceParams sequence;
 
   //! Validates every group; throws ParameterError naming the first bad key.
