@@ -28,14 +28,14 @@ class Columns final : public SequenceSearch {
   SequenceResult search(std::size_t end_begin, std::size_t end_end,
                         std::vector<float>* scores) override {
     if (columns_.size() != static_cast<std::size_t>(params_.length))
-      throw std::logic_error("SequenceSearch::search: " + std::to_string(columns_.size()) +
-                             " of " + std::to_string(params_.length) + " columns pushed");
+      throw std::logic_error("SequenceSearch::search: " + std::to_string(columns_.size()) + " of " +
+                             std::to_string(params_.length) + " columns pushed");
     const std::size_t n = columns_.front().size();
     end_end = std::min(end_end, n);
     std::vector<float> all(n, SequenceResult::kNoScore);
     for (std::size_t j = end_begin; j < end_end; ++j) all[j] = score(j);
-    SequenceResult result = best_and_second(all.data(), end_begin, end_end,
-                                            params_.uniqueness_radius);
+    SequenceResult result =
+        best_and_second(all.data(), end_begin, end_end, params_.uniqueness_radius);
     if (scores) *scores = std::move(all);
     return result;
   }

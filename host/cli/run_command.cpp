@@ -28,7 +28,7 @@ struct RunArguments {
   bool openratslam_export = false;
   double openratslam_map_period_s = 30.0;
   std::string frontend = "raw";
-  int sequence_length = 0;  //!< --sequence L (0: the config's [sequence] length)
+  int sequence_length = 0;        //!< --sequence L (0: the config's [sequence] length)
   bool topic_root_given = false;  //!< --topic-root given (else the config's topic_root)
   std::string map_store;
   std::size_t map_save_interval = 100;
@@ -49,8 +49,9 @@ void execute(const RunArguments& args) {
   if (args.sequence_length > 0) config.sequence.length = args.sequence_length;
   config.validate();
   if (config.sequence.enabled() && args.frontend == "semantic")
-    throw std::invalid_argument("--sequence works with --frontend raw, hsi, ft or gist, not "
-                                "semantic");
+    throw std::invalid_argument(
+        "--sequence works with --frontend raw, hsi, ft or gist, not "
+        "semantic");
   SequenceInput input = args.input;
   if (!input.bag.empty() && !args.topic_root_given) {
     input.bag_topic_root = config.topic_root;

@@ -27,8 +27,7 @@ class EvalFrontEnd {
   std::vector<ViewMatch> replay(double threshold) const { return replay(threshold, nullptr); }
   //! The same, but frames k with (*skip)[k] never reach the view cells (a sequence match decided
   //! them: SequenceEvalFrontEnd) and get a default ViewMatch; skip null or of size frames.
-  virtual std::vector<ViewMatch> replay(double threshold,
-                                        const std::vector<bool>* skip) const = 0;
+  virtual std::vector<ViewMatch> replay(double threshold, const std::vector<bool>* skip) const = 0;
   //! View cells for a full RatSLAM run at `threshold` (same decisions as replay).
   virtual std::unique_ptr<ViewCells> make_view_cells(const SystemConfig& config,
                                                      double threshold) const = 0;

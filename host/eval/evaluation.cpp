@@ -15,9 +15,9 @@
 
 #include "eval/eval_frames.hpp"
 #include "eval/eval_frontend.hpp"
-#include "eval/sequence_eval_frontend.hpp"
 #include "eval/image_quality.hpp"
 #include "eval/perturbation.hpp"
+#include "eval/sequence_eval_frontend.hpp"
 #include "eval/threshold_sweep.hpp"
 #include "io/atomic_file.hpp"
 #include "pipeline/sequence_runner.hpp"
@@ -128,8 +128,7 @@ EvalResult run_evaluation(const EvalOptions& options) {
       e.result.config = c.label;
       e.result.sequence_length = sequences ? options.sequence_length : 0;
       e.result.configured_threshold = e.frontend->configured_threshold();
-      const std::string stem =
-          safe_name((sequences ? e.frontend->name() : fe) + "_" + c.label);
+      const std::string stem = safe_name((sequences ? e.frontend->name() : fe) + "_" + c.label);
       std::string name = stem;
       for (int k = 2; names.count(name); ++k) name = stem + "_" + std::to_string(k);
       names.insert(name);

@@ -44,7 +44,7 @@ struct EvalOptions {
   std::vector<EvalConfiguration> configs;
   std::string perturb;                   //!< perturbation spec (empty: none)
   std::size_t perturb_from_segment = 0;  //!< perturb frames of this traversal and later ones
-  std::vector<double> thresholds;  //!< empty: kDefaultThresholds (kDefaultSequenceThresholds)
+  std::vector<double> thresholds;        //!< empty: kDefaultThresholds (kDefaultSequenceThresholds)
   //! > 0: sequence view cells of this length over each front end (`--sequence L`); the sweep is
   //! then over the uniqueness threshold, the front end keeping its configured threshold.
   int sequence_length = 0;

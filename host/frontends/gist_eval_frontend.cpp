@@ -20,8 +20,7 @@ class GistEvalFrontEnd final : public eval::EvalFrontEnd {
     descriptors_.push_back(std::move(v));
   }
 
-  std::vector<ViewMatch> replay(double threshold,
-                               const std::vector<bool>* skip) const override {
+  std::vector<ViewMatch> replay(double threshold, const std::vector<bool>* skip) const override {
     GsomParams p = params_;
     p.novelty_threshold = threshold;
     GsomViewCells cells(p);
@@ -29,7 +28,7 @@ class GistEvalFrontEnd final : public eval::EvalFrontEnd {
     matches.reserve(descriptors_.size());
     for (std::size_t k = 0; k < descriptors_.size(); ++k)
       matches.push_back(eval::replay_skips(skip, k) ? ViewMatch{}
-                                                     : cells.process_descriptor(descriptors_[k]));
+                                                    : cells.process_descriptor(descriptors_[k]));
     return matches;
   }
 

@@ -58,8 +58,7 @@ class PreprocessedFrontEnd final : public eval::EvalFrontEnd {
     templates_.push_back(encoder_.encode(preprocess_(image), ChannelOrder::kBGR));
   }
 
-  std::vector<ViewMatch> replay(double threshold,
-                               const std::vector<bool>* skip) const override {
+  std::vector<ViewMatch> replay(double threshold, const std::vector<bool>* skip) const override {
     ViewTemplateParams params = params_;
     params.vt_match_threshold = threshold;
     TemplateViewCells cells(params);
@@ -67,7 +66,7 @@ class PreprocessedFrontEnd final : public eval::EvalFrontEnd {
     matches.reserve(templates_.size());
     for (std::size_t k = 0; k < templates_.size(); ++k)
       matches.push_back(eval::replay_skips(skip, k) ? ViewMatch{}
-                                                     : cells.process_template(templates_[k]));
+                                                    : cells.process_template(templates_[k]));
     return matches;
   }
 

@@ -30,8 +30,7 @@ class SemanticFrontEnd final : public eval::EvalFrontEnd {
                        detector_->detect(bgr, frames_.size()), bgr.size()});
   }
 
-  std::vector<ViewMatch> replay(double threshold,
-                               const std::vector<bool>* skip) const override {
+  std::vector<ViewMatch> replay(double threshold, const std::vector<bool>* skip) const override {
     ViewTemplateParams view = view_;
     view.vt_match_threshold = threshold;
     SemanticViewCells cells(view, params_, nullptr);

@@ -110,8 +110,8 @@ const KeyEntry kKeys[] = {
 #undef RATSLAM_INI_KEY
 
 // [draw] holds viewer settings only; any key there is accepted and ignored.
-const char* const kSections[] = {"general", "ratslam", "visual_odometry", "hsi", "sequence",
-                                 "draw"};
+const char* const kSections[] = {"general", "ratslam",  "visual_odometry",
+                                 "hsi",     "sequence", "draw"};
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(),

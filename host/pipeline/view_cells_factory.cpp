@@ -20,8 +20,7 @@ std::unique_ptr<ViewCells> make_view_cells(const std::string& frontend, const Sy
     cells = std::make_unique<frontends::PreprocessedViewCells>(
         frontends::make_preprocessor(frontend, config), config.view, backend);
   else
-    throw std::invalid_argument("unknown front end '" + frontend +
-                                "' (valid: raw, hsi, ft, gist)");
+    throw std::invalid_argument("unknown front end '" + frontend + "' (valid: raw, hsi, ft, gist)");
   if (!config.sequence.enabled()) return cells;
   return std::make_unique<sequence_matching::SequenceViewCells>(
       std::move(cells), sequence_matching::make_frame_descriptor_encoder(frontend, config),

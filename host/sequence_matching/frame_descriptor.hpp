@@ -12,7 +12,7 @@
 namespace ratslam::sequence_matching {
 
 struct DescriptorLayout {
-  bool bytes = true;        //!< true: 8-bit template (sad_shape); false: float vector (dimension)
+  bool bytes = true;  //!< true: 8-bit template (sad_shape); false: float vector (dimension)
   engine::SadShape sad_shape;  //!< bytes: the SAD geometry (width*height bytes per descriptor)
   std::size_t dimension = 0;   //!< floats per descriptor
   //! Bytes or floats per descriptor.

@@ -77,7 +77,8 @@ std::vector<std::string> sequence_frontend_names() { return {"raw", "hsi", "ft",
 
 std::unique_ptr<FrameDescriptorEncoder> make_frame_descriptor_encoder(const std::string& frontend,
                                                                       const SystemConfig& config) {
-  if (frontend == "gist") return std::make_unique<GistDescriptorEncoder>(frontends::GsomParams{}.gist);
+  if (frontend == "gist")
+    return std::make_unique<GistDescriptorEncoder>(frontends::GsomParams{}.gist);
   if (frontend == "raw" || frontend == "hsi" || frontend == "ft")
     return std::make_unique<TemplateDescriptorEncoder>(frontend, config);
   throw std::invalid_argument("sequence matching: front end '" + frontend +

@@ -77,8 +77,8 @@ std::vector<std::uint8_t> unpack_sequence_state(const std::vector<std::uint8_t>&
   const auto count = in.get<std::uint64_t>();
   const std::uint64_t element = bytes ? 1 : sizeof(float);
   if (size != 0 && count > packed.size() / (size * element))
-    throw std::invalid_argument("sequence view cells state: truncated (" +
-                                std::to_string(count) + " frames announced)");
+    throw std::invalid_argument("sequence view cells state: truncated (" + std::to_string(count) +
+                                " frames announced)");
   const std::uint8_t* descriptors = in.take(count * size * element);
   frames->bytes.clear();
   frames->values.clear();

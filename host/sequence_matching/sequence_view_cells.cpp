@@ -44,8 +44,7 @@ SequenceDecision SequenceViewCells::search(const FrameDescriptor& d, std::size_t
   store_.column(d, column_.data());
   search_->push_column(column_.data(), n);
   const std::size_t window = 2 * static_cast<std::size_t>(params_.enhancement_radius) + 1;
-  if (search_->columns() < static_cast<std::size_t>(params_.length) || n < window ||
-      end_limit == 0)
+  if (search_->columns() < static_cast<std::size_t>(params_.length) || n < window || end_limit == 0)
     return decision;
   const engine::SequenceResult r = search_->search(0, end_limit);
   decision.searched = true;

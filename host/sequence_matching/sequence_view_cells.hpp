@@ -28,9 +28,9 @@ namespace ratslam::sequence_matching {
 
 //! What the sequence search found for one frame (whether or not it decided).
 struct SequenceDecision {
-  bool searched = false;            //!< L columns and a searchable range were there
-  long long end = -1;               //!< best end frame (-1 when not searched or none valid)
-  double score = 0.0;               //!< its score (sum of L enhanced values)
+  bool searched = false;    //!< L columns and a searchable range were there
+  long long end = -1;       //!< best end frame (-1 when not searched or none valid)
+  double score = 0.0;       //!< its score (sum of L enhanced values)
   bool has_second = false;  //!< a candidate lies outside ±uniqueness_radius of `end`
   double uniqueness = 0.0;  //!< (second - best) / L; 0 without a second candidate
   bool recognised = false;  //!< recognised_at(the view cells' threshold): the frame matched `end`

@@ -23,8 +23,8 @@ void bind_evaluation(py::module_& m) {
          const std::string& out_dir, const std::vector<std::string>& presets,
          const std::vector<std::string>& configs, const std::vector<std::string>& frontends,
          const std::variant<std::string, std::vector<double>>& thresholds, long long tolerance,
-         std::size_t min_gap, const std::string& perturb, std::size_t perturb_from,
-         bool full_runs, int sequence) {
+         std::size_t min_gap, const std::string& perturb, std::size_t perturb_from, bool full_runs,
+         int sequence) {
         eval::EvalOptions options;
         options.image_folders = images;
         options.ground_truth = ground_truth;

@@ -11,8 +11,8 @@
 #include "bindings.hpp"
 #include "image_array.hpp"
 #include "io/ini_config.hpp"
-#include "ratslam/engine/backend.hpp"
 #include "pipeline/view_cells_factory.hpp"
+#include "ratslam/engine/backend.hpp"
 #include "slam/system.hpp"
 
 namespace ratslam::python {
@@ -52,8 +52,8 @@ class System {
   //! With front end `frontend` and, when sequence > 0, sequence view cells of that length.
   System(SystemConfig config, const std::string& backend, const std::string& device,
          const std::string& frontend, int sequence)
-      : system_(make_system(std::move(config), make_backend(backend, device), frontend,
-                            sequence)) {}
+      : system_(make_system(std::move(config), make_backend(backend, device), frontend, sequence)) {
+  }
 
   FrameResult step(const py::array& image, double vtrans, double vrot, double dt, bool rgb) {
     check_finite(vtrans, "vtrans");
@@ -100,7 +100,8 @@ class System {
   static RatSlamSystem make_system(SystemConfig config,
                                    std::shared_ptr<engine::ComputeBackend> backend,
                                    const std::string& frontend, int sequence) {
-    if (sequence < 0) throw py::value_error("sequence must be >= 0, got " + std::to_string(sequence));
+    if (sequence < 0)
+      throw py::value_error("sequence must be >= 0, got " + std::to_string(sequence));
     if (sequence > 0) config.sequence.length = sequence;
     config.validate();
     if (frontend == "raw" && !config.sequence.enabled()) return RatSlamSystem(config, backend);

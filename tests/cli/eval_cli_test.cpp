@@ -8,27 +8,15 @@
 #include <string>
 
 #include "eval/tiny_traversals.hpp"
+#include "support/cli_runner.hpp"
 #include "support/temp_dir.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status;
-  std::string output;
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = std::string(RATSLAM_CLI_PATH) + " " + args + " 2>&1";
-  Result r{0, ""};
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return {-1, "popen failed"};
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, pipe)) r.output += buf;
-  r.status = pclose(pipe);
-  return r;
-}
+using Result = ratslam::test::CapturedRun;
+Result run(const std::string& args) { return ratslam::test::run_cli_capturing(args); }
 
 // A config file for the tiny images (16x8 templates, no crop).
 std::string tiny_ini(const ratslam::test::TempDir& dir) {

@@ -22,21 +22,17 @@
 #include "store/map_store.hpp"
 #include "store/sqlite_database.hpp"
 #include "support/temp_dir.hpp"
+#include "support/text_file.hpp"
 #include "synth/demo_route.hpp"
 
 namespace fs = std::filesystem;
 using ratslam::test::TempDir;
 
+using ratslam::test::read_text;
+
 namespace {
 
 constexpr std::size_t kFrames = 300;
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 //! Starts `ratslam args...` with stdout and stderr to `log`; returns its pid.
 pid_t start_cli(const std::vector<std::string>& args, const std::string& log) {

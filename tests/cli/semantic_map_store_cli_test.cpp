@@ -16,6 +16,7 @@
 
 #include "support/cli_runner.hpp"
 #include "support/temp_dir.hpp"
+#include "support/text_file.hpp"
 #include "synth/demo_route.hpp"
 
 namespace fs = std::filesystem;
@@ -23,26 +24,14 @@ using ratslam::test::CommandResult;
 using ratslam::test::run_cli;
 using ratslam::test::TempDir;
 
+using ratslam::test::lines_of;
+using ratslam::test::read_text;
+
 namespace {
 
 constexpr int kFramesPerLap = 60;
 constexpr int kFrames = 2 * kFramesPerLap;
 constexpr int kInterruptedAfter = 50;  // frames in the first, stopped run
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) lines.push_back(line);
-  return lines;
-}
 
 // Column `column` of every data row of a CSV.
 std::vector<std::string> csv_column(const std::string& text, std::size_t column) {

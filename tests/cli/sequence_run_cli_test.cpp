@@ -14,6 +14,7 @@
 
 #include "support/cli_runner.hpp"
 #include "support/temp_dir.hpp"
+#include "support/text_file.hpp"
 #include "synth/demo_route.hpp"
 
 namespace fs = std::filesystem;
@@ -21,26 +22,14 @@ using ratslam::test::CommandResult;
 using ratslam::test::run_cli;
 using ratslam::test::TempDir;
 
+using ratslam::test::lines_of;
+using ratslam::test::read_text;
+
 namespace {
 
 constexpr int kFramesPerLap = 100;
 constexpr int kFrames = 2 * kFramesPerLap;
 constexpr int kInterruptedAfter = 140;  // inside the second lap, after it started recognising
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) lines.push_back(line);
-  return lines;
-}
 
 class SequenceRunCli : public testing::Test {
  protected:
@@ -94,11 +83,11 @@ TEST_F(SequenceRunCli, AResumedRunEqualsAnUninterruptedOneAndLocaliseRecognisesI
       run_cli(run_args("first.txt", dir_.str("first.csv"), "partial") + map_args, dir_);
   ASSERT_EQ(stopped.status, 0) << stopped.err;
   // Another sequence length than the store's: refused, naming the key.
-  const CommandResult other = run_cli(
-      "run --preset demo --sequence 12 --image-list " + dir_.str("all.txt") + " --odometry " +
-          odometry_ + " --no-progress --no-plots --backend cpu --out " + dir_.str("other") +
-          map_args + " --resume",
-      dir_);
+  const CommandResult other =
+      run_cli("run --preset demo --sequence 12 --image-list " + dir_.str("all.txt") +
+                  " --odometry " + odometry_ + " --no-progress --no-plots --backend cpu --out " +
+                  dir_.str("other") + map_args + " --resume",
+              dir_);
   EXPECT_EQ(other.status, 1);
   EXPECT_NE(other.err.find("length"), std::string::npos) << other.err;
 
@@ -116,13 +105,13 @@ TEST_F(SequenceRunCli, AResumedRunEqualsAnUninterruptedOneAndLocaliseRecognisesI
       nlohmann::json::parse(read_text(dir_.path() / "reference" / "summary.json"));
   EXPECT_GE(summary.at("recognised_frames").get<int>(), kFramesPerLap - 10);
 
-  const CommandResult localised = run_cli("localise --map " + store + " --images " + image_dir_ +
-                                              " --odometry " + odometry_ +
-                                              " --no-progress --backend cpu --out " +
-                                              dir_.str("loc"),
-                                          dir_);
+  const CommandResult localised =
+      run_cli("localise --map " + store + " --images " + image_dir_ + " --odometry " + odometry_ +
+                  " --no-progress --backend cpu --out " + dir_.str("loc"),
+              dir_);
   ASSERT_EQ(localised.status, 0) << localised.err;
-  const std::vector<std::string> rows = lines_of(read_text(dir_.path() / "loc" / "localisation.csv"));
+  const std::vector<std::string> rows =
+      lines_of(read_text(dir_.path() / "loc" / "localisation.csv"));
   ASSERT_EQ(rows.size(), static_cast<std::size_t>(kFrames) + 1);
   std::size_t recognised = 0;
   for (std::size_t i = 1; i < rows.size(); ++i)
@@ -153,8 +142,8 @@ TEST_F(SequenceRunCli, BadSequenceSettingsAreOneLineErrors) {
       << "[ratslam]\ntemplate_x_size=60\ntemplate_y_size=10\nvt_shift_match=5\n"
       << "[sequence]\nlength=10\nspeed_min=1.5\nspeed_max=1.0\n";
   const CommandResult bad =
-      run_cli("run --config " + dir_.str("bad.ini") + " --images " + image_dir_ +
-                  " --odometry " + odometry_ + " --no-progress --out " + dir_.str("bad"),
+      run_cli("run --config " + dir_.str("bad.ini") + " --images " + image_dir_ + " --odometry " +
+                  odometry_ + " --no-progress --out " + dir_.str("bad"),
               dir_);
   EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.err.find("sequence.speed_max"), std::string::npos) << bad.err;

@@ -62,15 +62,14 @@ SystemConfig route_config(int length) {
 }
 
 std::shared_ptr<engine::ComputeBackend> cpu() {
-  return std::shared_ptr<engine::ComputeBackend>(
-      engine::create_backend(engine::BackendKind::kCpu));
+  return std::shared_ptr<engine::ComputeBackend>(engine::create_backend(engine::BackendKind::kCpu));
 }
 
 std::unique_ptr<SequenceViewCells> make_cells(const SystemConfig& c) {
   auto backend = cpu();
-  return std::make_unique<SequenceViewCells>(
-      std::make_unique<TemplateViewCells>(c.view, backend),
-      make_frame_descriptor_encoder("raw", c), c.sequence, backend);
+  return std::make_unique<SequenceViewCells>(std::make_unique<TemplateViewCells>(c.view, backend),
+                                             make_frame_descriptor_encoder("raw", c), c.sequence,
+                                             backend);
 }
 
 // Two laps of the route.
@@ -141,7 +140,7 @@ TEST(SequenceViewCells, NoDecisionBeforeLColumns) {
     EXPECT_FALSE(cells->last_decision().searched) << "frame " << f;
   }
   cells->process(frames[15], ChannelOrder::kBGR);
-  EXPECT_TRUE(cells->last_decision().searched);  // 15 stored frames, 15 - 14 = 1 end
+  EXPECT_TRUE(cells->last_decision().searched);     // 15 stored frames, 15 - 14 = 1 end
   EXPECT_FALSE(cells->last_decision().has_second);  // and no second one to be unique against
   EXPECT_FALSE(cells->last_decision().recognised);
 }

@@ -20,21 +20,17 @@
 #include "store/store_test_support.hpp"
 #include "support/expect_error.hpp"
 #include "support/temp_dir.hpp"
+#include "support/text_file.hpp"
 
 namespace ratslam {
+using ratslam::test::read_text;
+
 namespace {
 
 namespace fs = std::filesystem;
 using store::MapStore;
 using store::MapStoreError;
 using test::TempDir;
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // An objects row as MapStore::save writes it: the values, then their RowChecksum.
 void insert_object(store::SqliteDatabase& db, std::int64_t id, std::int64_t experience,

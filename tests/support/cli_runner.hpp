@@ -1,9 +1,11 @@
 // run_cli: runs the built `ratslam` program (RATSLAM_CLI_PATH) with a shell argument string and
-// returns its exit status and stderr, for the CLI tests.
+// returns its exit status and stderr (or its status and all output: run_cli_capturing), for the
+// CLI tests.
 #pragma once
 
 #include <sys/wait.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -28,6 +30,23 @@ inline CommandResult run_cli(const std::string& args, const TempDir& dir) {
   std::stringstream ss;
   ss << in.rdbuf();
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
+}
+
+struct CapturedRun {
+  int status;          //!< pclose()'s status (0 for success)
+  std::string output;  //!< stdout and stderr together
+};
+
+//! Runs `ratslam args` with stdout and stderr captured together.
+inline CapturedRun run_cli_capturing(const std::string& args) {
+  const std::string cmd = std::string(RATSLAM_CLI_PATH) + " " + args + " 2>&1";
+  CapturedRun r{0, ""};
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return {-1, "popen failed"};
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, pipe)) r.output += buf;
+  r.status = pclose(pipe);
+  return r;
 }
 
 }  // namespace ratslam::test

@@ -1,6 +1,7 @@
 // ComputeBackend: the one interface to the heavy kernels (batch SAD, Gist distance, similarity
-// matrix, pose-cell step, sequence search). Chosen once per run (--backend reference|cpu|vulkan|auto); the rest
-// of the host never branches on it. The engine knows kernels, not RatSLAM.
+// matrix, pose-cell step, sequence search). Chosen once per run (--backend
+// reference|cpu|vulkan|auto); the rest of the host never branches on it. The engine knows kernels,
+// not RatSLAM.
 #pragma once
 
 #include <cstddef>
