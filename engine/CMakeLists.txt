@@ -25,4 +25,6 @@ set_target_properties(ratslam_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cpu/sad_match.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/cpu/gist_distance.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/cpu/posecell_step.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/cpu/contrast_enhancement.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/cpu/sequence_search.cpp
                             PROPERTIES COMPILE_OPTIONS "-O3")

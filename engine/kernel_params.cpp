@@ -1,9 +1,11 @@
 // Validation and derived sizes of the kernels' parameter structs (sad_match.hpp,
-// posecell_step.hpp, sequence_search.hpp), shared by every backend.
+// posecell_step.hpp, sequence_search.hpp) and the distance-column check (column_check.hpp),
+// shared by every backend.
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
+#include "column_check.hpp"
 #include "ratslam/engine/posecell_step.hpp"
 #include "ratslam/engine/sad_match.hpp"
 #include "ratslam/engine/sequence_search.hpp"
@@ -88,6 +90,14 @@ std::vector<std::int32_t> SequenceSearchParams::line_offsets() const {
     for (int k = 0; k < length; ++k)
       offsets.push_back(static_cast<std::int32_t>(std::floor(v * k + 0.5)));
   return offsets;
+}
+
+void check_column(const float* distances, std::size_t n) {
+  if (n == 0) throw std::invalid_argument("SequenceSearch::push_column: empty column");
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(distances[i]))
+      throw std::invalid_argument("SequenceSearch::push_column: distance " + std::to_string(i) +
+                                  " is not finite");
 }
 
 }  // namespace ratslam::engine

@@ -5,7 +5,6 @@
 
 #include "backend_factories.hpp"
 #include "cpu/cpu_kernels.hpp"
-#include "reference/reference_kernels.hpp"
 
 namespace ratslam::engine {
 namespace {
@@ -28,8 +27,7 @@ class CpuBackend final : public ComputeBackend {
   }
   std::unique_ptr<SequenceSearch> create_sequence_search(
       const SequenceSearchParams& params) override {
-    // Transitional: the cpu kernels (engine/cpu/sequence_search.cpp) are being written.
-    return reference::make_sequence_search(params);
+    return cpu::make_sequence_search(params);
   }
   void posecell_step(double* grid, const PoseCellStepParams& params) override {
     const std::lock_guard<std::mutex> lock(stepper_mutex_);  // the stepper's scratch is shared

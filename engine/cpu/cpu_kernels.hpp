@@ -1,7 +1,7 @@
 // Internal: the cpu backend's kernels, one per file with the kernel's stem (sad_match.cpp,
-// gist_distance.cpp, posecell_step.cpp). oneTBB across templates (or grid slabs) and layouts the
-// compiler auto-vectorises; results equal the reference exactly for integer kernels, within
-// rounding for float and double ones.
+// gist_distance.cpp, posecell_step.cpp, contrast_enhancement.cpp, sequence_search.cpp). oneTBB
+// across templates (or grid slabs) and layouts the compiler auto-vectorises; results equal the
+// reference exactly for integer kernels, within rounding for float and double ones.
 #pragma once
 
 #include <cstddef>
@@ -11,6 +11,7 @@
 #include "ratslam/engine/gist_distance.hpp"
 #include "ratslam/engine/posecell_step.hpp"
 #include "ratslam/engine/sad_match.hpp"
+#include "ratslam/engine/sequence_search.hpp"
 
 namespace ratslam::engine::cpu {
 
@@ -20,6 +21,13 @@ namespace ratslam::engine::cpu {
 std::unique_ptr<SadTemplateStore> make_sad_store(const SadShape& shape, bool prune);
 //! Float accumulation in 8 independent lanes. Throws std::invalid_argument if dimension is 0.
 std::unique_ptr<GistStore> make_gist_store(std::size_t dimension);
+
+//! The enhancement of sequence_search.hpp: sliding double sums, O(n) whatever the radius; e
+//! agrees with the reference within 1e-6 (flat windows exactly 0).
+void contrast_enhancement(const float* distances, std::size_t n, int radius, float* enhanced);
+//! Resident columns in a ring of L reused, geometrically grown buffers; the search in oneTBB
+//! blocks of candidate ends. Throws std::invalid_argument on bad params.
+std::unique_ptr<SequenceSearch> make_sequence_search(const SequenceSearchParams& params);
 
 //! Sparse scatter into a padded grid (no wrap in the inner loops), then a fold that wraps the
 //! padding back. Keeps its scratch buffers between calls; not thread-safe.

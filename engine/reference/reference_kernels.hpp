@@ -28,9 +28,8 @@ void contrast_enhancement(const float* distances, std::size_t n, int radius, flo
 //! on bad params.
 std::unique_ptr<SequenceSearch> make_sequence_search(const SequenceSearchParams& params);
 
-// Shared with the cpu backend (the same definitions, sequence_search.hpp).
-//! Throws std::invalid_argument for n = 0 or a non-finite distance, naming its index.
-void check_column(const float* distances, std::size_t n);
+// Shared with the cpu backend (the same definition, sequence_search.hpp; the column check is
+// column_check.hpp).
 //! The best end in [begin, end) (lowest score, then lowest j) and the second score outside
 //! ±uniqueness_radius of it.
 SequenceResult best_and_second(const float* scores, std::size_t begin, std::size_t end,

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "column_check.hpp"
 #include "reference/reference_kernels.hpp"
 
 namespace ratslam::engine::reference {
@@ -28,14 +29,14 @@ class Columns final : public SequenceSearch {
   SequenceResult search(std::size_t end_begin, std::size_t end_end,
                         std::vector<float>* scores) override {
     if (columns_.size() != static_cast<std::size_t>(params_.length))
-      throw std::logic_error("SequenceSearch::search: " + std::to_string(columns_.size()) +
-                             " of " + std::to_string(params_.length) + " columns pushed");
+      throw std::logic_error("SequenceSearch::search: " + std::to_string(columns_.size()) + " of " +
+                             std::to_string(params_.length) + " columns pushed");
     const std::size_t n = columns_.front().size();
     end_end = std::min(end_end, n);
     std::vector<float> all(n, SequenceResult::kNoScore);
     for (std::size_t j = end_begin; j < end_end; ++j) all[j] = score(j);
-    SequenceResult result = best_and_second(all.data(), end_begin, end_end,
-                                            params_.uniqueness_radius);
+    SequenceResult result =
+        best_and_second(all.data(), end_begin, end_end, params_.uniqueness_radius);
     if (scores) *scores = std::move(all);
     return result;
   }
@@ -67,14 +68,6 @@ class Columns final : public SequenceSearch {
 };
 
 }  // namespace
-
-void check_column(const float* distances, std::size_t n) {
-  if (n == 0) throw std::invalid_argument("SequenceSearch::push_column: empty column");
-  for (std::size_t i = 0; i < n; ++i)
-    if (!std::isfinite(distances[i]))
-      throw std::invalid_argument("SequenceSearch::push_column: distance " + std::to_string(i) +
-                                  " is not finite");
-}
 
 SequenceResult best_and_second(const float* scores, std::size_t begin, std::size_t end,
                                int uniqueness_radius) {

@@ -19,10 +19,12 @@
 //
 // Equivalence between backends: the enhancement is computed in double on reference and cpu and
 // in float on vulkan, and stored as float; every backend's e agrees with the reference within
-// 1e-4 absolute (e is a z-score of order 1). Scores are float sums of L such values: they agree
-// within L * 1e-4. So best ends agree wherever the best and the next-best score differ by more
-// than 2 * L * 1e-4; tests/engine/sequence_search_test.cpp checks those tolerances and that the
-// decisions agree on generated columns.
+// 1e-4 absolute (e is a z-score of order 1), the cpu backend's within 1e-6 (sliding double
+// sums; flat windows exactly 0 on every backend). Scores are float sums of L such values, in
+// the same order on every backend: they agree within L * 1e-4 (L * 1e-6 on cpu). So best ends
+// agree wherever the best and the next-best score differ by more than 2 * L * 1e-4;
+// tests/engine/sequence_search_test.cpp checks those tolerances and that the decisions agree on
+// generated columns.
 #pragma once
 
 #include <cstddef>

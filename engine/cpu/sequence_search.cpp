@@ -1,0 +1,183 @@
+// CPU sequence search (sequence_search.hpp). Resident columns live in a ring of L host buffers
+// that are reused push after push and grow geometrically, so an online store that grows by one
+// entry per frame does not reallocate per push. The search runs over blocks of kBlock candidate
+// ends in oneTBB tasks; per block and speed, the ends whose line is valid form one interval
+// (known from the speed's offsets and the columns' lengths), over which the L columns are summed
+// as contiguous runs (vectorised), in the reference's order (k = 0 .. L-1, in float): scores
+// equal the reference's for equal enhanced values. Each block keeps its minimum, so the best
+// and the second score need a scan of the scores only in the blocks that overlap the
+// uniqueness window of the best.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "column_check.hpp"
+#include "cpu/cpu_kernels.hpp"
+
+namespace ratslam::engine::cpu {
+namespace {
+
+constexpr std::size_t kBlock = 2048;  // candidate ends per task (and per block minimum)
+
+struct BlockMin {
+  float score = SequenceResult::kNoScore;
+  std::int64_t end = -1;
+};
+
+class RingSearch final : public SequenceSearch {
+ public:
+  explicit RingSearch(const SequenceSearchParams& params)
+      : SequenceSearch(params),
+        length_(static_cast<std::size_t>(params.length)),
+        offsets_(params.line_offsets()),
+        ring_(length_),
+        lengths_(length_, 0) {}
+
+  void push_column(const float* distances, std::size_t n) override {
+    check_column(distances, n);
+    const std::size_t slot = columns_ == 0 ? 0 : (newest_ + 1) % length_;
+    std::vector<float>& column = ring_[slot];
+    if (column.capacity() < n) column.reserve(std::max(n, 2 * column.capacity()));
+    column.resize(n);
+    contrast_enhancement(distances, n, params_.enhancement_radius, column.data());
+    lengths_[slot] = n;
+    newest_ = slot;
+    columns_ = std::min(columns_ + 1, length_);
+  }
+
+  std::size_t columns() const override { return columns_; }
+
+  SequenceResult search(std::size_t end_begin, std::size_t end_end,
+                        std::vector<float>* scores) override;
+
+  std::vector<float> enhanced_column() const override {
+    return columns_ == 0 ? std::vector<float>{} : ring_[newest_];
+  }
+  void clear() override { columns_ = 0; }
+
+ private:
+  // Column k (0 = newest) of the ring.
+  std::size_t slot(std::size_t k) const { return (newest_ + length_ - k) % length_; }
+  // Scores of the ends [begin, end) into out[begin, end); returns their minimum.
+  BlockMin score_block(std::size_t begin, std::size_t end, float* out) const;
+
+  std::size_t length_;
+  std::vector<std::int32_t> offsets_;  // speed-major, line_offsets()
+  std::vector<std::vector<float>> ring_;
+  std::vector<std::size_t> lengths_;  // entries of each ring slot's column
+  std::size_t newest_ = 0;            // ring slot of column k = 0
+  std::size_t columns_ = 0;
+  // Per search (kept to avoid reallocating): valid end interval per speed, block minima, and
+  // the scores when the caller does not want them.
+  std::vector<std::size_t> valid_begin_, valid_end_;
+  std::vector<BlockMin> block_min_;
+  std::vector<float> scratch_;
+};
+
+BlockMin RingSearch::score_block(std::size_t begin, std::size_t end, float* out) const {
+  std::fill(out + begin, out + end, SequenceResult::kNoScore);
+  float sums[kBlock];
+  for (std::size_t s = 0; s < params_.speeds.size(); ++s) {
+    const std::size_t lo = std::max(begin, valid_begin_[s]);
+    const std::size_t hi = std::min(end, valid_end_[s]);
+    if (lo >= hi) continue;
+    const std::size_t count = hi - lo;
+    std::fill(sums, sums + count, 0.0f);
+    for (std::size_t k = 0; k < length_; ++k) {
+      const float* run = ring_[slot(k)].data() + (lo - offsets_[s * length_ + k]);
+      for (std::size_t t = 0; t < count; ++t) sums[t] += run[t];
+    }
+    float* best = out + lo;
+    for (std::size_t t = 0; t < count; ++t) best[t] = std::min(best[t], sums[t]);
+  }
+  BlockMin block;
+  for (std::size_t j = begin; j < end; ++j)
+    if (out[j] < block.score) block = {out[j], static_cast<std::int64_t>(j)};
+  return block;
+}
+
+SequenceResult RingSearch::search(std::size_t end_begin, std::size_t end_end,
+                                  std::vector<float>* scores) {
+  if (columns_ != length_)
+    throw std::logic_error("SequenceSearch::search: " + std::to_string(columns_) + " of " +
+                           std::to_string(length_) + " columns pushed");
+  const std::size_t n = lengths_[newest_];
+  end_end = std::min(end_end, n);
+  float* out;
+  if (scores) {
+    scores->assign(n, SequenceResult::kNoScore);
+    out = scores->data();
+  } else {
+    if (scratch_.size() < n) scratch_.resize(std::max(n, 2 * scratch_.size()));
+    out = scratch_.data();
+  }
+  if (end_begin >= end_end) return {};
+
+  // A line of speed s through end j is valid iff offset <= j < length + offset in every column.
+  const std::size_t speeds = params_.speeds.size();
+  valid_begin_.assign(speeds, 0);
+  valid_end_.assign(speeds, n);
+  for (std::size_t s = 0; s < speeds; ++s)
+    for (std::size_t k = 0; k < length_; ++k) {
+      const auto offset = static_cast<std::size_t>(offsets_[s * length_ + k]);
+      valid_begin_[s] = std::max(valid_begin_[s], offset);
+      valid_end_[s] = std::min(valid_end_[s], lengths_[slot(k)] + offset);
+    }
+
+  const std::size_t blocks = (end_end - end_begin + kBlock - 1) / kBlock;
+  auto block_range = [&](std::size_t b) {
+    const std::size_t begin = end_begin + b * kBlock;
+    return std::make_pair(begin, std::min(end_end, begin + kBlock));
+  };
+  block_min_.resize(blocks);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t b = range.begin(); b != range.end(); ++b) {
+                        const auto [begin, end] = block_range(b);
+                        block_min_[b] = score_block(begin, end, out);
+                      }
+                    });
+
+  // Blocks in order, strict comparisons: ties go to the lowest end.
+  SequenceResult result;
+  for (const BlockMin& block : block_min_)
+    if (block.score < result.score) {
+      result.score = block.score;
+      result.end = block.end;
+    }
+  if (result.end < 0) return result;
+  const long long radius = params_.uniqueness_radius;
+  const long long window_lo = result.end - radius, window_hi = result.end + radius;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const auto [begin, end] = block_range(b);
+    const bool overlaps =
+        static_cast<long long>(begin) <= window_hi && static_cast<long long>(end) - 1 >= window_lo;
+    if (!overlaps) {
+      if (block_min_[b].score < result.second_score) {
+        result.second_score = block_min_[b].score;
+        result.second_end = block_min_[b].end;
+      }
+      continue;
+    }
+    for (std::size_t j = begin; j < end; ++j) {
+      const auto jj = static_cast<long long>(j);
+      if ((jj < window_lo || jj > window_hi) && out[j] < result.second_score) {
+        result.second_score = out[j];
+        result.second_end = jj;
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace
+
+std::unique_ptr<SequenceSearch> make_sequence_search(const SequenceSearchParams& params) {
+  params.validate();
+  return std::make_unique<RingSearch>(params);
+}
+
+}  // namespace ratslam::engine::cpu
