@@ -22,8 +22,9 @@ class VulkanBackend final : public ComputeBackend {
   std::unique_ptr<GistStore> create_gist_store(std::size_t dimension) override {
     return std::make_unique<vulkan::VulkanGistStore>(context_, dimension);
   }
-  std::unique_ptr<SequenceSearch> create_sequence_search(const SequenceSearchParams&) override {
-    throw BackendUnavailable("vulkan: sequence search not built yet");  // being written
+  std::unique_ptr<SequenceSearch> create_sequence_search(
+      const SequenceSearchParams& params) override {
+    return std::make_unique<vulkan::VulkanSequenceSearch>(context_, params);
   }
   void posecell_step(double* grid, const PoseCellStepParams& params) override {
     posecell_.run(grid, params);

@@ -1,7 +1,9 @@
 // Internal: the Vulkan backend's kernels. One .cpp per shader stem: sad_match.cpp (the SAD
 // store: append, match), similarity_matrix.cpp (its similarity()), gist_distance.cpp,
-// posecell_step.cpp. Stores share the backend's Context (shared_ptr: a store may outlive the
-// backend object). Not thread-safe: one store is used from one thread at a time.
+// posecell_step.cpp, contrast_enhancement.cpp (VulkanSequenceSearch::push_column) and
+// sequence_search.cpp (the rest of VulkanSequenceSearch). Stores share the backend's Context
+// (shared_ptr: a store may outlive the backend object). Not thread-safe: one store is used from one
+// thread at a time.
 #pragma once
 
 #include <cstddef>
@@ -12,6 +14,7 @@
 #include "ratslam/engine/gist_distance.hpp"
 #include "ratslam/engine/posecell_step.hpp"
 #include "ratslam/engine/sad_match.hpp"
+#include "ratslam/engine/sequence_search.hpp"
 #include "vulkan/buffer.hpp"
 #include "vulkan/command.hpp"
 #include "vulkan/context.hpp"
@@ -106,6 +109,56 @@ class VulkanPosecellStep {
   std::unique_ptr<ComputePipeline> inhibit_;
   Buffer staging_;  // grid, excite weights, inhibit weights (floats, back to back)
   Buffer activity_, excite_weights_, inhibit_weights_, excited_, result_;
+};
+
+//! Sequence matching: the L enhanced columns stay resident on the device. Entries are cut into
+//! chunks of chunk_entries_ candidate ends; chunk c keeps, for every column, the entries
+//! [c*C - H, (c+1)*C) (H = halo_, the longest line offset), so every line through an end of
+//! the chunk reads that chunk's buffer only, and each buffer stays within max_buffer_bytes.
+class VulkanSequenceSearch final : public SequenceSearch {
+ public:
+  //! Throws std::invalid_argument on bad params, or when L and the radius leave no room for a
+  //! chunk within the device's storage-buffer limit.
+  VulkanSequenceSearch(std::shared_ptr<Context> context, const SequenceSearchParams& params);
+
+  void push_column(const float* distances, std::size_t n) override;
+  std::size_t columns() const override { return columns_; }
+  SequenceResult search(std::size_t end_begin, std::size_t end_end,
+                        std::vector<float>* scores) override;
+  std::vector<float> enhanced_column() const override;
+  void clear() override { columns_ = 0; }
+
+ private:
+  struct Chunk {
+    Buffer ring;                //!< L slots of `stride` floats: the enhanced columns (device)
+    std::size_t stride = 0;     //!< floats per slot
+    GrowableBuffer raw;         //!< the distances this chunk's enhancement reads (device)
+    GrowableBuffer scores;      //!< float per candidate end of the chunk (readback)
+    GrowableBuffer group_best;  //!< uvec2 (score bits, end) per workgroup (readback)
+  };
+  //! Column entry held at index 0 of chunk c's slots (negative for chunk 0).
+  long long chunk_base(std::size_t c) const;
+  //! Chunks whose entries a column of n entries reaches, halo included.
+  std::size_t chunks_reached(std::size_t n) const;
+  //! Makes chunk c's slots hold at least `floats`, keeping the resident columns.
+  void grow_ring(std::size_t c, std::size_t floats);
+  std::size_t slot(std::size_t k) const { return (newest_ + length_ - k) % length_; }
+
+  std::shared_ptr<Context> context_;
+  std::size_t length_;
+  std::vector<std::int32_t> offsets_;
+  std::size_t halo_ = 0;           //!< H: the longest line offset
+  std::size_t chunk_entries_ = 0;  //!< C
+  mutable CommandStream commands_;
+  ComputePipeline enhance_;
+  ComputePipeline search_;
+  std::vector<Chunk> chunks_;
+  std::vector<std::size_t> lengths_;  //!< entries of each ring slot's column
+  std::size_t newest_ = 0;            //!< ring slot of column k = 0
+  std::size_t columns_ = 0;
+  Buffer staging_;           //!< the pushed distances (upload)
+  Buffer lines_;             //!< offsets, slots and lengths for the search (upload, bound)
+  mutable Buffer readback_;  //!< enhanced_column()'s copy
 };
 
 }  // namespace ratslam::engine::vulkan

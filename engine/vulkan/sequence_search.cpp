@@ -1,0 +1,218 @@
+// VulkanSequenceSearch (shaders/sequence_search.comp): the line search over the resident ring,
+// one dispatch per chunk of candidate ends, and the best/second reduction. The device writes
+// each workgroup's lowest (score, end); the host reduces those in end order (ties: lowest end),
+// then takes the second score from the minima of the workgroups clear of ±uniqueness_radius of
+// the best and, for the few workgroups that overlap that window, from their scores (read from
+// the mapped readback buffer, only those entries). So a frame reads back N / local_size pairs
+// and about 2 * radius + 2 * local_size scores, not N, unless the caller asks for all scores.
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "vulkan/chunk_naming.hpp"
+#include "vulkan/vulkan_kernels.hpp"
+
+namespace ratslam::engine::vulkan {
+namespace {
+
+struct SearchPush {  // shaders/sequence_search.comp `Push`
+  std::uint32_t group_base;
+  std::uint32_t end_first;
+  std::uint32_t count;
+  std::uint32_t chunk_first;
+  std::int32_t chunk_base;
+  std::uint32_t stride;
+};
+
+const SequenceSearchParams& checked(const SequenceSearchParams& params) {
+  params.validate();
+  return params;
+}
+
+std::size_t longest_offset(const std::vector<std::int32_t>& offsets) {
+  return static_cast<std::size_t>(*std::max_element(offsets.begin(), offsets.end()));
+}
+
+}  // namespace
+
+VulkanSequenceSearch::VulkanSequenceSearch(std::shared_ptr<Context> context,
+                                           const SequenceSearchParams& params)
+    : SequenceSearch(checked(params)),
+      context_(std::move(context)),
+      length_(static_cast<std::size_t>(params.length)),
+      offsets_(params.line_offsets()),
+      halo_(longest_offset(offsets_)),
+      commands_(*context_),
+      enhance_(*context_, Kernel::kContrastEnhancement, {context_->limits().local_size}, 2,
+               sizeof(std::uint32_t) * 7),
+      search_(*context_, Kernel::kSequenceSearch,
+              {context_->limits().local_size, static_cast<std::uint32_t>(length_),
+               static_cast<std::uint32_t>(params.speeds.size())},
+              4, sizeof(SearchPush)),
+      lengths_(length_, 0) {
+  const Limits& limits = context_->limits();
+  const auto floats = static_cast<long long>(limits.max_buffer_bytes / sizeof(float));
+  const auto halo = static_cast<long long>(halo_);
+  // Within one buffer: the ring's L slots of C + H entries, and the distances one chunk's
+  // enhancement reads (C + H + 2R).
+  long long entries = std::min(floats / static_cast<long long>(length_) - halo,
+                               floats - halo - 2LL * params.enhancement_radius);
+  if (entries >= static_cast<long long>(limits.local_size))
+    entries -= entries % limits.local_size;  // whole workgroups per chunk
+  if (entries < 1)
+    throw std::invalid_argument(
+        "SequenceSearchParams: length " + std::to_string(length_) + " and enhancement_radius " +
+        std::to_string(params.enhancement_radius) + " exceed the device's storage-buffer limit");
+  chunk_entries_ = static_cast<std::size_t>(entries);
+  const std::size_t table = offsets_.size() + 2 * length_;
+  lines_ =
+      Buffer(*context_, table * sizeof(std::uint32_t), MemoryUse::kUpload, "sequence_search.lines");
+  std::memcpy(lines_.mapped(), offsets_.data(), offsets_.size() * sizeof(std::uint32_t));
+}
+
+long long VulkanSequenceSearch::chunk_base(std::size_t c) const {
+  return static_cast<long long>(c * chunk_entries_) - static_cast<long long>(halo_);
+}
+
+std::size_t VulkanSequenceSearch::chunks_reached(std::size_t n) const {
+  return (n + halo_ + chunk_entries_ - 1) / chunk_entries_;  // chunks c with c*C - H < n
+}
+
+SequenceResult VulkanSequenceSearch::search(std::size_t end_begin, std::size_t end_end,
+                                            std::vector<float>* scores) {
+  if (columns_ != length_)
+    throw std::logic_error("SequenceSearch::search: " + std::to_string(columns_) + " of " +
+                           std::to_string(length_) + " columns pushed");
+  const std::size_t n = lengths_[newest_];
+  end_end = std::min(end_end, n);
+  if (scores) scores->assign(n, SequenceResult::kNoScore);
+  if (end_begin >= end_end) return {};
+  const std::uint32_t local = context_->limits().local_size;
+  const VkDeviceSize max_bytes = context_->limits().max_buffer_bytes;
+
+  // The table's slots and lengths for this frame; the shader reads it after the submission
+  // (host writes to coherent memory before vkQueueSubmit are visible to the device).
+  auto* table = static_cast<std::uint32_t*>(lines_.mapped()) + offsets_.size();
+  for (std::size_t k = 0; k < length_; ++k) {
+    table[k] = static_cast<std::uint32_t>(slot(k));
+    table[length_ + k] = static_cast<std::uint32_t>(lengths_[slot(k)]);
+  }
+
+  struct Dispatch {  // one chunk's candidate ends
+    std::size_t chunk, first, end;
+  };
+  std::vector<Dispatch> dispatches;
+  for (std::size_t c = end_begin / chunk_entries_; c * chunk_entries_ < end_end; ++c) {
+    Dispatch d{c, std::max(end_begin, c * chunk_entries_),
+               std::min(end_end, (c + 1) * chunk_entries_)};
+    chunks_[c].scores.reserve((d.end - c * chunk_entries_) * sizeof(float), max_bytes, commands_);
+    chunks_[c].group_best.reserve(ceil_div(d.end - d.first, local) * 8,
+                                  ceil_div(chunk_entries_, local) * 8, commands_);
+    dispatches.push_back(d);
+  }
+
+  search_.reset_sets();
+  VkCommandBuffer cmd = commands_.begin();
+  // The enhancement writes of earlier submissions -> the search's reads.
+  memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                 VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
+  for (const Dispatch& d : dispatches) {
+    Chunk& chunk = chunks_[d.chunk];
+    VkDescriptorSet set = search_.make_set(
+        {&chunk.ring, &lines_, &chunk.scores.buffer(), &chunk.group_best.buffer()});
+    SearchPush push{0,
+                    static_cast<std::uint32_t>(d.first),
+                    static_cast<std::uint32_t>(d.end - d.first),
+                    static_cast<std::uint32_t>(d.chunk * chunk_entries_),
+                    static_cast<std::int32_t>(chunk_base(d.chunk)),
+                    static_cast<std::uint32_t>(chunk.stride)};
+    search_.bind(cmd, set, &push, sizeof(push));
+    dispatch_sliced(cmd, search_, ceil_div(d.end - d.first, local));
+  }
+  // The shader's score writes -> the host's reads after the fence.
+  memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                 VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
+  commands_.submit_and_wait();
+
+  // Workgroups in end order with strict comparisons: ties go to the lowest end.
+  auto group_minimum = [&](const Dispatch& d, std::size_t g, float* score) {
+    const auto* groups =
+        static_cast<const std::uint32_t*>(chunks_[d.chunk].group_best.buffer().mapped());
+    std::memcpy(score, &groups[2 * g], sizeof(float));
+    return static_cast<std::int64_t>(groups[2 * g + 1]);
+  };
+  SequenceResult result;
+  for (const Dispatch& d : dispatches)
+    for (std::size_t g = 0; g < ceil_div(d.end - d.first, local); ++g) {
+      float score;
+      const std::int64_t end = group_minimum(d, g, &score);
+      if (score < result.score) {
+        result.score = score;
+        result.end = end;
+      }
+    }
+  if (result.end >= 0) {
+    const long long window_lo = result.end - params_.uniqueness_radius;
+    const long long window_hi = result.end + params_.uniqueness_radius;
+    for (const Dispatch& d : dispatches) {
+      const auto* chunk_scores =
+          static_cast<const float*>(chunks_[d.chunk].scores.buffer().mapped());
+      for (std::size_t g = 0; g < ceil_div(d.end - d.first, local); ++g) {
+        const std::size_t lo = d.first + g * local, hi = std::min(d.end, lo + local);
+        if (static_cast<long long>(hi) - 1 < window_lo || static_cast<long long>(lo) > window_hi) {
+          float score;
+          const std::int64_t end = group_minimum(d, g, &score);
+          if (score < result.second_score) {
+            result.second_score = score;
+            result.second_end = end;
+          }
+          continue;
+        }
+        for (std::size_t j = lo; j < hi; ++j) {
+          const auto jj = static_cast<long long>(j);
+          const float score = chunk_scores[j - d.chunk * chunk_entries_];
+          if ((jj < window_lo || jj > window_hi) && score < result.second_score) {
+            result.second_score = score;
+            result.second_end = jj;
+          }
+        }
+      }
+    }
+  }
+  if (scores)
+    for (const Dispatch& d : dispatches) {
+      const auto* chunk_scores =
+          static_cast<const float*>(chunks_[d.chunk].scores.buffer().mapped());
+      std::memcpy(scores->data() + d.first, chunk_scores + (d.first - d.chunk * chunk_entries_),
+                  (d.end - d.first) * sizeof(float));
+    }
+  return result;
+}
+
+std::vector<float> VulkanSequenceSearch::enhanced_column() const {
+  if (columns_ == 0) return {};
+  const std::size_t n = lengths_[newest_];
+  if (!readback_ || readback_.size() < n * sizeof(float))
+    readback_ = Buffer(*context_, std::max<VkDeviceSize>(2 * n * sizeof(float), 4096),
+                       MemoryUse::kReadback, "sequence_search.readback");
+  VkCommandBuffer cmd = commands_.begin();
+  // The enhancement writes of earlier submissions -> these copies' reads.
+  memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                 VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
+  for (std::size_t c = 0; c * chunk_entries_ < n; ++c) {
+    const std::size_t first = c * chunk_entries_, end = std::min(n, first + chunk_entries_);
+    const std::size_t index = newest_ * chunks_[c].stride + halo_;  // entry `first` in the slot
+    copy_buffer(cmd, chunks_[c].ring, index * sizeof(float), readback_, first * sizeof(float),
+                (end - first) * sizeof(float));
+  }
+  // The copies -> the host's reads after the fence.
+  memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                 VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
+  commands_.submit_and_wait();
+  std::vector<float> out(n);
+  std::memcpy(out.data(), readback_.mapped(), n * sizeof(float));
+  return out;
+}
+
+}  // namespace ratslam::engine::vulkan
