@@ -25,6 +25,9 @@ set_target_properties(ratslam_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cpu/sad_match.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/cpu/gist_distance.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/cpu/posecell_step.cpp
-                            ${CMAKE_CURRENT_SOURCE_DIR}/cpu/contrast_enhancement.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/cpu/sequence_search.cpp
                             PROPERTIES COMPILE_OPTIONS "-O3")
+# The enhancement's sqrt and division vectorise only when GCC may assume that they neither set
+# errno nor trap (neither is used anywhere in the engine).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cpu/contrast_enhancement.cpp
+                            PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")

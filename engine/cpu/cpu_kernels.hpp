@@ -22,7 +22,7 @@ std::unique_ptr<SadTemplateStore> make_sad_store(const SadShape& shape, bool pru
 //! Float accumulation in 8 independent lanes. Throws std::invalid_argument if dimension is 0.
 std::unique_ptr<GistStore> make_gist_store(std::size_t dimension);
 
-//! The enhancement of sequence_search.hpp: sliding double sums, O(n) whatever the radius; e
+//! The enhancement of sequence_search.hpp: prefix sums in double, O(n) whatever the radius; e
 //! agrees with the reference within 1e-6 (flat windows exactly 0).
 void contrast_enhancement(const float* distances, std::size_t n, int radius, float* enhanced);
 //! Resident columns in a ring of L reused, geometrically grown buffers; the search in oneTBB

@@ -3,7 +3,7 @@
 // entry per frame does not reallocate per push. The search runs over blocks of kBlock candidate
 // ends in oneTBB tasks; per block and speed, the ends whose line is valid form one interval
 // (known from the speed's offsets and the columns' lengths), over which the L columns are summed
-// as contiguous runs (vectorised), in the reference's order (k = 0 .. L-1, in float): scores
+// as contiguous runs (vectorised, a tile of ends at a time), in the reference's order (k = 0 .. L-1, in float): scores
 // equal the reference's for equal enhanced values. Each block keeps its minimum, so the best
 // and the second score need a scan of the scores only in the blocks that overlap the
 // uniqueness window of the best.
@@ -11,6 +11,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -21,6 +22,17 @@ namespace ratslam::engine::cpu {
 namespace {
 
 constexpr std::size_t kBlock = 2048;  // candidate ends per task (and per block minimum)
+// A tile of ends summed together in registers: kTileVectors vectors of kLanes floats (SSE2).
+using Lanes = float __attribute__((vector_size(16)));
+constexpr std::size_t kLanes = 4;
+constexpr std::size_t kTileVectors = 4;
+constexpr std::size_t kTile = kLanes * kTileVectors;
+
+Lanes load(const float* p) {  // unaligned
+  Lanes v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
+}
 
 struct BlockMin {
   float score = SequenceResult::kNoScore;
@@ -79,19 +91,34 @@ class RingSearch final : public SequenceSearch {
 
 BlockMin RingSearch::score_block(std::size_t begin, std::size_t end, float* out) const {
   std::fill(out + begin, out + end, SequenceResult::kNoScore);
-  float sums[kBlock];
+  std::vector<const float*> runs(length_);  // per column, where the speed's line starts
   for (std::size_t s = 0; s < params_.speeds.size(); ++s) {
     const std::size_t lo = std::max(begin, valid_begin_[s]);
     const std::size_t hi = std::min(end, valid_end_[s]);
     if (lo >= hi) continue;
-    const std::size_t count = hi - lo;
-    std::fill(sums, sums + count, 0.0f);
-    for (std::size_t k = 0; k < length_; ++k) {
-      const float* run = ring_[slot(k)].data() + (lo - offsets_[s * length_ + k]);
-      for (std::size_t t = 0; t < count; ++t) sums[t] += run[t];
-    }
+    for (std::size_t k = 0; k < length_; ++k)
+      runs[k] = ring_[slot(k)].data() + (lo - offsets_[s * length_ + k]);
     float* best = out + lo;
-    for (std::size_t t = 0; t < count; ++t) best[t] = std::min(best[t], sums[t]);
+    const std::size_t count = hi - lo;
+    // kTile ends at a time, their sums held in registers across the L columns (one load per
+    // addition instead of a load and a store of a partial sum too). GCC does not vectorise this
+    // nest by itself, hence the vector type.
+    std::size_t t = 0;
+    for (; t + kTile <= count; t += kTile) {
+      Lanes sums[kTileVectors] = {};
+      for (std::size_t k = 0; k < length_; ++k)
+        for (std::size_t v = 0; v < kTileVectors; ++v) sums[v] += load(runs[k] + t + v * kLanes);
+      for (std::size_t v = 0; v < kTileVectors; ++v) {
+        const Lanes old = load(best + t + v * kLanes);
+        const Lanes lower = sums[v] < old ? sums[v] : old;  // std::min, lane by lane
+        std::memcpy(best + t + v * kLanes, &lower, sizeof(lower));
+      }
+    }
+    for (; t < count; ++t) {
+      float sum = 0.0f;
+      for (std::size_t k = 0; k < length_; ++k) sum += runs[k][t];
+      best[t] = std::min(best[t], sum);
+    }
   }
   BlockMin block;
   for (std::size_t j = begin; j < end; ++j)
