@@ -32,9 +32,10 @@
 namespace ratslam::engine::cpu {
 namespace {
 
-constexpr std::size_t kBlock = 64;   // templates per pruning block
-constexpr std::size_t kChunk = 128;  // bytes between early-exit checks
-constexpr std::size_t kGrain = 256;  // templates per task without pruning
+constexpr std::size_t kBlock = 64;             // templates per pruning block
+constexpr std::size_t kChunk = 128;            // bytes between early-exit checks
+constexpr std::size_t kGrain = 256;            // templates per task without pruning
+constexpr std::size_t kSimilarityGrain = 128;  // templates per task in similarity()
 
 // Built twice, for AVX2 and for baseline x86-64, and picked at load time (GCC function
 // multi-versioning), so the binary stays portable and uses 32-byte psadbw where it can.
@@ -64,6 +65,35 @@ RATSLAM_SAD_CLONES std::uint32_t run_sad_bounded(const std::uint8_t* a, const st
     if (sum > bound) return sum;
   }
   return sum + run_sad(a + i, b + i, n - i);
+}
+
+// The lowest SAD over `offsets` offsets (each `offset_bytes` further into the template) of
+// `run` query bytes against each of `count` templates `stride` bytes apart, into out[0, count):
+// what scan_template(...).sad gives for each (offsets whose partial sum passes the best so far
+// are abandoned, which cannot change the minimum). One call per task: the template loop is
+// inside the AVX2 or baseline clone, so the per-template cost is the SAD, not a dispatched call.
+RATSLAM_SAD_CLONES void min_sads(const std::uint8_t* query, const std::uint8_t* templates,
+                                 std::size_t stride, std::size_t count, std::size_t run,
+                                 int offsets, std::size_t offset_bytes, std::uint32_t* out) {
+  for (std::size_t t = 0; t < count; ++t) {
+    const std::uint8_t* templ = templates + t * stride;
+    std::uint32_t best = SadMatch::kNoMatch;
+    for (int k = 0; k < offsets; ++k) {
+      const std::uint8_t* trun = templ + static_cast<std::size_t>(k) * offset_bytes;
+      std::uint32_t sum = 0;
+      std::size_t i = 0;
+      for (; i + kChunk <= run && sum <= best; i += kChunk)
+        for (std::size_t j = i; j < i + kChunk; ++j)
+          sum += static_cast<std::uint32_t>(
+              std::abs(static_cast<int>(query[j]) - static_cast<int>(trun[j])));
+      if (sum <= best)
+        for (; i < run; ++i)
+          sum += static_cast<std::uint32_t>(
+              std::abs(static_cast<int>(query[i]) - static_cast<int>(trun[i])));
+      best = std::min(best, sum);
+    }
+    out[t] = best;
+  }
 }
 
 std::uint32_t distance(std::uint32_t a, std::uint32_t b) { return a > b ? a - b : b - a; }
@@ -320,12 +350,14 @@ void SadStore::similarity(const std::uint8_t* queries, std::size_t count, std::u
   std::vector<Query> prepared;
   prepared.reserve(count);
   for (std::size_t i = 0; i < count; ++i) prepared.push_back(prepare(queries + i * pixels_, 0));
-  // Templates outside, queries inside: one template's bytes stay in cache for every query.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, size(), 16),
+  // Blocks of templates outside, queries inside: a block's bytes stay in cache for every query.
+  const std::size_t offset_bytes = static_cast<std::size_t>(shape_.step) * height_;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, size(), kSimilarityGrain),
                     [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t t = range.begin(); t != range.end(); ++t)
-                        for (std::size_t i = 0; i < count; ++i)
-                          out[i * size() + t] = scan_template(prepared[i], t, true).sad;
+                      for (std::size_t i = 0; i < count; ++i)
+                        min_sads(query_run(prepared[i]), templ(range.begin()), stride_,
+                                 range.size(), run_, offsets_, offset_bytes,
+                                 out + i * size() + range.begin());
                     });
 }
 
