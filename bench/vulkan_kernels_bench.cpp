@@ -3,7 +3,9 @@
 // on a GPU machine with nothing else installed. Per kernel and N: median wall time of one call
 // (query upload, dispatch, readback, host reduction) over repeats with varying queries, ns per
 // stored template, and GB/s of stored template bytes read. Each configuration checks its answer
-// once (a planted exact match must be found).
+// once (a planted exact match must be found). Sequence matching: the online step (push_column +
+// search at N entries) and a batch (the N x N similarity matrix of 64x32 queries, then per query
+// push_column + search), each checked on a planted route or template.
 //
 //   vulkan_kernels_bench [--device NAME|INDEX] [--validation] [--max-n N]
 #include <algorithm>
@@ -143,6 +145,68 @@ void bench_posecell(ComputeBackend& backend) {
   row("posecell_step", "30x30x36", s, 0, 32400.0 * 4 * 2);
 }
 
+// N random distances per column with a planted speed-1 route ending at `planted` in the last.
+std::vector<std::vector<float>> route_columns(std::size_t n, std::size_t planted, int count,
+                                              std::mt19937& rng) {
+  std::uniform_real_distribution<float> value(100.0f, 200.0f);
+  std::vector<std::vector<float>> columns(count, std::vector<float>(n));
+  for (int t = 0; t < count; ++t) {
+    for (float& d : columns[t]) d = value(rng);
+    columns[t][planted + t + 1 - count] = 20.0f;
+  }
+  return columns;
+}
+
+// The online step of sequence matching: push_column (upload, enhancement) + search of every end.
+void bench_sequence_step(ComputeBackend& backend, std::size_t n, std::mt19937& rng) {
+  const SequenceSearchParams params;  // L = 10, 5 speeds, R = 10
+  auto search = backend.create_sequence_search(params);
+  const std::size_t planted = n / 2;
+  const auto columns = route_columns(n, planted, 16, rng);
+  for (const auto& c : columns) search->push_column(c.data(), n);
+  check(search->search(0, n).end == static_cast<std::int64_t>(planted),
+        "sequence_search planted route");
+  const double s = median_seconds([&](int i) {
+    search->push_column(columns[i % 16].data(), n);
+    search->search(0, n);
+  });
+  row("sequence_step", std::to_string(n), s, n, static_cast<double>(n) * 4 * params.length);
+}
+
+// A batch of m queries against m templates (64x32, shift 0): the similarity matrix on the
+// device, then per query its row as floats, push_column and search. Prints both parts.
+void bench_sequence_batch(ComputeBackend& backend, std::size_t m, std::mt19937& rng) {
+  SadShape shape;
+  shape.width = 64;
+  shape.height = 32;
+  const std::size_t bytes = 64 * 32;
+  auto store = backend.create_sad_store(shape);
+  const auto pixels = noise(m * bytes, rng);
+  store->append(pixels.data(), m);
+  auto queries = noise(m * bytes, rng);
+  std::copy(pixels.begin(), pixels.begin() + bytes, queries.begin() + 3 * bytes);
+  std::vector<std::uint32_t> matrix(m * m);
+  std::vector<float> row_distances(m);
+  auto search = backend.create_sequence_search(SequenceSearchParams{});
+  store->similarity(queries.data(), m, matrix.data());
+  check(matrix[3 * m] == 0, "sequence batch planted template");
+  const double matrix_s =
+      median_seconds([&](int) { store->similarity(queries.data(), m, matrix.data()); });
+  const double rows_s = median_seconds([&](int) {
+    search->clear();
+    for (std::size_t q = 0; q < m; ++q) {
+      std::copy(matrix.begin() + q * m, matrix.begin() + (q + 1) * m, row_distances.begin());
+      search->push_column(row_distances.data(), m);
+      if (search->columns() == static_cast<std::size_t>(search->params().length))
+        search->search(0, m);
+    }
+  });
+  const std::string size = std::to_string(m) + "x" + std::to_string(m);
+  row("seq_batch_matrix", size, matrix_s, static_cast<double>(m) * m,
+      static_cast<double>(m) * m * bytes);
+  row("seq_batch_rows", size, rows_s, static_cast<double>(m) * m, static_cast<double>(m) * m * 4);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -177,9 +241,15 @@ int main(int argc, char** argv) {
       if (n <= max_n) bench_gist(*backend, n, rng);
     bench_similarity(*backend, 100, std::min<std::size_t>(10'000, max_n), rng);
     bench_posecell(*backend);
+    bench_sequence_step(*backend, std::min<std::size_t>(100'000, max_n), rng);
+    bench_sequence_batch(*backend, std::min<std::size_t>(4'000, max_n), rng);
     std::printf(
         "\nsad_match: 60x10 templates, shift +-5 (11 offsets, 500 pixels each); GB/s "
-        "counts template bytes once per call.\n");
+        "counts template bytes once per call.\n"
+        "sequence_step: push_column + search of every end, L = 10, 5 speeds, R = 10 (ns per "
+        "entry; GB/s of the L resident columns).\nseq_batch_*: N 64x32 queries against N "
+        "templates: the similarity matrix, then per query push_column + search (ns per "
+        "matrix cell).\n");
     if (d->validation_enabled && d->validation_errors > 0) {
       std::fprintf(stderr, "validation errors: %zu\n", d->validation_errors);
       return 1;
