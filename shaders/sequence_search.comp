@@ -1,6 +1,7 @@
 // Sequence search (sequence_search.hpp) over one chunk of candidate ends: one invocation per end,
 // looping over the speeds and the L resident columns in the reference's order (k = 0 .. L-1,
-// float sums). Writes every score of the chunk and, per workgroup, the lowest (score, end) with
+// float sums). Which ends have a valid line for a speed is one interval, computed on the host,
+// so the column loop has no tests and no early exit. Writes every score of the chunk and, per workgroup, the lowest (score, end) with
 // ties to the lowest end; the host reduces over workgroups (engine/vulkan/sequence_search.cpp).
 #version 450
 layout(local_size_x_id = 0) in;
@@ -11,7 +12,7 @@ layout(constant_id = 2) const uint SPEEDS = 5;
 // The chunk's ring: slot s holds entries chunk_base .. of one column at s * stride.
 layout(std430, binding = 0) readonly buffer Ring { float ring[]; };
 // offset(v, k) speed-major (SPEEDS * LENGTH), then the ring slot of each column k (LENGTH), then
-// each column's length (LENGTH).
+// per speed the ends whose line is valid in every column: [begin, end) (2 * SPEEDS).
 layout(std430, binding = 1) readonly buffer Lines { uint lines[]; };
 layout(std430, binding = 2) writeonly buffer Scores { float scores[]; };  // end - chunk_first
 layout(std430, binding = 3) writeonly buffer GroupBest { uvec2 group_best[]; };  // bits, end
@@ -39,16 +40,17 @@ void main() {
   uint end = NO_END;
   if (t < pc.count) {
     end = pc.end_first + t;
+    // Where each column's slot starts, shifted so that index = base + entry.
+    int base[LENGTH];
+    for (uint k = 0u; k < LENGTH; ++k)
+      base[k] = int(lines[SPEEDS * LENGTH + k] * pc.stride) - pc.chunk_base;
+    const uint valid = SPEEDS * LENGTH + LENGTH;
     for (uint s = 0u; s < SPEEDS; ++s) {
+      if (end < lines[valid + 2u * s] || end >= lines[valid + 2u * s + 1u]) continue;
       float sum = 0.0;
-      bool valid = true;
-      for (uint k = 0u; k < LENGTH && valid; ++k) {
-        const int entry = int(end) - int(lines[s * LENGTH + k]);
-        valid = entry >= 0 && uint(entry) < lines[SPEEDS * LENGTH + LENGTH + k];
-        if (valid)
-          sum += ring[lines[SPEEDS * LENGTH + k] * pc.stride + uint(entry - pc.chunk_base)];
-      }
-      if (valid && sum < best) best = sum;
+      for (uint k = 0u; k < LENGTH; ++k)
+        sum += ring[uint(base[k] + int(end) - int(lines[s * LENGTH + k]))];
+      if (sum < best) best = sum;
     }
     scores[end - pc.chunk_first] = best;
   }

@@ -65,7 +65,7 @@ VulkanSequenceSearch::VulkanSequenceSearch(std::shared_ptr<Context> context,
         "SequenceSearchParams: length " + std::to_string(length_) + " and enhancement_radius " +
         std::to_string(params.enhancement_radius) + " exceed the device's storage-buffer limit");
   chunk_entries_ = static_cast<std::size_t>(entries);
-  const std::size_t table = offsets_.size() + 2 * length_;
+  const std::size_t table = offsets_.size() + length_ + 2 * params.speeds.size();
   lines_ =
       Buffer(*context_, table * sizeof(std::uint32_t), MemoryUse::kUpload, "sequence_search.lines");
   std::memcpy(lines_.mapped(), offsets_.data(), offsets_.size() * sizeof(std::uint32_t));
@@ -91,12 +91,21 @@ SequenceResult VulkanSequenceSearch::search(std::size_t end_begin, std::size_t e
   const std::uint32_t local = context_->limits().local_size;
   const VkDeviceSize max_bytes = context_->limits().max_buffer_bytes;
 
-  // The table's slots and lengths for this frame; the shader reads it after the submission
-  // (host writes to coherent memory before vkQueueSubmit are visible to the device).
+  // The table's slots and valid ends for this frame; the shader reads it after the submission
+  // (host writes to coherent memory before vkQueueSubmit are visible to the device). A line of
+  // speed s through end j is valid iff offset <= j < length + offset in every column.
   auto* table = static_cast<std::uint32_t*>(lines_.mapped()) + offsets_.size();
-  for (std::size_t k = 0; k < length_; ++k) {
-    table[k] = static_cast<std::uint32_t>(slot(k));
-    table[length_ + k] = static_cast<std::uint32_t>(lengths_[slot(k)]);
+  for (std::size_t k = 0; k < length_; ++k) table[k] = static_cast<std::uint32_t>(slot(k));
+  std::uint32_t* valid = table + length_;
+  for (std::size_t s = 0; s < params_.speeds.size(); ++s) {
+    std::size_t first = 0, last = n;
+    for (std::size_t k = 0; k < length_; ++k) {
+      const auto offset = static_cast<std::size_t>(offsets_[s * length_ + k]);
+      first = std::max(first, offset);
+      last = std::min(last, lengths_[slot(k)] + offset);
+    }
+    valid[2 * s] = static_cast<std::uint32_t>(first);
+    valid[2 * s + 1] = static_cast<std::uint32_t>(std::max(first, last));
   }
 
   struct Dispatch {  // one chunk's candidate ends
