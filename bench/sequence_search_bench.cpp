@@ -8,8 +8,11 @@
 //                                         templates, conversion to float, push_column, search
 //   BM_SadColumn/N/width/height/shift     the similarity() column alone
 // Columns are random distances with a planted route, cycled so consecutive frames differ; each
-// configuration checks that the route's end wins once.
+// configuration checks that the route's end wins once. Counter process_cpu_ms: CPU time of the
+// whole process (every oneTBB thread) per iteration, which waiting for a shared core does not
+// inflate, unlike the wall time.
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <map>
@@ -23,6 +26,28 @@
 namespace {
 
 using namespace ratslam::engine;
+
+// CPU seconds used by the process so far, all threads.
+double process_cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  auto seconds = [](const timeval& t) { return t.tv_sec + 1e-6 * t.tv_usec; };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
+// Records process_cpu_ms per iteration for the timing loop it spans.
+class ProcessCpu {
+ public:
+  explicit ProcessCpu(benchmark::State& state) : state_(state), start_(process_cpu_seconds()) {}
+  ~ProcessCpu() {
+    state_.counters["process_cpu_ms"] = benchmark::Counter((process_cpu_seconds() - start_) * 1e3,
+                                                           benchmark::Counter::kAvgIterations);
+  }
+
+ private:
+  benchmark::State& state_;
+  double start_;
+};
 
 constexpr int kColumns = 16;  // distinct columns, cycled
 constexpr std::size_t kPlantedEnd = 54321;
@@ -79,6 +104,7 @@ void BM_PushAndSearch(benchmark::State& state) {
   auto search = loaded_search(state, *backend, n);
   if (!search) return;
   std::size_t t = 0;
+  ProcessCpu cpu_time(state);
   for (auto _ : state) {
     search->push_column(columns(n)[t].data(), n);
     benchmark::DoNotOptimize(search->search(0, n));
@@ -93,6 +119,7 @@ void BM_Push(benchmark::State& state) {
   auto search = loaded_search(state, *backend, n);
   if (!search) return;
   std::size_t t = 0;
+  ProcessCpu cpu_time(state);
   for (auto _ : state) {
     search->push_column(columns(n)[t].data(), n);
     t = (t + 1) % kColumns;
@@ -105,6 +132,7 @@ void BM_Search(benchmark::State& state) {
   if (!backend) return;
   auto search = loaded_search(state, *backend, n);
   if (!search) return;
+  ProcessCpu cpu_time(state);
   for (auto _ : state) benchmark::DoNotOptimize(search->search(0, n));
 }
 
@@ -148,6 +176,7 @@ void BM_SadColumn(benchmark::State& state) {
   const std::size_t bytes = d.queries.size() / kColumns;
   std::vector<std::uint32_t> sad(n);
   std::size_t q = 0;
+  ProcessCpu cpu_time(state);
   for (auto _ : state) {
     store->similarity(d.queries.data() + q * bytes, 1, sad.data());
     benchmark::DoNotOptimize(sad.data());
@@ -172,6 +201,7 @@ void BM_OnlineFrame(benchmark::State& state) {
   };
   for (int q = 0; q < SequenceSearchParams{}.length; ++q) frame(q);
   std::size_t q = 0;
+  ProcessCpu cpu_time(state);
   for (auto _ : state) {
     frame(q);
     benchmark::DoNotOptimize(search->search(0, n));
