@@ -351,6 +351,30 @@ TEST_P(SequenceSearchTest, MatchesReferenceOnPlantedRoutes) {
   }
 }
 
+TEST_P(SequenceSearchTest, MatchesReferenceWhenColumnsShrinkAndGrow) {
+  // Lengths jump both ways between pushes (longer and shorter older columns, slots reused at
+  // other sizes); the route ends at 1500, inside every column.
+  std::mt19937 rng(4);
+  const SequenceSearchParams params;
+  auto want = reference_->create_sequence_search(params);
+  auto got = backend_->create_sequence_search(params);
+  auto columns = planted_columns(2000, 13, 1.0, 1500, false, rng);
+  std::uniform_int_distribution<std::size_t> length(1600, 4000);
+  std::uniform_real_distribution<float> noise(100.0f, 200.0f);
+  for (auto& column : columns) {
+    const std::size_t n = length(rng);
+    while (column.size() < n) column.push_back(noise(rng));
+    column.resize(n);
+  }
+  for (const auto& column : columns) {
+    push(*want, column);
+    push(*got, column);
+    expect_equivalent(*want, *got, 0, 4000,
+                      is_vulkan() ? kEnhancedTolerance : kCpuEnhancedTolerance);
+  }
+  EXPECT_EQ(got->search(0, 4000).end, 1500);
+}
+
 RATSLAM_INSTANTIATE_BACKEND_SUITE(SequenceSearchTest);
 
 // Vulkan with its limits forced down: chunks of a few hundred entries (halos included) and three
