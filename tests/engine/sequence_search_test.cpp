@@ -401,5 +401,31 @@ TEST(SequenceSearchVulkanLimitsTest, EqualsTheReferenceAcrossChunks) {
   test::expect_validation_clean(*backend);
 }
 
+// An online store grows by one entry per frame: the device ring must grow geometrically (a
+// handful of growth copies over hundreds of pushes), not once per push, and keep its columns.
+TEST(SequenceSearchVulkanGrowthTest, ColumnsGrowingByOneEntryRarelyReallocate) {
+  BackendOptions options;
+  RATSLAM_VULKAN_OR_SKIP(backend, options);
+  auto reference = create_backend(BackendKind::kReference);
+  std::mt19937 rng(8);
+  const SequenceSearchParams params;
+  auto want = reference->create_sequence_search(params);
+  auto got = backend->create_sequence_search(params);
+  const int pushes = 300;
+  const auto columns = planted_columns(1000, pushes, 1.0, 900, true, rng);  // 1000 .. 1299
+  push(*want, columns[0]);
+  push(*got, columns[0]);
+  const std::uint64_t copies_before = vulkan_diagnostics(*backend)->growth_copies;
+  for (int t = 1; t < pushes; ++t) {
+    push(*want, columns[t]);
+    push(*got, columns[t]);
+  }
+  // 1011 floats per slot at first (1000 entries + the 11-entry halo), then doubled once.
+  EXPECT_LE(vulkan_diagnostics(*backend)->growth_copies - copies_before, 2u);
+  expect_equivalent(*want, *got, 0, 2000, kEnhancedTolerance);
+  EXPECT_EQ(got->search(0, 2000).end, 900);
+  test::expect_validation_clean(*backend);
+}
+
 }  // namespace
 }  // namespace ratslam::engine
