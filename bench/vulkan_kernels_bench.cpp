@@ -170,7 +170,14 @@ void bench_sequence_step(ComputeBackend& backend, std::size_t n, std::mt19937& r
     search->push_column(columns[i % 16].data(), n);
     search->search(0, n);
   });
-  row("sequence_step", std::to_string(n), s, n, static_cast<double>(n) * 4 * params.length);
+  const double bytes = static_cast<double>(n) * 4 * params.length;
+  row("sequence_step", std::to_string(n), s, n, bytes);
+  // The two halves: the upload and enhancement, and the search with its readback.
+  const double push_s =
+      median_seconds([&](int i) { search->push_column(columns[i % 16].data(), n); });
+  row("  sequence_push", std::to_string(n), push_s, n, static_cast<double>(n) * 4);
+  const double search_s = median_seconds([&](int) { search->search(0, n); });
+  row("  sequence_search", std::to_string(n), search_s, n, bytes);
 }
 
 // A batch of m queries against m templates (64x32, shift 0): the similarity matrix on the
