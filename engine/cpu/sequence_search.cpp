@@ -3,10 +3,10 @@
 // entry per frame does not reallocate per push. The search runs over blocks of kBlock candidate
 // ends in oneTBB tasks; per block and speed, the ends whose line is valid form one interval
 // (known from the speed's offsets and the columns' lengths), over which the L columns are summed
-// as contiguous runs (vectorised, a tile of ends at a time), in the reference's order (k = 0 .. L-1, in float): scores
-// equal the reference's for equal enhanced values. Each block keeps its minimum, so the best
-// and the second score need a scan of the scores only in the blocks that overlap the
-// uniqueness window of the best.
+// as contiguous runs, a register tile of ends at a time, in the reference's order (k = 0 first,
+// in float): scores equal the reference's for equal enhanced values. Each block keeps its
+// minimum, so the best and the second score need a scan of the scores only in the blocks that
+// overlap the uniqueness window of the best.
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
