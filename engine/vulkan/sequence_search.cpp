@@ -66,9 +66,11 @@ VulkanSequenceSearch::VulkanSequenceSearch(std::shared_ptr<Context> context,
         std::to_string(params.enhancement_radius) + " exceed the device's storage-buffer limit");
   chunk_entries_ = static_cast<std::size_t>(entries);
   const std::size_t table = offsets_.size() + length_ + 2 * params.speeds.size();
+  lines_staging_ = Buffer(*context_, table * sizeof(std::uint32_t), MemoryUse::kUpload,
+                          "sequence_search.lines_staging");
   lines_ =
-      Buffer(*context_, table * sizeof(std::uint32_t), MemoryUse::kUpload, "sequence_search.lines");
-  std::memcpy(lines_.mapped(), offsets_.data(), offsets_.size() * sizeof(std::uint32_t));
+      Buffer(*context_, table * sizeof(std::uint32_t), MemoryUse::kDevice, "sequence_search.lines");
+  std::memcpy(lines_staging_.mapped(), offsets_.data(), offsets_.size() * sizeof(std::uint32_t));
 }
 
 long long VulkanSequenceSearch::chunk_base(std::size_t c) const {
@@ -91,10 +93,10 @@ SequenceResult VulkanSequenceSearch::search(std::size_t end_begin, std::size_t e
   const std::uint32_t local = context_->limits().local_size;
   const VkDeviceSize max_bytes = context_->limits().max_buffer_bytes;
 
-  // The table's slots and valid ends for this frame; the shader reads it after the submission
-  // (host writes to coherent memory before vkQueueSubmit are visible to the device). A line of
-  // speed s through end j is valid iff offset <= j < length + offset in every column.
-  auto* table = static_cast<std::uint32_t*>(lines_.mapped()) + offsets_.size();
+  // The table's slots and valid ends for this frame, copied to device memory below (every
+  // invocation reads all of it; host memory would be read across the bus on a discrete GPU). A
+  // line of speed s through end j is valid iff offset <= j < length + offset in every column.
+  auto* table = static_cast<std::uint32_t*>(lines_staging_.mapped()) + offsets_.size();
   for (std::size_t k = 0; k < length_; ++k) table[k] = static_cast<std::uint32_t>(slot(k));
   std::uint32_t* valid = table + length_;
   for (std::size_t s = 0; s < params_.speeds.size(); ++s) {
@@ -123,6 +125,10 @@ SequenceResult VulkanSequenceSearch::search(std::size_t end_begin, std::size_t e
 
   search_.reset_sets();
   VkCommandBuffer cmd = commands_.begin();
+  copy_buffer(cmd, lines_staging_, 0, lines_, 0, lines_.size());
+  // The table copy above -> the search's reads.
+  memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                 VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
   // The enhancement writes of earlier submissions -> the search's reads.
   memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                  VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);

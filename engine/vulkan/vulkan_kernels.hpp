@@ -157,7 +157,8 @@ class VulkanSequenceSearch final : public SequenceSearch {
   std::size_t newest_ = 0;            //!< ring slot of column k = 0
   std::size_t columns_ = 0;
   Buffer staging_;           //!< the pushed distances (upload)
-  Buffer lines_;             //!< offsets, slots and lengths for the search (upload, bound)
+  Buffer lines_staging_;     //!< offsets, slots and valid ends, written per search (upload)
+  Buffer lines_;             //!< their copy the search reads (device)
   mutable Buffer readback_;  //!< enhanced_column()'s copy
 };
 
