@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "column_check.hpp"
 #include "reference/reference_kernels.hpp"
 
 namespace ratslam::engine::reference {
@@ -67,14 +68,6 @@ class Columns final : public SequenceSearch {
 };
 
 }  // namespace
-
-void check_column(const float* distances, std::size_t n) {
-  if (n == 0) throw std::invalid_argument("SequenceSearch::push_column: empty column");
-  for (std::size_t i = 0; i < n; ++i)
-    if (!std::isfinite(distances[i]))
-      throw std::invalid_argument("SequenceSearch::push_column: distance " + std::to_string(i) +
-                                  " is not finite");
-}
 
 SequenceResult best_and_second(const float* scores, std::size_t begin, std::size_t end,
                                int uniqueness_radius) {
