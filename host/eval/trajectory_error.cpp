@@ -1,0 +1,194 @@
+#include "eval/trajectory_error.hpp"
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "io/frame_source.hpp"
+#include "io/text_fields.hpp"
+#include "io/tuc_dataset.hpp"
+#include "slam/parameter_check.hpp"
+
+namespace ratslam::eval {
+namespace {
+
+bool parse_number(const std::string& text, double& out) {
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  if (first != last && *first == '+') {
+    ++first;
+    if (first != last && *first == '-') return false;
+  }
+  if (first == last) return false;
+  const auto result = std::from_chars(first, last, out);
+  return result.ec == std::errc() && result.ptr == last;
+}
+
+std::vector<TimedPosition> parse_csv(const std::string& text, const std::string& source_name) {
+  static const char* const kColumns[] = {"time", "x", "y", "th"};
+  std::vector<TimedPosition> rows;
+  std::istringstream in(text);
+  std::string raw;
+  int line_no = 0;
+  bool first_row = true;
+  auto fail = [&](const std::string& what) {
+    throw InputError(source_name + ":" + std::to_string(line_no) + ": " + what);
+  };
+  while (std::getline(in, raw)) {
+    ++line_no;
+    const std::string line = trim_whitespace(raw);
+    if (line.empty()) continue;
+    const auto fields = split_trimmed(line, ',');
+    const bool header = first_row && (fields.size() == 3 || fields.size() == 4) &&
+                        fields[0] == "time" && fields[1] == "x" && fields[2] == "y" &&
+                        (fields.size() == 3 || fields[3] == "th");
+    first_row = false;
+    if (header) continue;
+    if (fields.size() != 3 && fields.size() != 4)
+      fail("expected 3 or 4 columns (time,x,y[,th]), found " + std::to_string(fields.size()));
+    double v[4];
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      if (!parse_number(fields[i], v[i]))
+        fail(std::string("column '") + kColumns[i] + "': '" + fields[i] + "' is not a number");
+      if (!std::isfinite(v[i]))
+        fail(std::string("column '") + kColumns[i] + "': '" + fields[i] + "' is not finite");
+    }
+    if (!rows.empty() && !(v[0] > rows.back().time))
+      fail("time " + fields[0] + " is not after the previous row's (times must increase)");
+    rows.push_back({v[0], v[1], v[2]});
+  }
+  return rows;
+}
+
+bool looks_like_tuc(const std::string& text) {
+  std::istringstream in(text);
+  std::string token;
+  in >> token;
+  return token == "point2" || token == "angle" || token == "odom2" || token == "loop";
+}
+
+}  // namespace
+
+void TrajectoryErrorParams::validate() const {
+  check_range("coverage_tolerance_s", coverage_tolerance_s, 0.0,
+              std::numeric_limits<double>::max());
+}
+
+std::vector<TimedPosition> parse_trajectory_ground_truth(const std::string& text,
+                                                         const std::string& source_name) {
+  std::vector<TimedPosition> truth;
+  if (looks_like_tuc(text)) {
+    for (const TucPosition& p : parse_tuc_dataset(text, source_name).positions)
+      truth.push_back({p.time, p.x, p.y});
+    if (truth.empty()) throw InputError(source_name + ": no point2 (ground-truth position) lines");
+  } else {
+    truth = parse_csv(text, source_name);
+    if (truth.empty()) throw InputError(source_name + ": no ground-truth rows (time,x,y[,th])");
+  }
+  return truth;
+}
+
+std::vector<TimedPosition> load_trajectory_ground_truth(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError("cannot read trajectory ground truth '" + path + "'");
+  std::ostringstream contents;
+  contents << file.rdbuf();
+  if (file.bad()) throw InputError("error while reading trajectory ground truth '" + path + "'");
+  return parse_trajectory_ground_truth(contents.str(), path);
+}
+
+RigidAlignment align_rigid_2d(const std::vector<TimedPosition>& estimate,
+                              const std::vector<TimedPosition>& truth) {
+  if (estimate.size() != truth.size() || estimate.empty())
+    throw std::invalid_argument("rigid alignment needs two equally long, non-empty point sets");
+  const double n = static_cast<double>(estimate.size());
+  Eigen::Vector2d mean_e = Eigen::Vector2d::Zero(), mean_t = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < estimate.size(); ++i) {
+    mean_e += Eigen::Vector2d(estimate[i].x, estimate[i].y) / n;
+    mean_t += Eigen::Vector2d(truth[i].x, truth[i].y) / n;
+  }
+  // Cross-covariance of the centred sets; the rotation that maximises sum(q . R p) in 2-D is
+  // atan2(sum p x q, sum p . q) (the SVD solution, without its reflection case).
+  Eigen::Matrix2d h = Eigen::Matrix2d::Zero();
+  for (std::size_t i = 0; i < estimate.size(); ++i) {
+    const Eigen::Vector2d p = Eigen::Vector2d(estimate[i].x, estimate[i].y) - mean_e;
+    const Eigen::Vector2d q = Eigen::Vector2d(truth[i].x, truth[i].y) - mean_t;
+    h += p * q.transpose();
+  }
+  RigidAlignment a;
+  a.rotation_rad = std::atan2(h(0, 1) - h(1, 0), h(0, 0) + h(1, 1));
+  const Eigen::Matrix2d r = Eigen::Rotation2Dd(a.rotation_rad).toRotationMatrix();
+  const Eigen::Vector2d t = mean_t - r * mean_e;
+  a.tx = t.x();
+  a.ty = t.y();
+  return a;
+}
+
+TrajectoryError absolute_trajectory_error(const std::vector<TimedPosition>& trajectory,
+                                          const std::vector<TimedPosition>& truth,
+                                          const std::string& truth_name,
+                                          const TrajectoryErrorParams& params) {
+  params.validate();
+  if (trajectory.empty()) throw std::invalid_argument("no trajectory to compare");
+  for (std::size_t i = 0; i < trajectory.size(); ++i) {
+    const TimedPosition& p = trajectory[i];
+    if (!std::isfinite(p.time) || !std::isfinite(p.x) || !std::isfinite(p.y))
+      throw std::invalid_argument("trajectory pose " + std::to_string(i) + " is not finite");
+    if (i > 0 && !(p.time > trajectory[i - 1].time))
+      throw std::invalid_argument("trajectory time " + std::to_string(i) + " does not increase");
+  }
+  if (truth.empty()) throw InputError(truth_name + ": no ground truth");
+  const double start = trajectory.front().time, end = trajectory.back().time;
+  auto seconds = [](double v) {
+    std::ostringstream os;
+    os << v << " s";
+    return os.str();
+  };
+  if (truth.front().time > start + params.coverage_tolerance_s ||
+      truth.back().time < end - params.coverage_tolerance_s)
+    throw InputError(truth_name + ": the ground truth (" + seconds(truth.front().time) + " to " +
+                     seconds(truth.back().time) + ") does not cover the run (" + seconds(start) +
+                     " to " + seconds(end) + ")");
+
+  std::vector<TimedPosition> estimate, matched;
+  std::size_t k = 0;
+  for (const TimedPosition& g : truth) {
+    if (g.time < start || g.time > end) continue;
+    while (k + 1 < trajectory.size() && trajectory[k + 1].time < g.time) ++k;
+    TimedPosition p = trajectory[k];
+    if (k + 1 < trajectory.size() && g.time > p.time) {
+      const TimedPosition& q = trajectory[k + 1];
+      const double w = (g.time - p.time) / (q.time - p.time);
+      p = {g.time, p.x + w * (q.x - p.x), p.y + w * (q.y - p.y)};
+    }
+    estimate.push_back(p);
+    matched.push_back(g);
+  }
+  if (estimate.empty())
+    throw InputError(truth_name + ": no ground-truth time lies within the run (" + seconds(start) +
+                     " to " + seconds(end) + ")");
+
+  TrajectoryError error;
+  error.alignment = align_rigid_2d(estimate, matched);
+  error.points = estimate.size();
+  const double c = std::cos(error.alignment.rotation_rad);
+  const double s = std::sin(error.alignment.rotation_rad);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < estimate.size(); ++i) {
+    const double x = c * estimate[i].x - s * estimate[i].y + error.alignment.tx;
+    const double y = s * estimate[i].x + c * estimate[i].y + error.alignment.ty;
+    const double d = std::hypot(x - matched[i].x, y - matched[i].y);
+    sum += d * d;
+    error.max_m = std::max(error.max_m, d);
+  }
+  error.rmse_m = std::sqrt(sum / static_cast<double>(estimate.size()));
+  return error;
+}
+
+}  // namespace ratslam::eval
