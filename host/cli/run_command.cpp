@@ -12,7 +12,9 @@
 #include "cli/semantic_run_options.hpp"
 #include "cli/sequence_input_options.hpp"
 #include "io/ini_config.hpp"
+#include "io/tuc_dataset.hpp"
 #include "pipeline/sequence_runner.hpp"
+#include "pipeline/tuc_input.hpp"
 
 namespace ratslam::cli {
 namespace {
@@ -33,6 +35,9 @@ struct RunArguments {
   std::size_t map_save_interval = 100;
   bool resume = false;
   frontends::SemanticRunOptions semantic;
+  std::string tuc;  //!< --tuc: a TUC map-only input (odom2 + loop lines)
+  frontends::LoopCandidateParams loop_candidates;
+  std::string trajectory_gt;
 };
 
 void execute(const RunArguments& args) {
@@ -40,12 +45,17 @@ void execute(const RunArguments& args) {
   if (!args.config_file.empty()) {
     config = load_ini_config(args.config_file);
   } else {
-    const std::string preset = args.preset.empty() ? "stlucia" : args.preset;
+    // Map-only TUC input has its own preset (metre-scale pose cells for indoor runs).
+    const std::string preset = !args.preset.empty() ? args.preset
+                               : args.tuc.empty()   ? "stlucia"
+                                                    : "tuc";
     if (args.preset.empty())
       spdlog::info("no --config or --preset given: using the '{}' preset", preset);
     config = preset_config(preset);
   }
   SequenceInput input = args.input;
+  if (!args.tuc.empty() && !input.odometry_csv.empty())
+    throw InputError("--tuc brings its own odometry: give no --odometry with it");
   if (!input.bag.empty() && !args.topic_root_given) {
     input.bag_topic_root = config.topic_root;
     spdlog::info("bag topics under the config's topic_root '{}'", config.topic_root);
@@ -73,12 +83,20 @@ void execute(const RunArguments& args) {
   options.map_store = args.map_store;
   options.map_save_interval = args.map_save_interval;
   options.resume = args.resume;
+  options.trajectory_gt = args.trajectory_gt;
+  if (!args.tuc.empty())
+    use_tuc_dataset(load_tuc_dataset(args.tuc), args.tuc, args.loop_candidates, input, options);
   const RunSummary s = run_sequence(config, input, options);
   spdlog::info(
       "{} frames, {} templates ({} frames recognised), {} experiences, {} links, "
       "{} loop closures, {:.1f} frames/s, {:.1f}% of stored templates read; outputs in {}",
       s.frames, s.templates, s.recognised_frames, s.experiences, s.links, s.loop_closures,
       s.frames_per_second, 100.0 * s.templates_read_fraction, args.out_dir);
+  if (s.accuracy)
+    spdlog::info("ATE (RMSE after rigid alignment): final map {:.3f} m, online {:.3f} m, dead "
+                 "reckoning {:.3f} m over {} ground-truth times",
+                 s.accuracy->final_map.rmse_m, s.accuracy->online.rmse_m,
+                 s.accuracy->dead_reckoning.rmse_m, s.accuracy->final_map.points);
 }
 
 }  // namespace
@@ -92,8 +110,8 @@ void add_run_command(CLI::App& app) {
                      ->check(CLI::ExistingFile);
   auto* preset =
       run->add_option("--preset", args->preset,
-                      "built-in parameter set: stlucia, irat, oxford, demo or gardens_point "
-                      "(default stlucia)");
+                      "built-in parameter set: stlucia, irat, oxford, demo, gardens_point or tuc "
+                      "(default stlucia; tuc with --tuc)");
   config->excludes(preset);
   const SequenceInputOptions inputs = add_sequence_input_options(run, args->input);
   auto* bag = run->add_option("--bag", args->input.bag,
@@ -133,6 +151,21 @@ void add_run_command(CLI::App& app) {
                 "continue the run saved in --map (same input, configuration and front end)")
       ->needs(map);
   frontends::add_semantic_run_options(run, args->semantic);
+  auto* tuc = run->add_option("--tuc", args->tuc,
+                              "TUC SLAM dataset input file (odom2 + loop lines; no images): one "
+                              "frame per odom2 line, loop candidates as view matches")
+                  ->check(CLI::ExistingFile)
+                  ->excludes(bag);
+  inputs.exclude(tuc);
+  run->add_option("--loop-threshold", args->loop_candidates.threshold,
+                  "with --tuc: loop candidates with similarity >= this act as view matches")
+      ->check(CLI::Range(0.0, 1.0))
+      ->needs(tuc)
+      ->capture_default_str();
+  run->add_option("--trajectory-gt", args->trajectory_gt,
+                  "metric ground truth (time,x,y[,th] CSV or TUC point2 lines): summary.json "
+                  "gets the ATE of the final map, the online pose and dead reckoning")
+      ->check(CLI::ExistingFile);
   run->add_flag("--no-progress", args->no_progress, "do not draw the progress line");
   add_backend_option(run, args->backend);
   run->add_flag("--no-plots", args->no_plots, "skip map.png and templates.png");

@@ -301,6 +301,14 @@ const Preset kPresets[] = {
      "vt_min_patch_normalisation_std=0.002\npc_dim_xy=30\npc_cell_x_size=1\n"
      "pc_vt_restore=0.04\nexp_delta_pc_threshold=1.0\nexp_loops=20\n"
      "[visual_odometry]\ncamera_fov_deg=60\n"},
+    // The TUC SLAM runs (map-only: wheel odometry at 10 Hz, external loop candidates; about
+    // 0.4 m/s indoors). Wrap extent 30 * 0.5 m = 15 m, shorter than the corridor: the
+    // experience map tells the aliased places apart. Chosen on Lecture Hall (docs/results.md).
+    {"tuc",
+     "[general]\ntopic_root=tuc\n"
+     "[ratslam]\ntemplate_x_size=60\ntemplate_y_size=10\npc_dim_xy=30\npc_cell_x_size=0.5\n"
+     "exp_delta_pc_threshold=1.0\n"
+     "pc_vt_inject_energy=0.15\nvt_active_decay=1.0\nexp_loops=20\n"},
 };
 
 }  // namespace

@@ -4,6 +4,14 @@
 #include "io/rosbag_source.hpp"
 
 namespace ratslam {
+namespace {
+void check_row_count(const std::vector<OdometrySample>& rows, const std::string& source,
+                     long long frame_count) {
+  if (frame_count >= 0 && static_cast<long long>(rows.size()) != frame_count)
+    throw InputError("odometry '" + source + "' has " + std::to_string(rows.size()) +
+                     " rows but the input has " + std::to_string(frame_count) + " frames");
+}
+}  // namespace
 
 MotionSource::MotionSource(const SystemConfig& config, const std::string& odometry_csv,
                            long long frame_count) {
@@ -12,10 +20,14 @@ MotionSource::MotionSource(const SystemConfig& config, const std::string& odomet
     return;
   }
   rows_ = load_odometry_csv(odometry_csv);
-  if (frame_count >= 0 && static_cast<long long>(rows_.size()) != frame_count)
-    throw InputError("odometry '" + odometry_csv + "' has " + std::to_string(rows_.size()) +
-                     " rows but the input has " + std::to_string(frame_count) + " frames");
+  check_row_count(rows_, odometry_csv, frame_count);
   source_ = odometry_csv;
+}
+
+MotionSource::MotionSource(std::vector<OdometrySample> samples, const std::string& source,
+                           long long frame_count)
+    : rows_(std::move(samples)), source_(source) {
+  check_row_count(rows_, source_, frame_count);
 }
 
 void MotionSource::restart_visual_odometry(const SystemConfig& config) {

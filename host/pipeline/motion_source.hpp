@@ -23,6 +23,9 @@ class MotionSource {
   //! odometry_csv empty: visual odometry. frame_count (-1: unknown) must equal the CSV's rows;
   //! throws InputError naming the file otherwise.
   MotionSource(const SystemConfig& config, const std::string& odometry_csv, long long frame_count);
+  //! Samples already read (one per frame), named `source` in messages; the same checks.
+  MotionSource(std::vector<OdometrySample> samples, const std::string& source,
+               long long frame_count);
   //! The bag's odometry, paired with its current frame (io/rosbag_source.hpp); the bag must
   //! outlive this.
   explicit MotionSource(const RosbagSequence& bag) : bag_(&bag) {}
@@ -41,6 +44,9 @@ class MotionSource {
   //! The visual odometry's state (a default state for CSV motion); see VisualOdometry.
   VisualOdometryState visual_state() const;
   void restore_visual_state(const VisualOdometryState& state);
+  //! The odometry's clock at frame 0 (s): the first sample's time; 0 for visual odometry and
+  //! bags (their frame times start at 0).
+  double start_time() const { return rows_.empty() ? 0.0 : rows_.front().time; }
 
  private:
   const RosbagSequence* bag_ = nullptr;

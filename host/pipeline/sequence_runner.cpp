@@ -27,7 +27,7 @@ namespace ratslam {
 namespace {
 
 nlohmann::json summary_json(const RunSummary& s) {
-  return {{"frames", s.frames},
+  nlohmann::json j = {{"frames", s.frames},
           {"templates", s.templates},
           {"experiences", s.experiences},
           {"links", s.links},
@@ -36,6 +36,13 @@ nlohmann::json summary_json(const RunSummary& s) {
           {"templates_read_fraction", s.templates_read_fraction},
           {"seconds", s.seconds},
           {"frames_per_second", s.frames_per_second}};
+  if (s.accuracy) {  // only with --trajectory-gt, so that other runs' summaries stay as they were
+    j["ate_rmse_m"] = s.accuracy->final_map.rmse_m;
+    j["ate_rmse_online_m"] = s.accuracy->online.rmse_m;
+    j["ate_rmse_dead_reckoning_m"] = s.accuracy->dead_reckoning.rmse_m;
+    j["ate_points"] = s.accuracy->final_map.points;
+  }
+  return j;
 }
 
 }  // namespace
@@ -67,6 +74,8 @@ MotionSource open_motion_source(const SystemConfig& config, const SequenceInput&
                                 const FrameSource& source) {
   if (!input.bag.empty() && !input.bag_visual_odometry)
     return MotionSource(dynamic_cast<const RosbagSequence&>(source));
+  if (!input.odometry_samples.empty())
+    return MotionSource(input.odometry_samples, input.odometry_samples_source, source.size());
   return MotionSource(config, input.odometry_csv, source.size());
 }
 
@@ -82,6 +91,17 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
                              : RatSlamSystem(config, backend);
   std::unique_ptr<FrameSource> source = open_frame_source(input);
   MotionSource motion = open_motion_source(config, input, *source);
+
+  // Ground truth read before anything is written, so a bad file leaves no outputs behind.
+  std::vector<eval::TimedPosition> trajectory_truth;
+  std::optional<TrajectoryRecorder> trajectory;
+  if (!options.trajectory_gt.empty()) {
+    if (options.resume)
+      throw std::invalid_argument("--trajectory-gt cannot be combined with --resume");
+    options.trajectory_error.validate();
+    trajectory_truth = eval::load_trajectory_ground_truth(options.trajectory_gt);
+    trajectory.emplace(motion.start_time());
+  }
 
   fs::create_directories(options.out_dir);
   const fs::path out(options.out_dir);
@@ -172,6 +192,7 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
     const Motion m = motion.next(frame.index, frame.image);
     const FrameResult result = system.step(frame.image, ChannelOrder::kBGR, m);
     record(result);
+    if (trajectory) trajectory->add(m, result);
     if (openratslam) openratslam->add_frame(result, system.experience_map());
     if (map_store) {
       unsaved_frames.push_back({result, file_name});
@@ -203,6 +224,9 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
   summary.experiences = map.experiences().size();
   summary.links = map.links().size();
   summary.frames_per_second = summary.seconds > 0 ? summary.frames / summary.seconds : 0.0;
+  if (trajectory)
+    summary.accuracy = trajectory->evaluate(map, trajectory_truth, options.trajectory_gt,
+                                            options.trajectory_error);
 
   write_experience_map_json(map, (out / "experience_map.json").string());
   write_experience_map_csv(map, (out / "experiences.csv").string(), (out / "links.csv").string());

@@ -5,11 +5,15 @@
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "eval/trajectory_error.hpp"
 #include "io/frame_source.hpp"
+#include "io/odometry_csv.hpp"
 #include "pipeline/motion_source.hpp"
+#include "pipeline/trajectory_recorder.hpp"
 #include "ratslam/engine/backend.hpp"
 #include "slam/system.hpp"
 #include "slam/system_config.hpp"
@@ -31,6 +35,10 @@ struct SequenceInput {
   std::string bag_topic_root;
   //! Camera-only bags (St Lucia): ignore the odometry topic and run visual odometry.
   bool bag_visual_odometry = false;
+  //! Odometry already read (map-only data: pipeline/tuc_input.hpp), one sample per frame of
+  //! frame_source; used instead of odometry_csv when not empty. Named odometry_samples_source.
+  std::vector<OdometrySample> odometry_samples;
+  std::string odometry_samples_source;
 };
 
 struct RunOptions {
@@ -59,6 +67,11 @@ struct RunOptions {
   //! Continue the run saved in map_store: same input, configuration and front end; its frames
   //! are skipped and the outputs cover the whole sequence. A missing store starts a new one.
   bool resume = false;
+  //! Metric ground truth (`time,x,y[,th]` CSV or TUC point2 lines): the run's summary then
+  //! carries the ATE of the final map, the online pose and dead reckoning
+  //! (pipeline/trajectory_recorder.hpp). Empty: none. Not with resume.
+  std::string trajectory_gt;
+  eval::TrajectoryErrorParams trajectory_error;
 };
 
 struct RunSummary {
@@ -73,6 +86,7 @@ struct RunSummary {
   double seconds = 0.0;  //!< wall time of the SLAM loop (excluding output writing)
   double frames_per_second = 0.0;
   std::vector<FrameResult> results;  //!< per frame, when RunOptions::keep_results
+  std::optional<TrajectoryAccuracy> accuracy;  //!< with RunOptions::trajectory_gt
 };
 
 //! The frame source of `input`; throws InputError unless exactly one input is given.

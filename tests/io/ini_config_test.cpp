@@ -208,7 +208,7 @@ TEST(IniConfig, DemoPresetIsValidAndMatchesTheRoute) {
 TEST(IniConfig, PresetNamesAndUnknownPreset) {
   const auto names = preset_names();
   ASSERT_EQ(names,
-            (std::vector<std::string>{"stlucia", "irat", "oxford", "demo", "gardens_point"}));
+            (std::vector<std::string>{"stlucia", "irat", "oxford", "demo", "gardens_point", "tuc"}));
   for (const auto& n : names) EXPECT_NO_THROW(preset_config(n)) << n;
   // The message lists the valid names.
   EXPECT_ERROR_MENTIONING(ConfigError, preset_config("nowhere"), {"nowhere", "stlucia"});
