@@ -71,7 +71,8 @@ TEST(TucDataset, NonNumbersNanAndInfinity) {
 }
 
 TEST(TucDataset, TimesOutOfOrderWithinEachType) {
-  expect_error("odom2 0.1 0 0 0 0 0 0\nodom2 0.1 0 0 0 0 0 0\n", {"tuc.txt:2", "odom2", "increase"});
+  expect_error("odom2 0.1 0 0 0 0 0 0\nodom2 0.1 0 0 0 0 0 0\n",
+               {"tuc.txt:2", "odom2", "increase"});
   expect_error("odom2 0.2 0 0 0 0 0 0\nodom2 0.1 0 0 0 0 0 0\n", {"tuc.txt:2", "0.1"});
   expect_error("loop 5 1 1\nloop 4 1 1\n", {"tuc.txt:2", "loop"});
   expect_error("point2 1 0 0 0 0 0 0\npoint2 0.5 0 0 0 0 0 0\n", {"tuc.txt:2", "point2"});
