@@ -1,0 +1,67 @@
+// `ratslam run --tuc` as a user runs it: a tiny TUC file to a summary with the ATE keys, and the
+// bad inputs (a loop into the future, a threshold out of range, odometry given twice) as one-line errors with no outputs.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "support/cli_runner.hpp"
+#include "support/temp_dir.hpp"
+
+namespace fs = std::filesystem;
+using ratslam::test::run_cli;
+using ratslam::test::TempDir;
+
+namespace {
+
+// 20 s straight at 0.5 m/s; ground truth at 5 Hz on the same line.
+void write_route(const fs::path& input, const fs::path& gt) {
+  std::ofstream in(input), truth(gt);
+  for (int k = 0; k <= 200; ++k) {
+    in << "odom2 " << k * 0.1 << (k == 0 ? " 0" : " 0.5") << " 0 0 0.0025 0.0025 0.0001\n";
+    if (k % 2 == 0) truth << "point2 " << k * 0.1 << ' ' << 0.05 * (k - 1 > 0 ? k - 1 : 0)
+                          << " 0 0 0 0 0\n";
+  }
+  in << "loop 15 2 0.3\n";
+}
+
+}  // namespace
+
+TEST(TucRunCli, WritesTheErrorsIntoTheSummary) {
+  TempDir dir;
+  write_route(dir.path() / "in.txt", dir.path() / "gt.txt");
+  const auto r = run_cli("run --tuc " + (dir.path() / "in.txt").string() + " --trajectory-gt " +
+                             (dir.path() / "gt.txt").string() + " --no-plots --out " +
+                             (dir.path() / "out").string(),
+                         dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  nlohmann::json summary;
+  std::ifstream(dir.path() / "out" / "summary.json") >> summary;
+  EXPECT_EQ(summary["frames"], 201);
+  EXPECT_EQ(summary["recognised_frames"], 0);  // the one candidate is below 0.5
+  // A straight line: odometry and truth agree up to the one-message lag of the truth.
+  EXPECT_LT(summary["ate_rmse_dead_reckoning_m"].get<double>(), 0.06);
+  EXPECT_TRUE(summary.contains("ate_rmse_m"));
+  EXPECT_TRUE(summary.contains("ate_rmse_online_m"));
+}
+
+TEST(TucRunCli, BadInputIsOneLineNamingTheFileAndLine) {
+  TempDir dir;
+  write_route(dir.path() / "in.txt", dir.path() / "gt.txt");
+  std::ofstream(dir.path() / "in.txt", std::ios::app) << "loop 16 17 1\n";
+  const std::string out = (dir.path() / "out").string();
+  auto r = run_cli("run --tuc " + (dir.path() / "in.txt").string() + " --out " + out, dir);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("in.txt:203"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not yet seen"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(fs::path(out) / "summary.json"));
+  r = run_cli("run --tuc " + (dir.path() / "gt.txt").string() + " --loop-threshold 2 --out " + out,
+              dir);
+  EXPECT_NE(r.status, 0);
+  r = run_cli("run --tuc " + (dir.path() / "in.txt").string() + " --odometry x.csv --out " + out,
+              dir);
+  EXPECT_NE(r.status, 0);
+}
