@@ -162,6 +162,12 @@ void add_run_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0))
       ->needs(tuc)
       ->capture_default_str();
+  run->add_option("--view-period", args->loop_candidates.view_period_s,
+                  "with --tuc: seconds a frame without a loop match keeps the previous view cell "
+                  "(0: a new view cell, so a new place, on every odometry line)")
+      ->check(CLI::NonNegativeNumber)
+      ->needs(tuc)
+      ->capture_default_str();
   run->add_option("--trajectory-gt", args->trajectory_gt,
                   "metric ground truth (time,x,y[,th] CSV or TUC point2 lines): summary.json "
                   "gets the ATE of the final map, the online pose and dead reckoning")

@@ -8,12 +8,15 @@
 
 namespace ratslam::frontends {
 
-void LoopCandidateParams::validate() const { check_range("loop_threshold", threshold, 0.0, 1.0); }
+void LoopCandidateParams::validate() const {
+  check_range("loop_threshold", threshold, 0.0, 1.0);
+  check_range("view_period_s", view_period_s, 0.0, 1e9);
+}
 
 LoopCandidateViewCells::LoopCandidateViewCells(std::vector<double> frame_times,
                                                const std::vector<TucLoopCandidate>& candidates,
                                                const LoopCandidateParams& params)
-    : frame_times_(std::move(frame_times)) {
+    : frame_times_(std::move(frame_times)), view_period_s_(params.view_period_s) {
   params.validate();
   if (frame_times_.empty()) throw std::invalid_argument("loop-candidate view cells need frames");
   for (std::size_t f = 1; f < frame_times_.size(); ++f)
@@ -53,6 +56,11 @@ ViewMatch LoopCandidateViewCells::next(bool learn) {
   if (earlier >= 0 && view_of_frame_[static_cast<std::size_t>(earlier)] >= 0) {
     match.id = view_of_frame_[static_cast<std::size_t>(earlier)];
     match.error = 1.0 - match_similarity_[f];  // a distance, as the image front ends report
+  } else if (!view_of_frame_.empty() && view_of_frame_.back() >= 0 &&
+             frame_times_[f] - frame_times_[cell_frames_[view_of_frame_.back()]] <
+                 view_period_s_) {
+    match.id = view_of_frame_.back();  // still the same view: no new place yet
+    match.error = 0.0;
   } else if (learn) {
     match.id = static_cast<int>(cell_frames_.size());
     match.is_new = true;

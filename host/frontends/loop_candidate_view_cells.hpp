@@ -20,6 +20,11 @@ struct LoopCandidateParams {
   //! Candidates with similarity >= this are taken as view matches, in [0, 1]; 1 takes only the
   //! perfect scores. (The TUC candidates are mostly wrong below 0.5: docs/results.md.)
   double threshold = 0.5;
+  //! s, >= 0. 0: every frame without a match makes a new view cell (one place per odometry
+  //! message). > 0: such a frame keeps the previous frame's cell while that cell is younger than
+  //! this, as a camera's view stays until its next image (TUC's images came about every 2 s);
+  //! places, and so experiences, are then that far apart instead of one per message.
+  double view_period_s = 0.0;
   void validate() const;  //!< throws ParameterError
 };
 
@@ -57,6 +62,7 @@ class LoopCandidateViewCells final : public ViewCells {
   ViewMatch next(bool learn);
 
   std::vector<double> frame_times_;
+  double view_period_s_ = 0.0;
   std::vector<long long> match_of_frame_;   //!< per frame: earlier frame it revisits, or -1
   std::vector<double> match_similarity_;    //!< per frame: that candidate's s
   std::vector<int> view_of_frame_;          //!< per processed frame: its view cell (-1: none)

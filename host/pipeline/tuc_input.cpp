@@ -61,7 +61,8 @@ void use_tuc_dataset(const TucDataset& data, const std::string& source_name,
   };
   options.front_end = "tuc_loops";
   std::ostringstream settings;
-  settings << "loop_threshold = " << loops.threshold << "\n";
+  settings << "loop_threshold = " << loops.threshold << "\nview_period_s = " << loops.view_period_s
+           << "\n";
   options.front_end_settings = settings.str();
 }
 

@@ -52,6 +52,27 @@ TEST(LoopCandidateViewCells, ThresholdDecidesWhichCandidatesAct) {
   EXPECT_THROW(LoopCandidateViewCells({0, 0}, {}, LoopCandidateParams{}), std::invalid_argument);
 }
 
+TEST(LoopCandidateViewCells, AViewPeriodHoldsTheCellUntilItIsThatOld) {
+  // Period 2.5 s: frame 0 makes cell 0, held at 1 s and 2 s; frame 3 (3 s) makes cell 1; frame
+  // 4 re-activates frame 2's cell (0) by the 0.95 candidate; frame 5's candidate points to frame
+  // 4, so cell 0 again (a match, not a hold).
+  LoopCandidateViewCells cells({0, 1, 2, 3, 4, 5}, candidates(), LoopCandidateParams{0.5, 2.5});
+  const cv::Mat none;
+  const int expected[] = {0, 0, 0, 1, 0, 0};
+  const bool is_new[] = {true, false, false, true, false, false};
+  for (int f = 0; f < 6; ++f) {
+    const ViewMatch m = cells.process(none, ChannelOrder::kBGR);
+    EXPECT_EQ(m.id, expected[f]) << f;
+    EXPECT_EQ(m.is_new, is_new[f]) << f;
+  }
+  EXPECT_EQ(cells.size(), 2u);
+  // After a match onto an old cell the next frame does not hold that old cell.
+  LoopCandidateViewCells after({0, 1, 2, 3, 4, 5, 6}, {{3.5, 0.5, 1.0, 1}},
+                               LoopCandidateParams{0.5, 2.5});
+  const int ids[] = {0, 0, 0, 1, 0, 2, 2};
+  for (int f = 0; f < 7; ++f) EXPECT_EQ(after.process(none, ChannelOrder::kBGR).id, ids[f]) << f;
+}
+
 TEST(LoopCandidateViewCells, RecogniseMakesNothingAndStateRoundTrips) {
   const cv::Mat none;
   LoopCandidateViewCells a({0, 1, 2, 3, 4, 5}, candidates(), LoopCandidateParams{0.5});
