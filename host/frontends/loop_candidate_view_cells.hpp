@@ -18,13 +18,14 @@ namespace ratslam::frontends {
 
 struct LoopCandidateParams {
   //! Candidates with similarity >= this are taken as view matches, in [0, 1]; 1 takes only the
-  //! perfect scores. (The TUC candidates are mostly wrong below 0.5: docs/results.md.)
-  double threshold = 0.5;
+  //! perfect scores. Default chosen on TUC Lecture Hall (docs/results.md, "TUC SLAM").
+  double threshold = 0.6;
   //! s, >= 0. 0: every frame without a match makes a new view cell (one place per odometry
   //! message). > 0: such a frame keeps the previous frame's cell while that cell is younger than
   //! this, as a camera's view stays until its next image (TUC's images came about every 2 s);
-  //! places, and so experiences, are then that far apart instead of one per message.
-  double view_period_s = 0.0;
+  //! places, and so experiences, are then that far apart instead of one per message. Default
+  //! chosen on TUC Lecture Hall with the threshold.
+  double view_period_s = 1.0;
   void validate() const;  //!< throws ParameterError
 };
 

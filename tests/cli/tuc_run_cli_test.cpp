@@ -1,5 +1,6 @@
 // `ratslam run --tuc` as a user runs it: a tiny TUC file to a summary with the ATE keys, and the
-// bad inputs (a loop into the future, a threshold out of range, odometry given twice) as one-line errors with no outputs.
+// bad inputs (a loop into the future, a threshold out of range, odometry given twice) as
+// one-line errors with no outputs.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -34,8 +35,8 @@ TEST(TucRunCli, WritesTheErrorsIntoTheSummary) {
   TempDir dir;
   write_route(dir.path() / "in.txt", dir.path() / "gt.txt");
   const auto r = run_cli("run --tuc " + (dir.path() / "in.txt").string() + " --trajectory-gt " +
-                             (dir.path() / "gt.txt").string() + " --no-plots --out " +
-                             (dir.path() / "out").string(),
+                             (dir.path() / "gt.txt").string() +
+                             " --view-period 0 --no-plots --out " + (dir.path() / "out").string(),
                          dir);
   ASSERT_EQ(r.status, 0) << r.err;
   nlohmann::json summary;

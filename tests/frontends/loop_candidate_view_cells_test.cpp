@@ -21,7 +21,7 @@ std::vector<TucLoopCandidate> candidates() {
 }
 
 TEST(LoopCandidateViewCells, ReactivatesTheViewActiveAtT2) {
-  LoopCandidateViewCells cells({0, 1, 2, 3, 4, 5}, candidates(), LoopCandidateParams{0.5});
+  LoopCandidateViewCells cells({0, 1, 2, 3, 4, 5}, candidates(), LoopCandidateParams{0.5, 0.0});
   EXPECT_EQ(cells.matched_frames(), 2u);
   EXPECT_EQ(cells.unused_candidates(), 2u);
   const cv::Mat none;
@@ -42,13 +42,14 @@ TEST(LoopCandidateViewCells, ReactivatesTheViewActiveAtT2) {
 }
 
 TEST(LoopCandidateViewCells, ThresholdDecidesWhichCandidatesAct) {
-  LoopCandidateViewCells strict({0, 1, 2, 3, 4, 5}, candidates(), LoopCandidateParams{0.99});
+  LoopCandidateViewCells strict({0, 1, 2, 3, 4, 5}, candidates(), LoopCandidateParams{0.99, 0.0});
   EXPECT_EQ(strict.matched_frames(), 0u);  // only the two unusable perfect scores pass
   EXPECT_EQ(strict.unused_candidates(), 2u);
-  LoopCandidateViewCells all({0, 1, 2, 3, 4, 5}, candidates(), LoopCandidateParams{0.0});
+  LoopCandidateViewCells all({0, 1, 2, 3, 4, 5}, candidates(), LoopCandidateParams{0.0, 0.0});
   EXPECT_EQ(all.matched_frames(), 2u);  // frame 5 keeps 4.8 -> 3.9: 0.6 beats 4.5 -> 0.2 (0.3)
   EXPECT_EQ(all.match_of_frame()[5], 4);
-  EXPECT_THROW(LoopCandidateViewCells({0, 1}, {}, LoopCandidateParams{1.5}), ParameterError);
+  EXPECT_THROW(LoopCandidateViewCells({0, 1}, {}, LoopCandidateParams{1.5, 0.0}), ParameterError);
+  EXPECT_THROW(LoopCandidateViewCells({0, 1}, {}, LoopCandidateParams{0.5, -1.0}), ParameterError);
   EXPECT_THROW(LoopCandidateViewCells({0, 0}, {}, LoopCandidateParams{}), std::invalid_argument);
 }
 
@@ -75,9 +76,9 @@ TEST(LoopCandidateViewCells, AViewPeriodHoldsTheCellUntilItIsThatOld) {
 
 TEST(LoopCandidateViewCells, RecogniseMakesNothingAndStateRoundTrips) {
   const cv::Mat none;
-  LoopCandidateViewCells a({0, 1, 2, 3, 4, 5}, candidates(), LoopCandidateParams{0.5});
+  LoopCandidateViewCells a({0, 1, 2, 3, 4, 5}, candidates(), LoopCandidateParams{0.5, 0.0});
   for (int f = 0; f < 3; ++f) a.process(none, ChannelOrder::kBGR);
-  LoopCandidateViewCells b({0, 1, 2, 3, 4, 5}, candidates(), LoopCandidateParams{0.5});
+  LoopCandidateViewCells b({0, 1, 2, 3, 4, 5}, candidates(), LoopCandidateParams{0.5, 0.0});
   b.restore(a.state());
   EXPECT_EQ(b.size(), 3u);
   EXPECT_EQ(b.recognise(none, ChannelOrder::kBGR).id, -1);  // frame 3: no match, nothing made

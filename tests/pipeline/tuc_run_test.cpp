@@ -64,7 +64,8 @@ struct Result {
   RunSummary run;
 };
 
-Result run_route(const test::TempDir& dir, const Route& route, double threshold) {
+Result run_route(const test::TempDir& dir, const Route& route,
+                 const frontends::LoopCandidateParams& loops) {
   const fs::path gt = dir.path() / "GT.txt";
   std::ofstream(gt) << route.ground_truth;
   SequenceInput input;
@@ -74,7 +75,7 @@ Result run_route(const test::TempDir& dir, const Route& route, double threshold)
   options.plots = false;
   options.trajectory_gt = gt.string();
   use_tuc_dataset(parse_tuc_dataset(route.input, "route.txt"), "route.txt",
-                  frontends::LoopCandidateParams{threshold}, input, options);
+                  loops, input, options);
   Result r;
   r.run = run_sequence(preset_config("tuc"), input, options);
   std::ifstream summary(dir.path() / "out" / "summary.json");
@@ -90,7 +91,7 @@ TEST(TucRun, WithoutLoopsEveryTrajectoryIsDeadReckoning) {
   for (std::size_t at = text.find(" 1\n", text.find("loop ")); at != std::string::npos;
        at = text.find(" 1\n", at + 1))
     text.replace(at, 3, " 0.9\n");
-  const Result r = run_route(dir, route, 0.95);
+  const Result r = run_route(dir, route, {0.95, 0.0});
   EXPECT_EQ(r.run.frames, 2u * kLap);
   EXPECT_EQ(r.run.recognised_frames, 0u);
   EXPECT_EQ(r.run.loop_closures, 0u);
@@ -104,11 +105,17 @@ TEST(TucRun, WithoutLoopsEveryTrajectoryIsDeadReckoning) {
 
 TEST(TucRun, LoopCandidatesCloseTheLoopAndReduceTheError) {
   test::TempDir dir;
-  const Result r = run_route(dir, make_route(0.03), 0.5);
+  const Result r = run_route(dir, make_route(0.03), {0.5, 0.0});
   EXPECT_GT(r.run.recognised_frames, 0u);
   EXPECT_GT(r.run.loop_closures, 0u);
   const double dr = r.summary["ate_rmse_dead_reckoning_m"];
   EXPECT_LT(r.summary["ate_rmse_m"].get<double>(), dr);
+  // The defaults (one place per second of travel) close the loop too, with far fewer places.
+  test::TempDir other;
+  const Result held = run_route(other, make_route(0.03), {});
+  EXPECT_GT(held.run.loop_closures, 0u);
+  EXPECT_LT(held.run.experiences, r.run.experiences / 2);
+  EXPECT_LT(held.summary["ate_rmse_m"].get<double>(), dr);
 }
 
 TEST(TucRun, GroundTruthThatDoesNotCoverTheRunLeavesNoOutputs) {
@@ -117,7 +124,7 @@ TEST(TucRun, GroundTruthThatDoesNotCoverTheRunLeavesNoOutputs) {
   // The first lap's ground truth only, cut at a line end.
   const std::string& gt = route.ground_truth;
   route.ground_truth = gt.substr(0, gt.find('\n', gt.size() / 2) + 1);
-  test::expect_error_mentioning<InputError>([&] { run_route(dir, route, 0.5); },
+  test::expect_error_mentioning<InputError>([&] { run_route(dir, route, {0.5, 0.0}); },
                                             {"GT.txt", "does not cover the run"});
   EXPECT_FALSE(fs::exists(dir.path() / "out" / "summary.json"));
   EXPECT_FALSE(fs::exists(dir.path() / "out" / "frames.csv"));
