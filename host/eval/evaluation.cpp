@@ -15,6 +15,7 @@
 
 #include "eval/eval_frames.hpp"
 #include "eval/eval_frontend.hpp"
+#include "eval/experience_loop_closures.hpp"
 #include "eval/image_quality.hpp"
 #include "eval/perturbation.hpp"
 #include "eval/threshold_sweep.hpp"
@@ -195,6 +196,11 @@ EvalResult run_evaluation(const EvalOptions& options) {
           throw std::logic_error("the full run's view cells differ from the replay at frame " +
                                  std::to_string(f));
       e.result.run_dir = "runs/" + e.result.name;
+      e.result.experience_loops = score_experience_loop_closures(rs.results, truth);
+      spdlog::info("{}: experience map closed {} true and {} false loops (P {:.3f}, R {:.3f})",
+                   e.result.name, e.result.experience_loops->true_matches,
+                   e.result.experience_loops->false_matches,
+                   e.result.experience_loops->precision(), e.result.experience_loops->recall());
     } catch (const std::logic_error&) {
       throw;
     } catch (const std::exception& ex) {
@@ -233,6 +239,15 @@ nlohmann::json eval_summary_json(const EvalResult& r) {
                         {"configured_threshold", c.configured_threshold},
                         {"run_dir", c.run_dir}};
     if (!c.run_error.empty()) j["run_error"] = c.run_error;
+    if (c.experience_loops) {  // beside the view-cell figures, from the full run's map
+      const MatchCounts& x = *c.experience_loops;
+      j["experience_precision"] = x.precision();
+      j["experience_recall"] = x.recall();
+      j["experience_loop_closures"] = {{"true", x.true_matches},
+                                       {"false", x.false_matches},
+                                       {"positives", x.positives},
+                                       {"experiences", x.view_cells}};
+    }
     configs.push_back(j);
   }
   return {{"configs", configs},

@@ -18,6 +18,7 @@
 
 #include <cstddef>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,9 @@ struct EvalConfigResult {
   PrSummary summary;
   std::string run_dir;    //!< full run outputs relative to out_dir ("" when not run)
   std::string run_error;  //!< why the full run failed ("" when it did not)
+  //! The full run's experience-level loop closures (eval/experience_loop_closures.hpp), judged
+  //! with the view cells' ground truth; empty when there was no full run.
+  std::optional<MatchCounts> experience_loops;
 };
 
 struct ImageQualitySummary {

@@ -395,7 +395,32 @@ std::string render_report_html(const std::string& eval_dir, const std::string& r
       curves.push_back(curve);
     }
   }
-  html << "</table>\n<h2>Precision-recall curves</h2>\n" << pr_curves_svg(names, curves) << "\n";
+  html << "</table>\n";
+  // The experience map's own loop closures (full runs only), beside the view cells' figures.
+  bool any_experience_loops = false;
+  for (const auto& c : summary["configs"])
+    any_experience_loops |= c.contains("experience_loop_closures");
+  if (any_experience_loops) {
+    html << "<h2>Experience-level loop closures</h2>\n<p>Links the experience map closed in the "
+            "full run at the best-F1 threshold, judged with the same ground truth (each link "
+            "onto the frame that made its experience).</p>\n<table id=\"experience_loops\"><tr>"
+            "<th>configuration</th><th>view precision</th><th>view recall</th>"
+            "<th>experience precision</th><th>experience recall</th><th>true</th><th>false</th>"
+            "<th>experiences</th></tr>\n";
+    for (const auto& c : summary["configs"]) {
+      if (!c.contains("experience_loop_closures")) continue;
+      const auto& x = c["experience_loop_closures"];
+      html << "<tr><td>" << esc(c.value("name", std::string("config"))) << "</td><td>"
+           << fmt(c.value("precision_at_best_f1", 0.0)) << "</td><td>"
+           << fmt(c.value("recall_at_best_f1", 0.0)) << "</td><td>"
+           << fmt(c.value("experience_precision", 0.0)) << "</td><td>"
+           << fmt(c.value("experience_recall", 0.0)) << "</td><td>" << x.value("true", 0)
+           << "</td><td>" << x.value("false", 0) << "</td><td>" << x.value("experiences", 0)
+           << "</td></tr>\n";
+    }
+    html << "</table>\n";
+  }
+  html << "<h2>Precision-recall curves</h2>\n" << pr_curves_svg(names, curves) << "\n";
 
   if (!run_dir.empty()) {
     html << "<h2>Experience map of " << esc(run_dir) << "</h2>\n"

@@ -80,6 +80,20 @@ TEST(RunEvaluation, TinyTraversalsKnownAnswer) {
   EXPECT_TRUE(fs::exists(out / "pr_raw_tiny.csv"));
   EXPECT_TRUE(fs::exists(out / "frames_raw_tiny.csv"));
   EXPECT_TRUE(fs::exists(out / "runs" / "raw_tiny" / "experience_map.json"));
+  // The full run's experience-level loop closures sit beside the view-cell figures.
+  ASSERT_TRUE(c.experience_loops.has_value());
+  EXPECT_EQ(c.experience_loops->positives, c.curve[1].counts.positives);
+  // Every scored link is a loop-closing action of the run (frames.csv action 2).
+  std::ifstream run_frames(out / "runs" / "raw_tiny" / "frames.csv");
+  std::string row;
+  std::size_t edges = 0;
+  while (std::getline(run_frames, row))
+    edges += row.size() > 2 && row.substr(row.size() - 2) == ",2" ? 1 : 0;
+  EXPECT_LE(c.experience_loops->true_matches + c.experience_loops->false_matches, edges);
+  EXPECT_TRUE(summary["configs"][0].contains("experience_precision"));
+  EXPECT_TRUE(summary["configs"][0].contains("experience_recall"));
+  EXPECT_EQ(summary["configs"][0]["experience_loop_closures"]["true"],
+            c.experience_loops->true_matches);
   std::ifstream pr(out / "pr_raw_tiny.csv");
   std::string header;
   std::getline(pr, header);
