@@ -27,7 +27,7 @@ namespace ratslam {
 namespace {
 
 nlohmann::json summary_json(const RunSummary& s) {
-  nlohmann::json j = {{"frames", s.frames},
+  return {{"frames", s.frames},
           {"templates", s.templates},
           {"experiences", s.experiences},
           {"links", s.links},
@@ -36,7 +36,12 @@ nlohmann::json summary_json(const RunSummary& s) {
           {"templates_read_fraction", s.templates_read_fraction},
           {"seconds", s.seconds},
           {"frames_per_second", s.frames_per_second}};
-  if (s.accuracy) {  // only with --trajectory-gt, so that other runs' summaries stay as they were
+}
+
+// The metric errors only with --trajectory-gt, so that other runs' summaries stay as they were.
+nlohmann::json summary_json_with_accuracy(const RunSummary& s) {
+  nlohmann::json j = summary_json(s);
+  if (s.accuracy) {
     j["ate_rmse_m"] = s.accuracy->final_map.rmse_m;
     j["ate_rmse_online_m"] = s.accuracy->online.rmse_m;
     j["ate_rmse_dead_reckoning_m"] = s.accuracy->dead_reckoning.rmse_m;
@@ -238,7 +243,7 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
   if (openratslam) openratslam->commit(map);
   // frames.csv and summary.json last: their presence marks a run that completed.
   frames_csv.commit();
-  write_file_atomically((out / "summary.json").string(), summary_json(summary).dump(1) + "\n");
+  write_file_atomically((out / "summary.json").string(), summary_json_with_accuracy(summary).dump(1) + "\n");
   return summary;
 }
 
