@@ -243,7 +243,8 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
   if (openratslam) openratslam->commit(map);
   // frames.csv and summary.json last: their presence marks a run that completed.
   frames_csv.commit();
-  write_file_atomically((out / "summary.json").string(), summary_json_with_accuracy(summary).dump(1) + "\n");
+  write_file_atomically((out / "summary.json").string(),
+                        summary_json_with_accuracy(summary).dump(1) + "\n");
   return summary;
 }
 
