@@ -197,7 +197,7 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
     const Motion m = motion.next(frame.index, frame.image);
     const FrameResult result = system.step(frame.image, ChannelOrder::kBGR, m);
     record(result);
-    if (trajectory) trajectory->add(m, result);
+    if (trajectory) trajectory->add(m, result, system.experience_map());
     if (openratslam) openratslam->add_frame(result, system.experience_map());
     if (map_store) {
       unsaved_frames.push_back({result, file_name});
