@@ -43,14 +43,25 @@ class SequenceEvalFrontEnd final : public EvalFrontEnd {
     for (std::size_t k = 0; k < decisions_.size(); ++k)
       decided[k] = decisions_[k].recognised_at(threshold);
     std::vector<ViewMatch> matches = inner_->replay(inner_->configured_threshold(), &decided);
+    const sequence_matching::SequenceParams& p = config_.sequence;
+    std::vector<long long> last_active;  // as SequenceViewCells keeps it
     for (std::size_t k = 0; k < matches.size(); ++k) {
-      if (!decided[k]) continue;
-      const auto j = static_cast<std::size_t>(decisions_[k].end);
-      ViewMatch m;
-      m.id = matches[j].id;  // the template active at frame j (j < k: already final)
-      m.frame = decisions_[k].end;
-      m.error = decisions_[k].score;
-      matches[k] = m;
+      if (decided[k]) {
+        const auto j = static_cast<std::size_t>(decisions_[k].end);
+        ViewMatch m;
+        m.id = matches[j].id;  // the template active at frame j (j < k: already final)
+        m.frame = decisions_[k].end;
+        m.error = decisions_[k].score;
+        matches[k] = m;
+      } else if (!p.single_frame_loops && !matches[k].is_new && k > 0 &&
+                 sequence_matching::closes_loop(last_active, matches[k].id, k,
+                                                p.exclude_recent)) {
+        matches[k].id = matches[k - 1].id;  // held back: stays at the previous frame's place
+        matches[k].frame = static_cast<long long>(k) - 1;
+      }
+      const auto id = static_cast<std::size_t>(matches[k].id);
+      if (id >= last_active.size()) last_active.resize(id + 1, -1);
+      last_active[id] = static_cast<long long>(k);
     }
     return matches;
   }

@@ -105,6 +105,7 @@ const KeyEntry kKeys[] = {
     RATSLAM_INI_KEY("sequence", sequence, uniqueness_radius),
     RATSLAM_INI_KEY("sequence", sequence, uniqueness_threshold),
     RATSLAM_INI_KEY("sequence", sequence, exclude_recent),
+    RATSLAM_INI_KEY("sequence", sequence, single_frame_loops),
 };
 
 #undef RATSLAM_INI_KEY

@@ -26,6 +26,12 @@ struct SequenceParams {
   //! `exclude_recent` (online only): the newest frames of the store that a query may not match,
   //! so a route is not recognised as itself a moment ago (at least L frames).
   int exclude_recent = 50;
+  //! `single_frame_loops` (online only): 1 (the default) lets the front end's own single-frame
+  //! match close a loop when the sequence decides nothing, as the issue's rule says ("otherwise
+  //! the front end decides"); 0 holds such a match back: a frame the sequence does not recognise
+  //! and that the front end matched to a template not active within the last exclude_recent
+  //! frames stays at the previous frame's template (no loop closure by one frame alone).
+  bool single_frame_loops = true;
 
   bool enabled() const { return length > 0; }
   //! Throws ParameterError naming the INI key and its value.

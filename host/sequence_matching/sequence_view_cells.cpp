@@ -71,10 +71,20 @@ ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {
     match.error = column_[j];
     match.frame = last_.end;
   } else {
-    match = inner_->process(image, order);
+    match = hold_back_single_frame_loop(inner_->process(image, order), t);
   }
   append_frame(d, match.id);
   return match;
+}
+
+ViewMatch SequenceViewCells::hold_back_single_frame_loop(const ViewMatch& match,
+                                                         std::size_t t) const {
+  if (params_.single_frame_loops || match.is_new || t == 0) return match;
+  if (!closes_loop(last_active_, match.id, t, params_.exclude_recent)) return match;
+  ViewMatch held = match;
+  held.id = template_of_frame_[t - 1];
+  held.frame = static_cast<long long>(t) - 1;
+  return held;
 }
 
 ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order) {
@@ -99,6 +109,12 @@ void SequenceViewCells::append_frame(const FrameDescriptor& d, int template_id) 
     bytes_.insert(bytes_.end(), d.bytes.begin(), d.bytes.end());
   else
     values_.insert(values_.end(), d.values.begin(), d.values.end());
+  if (template_id >= 0) {
+    if (static_cast<std::size_t>(template_id) >= last_active_.size())
+      last_active_.resize(static_cast<std::size_t>(template_id) + 1, -1);
+    last_active_[static_cast<std::size_t>(template_id)] =
+        static_cast<long long>(template_of_frame_.size());
+  }
   template_of_frame_.push_back(template_id);
 }
 
@@ -126,6 +142,12 @@ void SequenceViewCells::restore(const ViewCellsState& state) {
   values_ = std::move(frames.values);
   template_of_frame_ = std::move(frames.template_of_frame);
   const std::size_t n = template_of_frame_.size();
+  last_active_.clear();
+  for (std::size_t t = 0; t < n; ++t) {
+    const auto id = static_cast<std::size_t>(template_of_frame_[t]);
+    if (id >= last_active_.size()) last_active_.resize(id + 1, -1);
+    last_active_[id] = static_cast<long long>(t);
+  }
   if (n == 0) return;
   if (encoder_->layout().bytes)
     store_.append_bytes(bytes_.data(), n);

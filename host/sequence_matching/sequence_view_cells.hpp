@@ -9,7 +9,9 @@
 // unique enough ((second - best) / L >= uniqueness_threshold), the frame recognises frame j's
 // place: the ViewMatch is the template active at frame j (ViewMatch::frame = j) and the front
 // end's view cells do not see the frame. Otherwise (no decision yet, or not unique) the front
-// end's view cells decide as they do alone (match or novelty). Frames before the L-th, or with
+// end's view cells decide as they do alone (match or novelty); with single_frame_loops = 0 a
+// match of theirs onto a template not active within the last exclude_recent frames is held
+// back, and the frame stays at the previous frame's template (ViewMatch::frame = t - 1). Frames before the L-th, or with
 // fewer than 2R+1 or no searchable stored frames, get no sequence decision.
 #pragma once
 
@@ -38,6 +40,15 @@ struct SequenceDecision {
   //! The decision rule at uniqueness threshold u (eval replays it for every u).
   bool recognised_at(double u) const { return has_second && uniqueness >= u; }
 };
+
+//! True when a match of frame t onto template `id` closes a loop: the template was not active
+//! within the last `exclude_recent` frames (last_active: template id -> last frame, -1 never).
+inline bool closes_loop(const std::vector<long long>& last_active, int id, std::size_t t,
+                        int exclude_recent) {
+  const long long last =
+      id >= 0 && static_cast<std::size_t>(id) < last_active.size() ? last_active[id] : -1;
+  return static_cast<long long>(t) - last > exclude_recent;
+}
 
 class SequenceViewCells final : public ViewCells {
  public:
@@ -75,6 +86,8 @@ class SequenceViewCells final : public ViewCells {
   //! Pushes the column of `d` against the stored frames, and searches [0, end_limit).
   SequenceDecision search(const FrameDescriptor& d, std::size_t end_limit);
   void append_frame(const FrameDescriptor& d, int template_id);
+  //! single_frame_loops = 0: the front end's match of frame t, held back if it closes a loop.
+  ViewMatch hold_back_single_frame_loop(const ViewMatch& match, std::size_t t) const;
   void clear_frames();
 
   std::unique_ptr<ViewCells> inner_;
@@ -86,6 +99,7 @@ class SequenceViewCells final : public ViewCells {
   std::vector<std::uint8_t> bytes_;  // every stored frame's descriptor (8-bit layouts)
   std::vector<float> values_;        // every stored frame's descriptor (float layouts)
   std::vector<int> template_of_frame_;
+  std::vector<long long> last_active_;  // template id -> last frame it was active at
   std::vector<float> column_;
   SequenceDecision last_;
   bool localising_ = false;  // recognise() has cleared the mapping run's columns

@@ -190,8 +190,20 @@ TEST(SequenceEvalFrontEnd, ReplayDecidesAsTheOnlineViewCells) {
   const std::vector<cv::Mat> frames = two_laps();
   auto eval_frontend = eval::make_sequence_eval_frontend("raw", c);
   for (const cv::Mat& f : frames) eval_frontend->add_frame(f);
+  SystemConfig held = c;
+  held.sequence.single_frame_loops = false;
+  auto held_frontend = eval::make_sequence_eval_frontend("raw", held);
+  for (const cv::Mat& f : frames) held_frontend->add_frame(f);
   for (double u : {0.0, 0.5, 1.05, 100.0}) {
     c.sequence.uniqueness_threshold = u;
+    held.sequence.uniqueness_threshold = u;
+    auto held_online = make_cells(held);
+    const std::vector<ViewMatch> held_replayed = held_frontend->replay(u);
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      const ViewMatch m = held_online->process(frames[f], ChannelOrder::kBGR);
+      ASSERT_EQ(held_replayed[f].id, m.id) << "held, u " << u << " frame " << f;
+      ASSERT_EQ(held_replayed[f].frame, m.frame) << "held, u " << u << " frame " << f;
+    }
     auto online = make_cells(c);
     const std::vector<ViewMatch> replayed = eval_frontend->replay(u);
     ASSERT_EQ(replayed.size(), frames.size());
@@ -202,6 +214,36 @@ TEST(SequenceEvalFrontEnd, ReplayDecidesAsTheOnlineViewCells) {
       ASSERT_EQ(replayed[f].frame, m.frame) << "u " << u << " frame " << f;
     }
   }
+}
+
+TEST(SequenceViewCells, SingleFrameLoopsCanBeHeldBack) {
+  SystemConfig c = route_config(14);
+  c.sequence.uniqueness_threshold = 100.0;  // the sequence never decides: the front end alone
+  const std::vector<cv::Mat> frames = two_laps();
+  auto alone = make_cells(c);
+  c.sequence.single_frame_loops = false;
+  auto held = make_cells(c);
+  std::vector<long long> last_active;  // template id -> last frame of `held`
+  int loops_alone = 0, held_back = 0;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const ViewMatch a = alone->process(frames[f], ChannelOrder::kBGR);
+    const ViewMatch h = held->process(frames[f], ChannelOrder::kBGR);
+    if (!h.is_new && h.frame < 0) {
+      // A single-frame match that stands is onto a template active a moment ago.
+      ASSERT_LT(static_cast<std::size_t>(h.id), last_active.size());
+      EXPECT_LE(static_cast<long long>(f) - last_active[h.id], c.sequence.exclude_recent);
+    }
+    if (h.frame >= 0) {
+      EXPECT_EQ(h.frame, static_cast<long long>(f) - 1);  // held back onto the previous frame
+      ++held_back;
+    }
+    if (!a.is_new && a.frame < 0 && f > 0) ++loops_alone;
+    if (static_cast<std::size_t>(h.id) >= last_active.size()) last_active.resize(h.id + 1, -1);
+    last_active[h.id] = static_cast<long long>(f);
+  }
+  // On this route the raw front end closes many loops by single frames (mostly onto twins).
+  EXPECT_GT(held_back, 20);
+  EXPECT_GT(loops_alone, held_back);
 }
 
 TEST(SequenceParams, ErrorsNameTheKeyAndValue) {
