@@ -2,6 +2,7 @@
 // threshold sweep against ground truth (host/eval/evaluation.hpp).
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -75,11 +76,14 @@ void execute(EvalArguments& args) {
   const eval::EvalResult r = eval::run_evaluation(o);
   spdlog::info("{} configuration(s), {} thresholds, {:.1f} s; outputs in {}", r.configs.size(),
                r.configs.empty() ? 0 : r.configs[0].curve.size(), r.seconds, o.out_dir);
-  // One table on stdout, side by side.
-  std::printf("%-32s %8s %8s %8s %8s %8s %8s %10s\n", "name", "best_f1", "P@bestF1", "R@bestF1",
-              "R@P100", "AUC", "thresh", "view_cells");
+  // One table on stdout, side by side; the name column as wide as the longest name.
+  int width = 32;
   for (const eval::EvalConfigResult& c : r.configs)
-    std::printf("%-32s %8.3f %8.3f %8.3f %8.3f %8.3f %8.4f %10zu\n", c.name.c_str(),
+    width = std::max(width, static_cast<int>(c.name.size()));
+  std::printf("%-*s %8s %8s %8s %8s %8s %8s %10s\n", width, "name", "best_f1", "P@bestF1",
+              "R@bestF1", "R@P100", "AUC", "thresh", "view_cells");
+  for (const eval::EvalConfigResult& c : r.configs)
+    std::printf("%-*s %8.3f %8.3f %8.3f %8.3f %8.3f %8.4f %10zu\n", width, c.name.c_str(),
                 c.summary.best_f1, c.summary.precision_at_best_f1, c.summary.recall_at_best_f1,
                 c.summary.recall_at_100_precision, c.summary.auc, c.summary.threshold_at_best_f1,
                 c.summary.view_cells);

@@ -13,6 +13,7 @@
 //   pr_NAME.csv            with --ground-truth: the uniqueness sweep, eval's format
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -304,10 +305,11 @@ void execute(const MatchArguments& args) {
 
   if (truth) {
     const eval::EvalConfigResult& c = result.configs[0];
-    std::printf("%-32s %8s %8s %8s %8s %8s %10s\n", "name", "best_f1", "P@bestF1", "R@bestF1",
+    const int width = std::max(32, static_cast<int>(c.name.size()));
+    std::printf("%-*s %8s %8s %8s %8s %8s %10s\n", width, "name", "best_f1", "P@bestF1", "R@bestF1",
                 "R@P100", "AUC", "uniq@F1");
-    std::printf("%-32s %8.3f %8.3f %8.3f %8.3f %8.3f %10.4f\n", c.name.c_str(), c.summary.best_f1,
-                c.summary.precision_at_best_f1, c.summary.recall_at_best_f1,
+    std::printf("%-*s %8.3f %8.3f %8.3f %8.3f %8.3f %10.4f\n", width, c.name.c_str(),
+                c.summary.best_f1, c.summary.precision_at_best_f1, c.summary.recall_at_best_f1,
                 c.summary.recall_at_100_precision, c.summary.auc, c.summary.threshold_at_best_f1);
   }
   spdlog::info("outputs in {} ({:.1f} s)", args.out_dir, seconds_since(start));
