@@ -3,7 +3,6 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -17,18 +16,6 @@
 
 namespace ratslam::eval {
 namespace {
-
-bool parse_number(const std::string& text, double& out) {
-  const char* first = text.data();
-  const char* last = text.data() + text.size();
-  if (first != last && *first == '+') {
-    ++first;
-    if (first != last && *first == '-') return false;
-  }
-  if (first == last) return false;
-  const auto result = std::from_chars(first, last, out);
-  return result.ec == std::errc() && result.ptr == last;
-}
 
 std::vector<TimedPosition> parse_csv(const std::string& text, const std::string& source_name) {
   static const char* const kColumns[] = {"time", "x", "y", "th"};
@@ -54,7 +41,7 @@ std::vector<TimedPosition> parse_csv(const std::string& text, const std::string&
       fail("expected 3 or 4 columns (time,x,y[,th]), found " + std::to_string(fields.size()));
     double v[4];
     for (std::size_t i = 0; i < fields.size(); ++i) {
-      if (!parse_number(fields[i], v[i]))
+      if (!parse_whole_double(fields[i], v[i]))
         fail(std::string("column '") + kColumns[i] + "': '" + fields[i] + "' is not a number");
       if (!std::isfinite(v[i]))
         fail(std::string("column '") + kColumns[i] + "': '" + fields[i] + "' is not finite");

@@ -2,7 +2,6 @@
 // with the line to fix instead of silently feeding bad speeds into the pose cells.
 #include "io/odometry_csv.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -11,23 +10,6 @@
 #include "io/text_fields.hpp"
 
 namespace ratslam {
-namespace {
-
-// The whole field must be a number ("1.5x" fails); a leading '+' is allowed.
-bool parse_double(const std::string& text, double& out) {
-  const char* first = text.data();
-  const char* last = text.data() + text.size();
-  if (first != last && *first == '+') {
-    ++first;
-    if (first != last && *first == '-') return false;
-  }
-  if (first == last) return false;
-  const auto result = std::from_chars(first, last, out);
-  return result.ec == std::errc() && result.ptr == last;
-}
-
-}  // namespace
-
 std::vector<OdometrySample> parse_odometry_csv(const std::string& text,
                                                const std::string& source_name) {
   static const char* const kColumns[] = {"time", "vtrans", "vrot"};
@@ -54,7 +36,7 @@ std::vector<OdometrySample> parse_odometry_csv(const std::string& text,
     }
     double values[3];
     for (int i = 0; i < 3; ++i) {
-      if (!parse_double(fields[i], values[i])) {
+      if (!parse_whole_double(fields[i], values[i])) {
         fail(std::string("column '") + kColumns[i] + "': '" + fields[i] + "' is not a number");
       }
       if (!std::isfinite(values[i])) {

@@ -1,9 +1,11 @@
-// Trimming and field splitting shared by the host's text readers (INI, odometry CSV, image lists,
-// ground truth, perturbation specs), so that they all agree on what counts as blank:
-// " \t\r\n\f\v", which also drops the CR of CRLF files.
+// Trimming, field splitting and number parsing shared by the host's text readers (INI, odometry
+// CSV, TUC files, image lists, ground truth, perturbation specs), so that they all agree on what
+// counts as blank: " \t\r\n\f\v", which also drops the CR of CRLF files.
 #pragma once
 
+#include <charconv>
 #include <string>
+#include <system_error>
 #include <vector>
 
 namespace ratslam {
@@ -28,6 +30,20 @@ inline std::vector<std::string> split_trimmed(const std::string& line, char sepa
     if (end == std::string::npos) return fields;
     start = end + 1;
   }
+}
+
+//! Parses the whole of `text` as a double ("1.5x" and "" fail; a leading '+' is allowed, "+-1"
+//! is not). True and `out` set on success.
+inline bool parse_whole_double(const std::string& text, double& out) {
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  if (first != last && *first == '+') {
+    ++first;
+    if (first != last && *first == '-') return false;
+  }
+  if (first == last) return false;
+  const auto result = std::from_chars(first, last, out);
+  return result.ec == std::errc() && result.ptr == last;
 }
 
 }  // namespace ratslam

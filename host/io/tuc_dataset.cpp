@@ -2,28 +2,15 @@
 // feeding a wrong speed or a loop into the future into the map.
 #include "io/tuc_dataset.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
 #include "io/frame_source.hpp"
+#include "io/text_fields.hpp"
 
 namespace ratslam {
 namespace {
-
-// The whole token must be a number ("1.5x" fails); a leading '+' is allowed.
-bool parse_number(const std::string& text, double& out) {
-  const char* first = text.data();
-  const char* last = text.data() + text.size();
-  if (first != last && *first == '+') {
-    ++first;
-    if (first != last && *first == '-') return false;
-  }
-  if (first == last) return false;
-  const auto result = std::from_chars(first, last, out);
-  return result.ec == std::errc() && result.ptr == last;
-}
 
 struct LineType {
   const char* name;
@@ -70,22 +57,20 @@ TucDataset parse_tuc_dataset(const std::string& text, const std::string& source_
     const LineType* kind = nullptr;
     for (const LineType* candidate : {&kOdometry, &kLoop, &kPosition, &kHeading})
       if (type == candidate->name) kind = candidate;
-    if (!kind)
-      fail("unknown line type '" + type + "' (expected odom2, loop, point2 or angle)");
+    if (!kind) fail("unknown line type '" + type + "' (expected odom2, loop, point2 or angle)");
     double v[7];
     int count = 0;
     std::string token;
     while (tokens >> token) {
       if (count == kind->numbers)
         fail(std::string("too many fields: expected '") + kind->layout + "'");
-      if (!parse_number(token, v[count])) fail("field " + std::to_string(count + 2) + ": '" +
-                                               token + "' is not a number");
+      if (!parse_whole_double(token, v[count]))
+        fail("field " + std::to_string(count + 2) + ": '" + token + "' is not a number");
       if (!std::isfinite(v[count]))
         fail("field " + std::to_string(count + 2) + ": '" + token + "' is not finite");
       ++count;
     }
-    if (count < kind->numbers)
-      fail(std::string("too few fields: expected '") + kind->layout + "'");
+    if (count < kind->numbers) fail(std::string("too few fields: expected '") + kind->layout + "'");
 
     if (kind == &kOdometry) {
       check_increasing("odom2", data.odometry.empty() ? 0.0 : data.odometry.back().time, v[0],
