@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "support/cli_runner.hpp"
+#include "support/stopped_run_inputs.hpp"
 #include "support/temp_dir.hpp"
 #include "support/text_file.hpp"
 #include "synth/demo_route.hpp"
@@ -42,19 +43,9 @@ class SequenceRunCli : public testing::Test {
     const ratslam::DemoRoute route = ratslam::generate_demo_route(p, dir_.str("route"));
     odometry_ = route.odometry_csv;
     image_dir_ = route.image_dir;
-    std::vector<std::string> images;
-    for (const auto& entry : fs::directory_iterator(route.image_dir))
-      images.push_back(entry.path().string());
-    std::sort(images.begin(), images.end());
+    const std::vector<std::string> images =
+        ratslam::test::write_stopped_run_inputs(route, kInterruptedAfter, dir_);
     ASSERT_EQ(images.size(), static_cast<std::size_t>(kFrames));
-    std::ofstream all(dir_.str("all.txt")), first(dir_.str("first.txt"));
-    for (int i = 0; i < kFrames; ++i) {
-      all << images[i] << '\n';
-      if (i < kInterruptedAfter) first << images[i] << '\n';
-    }
-    const std::vector<std::string> odometry = lines_of(read_text(odometry_));
-    std::ofstream first_odometry(dir_.str("first.csv"));
-    for (int i = 0; i <= kInterruptedAfter; ++i) first_odometry << odometry[i] << '\n';
     // The loop ground truth as a pair list: each second-lap frame shows its first-lap place.
     std::ofstream pairs(dir_.str("pairs.csv"));
     pairs << "query_image,matching_image\n";
