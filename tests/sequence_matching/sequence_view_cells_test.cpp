@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "eval/sequence_eval_frontend.hpp"
+#include "frontends/gsom_view_cells.hpp"
 #include "sequence_matching/sequence_state.hpp"
 #include "slam/parameter_check.hpp"
 #include "support/expect_error.hpp"
@@ -72,12 +73,12 @@ std::unique_ptr<SequenceViewCells> make_cells(const SystemConfig& c) {
                                              backend);
 }
 
-// Two laps of the route.
-std::vector<cv::Mat> two_laps() {
+// Two laps of the route (or of its first `places` places).
+std::vector<cv::Mat> two_laps(int places = kPlaces) {
   const std::vector<int> looks = place_looks();
   std::vector<cv::Mat> frames;
   for (int lap = 0; lap < 2; ++lap)
-    for (int p = 0; p < kPlaces; ++p) frames.push_back(frame_of(looks[p], lap, p));
+    for (int p = 0; p < places; ++p) frames.push_back(frame_of(looks[p], lap, p));
   return frames;
 }
 
@@ -164,6 +165,38 @@ TEST(SequenceViewCells, ResumedStateDecidesExactlyAsAnUninterruptedRun) {
     EXPECT_EQ(m.id, expected[f].id) << "frame " << f;
     EXPECT_EQ(m.is_new, expected[f].is_new) << "frame " << f;
     EXPECT_EQ(m.frame, expected[f].frame) << "frame " << f;
+  }
+}
+
+// The float-descriptor path (gist: GSOM view cells, L2 columns) through a save and a restore.
+TEST(SequenceViewCells, GistFrontEndResumesExactly) {
+  const SystemConfig c = route_config(14);
+  constexpr int kShortLap = 60;  // Gist costs ~10-30 ms a frame: a shorter route
+  std::vector<cv::Mat> frames = two_laps(kShortLap);
+  frames.resize(kShortLap + 30);  // into the recognised second lap
+  auto make_gist = [&c] {
+    auto backend = cpu();
+    return std::make_unique<SequenceViewCells>(
+        std::make_unique<frontends::GsomViewCells>(frontends::GsomParams{}, backend),
+        make_frame_descriptor_encoder("gist", c), c.sequence, backend);
+  };
+  auto whole = make_gist();
+  std::vector<ViewMatch> expected;
+  for (const cv::Mat& f : frames) expected.push_back(whole->process(f, ChannelOrder::kBGR));
+  int recognised = 0;
+  for (const ViewMatch& m : expected) recognised += m.frame >= 0;
+  EXPECT_GT(recognised, 0);  // the comparison below covers sequence decisions
+
+  auto first = make_gist();
+  const std::size_t stop = kShortLap + 18;
+  for (std::size_t f = 0; f < stop; ++f) first->process(frames[f], ChannelOrder::kBGR);
+  auto resumed = make_gist();
+  resumed->restore(first->state());
+  for (std::size_t f = stop; f < frames.size(); ++f) {
+    const ViewMatch m = resumed->process(frames[f], ChannelOrder::kBGR);
+    ASSERT_EQ(m.id, expected[f].id) << "frame " << f;
+    ASSERT_EQ(m.is_new, expected[f].is_new) << "frame " << f;
+    ASSERT_EQ(m.frame, expected[f].frame) << "frame " << f;
   }
 }
 
