@@ -1,6 +1,6 @@
-// Internal: the input check every backend's SequenceSearch::push_column makes before it changes
-// anything (sequence_search.hpp), defined in kernel_params.cpp so that the Vulkan library, which
-// links without the reference and cpu backends, shares it.
+// Internal: the checks every backend's SequenceSearch makes before push_column changes anything
+// and before search runs (sequence_search.hpp), defined in kernel_params.cpp so that the Vulkan
+// library, which links without the reference and cpu backends, shares it.
 #pragma once
 
 #include <cstddef>
@@ -9,5 +9,7 @@ namespace ratslam::engine {
 
 //! Throws std::invalid_argument for n = 0 or a non-finite distance, naming its index.
 void check_column(const float* distances, std::size_t n);
+//! Throws std::logic_error unless all `length` columns are resident (search's precondition).
+void check_search_ready(std::size_t columns, std::size_t length);
 
 }  // namespace ratslam::engine

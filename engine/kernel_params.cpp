@@ -100,4 +100,10 @@ void check_column(const float* distances, std::size_t n) {
                                   " is not finite");
 }
 
+void check_search_ready(std::size_t columns, std::size_t length) {
+  if (columns != length)
+    throw std::logic_error("SequenceSearch::search: " + std::to_string(columns) + " of " +
+                           std::to_string(length) + " columns pushed");
+}
+
 }  // namespace ratslam::engine

@@ -128,9 +128,7 @@ BlockMin RingSearch::score_block(std::size_t begin, std::size_t end, float* out)
 
 SequenceResult RingSearch::search(std::size_t end_begin, std::size_t end_end,
                                   std::vector<float>* scores) {
-  if (columns_ != length_)
-    throw std::logic_error("SequenceSearch::search: " + std::to_string(columns_) + " of " +
-                           std::to_string(length_) + " columns pushed");
+  check_search_ready(columns_, length_);
   const std::size_t n = lengths_[newest_];
   end_end = std::min(end_end, n);
   float* out;

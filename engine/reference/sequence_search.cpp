@@ -28,9 +28,7 @@ class Columns final : public SequenceSearch {
 
   SequenceResult search(std::size_t end_begin, std::size_t end_end,
                         std::vector<float>* scores) override {
-    if (columns_.size() != static_cast<std::size_t>(params_.length))
-      throw std::logic_error("SequenceSearch::search: " + std::to_string(columns_.size()) + " of " +
-                             std::to_string(params_.length) + " columns pushed");
+    check_search_ready(columns_.size(), static_cast<std::size_t>(params_.length));
     const std::size_t n = columns_.front().size();
     end_end = std::min(end_end, n);
     std::vector<float> all(n, SequenceResult::kNoScore);

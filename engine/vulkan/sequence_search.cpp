@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "column_check.hpp"
 #include "vulkan/chunk_naming.hpp"
 #include "vulkan/vulkan_kernels.hpp"
 
@@ -83,9 +84,7 @@ std::size_t VulkanSequenceSearch::chunks_reached(std::size_t n) const {
 
 SequenceResult VulkanSequenceSearch::search(std::size_t end_begin, std::size_t end_end,
                                             std::vector<float>* scores) {
-  if (columns_ != length_)
-    throw std::logic_error("SequenceSearch::search: " + std::to_string(columns_) + " of " +
-                           std::to_string(length_) + " columns pushed");
+  check_search_ready(columns_, length_);
   const std::size_t n = lengths_[newest_];
   end_end = std::min(end_end, n);
   if (scores) scores->assign(n, SequenceResult::kNoScore);

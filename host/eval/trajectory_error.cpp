@@ -10,7 +10,7 @@
 #include <stdexcept>
 
 #include "io/frame_source.hpp"
-#include "io/text_fields.hpp"
+#include "io/numeric_csv.hpp"
 #include "io/tuc_dataset.hpp"
 #include "slam/parameter_check.hpp"
 
@@ -18,37 +18,14 @@ namespace ratslam::eval {
 namespace {
 
 std::vector<TimedPosition> parse_csv(const std::string& text, const std::string& source_name) {
-  static const char* const kColumns[] = {"time", "x", "y", "th"};
   std::vector<TimedPosition> rows;
-  std::istringstream in(text);
-  std::string raw;
-  int line_no = 0;
-  bool first_row = true;
-  auto fail = [&](const std::string& what) {
-    throw InputError(source_name + ":" + std::to_string(line_no) + ": " + what);
-  };
-  while (std::getline(in, raw)) {
-    ++line_no;
-    const std::string line = trim_whitespace(raw);
-    if (line.empty()) continue;
-    const auto fields = split_trimmed(line, ',');
-    const bool header = first_row && (fields.size() == 3 || fields.size() == 4) &&
-                        fields[0] == "time" && fields[1] == "x" && fields[2] == "y" &&
-                        (fields.size() == 3 || fields[3] == "th");
-    first_row = false;
-    if (header) continue;
-    if (fields.size() != 3 && fields.size() != 4)
-      fail("expected 3 or 4 columns (time,x,y[,th]), found " + std::to_string(fields.size()));
-    double v[4];
-    for (std::size_t i = 0; i < fields.size(); ++i) {
-      if (!parse_whole_double(fields[i], v[i]))
-        fail(std::string("column '") + kColumns[i] + "': '" + fields[i] + "' is not a number");
-      if (!std::isfinite(v[i]))
-        fail(std::string("column '") + kColumns[i] + "': '" + fields[i] + "' is not finite");
-    }
-    if (!rows.empty() && !(v[0] > rows.back().time))
-      fail("time " + fields[0] + " is not after the previous row's (times must increase)");
-    rows.push_back({v[0], v[1], v[2]});
+  for (const NumericCsvRow& row :
+       parse_numeric_csv(text, source_name, {"time", "x", "y", "th"}, 3, "time,x,y[,th]")) {
+    if (!rows.empty() && !(row.values[0] > rows.back().time))
+      fail_at_line(
+          source_name, row.line,
+          "time " + row.fields[0] + " is not after the previous row's (times must increase)");
+    rows.push_back({row.values[0], row.values[1], row.values[2]});
   }
   return rows;
 }
