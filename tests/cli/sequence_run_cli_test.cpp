@@ -124,8 +124,9 @@ TEST_F(SequenceRunCli, EvalSweepsTheUniquenessThreshold) {
   EXPECT_EQ(config.at("sequence_length").get<int>(), 10);
   EXPECT_EQ(config.at("curve").size(), 11u);
   EXPECT_GE(config.at("best_f1").get<double>(), 0.8);
-  EXPECT_TRUE(fs::exists(dir_.path() / "eval" / "runs" / "raw_seq10_demo" / "map.png") ||
-              fs::exists(dir_.path() / "eval" / "runs" / "raw_seq10_demo" / "frames.csv"));
+  // The full run at the best threshold reproduced the replay (eval checks it) and wrote its map.
+  EXPECT_EQ(config.at("run_dir").get<std::string>(), "runs/raw_seq10_demo");
+  EXPECT_TRUE(fs::exists(dir_.path() / "eval" / "runs" / "raw_seq10_demo" / "frames.csv"));
 }
 
 TEST_F(SequenceRunCli, BadSequenceSettingsAreOneLineErrors) {
