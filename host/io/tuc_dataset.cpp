@@ -82,9 +82,6 @@ TucDataset parse_tuc_dataset(const std::string& text, const std::string& source_
       if (!(v[1] < v[0]))
         fail("loop candidate " + number_text(v[0]) + " -> " + number_text(v[1]) +
              " points to a time not yet seen (t2 must be before t1)");
-      if (!data.odometry.empty() && v[1] < data.odometry.front().time)
-        fail("loop candidate's t2 " + number_text(v[1]) + " is before the first odometry time " +
-             number_text(data.odometry.front().time) + " (an unknown time)");
       if (v[2] < 0.0 || v[2] > 1.0)
         fail("loop similarity " + number_text(v[2]) + " is outside [0, 1]");
       data.loops.push_back({v[0], v[1], v[2], line_no});
@@ -98,6 +95,14 @@ TucDataset parse_tuc_dataset(const std::string& text, const std::string& source_
       data.headings.push_back({v[0], v[1]});
     }
   }
+  // Checked after the whole file: a loop line may come before the odometry lines.
+  if (!data.odometry.empty())
+    for (const TucLoopCandidate& loop : data.loops)
+      if (loop.t2 < data.odometry.front().time) {
+        line_no = loop.line;
+        fail("loop candidate's t2 " + number_text(loop.t2) + " is before the first odometry time " +
+             number_text(data.odometry.front().time) + " (an unknown time)");
+      }
   return data;
 }
 

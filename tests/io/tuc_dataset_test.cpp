@@ -14,8 +14,7 @@ namespace {
 
 void expect_error(const std::string& text, std::initializer_list<std::string> fragments) {
   SCOPED_TRACE("parsing:\n" + text);
-  test::expect_error_mentioning<InputError>([&] { parse_tuc_dataset(text, "tuc.txt"); },
-                                            fragments);
+  test::expect_error_mentioning<InputError>([&] { parse_tuc_dataset(text, "tuc.txt"); }, fragments);
 }
 
 TEST(TucDataset, ParsesEveryLineTypeWithTrailingBlanksAndCrlf) {
@@ -88,6 +87,10 @@ TEST(TucDataset, LoopCandidatesMustPointToASeenTime) {
   expect_error("loop 1 2 0.5\n", {"tuc.txt:1", "not yet seen"});
   expect_error("odom2 5 0 0 0 0 0 0\nodom2 6 0 0 0 0 0 0\nloop 6 4 0.5\n",
                {"tuc.txt:3", "before the first odometry time", "unknown"});
+  // Also when the loop line comes first in the file (the fuzzer found this order): the message
+  // names the loop's line, not the odometry's.
+  expect_error("loop 3 0 0.5\n\nodom2 1 0 0 0 0 0 0\n",
+               {"tuc.txt:1", "before the first odometry time"});
   expect_error("loop 2 1 1.5\n", {"tuc.txt:1", "similarity", "[0, 1]"});
   expect_error("loop 2 1 -0.1\n", {"tuc.txt:1", "similarity"});
 }
