@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "pipeline/sequence_runner.hpp"
@@ -14,6 +15,10 @@ struct BackendChoice {
   std::string device;
   //! Copies the choice into run options (kind, device).
   void apply(RunOptions& options) const {
+    // A device only picks among Vulkan devices; silently ignoring it would hide a typo.
+    if (!device.empty() && backend != "auto" && backend != "vulkan")
+      throw std::invalid_argument("--device " + device + " picks a Vulkan device; --backend " +
+                                  backend + " uses none (give --backend vulkan or auto)");
     options.backend = engine::parse_backend_kind(backend);
     options.backend_options.vulkan_device = device;
   }

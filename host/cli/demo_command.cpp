@@ -46,7 +46,7 @@ void execute(const DemoArguments& args) {
       count_lap_recognitions(s.results, args.route.frames_per_lap, args.tolerance_frames);
   spdlog::info(
       "{} frames at {:.1f} frames/s: {} templates, {} experiences, {} links, "
-      "{} loop closures",
+      "{} loop-closure links",
       s.frames, s.frames_per_second, s.templates, s.experiences, s.links, s.loop_closures);
   spdlog::info(
       "later laps: {} of {} frames recognised a first-lap template, {} of them at the "

@@ -9,7 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "cli/backend_option.hpp"
 #include "cli/commands.hpp"
+#include "cli/config_options.hpp"
 #include "eval/evaluation.hpp"
 #include "eval/sequence_eval_frontend.hpp"
 #include "eval/threshold_sweep.hpp"
@@ -20,56 +22,24 @@ namespace {
 
 struct EvalArguments {
   eval::EvalOptions options;
-  std::vector<std::string> config_files;
-  std::vector<std::string> presets;
+  ConfigChoice config;
+  BackendChoice backend;
   std::string thresholds;
-  bool no_crop = false;
   bool no_runs = false;
+  bool no_progress = false;
   long long min_gap = 10;
 };
-
-//! Drops the image crop and the visual-odometry regions (full image), for datasets whose image
-//! size differs from the one a config's pixel regions were written for. True if anything changed.
-bool remove_crop(SystemConfig& c) {
-  const ViewTemplateParams v = c.view;
-  const VisualOdometryParams vo = c.visual_odometry;
-  c.view.image_crop_x_min = 0;
-  c.view.image_crop_x_max = -1;
-  c.view.image_crop_y_min = 0;
-  c.view.image_crop_y_max = -1;
-  const VisualOdometryParams full;
-  c.visual_odometry.vtrans_image_x_min = full.vtrans_image_x_min;
-  c.visual_odometry.vtrans_image_x_max = full.vtrans_image_x_max;
-  c.visual_odometry.vtrans_image_y_min = full.vtrans_image_y_min;
-  c.visual_odometry.vtrans_image_y_max = full.vtrans_image_y_max;
-  c.visual_odometry.vrot_image_x_min = full.vrot_image_x_min;
-  c.visual_odometry.vrot_image_x_max = full.vrot_image_x_max;
-  c.visual_odometry.vrot_image_y_min = full.vrot_image_y_min;
-  c.visual_odometry.vrot_image_y_max = full.vrot_image_y_max;
-  return v.image_crop_x_min != 0 || v.image_crop_x_max != -1 || v.image_crop_y_min != 0 ||
-         v.image_crop_y_max != -1 || vo.vtrans_image_x_min != full.vtrans_image_x_min ||
-         vo.vtrans_image_x_max != full.vtrans_image_x_max ||
-         vo.vtrans_image_y_min != full.vtrans_image_y_min ||
-         vo.vtrans_image_y_max != full.vtrans_image_y_max ||
-         vo.vrot_image_x_min != full.vrot_image_x_min ||
-         vo.vrot_image_x_max != full.vrot_image_x_max ||
-         vo.vrot_image_y_min != full.vrot_image_y_min ||
-         vo.vrot_image_y_max != full.vrot_image_y_max;
-}
 
 void execute(EvalArguments& args) {
   eval::EvalOptions& o = args.options;
   o.configs.clear();
-  for (const std::string& f : args.config_files)
-    o.configs.push_back({std::filesystem::path(f).stem().string(), load_ini_config(f)});
-  for (const std::string& p : args.presets) o.configs.push_back({p, preset_config(p)});
-  if (o.configs.empty()) {
-    spdlog::info("no --config or --preset given: using the 'stlucia' preset");
-    o.configs.push_back({"stlucia", preset_config("stlucia")});
-  }
-  if (args.no_crop)
-    for (eval::EvalConfiguration& c : o.configs)
-      if (remove_crop(c.config)) c.label += "_nocrop";
+  for (LabelledConfig& c : args.config.resolve_all("stlucia"))
+    o.configs.push_back({c.label, std::move(c.config)});
+  RunOptions run;
+  args.backend.apply(run);
+  o.backend = run.backend;
+  o.backend_options = run.backend_options;
+  o.progress = !args.no_progress;
   if (!args.thresholds.empty()) o.thresholds = eval::parse_thresholds(args.thresholds);
   o.full_runs = !args.no_runs;
   o.min_gap = static_cast<std::size_t>(args.min_gap);
@@ -120,14 +90,9 @@ void add_eval_command(CLI::App& app) {
          "none)")
       ->delimiter(',')
       ->capture_default_str();
-  cmd->add_option("--config", args->config_files,
-                  "OpenRatSLAM INI config (repeat: configurations side by side)")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--preset", args->presets,
-                  "built-in parameter set (repeat): stlucia, irat, oxford, demo, gardens_point");
-  cmd->add_flag("--no-crop", args->no_crop,
-                "drop every config's image crop and odometry regions (use the full image); "
-                "adds _nocrop to the names of the configs it changes");
+  add_config_options(cmd, args->config, ConfigCount::kMany, "default stlucia");
+  add_backend_option(cmd, args->backend);
+  cmd->add_flag("--no-progress", args->no_progress, "do not draw the progress line");
   cmd->add_option("--perturb", o.perturb,
                   "perturbation, e.g. noise:sigma=0.05,seed=3 | blur:length=9,angle=30 | "
                   "brightness:offset=10 | gamma:g=1.5 (chain with +)");

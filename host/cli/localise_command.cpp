@@ -6,6 +6,7 @@
 
 #include "cli/backend_option.hpp"
 #include "cli/commands.hpp"
+#include "cli/config_options.hpp"
 #include "cli/frontend_option.hpp"
 #include "cli/semantic_run_options.hpp"
 #include "cli/sequence_input_options.hpp"
@@ -18,8 +19,7 @@ namespace {
 struct LocaliseArguments {
   BackendChoice backend;
   std::string map_store;
-  std::string config_file;
-  std::string preset;
+  ConfigChoice config;
   SequenceInput input;
   std::string out_dir;
   bool no_progress = false;
@@ -31,8 +31,7 @@ void execute(const LocaliseArguments& args) {
   options.map_store = args.map_store;
   options.out_dir = args.out_dir;
   options.progress = !args.no_progress;
-  if (!args.config_file.empty()) options.config = load_ini_config(args.config_file);
-  if (!args.preset.empty()) options.config = preset_config(args.preset);
+  options.config = args.config.resolve_given();
   RunOptions run_options;
   args.backend.apply(run_options);
   options.backend = run_options.backend;
@@ -62,14 +61,8 @@ void add_localise_command(CLI::App& app) {
   cmd->add_option("--map", args->map_store, "the map store to localise in")
       ->required()
       ->check(CLI::ExistingFile);
-  auto* config = cmd->add_option("--config", args->config_file,
-                                 "OpenRatSLAM INI config; must equal the map's (default: the "
-                                 "map's own configuration)")
-                     ->check(CLI::ExistingFile);
-  auto* preset = cmd->add_option("--preset", args->preset,
-                                 "built-in parameter set; must equal "
-                                 "the map's configuration");
-  config->excludes(preset);
+  add_config_options(cmd, args->config, ConfigCount::kOne,
+                     "must equal the map's configuration; default: the map's own");
   add_sequence_input_options(cmd, args->input);
   cmd->add_option("--odometry", args->input.odometry_csv,
                   "odometry CSV (time,vtrans,vrot per frame); default: visual odometry");

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   ratslam::cli::add_eval_command(app);
   ratslam::cli::add_match_command(app);
   ratslam::cli::add_report_command(app);
+  ratslam::cli::add_config_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -27,6 +27,7 @@
 
 #include "cli/backend_option.hpp"
 #include "cli/commands.hpp"
+#include "cli/config_options.hpp"
 #include "eval/evaluation.hpp"
 #include "eval/threshold_sweep.hpp"
 #include "io/atomic_file.hpp"
@@ -55,7 +56,8 @@ struct MatchArguments {
   long long tolerance = -1;
   std::string frontend = "raw";
   int sequence_length = 0;  // 0: the config's [sequence] length, else kDefaultSequenceLength
-  std::string config_file, preset, thresholds;
+  std::string thresholds;
+  ConfigChoice config;
   BackendChoice backend;
   bool no_progress = false;
 };
@@ -128,18 +130,9 @@ std::vector<sm::FrameDescriptor> encode_folder(const std::vector<std::string>& i
 }
 
 SystemConfig resolve_config(const MatchArguments& args, std::string* label) {
-  if (!args.config_file.empty() && !args.preset.empty())
-    throw std::invalid_argument("give --config or --preset, not both");
-  SystemConfig config;
-  if (!args.config_file.empty()) {
-    config = load_ini_config(args.config_file);
-    *label = fs::path(args.config_file).stem().string();
-  } else {
-    *label = args.preset.empty() ? kDefaultPreset : args.preset;
-    if (args.preset.empty())
-      spdlog::info("no --config or --preset given: using the '{}' preset", kDefaultPreset);
-    config = preset_config(*label);
-  }
+  LabelledConfig chosen = args.config.resolve_one(kDefaultPreset);
+  *label = chosen.label;
+  SystemConfig& config = chosen.config;
   sm::SequenceParams& s = config.sequence;
   if (args.sequence_length > 0) s.length = args.sequence_length;
   if (s.length == 0) s.length = kDefaultSequenceLength;
@@ -340,11 +333,9 @@ void add_match_command(CLI::App& app) {
                   "sequence length L (overrides [sequence] length; default " +
                       std::to_string(kDefaultSequenceLength) + ")")
       ->check(CLI::Range(1, 1000));
-  cmd->add_option("--config", args->config_file,
-                  "INI config ([ratslam] template settings, [sequence] settings)")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--preset", args->preset,
-                  std::string("built-in parameter set (default ") + kDefaultPreset + ")");
+  add_config_options(cmd, args->config, ConfigCount::kOne,
+                     std::string("default ") + kDefaultPreset +
+                         "; [ratslam] template settings, [sequence] settings");
   add_backend_option(cmd, args->backend);
   cmd->add_flag("--no-progress", args->no_progress, "no progress bar");
   cmd->add_option("--thresholds", args->thresholds,

@@ -8,6 +8,7 @@
 
 #include "cli/backend_option.hpp"
 #include "cli/commands.hpp"
+#include "cli/config_options.hpp"
 #include "cli/frontend_option.hpp"
 #include "cli/semantic_run_options.hpp"
 #include "cli/sequence_input_options.hpp"
@@ -21,8 +22,7 @@ namespace {
 
 struct RunArguments {
   BackendChoice backend;
-  std::string config_file;
-  std::string preset;
+  ConfigChoice config;
   SequenceInput input;
   std::string out_dir;
   bool no_progress = false;
@@ -42,18 +42,8 @@ struct RunArguments {
 };
 
 void execute(const RunArguments& args) {
-  SystemConfig config;
-  if (!args.config_file.empty()) {
-    config = load_ini_config(args.config_file);
-  } else {
-    // Map-only TUC input has its own preset (metre-scale pose cells for indoor runs).
-    const std::string preset = !args.preset.empty() ? args.preset
-                               : args.tuc.empty()   ? "stlucia"
-                                                    : "tuc";
-    if (args.preset.empty())
-      spdlog::info("no --config or --preset given: using the '{}' preset", preset);
-    config = preset_config(preset);
-  }
+  // Map-only TUC input has its own preset (metre-scale pose cells for indoor runs).
+  SystemConfig config = args.config.resolve_one(args.tuc.empty() ? "stlucia" : "tuc").config;
   if (args.sequence_length > 0) config.sequence.length = args.sequence_length;
   config.validate();
   if (config.sequence.enabled() && args.frontend == "semantic")
@@ -96,14 +86,15 @@ void execute(const RunArguments& args) {
   const RunSummary s = run_sequence(config, input, options);
   spdlog::info(
       "{} frames, {} templates ({} frames recognised), {} experiences, {} links, "
-      "{} loop closures, {:.1f} frames/s, {:.1f}% of stored templates read; outputs in {}",
+      "{} loop-closure links, {:.1f} frames/s, {:.1f}% of stored templates read; outputs in {}",
       s.frames, s.templates, s.recognised_frames, s.experiences, s.links, s.loop_closures,
       s.frames_per_second, 100.0 * s.templates_read_fraction, args.out_dir);
   if (s.accuracy)
-    spdlog::info("ATE (RMSE after rigid alignment): final map {:.3f} m, online {:.3f} m, dead "
-                 "reckoning {:.3f} m over {} ground-truth times",
-                 s.accuracy->final_map.rmse_m, s.accuracy->online.rmse_m,
-                 s.accuracy->dead_reckoning.rmse_m, s.accuracy->final_map.points);
+    spdlog::info(
+        "ATE (RMSE after rigid alignment): final map {:.3f} m, online {:.3f} m, dead "
+        "reckoning {:.3f} m over {} ground-truth times",
+        s.accuracy->final_map.rmse_m, s.accuracy->online.rmse_m, s.accuracy->dead_reckoning.rmse_m,
+        s.accuracy->final_map.points);
 }
 
 }  // namespace
@@ -112,14 +103,7 @@ void add_run_command(CLI::App& app) {
   auto args = std::make_shared<RunArguments>();
   CLI::App* run =
       app.add_subcommand("run", "Run RatSLAM on an image sequence, a video or a ROS 1 bag");
-  auto* config = run->add_option("--config", args->config_file,
-                                 "OpenRatSLAM INI config file (e.g. config_stlucia.txt)")
-                     ->check(CLI::ExistingFile);
-  auto* preset =
-      run->add_option("--preset", args->preset,
-                      "built-in parameter set: stlucia, irat, oxford, demo, gardens_point or tuc "
-                      "(default stlucia; tuc with --tuc)");
-  config->excludes(preset);
+  add_config_options(run, args->config, ConfigCount::kOne, "default stlucia; tuc with --tuc");
   const SequenceInputOptions inputs = add_sequence_input_options(run, args->input);
   auto* bag = run->add_option("--bag", args->input.bag,
                               "ROS 1 bag (OpenRatSLAM's datasets): images from "

@@ -18,9 +18,12 @@
 #include "eval/experience_loop_closures.hpp"
 #include "eval/image_quality.hpp"
 #include "eval/perturbation.hpp"
+#include "eval/result_warnings.hpp"
 #include "eval/sequence_eval_frontend.hpp"
 #include "eval/threshold_sweep.hpp"
 #include "io/atomic_file.hpp"
+#include "io/frame_source.hpp"
+#include "io/progress_bar.hpp"
 #include "pipeline/sequence_runner.hpp"
 
 namespace ratslam::eval {
@@ -138,13 +141,27 @@ EvalResult run_evaluation(const EvalOptions& options) {
     }
   }
 
+  // After the front ends and configurations are checked, so that those errors come first.
+  if (result.positives == 0)  // every figure would be 0 or 1 and mean nothing
+    throw InputError(
+        "no frame of the " + std::to_string(frames.size()) + " has a true place in " +
+        options.ground_truth + " (" + result.ground_truth_kind + " ground truth, tolerance " +
+        std::to_string(result.tolerance) + ")" +
+        (truth.kind() == LoopGroundTruth::Kind::kTraversals && options.image_folders.size() < 2
+             ? ": a traversal ground truth needs two or more --images traversals, the later "
+               "ones closing onto the earlier"
+             : ": nothing to evaluate"));
   const fs::path out(options.out_dir);
   fs::create_directories(out);
   {
     std::unique_ptr<FrameSource> source = open_eval_frames(frames);
     Frame frame;
     double cosine = 0.0;
+    ProgressBar progress(options.progress ? static_cast<long long>(frames.size()) : 0, stderr);
+    std::size_t encoded = 0;
     while (source->next(frame)) {
+      ++encoded;
+      if (options.progress) progress.update(static_cast<long long>(encoded));
       cv::Mat image = frame.image;
       if (!perturbation.empty() && frame.segment >= options.perturb_from_segment) {
         image = perturbation.apply(frame.image, frame.index);
@@ -157,6 +174,7 @@ EvalResult run_evaluation(const EvalOptions& options) {
       result.image_quality.variance += pixel_variance(image);
       for (Entry& e : entries) e.frontend->add_frame(image);
     }
+    if (options.progress) progress.finish(static_cast<long long>(encoded));
     const double n = static_cast<double>(frames.size());
     result.image_quality.entropy /= n;
     result.image_quality.mean /= n;
@@ -178,6 +196,8 @@ EvalResult run_evaluation(const EvalOptions& options) {
         "{:.3f}, AUC {:.3f}, {} view cells",
         e.result.name, s.best_f1, s.precision_at_best_f1, s.recall_at_best_f1,
         s.threshold_at_best_f1, s.recall_at_100_precision, s.auc, s.view_cells);
+    e.result.warnings = result_warnings(curve, s, frames.size());
+    for (const std::string& w : e.result.warnings) spdlog::warn("{}: {}", e.result.name, w);
     write_pr_csv(curve, (out / ("pr_" + e.result.name + ".csv")).string());
 
     const std::vector<ViewMatch> best = e.frontend->replay(s.threshold_at_best_f1);
@@ -200,6 +220,8 @@ EvalResult run_evaluation(const EvalOptions& options) {
     run.out_dir = (out / "runs" / e.result.name).string();
     run.progress = false;
     run.keep_results = true;
+    run.backend = options.backend;
+    run.backend_options = options.backend_options;
     const EvalFrontEnd& fe = *e.frontend;
     const double t = s.threshold_at_best_f1;
     run.make_view_cells = [&fe, t](const SystemConfig& c) { return fe.make_view_cells(c, t); };
@@ -213,8 +235,8 @@ EvalResult run_evaluation(const EvalOptions& options) {
       e.result.experience_loops = score_experience_loop_closures(rs.results, truth);
       spdlog::info("{}: experience map closed {} true and {} false loops (P {:.3f}, R {:.3f})",
                    e.result.name, e.result.experience_loops->true_matches,
-                   e.result.experience_loops->false_matches,
-                   e.result.experience_loops->precision(), e.result.experience_loops->recall());
+                   e.result.experience_loops->false_matches, e.result.experience_loops->precision(),
+                   e.result.experience_loops->recall());
     } catch (const std::logic_error&) {
       throw;
     } catch (const std::exception& ex) {
@@ -254,6 +276,7 @@ nlohmann::json eval_summary_json(const EvalResult& r) {
                         {"configured_threshold", c.configured_threshold},
                         {"run_dir", c.run_dir}};
     if (!c.run_error.empty()) j["run_error"] = c.run_error;
+    if (!c.warnings.empty()) j["warnings"] = c.warnings;
     if (c.experience_loops) {  // beside the view-cell figures, from the full run's map
       const MatchCounts& x = *c.experience_loops;
       j["experience_precision"] = x.precision();

@@ -24,6 +24,7 @@
 
 #include "eval/ground_truth.hpp"
 #include "eval/loop_closure_metrics.hpp"
+#include "ratslam/engine/backend.hpp"
 #include "slam/system_config.hpp"
 
 namespace ratslam::eval {
@@ -51,6 +52,11 @@ struct EvalOptions {
   int sequence_length = 0;
   std::string out_dir;
   bool full_runs = true;  //!< run RatSLAM at each best-F1 threshold into out_dir/runs/NAME
+  //! Where the full runs' template scans and pose-cell steps run (--backend, --device); every
+  //! backend gives the same results. The sweep's replays run on the CPU.
+  engine::BackendKind backend = engine::BackendKind::kCpu;
+  engine::BackendOptions backend_options;
+  bool progress = true;  //!< progress line on stderr while the frames are encoded
 };
 
 struct EvalConfigResult {
@@ -66,6 +72,8 @@ struct EvalConfigResult {
   //! The full run's experience-level loop closures (eval/experience_loop_closures.hpp), judged
   //! with the view cells' ground truth; empty when there was no full run.
   std::optional<MatchCounts> experience_loops;
+  //! Why the best point says little (eval/result_warnings.hpp); empty when it stands.
+  std::vector<std::string> warnings;
 };
 
 struct ImageQualitySummary {

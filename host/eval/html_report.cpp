@@ -396,6 +396,11 @@ std::string render_report_html(const std::string& eval_dir, const std::string& r
     }
   }
   html << "</table>\n";
+  // Best points that say little (eval/result_warnings.hpp), where the reader sees the figures.
+  for (const auto& c : summary["configs"])
+    for (const auto& w : c.value("warnings", nlohmann::json::array()))
+      html << "<p class=\"warning\">Warning, " << esc(c.value("name", std::string("config")))
+           << ": " << esc(w.get<std::string>()) << "</p>\n";
   // The experience map's own loop closures (full runs only), beside the view cells' figures.
   bool any_experience_loops = false;
   for (const auto& c : summary["configs"])

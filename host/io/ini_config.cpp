@@ -125,7 +125,9 @@ class LineContext {
   LineContext(const std::string& source, int line) : source_(source), line_(line) {}
   [[noreturn]] void fail(const std::string& what) const {
     std::ostringstream os;
-    os << source_ << ":" << line_ << ": " << what;
+    os << source_;
+    if (line_ > 0) os << ":" << line_;  // 0: not from a file (a --set override)
+    os << ": " << what;
     throw ConfigError(os.str());
   }
   [[noreturn]] void bad_value(const std::string& key, const std::string& value,
@@ -243,6 +245,41 @@ SystemConfig parse_ini_config(const std::string& text, const std::string& source
     config.validate();
   } catch (const ParameterError& e) {
     throw ConfigError(source_name + ": " + e.what());
+  }
+  return config;
+}
+
+SystemConfig apply_config_overrides(SystemConfig config,
+                                    const std::vector<std::string>& assignments) {
+  for (const std::string& assignment : assignments) {
+    const std::string source = "--set " + assignment;
+    const LineContext ctx(source, 0);
+    const auto dot = assignment.find('.');
+    const auto eq = assignment.find('=');
+    if (dot == std::string::npos || eq == std::string::npos || dot > eq)
+      ctx.fail("expected SECTION.KEY=VALUE, e.g. ratslam.vt_match_threshold=0.1");
+    const std::string section = trim_whitespace(assignment.substr(0, dot));
+    const std::string key = trim_whitespace(assignment.substr(dot + 1, eq - dot - 1));
+    const std::string value = trim_whitespace(assignment.substr(eq + 1));
+    const KeyEntry* entry = find_key(section, key);
+    if (entry == nullptr) {
+      std::string keys;
+      for (const auto& e : kKeys)
+        if (section == e.section) keys += (keys.empty() ? "" : ", ") + std::string(e.key);
+      if (keys.empty())
+        ctx.fail("unknown section '" + section +
+                 "' (expected general, ratslam, visual_odometry, hsi or sequence)");
+      ctx.fail("unknown key '" + key + "' in section [" + section + "] (its keys: " + keys + ")");
+    }
+    assign(entry->field(config), key, value, ctx);
+  }
+  // Validated once all are applied, so that a pair of keys may be changed together.
+  try {
+    config.validate();
+  } catch (const ParameterError& e) {
+    std::string given;
+    for (const std::string& a : assignments) given += (given.empty() ? "" : " ") + a;
+    throw ConfigError("--set " + given + ": " + e.what());
   }
   return config;
 }

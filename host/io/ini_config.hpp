@@ -29,6 +29,13 @@ SystemConfig parse_ini_config(const std::string& text, const std::string& source
 //! Reads and parses a file; throws ConfigError if it cannot be read.
 SystemConfig load_ini_config(const std::string& path, SystemConfig base = SystemConfig{});
 
+//! Applies `--set SECTION.KEY=VALUE` overrides in order, each parsed and checked as the same key
+//! in a file would be, then validates the result. Throws ConfigError naming the assignment, e.g.
+//! "--set ratslam.vt_match_threshold=x: key 'vt_match_threshold': value 'x' is not a finite
+//! number", or an unknown key with the section's valid keys.
+SystemConfig apply_config_overrides(SystemConfig config,
+                                    const std::vector<std::string>& assignments);
+
 //! One key of a SystemConfig and its value as INI text.
 struct ConfigEntry {
   std::string section, key, value;

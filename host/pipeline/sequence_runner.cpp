@@ -157,7 +157,6 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
   auto record = [&](const FrameResult& result) {
     frames_csv.write(result);
     template_points.push_back({result.frame, result.view.id, result.view.is_new});
-    if (result.action.type == ExperienceActionType::kCreateEdge) ++summary.loop_closures;
     if (!result.view.is_new) ++summary.recognised_frames;
     if (options.keep_results) summary.results.push_back(result);
     ++summary.frames;
@@ -228,6 +227,11 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
         static_cast<double>(scans.templates_read) / static_cast<double>(scans.templates_scanned);
   summary.experiences = map.experiences().size();
   summary.links = map.links().size();
+  // Every experience after the first arrives with the one link that created it; the other links
+  // are the loop closures. Counting kCreateEdge actions instead would also count the frames that
+  // only switch to an experience already linked (the demo: 172 actions, 2 new links).
+  summary.loop_closures =
+      summary.experiences > 0 ? summary.links - (summary.experiences - 1) : summary.links;
   summary.frames_per_second = summary.seconds > 0 ? summary.frames / summary.seconds : 0.0;
   if (trajectory)
     summary.accuracy = trajectory->evaluate(map, trajectory_truth, options.trajectory_gt,

@@ -79,13 +79,13 @@ struct RunSummary {
   std::size_t templates = 0;
   std::size_t experiences = 0;
   std::size_t links = 0;
-  std::size_t loop_closures = 0;      //!< frames whose action closed a loop (create edge)
+  std::size_t loop_closures = 0;      //!< links that closed a loop (not made with a new experience)
   std::size_t recognised_frames = 0;  //!< frames that matched a stored template
   //! Fraction of the stored templates the scans read (1 without pruning; exact either way).
   double templates_read_fraction = 1.0;
   double seconds = 0.0;  //!< wall time of the SLAM loop (excluding output writing)
   double frames_per_second = 0.0;
-  std::vector<FrameResult> results;  //!< per frame, when RunOptions::keep_results
+  std::vector<FrameResult> results;            //!< per frame, when RunOptions::keep_results
   std::optional<TrajectoryAccuracy> accuracy;  //!< with RunOptions::trajectory_gt
 };
 

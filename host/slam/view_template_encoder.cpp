@@ -27,15 +27,19 @@ void check_encoder_input(const cv::Mat& image) {
 void resolve_axis(const char* axis, int lo, int hi, int extent, int cells, int* start,
                   int* length) {
   const int end = hi == -1 ? extent : hi;
+  // Named by the INI keys a user sets, not by this class.
+  const std::string keys = std::string("[ratslam] image_crop_") + axis + "_min/image_crop_" + axis +
+                           "_max = " + std::to_string(lo) + "/" + std::to_string(hi);
+  const char* dimension = axis[0] == 'x' ? "width" : "height";
   if (lo >= extent || end > extent) {
-    throw std::invalid_argument("ViewTemplateEncoder: crop " + std::string(axis) + " range [" +
-                                std::to_string(lo) + ", " + std::to_string(end) +
-                                ") lies outside the image size " + std::to_string(extent));
+    throw std::invalid_argument(keys + " lies outside the image " + dimension + " of " +
+                                std::to_string(extent) +
+                                " px (set the crop in the config, or --no-crop for the whole "
+                                "image)");
   }
   if (end - lo < cells) {
-    throw std::invalid_argument("ViewTemplateEncoder: crop " + std::string(axis) + " range [" +
-                                std::to_string(lo) + ", " + std::to_string(end) +
-                                ") is smaller than the template size " + std::to_string(cells));
+    throw std::invalid_argument(keys + " crops " + std::to_string(end - lo) + " px, fewer than " +
+                                "template_" + axis + "_size = " + std::to_string(cells));
   }
   *start = lo;
   *length = end - lo;

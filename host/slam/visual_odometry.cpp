@@ -24,15 +24,17 @@ void check_odometry_image(const cv::Mat& image) {
 int resolve_axis(const std::string& prefix, char axis, int min_value, int max_value, int size) {
   const int resolved = max_value == -1 ? size : max_value;
   const std::string min_key = prefix + axis + "_min", max_key = prefix + axis + "_max";
-  const std::string extent = std::to_string(size);
+  const std::string extent =
+      std::string(axis == 'x' ? "width" : "height") + " of " + std::to_string(size) +
+      " px (set the regions in the config, or --no-crop for the whole image)";
   if (min_value < 0 || min_value >= size)
-    throw std::invalid_argument("visual odometry: " + min_key + " = " + std::to_string(min_value) +
-                                " lies outside the image (" + extent + " px)");
+    throw std::invalid_argument("[visual_odometry] " + min_key + " = " + std::to_string(min_value) +
+                                " lies outside the image " + extent);
   if (resolved > size)
-    throw std::invalid_argument("visual odometry: " + max_key + " = " + std::to_string(resolved) +
-                                " lies outside the image (" + extent + " px)");
+    throw std::invalid_argument("[visual_odometry] " + max_key + " = " + std::to_string(resolved) +
+                                " lies outside the image " + extent);
   if (resolved <= min_value)
-    throw std::invalid_argument("visual odometry: region " + min_key + "/" + max_key + " = " +
+    throw std::invalid_argument("[visual_odometry] region " + min_key + "/" + max_key + " = " +
                                 std::to_string(min_value) + "/" + std::to_string(resolved) +
                                 " is empty");
   return resolved;

@@ -14,6 +14,7 @@ PYBIND11_MODULE(ratslam, m) {
       "  system.experiences()['x'], system.links(), system.pose_cell_best()\n"
       "  summary = ratslam.evaluate(images=[...], ground_truth='gt.csv', out_dir='out')";
   m.attr("__version__") = RATSLAM_VERSION;
+  m.attr("__license__") = "GPL-3.0-or-later";  // LICENSE; FFTW (GPL-2+) and the GPL-3 presets
   m.def("presets", &ratslam::preset_names, "Names of the built-in parameter sets.");
   ratslam::python::bind_errors(m);
   ratslam::python::bind_system(m);

@@ -18,6 +18,10 @@ def test_presets_are_listed_and_build_a_system():
     assert ratslam.System(preset="oxford").topic_root == "/newcollege/"
 
 
+def test_module_states_its_licence():
+    assert ratslam.__license__ == "GPL-3.0-or-later"
+
+
 def test_unknown_preset_raises_value_error_listing_the_presets():
     with pytest.raises(ValueError, match="nope") as info:
         ratslam.System.from_preset("nope")

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -42,11 +43,20 @@ TEST(EvalCli, WritesSummaryCurvesAndReport) {
   EXPECT_DOUBLE_EQ(summary["configs"][0]["best_f1"].get<double>(), 1.0);
   EXPECT_EQ(summary["configs"][0]["curve"].size(), 3u);
   EXPECT_TRUE(fs::exists(fs::path(out) / "pr_raw_tiny.csv"));
+  // 8 true matches at best: too few to lean on, and eval says so (log and summary.json).
+  ASSERT_TRUE(summary["configs"][0].contains("warnings")) << summary.dump(1);
+  EXPECT_NE(summary["configs"][0]["warnings"][0].get<std::string>().find("rests on 8 true"),
+            std::string::npos);
+  EXPECT_NE(r.output.find("rests on 8 true"), std::string::npos) << r.output;
 
   const std::string html = dir.str("report/report.html");
   const Result rep = run("report --eval " + out + " --out " + html);
   ASSERT_EQ(rep.status, 0) << rep.output;
   EXPECT_GT(fs::file_size(html), 1000u);
+  std::ifstream page_in(html);
+  const std::string page((std::istreambuf_iterator<char>(page_in)),
+                         std::istreambuf_iterator<char>());
+  EXPECT_NE(page.find("Warning, raw_tiny: the recall"), std::string::npos);
 }
 
 TEST(EvalCli, ErrorsNameTheProblem) {
@@ -65,6 +75,14 @@ TEST(EvalCli, ErrorsNameTheProblem) {
           " --perturb gamma:g=-1 --config " + tiny_ini(dir) + " --out " + dir.str("o"));
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("g must be"), std::string::npos) << r.output;
+  // One traversal against a traversal ground truth: nothing to close a loop onto, so no figures
+  // (they would be F1 0 and precision 1) and no output folder.
+  r = run("eval --images " + data.lap_a + " --ground-truth " + data.ground_truth + " --config " +
+          tiny_ini(dir) + " --out " + dir.str("single"));
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("no frame of the 3 has a true place"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("two or more --images"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir.path() / "single"));
   r = run("report --eval " + dir.str() + " --out " + dir.str("r.html"));
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("summary.json"), std::string::npos) << r.output;

@@ -147,3 +147,55 @@ TEST(RatslamCli, DemoRunsAndReportsRecognitions) {
   EXPECT_TRUE(fs::exists(dir.path() / "demo" / "frames.csv"));
   EXPECT_NE(r.err.find("recognised a first-lap template"), std::string::npos) << r.err;
 }
+
+TEST(RatslamCli, ConfigPrintsAPresetAsIniThatReadsBack) {
+  TempDir dir;
+  using ratslam::test::run_cli_capturing;
+  const auto list = run_cli_capturing("config --list");
+  ASSERT_EQ(list.status, 0) << list.output;
+  EXPECT_NE(list.output.find("gardens_point\n"), std::string::npos) << list.output;
+  const auto r = run_cli_capturing("config --preset demo --set ratslam.vt_match_threshold=0.125");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.rfind("# demo\n", 0), 0u) << r.output;
+  EXPECT_NE(r.output.find("vt_match_threshold=0.125\n"), std::string::npos) << r.output;
+  // The printed file is a config: printing it again gives the same keys and values.
+  std::ofstream(dir.str("demo.ini")) << r.output;
+  const auto again = run_cli_capturing("config --config " + dir.str("demo.ini"));
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_EQ(again.output.substr(again.output.find('\n')), r.output.substr(r.output.find('\n')));
+  EXPECT_NE(run_cli("config", dir).status, 0);
+}
+
+TEST(RatslamCli, SetAndDeviceErrorsNameTheValue) {
+  TempDir dir;
+  write_images(dir.path() / "images", 3);
+  CommandResult r = run_cli("run --preset demo --set ratslam.vt_match_treshold=0.1 --images " +
+                                dir.str("images") + " --out " + dir.str("out"),
+                            dir);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("--set ratslam.vt_match_treshold=0.1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unknown key"), std::string::npos) << r.err;
+  expect_no_complete_outputs(dir.path() / "out");
+  r = run_cli("run --preset demo --backend cpu --device 0 --images " + dir.str("images") +
+                  " --out " + dir.str("out"),
+              dir);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("--device 0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--backend cpu"), std::string::npos) << r.err;
+  // A crop that does not fit names the INI keys, not a class.
+  r = run_cli("run --preset stlucia --images " + dir.str("images") + " --out " + dir.str("out"),
+              dir);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("[visual_odometry] vtrans_image_x_min = 195 lies outside the image width "
+                       "of 160 px"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("--no-crop"), std::string::npos) << r.err;
+  // --no-crop on run (it was eval's only) takes the whole image, and --set tunes the rest.
+  r = run_cli(
+      "run --preset stlucia --no-crop --set ratslam.template_x_size=20 --set "
+      "ratslam.template_y_size=5 --set ratslam.vt_shift_match=2 --images " +
+          dir.str("images") + " --out " + dir.str("out") + " --no-progress",
+      dir);
+  EXPECT_EQ(r.status, 0) << r.err;
+}

@@ -207,8 +207,8 @@ TEST(IniConfig, DemoPresetIsValidAndMatchesTheRoute) {
 
 TEST(IniConfig, PresetNamesAndUnknownPreset) {
   const auto names = preset_names();
-  ASSERT_EQ(names,
-            (std::vector<std::string>{"stlucia", "irat", "oxford", "demo", "gardens_point", "tuc"}));
+  ASSERT_EQ(names, (std::vector<std::string>{"stlucia", "irat", "oxford", "demo", "gardens_point",
+                                             "tuc"}));
   for (const auto& n : names) EXPECT_NO_THROW(preset_config(n)) << n;
   // The message lists the valid names.
   EXPECT_ERROR_MENTIONING(ConfigError, preset_config("nowhere"), {"nowhere", "stlucia"});
@@ -314,4 +314,47 @@ TEST(IniConfig, LoadReportsPathInErrors) {
 }
 
 }  // namespace
+TEST(IniConfig, SetOverridesChangeOneKeyWithTheFilesValidation) {
+  const SystemConfig base = preset_config("stlucia");
+  const SystemConfig c = apply_config_overrides(
+      base, {"ratslam.vt_match_threshold=0.1", "visual_odometry.camera_hz = 20"});
+  EXPECT_DOUBLE_EQ(c.view.vt_match_threshold, 0.1);
+  EXPECT_DOUBLE_EQ(c.visual_odometry.camera_hz, 20.0);
+  EXPECT_EQ(c.view.template_x_size, base.view.template_x_size);  // the rest kept
+  // The same config as a file with the key changed.
+  const SystemConfig file = parse_ini_config(
+      "[ratslam]\nvt_match_threshold=0.1\n"
+      "[visual_odometry]\ncamera_hz=20\n",
+      "f", base);
+  EXPECT_EQ(format_ini_config(c), format_ini_config(file));
+  // Applied together, then validated: a pair that is only valid jointly is accepted.
+  const SystemConfig pair =
+      apply_config_overrides(base, {"ratslam.template_x_size=8", "ratslam.vt_shift_match=2"});
+  EXPECT_EQ(pair.view.template_x_size, 8);
+}
+
+TEST(IniConfig, SetOverrideErrorsNameTheAssignment) {
+  const SystemConfig base = preset_config("demo");
+  auto expect_set_error = [&](const std::string& assignment,
+                              std::initializer_list<std::string> parts) {
+    test::expect_error_mentioning<ConfigError>([&] { apply_config_overrides(base, {assignment}); },
+                                               parts);
+  };
+  expect_set_error("ratslam.vt_match_threshold=abc",
+                   {"--set ratslam.vt_match_threshold=abc", "vt_match_threshold", "abc"});
+  expect_set_error("ratslam.vt_match_treshold=0.1",
+                   {"unknown key 'vt_match_treshold'", "vt_match_threshold"});  // lists the keys
+  expect_set_error("viewer.x=1", {"unknown section 'viewer'"});
+  expect_set_error("vt_match_threshold=0.1", {"SECTION.KEY=VALUE"});
+  expect_set_error("ratslam.vt_match_threshold", {"SECTION.KEY=VALUE"});
+  expect_set_error("ratslam.vt_step_match=0", {"--set ratslam.vt_step_match=0", "vt_step_match"});
+  // No line number: the override is not from a file.
+  try {
+    apply_config_overrides(base, {"ratslam.exp_loops=x"});
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--set ratslam.exp_loops=x: ", 0), 0u) << e.what();
+  }
+}
+
 }  // namespace ratslam

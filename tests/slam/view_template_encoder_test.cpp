@@ -190,6 +190,12 @@ TEST(ViewTemplateEncoder, RejectsCropOutsideImage) {
   ViewTemplateParams p = params_for(2, 1);
   p.image_crop_x_max = 5;
   EXPECT_THROW(ViewTemplateEncoder(p).encode(grey_row({1, 2, 3, 4})), std::invalid_argument);
+  // The message names the INI keys a user sets, with their values and the image's extent.
+  test::expect_error_mentioning<std::invalid_argument>(
+      [&] {
+        ViewTemplateEncoder(p).encode(grey_row({1, 2, 3, 4}));
+      },
+      {"[ratslam] image_crop_x_min/image_crop_x_max = 0/5", "width of 4 px", "--no-crop"});
   p.image_crop_x_max = -1;
   p.image_crop_x_min = 4;
   EXPECT_THROW(ViewTemplateEncoder(p).encode(grey_row({1, 2, 3, 4})), std::invalid_argument);
@@ -197,7 +203,11 @@ TEST(ViewTemplateEncoder, RejectsCropOutsideImage) {
 
 TEST(ViewTemplateEncoder, RejectsCropSmallerThanTemplate) {
   ViewTemplateParams p = params_for(4, 1);
-  EXPECT_THROW(ViewTemplateEncoder(p).encode(grey_row({1, 2, 3})), std::invalid_argument);
+  test::expect_error_mentioning<std::invalid_argument>(
+      [&] {
+        ViewTemplateEncoder(p).encode(grey_row({1, 2, 3}));
+      },
+      {"crops 3 px, fewer than template_x_size = 4"});
   p = params_for(2, 2);  // one row cannot make two template rows
   EXPECT_THROW(ViewTemplateEncoder(p).encode(grey_row({1, 2, 3})), std::invalid_argument);
 }
