@@ -37,6 +37,8 @@ void execute(const DemoArguments& args) {
   input.odometry_csv = route.odometry_csv;
   RunOptions options;
   options.out_dir = args.out_dir;
+  options.overwrite =
+      true;  // the demo's folder holds only its own outputs: rerunning replaces them
   options.progress = !args.no_progress;
   options.keep_results = true;
   args.backend.apply(options);

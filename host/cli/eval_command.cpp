@@ -12,6 +12,7 @@
 #include "cli/backend_option.hpp"
 #include "cli/commands.hpp"
 #include "cli/config_options.hpp"
+#include "cli/output_option.hpp"
 #include "eval/evaluation.hpp"
 #include "eval/sequence_eval_frontend.hpp"
 #include "eval/threshold_sweep.hpp"
@@ -107,7 +108,7 @@ void add_eval_command(CLI::App& app) {
                   std::string("match thresholds a:b:n or t1,t2,... (default ") +
                       eval::kDefaultThresholds + "; with --sequence " +
                       eval::kDefaultSequenceThresholds + ")");
-  cmd->add_option("--out", o.out_dir, "output folder")->required();
+  add_output_options(cmd, o.out_dir, o.overwrite);
   cmd->add_flag("--no-runs", args->no_runs,
                 "skip the full RatSLAM run at each best threshold (no experience maps)");
   cmd->callback([args] { execute(*args); });

@@ -8,6 +8,7 @@
 #include "cli/commands.hpp"
 #include "cli/config_options.hpp"
 #include "cli/frontend_option.hpp"
+#include "cli/output_option.hpp"
 #include "cli/semantic_run_options.hpp"
 #include "cli/sequence_input_options.hpp"
 #include "io/ini_config.hpp"
@@ -22,6 +23,7 @@ struct LocaliseArguments {
   ConfigChoice config;
   SequenceInput input;
   std::string out_dir;
+  bool overwrite = false;
   bool no_progress = false;
   detection::DetectorOptions detector;  //!< a semantic map's detector (kind: the map's if empty)
 };
@@ -30,6 +32,7 @@ void execute(const LocaliseArguments& args) {
   LocaliseOptions options;
   options.map_store = args.map_store;
   options.out_dir = args.out_dir;
+  options.overwrite = args.overwrite;
   options.progress = !args.no_progress;
   options.config = args.config.resolve_given();
   RunOptions run_options;
@@ -66,7 +69,7 @@ void add_localise_command(CLI::App& app) {
   add_sequence_input_options(cmd, args->input);
   cmd->add_option("--odometry", args->input.odometry_csv,
                   "odometry CSV (time,vtrans,vrot per frame); default: visual odometry");
-  cmd->add_option("--out", args->out_dir, "output folder")->required();
+  add_output_options(cmd, args->out_dir, args->overwrite);
   cmd->add_flag("--no-progress", args->no_progress, "do not draw the progress line");
   add_backend_option(cmd, args->backend);
   frontends::add_semantic_localise_options(cmd, args->detector);

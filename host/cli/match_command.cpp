@@ -28,11 +28,13 @@
 #include "cli/backend_option.hpp"
 #include "cli/commands.hpp"
 #include "cli/config_options.hpp"
+#include "cli/output_option.hpp"
 #include "eval/evaluation.hpp"
 #include "eval/threshold_sweep.hpp"
 #include "io/atomic_file.hpp"
 #include "io/frame_source.hpp"
 #include "io/ini_config.hpp"
+#include "io/output_folder.hpp"
 #include "io/progress_bar.hpp"
 #include "sequence_matching/batch_difference_image.hpp"
 #include "sequence_matching/batch_match_scoring.hpp"
@@ -58,6 +60,7 @@ struct MatchArguments {
   int sequence_length = 0;  // 0: the config's [sequence] length, else kDefaultSequenceLength
   std::string thresholds;
   ConfigChoice config;
+  bool overwrite = false;
   BackendChoice backend;
   bool no_progress = false;
 };
@@ -163,6 +166,10 @@ void execute(const MatchArguments& args) {
   const auto start = Clock::now();
   std::string label;
   const SystemConfig config = resolve_config(args, &label);
+  // Checked before the work; removed again if anything below fails.
+  OutputFolder folder(args.out_dir,
+                      {"matches.csv", "difference_matrix.png", "summary.json", "pr_*.csv"},
+                      args.overwrite);
   const sm::SequenceParams& seq = config.sequence;
   const engine::SequenceSearchParams search = seq.search_params();
   const std::unique_ptr<sm::FrameDescriptorEncoder> encoder =
@@ -253,8 +260,7 @@ void execute(const MatchArguments& args) {
   result.seconds = seconds_since(start);
 
   // Outputs, only now that everything has succeeded.
-  fs::create_directories(args.out_dir);
-  const fs::path out(args.out_dir);
+  const fs::path out = folder.path();
   std::vector<sm::BatchDifferenceImage::Dot> dots;
   for (std::size_t q = 0; q < matches.size(); ++q) {
     if (!matches[q].declared(seq.uniqueness_threshold)) continue;
@@ -295,6 +301,7 @@ void execute(const MatchArguments& args) {
                         {"sequence_search_s", t.sequence_search_s},
                         {"matching_s", match_s}};
   write_file_atomically((out / "summary.json").string(), summary.dump(1) + "\n");
+  folder.commit();
 
   if (truth) {
     const eval::EvalConfigResult& c = result.configs[0];
@@ -319,7 +326,7 @@ void add_match_command(CLI::App& app) {
   cmd->add_option("--reference", args->reference_dir, "reference image folder (natural order)")
       ->required();
   cmd->add_option("--query", args->query_dir, "query image folder (natural order)")->required();
-  cmd->add_option("--out", args->out_dir, "output folder")->required();
+  add_output_options(cmd, args->out_dir, args->overwrite);
   cmd->add_option("--ground-truth", args->ground_truth,
                   "correspondence CSV (index,<reference folder>,<query folder>,...)")
       ->check(CLI::ExistingFile);

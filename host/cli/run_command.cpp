@@ -10,6 +10,7 @@
 #include "cli/commands.hpp"
 #include "cli/config_options.hpp"
 #include "cli/frontend_option.hpp"
+#include "cli/output_option.hpp"
 #include "cli/semantic_run_options.hpp"
 #include "cli/sequence_input_options.hpp"
 #include "io/ini_config.hpp"
@@ -25,6 +26,7 @@ struct RunArguments {
   ConfigChoice config;
   SequenceInput input;
   std::string out_dir;
+  bool overwrite = false;
   bool no_progress = false;
   bool no_plots = false;
   bool openratslam_export = false;
@@ -59,6 +61,7 @@ void execute(const RunArguments& args) {
   }
   RunOptions options;
   options.out_dir = args.out_dir;
+  options.overwrite = args.overwrite;
   options.progress = !args.no_progress;
   options.plots = !args.no_plots;
   options.openratslam_export = args.openratslam_export;
@@ -122,7 +125,7 @@ void add_run_command(CLI::App& app) {
                   "odometry CSV (time,vtrans,vrot per frame); default: visual odometry (a bag "
                   "brings its own)")
       ->excludes(bag);
-  run->add_option("--out", args->out_dir, "output folder")->required();
+  add_output_options(run, args->out_dir, args->overwrite);
   run->add_option(
          "--frontend", args->frontend,
          "image front end before the SAD templates: raw, hsi (Wu et al. 2022) or ft "

@@ -23,6 +23,7 @@
 #include "eval/threshold_sweep.hpp"
 #include "io/atomic_file.hpp"
 #include "io/frame_source.hpp"
+#include "io/output_folder.hpp"
 #include "io/progress_bar.hpp"
 #include "pipeline/sequence_runner.hpp"
 
@@ -151,8 +152,9 @@ EvalResult run_evaluation(const EvalOptions& options) {
              ? ": a traversal ground truth needs two or more --images traversals, the later "
                "ones closing onto the earlier"
              : ": nothing to evaluate"));
-  const fs::path out(options.out_dir);
-  fs::create_directories(out);
+  OutputFolder folder(options.out_dir, {"summary.json", "pr_*.csv", "frames_*.csv", "runs"},
+                      options.overwrite);
+  const fs::path out = folder.path();
   {
     std::unique_ptr<FrameSource> source = open_eval_frames(frames);
     Frame frame;
@@ -248,6 +250,7 @@ EvalResult run_evaluation(const EvalOptions& options) {
   for (Entry& e : entries) result.configs.push_back(std::move(e.result));
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_file_atomically((out / "summary.json").string(), eval_summary_json(result).dump(1) + "\n");
+  folder.commit();
   return result;
 }
 

@@ -51,7 +51,8 @@ struct EvalOptions {
   //! then over the uniqueness threshold, the front end keeping its configured threshold.
   int sequence_length = 0;
   std::string out_dir;
-  bool full_runs = true;  //!< run RatSLAM at each best-F1 threshold into out_dir/runs/NAME
+  bool full_runs = true;   //!< run RatSLAM at each best-F1 threshold into out_dir/runs/NAME
+  bool overwrite = false;  //!< replace an earlier evaluation's outputs in out_dir
   //! Where the full runs' template scans and pose-cell steps run (--backend, --device); every
   //! backend gives the same results. The sweep's replays run on the CPU.
   engine::BackendKind backend = engine::BackendKind::kCpu;

@@ -12,6 +12,7 @@
 
 #include "io/atomic_file.hpp"
 #include "io/frame_source.hpp"
+#include "io/output_folder.hpp"
 #include "io/progress_bar.hpp"
 #include "pipeline/motion_source.hpp"
 #include "store/map_store.hpp"
@@ -49,8 +50,9 @@ LocaliseSummary localise_sequence(const SequenceInput& input, const LocaliseOpti
   std::unique_ptr<FrameSource> source = open_frame_source(input);
   MotionSource motion = open_motion_source(config, input, *source);
 
-  fs::create_directories(options.out_dir);
-  const fs::path out(options.out_dir);
+  OutputFolder folder(options.out_dir, {"localisation.csv", "localisation_summary.json"},
+                      options.overwrite);
+  const fs::path out = folder.path();
   AtomicFile csv((out / "localisation.csv").string());
   csv.stream() << "frame,time,template_id,match_error,experience_id,pose_cell_distance,pc_x,pc_y,"
                   "pc_th,map_x,map_y,map_th\n"
@@ -105,6 +107,7 @@ LocaliseSummary localise_sequence(const SequenceInput& input, const LocaliseOpti
                                {"localised_frames", summary.localised_frames},
                                {"seconds", summary.seconds}};
   write_file_atomically((out / "localisation_summary.json").string(), json.dump(1) + "\n");
+  folder.commit();
   return summary;
 }
 

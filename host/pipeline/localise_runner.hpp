@@ -15,8 +15,9 @@
 namespace ratslam {
 
 struct LocaliseOptions {
-  std::string map_store;  //!< the saved map (required)
-  std::string out_dir;    //!< created if missing
+  std::string map_store;   //!< the saved map (required)
+  std::string out_dir;     //!< created if missing; removed again if localisation fails
+  bool overwrite = false;  //!< replace an earlier localisation's outputs in out_dir
   bool progress = true;
   bool keep_results = false;  //!< fill LocaliseSummary::results
   //! When set, must equal the store's configuration (MapStoreError naming the key otherwise);

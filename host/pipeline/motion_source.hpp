@@ -1,6 +1,6 @@
 // MotionSource: the motion of each frame of a sequence, from an odometry CSV (time,vtrans,vrot
-// per frame), a ROS bag's odometry topic, or visual odometry on the images. Shared by run_sequence and
-// localise_sequence.
+// per frame), a ROS bag's odometry topic, or visual odometry on the images. Shared by run_sequence
+// and localise_sequence.
 #pragma once
 
 #include <cstddef>

@@ -15,6 +15,7 @@
 #include "io/frames_csv.hpp"
 #include "io/odometry_csv.hpp"
 #include "io/openratslam_export.hpp"
+#include "io/output_folder.hpp"
 #include "io/plots.hpp"
 #include "io/progress_bar.hpp"
 #include "io/rosbag_source.hpp"
@@ -108,8 +109,12 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
     trajectory.emplace(motion.start_time());
   }
 
-  fs::create_directories(options.out_dir);
-  const fs::path out(options.out_dir);
+  OutputFolder folder(
+      options.out_dir,
+      {"frames.csv", "summary.json", "experience_map.json", "experiences.csv", "links.csv",
+       "map.png", "templates.png", "vt_id.dat", "em_id.dat", "pose.dat", "map.dat"},
+      options.overwrite || options.resume);
+  const fs::path out = folder.path();
   FramesCsvWriter frames_csv((out / "frames.csv").string());
   std::vector<TemplatePoint> template_points;
   std::optional<OpenRatSlamExporter> openratslam;
@@ -249,6 +254,7 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
   frames_csv.commit();
   write_file_atomically((out / "summary.json").string(),
                         summary_json_with_accuracy(summary).dump(1) + "\n");
+  folder.commit();
   return summary;
 }
 

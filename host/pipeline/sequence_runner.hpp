@@ -42,7 +42,7 @@ struct SequenceInput {
 };
 
 struct RunOptions {
-  std::string out_dir;        //!< created if missing
+  std::string out_dir;        //!< created if missing; removed again if the run fails
   bool progress = true;       //!< progress line on stderr (only drawn on a terminal)
   bool plots = true;          //!< write map.png and templates.png
   bool keep_results = false;  //!< fill RunSummary::results (one FrameResult per frame)
@@ -67,6 +67,9 @@ struct RunOptions {
   //! Continue the run saved in map_store: same input, configuration and front end; its frames
   //! are skipped and the outputs cover the whole sequence. A missing store starts a new one.
   bool resume = false;
+  //! out_dir may hold an earlier run's outputs: they are removed first (else that is an error;
+  //! io/output_folder.hpp). A resumed run overwrites its own.
+  bool overwrite = false;
   //! Metric ground truth (`time,x,y[,th]` CSV or TUC point2 lines): the run's summary then
   //! carries the ATE of the final map, the online pose and dead reckoning
   //! (pipeline/trajectory_recorder.hpp). Empty: none. Not with resume.

@@ -168,8 +168,11 @@ TEST_F(MapStoreCli, LocaliseReportsEveryFrameAndStoreErrorsAreOneLine) {
   args.insert(args.end(), {"--map", store});
   ASSERT_EQ(run_cli(args, dir_.str("run.log")), 0) << read_text(dir_.str("run.log"));
 
-  // Running again onto the same store without --resume would overwrite it: refused.
-  EXPECT_EQ(run_cli(args, dir_.str("again.log")), 1);
+  // Running again onto the same store without --resume would overwrite it: refused, even with
+  // --overwrite (that is for the output folder's files, not the store).
+  std::vector<std::string> again = args;
+  again.push_back("--overwrite");
+  EXPECT_EQ(run_cli(again, dir_.str("again.log")), 1);
   EXPECT_NE(read_text(dir_.str("again.log")).find("already exists"), std::string::npos)
       << read_text(dir_.str("again.log"));
 

@@ -199,3 +199,48 @@ TEST(RatslamCli, SetAndDeviceErrorsNameTheValue) {
       dir);
   EXPECT_EQ(r.status, 0) << r.err;
 }
+
+TEST(RatslamCli, OutputFolderOfAnEarlierRunIsRefusedUnlessOverwrite) {
+  TempDir dir;
+  write_images(dir.path() / "images", 4);
+  std::ofstream(dir.str("config.txt")) << kSmallConfig;
+  const std::string args = "run --config " + dir.str("config.txt") + " --images " +
+                           dir.str("images") + " --no-progress --out " + dir.str("out");
+  ASSERT_EQ(run_cli(args, dir).status, 0);
+  std::ofstream(dir.path() / "out" / "notes.txt") << "mine";
+  const auto modified = fs::last_write_time(dir.path() / "out" / "frames.csv");
+  CommandResult r = run_cli(args, dir);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("holds an earlier run's outputs"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("frames.csv"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--overwrite"), std::string::npos) << r.err;
+  EXPECT_EQ(fs::last_write_time(dir.path() / "out" / "frames.csv"), modified);  // untouched
+  // A file of an earlier, longer run that this run does not write is removed too.
+  std::ofstream(dir.path() / "out" / "vt_id.dat") << "stale";
+  r = run_cli(args + " --overwrite", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(fs::exists(dir.path() / "out" / "vt_id.dat"));
+  EXPECT_TRUE(fs::exists(dir.path() / "out" / "notes.txt"));  // not a run's output: kept
+  EXPECT_TRUE(fs::exists(dir.path() / "out" / "frames.csv"));
+}
+
+TEST(RatslamCli, FailedRunLeavesNoFolderAndPathErrorsNameThePath) {
+  TempDir dir;
+  write_images(dir.path() / "images", 3);
+  std::ofstream(dir.path() / "images" / "img_101.png", std::ios::trunc) << "broken";
+  std::ofstream(dir.str("config.txt")) << kSmallConfig;
+  CommandResult r = run_cli("run --config " + dir.str("config.txt") + " --images " +
+                                dir.str("images") + " --out " + dir.str("new/out"),
+                            dir);
+  EXPECT_NE(r.status, 0);
+  EXPECT_FALSE(fs::exists(dir.path() / "new" / "out")) << "a failed run left its folder";
+  std::ofstream(dir.str("a_file")) << "x";
+  write_images(dir.path() / "good", 3);
+  r = run_cli("run --config " + dir.str("config.txt") + " --images " + dir.str("good") + " --out " +
+                  dir.str("a_file"),
+              dir);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("'" + dir.str("a_file") + "' is a file, not a folder"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("filesystem error"), std::string::npos) << r.err;
+}
