@@ -1,68 +1,24 @@
+// MapStore::create, open and the checks of a store against a run; saving and loading the state
+// are in map_store_save.cpp and map_store_load.cpp, the tables in store_tables.cpp.
 #include "store/map_store.hpp"
-
-#include <sqlite3.h>
 
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
-#include <limits>
 #include <map>
-#include <optional>
 #include <random>
 #include <system_error>
 #include <utility>
 
 #include "io/ini_config.hpp"
-#include "store/row_checksum.hpp"
+#include "store/row_io.hpp"
+#include "store/store_tables.hpp"
+#include "store/view_cell_kind.hpp"
 
 namespace ratslam::store {
 namespace {
 
 namespace fs = std::filesystem;
-
-// The schema of format version 2 (docs/map-store.md describes every column). Every row ends in
-// its checksum (RowChecksum over the table name and the row's other values, in column order).
-const char* const kSchema = R"sql(
-CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL, checksum INTEGER NOT NULL)
-                  WITHOUT ROWID;
-CREATE TABLE config(section TEXT NOT NULL, key TEXT NOT NULL, value TEXT NOT NULL,
-                    checksum INTEGER NOT NULL, PRIMARY KEY(section, key)) WITHOUT ROWID;
-CREATE TABLE view_cells(id INTEGER PRIMARY KEY, data BLOB NOT NULL, mean REAL,
-                        annotation BLOB NOT NULL, checksum INTEGER NOT NULL);
-CREATE TABLE experiences(id INTEGER PRIMARY KEY, x REAL NOT NULL, y REAL NOT NULL,
-                         th REAL NOT NULL, view_id INTEGER NOT NULL, time REAL NOT NULL,
-                         pc_x REAL NOT NULL, pc_y REAL NOT NULL, pc_th REAL NOT NULL,
-                         checksum INTEGER NOT NULL);
-CREATE TABLE links(id INTEGER PRIMARY KEY, from_id INTEGER NOT NULL, to_id INTEGER NOT NULL,
-                   d REAL NOT NULL, heading_rad REAL NOT NULL, facing_rad REAL NOT NULL,
-                   dt REAL NOT NULL, checksum INTEGER NOT NULL);
-CREATE TABLE objects(id INTEGER PRIMARY KEY, experience_id INTEGER NOT NULL, label TEXT NOT NULL,
-                     score REAL NOT NULL, frame INTEGER NOT NULL, bearing_rad REAL NOT NULL,
-                     has_range INTEGER NOT NULL, range_m REAL NOT NULL, extent_m REAL NOT NULL,
-                     checksum INTEGER NOT NULL);
-CREATE TABLE frames(frame INTEGER PRIMARY KEY, name TEXT NOT NULL, time REAL NOT NULL,
-                    view_id INTEGER NOT NULL, view_is_new INTEGER NOT NULL, view_error REAL,
-                    view_relative_rad REAL NOT NULL, action INTEGER NOT NULL,
-                    action_src INTEGER NOT NULL, action_dest INTEGER NOT NULL,
-                    action_relative_rad REAL NOT NULL, experience_id INTEGER NOT NULL,
-                    pc_x REAL NOT NULL, pc_y REAL NOT NULL, pc_th REAL NOT NULL,
-                    map_x REAL NOT NULL, map_y REAL NOT NULL, map_th REAL NOT NULL,
-                    checksum INTEGER NOT NULL);
-CREATE TABLE run_state(id INTEGER PRIMARY KEY CHECK (id = 1),
-                       frames INTEGER NOT NULL, time REAL NOT NULL,
-                       pose_cells BLOB NOT NULL, pose_cell_views BLOB NOT NULL,
-                       current_view INTEGER NOT NULL, view_delta_th_cells REAL NOT NULL,
-                       best_x REAL NOT NULL, best_y REAL NOT NULL, best_th REAL NOT NULL,
-                       selector_current INTEGER NOT NULL, selector_previous_view INTEGER NOT NULL,
-                       map_current INTEGER NOT NULL, accum_dx REAL NOT NULL,
-                       accum_dy REAL NOT NULL, accum_dt REAL NOT NULL, facing REAL NOT NULL,
-                       map_time REAL NOT NULL, image_width INTEGER NOT NULL,
-                       image_height INTEGER NOT NULL, segment INTEGER NOT NULL,
-                       visual_odometry INTEGER NOT NULL, vo_width INTEGER NOT NULL,
-                       vo_height INTEGER NOT NULL, vo_previous_trans BLOB NOT NULL,
-                       vo_previous_rot BLOB NOT NULL, view_cells_front_end BLOB NOT NULL,
-                       checksum INTEGER NOT NULL);
-)sql";
 
 // Blobs of doubles are the host's IEEE-754 bytes; the store records the byte order it used.
 const char* host_byte_order() {
@@ -71,103 +27,6 @@ const char* host_byte_order() {
   std::memcpy(&first, &probe, 1);
   return first == 1 ? "little" : "big";
 }
-
-std::vector<std::uint8_t> to_blob(const std::vector<double>& values) {
-  std::vector<std::uint8_t> bytes(values.size() * sizeof(double));
-  if (!values.empty()) std::memcpy(bytes.data(), values.data(), bytes.size());
-  return bytes;
-}
-
-std::string view_cell_kind(const std::string& front_end) {
-  if (front_end == "gist") return "gsom";
-  if (front_end == "semantic") return "semantic";
-  return "templates";
-}
-
-// Binds one row's values in column order and checksums them; run() binds the checksum as the
-// last parameter and runs the statement. One RowWriter per row.
-class RowWriter {
- public:
-  RowWriter(SqliteStatement& statement, const char* table) : s_(statement), sum_(table) {}
-  RowWriter& integer(std::int64_t v) {
-    s_.bind(++index_, v);
-    sum_.add(v);
-    return *this;
-  }
-  RowWriter& real(double v) {
-    s_.bind(++index_, v);
-    sum_.add(v);
-    return *this;
-  }
-  RowWriter& text(const std::string& v) {
-    s_.bind(++index_, v);
-    sum_.add(v);
-    return *this;
-  }
-  RowWriter& blob(const std::vector<std::uint8_t>& v) {
-    s_.bind_blob(++index_, v.data(), v.size());
-    sum_.add_blob(v);
-    return *this;
-  }
-  RowWriter& null() {
-    s_.bind_null(++index_);
-    sum_.add_null();
-    return *this;
-  }
-  void run() {
-    s_.bind(++index_, sum_.value());
-    s_.run();
-  }
-
- private:
-  SqliteStatement& s_;
-  RowChecksum sum_;
-  int index_ = 0;
-};
-
-// Reads one row's columns in order, checksumming what it reads; verify() compares the next
-// column, the stored checksum. Every column before it must have been read.
-class RowReader {
- public:
-  RowReader(const SqliteStatement& statement, const char* table)
-      : s_(statement), table_(table), sum_(table) {}
-  std::int64_t integer() {
-    const std::int64_t v = s_.column_int(index_++);
-    sum_.add(v);
-    return v;
-  }
-  double real() {
-    const double v = s_.column_double(index_++);
-    sum_.add(v);
-    return v;
-  }
-  std::string text() {
-    std::string v = s_.column_text(index_++);
-    sum_.add(v);
-    return v;
-  }
-  std::vector<std::uint8_t> blob() {
-    std::vector<std::uint8_t> v = s_.column_blob(index_++);
-    sum_.add_blob(v);
-    return v;
-  }
-  //! Throws MapStoreError naming the table and `row` when the stored checksum differs.
-  void verify(const std::string& path, const std::string& row) const {
-    if (s_.is_null(index_) || s_.column_int(index_) != sum_.value())
-      throw MapStoreError(path + ": table " + table_ + ", " + row +
-                          ": checksum mismatch (the stored data was changed or damaged)");
-  }
-  //! For tables keyed 0, 1, 2, ...: verify() for row `id`, described as "<what> <id>", then
-  //! expect_id() that it is row `expected` of the table.
-  void verify_numbered(const std::string& path, std::int64_t id, const char* what,
-                       std::size_t expected) const;
-
- private:
-  const SqliteStatement& s_;
-  std::string table_;
-  RowChecksum sum_;
-  int index_ = 0;
-};
 
 // "key = value" lines (front-end settings) as ordered pairs; blank lines are skipped.
 std::vector<std::pair<std::string, std::string>> settings_entries(const std::string& text) {
@@ -187,8 +46,6 @@ std::vector<std::pair<std::string, std::string>> settings_entries(const std::str
   }
   return entries;
 }
-
-std::int64_t as_int(std::size_t v) { return static_cast<std::int64_t>(v); }
 
 }  // namespace
 
@@ -210,23 +67,21 @@ MapStore MapStore::create(const std::string& path, const SystemConfig& config,
     {
       SqliteDatabase db(temp, SqliteDatabase::Mode::kCreate);
       SqliteTransaction transaction(db);
-      db.exec(kSchema);
+      db.exec(map_store_schema());
       db.exec("PRAGMA application_id = " + std::to_string(kMapStoreApplicationId));
       db.exec("PRAGMA user_version = " + std::to_string(kMapStoreFormatVersion));
-      SqliteStatement meta = db.prepare("INSERT INTO meta(key, value, checksum) VALUES(?, ?, ?)");
-      const std::pair<const char*, std::string> rows[] = {
-          {"format_version", std::to_string(kMapStoreFormatVersion)},
-          {"program", "ratslam 0.1.0"},
-          {"front_end", front_end},
-          {"front_end_settings", front_end_settings},
-          {"view_cell_kind", view_cell_kind(front_end)},
-          {"byte_order", host_byte_order()},
-          {"config", format_ini_config(config)}};
-      for (const auto& [key, value] : rows) RowWriter(meta, "meta").text(key).text(value).run();
-      SqliteStatement entry =
-          db.prepare("INSERT INTO config(section, key, value, checksum) VALUES(?, ?, ?, ?)");
+      SqliteStatement meta = db.prepare(meta_table().insert_sql());
+      const MetaRow rows[] = {{"format_version", std::to_string(kMapStoreFormatVersion)},
+                              {"program", "ratslam 0.1.0"},
+                              {"front_end", front_end},
+                              {"front_end_settings", front_end_settings},
+                              {"view_cell_kind", view_cell_kind(front_end)},
+                              {"byte_order", host_byte_order()},
+                              {"config", format_ini_config(config)}};
+      for (const MetaRow& row : rows) meta_table().insert(meta, row);
+      SqliteStatement entry = db.prepare(config_table().insert_sql());
       for (const ConfigEntry& e : config_entries(config))
-        RowWriter(entry, "config").text(e.section).text(e.key).text(e.value).run();
+        config_table().insert(entry, {e.section, e.key, e.value});
       transaction.commit();
     }
     fs::rename(temp, path);
@@ -299,21 +154,19 @@ MapStore MapStore::open(const std::string& path, bool writable) {
 
 void MapStore::read_header() {
   std::map<std::string, std::string> meta;
-  SqliteStatement rows = db_.prepare("SELECT key, value, checksum FROM meta");
+  SqliteStatement rows = db_.prepare(meta_table().select_sql());
   while (rows.step()) {
-    RowReader row(rows, "meta");
-    const std::string key = row.text();
-    meta[key] = row.text();
-    row.verify(path(), "key '" + key + "'");
+    RowReader reader(rows, meta_table().name());
+    const MetaRow row = meta_table().read(reader);
+    reader.verify(path(), "key '" + row.key + "'");
+    meta[row.key] = row.value;
   }
   // Not read back (meta.config is), but what a user reads with SQL must be intact too.
-  SqliteStatement entries = db_.prepare("SELECT section, key, value, checksum FROM config");
+  SqliteStatement entries = db_.prepare(config_table().select_sql());
   while (entries.step()) {
-    RowReader row(entries, "config");
-    const std::string section = row.text();
-    const std::string key = row.text();
-    row.text();
-    row.verify(path(), "key [" + section + "] " + key);
+    RowReader reader(entries, config_table().name());
+    const ConfigRow row = config_table().read(reader);
+    reader.verify(path(), "key [" + row.section + "] " + row.key);
   }
   for (const char* key :
        {"front_end", "front_end_settings", "byte_order", "config", "view_cell_kind"})
@@ -375,458 +228,6 @@ void MapStore::check_same_front_end_settings(const std::string& front_end_settin
   for (const auto& [key, value] : given)
     if (find(stored, key) == stored.end())
       fail("this run has front-end setting " + key + " = " + value + ", which the store lacks");
-}
-
-void MapStore::save(const RatSlamSystem& system, const std::vector<StoredFrame>& frames,
-                    const SequenceProgress& progress) {
-  if (!frames.empty() && frames.front().result.frame != frames_)
-    fail("save of frame " + std::to_string(frames.front().result.frame) +
-         " does not continue the saved frames (" + std::to_string(frames_) + ")");
-  if (system.frames() != frames_ + frames.size())
-    fail("save after " + std::to_string(system.frames()) + " frames holds " +
-         std::to_string(frames.size()) + " new frames after " + std::to_string(frames_));
-  try {
-    SqliteTransaction transaction(db_);
-
-    SqliteStatement frame = db_.prepare(
-        "INSERT INTO frames VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    for (const StoredFrame& f : frames) {
-      const FrameResult& r = f.result;
-      RowWriter(frame, "frames")
-          .integer(as_int(r.frame))
-          .text(f.name)
-          .real(r.time)
-          .integer(r.view.id)
-          .integer(r.view.is_new)
-          .real(r.view.error)
-          .real(r.view.relative_rad)
-          .integer(static_cast<int>(r.action.type))
-          .integer(r.action.src_id)
-          .integer(r.action.dest_id)
-          .real(r.action.relative_rad)
-          .integer(r.experience_id)
-          .real(r.pose_cells.x)
-          .real(r.pose_cells.y)
-          .real(r.pose_cells.th)
-          .real(r.map_x)
-          .real(r.map_y)
-          .real(r.map_th)
-          .run();
-    }
-
-    // Templates never change once made: append the new ones. GSOM neurons adapt: rewrite all.
-    const ViewCells& cells = system.view_cells();
-    const std::size_t first = cells.cells_change() ? 0 : saved_view_cells_;
-    const ViewCellsState view_state = cells.state(first);
-    if (!view_state.annotations.empty() &&
-        view_state.annotations.size() != view_state.records.size())
-      fail("cannot save: the view cells gave " + std::to_string(view_state.annotations.size()) +
-           " annotations for " + std::to_string(view_state.records.size()) + " cells");
-    SqliteStatement cell = db_.prepare(
-        "INSERT OR REPLACE INTO view_cells(id, data, mean, annotation, checksum) "
-        "VALUES(?, ?, ?, ?, ?)");
-    const std::vector<std::uint8_t> no_annotation;
-    for (std::size_t i = 0; i < view_state.records.size(); ++i) {
-      const std::vector<std::uint8_t>& record = view_state.records[i];
-      RowWriter row(cell, "view_cells");
-      row.integer(as_int(first + i)).blob(record);
-      // Templates (plain or semantic) are 8-bit pixels: their mean, for SQL readers.
-      if (view_state.kind != "gsom" && !record.empty()) {
-        double sum = 0.0;
-        for (std::uint8_t p : record) sum += p;
-        row.real(sum / (255.0 * static_cast<double>(record.size())));
-      } else {
-        row.null();
-      }
-      row.blob(view_state.annotations.empty() ? no_annotation : view_state.annotations[i]);
-      row.run();
-    }
-
-    const ExperienceMapState map = system.experience_map().state();
-    const ExperienceSelectorState selector = system.selector().state();
-    SqliteStatement experience =
-        db_.prepare("INSERT OR REPLACE INTO experiences VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    for (std::size_t i = 0; i < map.experiences.size(); ++i) {
-      const Experience& e = map.experiences[i];
-      const PoseCellPose& pc = selector.experiences.at(i).pose;
-      RowWriter(experience, "experiences")
-          .integer(e.id)
-          .real(e.x)
-          .real(e.y)
-          .real(e.th)
-          .integer(e.view_id)
-          .real(e.time)
-          .real(pc.x)
-          .real(pc.y)
-          .real(pc.th)
-          .run();
-    }
-    SqliteStatement link = db_.prepare("INSERT INTO links VALUES(?, ?, ?, ?, ?, ?, ?, ?)");
-    for (std::size_t i = saved_links_; i < map.links.size(); ++i) {
-      const ExperienceLink& l = map.links[i];
-      RowWriter(link, "links")
-          .integer(as_int(i))
-          .integer(l.from)
-          .integer(l.to)
-          .real(l.d)
-          .real(l.heading_rad)
-          .real(l.facing_rad)
-          .real(l.dt)
-          .run();
-    }
-    SqliteStatement object =
-        db_.prepare("INSERT INTO objects VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    for (std::size_t i = saved_objects_; i < map.objects.size(); ++i) {
-      const MapObject& o = map.objects[i];
-      RowWriter(object, "objects")
-          .integer(as_int(i))
-          .integer(o.experience_id)
-          .text(o.label)
-          .real(o.score)
-          .integer(as_int(o.frame))
-          .real(o.bearing_rad)
-          .integer(o.has_range)
-          .real(o.range_m)
-          .real(o.extent_m)
-          .run();
-    }
-
-    const PoseCellState pc = system.pose_cells().state();
-    std::vector<double> views;
-    for (const PoseCellState::ViewCell& v : pc.views)
-      views.insert(views.end(), {v.x, v.y, v.th, v.decay});
-    SqliteStatement state = db_.prepare(
-        "INSERT OR REPLACE INTO run_state VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-        "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    RowWriter(state, "run_state")
-        .integer(1)
-        .integer(as_int(system.frames()))
-        .real(system.time())
-        .blob(to_blob(pc.activity))
-        .blob(to_blob(views))
-        .integer(pc.current_view)
-        .real(pc.view_delta_th_cells)
-        .real(pc.best.x)
-        .real(pc.best.y)
-        .real(pc.best.th)
-        .integer(selector.current)
-        .integer(selector.previous_view)
-        .integer(map.current)
-        .real(map.accum_dx)
-        .real(map.accum_dy)
-        .real(map.accum_dt)
-        .real(map.facing)
-        .real(map.time)
-        .integer(progress.image_width)
-        .integer(progress.image_height)
-        .integer(as_int(progress.segment))
-        .integer(progress.visual_odometry)
-        .integer(progress.odometry.width)
-        .integer(progress.odometry.height)
-        .blob(to_blob(progress.odometry.previous_trans))
-        .blob(to_blob(progress.odometry.previous_rot))
-        .blob(view_state.front_end)
-        .run();
-
-    transaction.commit();
-  } catch (const SqliteError& e) {
-    throw MapStoreError(path() + ": cannot save: " + e.what());
-  }
-  frames_ += frames.size();
-  saved_view_cells_ = system.view_cells().size();
-  saved_links_ = system.experience_map().links().size();
-  saved_objects_ = system.experience_map().objects().size();
-}
-
-namespace {
-
-// Doubles from a blob of `what`, which must hold a whole number of them.
-std::vector<double> doubles_of(const std::vector<std::uint8_t>& bytes, const std::string& what,
-                               const std::string& path) {
-  if (bytes.size() % sizeof(double) != 0)
-    throw MapStoreError(path + ": " + what + " holds " + std::to_string(bytes.size()) +
-                        " bytes, not a whole number of 8-byte numbers");
-  std::vector<double> values(bytes.size() / sizeof(double));
-  if (!values.empty()) std::memcpy(values.data(), bytes.data(), bytes.size());
-  return values;
-}
-
-int as_index(std::int64_t v, const std::string& what, const std::string& path) {
-  if (v < -1 || v > std::numeric_limits<int>::max())
-    throw MapStoreError(path + ": " + what + " = " + std::to_string(v) + " is out of range");
-  return static_cast<int>(v);
-}
-
-// Rows of a table keyed 0, 1, 2, ...: throws naming the first gap.
-void expect_id(std::int64_t id, std::size_t expected, const char* table, const std::string& path) {
-  if (id != static_cast<std::int64_t>(expected))
-    throw MapStoreError(path + ": table " + table + " has row " + std::to_string(id) +
-                        " where row " + std::to_string(expected) + " belongs");
-}
-
-void RowReader::verify_numbered(const std::string& path, std::int64_t id, const char* what,
-                                std::size_t expected) const {
-  const std::string n = std::to_string(id);
-  verify(path, "row " + n + " (" + what + " " + n + ")");
-  expect_id(id, expected, table_.c_str(), path);
-}
-
-std::size_t as_count(std::int64_t v) {
-  return static_cast<std::size_t>(std::max<std::int64_t>(0, v));
-}
-
-// Every SELECT below names its columns, in table order: a store whose table lacks one fails to
-// prepare (a named error) rather than reading past the row.
-
-// The run_state row, every column, its checksum verified.
-struct RunStateRow {
-  std::size_t frames = 0;
-  double time = 0.0;
-  std::vector<std::uint8_t> pose_cells, pose_cell_views;
-  std::int64_t current_view = -1;
-  double view_delta_th_cells = 0.0, best_x = 0.0, best_y = 0.0, best_th = 0.0;
-  std::int64_t selector_current = -1, selector_previous_view = -1, map_current = -1;
-  double accum_dx = 0.0, accum_dy = 0.0, accum_dt = 0.0, facing = 0.0, map_time = 0.0;
-  std::int64_t image_width = 0, image_height = 0, segment = 0, visual_odometry = 0;
-  std::int64_t vo_width = 0, vo_height = 0;
-  std::vector<std::uint8_t> vo_previous_trans, vo_previous_rot, view_cells_front_end;
-};
-
-std::optional<RunStateRow> read_run_state(const SqliteDatabase& db) {
-  SqliteStatement statement = db.prepare(
-      "SELECT id, frames, time, pose_cells, pose_cell_views, current_view, view_delta_th_cells, "
-      "best_x, best_y, best_th, selector_current, selector_previous_view, map_current, accum_dx, "
-      "accum_dy, accum_dt, facing, map_time, image_width, image_height, segment, "
-      "visual_odometry, vo_width, vo_height, vo_previous_trans, vo_previous_rot, "
-      "view_cells_front_end, checksum FROM run_state WHERE id = 1");
-  if (!statement.step()) return std::nullopt;
-  RowReader row(statement, "run_state");
-  RunStateRow r;
-  row.integer();  // id, 1
-  r.frames = as_count(row.integer());
-  r.time = row.real();
-  r.pose_cells = row.blob();
-  r.pose_cell_views = row.blob();
-  r.current_view = row.integer();
-  r.view_delta_th_cells = row.real();
-  r.best_x = row.real();
-  r.best_y = row.real();
-  r.best_th = row.real();
-  r.selector_current = row.integer();
-  r.selector_previous_view = row.integer();
-  r.map_current = row.integer();
-  r.accum_dx = row.real();
-  r.accum_dy = row.real();
-  r.accum_dt = row.real();
-  r.facing = row.real();
-  r.map_time = row.real();
-  r.image_width = row.integer();
-  r.image_height = row.integer();
-  r.segment = row.integer();
-  r.visual_odometry = row.integer();
-  r.vo_width = row.integer();
-  r.vo_height = row.integer();
-  r.vo_previous_trans = row.blob();
-  r.vo_previous_rot = row.blob();
-  r.view_cells_front_end = row.blob();
-  row.verify(db.path(), "row 1");
-  return r;
-}
-
-}  // namespace
-
-std::optional<SystemState> MapStore::load_state() const {
-  SystemState s;
-  try {
-    s.view_cells.kind = view_cell_kind(front_end_);
-    SqliteStatement cells =
-        db_.prepare("SELECT id, data, mean, annotation, checksum FROM view_cells ORDER BY id");
-    bool annotated = false;
-    while (cells.step()) {
-      RowReader row(cells, "view_cells");
-      const std::int64_t id = row.integer();
-      std::vector<std::uint8_t> data = row.blob();
-      row.real();  // mean: for SQL readers only
-      std::vector<std::uint8_t> annotation = row.blob();
-      row.verify_numbered(path(), id, "view cell", s.view_cells.records.size());
-      s.view_cells.records.push_back(std::move(data));
-      annotated = annotated || !annotation.empty();
-      s.view_cells.annotations.push_back(std::move(annotation));
-    }
-    // Front ends that annotate nothing get no annotations (every one empty).
-    if (!annotated) s.view_cells.annotations.clear();
-
-    SqliteStatement experiences = db_.prepare(
-        "SELECT id, x, y, th, view_id, time, pc_x, pc_y, pc_th, checksum FROM experiences ORDER "
-        "BY id");
-    while (experiences.step()) {
-      RowReader row(experiences, "experiences");
-      const std::int64_t id = row.integer();
-      Experience e;
-      e.id = static_cast<int>(s.map.experiences.size());
-      e.x = row.real();
-      e.y = row.real();
-      e.th = row.real();
-      const std::int64_t view_id = row.integer();
-      e.time = row.real();
-      ExperienceSelectorState::Experience r;
-      r.pose.x = row.real();
-      r.pose.y = row.real();
-      r.pose.th = row.real();
-      row.verify_numbered(path(), id, "experience", s.map.experiences.size());
-      e.view_id = as_index(view_id, "experience view_id", path());
-      r.view_id = e.view_id;
-      s.map.experiences.push_back(e);
-      s.selector.experiences.push_back(r);
-    }
-
-    SqliteStatement links = db_.prepare(
-        "SELECT id, from_id, to_id, d, heading_rad, facing_rad, dt, checksum FROM links ORDER BY "
-        "id");
-    while (links.step()) {
-      RowReader row(links, "links");
-      const std::int64_t id = row.integer();
-      const std::int64_t from = row.integer(), to = row.integer();
-      ExperienceLink l;
-      l.d = row.real();
-      l.heading_rad = row.real();
-      l.facing_rad = row.real();
-      l.dt = row.real();
-      row.verify_numbered(path(), id, "link", s.map.links.size());
-      l.from = as_index(from, "link from_id", path());
-      l.to = as_index(to, "link to_id", path());
-      s.map.links.push_back(l);
-    }
-
-    SqliteStatement objects = db_.prepare(
-        "SELECT id, experience_id, label, score, frame, bearing_rad, has_range, range_m, "
-        "extent_m, checksum FROM objects ORDER BY id");
-    while (objects.step()) {
-      RowReader row(objects, "objects");
-      const std::int64_t id = row.integer();
-      const std::int64_t experience_id = row.integer();
-      MapObject o;
-      o.label = row.text();
-      o.score = row.real();
-      o.frame = as_count(row.integer());
-      o.bearing_rad = row.real();
-      o.has_range = row.integer() != 0;
-      o.range_m = row.real();
-      o.extent_m = row.real();
-      row.verify_numbered(path(), id, "object", s.map.objects.size());
-      o.experience_id = as_index(experience_id, "object experience_id", path());
-      s.map.objects.push_back(o);
-    }
-
-    const std::optional<RunStateRow> state = read_run_state(db_);
-    if (!state) {
-      // Never saved into: the state of a system that has seen no frame (empty tables).
-      if (!s.view_cells.records.empty() || !s.map.experiences.empty())
-        fail("holds view cells or experiences but no run_state row");
-      return std::nullopt;
-    }
-    s.frames = state->frames;
-    s.time = state->time;
-    s.pose_cells.activity = doubles_of(state->pose_cells, "run_state.pose_cells", path());
-    const std::vector<double> views =
-        doubles_of(state->pose_cell_views, "run_state.pose_cell_views", path());
-    if (views.size() % 4 != 0)
-      fail("run_state.pose_cell_views does not hold 4 numbers per view cell");
-    for (std::size_t i = 0; i < views.size(); i += 4)
-      s.pose_cells.views.push_back({views[i], views[i + 1], views[i + 2], views[i + 3]});
-    s.pose_cells.current_view = as_index(state->current_view, "run_state.current_view", path());
-    s.pose_cells.view_delta_th_cells = state->view_delta_th_cells;
-    s.pose_cells.best = {state->best_x, state->best_y, state->best_th};
-    s.selector.current = as_index(state->selector_current, "run_state.selector_current", path());
-    s.selector.previous_view =
-        as_index(state->selector_previous_view, "run_state.selector_previous_view", path());
-    s.map.current = as_index(state->map_current, "run_state.map_current", path());
-    s.map.accum_dx = state->accum_dx;
-    s.map.accum_dy = state->accum_dy;
-    s.map.accum_dt = state->accum_dt;
-    s.map.facing = state->facing;
-    s.map.time = state->map_time;
-    s.view_cells.front_end = state->view_cells_front_end;
-  } catch (const SqliteError& e) {
-    fail(std::string("the map store is damaged: ") + e.what());
-  }
-  return s;
-}
-
-void MapStore::restore(RatSlamSystem& system) const {
-  const std::optional<SystemState> state = load_state();
-  if (!state) return;
-  try {
-    system.restore(*state);
-  } catch (const std::invalid_argument& e) {
-    fail(std::string("the saved state does not fit this configuration or front end: ") + e.what());
-  }
-}
-
-SequenceProgress MapStore::load_progress() const {
-  SequenceProgress p;
-  try {
-    const std::optional<RunStateRow> state = read_run_state(db_);
-    if (!state) return p;
-    p.image_width = as_index(state->image_width, "run_state.image_width", path());
-    p.image_height = as_index(state->image_height, "run_state.image_height", path());
-    p.segment = as_count(state->segment);
-    p.visual_odometry = state->visual_odometry != 0;
-    p.odometry.width = as_index(state->vo_width, "run_state.vo_width", path());
-    p.odometry.height = as_index(state->vo_height, "run_state.vo_height", path());
-    p.odometry.previous_trans =
-        doubles_of(state->vo_previous_trans, "run_state.vo_previous_trans", path());
-    p.odometry.previous_rot =
-        doubles_of(state->vo_previous_rot, "run_state.vo_previous_rot", path());
-  } catch (const SqliteError& e) {
-    fail(std::string("the map store is damaged: ") + e.what());
-  }
-  return p;
-}
-
-std::vector<StoredFrame> MapStore::load_frames() const {
-  std::vector<StoredFrame> frames;
-  try {
-    SqliteStatement rows = db_.prepare(
-        "SELECT frame, name, time, view_id, view_is_new, view_error, view_relative_rad, action, "
-        "action_src, action_dest, action_relative_rad, experience_id, pc_x, pc_y, pc_th, map_x, "
-        "map_y, map_th, checksum FROM frames ORDER BY frame");
-    while (rows.step()) {
-      RowReader row(rows, "frames");
-      const std::int64_t id = row.integer();
-      StoredFrame f;
-      FrameResult& r = f.result;
-      r.frame = frames.size();
-      f.name = row.text();
-      r.time = row.real();
-      const std::int64_t view_id = row.integer();
-      r.view.is_new = row.integer() != 0;
-      r.view.error = row.real();
-      r.view.relative_rad = row.real();
-      const std::int64_t action = row.integer();
-      const std::int64_t src = row.integer(), dest = row.integer();
-      r.action.relative_rad = row.real();
-      const std::int64_t experience_id = row.integer();
-      r.pose_cells.x = row.real();
-      r.pose_cells.y = row.real();
-      r.pose_cells.th = row.real();
-      r.map_x = row.real();
-      r.map_y = row.real();
-      r.map_th = row.real();
-      row.verify_numbered(path(), id, "frame", frames.size());
-      r.view.id = as_index(view_id, "frame view_id", path());
-      if (action < 0 || action > 3)
-        fail("frame " + std::to_string(r.frame) + " has action " + std::to_string(action));
-      r.action.type = static_cast<ExperienceActionType>(action);
-      r.action.src_id = as_index(src, "frame action_src", path());
-      r.action.dest_id = as_index(dest, "frame action_dest", path());
-      r.experience_id = as_index(experience_id, "frame experience_id", path());
-      frames.push_back(std::move(f));
-    }
-  } catch (const SqliteError& e) {
-    fail(std::string("the map store is damaged: ") + e.what());
-  }
-  return frames;
 }
 
 }  // namespace ratslam::store
