@@ -18,27 +18,12 @@
 #include <memory>
 #include <string>
 
-#include "io/frame_source.hpp"
-#include "slam/motion.hpp"
+#include "io/bag_sequence.hpp"
+#include "io/ros_topics.hpp"  // rosbag_topics(): the topics read under a root
 
 namespace ratslam {
 
-//! The three topic names under a root, normalised the way ROS resolves them in the global
-//! namespace: "stlucia" and "/stlucia/" give "/stlucia/camera/image/compressed", ... ; "" and
-//! "/" give "/camera/image/compressed", ...
-struct RosbagTopics {
-  std::string compressed_image;
-  std::string raw_image;
-  std::string odometry;
-};
-RosbagTopics rosbag_topics(const std::string& topic_root);
-
-enum class OdometryTopic {
-  kRequired,  //!< <root>/odom must exist; frames are paired with it
-  kIgnore,    //!< not read (visual odometry on the frames instead)
-};
-
-class RosbagSequence : public FrameSource {
+class RosbagSequence : public BagSequence {
  public:
   //! Opens the bag and reads all its odometry. Throws InputError naming the bag if it cannot be
   //! opened, if it has no image topic or no odometry topic under the root (listing the topics
@@ -54,20 +39,13 @@ class RosbagSequence : public FrameSource {
   //! Throws InputError naming the message for an image that cannot be decoded, an unsupported
   //! raw encoding, or a stamp not after the previous frame's.
   bool next(Frame& frame) override;
-  //! -1: how many frames fall within the odometry is known only once their stamps are read.
-  long long size() const override { return -1; }
 
-  //! The Motion of the frame last returned by next() (dt = 0 for the first frame). With
-  //! OdometryTopic::kIgnore: zero speeds and dt from the stamps.
-  const Motion& motion() const;
-  //! Header stamp of the frame last returned by next(), s.
-  double stamp() const;
-  const std::string& image_topic() const;
-  bool compressed() const;
-  //! Frames read so far that lay outside the odometry's span and were skipped.
-  std::size_t skipped_frames() const;
-  //! Number of odometry messages read (0 with OdometryTopic::kIgnore).
-  std::size_t odometry_messages() const;
+  const Motion& motion() const override;
+  double stamp() const override;
+  const std::string& image_topic() const override;
+  bool compressed() const override;
+  std::size_t skipped_frames() const override;
+  std::size_t odometry_messages() const override;
 
  private:
   struct State;

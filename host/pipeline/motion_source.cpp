@@ -1,7 +1,7 @@
 #include "pipeline/motion_source.hpp"
 
+#include "io/bag_sequence.hpp"
 #include "io/frame_source.hpp"
-#include "io/rosbag_source.hpp"
 
 namespace ratslam {
 namespace {

@@ -1,6 +1,6 @@
 // MotionSource: the motion of each frame of a sequence, from an odometry CSV (time,vtrans,vrot
-// per frame), a ROS bag's odometry topic, or visual odometry on the images. Shared by run_sequence and
-// localise_sequence.
+// per frame), a ROS bag's odometry topic, or visual odometry on the images. Shared by run_sequence
+// and localise_sequence.
 #pragma once
 
 #include <cstddef>
@@ -16,7 +16,7 @@
 
 namespace ratslam {
 
-class RosbagSequence;
+class BagSequence;
 
 class MotionSource {
  public:
@@ -26,9 +26,9 @@ class MotionSource {
   //! Samples already read (one per frame), named `source` in messages; the same checks.
   MotionSource(std::vector<OdometrySample> samples, const std::string& source,
                long long frame_count);
-  //! The bag's odometry, paired with its current frame (io/rosbag_source.hpp); the bag must
+  //! The bag's odometry, paired with its current frame (io/bag_sequence.hpp); the bag must
   //! outlive this.
-  explicit MotionSource(const RosbagSequence& bag) : bag_(&bag) {}
+  explicit MotionSource(const BagSequence& bag) : bag_(&bag) {}
 
   //! Visual odometry compares consecutive frames; a new traversal of another image size
   //! starts it afresh (zero speed on that frame).
@@ -49,7 +49,7 @@ class MotionSource {
   double start_time() const { return rows_.empty() ? 0.0 : rows_.front().time; }
 
  private:
-  const RosbagSequence* bag_ = nullptr;
+  const BagSequence* bag_ = nullptr;
   std::optional<VisualOdometry> visual_;
   std::vector<OdometrySample> rows_;
   std::string source_;
