@@ -26,8 +26,9 @@ foreach(test_source ${RATSLAM_TEST_SOURCES})
   target_compile_definitions(${test_name} PRIVATE
       RATSLAM_SHARED_DATA_DIR="${RATSLAM_SHARED_DATA_DIR}"
       RATSLAM_CLI_PATH="$<TARGET_FILE:ratslam>")
-  if(test_source MATCHES "bag")
-    target_link_libraries(${test_name} PRIVATE ratslam_rosbag_deps)  # these tests write bags
+  if(test_source MATCHES "bag|cdr")
+    # These tests write bags: ROS 1 ones with rosbag_storage, ROS 2 ones with Fast CDR.
+    target_link_libraries(${test_name} PRIVATE ratslam_rosbag_deps fastcdr)
   endif()
   if(test_source MATCHES "/cli/")
     add_dependencies(${test_name} ratslam)  # these tests run the program itself

@@ -10,7 +10,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libspdlog-dev libfftw3-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libvulkan-dev glslc mesa-vulkan-drivers vulkan-validationlayers
-  librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libroscpp-core-dev
+  librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libroscpp-core-dev libfastcdr-dev
   pybind11-dev python3-dev python3-numpy python3-pytest
   chromium
   opencv-data

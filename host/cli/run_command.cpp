@@ -1,5 +1,5 @@
 // `ratslam run`: the system on a user's sequence (image folders, a video, an image list or a
-// ROS 1 bag).
+// ROS 1 or ROS 2 bag).
 #include <spdlog/spdlog.h>
 
 #include <memory>
@@ -100,18 +100,19 @@ void execute(const RunArguments& args) {
       s.frames, s.templates, s.recognised_frames, s.experiences, s.links, s.loop_closures,
       s.frames_per_second, 100.0 * s.templates_read_fraction, args.out_dir);
   if (s.accuracy)
-    spdlog::info("ATE (RMSE after rigid alignment): final map {:.3f} m, online {:.3f} m, dead "
-                 "reckoning {:.3f} m over {} ground-truth times",
-                 s.accuracy->final_map.rmse_m, s.accuracy->online.rmse_m,
-                 s.accuracy->dead_reckoning.rmse_m, s.accuracy->final_map.points);
+    spdlog::info(
+        "ATE (RMSE after rigid alignment): final map {:.3f} m, online {:.3f} m, dead "
+        "reckoning {:.3f} m over {} ground-truth times",
+        s.accuracy->final_map.rmse_m, s.accuracy->online.rmse_m, s.accuracy->dead_reckoning.rmse_m,
+        s.accuracy->final_map.points);
 }
 
 }  // namespace
 
 void add_run_command(CLI::App& app) {
   auto args = std::make_shared<RunArguments>();
-  CLI::App* run =
-      app.add_subcommand("run", "Run RatSLAM on an image sequence, a video or a ROS 1 bag");
+  CLI::App* run = app.add_subcommand(
+      "run", "Run RatSLAM on an image sequence, a video or a ROS 1 or ROS 2 bag");
   auto* config = run->add_option("--config", args->config_file,
                                  "OpenRatSLAM INI config file (e.g. config_stlucia.txt)")
                      ->check(CLI::ExistingFile);
@@ -122,7 +123,8 @@ void add_run_command(CLI::App& app) {
   config->excludes(preset);
   const SequenceInputOptions inputs = add_sequence_input_options(run, args->input);
   auto* bag = run->add_option("--bag", args->input.bag,
-                              "ROS 1 bag (OpenRatSLAM's datasets): images from "
+                              "ROS 1 bag (.bag, OpenRatSLAM's datasets) or ROS 2 bag (rosbag2 "
+                              "sqlite3: a .db3 or its folder): images from "
                               "<topic root>/camera/image[/compressed], odometry from "
                               "<topic root>/odom");
   run->add_option("--topic-root", args->input.bag_topic_root,

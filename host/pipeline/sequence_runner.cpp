@@ -17,6 +17,7 @@
 #include "io/openratslam_export.hpp"
 #include "io/plots.hpp"
 #include "io/progress_bar.hpp"
+#include "io/rosbag2_source.hpp"
 #include "io/rosbag_source.hpp"
 #include "pipeline/motion_source.hpp"
 #include "slam/system.hpp"
@@ -61,9 +62,11 @@ std::unique_ptr<FrameSource> open_frame_source(const SequenceInput& input) {
   if (!input.bag.empty()) {
     if (!input.odometry_csv.empty())
       throw InputError("a bag brings its own odometry: give no odometry CSV with it");
-    return std::make_unique<RosbagSequence>(
-        input.bag, input.bag_topic_root,
-        input.bag_visual_odometry ? OdometryTopic::kIgnore : OdometryTopic::kRequired);
+    const OdometryTopic odometry =
+        input.bag_visual_odometry ? OdometryTopic::kIgnore : OdometryTopic::kRequired;
+    if (is_rosbag2(input.bag))
+      return std::make_unique<Rosbag2Sequence>(input.bag, input.bag_topic_root, odometry);
+    return std::make_unique<RosbagSequence>(input.bag, input.bag_topic_root, odometry);
   }
   if (input.frame_source) {
     std::unique_ptr<FrameSource> source = input.frame_source();
@@ -78,7 +81,7 @@ std::unique_ptr<FrameSource> open_frame_source(const SequenceInput& input) {
 MotionSource open_motion_source(const SystemConfig& config, const SequenceInput& input,
                                 const FrameSource& source) {
   if (!input.bag.empty() && !input.bag_visual_odometry)
-    return MotionSource(dynamic_cast<const RosbagSequence&>(source));
+    return MotionSource(dynamic_cast<const BagSequence&>(source));
   if (!input.odometry_samples.empty())
     return MotionSource(input.odometry_samples, input.odometry_samples_source, source.size());
   return MotionSource(config, input.odometry_csv, source.size());
@@ -212,7 +215,7 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
                      std::to_string(saved_frames.size()) + ": --resume needs the same input");
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (options.progress) progress.finish(static_cast<long long>(summary.frames));
-  if (const auto* bag = dynamic_cast<const RosbagSequence*>(source.get()))
+  if (const auto* bag = dynamic_cast<const BagSequence*>(source.get()))
     spdlog::info(
         "bag: {} frames from {} ({} odometry messages); {} frames outside the odometry's "
         "time span skipped",

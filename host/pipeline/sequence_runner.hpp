@@ -29,8 +29,9 @@ struct SequenceInput {
   //! A caller-made frame source (e.g. `ratslam eval`: folders in natural order, perturbed
   //! frames); called once per run.
   std::function<std::unique_ptr<FrameSource>()> frame_source;
-  //! A ROS 1 bag (io/rosbag_source.hpp): frames and odometry from <bag_topic_root>/camera/...
-  //! and <bag_topic_root>/odom; odometry_csv must then be empty.
+  //! A ROS 1 bag (io/rosbag_source.hpp) or a ROS 2 bag, its .db3 or its folder
+  //! (io/rosbag2_source.hpp): frames and odometry from <bag_topic_root>/camera/... and
+  //! <bag_topic_root>/odom; odometry_csv must then be empty.
   std::string bag;
   std::string bag_topic_root;
   //! Camera-only bags (St Lucia): ignore the odometry topic and run visual odometry.
@@ -85,7 +86,7 @@ struct RunSummary {
   double templates_read_fraction = 1.0;
   double seconds = 0.0;  //!< wall time of the SLAM loop (excluding output writing)
   double frames_per_second = 0.0;
-  std::vector<FrameResult> results;  //!< per frame, when RunOptions::keep_results
+  std::vector<FrameResult> results;            //!< per frame, when RunOptions::keep_results
   std::optional<TrajectoryAccuracy> accuracy;  //!< with RunOptions::trajectory_gt
 };
 
