@@ -2,6 +2,8 @@
 // statement over the image topic's messages) and the odometry is read whole up front.
 #include "io/rosbag2_source.hpp"
 
+#include <sqlite3.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
@@ -174,6 +176,9 @@ Rosbag2Sequence::Rosbag2Sequence(const std::string& bag_path, const std::string&
     doing = "read topic " + s.image_topic;
     s.images.emplace(messages_of(s.image_topic));
   } catch (const SqliteError& e) {
+    if ((e.code() & 0xff) == SQLITE_NOTADB)
+      throw InputError(s.bag + " is not an SQLite database, as rosbag2's sqlite3 storage is (" +
+                       sqlite3_errstr(e.code()) + ")");
     throw InputError(s.bag + ": cannot " + doing + ": " + sqlite_problem(e, s.db_path));
   }
 }

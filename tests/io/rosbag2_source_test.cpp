@@ -283,7 +283,7 @@ TEST(Rosbag2Sequence, MissingOrCorruptFilesAreNamed) {
                           {"cannot open ROS 2 bag", "none.db3", "no such file"});
   std::ofstream(dir.str("text.db3")) << "this is not a database, only some text in a file\n";
   EXPECT_ERROR_MENTIONING(InputError, Rosbag2Sequence(dir.str("text.db3"), "irat_red"),
-                          {"text.db3", "not a database"});
+                          {"text.db3", "is not an SQLite database"});
   std::filesystem::create_directories(dir.str("empty"));
   EXPECT_ERROR_MENTIONING(InputError, Rosbag2Sequence(dir.str("empty"), "irat_red"),
                           {"empty", "holds no .db3 file"});
