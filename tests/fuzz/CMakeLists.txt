@@ -16,6 +16,10 @@ foreach(fuzzer_source ${RATSLAM_FUZZER_SOURCES})
   add_executable(${fuzzer} ${fuzzer_source})
   target_link_libraries(${fuzzer} PRIVATE ratslam_host)
   target_include_directories(${fuzzer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  if(stem STREQUAL "cdr_messages")  # serialises again with tests/support/cdr_writer.hpp
+    target_include_directories(${fuzzer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+    target_link_libraries(${fuzzer} PRIVATE fastcdr)
+  endif()
   target_compile_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
   target_link_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
 
