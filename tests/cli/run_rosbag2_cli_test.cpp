@@ -181,9 +181,29 @@ TEST_F(RunRosbag2Cli, BadBagsFailInOneLineAndLeaveNoOutputs) {
         "UPDATE messages SET data = substr(data, 1, 40) WHERE id = (SELECT id FROM messages"
         " WHERE topic_id = 1 ORDER BY timestamp LIMIT 1 OFFSET 30)");
   }
+  // The demo bag with its image topic's type changed to one the reader does not know.
+  const std::string unknown_type = dir_->str("unknown_type.db3");
+  std::filesystem::copy_file(dir_->str("demo.db3"), unknown_type);
+  {
+    store::SqliteDatabase db(unknown_type, store::SqliteDatabase::Mode::kReadWrite);
+    db.exec("UPDATE topics SET type = 'sensor_msgs/msg/Foo' WHERE id = 1");
+  }
+  // The demo bag with frame 40 received last: after 119 frames its header stamp goes back.
+  const std::string out_of_order = dir_->str("out_of_order.db3");
+  std::filesystem::copy_file(dir_->str("demo.db3"), out_of_order);
+  {
+    store::SqliteDatabase db(out_of_order, store::SqliteDatabase::Mode::kReadWrite);
+    db.exec(
+        "UPDATE messages SET timestamp = 9000000000000000000 WHERE id = (SELECT id FROM"
+        " messages WHERE topic_id = 1 ORDER BY timestamp LIMIT 1 OFFSET 40)");
+  }
   const std::vector<std::pair<std::string, std::string>> cases = {
       {no_table, "has no table 'messages'"},
       {truncated, "demo/camera/image/compressed#30: sensor_msgs/msg/CompressedImage: truncated"},
+      {unknown_type,
+       "topic /demo/camera/image/compressed holds sensor_msgs/msg/Foo, expected "
+       "sensor_msgs/msg/CompressedImage"},
+      {out_of_order, "demo/camera/image/compressed#119: stamped"},
   };
   for (const auto& [bag, needle] : cases) {
     SCOPED_TRACE(bag);
