@@ -1,5 +1,5 @@
 // `ratslam run`: the system on a user's sequence (image folders, a video, an image list or a
-// ROS 1 bag).
+// ROS 1 or ROS 2 bag).
 #include <spdlog/spdlog.h>
 
 #include <memory>
@@ -104,12 +104,13 @@ void execute(const RunArguments& args) {
 
 void add_run_command(CLI::App& app) {
   auto args = std::make_shared<RunArguments>();
-  CLI::App* run =
-      app.add_subcommand("run", "Run RatSLAM on an image sequence, a video or a ROS 1 bag");
+  CLI::App* run = app.add_subcommand(
+      "run", "Run RatSLAM on an image sequence, a video or a ROS 1 or ROS 2 bag");
   add_config_options(run, args->config, ConfigCount::kOne, "default stlucia; tuc with --tuc");
   const SequenceInputOptions inputs = add_sequence_input_options(run, args->input);
   auto* bag = run->add_option("--bag", args->input.bag,
-                              "ROS 1 bag (OpenRatSLAM's datasets): images from "
+                              "ROS 1 bag (.bag, OpenRatSLAM's datasets) or ROS 2 bag (rosbag2 "
+                              "sqlite3: a .db3 or its folder): images from "
                               "<topic root>/camera/image[/compressed], odometry from "
                               "<topic root>/odom");
   run->add_option("--topic-root", args->input.bag_topic_root,
