@@ -46,6 +46,8 @@ if(RATSLAM_WITH_FFTW)
   endif()
 endif()
 find_package(SQLite3 REQUIRED)
+# The experience map's pose-graph back end (--map-solver ceres; host/slam/pose_graph_solver.hpp).
+find_package(Ceres REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 include(cmake/ratslam_build_speed.cmake)  # unity batches, lld
@@ -72,7 +74,7 @@ target_include_directories(ratslam_host PUBLIC ${CMAKE_SOURCE_DIR}/host)
 target_link_libraries(ratslam_host PUBLIC ratslam_engine ${OpenCV_LIBS} Eigen3::Eigen TBB::tbb
                                           nlohmann_json::nlohmann_json spdlog::spdlog
                                           SQLite::SQLite3
-                                   PRIVATE ${RATSLAM_ROSBAG_LIBRARIES})
+                                   PRIVATE ${RATSLAM_ROSBAG_LIBRARIES} Ceres::ceres)
 set_target_properties(ratslam_host PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(FFTW3F_FOUND)
   # Full library paths, so the installed package needs no pkg-config lookup of its own.

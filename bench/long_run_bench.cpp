@@ -11,7 +11,7 @@
 // checkpoint. A plain program (not Google Benchmark): one long run is the measurement.
 //
 // Usage: long_run_bench [--checkpoints 10000,50000,100000] [--window 1000] [--seed 1]
-//                       [--exp-loops N]
+//                       [--exp-loops N] [--bounded-loops 200] [--robust dcs]
 // --exp-loops overrides the relaxation passes per frame (default 10, OpenRatSLAM's). With 0 the
 // map stores exactly the same experiences and links (relaxation only moves them), so memory is
 // the same while time per frame leaves out relaxation, which is O(experiences) per pass.
@@ -20,6 +20,14 @@
 // copy of the map as it stands, so a run with --exp-loops 0 (which reaches 100k in a fraction of
 // the time) still measures what relaxation costs per frame at that size; the copy is released
 // before the next frame.
+//
+// Map cost per frame at each checkpoint, on copies of the map (the run itself is not changed):
+// a frame without a loop (one new experience: apply(kCreateNode), mean over 100) for full
+// relaxation (exp_loops 10), bounded relaxation (exp_bounded_loops, --bounded-loops) and the
+// Ceres back end (map_solver ceres, --robust); and the cost of one frame that adds a loop link
+// (a link to the experience ten laps back, 0.5 m off: the route is a 20 m circle, 1257 frames a
+// lap) for bounded relaxation and for Ceres, whose first solve also builds the whole problem
+// (a restored map) and whose second is the incremental one of a running system.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -31,6 +39,7 @@
 #include <string>
 #include <vector>
 
+#include "slam/experience_map.hpp"
 #include "slam/system.hpp"
 
 namespace {
@@ -73,6 +82,39 @@ double expected_bytes(std::size_t templates, std::size_t experiences) {
          per_experience * static_cast<double>(experiences);
 }
 
+double cpu_ms_since(std::clock_t start) {
+  return 1000.0 * static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
+}
+
+// Mean CPU ms of apply(kCreateNode) over `frames` new experiences, each after 0.1 s of driving.
+double new_experience_ms(ratslam::ExperienceMap map, int frames) {
+  const std::clock_t start = std::clock();
+  for (int i = 0; i < frames; ++i) {
+    map.on_odometry(1.0, 0.05, 0.1);
+    const int id = static_cast<int>(map.experiences().size());
+    map.apply({ratslam::ExperienceActionType::kCreateNode, map.current_id(), id, 0.0}, 0);
+  }
+  return cpu_ms_since(start) / frames;
+}
+
+// CPU ms of one frame that adds a loop link to the experience `back` frames ago, after moving
+// 0.5 m so the link disagrees with the stored poses.
+double loop_link_ms(ratslam::ExperienceMap& map, int back) {
+  map.on_odometry(5.0, 0.0, 0.1);
+  const int dest = static_cast<int>(map.experiences().size()) - back;
+  const std::clock_t start = std::clock();
+  map.apply({ratslam::ExperienceActionType::kCreateEdge, map.current_id(), dest, 0.0}, 0);
+  return cpu_ms_since(start);
+}
+
+// The same map under other back-end settings (restore: the state carries no settings).
+ratslam::ExperienceMap with_params(const ratslam::ExperienceMap& map,
+                                   const ratslam::ExperienceMapParams& params) {
+  ratslam::ExperienceMap out(params);
+  out.restore(map.state());
+  return out;
+}
+
 std::vector<std::size_t> parse_list(const char* text) {
   std::vector<std::size_t> values;
   std::stringstream in(text);
@@ -88,6 +130,8 @@ int main(int argc, char** argv) {
   std::size_t window = 1000;
   unsigned seed = 1;
   int exp_loops = -1;  // -1: the default
+  int bounded_loops = 200;
+  std::string robust = "dcs";
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--checkpoints")) {
       checkpoints = parse_list(argv[i + 1]);
@@ -95,6 +139,10 @@ int main(int argc, char** argv) {
       window = std::stoul(argv[i + 1]);
     } else if (!std::strcmp(argv[i], "--exp-loops")) {
       exp_loops = std::stoi(argv[i + 1]);
+    } else if (!std::strcmp(argv[i], "--bounded-loops")) {
+      bounded_loops = std::stoi(argv[i + 1]);
+    } else if (!std::strcmp(argv[i], "--robust")) {
+      robust = argv[i + 1];
     } else if (!std::strcmp(argv[i], "--seed")) {
       seed = static_cast<unsigned>(std::stoul(argv[i + 1]));
     } else {
@@ -167,6 +215,37 @@ int main(int argc, char** argv) {
                 growth / 1048576.0, expected / 1048576.0,
                 next == 0 ? "-" : std::to_string(growth / expected).substr(0, 5).c_str(), relax_ms);
     std::fflush(stdout);
+    {
+      constexpr int kFrames = 100, kLap = 1257;
+      ratslam::ExperienceMapParams full = config.experience_map;
+      full.exp_loops = 10;
+      ratslam::ExperienceMapParams bounded = full;
+      bounded.exp_bounded_loops = bounded_loops;
+      ratslam::ExperienceMapParams ceres = full;
+      ceres.map_solver = "ceres";
+      ceres.map_robust = robust;
+      const ratslam::ExperienceMap& map = system.experience_map();
+      const double full_ms = new_experience_ms(with_params(map, full), kFrames);
+      const double bounded_ms = new_experience_ms(with_params(map, bounded), kFrames);
+      const double ceres_ms = new_experience_ms(with_params(map, ceres), kFrames);
+      double bounded_loop_ms = 0.0, ceres_first_ms = 0.0, ceres_next_ms = 0.0;
+      if (experiences > 10 * kLap + 10) {
+        ratslam::ExperienceMap b = with_params(map, bounded);
+        bounded_loop_ms = loop_link_ms(b, 10 * kLap);
+        ratslam::ExperienceMap c = with_params(map, ceres);
+        ceres_first_ms = loop_link_ms(c, 10 * kLap);
+        new_experience_ms(c, 1);  // leave the old place, so the next loop is a new link
+        ceres_next_ms = loop_link_ms(c, 10 * kLap);
+      }
+      std::printf(
+          "  map cost at %zu experiences, cpu ms per frame without a loop: full relax (10 "
+          "passes) %.3f, bounded relax %.4f, ceres %.4f; a frame adding a loop link: bounded "
+          "relax (%d passes) %.1f, ceres %s first solve (builds the problem) %.1f, next "
+          "(incremental) %.1f\n",
+          experiences, full_ms, bounded_ms, ceres_ms, bounded_loops, bounded_loop_ms,
+          robust.c_str(), ceres_first_ms, ceres_next_ms);
+      std::fflush(stdout);
+    }
     if (++next == checkpoints.size()) break;
   }
   std::printf("bytes expected per template %.0f, per experience %.0f\n", expected_bytes(1, 0),

@@ -26,6 +26,7 @@ struct EvalArguments {
   bool no_crop = false;
   bool no_runs = false;
   long long min_gap = 10;
+  std::string map_solver;  //!< --map-solver (empty: each config's map_solver)
 };
 
 //! Drops the image crop and the visual-odometry regions (full image), for datasets whose image
@@ -67,6 +68,11 @@ void execute(EvalArguments& args) {
     spdlog::info("no --config or --preset given: using the 'stlucia' preset");
     o.configs.push_back({"stlucia", preset_config("stlucia")});
   }
+  if (!args.map_solver.empty())
+    for (eval::EvalConfiguration& c : o.configs) {
+      c.config.experience_map.map_solver = args.map_solver;
+      c.config.validate();
+    }
   if (args.no_crop)
     for (eval::EvalConfiguration& c : o.configs)
       if (remove_crop(c.config)) c.label += "_nocrop";
@@ -143,6 +149,9 @@ void add_eval_command(CLI::App& app) {
                       eval::kDefaultThresholds + "; with --sequence " +
                       eval::kDefaultSequenceThresholds + ")");
   cmd->add_option("--out", o.out_dir, "output folder")->required();
+  cmd->add_option("--map-solver", args->map_solver,
+                  "experience map back end of the full runs: relax or ceres (overrides every "
+                  "config's [ratslam] map_solver)");
   cmd->add_flag("--no-runs", args->no_runs,
                 "skip the full RatSLAM run at each best threshold (no experience maps)");
   cmd->callback([args] { execute(*args); });

@@ -39,6 +39,7 @@ struct RunArguments {
   std::string tuc;  //!< --tuc: a TUC map-only input (odom2 + loop lines)
   frontends::LoopCandidateParams loop_candidates;
   std::string trajectory_gt;
+  std::string map_solver;  //!< --map-solver (empty: the config's map_solver)
 };
 
 void execute(const RunArguments& args) {
@@ -55,6 +56,7 @@ void execute(const RunArguments& args) {
     config = preset_config(preset);
   }
   if (args.sequence_length > 0) config.sequence.length = args.sequence_length;
+  if (!args.map_solver.empty()) config.experience_map.map_solver = args.map_solver;
   config.validate();
   if (config.sequence.enabled() && args.frontend == "semantic")
     throw std::invalid_argument(
@@ -100,10 +102,11 @@ void execute(const RunArguments& args) {
       s.frames, s.templates, s.recognised_frames, s.experiences, s.links, s.loop_closures,
       s.frames_per_second, 100.0 * s.templates_read_fraction, args.out_dir);
   if (s.accuracy)
-    spdlog::info("ATE (RMSE after rigid alignment): final map {:.3f} m, online {:.3f} m, dead "
-                 "reckoning {:.3f} m over {} ground-truth times",
-                 s.accuracy->final_map.rmse_m, s.accuracy->online.rmse_m,
-                 s.accuracy->dead_reckoning.rmse_m, s.accuracy->final_map.points);
+    spdlog::info(
+        "ATE (RMSE after rigid alignment): final map {:.3f} m, online {:.3f} m, dead "
+        "reckoning {:.3f} m over {} ground-truth times",
+        s.accuracy->final_map.rmse_m, s.accuracy->online.rmse_m, s.accuracy->dead_reckoning.rmse_m,
+        s.accuracy->final_map.points);
 }
 
 }  // namespace
@@ -183,6 +186,9 @@ void add_run_command(CLI::App& app) {
                   "metric ground truth (time,x,y[,th] CSV or TUC point2 lines): summary.json "
                   "gets the ATE of the final map, the online pose and dead reckoning")
       ->check(CLI::ExistingFile);
+  run->add_option("--map-solver", args->map_solver,
+                  "experience map back end: relax (OpenRatSLAM's relaxation) or ceres (robust "
+                  "pose graph after each loop link); overrides [ratslam] map_solver");
   run->add_flag("--no-progress", args->no_progress, "do not draw the progress line");
   add_backend_option(run, args->backend);
   run->add_flag("--no-plots", args->no_plots, "skip map.png and templates.png");

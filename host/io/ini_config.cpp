@@ -69,6 +69,14 @@ const KeyEntry kKeys[] = {
     RATSLAM_INI_KEY("ratslam", experience_map, exp_correction),
     RATSLAM_INI_KEY("ratslam", experience_map, exp_loops),
     RATSLAM_INI_KEY("ratslam", experience_map, exp_initial_em_deg),
+    // Ours (OpenRatSLAM has relaxation only): slam/experience_map_params.hpp.
+    RATSLAM_INI_KEY("ratslam", experience_map, exp_bounded_loops),
+    RATSLAM_INI_KEY("ratslam", experience_map, map_solver),
+    RATSLAM_INI_KEY("ratslam", experience_map, map_robust),
+    RATSLAM_INI_KEY("ratslam", experience_map, map_robust_scale),
+    RATSLAM_INI_KEY("ratslam", experience_map, map_link_sigma_m),
+    RATSLAM_INI_KEY("ratslam", experience_map, map_link_sigma_rad),
+    RATSLAM_INI_KEY("ratslam", experience_map, map_solver_iterations),
 
     RATSLAM_INI_KEY("visual_odometry", visual_odometry, vtrans_image_x_min),
     RATSLAM_INI_KEY("visual_odometry", visual_odometry, vtrans_image_x_max),

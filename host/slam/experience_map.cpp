@@ -27,6 +27,7 @@ double angle_difference(double from, double to) { return wrap_pi(to - from); }
 
 ExperienceMap::ExperienceMap(const ExperienceMapParams& params) : params_(params) {
   params_.validate();
+  solver_ = PoseGraphSolverHandle(make_pose_graph_solver(params_));
   facing_ = wrap_pi(params_.exp_initial_em_deg * kPi / 180.0);
 }
 
@@ -81,6 +82,7 @@ bool ExperienceMap::apply(const ExperienceAction& action, int view_id) {
   if (action.type == ExperienceActionType::kNone) return false;
 
   const int size = static_cast<int>(experiences_.size());
+  const std::size_t links_before = links_.size();
   // The selector numbers experiences exactly as this map does; a mismatch means the two have
   // diverged, which would silently corrupt the map.
   if (current_ >= 0 && action.src_id >= 0 && action.src_id != current_)
@@ -128,7 +130,17 @@ bool ExperienceMap::apply(const ExperienceAction& action, int view_id) {
                                   std::to_string(static_cast<int>(action.type)));
   }
 
-  for (int i = 0; i < params_.exp_loops; ++i) relax_once();
+  // A kCreateEdge link is the only kind that can disagree with the poses (a new experience is
+  // placed exactly where its link says), so the bounded forms correct only after one.
+  const bool loop_link_added =
+      action.type == ExperienceActionType::kCreateEdge && links_.size() > links_before;
+  if (solver_) {
+    if (loop_link_added) (*solver_).solve(experiences_, links_);
+  } else if (params_.exp_bounded_loops == 0) {
+    for (int i = 0; i < params_.exp_loops; ++i) relax_once();
+  } else if (loop_link_added) {
+    for (int i = 0; i < params_.exp_bounded_loops; ++i) relax_once();
+  }
   return true;
 }
 
@@ -206,6 +218,7 @@ void ExperienceMap::restore(const ExperienceMapState& state) {
   accum_dt_ = state.accum_dt;
   facing_ = state.facing;
   time_ = state.time;
+  solver_.forget();  // its cache described the old graph
 }
 
 double ExperienceMap::robot_x() const {

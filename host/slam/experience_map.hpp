@@ -9,6 +9,7 @@
 
 #include "slam/experience_action.hpp"
 #include "slam/experience_map_params.hpp"
+#include "slam/pose_graph_solver.hpp"
 
 namespace ratslam {
 
@@ -75,7 +76,11 @@ class ExperienceMap {
   //! or dest is current) and switches to dest; kSetNode switches only. A switch resets the dead
   //! reckoning and sets facing = dest.th + relative_rad; a switch to the current experience
   //! changes nothing. Links hold the dead reckoning since the current experience (also on
-  //! kCreateEdge, as OpenRatSLAM), not the stored poses. Returns false for kNone (nothing done).
+  //! kCreateEdge, as OpenRatSLAM), not the stored poses. Then the map is corrected: with
+  //! map_solver relax and exp_bounded_loops 0, exp_loops relaxation passes (OpenRatSLAM); with
+  //! exp_bounded_loops N > 0, N passes but only if the action added a loop link (a kCreateEdge
+  //! link); with map_solver ceres, a pose-graph solve only if it added a loop link. Returns
+  //! false for kNone (nothing done).
   //! Throws std::invalid_argument if src_id (when >= 0) is not the current experience, if a
   //! kCreateNode dest_id (when >= 0) is not size(), or a switch's dest_id is unknown.
   bool apply(const ExperienceAction& action, int view_id);
@@ -121,6 +126,7 @@ class ExperienceMap {
   double accum_dt_ = 0.0;                   // time since the current experience
   double facing_ = 0.0;                     // rad
   double time_ = 0.0;
+  PoseGraphSolverHandle solver_;  // map_solver ceres; empty for relax
 };
 
 //! Wraps an angle to (-pi, pi].

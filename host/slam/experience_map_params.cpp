@@ -13,6 +13,30 @@ void ExperienceMapParams::validate() const {
   check_range("exp_loops", exp_loops, 0, std::numeric_limits<int>::max());
   // check_range also rejects NaN and infinity.
   check_range("exp_initial_em_deg", exp_initial_em_deg, -360.0, 360.0);
+  check_range("exp_bounded_loops", exp_bounded_loops, 0, std::numeric_limits<int>::max());
+  solver_kind();
+  robust_kind();
+  check_range("map_robust_scale", map_robust_scale, 1e-6, 1e6);
+  check_range("map_link_sigma_m", map_link_sigma_m, 1e-9, 1e6);
+  check_range("map_link_sigma_rad", map_link_sigma_rad, 1e-9, 10.0);
+  check_range("map_solver_iterations", map_solver_iterations, 1, 100000);
+}
+
+MapSolverKind ExperienceMapParams::solver_kind() const {
+  if (map_solver == "relax") return MapSolverKind::kRelax;
+  if (map_solver == "ceres") return MapSolverKind::kCeres;
+  throw ParameterError("parameter 'map_solver' = '" + map_solver +
+                       "' is not a map solver (relax, ceres)");
+}
+
+LoopRobustKind ExperienceMapParams::robust_kind() const {
+  if (map_robust == "none") return LoopRobustKind::kNone;
+  if (map_robust == "huber") return LoopRobustKind::kHuber;
+  if (map_robust == "cauchy") return LoopRobustKind::kCauchy;
+  if (map_robust == "dcs") return LoopRobustKind::kDcs;
+  if (map_robust == "switchable") return LoopRobustKind::kSwitchable;
+  throw ParameterError("parameter 'map_robust' = '" + map_robust +
+                       "' is not a loop-link treatment (none, huber, cauchy, dcs, switchable)");
 }
 
 }  // namespace ratslam

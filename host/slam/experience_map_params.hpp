@@ -1,16 +1,54 @@
 // ExperienceMapParams: graph relaxation and dead reckoning of the experience map
-// (OpenRatSLAM section [ratslam], exp_* keys).
+// (OpenRatSLAM section [ratslam], exp_* keys), and our choice of map back end (map_* keys).
 #pragma once
 
+#include <string>
+
 namespace ratslam {
+
+//! How the experience map makes its poses agree with its links.
+enum class MapSolverKind {
+  kRelax,  //!< OpenRatSLAM's relaxation (exp_correction, exp_loops)
+  kCeres,  //!< a 2-D pose graph solved with Ceres after each loop link (slam/pose_graph_solver)
+};
+
+//! How the Ceres back end treats loop links (odometry links are always plain least squares).
+enum class LoopRobustKind {
+  kNone,        //!< plain least squares: every loop link trusted
+  kHuber,       //!< Huber loss
+  kCauchy,      //!< Cauchy loss
+  kDcs,         //!< dynamic covariance scaling (Agarwal et al. 2013)
+  kSwitchable,  //!< switchable constraints (Suenderhauf & Protzel 2012)
+};
 
 struct ExperienceMapParams {
   double exp_correction = 0.5;     //!< `exp_correction`: fraction of a link's error corrected
   int exp_loops = 10;              //!< `exp_loops`: relaxation passes after each action
   double exp_initial_em_deg = 90;  //!< `exp_initial_em_deg`: initial map heading, degrees
+  //! `exp_bounded_loops` (ours): 0 runs exp_loops passes after every action (OpenRatSLAM); N > 0
+  //! runs none except after an action that adds a loop link, then N passes, so a frame without
+  //! a loop costs nothing however large the map.
+  int exp_bounded_loops = 0;
 
-  //! Throws ParameterError naming the key if a value is out of range.
+  //! `map_solver` (ours): "relax" (OpenRatSLAM's relaxation) or "ceres" (pose graph).
+  std::string map_solver = "relax";
+  //! `map_robust` (ceres): none, huber, cauchy, dcs or switchable (see LoopRobustKind).
+  std::string map_robust = "dcs";
+  //! `map_robust_scale` (ceres): error of a loop link, in standard deviations, beyond which it
+  //! is down-weighted (Huber/Cauchy width; DCS and switchable constraints: phi = scale^2).
+  double map_robust_scale = 1.0;
+  //! `map_link_sigma_m` (ceres): standard deviation of a link's position, m.
+  double map_link_sigma_m = 0.1;
+  //! `map_link_sigma_rad` (ceres): standard deviation of a link's heading, rad.
+  double map_link_sigma_rad = 0.05;
+  //! `map_solver_iterations` (ceres): most Levenberg-Marquardt iterations per solve.
+  int map_solver_iterations = 20;
+
+  //! Throws ParameterError naming the key if a value is out of range or a name is unknown.
   void validate() const;
+  //! map_solver / map_robust as enums; throw ParameterError as validate() does.
+  MapSolverKind solver_kind() const;
+  LoopRobustKind robust_kind() const;
 };
 
 }  // namespace ratslam

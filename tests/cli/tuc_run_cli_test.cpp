@@ -23,8 +23,8 @@ void write_route(const fs::path& input, const fs::path& gt) {
   std::ofstream in(input), truth(gt);
   for (int k = 0; k <= 200; ++k) {
     in << "odom2 " << k * 0.1 << (k == 0 ? " 0" : " 0.5") << " 0 0 0.0025 0.0025 0.0001\n";
-    if (k % 2 == 0) truth << "point2 " << k * 0.1 << ' ' << 0.05 * (k - 1 > 0 ? k - 1 : 0)
-                          << " 0 0 0 0 0\n";
+    if (k % 2 == 0)
+      truth << "point2 " << k * 0.1 << ' ' << 0.05 * (k - 1 > 0 ? k - 1 : 0) << " 0 0 0 0 0\n";
   }
   in << "loop 15 2 0.3\n";
 }
@@ -65,4 +65,21 @@ TEST(TucRunCli, BadInputIsOneLineNamingTheFileAndLine) {
   r = run_cli("run --tuc " + (dir.path() / "in.txt").string() + " --odometry x.csv --out " + out,
               dir);
   EXPECT_NE(r.status, 0);
+}
+
+TEST(TucRunCli, CeresMapSolverRunsAndABadNameIsAnErrorNamingIt) {
+  TempDir dir;
+  write_route(dir.path() / "in.txt", dir.path() / "gt.txt");
+  const std::string in = (dir.path() / "in.txt").string();
+  auto r = run_cli("run --tuc " + in + " --map-solver ceres --view-period 0 --no-plots --out " +
+                       (dir.path() / "ok").string(),
+                   dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir.path() / "ok" / "summary.json"));
+  const std::string out = (dir.path() / "bad").string();
+  r = run_cli("run --tuc " + in + " --map-solver sba --out " + out, dir);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("map_solver"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("'sba'"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
 }
