@@ -76,6 +76,8 @@ const KeyEntry kKeys[] = {
     RATSLAM_INI_KEY("ratslam", experience_map, map_robust_scale),
     RATSLAM_INI_KEY("ratslam", experience_map, map_link_sigma_m),
     RATSLAM_INI_KEY("ratslam", experience_map, map_link_sigma_rad),
+    RATSLAM_INI_KEY("ratslam", experience_map, map_loop_sigma_m),
+    RATSLAM_INI_KEY("ratslam", experience_map, map_loop_sigma_rad),
     RATSLAM_INI_KEY("ratslam", experience_map, map_solver_iterations),
 
     RATSLAM_INI_KEY("visual_odometry", visual_odometry, vtrans_image_x_min),

@@ -117,6 +117,8 @@ void CeresPoseGraphSolver::solve(std::vector<Experience>& experiences,
 
   const double inv_m = 1.0 / params_.map_link_sigma_m;
   const double inv_rad = 1.0 / params_.map_link_sigma_rad;
+  const double loop_inv_m = 1.0 / params_.map_loop_sigma_m;
+  const double loop_inv_rad = 1.0 / params_.map_loop_sigma_rad;
   const bool switchable = params_.robust_kind() == LoopRobustKind::kSwitchable;
   // Append the new links in creation order: Ceres orders its blocks by insertion, so this
   // yields the same problem whether it grows solve by solve or is built once after a restore.
@@ -137,7 +139,7 @@ void CeresPoseGraphSolver::solve(std::vector<Experience>& experiences,
       p.switches.push_back(1.0);
       double* on = &p.switches.back();
       p.problem->AddResidualBlock(new ceres::AutoDiffCostFunction<SwitchedLinkResidual, 3, 3, 3, 1>(
-                                      new SwitchedLinkResidual{link, inv_m, inv_rad}),
+                                      new SwitchedLinkResidual{link, loop_inv_m, loop_inv_rad}),
                                   nullptr, a, b, on);
       p.problem->AddResidualBlock(new ceres::AutoDiffCostFunction<SwitchPrior, 1, 1>(
                                       new SwitchPrior{params_.map_robust_scale}),
@@ -147,7 +149,7 @@ void CeresPoseGraphSolver::solve(std::vector<Experience>& experiences,
       ++p.loop_links;
     } else {
       p.problem->AddResidualBlock(new ceres::AutoDiffCostFunction<LinkResidual, 3, 3, 3>(
-                                      new LinkResidual{link, inv_m, inv_rad}),
+                                      new LinkResidual{link, loop_inv_m, loop_inv_rad}),
                                   p.loss.get(), a, b);
       ++p.loop_links;
     }

@@ -2,8 +2,9 @@
 // solved with Ceres' Levenberg-Marquardt and sparse Cholesky. Each link is a relative-pose
 // measurement, written exactly as relaxation reads it (`to` at from + d along from.th +
 // heading_rad, `to`'s heading = from.th + facing_rad), whitened by map_link_sigma_m /
-// map_link_sigma_rad. Odometry links are plain least squares; loop links get map_robust. The
-// first experience is held fixed (the gauge).
+// map_link_sigma_rad (odometry) or map_loop_sigma_m / map_loop_sigma_rad (loops). Odometry links
+// are plain least squares; loop links get map_robust. The first experience is held fixed (the
+// gauge).
 //
 // Incremental: the Ceres problem is kept between solves and only the links added since the last
 // one are appended, in creation order, so a problem built in one go from a restored graph is the

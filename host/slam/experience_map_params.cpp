@@ -19,6 +19,8 @@ void ExperienceMapParams::validate() const {
   check_range("map_robust_scale", map_robust_scale, 1e-6, 1e6);
   check_range("map_link_sigma_m", map_link_sigma_m, 1e-9, 1e6);
   check_range("map_link_sigma_rad", map_link_sigma_rad, 1e-9, 10.0);
+  check_range("map_loop_sigma_m", map_loop_sigma_m, 1e-9, 1e6);
+  check_range("map_loop_sigma_rad", map_loop_sigma_rad, 1e-9, 10.0);
   check_range("map_solver_iterations", map_solver_iterations, 1, 100000);
 }
 

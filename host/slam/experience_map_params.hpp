@@ -37,10 +37,15 @@ struct ExperienceMapParams {
   //! `map_robust_scale` (ceres): error of a loop link, in standard deviations, beyond which it
   //! is down-weighted (Huber/Cauchy width; DCS and switchable constraints: phi = scale^2).
   double map_robust_scale = 1.0;
-  //! `map_link_sigma_m` (ceres): standard deviation of a link's position, m.
+  //! `map_link_sigma_m` (ceres): standard deviation of an odometry link's position, m.
   double map_link_sigma_m = 0.1;
-  //! `map_link_sigma_rad` (ceres): standard deviation of a link's heading, rad.
+  //! `map_link_sigma_rad` (ceres): standard deviation of an odometry link's heading, rad.
   double map_link_sigma_rad = 0.05;
+  //! `map_loop_sigma_m` (ceres): the same for a loop link, m: a recognised place is only
+  //! roughly where the robot was when it learned it.
+  double map_loop_sigma_m = 0.5;
+  //! `map_loop_sigma_rad` (ceres): a loop link's heading, rad.
+  double map_loop_sigma_rad = 0.2;
   //! `map_solver_iterations` (ceres): most Levenberg-Marquardt iterations per solve.
   int map_solver_iterations = 20;
 

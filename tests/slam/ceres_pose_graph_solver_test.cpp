@@ -128,7 +128,7 @@ TEST(CeresPoseGraphSolver, RobustTreatmentsRejectAFalseLoopThatPullsPlainLeastSq
       EXPECT_LT(error, 0.05) << robust;  // the square stays, the false link is ignored
     }
   }
-  EXPECT_GT(plain_error, 2.0);  // 10 m of disagreement split over the graph
+  EXPECT_GT(plain_error, 1.0);  // a 10 m disagreement, partly absorbed by the square
   EXPECT_LT(huber_error, plain_error);
 }
 
