@@ -2,6 +2,7 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <deque>
@@ -87,7 +88,7 @@ struct CeresPoseGraphSolver::Problem {
   std::unique_ptr<ceres::Problem> problem;
   std::deque<std::array<double, 3>> poses;  // by experience id; a deque keeps addresses stable
   std::deque<double> switches;              // one per loop link (switchable constraints)
-  std::vector<char> reached;                // per experience: a link already reaches it
+  int newest = 0;  // the newest experience any synced link touches (0 exists without one)
   std::size_t synced_links = 0;
   std::size_t loop_links = 0;
   bool anchored = false;
@@ -113,7 +114,6 @@ void CeresPoseGraphSolver::solve(std::vector<Experience>& experiences,
   if (links.size() < p.synced_links || experiences.size() < p.poses.size())
     throw std::logic_error("pose graph solver: the graph shrank since the last solve");
   while (p.poses.size() < experiences.size()) p.poses.push_back({0.0, 0.0, 0.0});
-  p.reached.resize(experiences.size(), 0);
 
   const double inv_m = 1.0 / params_.map_link_sigma_m;
   const double inv_rad = 1.0 / params_.map_link_sigma_rad;
@@ -130,8 +130,9 @@ void CeresPoseGraphSolver::solve(std::vector<Experience>& experiences,
                                   " joins unknown experiences");
     double* a = p.poses[from].data();
     double* b = p.poses[to].data();
-    if (!p.reached[to]) {  // the odometry that created `to`
-      p.reached[to] = 1;
+    const bool odometry = link.to > p.newest;  // the link that created `to`
+    p.newest = std::max({p.newest, link.from, link.to});
+    if (odometry) {
       p.problem->AddResidualBlock(new ceres::AutoDiffCostFunction<LinkResidual, 3, 3, 3>(
                                       new LinkResidual{link, inv_m, inv_rad}),
                                   nullptr, a, b);

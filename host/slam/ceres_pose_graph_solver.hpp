@@ -32,7 +32,7 @@ class CeresPoseGraphSolver : public PoseGraphSolver {
              const std::vector<ExperienceLink>& links) override;
   std::unique_ptr<PoseGraphSolver> fresh() const override;
 
-  //! Loop links seen so far (links after the first one into their experience).
+  //! Loop links seen so far (every link but the ones that created an experience).
   std::size_t loop_links() const;
 
  private:

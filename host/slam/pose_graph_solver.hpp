@@ -19,9 +19,9 @@ class PoseGraphSolver {
  public:
   virtual ~PoseGraphSolver() = default;
   //! Moves `experiences` (starting from their current poses) to fit `links`. Links are in
-  //! creation order: the first link reaching an experience is the odometry that created it,
-  //! every later one is a loop link. The graph only ever grows between calls, unless the
-  //! solver is replaced by fresh().
+  //! creation order: a link to an experience newer than every one the links before it touch is
+  //! the odometry that created it (experience 0 exists without one); every other is a loop link.
+  //! The graph only ever grows between calls, unless the solver is replaced by fresh().
   virtual void solve(std::vector<Experience>& experiences,
                      const std::vector<ExperienceLink>& links) = 0;
   //! A solver with the same settings and nothing cached (for a copied or restored map).

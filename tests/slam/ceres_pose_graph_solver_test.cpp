@@ -185,8 +185,8 @@ TEST(MapSolverParams, BadNamesAndValuesAreErrorsNamingThem) {
 ExperienceAction create_node(int src, int dest) {
   return {ExperienceActionType::kCreateNode, src, dest, 0.0};
 }
-ExperienceAction create_edge(int src, int dest) {
-  return {ExperienceActionType::kCreateEdge, src, dest, 0.0};
+ExperienceAction create_edge(int src, int dest, double relative_rad = 0.0) {
+  return {ExperienceActionType::kCreateEdge, src, dest, relative_rad};
 }
 
 // Drives a square of `per_side` 1 m steps per side with the heading slightly off, closing the
@@ -198,13 +198,17 @@ struct Drive {
 
 Drive square_drive(int per_side) {
   Drive d;
+  d.vrot.push_back(0.0);
+  d.actions.push_back(create_node(-1, 0));
   int id = 0;
   for (int side = 0; side < 4; ++side)
     for (int k = 0; k < per_side; ++k) {
       const bool corner = k == 0 && side > 0;
       d.vrot.push_back((corner ? kPi / 2 : 0.0) + 0.01);
       if (side == 3 && k == per_side - 1) {
-        d.actions.push_back(create_edge(id, 0));  // back at the start: the loop
+        // Back at the start: the loop. The robot faces -pi/2 there; relative_rad pi/2 makes the
+        // link's heading agree with experience 0's, up to the drift.
+        d.actions.push_back(create_edge(id, 0, kPi / 2));
       } else {
         d.actions.push_back(create_node(id, id + 1));
         ++id;
@@ -213,6 +217,35 @@ Drive square_drive(int per_side) {
   d.vrot.push_back(kPi / 2);
   d.actions.push_back(create_node(0, id + 1));
   return d;
+}
+
+// The pose-graph cost without a robust loss: squared link errors over their variances (the
+// loop links are the ones into experience 0 here).
+double weighted_error(const ExperienceMapState& s, const ExperienceMapParams& p) {
+  double sum = 0.0;
+  for (const ExperienceLink& l : s.links) {
+    const Experience& a = s.experiences[l.from];
+    const Experience& b = s.experiences[l.to];
+    const double sm = l.to == 0 ? p.map_loop_sigma_m : p.map_link_sigma_m;
+    const double sr = l.to == 0 ? p.map_loop_sigma_rad : p.map_link_sigma_rad;
+    const double ex = b.x - a.x - l.d * std::cos(a.th + l.heading_rad);
+    const double ey = b.y - a.y - l.d * std::sin(a.th + l.heading_rad);
+    const double et = angle_difference(a.th + l.facing_rad, b.th);
+    sum += (ex * ex + ey * ey) / (sm * sm) + et * et / (sr * sr);
+  }
+  return sum;
+}
+
+// The largest distance between where a link puts its `to` and where `to` is.
+double worst_link_misfit(const ExperienceMapState& s) {
+  double worst = 0.0;
+  for (const ExperienceLink& l : s.links) {
+    const Experience& a = s.experiences[l.from];
+    const Experience& b = s.experiences[l.to];
+    worst = std::max(worst, std::hypot(b.x - a.x - l.d * std::cos(a.th + l.heading_rad),
+                                       b.y - a.y - l.d * std::sin(a.th + l.heading_rad)));
+  }
+  return worst;
 }
 
 void drive(ExperienceMap& map, const Drive& d, std::size_t from, std::size_t to) {
@@ -233,35 +266,27 @@ void expect_same_map(const ExperienceMapState& a, const ExperienceMapState& b) {
 }
 
 TEST(ExperienceMapCeres, SolvesOnlyAfterALoopLinkAndThenFitsIt) {
-  ExperienceMapParams p = ceres_params("dcs");
+  ExperienceMapParams p = ceres_params("none");
   p.exp_initial_em_deg = 0.0;
-  ExperienceMap map(p);
+  ExperienceMapParams frozen_params = p;
+  frozen_params.map_solver = "relax";
+  frozen_params.exp_loops = 0;
+  ExperienceMap map(p), frozen(frozen_params);
   const Drive d = square_drive(4);
   const std::size_t loop = d.actions.size() - 2;
   drive(map, d, 0, loop);
-  // Before the loop: pure dead reckoning, each experience exactly where its link says.
-  const ExperienceMapState before = map.state();
-  for (const ExperienceLink& l : before.links) {
-    const Experience& a = before.experiences[l.from];
-    const Experience& b = before.experiences[l.to];
-    EXPECT_NEAR(b.x, a.x + l.d * std::cos(a.th + l.heading_rad), 1e-12);
-  }
-  const double gap_before =
-      std::hypot(before.experiences.back().x + 1.0 * std::cos(0.0), before.experiences.back().y);
+  drive(frozen, d, 0, loop);
+  // Before the loop: dead reckoning, each experience exactly where its link says.
+  EXPECT_LT(worst_link_misfit(map.state()), 1e-12);
+  expect_same_map(map.state(), frozen.state());
   drive(map, d, loop, loop + 1);  // the loop link to experience 0
+  drive(frozen, d, loop, loop + 1);
   const ExperienceMapState after = map.state();
-  ASSERT_EQ(after.links.size(), before.links.size() + 1);
-  // The error the loop revealed is spread over the square: every link now fits to within a
-  // fraction of the gap, far better than the one link that held all of it.
-  double worst = 0.0;
-  for (const ExperienceLink& l : after.links) {
-    const Experience& a = after.experiences[l.from];
-    const Experience& b = after.experiences[l.to];
-    worst = std::max(worst, std::hypot(b.x - a.x - l.d * std::cos(a.th + l.heading_rad),
-                                       b.y - a.y - l.d * std::sin(a.th + l.heading_rad)));
-  }
-  EXPECT_GT(gap_before, 0.1);
-  EXPECT_LT(worst, 0.5 * gap_before);
+  ASSERT_EQ(after.links.size(), frozen.state().links.size());
+  // Unsolved, the loop link holds the whole drift; solved (from the same start), the weighted
+  // squared error the solver minimises is much lower.
+  EXPECT_GT(worst_link_misfit(frozen.state()), 0.1);
+  EXPECT_LT(weighted_error(after, p), 0.5 * weighted_error(frozen.state(), p));
   // A new experience afterwards moves nothing else.
   drive(map, d, loop + 1, d.actions.size());
   const ExperienceMapState last = map.state();
@@ -290,7 +315,8 @@ TEST(ExperienceMapCeres, RestoredAndCopiedMapsContinueExactly) {
   drive(copied, twice, middle, twice.actions.size());
   expect_same_map(original.state(), restored.state());
   expect_same_map(original.state(), copied.state());
-  EXPECT_EQ(original.state().links.size(), twice.actions.size());  // both loops made links
+  // Every action after the first made a link: both loops did.
+  EXPECT_EQ(original.state().links.size(), twice.actions.size() - 1);
 }
 
 TEST(ExperienceMapBoundedRelax, PassesRunOnlyAfterALoopLink) {
