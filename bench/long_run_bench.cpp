@@ -11,7 +11,9 @@
 // checkpoint. A plain program (not Google Benchmark): one long run is the measurement.
 //
 // Usage: long_run_bench [--checkpoints 10000,50000,100000] [--window 1000] [--seed 1]
-//                       [--exp-loops N] [--bounded-loops 200] [--robust dcs]
+//                       [--exp-loops N] [--bounded-loops 200] [--robust dcs] [--map-only]
+// --map-only grows the experience map alone (same motion, one experience per frame) and prints
+// only the map-cost lines: the map's cost does not depend on the templates.
 // --exp-loops overrides the relaxation passes per frame (default 10, OpenRatSLAM's). With 0 the
 // map stores exactly the same experiences and links (relaxation only moves them), so memory is
 // the same while time per frame leaves out relaxation, which is O(experiences) per pass.
@@ -87,7 +89,7 @@ double cpu_ms_since(std::clock_t start) {
 }
 
 // Mean CPU ms of apply(kCreateNode) over `frames` new experiences, each after 0.1 s of driving.
-double new_experience_ms(ratslam::ExperienceMap map, int frames) {
+double new_experience_ms(ratslam::ExperienceMap& map, int frames) {
   const std::clock_t start = std::clock();
   for (int i = 0; i < frames; ++i) {
     map.on_odometry(1.0, 0.05, 0.1);
@@ -115,6 +117,46 @@ ratslam::ExperienceMap with_params(const ratslam::ExperienceMap& map,
   return out;
 }
 
+// One line: the map cost per frame at this size (see the header comment).
+void print_map_cost(const ratslam::ExperienceMap& map, const ratslam::ExperienceMapParams& base,
+                    int bounded_loops, const std::string& robust) {
+  constexpr int kFrames = 100, kLap = 1257;
+  const std::size_t experiences = map.experiences().size();
+  ratslam::ExperienceMapParams full = base;
+  full.exp_loops = 10;
+  full.exp_bounded_loops = 0;
+  ratslam::ExperienceMapParams bounded = full;
+  bounded.exp_bounded_loops = bounded_loops;
+  ratslam::ExperienceMapParams ceres = full;
+  ceres.map_solver = "ceres";
+  ceres.map_robust = robust;
+  ratslam::ExperienceMap full_map = with_params(map, full);
+  const double full_ms = new_experience_ms(full_map, kFrames);
+  ratslam::ExperienceMap bounded_map = with_params(map, bounded);
+  const double bounded_ms = new_experience_ms(bounded_map, kFrames);
+  ratslam::ExperienceMap ceres_map = with_params(map, ceres);
+  const double ceres_ms = new_experience_ms(ceres_map, kFrames);
+  double bounded_loop_ms = 0.0, ceres_first_ms = 0.0, ceres_next_ms = 0.0;
+  if (experiences > 10 * kLap + 10) {
+    ratslam::ExperienceMap b = with_params(map, bounded);
+    bounded_loop_ms = loop_link_ms(b, 10 * kLap);
+    ratslam::ExperienceMap c = with_params(map, ceres);
+    ceres_first_ms = loop_link_ms(c, 10 * kLap);
+    new_experience_ms(c, 1);  // a new experience, so the next loop is a new link
+    const std::size_t links = c.links().size();
+    ceres_next_ms = loop_link_ms(c, 10 * kLap);
+    if (c.links().size() != links + 1) std::fprintf(stderr, "the second loop made no link\n");
+  }
+  std::printf(
+      "  map cost at %zu experiences, cpu ms per frame without a loop: full relax (10 "
+      "passes) %.3f, bounded relax %.4f, ceres %.4f; a frame adding a loop link: bounded "
+      "relax (%d passes) %.1f, ceres %s first solve (builds the problem) %.1f, next "
+      "(incremental) %.1f\n",
+      experiences, full_ms, bounded_ms, ceres_ms, bounded_loops, bounded_loop_ms, robust.c_str(),
+      ceres_first_ms, ceres_next_ms);
+  std::fflush(stdout);
+}
+
 std::vector<std::size_t> parse_list(const char* text) {
   std::vector<std::size_t> values;
   std::stringstream in(text);
@@ -131,9 +173,16 @@ int main(int argc, char** argv) {
   unsigned seed = 1;
   int exp_loops = -1;  // -1: the default
   int bounded_loops = 200;
+  bool map_only = false;
   std::string robust = "dcs";
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--checkpoints")) {
+  for (int i = 1; i < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--map-only")) {
+      map_only = true;
+      --i;  // a flag: no value
+    } else if (i + 1 >= argc) {
+      std::fprintf(stderr, "option %s needs a value\n", argv[i]);
+      return 2;
+    } else if (!std::strcmp(argv[i], "--checkpoints")) {
       checkpoints = parse_list(argv[i + 1]);
     } else if (!std::strcmp(argv[i], "--window")) {
       window = std::stoul(argv[i + 1]);
@@ -159,6 +208,26 @@ int main(int argc, char** argv) {
   config.view.vt_step_match = 1;
   config.view.vt_match_threshold = 0.085;  // St Lucia's
   if (exp_loops >= 0) config.experience_map.exp_loops = exp_loops;
+  if (map_only) {
+    // The experience map alone, grown by the same motion with one experience per frame (what
+    // the full run makes too): its cost does not depend on the templates, and this reaches
+    // 100k in seconds rather than the better part of an hour.
+    ratslam::ExperienceMapParams grow = config.experience_map;
+    grow.exp_loops = 0;  // a chain of exact links: relaxation would not move it anyway
+    ratslam::ExperienceMap map(grow);
+    std::size_t next_checkpoint = 0;
+    for (std::size_t f = 0; f < checkpoints.back(); ++f) {
+      map.on_odometry(1.0, 0.05, f == 0 ? 0.0 : 0.1);
+      map.apply(
+          {ratslam::ExperienceActionType::kCreateNode, map.current_id(), static_cast<int>(f), 0.0},
+          0);
+      if (f + 1 == checkpoints[next_checkpoint]) {
+        print_map_cost(map, config.experience_map, bounded_loops, robust);
+        ++next_checkpoint;
+      }
+    }
+    return 0;
+  }
   ratslam::RatSlamSystem system(config);  // cpu backend
 
   cv::RNG rng(seed);
@@ -215,37 +284,7 @@ int main(int argc, char** argv) {
                 growth / 1048576.0, expected / 1048576.0,
                 next == 0 ? "-" : std::to_string(growth / expected).substr(0, 5).c_str(), relax_ms);
     std::fflush(stdout);
-    {
-      constexpr int kFrames = 100, kLap = 1257;
-      ratslam::ExperienceMapParams full = config.experience_map;
-      full.exp_loops = 10;
-      ratslam::ExperienceMapParams bounded = full;
-      bounded.exp_bounded_loops = bounded_loops;
-      ratslam::ExperienceMapParams ceres = full;
-      ceres.map_solver = "ceres";
-      ceres.map_robust = robust;
-      const ratslam::ExperienceMap& map = system.experience_map();
-      const double full_ms = new_experience_ms(with_params(map, full), kFrames);
-      const double bounded_ms = new_experience_ms(with_params(map, bounded), kFrames);
-      const double ceres_ms = new_experience_ms(with_params(map, ceres), kFrames);
-      double bounded_loop_ms = 0.0, ceres_first_ms = 0.0, ceres_next_ms = 0.0;
-      if (experiences > 10 * kLap + 10) {
-        ratslam::ExperienceMap b = with_params(map, bounded);
-        bounded_loop_ms = loop_link_ms(b, 10 * kLap);
-        ratslam::ExperienceMap c = with_params(map, ceres);
-        ceres_first_ms = loop_link_ms(c, 10 * kLap);
-        new_experience_ms(c, 1);  // leave the old place, so the next loop is a new link
-        ceres_next_ms = loop_link_ms(c, 10 * kLap);
-      }
-      std::printf(
-          "  map cost at %zu experiences, cpu ms per frame without a loop: full relax (10 "
-          "passes) %.3f, bounded relax %.4f, ceres %.4f; a frame adding a loop link: bounded "
-          "relax (%d passes) %.1f, ceres %s first solve (builds the problem) %.1f, next "
-          "(incremental) %.1f\n",
-          experiences, full_ms, bounded_ms, ceres_ms, bounded_loops, bounded_loop_ms,
-          robust.c_str(), ceres_first_ms, ceres_next_ms);
-      std::fflush(stdout);
-    }
+    print_map_cost(system.experience_map(), config.experience_map, bounded_loops, robust);
     if (++next == checkpoints.size()) break;
   }
   std::printf("bytes expected per template %.0f, per experience %.0f\n", expected_bytes(1, 0),

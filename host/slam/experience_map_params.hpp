@@ -36,7 +36,8 @@ struct ExperienceMapParams {
   std::string map_robust = "dcs";
   //! `map_robust_scale` (ceres): error of a loop link, in standard deviations, beyond which it
   //! is down-weighted (Huber/Cauchy width; DCS and switchable constraints: phi = scale^2).
-  double map_robust_scale = 1.0;
+  //! dcs at 3 was picked on TUC Lecture Hall (docs/results.md).
+  double map_robust_scale = 3.0;
   //! `map_link_sigma_m` (ceres): standard deviation of an odometry link's position, m.
   double map_link_sigma_m = 0.1;
   //! `map_link_sigma_rad` (ceres): standard deviation of an odometry link's heading, rad.

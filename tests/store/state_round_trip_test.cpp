@@ -47,10 +47,9 @@ class LapBoxes final : public detection::ObjectDetector {
 
 // Runs `split` frames on one system, restores its state into a fresh one and runs the rest on
 // both the original and the copy: every frame and the final state must agree exactly.
-void expect_restore_continues_exactly(
-    const std::vector<RouteFrame>& frames, std::size_t split,
-    const std::function<std::unique_ptr<ViewCells>()>& make_cells) {
-  const SystemConfig config = preset_config("demo");
+void expect_restore_continues_exactly(const std::vector<RouteFrame>& frames, std::size_t split,
+                                      const std::function<std::unique_ptr<ViewCells>()>& make_cells,
+                                      const SystemConfig& config = preset_config("demo")) {
   RatSlamSystem original(config, make_cells());
   for (std::size_t i = 0; i < split; ++i)
     original.step(frames[i].image, ChannelOrder::kBGR, frames[i].motion);
@@ -90,6 +89,22 @@ TEST_F(SystemRestore, TemplateFrontEndContinuesExactly) {
     expect_restore_continues_exactly(
         *frames_, split, [&] { return std::make_unique<TemplateViewCells>(config.view); });
   }
+}
+
+// The map back ends keep nothing the state lacks: Ceres rebuilds its problem from the restored
+// graph and warm-starts from the restored poses; bounded relaxation keeps no counter.
+TEST_F(SystemRestore, CeresMapSolverAndBoundedRelaxationContinueExactly) {
+  SystemConfig ceres = preset_config("demo");
+  ceres.experience_map.map_solver = "ceres";
+  SystemConfig bounded = preset_config("demo");
+  bounded.experience_map.exp_bounded_loops = 30;
+  for (const SystemConfig& config : {ceres, bounded})
+    for (std::size_t split : {23u, 57u}) {
+      SCOPED_TRACE("split " + std::to_string(split) + ", " + config.experience_map.map_solver);
+      expect_restore_continues_exactly(
+          *frames_, split, [&] { return std::make_unique<TemplateViewCells>(config.view); },
+          config);
+    }
 }
 
 TEST_F(SystemRestore, TheRouteClosesLoopsSoTheTestSeesThem) {
