@@ -124,8 +124,10 @@ TEST(CeresPoseGraphSolver, RobustTreatmentsRejectAFalseLoopThatPullsPlainLeastSq
       plain_error = error;
     } else if (robust == "huber") {
       huber_error = error;  // bounded influence only: pulled less, but pulled
+    } else if (robust == "cauchy") {
+      EXPECT_LT(error, 0.25);  // its pull fades as 1/error but never ends: a little is left
     } else {
-      EXPECT_LT(error, 0.05) << robust;  // the square stays, the false link is ignored
+      EXPECT_LT(error, 0.05) << robust;  // dcs, switchable: the false link is switched off
     }
   }
   EXPECT_GT(plain_error, 1.0);  // a 10 m disagreement, partly absorbed by the square
