@@ -14,6 +14,7 @@
 #include "eval/sequence_eval_frontend.hpp"
 #include "eval/threshold_sweep.hpp"
 #include "io/ini_config.hpp"
+#include "pipeline/tuc_threshold_sweep.hpp"
 
 namespace ratslam::cli {
 namespace {
@@ -27,7 +28,30 @@ struct EvalArguments {
   bool no_runs = false;
   long long min_gap = 10;
   std::string map_solver;  //!< --map-solver (empty: each config's map_solver)
+  TucSweepOptions tuc;     //!< --tuc: a loop-threshold sweep of a TUC run instead
+  std::string loop_thresholds = "0.5,0.6,0.7,0.8,0.9,1";
 };
+
+//! `eval --tuc`: one run per loop threshold with one configuration, the ATE table on stdout.
+void execute_tuc(EvalArguments& args) {
+  if (args.config_files.size() + args.presets.size() > 1)
+    throw std::invalid_argument(
+        "--tuc sweeps one configuration: give at most one --config or "
+        "--preset");
+  SystemConfig config = !args.config_files.empty() ? load_ini_config(args.config_files[0])
+                        : !args.presets.empty()    ? preset_config(args.presets[0])
+                                                   : preset_config("tuc");
+  if (!args.map_solver.empty()) config.experience_map.map_solver = args.map_solver;
+  config.validate();
+  args.tuc.thresholds = eval::parse_thresholds(args.loop_thresholds);
+  args.tuc.out_dir = args.options.out_dir;
+  const std::vector<TucSweepRow> rows = run_tuc_threshold_sweep(config, args.tuc);
+  std::printf("%10s %12s %12s %12s %8s\n", "threshold", "ate_map_m", "ate_online_m", "ate_dr_m",
+              "loops");
+  for (const TucSweepRow& r : rows)
+    std::printf("%10.3f %12.3f %12.3f %12.3f %8zu\n", r.threshold, r.ate_rmse_m,
+                r.ate_rmse_online_m, r.ate_rmse_dead_reckoning_m, r.loop_closures);
+}
 
 //! Drops the image crop and the visual-odometry regions (full image), for datasets whose image
 //! size differs from the one a config's pixel regions were written for. True if anything changed.
@@ -59,6 +83,9 @@ bool remove_crop(SystemConfig& c) {
 }
 
 void execute(EvalArguments& args) {
+  if (!args.tuc.tuc.empty()) return execute_tuc(args);
+  if (args.options.image_folders.empty() || args.options.ground_truth.empty())
+    throw std::invalid_argument("eval needs --images and --ground-truth (or --tuc)");
   eval::EvalOptions& o = args.options;
   o.configs.clear();
   for (const std::string& f : args.config_files)
@@ -102,14 +129,33 @@ void add_eval_command(CLI::App& app) {
   eval::EvalOptions& o = args->options;
   CLI::App* cmd = app.add_subcommand(
       "eval", "Loop-closure precision/recall over a threshold sweep against ground truth");
-  cmd->add_option("--images", o.image_folders,
-                  "image folder (repeat: traversals in order, one stream; natural name order)")
-      ->required();
-  cmd->add_option("--ground-truth", o.ground_truth,
-                  "ground truth: correspondence CSV (index,<folder>,...), pair CSV "
-                  "(query_image,matching_image) or N x N matrix image")
-      ->required()
-      ->check(CLI::ExistingFile);
+  auto* images =
+      cmd->add_option("--images", o.image_folders,
+                      "image folder (repeat: traversals in order, one stream; natural name order)");
+  auto* ground_truth =
+      cmd->add_option("--ground-truth", o.ground_truth,
+                      "ground truth: correspondence CSV (index,<folder>,...), pair CSV "
+                      "(query_image,matching_image) or N x N matrix image")
+          ->check(CLI::ExistingFile);
+  auto* tuc = cmd->add_option("--tuc", args->tuc.tuc,
+                              "instead of images: sweep --loop-thresholds over this TUC input "
+                              "(one run each; summary.json holds the ATE per threshold)")
+                  ->check(CLI::ExistingFile)
+                  ->excludes(images)
+                  ->excludes(ground_truth);
+  cmd->add_option("--trajectory-gt", args->tuc.trajectory_gt,
+                  "with --tuc: metric ground truth (TUC point2 lines or time,x,y[,th] CSV)")
+      ->check(CLI::ExistingFile)
+      ->needs(tuc);
+  cmd->add_option("--loop-thresholds", args->loop_thresholds,
+                  "with --tuc: loop-candidate thresholds a:b:n or t1,t2,...")
+      ->needs(tuc)
+      ->capture_default_str();
+  cmd->add_option("--view-period", args->tuc.view_period_s,
+                  "with --tuc: seconds a frame without a loop match keeps the previous view cell")
+      ->check(CLI::NonNegativeNumber)
+      ->needs(tuc)
+      ->capture_default_str();
   cmd->add_option("--tolerance", o.tolerance,
                   "places (frames) either side that still count as the true place "
                   "(default 3 for traversals, 0 for a single sequence)")

@@ -83,3 +83,32 @@ TEST(TucRunCli, CeresMapSolverRunsAndABadNameIsAnErrorNamingIt) {
   EXPECT_NE(r.err.find("'sba'"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
 }
+
+TEST(TucEvalCli, SweepsTheLoopThresholdIntoOneTable) {
+  TempDir dir;
+  write_route(dir.path() / "in.txt", dir.path() / "gt.txt");
+  const std::string in = (dir.path() / "in.txt").string();
+  const std::string gt = (dir.path() / "gt.txt").string();
+  auto r = run_cli("eval --tuc " + in + " --trajectory-gt " + gt +
+                       " --loop-thresholds 0.2,0.5 --view-period 0 --out " +
+                       (dir.path() / "sweep").string(),
+                   dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  nlohmann::json summary;
+  std::ifstream(dir.path() / "sweep" / "summary.json") >> summary;
+  ASSERT_EQ(summary["thresholds"].size(), 2u);
+  EXPECT_EQ(summary["thresholds"][0]["loop_threshold"], 0.2);
+  EXPECT_EQ(summary["thresholds"][1]["loop_threshold"], 0.5);
+  // The one candidate (s = 0.3) counts at 0.2 only; at 0.5 the run is dead reckoning.
+  EXPECT_EQ(summary["thresholds"][1]["loop_closures"], 0);
+  EXPECT_TRUE(summary["thresholds"][0].contains("ate_rmse_m"));
+  EXPECT_TRUE(fs::exists(dir.path() / "sweep" / "threshold_0.2" / "summary.json"));
+  // A threshold out of range is refused before any run, naming it; nothing is written.
+  const std::string bad = (dir.path() / "bad").string();
+  r = run_cli(
+      "eval --tuc " + in + " --trajectory-gt " + gt + " --loop-thresholds 0.5,2 --out " + bad, dir);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("'loop_threshold' = 2"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(fs::path(bad) / "summary.json"));
+  EXPECT_FALSE(fs::exists(fs::path(bad) / "threshold_0.5"));
+}
