@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sweeps --loop-threshold over a TUC run for each map back end given, and prints one table row
 # per (variant, threshold): ATE of the final map, online, dead reckoning (m), loop closures and
-# wall seconds. `eval` takes image folders only, so the TUC sweep is this script.
+# wall seconds. `ratslam eval --tuc` sweeps one configuration; this compares several side by side.
 #
 # Usage: tools/tuc_map_solver_sweep.sh DATASET OUT_DIR "THRESHOLDS" VARIANT...
 #   DATASET: Lecture_Hall or Corridor (files in ../shared/data/tuc_slam)
