@@ -17,6 +17,7 @@
 #include "eval/sequence_eval_frontend.hpp"
 #include "eval/threshold_sweep.hpp"
 #include "io/ini_config.hpp"
+#include "pipeline/tuc_threshold_sweep.hpp"
 
 namespace ratslam::cli {
 namespace {
@@ -29,13 +30,42 @@ struct EvalArguments {
   bool no_runs = false;
   bool no_progress = false;
   long long min_gap = 10;
+  std::string map_solver;  //!< --map-solver (empty: each config's map_solver)
+  TucSweepOptions tuc;     //!< --tuc: a loop-threshold sweep of a TUC run instead
+  std::string loop_thresholds = "0.5,0.6,0.7,0.8,0.9,1";
 };
 
+//! `eval --tuc`: one run per loop threshold with one configuration, the ATE table on stdout.
+void execute_tuc(EvalArguments& args) {
+  if (args.config.files.size() + args.config.presets.size() > 1)
+    throw std::invalid_argument(
+        "--tuc sweeps one configuration: give at most one --config or --preset");
+  SystemConfig config = args.config.resolve_one("tuc").config;
+  if (!args.map_solver.empty()) config.experience_map.map_solver = args.map_solver;
+  config.validate();
+  args.tuc.thresholds = eval::parse_thresholds(args.loop_thresholds);
+  args.tuc.out_dir = args.options.out_dir;
+  const std::vector<TucSweepRow> rows = run_tuc_threshold_sweep(config, args.tuc);
+  std::printf("%10s %12s %12s %12s %8s\n", "threshold", "ate_map_m", "ate_online_m", "ate_dr_m",
+              "loops");
+  for (const TucSweepRow& r : rows)
+    std::printf("%10.3f %12.3f %12.3f %12.3f %8zu\n", r.threshold, r.ate_rmse_m,
+                r.ate_rmse_online_m, r.ate_rmse_dead_reckoning_m, r.loop_closures);
+}
+
 void execute(EvalArguments& args) {
+  if (!args.tuc.tuc.empty()) return execute_tuc(args);
+  if (args.options.image_folders.empty() || args.options.ground_truth.empty())
+    throw std::invalid_argument("eval needs --images and --ground-truth (or --tuc)");
   eval::EvalOptions& o = args.options;
   o.configs.clear();
   for (LabelledConfig& c : args.config.resolve_all("stlucia"))
     o.configs.push_back({c.label, std::move(c.config)});
+  if (!args.map_solver.empty())
+    for (eval::EvalConfiguration& c : o.configs) {
+      c.config.experience_map.map_solver = args.map_solver;
+      c.config.validate();
+    }
   RunOptions run;
   args.backend.apply(run);
   o.backend = run.backend;
@@ -67,14 +97,33 @@ void add_eval_command(CLI::App& app) {
   eval::EvalOptions& o = args->options;
   CLI::App* cmd = app.add_subcommand(
       "eval", "Loop-closure precision/recall over a threshold sweep against ground truth");
-  cmd->add_option("--images", o.image_folders,
-                  "image folder (repeat: traversals in order, one stream; natural name order)")
-      ->required();
-  cmd->add_option("--ground-truth", o.ground_truth,
-                  "ground truth: correspondence CSV (index,<folder>,...), pair CSV "
-                  "(query_image,matching_image) or N x N matrix image")
-      ->required()
-      ->check(CLI::ExistingFile);
+  auto* images =
+      cmd->add_option("--images", o.image_folders,
+                      "image folder (repeat: traversals in order, one stream; natural name order)");
+  auto* ground_truth =
+      cmd->add_option("--ground-truth", o.ground_truth,
+                      "ground truth: correspondence CSV (index,<folder>,...), pair CSV "
+                      "(query_image,matching_image) or N x N matrix image")
+          ->check(CLI::ExistingFile);
+  auto* tuc = cmd->add_option("--tuc", args->tuc.tuc,
+                              "instead of images: sweep --loop-thresholds over this TUC input "
+                              "(one run each; summary.json holds the ATE per threshold)")
+                  ->check(CLI::ExistingFile)
+                  ->excludes(images)
+                  ->excludes(ground_truth);
+  cmd->add_option("--trajectory-gt", args->tuc.trajectory_gt,
+                  "with --tuc: metric ground truth (TUC point2 lines or time,x,y[,th] CSV)")
+      ->check(CLI::ExistingFile)
+      ->needs(tuc);
+  cmd->add_option("--loop-thresholds", args->loop_thresholds,
+                  "with --tuc: loop-candidate thresholds a:b:n or t1,t2,...")
+      ->needs(tuc)
+      ->capture_default_str();
+  cmd->add_option("--view-period", args->tuc.view_period_s,
+                  "with --tuc: seconds a frame without a loop match keeps the previous view cell")
+      ->check(CLI::NonNegativeNumber)
+      ->needs(tuc)
+      ->capture_default_str();
   cmd->add_option("--tolerance", o.tolerance,
                   "places (frames) either side that still count as the true place "
                   "(default 3 for traversals, 0 for a single sequence)")
@@ -109,6 +158,9 @@ void add_eval_command(CLI::App& app) {
                       eval::kDefaultThresholds + "; with --sequence " +
                       eval::kDefaultSequenceThresholds + ")");
   add_output_options(cmd, o.out_dir, o.overwrite);
+  cmd->add_option("--map-solver", args->map_solver,
+                  "experience map back end of the full runs: relax or ceres (overrides every "
+                  "config's [ratslam] map_solver)");
   cmd->add_flag("--no-runs", args->no_runs,
                 "skip the full RatSLAM run at each best threshold (no experience maps)");
   cmd->callback([args] { execute(*args); });

@@ -41,12 +41,14 @@ struct RunArguments {
   std::string tuc;  //!< --tuc: a TUC map-only input (odom2 + loop lines)
   frontends::LoopCandidateParams loop_candidates;
   std::string trajectory_gt;
+  std::string map_solver;  //!< --map-solver (empty: the config's map_solver)
 };
 
 void execute(const RunArguments& args) {
   // Map-only TUC input has its own preset (metre-scale pose cells for indoor runs).
   SystemConfig config = args.config.resolve_one(args.tuc.empty() ? "stlucia" : "tuc").config;
   if (args.sequence_length > 0) config.sequence.length = args.sequence_length;
+  if (!args.map_solver.empty()) config.experience_map.map_solver = args.map_solver;
   config.validate();
   if (config.sequence.enabled() && args.frontend == "semantic")
     throw std::invalid_argument(
@@ -171,6 +173,9 @@ void add_run_command(CLI::App& app) {
                   "metric ground truth (time,x,y[,th] CSV or TUC point2 lines): summary.json "
                   "gets the ATE of the final map, the online pose and dead reckoning")
       ->check(CLI::ExistingFile);
+  run->add_option("--map-solver", args->map_solver,
+                  "experience map back end: relax (OpenRatSLAM's relaxation) or ceres (robust "
+                  "pose graph after each loop link); overrides [ratslam] map_solver");
   run->add_flag("--no-progress", args->no_progress, "do not draw the progress line");
   add_backend_option(run, args->backend);
   run->add_flag("--no-plots", args->no_plots, "skip map.png and templates.png");

@@ -23,8 +23,8 @@ void write_route(const fs::path& input, const fs::path& gt) {
   std::ofstream in(input), truth(gt);
   for (int k = 0; k <= 200; ++k) {
     in << "odom2 " << k * 0.1 << (k == 0 ? " 0" : " 0.5") << " 0 0 0.0025 0.0025 0.0001\n";
-    if (k % 2 == 0) truth << "point2 " << k * 0.1 << ' ' << 0.05 * (k - 1 > 0 ? k - 1 : 0)
-                          << " 0 0 0 0 0\n";
+    if (k % 2 == 0)
+      truth << "point2 " << k * 0.1 << ' ' << 0.05 * (k - 1 > 0 ? k - 1 : 0) << " 0 0 0 0 0\n";
   }
   in << "loop 15 2 0.3\n";
 }
@@ -65,4 +65,50 @@ TEST(TucRunCli, BadInputIsOneLineNamingTheFileAndLine) {
   r = run_cli("run --tuc " + (dir.path() / "in.txt").string() + " --odometry x.csv --out " + out,
               dir);
   EXPECT_NE(r.status, 0);
+}
+
+TEST(TucRunCli, CeresMapSolverRunsAndABadNameIsAnErrorNamingIt) {
+  TempDir dir;
+  write_route(dir.path() / "in.txt", dir.path() / "gt.txt");
+  const std::string in = (dir.path() / "in.txt").string();
+  auto r = run_cli("run --tuc " + in + " --map-solver ceres --view-period 0 --no-plots --out " +
+                       (dir.path() / "ok").string(),
+                   dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir.path() / "ok" / "summary.json"));
+  const std::string out = (dir.path() / "bad").string();
+  r = run_cli("run --tuc " + in + " --map-solver sba --out " + out, dir);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("map_solver"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("'sba'"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(TucEvalCli, SweepsTheLoopThresholdIntoOneTable) {
+  TempDir dir;
+  write_route(dir.path() / "in.txt", dir.path() / "gt.txt");
+  const std::string in = (dir.path() / "in.txt").string();
+  const std::string gt = (dir.path() / "gt.txt").string();
+  auto r = run_cli("eval --tuc " + in + " --trajectory-gt " + gt +
+                       " --loop-thresholds 0.2,0.5 --view-period 0 --out " +
+                       (dir.path() / "sweep").string(),
+                   dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  nlohmann::json summary;
+  std::ifstream(dir.path() / "sweep" / "summary.json") >> summary;
+  ASSERT_EQ(summary["thresholds"].size(), 2u);
+  EXPECT_EQ(summary["thresholds"][0]["loop_threshold"], 0.2);
+  EXPECT_EQ(summary["thresholds"][1]["loop_threshold"], 0.5);
+  // The one candidate (s = 0.3) counts at 0.2 only; at 0.5 the run is dead reckoning.
+  EXPECT_EQ(summary["thresholds"][1]["loop_closures"], 0);
+  EXPECT_TRUE(summary["thresholds"][0].contains("ate_rmse_m"));
+  EXPECT_TRUE(fs::exists(dir.path() / "sweep" / "threshold_0.2" / "summary.json"));
+  // A threshold out of range is refused before any run, naming it; nothing is written.
+  const std::string bad = (dir.path() / "bad").string();
+  r = run_cli(
+      "eval --tuc " + in + " --trajectory-gt " + gt + " --loop-thresholds 0.5,2 --out " + bad, dir);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("'loop_threshold' = 2"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(fs::path(bad) / "summary.json"));
+  EXPECT_FALSE(fs::exists(fs::path(bad) / "threshold_0.5"));
 }
