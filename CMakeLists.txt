@@ -53,37 +53,51 @@ include(cmake/ratslam_sanitize.cmake)  # RATSLAM_SANITIZE: ASan + UBSan build, f
 
 add_subdirectory(engine)
 
-# The RatSLAM system: view cells, pose cells, experience map, odometry, I/O, demo route.
-file(GLOB RATSLAM_HOST_SOURCES CONFIGURE_DEPENDS
-     ${CMAKE_SOURCE_DIR}/host/slam/*.cpp
-     ${CMAKE_SOURCE_DIR}/host/io/*.cpp
-     ${CMAKE_SOURCE_DIR}/host/synth/*.cpp
-     ${CMAKE_SOURCE_DIR}/host/pipeline/*.cpp
-     ${CMAKE_SOURCE_DIR}/host/eval/*.cpp
-     ${CMAKE_SOURCE_DIR}/host/frontends/*.cpp
-     ${CMAKE_SOURCE_DIR}/host/store/*.cpp
-     ${CMAKE_SOURCE_DIR}/host/detection/*.cpp
-     ${CMAKE_SOURCE_DIR}/host/sequence_matching/*.cpp)
-# ROS 1 bag input (host/io/rosbag_source.cpp): its headers and libraries (see the file).
+# The RatSLAM system, one library per layer of host/ (cmake/ratslam_layers.cmake; bottom first,
+# each linked to the layers it includes): docs/architecture.md draws them.
+include(cmake/ratslam_layers.cmake)
+# Header-only helpers every layer may use (parameter checks, text fields), and the third-party
+# libraries of the whole host.
+ratslam_add_layer(common LINKS ratslam_engine ${OpenCV_LIBS} Eigen3::Eigen TBB::tbb
+                               nlohmann_json::nlohmann_json spdlog::spdlog)
+# The RatSLAM core: view cells, pose cells, experience map, visual odometry.
+ratslam_add_layer(slam LINKS ratslam_common)
+ratslam_add_layer(detection LINKS ratslam_common)
+# File formats and frame sources; ROS 1 bag input (host/io/rosbag_source.cpp): its headers and
+# libraries (see the file).
 include(cmake/rosbag_dependencies.cmake)
 ratslam_rosbag_compile(${CMAKE_SOURCE_DIR}/host/io/rosbag_source.cpp)
-add_library(ratslam_host STATIC ${RATSLAM_HOST_SOURCES})
-target_include_directories(ratslam_host PUBLIC ${CMAKE_SOURCE_DIR}/host)
-target_link_libraries(ratslam_host PUBLIC ratslam_engine ${OpenCV_LIBS} Eigen3::Eigen TBB::tbb
-                                          nlohmann_json::nlohmann_json spdlog::spdlog
-                                          SQLite::SQLite3
-                                   PRIVATE ${RATSLAM_ROSBAG_LIBRARIES})
-set_target_properties(ratslam_host PROPERTIES POSITION_INDEPENDENT_CODE ON)
+ratslam_add_layer(io LINKS ratslam_slam)
+target_link_libraries(ratslam_io PRIVATE ${RATSLAM_ROSBAG_LIBRARIES})
+ratslam_add_layer(frontends LINKS ratslam_detection ratslam_io ratslam_slam)
 if(FFTW3F_FOUND)
   # Full library paths, so the installed package needs no pkg-config lookup of its own.
-  target_link_libraries(ratslam_host PRIVATE ${FFTW3F_LINK_LIBRARIES})
-  target_include_directories(ratslam_host PRIVATE ${FFTW3F_INCLUDE_DIRS})
-  target_compile_definitions(ratslam_host PRIVATE RATSLAM_HAVE_FFTW)
+  target_link_libraries(ratslam_frontends PRIVATE ${FFTW3F_LINK_LIBRARIES})
+  target_include_directories(ratslam_frontends PRIVATE ${FFTW3F_INCLUDE_DIRS})
+  target_compile_definitions(ratslam_frontends PRIVATE RATSLAM_HAVE_FFTW)
 endif()
+ratslam_add_layer(sequence_matching LINKS ratslam_frontends)
+# A whole run's configuration (core + front-end + sequence parameters) and its INI form.
+ratslam_add_layer(config LINKS ratslam_sequence_matching ratslam_frontends ratslam_io)
+ratslam_add_layer(eval LINKS ratslam_config ratslam_sequence_matching ratslam_frontends)
+# The front ends, one entry each (name, help, view cells, eval front end, map-store kind).
+ratslam_add_layer(registry LINKS ratslam_eval)
+ratslam_add_layer(store LINKS ratslam_registry ratslam_config ratslam_io SQLite::SQLite3)
+# Transitional (host/compat/README.md): the store's old include names of the configuration.
+target_include_directories(ratslam_store PUBLIC
+                           "$<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/host/compat>")
+ratslam_add_layer(pipeline LINKS ratslam_registry ratslam_store)
+ratslam_add_layer(synth LINKS ratslam_io)
+# Every layer: what the programs, tests, benchmarks, fuzzers, the Python module and the installed
+# package (ratslam::ratslam) link.
+add_library(ratslam_host INTERFACE)
+target_link_libraries(ratslam_host INTERFACE ratslam_pipeline ratslam_synth)
 
 # The command-line program: one file per subcommand.
 file(GLOB RATSLAM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/cli/*.cpp)
 add_executable(ratslam ${RATSLAM_CLI_SOURCES})
+ratslam_layer_include_root(cli RATSLAM_CLI_INCLUDE_ROOT)
+target_include_directories(ratslam PRIVATE ${RATSLAM_CLI_INCLUDE_ROOT})
 target_link_libraries(ratslam PRIVATE ratslam_host CLI11::CLI11)
 # One unity batch for the subcommands: each file otherwise compiles the header-only CLI11 again
 # (about 12 s of CPU per file); the program links the whole host anyway, so batching costs it

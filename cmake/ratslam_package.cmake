@@ -2,8 +2,8 @@
 #
 # Installed layout (under CMAKE_INSTALL_PREFIX):
 #   bin/ratslam                           the command-line program
-#   lib/libratslam_host.a, libratslam_engine*.a
-#   include/ratslam/host/{slam,io,pipeline,synth,eval,...}/*.hpp   host headers (not cli/)
+#   lib/libratslam_{slam,io,frontends,...}.a, libratslam_engine*.a   one per layer
+#   include/ratslam/host/{common,slam,io,pipeline,synth,eval,...}/*.hpp   host headers (not cli/)
 #   include/ratslam/engine/*.hpp          the engine's public headers
 #   lib/cmake/ratslam/ratslamConfig.cmake, ratslamConfigVersion.cmake, ratslamTargets*.cmake
 #
@@ -49,7 +49,8 @@ set(RATSLAM_PACKAGE_LIBRARIES "")
 _ratslam_collect_libraries(ratslam_host RATSLAM_PACKAGE_LIBRARIES)
 
 # Include directories in the source tree hold for the build only; installed, they map to
-# include/ratslam/host (host/) and include (engine/include/).
+# include/ratslam/host (host/; the layers' own include roots already say so) and include
+# (engine/include/).
 set(RATSLAM_PACKAGE_NEEDS_VULKAN OFF)
 foreach(library ${RATSLAM_PACKAGE_LIBRARIES})
   get_target_property(dirs ${library} INTERFACE_INCLUDE_DIRECTORIES)
@@ -95,7 +96,12 @@ install(TARGETS ratslam_package ${RATSLAM_PACKAGE_LIBRARIES}
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/host/"
         DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/ratslam/host"
         FILES_MATCHING PATTERN "*.hpp"
-        PATTERN "cli" EXCLUDE)
+        PATTERN "cli" EXCLUDE
+        PATTERN "compat" EXCLUDE)
+# The store's transitional include names (host/compat/README.md), where it includes them.
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/host/compat/"
+        DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/ratslam/host"
+        FILES_MATCHING PATTERN "*.hpp")
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/engine/include/"
         DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
         FILES_MATCHING PATTERN "*.hpp")

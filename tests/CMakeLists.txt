@@ -43,6 +43,7 @@ endforeach()
 
 # The CMake package: install the project, build a consumer against it.
 add_subdirectory(package)
+add_subdirectory(layering)  # an upward include between the host's layers fails to compile
 
 if(RATSLAM_SANITIZE)
   add_subdirectory(fuzz)  # the libFuzzer targets and their bounded runs

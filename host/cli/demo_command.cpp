@@ -9,7 +9,7 @@
 
 #include "cli/backend_option.hpp"
 #include "cli/commands.hpp"
-#include "io/ini_config.hpp"
+#include "config/ini_config.hpp"
 #include "pipeline/place_recognition_check.hpp"
 #include "pipeline/sequence_runner.hpp"
 #include "synth/demo_route.hpp"

@@ -10,10 +10,11 @@
 #include <vector>
 
 #include "cli/commands.hpp"
-#include "eval/evaluation.hpp"
+#include "config/ini_config.hpp"
 #include "eval/sequence_eval_frontend.hpp"
 #include "eval/threshold_sweep.hpp"
-#include "io/ini_config.hpp"
+#include "pipeline/evaluation.hpp"
+#include "registry/frontend_registry.hpp"
 
 namespace ratslam::cli {
 namespace {
@@ -114,10 +115,11 @@ void add_eval_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option(
          "--frontend", o.frontends,
-         "front end(s), comma separated (available: raw, hsi, ft, gist, semantic, "
-         "semantic_nolabels; gist sweeps "
-         "the GSOM novelty threshold; semantic uses the offline detectors, semantic_nolabels "
-         "none)")
+         "front end(s), comma separated (available: " +
+             join_front_end_names(eval::eval_frontend_names()) +
+             "; gist sweeps "
+             "the GSOM novelty threshold; semantic uses the offline detectors, semantic_nolabels "
+             "none)")
       ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--config", args->config_files,

@@ -1,26 +1,30 @@
-// The view cells of a named front end (--frontend raw|hsi|ft|gist, --sequence L), shared by
-// `ratslam run` and `ratslam localise` (which takes the name from the map store).
+// The view cells of a run's or a localisation's front end (registry/frontend_registry.hpp), in a
+// backend of the run's kind (--backend), shared by `ratslam run` and `ratslam localise` (which
+// takes the front end's name and settings from the map store).
 #pragma once
 
 #include <memory>
 #include <string>
 
-#include "pipeline/view_cells_factory.hpp"
+#include "config/system_config.hpp"
 #include "ratslam/engine/backend.hpp"
-#include "slam/system_config.hpp"
+#include "registry/frontend_registry.hpp"
 #include "slam/view_cells.hpp"
 
 namespace ratslam::cli {
 
-//! View cells of front end `name`; null for "raw" without sequences (RatSlamSystem then makes
-//! TemplateViewCells). The GSOM weights and the HSI/FT templates live in a backend of the run's
-//! kind (--backend), like the raw front end's templates. With config.sequence enabled
-//! (--sequence L), sequence view cells over the front end's, in the same backend.
+//! View cells of `entry`; null where RatSlamSystem makes its own (raw without sequences). The
+//! GSOM weights, the templates and the sequence search live in a backend of kind `kind`, made
+//! when the view cells are. `stored_settings`: the map store's front-end settings (localise).
 inline std::unique_ptr<ViewCells> make_front_end_view_cells(
-    const std::string& name, const SystemConfig& config, engine::BackendKind kind,
-    const engine::BackendOptions& backend_options) {
-  if (name == "raw" && !config.sequence.enabled()) return nullptr;
-  return make_view_cells(name, config, engine::create_backend(kind, backend_options));
+    const FrontEndEntry& entry, const SystemConfig& config, const FrontEndOptions& options,
+    engine::BackendKind kind, const engine::BackendOptions& backend_options,
+    const std::string* stored_settings = nullptr) {
+  if (!needs_own_view_cells(entry, config)) return nullptr;
+  auto backend = [kind, backend_options] {
+    return std::shared_ptr<engine::ComputeBackend>(engine::create_backend(kind, backend_options));
+  };
+  return ratslam::make_front_end_view_cells(entry, {config, backend, options}, stored_settings);
 }
 
 }  // namespace ratslam::cli

@@ -9,7 +9,7 @@
 #include "cli/frontend_option.hpp"
 #include "cli/semantic_run_options.hpp"
 #include "cli/sequence_input_options.hpp"
-#include "io/ini_config.hpp"
+#include "config/ini_config.hpp"
 #include "pipeline/localise_runner.hpp"
 
 namespace ratslam::cli {
@@ -23,7 +23,8 @@ struct LocaliseArguments {
   SequenceInput input;
   std::string out_dir;
   bool no_progress = false;
-  detection::DetectorOptions detector;  //!< a semantic map's detector (kind: the map's if empty)
+  //! The front ends' own options (a semantic map's detector: kind the map's if empty).
+  FrontEndOptions front_end_options;
 };
 
 void execute(const LocaliseArguments& args) {
@@ -37,14 +38,18 @@ void execute(const LocaliseArguments& args) {
   args.backend.apply(run_options);
   options.backend = run_options.backend;
   options.backend_options = run_options.backend_options;
-  options.make_view_cells =
-      [kind = options.backend, backend_options = options.backend_options, detector = args.detector](
-          const std::string& name, const SystemConfig& config, const std::string& settings) {
-        if (name == "semantic")
-          return frontends::semantic_localise_view_cells(detector, settings, config, kind,
-                                                         backend_options);
-        return make_front_end_view_cells(name, config, kind, backend_options);
-      };
+  options.make_view_cells = [kind = options.backend, backend_options = options.backend_options,
+                             fe_options = args.front_end_options](
+                                const std::string& name, const SystemConfig& config,
+                                const std::string& settings) -> std::unique_ptr<ViewCells> {
+    const FrontEndEntry* entry = find_front_end(name);
+    // (The names listed are those the pipeline's make_view_cells lists, as before the registry.)
+    auto config_only = [](const FrontEndEntry& e) { return e.config_only && e.make_view_cells; };
+    if (!entry || !entry->make_view_cells)
+      throw std::invalid_argument("unknown front end '" + name + "' (valid: " +
+                                  join_front_end_names(front_end_names(config_only)) + ")");
+    return make_front_end_view_cells(*entry, config, fe_options, kind, backend_options, &settings);
+  };
   const LocaliseSummary s = localise_sequence(args.input, options);
   spdlog::info(
       "{} frames: {} recognised a view cell of the map ({} view cells, {} experiences), {} of "
@@ -76,7 +81,7 @@ void add_localise_command(CLI::App& app) {
   cmd->add_option("--out", args->out_dir, "output folder")->required();
   cmd->add_flag("--no-progress", args->no_progress, "do not draw the progress line");
   add_backend_option(cmd, args->backend);
-  frontends::add_semantic_localise_options(cmd, args->detector);
+  frontends::add_semantic_localise_options(cmd, args->front_end_options.semantic_localise_detector);
   cmd->callback([args] { execute(*args); });
 }
 

@@ -27,14 +27,15 @@
 
 #include "cli/backend_option.hpp"
 #include "cli/commands.hpp"
-#include "eval/evaluation.hpp"
+#include "config/ini_config.hpp"
+#include "eval/batch_match_scoring.hpp"
 #include "eval/threshold_sweep.hpp"
 #include "io/atomic_file.hpp"
 #include "io/frame_source.hpp"
-#include "io/ini_config.hpp"
 #include "io/progress_bar.hpp"
+#include "pipeline/evaluation.hpp"
+#include "registry/frontend_registry.hpp"
 #include "sequence_matching/batch_difference_image.hpp"
-#include "sequence_matching/batch_match_scoring.hpp"
 #include "sequence_matching/batch_sequence_matcher.hpp"
 #include "sequence_matching/frame_descriptor_encoder.hpp"
 
@@ -334,7 +335,8 @@ void add_match_command(CLI::App& app) {
                   "places either side that still count as the true place (default 3)")
       ->check(CLI::Range(0LL, 100000LL));
   cmd->add_option("--frontend", args->frontend,
-                  "front end whose descriptor is matched: raw, hsi, ft, gist")
+                  "front end whose descriptor is matched: " +
+                      join_front_end_names(sm::sequence_frontend_names()))
       ->capture_default_str();
   cmd->add_option("--sequence", args->sequence_length,
                   "sequence length L (overrides [sequence] length; default " +

@@ -11,10 +11,11 @@
 #include "cli/frontend_option.hpp"
 #include "cli/semantic_run_options.hpp"
 #include "cli/sequence_input_options.hpp"
-#include "io/ini_config.hpp"
+#include "config/ini_config.hpp"
 #include "io/tuc_dataset.hpp"
 #include "pipeline/sequence_runner.hpp"
 #include "pipeline/tuc_input.hpp"
+#include "registry/frontend_registry.hpp"
 
 namespace ratslam::cli {
 namespace {
@@ -35,8 +36,8 @@ struct RunArguments {
   std::string map_store;
   std::size_t map_save_interval = 100;
   bool resume = false;
-  frontends::SemanticRunOptions semantic;
-  std::string tuc;  //!< --tuc: a TUC map-only input (odom2 + loop lines)
+  FrontEndOptions front_end_options;  //!< the front ends' own options (--detector, ...)
+  std::string tuc;                    //!< --tuc: a TUC map-only input (odom2 + loop lines)
   frontends::LoopCandidateParams loop_candidates;
   std::string trajectory_gt;
 };
@@ -56,10 +57,12 @@ void execute(const RunArguments& args) {
   }
   if (args.sequence_length > 0) config.sequence.length = args.sequence_length;
   config.validate();
-  if (config.sequence.enabled() && args.frontend == "semantic")
+  const FrontEndEntry& front_end = *find_front_end(args.frontend);  // --frontend checks the name
+  if (config.sequence.enabled() && !front_end.make_frame_descriptor_encoder)
     throw std::invalid_argument(
-        "--sequence works with --frontend raw, hsi, ft or gist, not "
-        "semantic");
+        "--sequence works with --frontend " +
+        join_front_end_names(sequence_matching::sequence_frontend_names(), " or ") + ", not " +
+        args.frontend);
   SequenceInput input = args.input;
   if (!args.tuc.empty() && !input.odometry_csv.empty())
     throw InputError("--tuc brings its own odometry: give no --odometry with it");
@@ -74,18 +77,16 @@ void execute(const RunArguments& args) {
   options.openratslam_export = args.openratslam_export;
   options.openratslam_map_period_s = args.openratslam_map_period_s;
   args.backend.apply(options);
-  if (args.frontend == "semantic") {
-    options.make_view_cells = frontends::semantic_view_cells_factory(args.semantic, options);
-    options.front_end_settings =
-        frontends::format_semantic_store_settings(frontends::store_settings_of(args.semantic));
-  } else if (args.frontend != "raw" || config.sequence.enabled()) {
-    const std::string name = args.frontend;
+  if (needs_own_view_cells(front_end, config)) {
     const engine::BackendKind kind = options.backend;
     const engine::BackendOptions backend_options = options.backend_options;
-    options.make_view_cells = [name, kind, backend_options](const SystemConfig& c) {
-      return make_front_end_view_cells(name, c, kind, backend_options);
+    options.make_view_cells = [&front_end, fe_options = args.front_end_options, kind,
+                               backend_options](const SystemConfig& c) {
+      return make_front_end_view_cells(front_end, c, fe_options, kind, backend_options);
     };
   }
+  if (front_end.store_settings)
+    options.front_end_settings = front_end.store_settings(args.front_end_options);
   options.front_end = args.frontend;
   options.map_store = args.map_store;
   options.map_save_interval = args.map_save_interval;
@@ -100,10 +101,11 @@ void execute(const RunArguments& args) {
       s.frames, s.templates, s.recognised_frames, s.experiences, s.links, s.loop_closures,
       s.frames_per_second, 100.0 * s.templates_read_fraction, args.out_dir);
   if (s.accuracy)
-    spdlog::info("ATE (RMSE after rigid alignment): final map {:.3f} m, online {:.3f} m, dead "
-                 "reckoning {:.3f} m over {} ground-truth times",
-                 s.accuracy->final_map.rmse_m, s.accuracy->online.rmse_m,
-                 s.accuracy->dead_reckoning.rmse_m, s.accuracy->final_map.points);
+    spdlog::info(
+        "ATE (RMSE after rigid alignment): final map {:.3f} m, online {:.3f} m, dead "
+        "reckoning {:.3f} m over {} ground-truth times",
+        s.accuracy->final_map.rmse_m, s.accuracy->online.rmse_m, s.accuracy->dead_reckoning.rmse_m,
+        s.accuracy->final_map.points);
 }
 
 }  // namespace
@@ -139,12 +141,9 @@ void add_run_command(CLI::App& app) {
                   "brings its own)")
       ->excludes(bag);
   run->add_option("--out", args->out_dir, "output folder")->required();
-  run->add_option(
-         "--frontend", args->frontend,
-         "image front end before the SAD templates: raw, hsi (Wu et al. 2022) or ft "
-         "(frequency-tuned saliency); gist: Gist + GSOM view cells instead of the templates; "
-         "semantic: semantic-pixel templates (Deng et al. 2023) and objects on the map")
-      ->check(CLI::IsMember({"raw", "hsi", "ft", "gist", "semantic"}))
+  run->add_option("--frontend", args->frontend, front_end_option_help())
+      ->check(CLI::IsMember(
+          front_end_names([](const FrontEndEntry& e) { return bool(e.make_view_cells); })))
       ->capture_default_str();
   auto* map = run->add_option("--map", args->map_store,
                               "SQLite map store to save the run into as it goes (must not exist "
@@ -161,7 +160,7 @@ void add_run_command(CLI::App& app) {
                   "sequence view cells of this length (SeqSLAM-style sequence matching over the "
                   "front end's descriptors; overrides [sequence] length)")
       ->check(CLI::Range(1, 1000));
-  frontends::add_semantic_run_options(run, args->semantic);
+  frontends::add_semantic_run_options(run, args->front_end_options.semantic);
   auto* tuc = run->add_option("--tuc", args->tuc,
                               "TUC SLAM dataset input file (odom2 + loop lines; no images): one "
                               "frame per odom2 line, loop candidates as view matches")

@@ -6,7 +6,7 @@
 #include <map>
 #include <stdexcept>
 
-#include "slam/parameter_check.hpp"
+#include "common/parameter_check.hpp"
 
 namespace ratslam::detection {
 namespace {

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "io/text_fields.hpp"
+#include "common/text_fields.hpp"
 
 namespace ratslam::detection {
 namespace {

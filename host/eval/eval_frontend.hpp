@@ -2,7 +2,8 @@
 // its view cells' matching decisions at any match threshold, exactly as a run with
 // vt_match_threshold = t would make them: template creation depends on the threshold, so each
 // threshold replays the whole sequence from an empty template store. Encoding does not depend on
-// the threshold, so it happens once. New front ends register in make_eval_frontend.
+// the threshold, so it happens once. Each front end's own is made by its entry in
+// registry/frontend_registry.cpp (by name: eval::make_eval_frontend there).
 #pragma once
 
 #include <memory>
@@ -10,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "slam/system_config.hpp"
+#include "config/system_config.hpp"
 #include "slam/view_cells.hpp"
 #include "slam/view_match.hpp"
 
@@ -39,11 +40,5 @@ class EvalFrontEnd {
 inline bool replay_skips(const std::vector<bool>* skip, std::size_t k) {
   return skip && (*skip)[k];
 }
-
-//! "raw": OpenRatSLAM's local view cells (crop, block average, normalisation, SAD over shifts).
-//! Throws std::invalid_argument naming the valid front ends for an unknown name.
-std::unique_ptr<EvalFrontEnd> make_eval_frontend(const std::string& name,
-                                                 const SystemConfig& config);
-std::vector<std::string> eval_frontend_names();
 
 }  // namespace ratslam::eval

@@ -10,7 +10,7 @@
 #include <sstream>
 #include <unordered_map>
 
-#include "io/text_fields.hpp"
+#include "common/text_fields.hpp"
 
 namespace ratslam::eval {
 namespace {

@@ -7,7 +7,7 @@
 #include <random>
 #include <sstream>
 
-#include "io/text_fields.hpp"
+#include "common/text_fields.hpp"
 #include "slam/angle_constants.hpp"
 
 namespace ratslam::eval {

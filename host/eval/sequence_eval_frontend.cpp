@@ -2,6 +2,7 @@
 #include "eval/sequence_eval_frontend.hpp"
 
 #include <stdexcept>
+#include <utility>
 
 #include "frontends/gsom_view_cells.hpp"
 #include "frontends/preprocessed_view_cells.hpp"
@@ -13,10 +14,12 @@ using sequence_matching::SequenceDecision;
 
 class SequenceEvalFrontEnd final : public EvalFrontEnd {
  public:
-  SequenceEvalFrontEnd(const std::string& frontend, const SystemConfig& config)
+  SequenceEvalFrontEnd(const std::string& frontend, std::unique_ptr<EvalFrontEnd> inner,
+                       EncoderMaker make_encoder, const SystemConfig& config)
       : frontend_(frontend),
+        make_encoder_(std::move(make_encoder)),
         config_(config),
-        inner_(make_eval_frontend(frontend, config)),
+        inner_(std::move(inner)),
         backend_(engine::create_backend(engine::BackendKind::kCpu)) {
     config_.sequence.validate();
     if (!config_.sequence.enabled())
@@ -24,9 +27,7 @@ class SequenceEvalFrontEnd final : public EvalFrontEnd {
     // The online view cells themselves do the search, so replay and the full run cannot differ:
     // a frame-level probe whose inner front end is never asked (it recognises nothing itself).
     probe_ = std::make_unique<sequence_matching::SequenceViewCells>(
-        std::make_unique<NeverRecognises>(),
-        sequence_matching::make_frame_descriptor_encoder(frontend, config_), config_.sequence,
-        backend_);
+        std::make_unique<NeverRecognises>(), make_encoder_(config_), config_.sequence, backend_);
   }
 
   std::string name() const override { return frontend_ + "_seq" + std::to_string(length()); }
@@ -54,8 +55,7 @@ class SequenceEvalFrontEnd final : public EvalFrontEnd {
         m.error = decisions_[k].score;
         matches[k] = m;
       } else if (!p.single_frame_loops && !matches[k].is_new && k > 0 &&
-                 sequence_matching::closes_loop(last_active, matches[k].id, k,
-                                                p.exclude_recent)) {
+                 sequence_matching::closes_loop(last_active, matches[k].id, k, p.exclude_recent)) {
         matches[k].id = matches[k - 1].id;  // held back: stays at the previous frame's place
         matches[k].frame = static_cast<long long>(k) - 1;
       }
@@ -71,8 +71,8 @@ class SequenceEvalFrontEnd final : public EvalFrontEnd {
     SystemConfig c = config;
     c.sequence.uniqueness_threshold = threshold;
     return std::make_unique<sequence_matching::SequenceViewCells>(
-        inner_->make_view_cells(config, inner_->configured_threshold()),
-        sequence_matching::make_frame_descriptor_encoder(frontend_, c), c.sequence, backend_);
+        inner_->make_view_cells(config, inner_->configured_threshold()), make_encoder_(c),
+        c.sequence, backend_);
   }
 
   double configured_threshold() const override { return config_.sequence.uniqueness_threshold; }
@@ -99,6 +99,7 @@ class SequenceEvalFrontEnd final : public EvalFrontEnd {
   int length() const { return config_.sequence.length; }
 
   std::string frontend_;
+  EncoderMaker make_encoder_;
   SystemConfig config_;
   std::unique_ptr<EvalFrontEnd> inner_;
   std::shared_ptr<engine::ComputeBackend> backend_;
@@ -109,8 +110,11 @@ class SequenceEvalFrontEnd final : public EvalFrontEnd {
 }  // namespace
 
 std::unique_ptr<EvalFrontEnd> make_sequence_eval_frontend(const std::string& frontend,
+                                                          std::unique_ptr<EvalFrontEnd> inner,
+                                                          EncoderMaker make_encoder,
                                                           const SystemConfig& config) {
-  return std::make_unique<SequenceEvalFrontEnd>(frontend, config);
+  return std::make_unique<SequenceEvalFrontEnd>(frontend, std::move(inner), std::move(make_encoder),
+                                                config);
 }
 
 }  // namespace ratslam::eval

@@ -8,6 +8,7 @@
 // is what SequenceViewCells with uniqueness_threshold = u decides online.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,10 +24,17 @@ namespace ratslam::eval {
 //! The default sweep of the uniqueness threshold (sequence_params.hpp's units).
 inline constexpr const char* kDefaultSequenceThresholds = "0:3:61";
 
-//! Sequence view cells over `inner` (made by make_eval_frontend(frontend, config)); the
-//! search runs on a cpu backend. config.sequence must be enabled. Throws std::invalid_argument
-//! for a front end without a sequence descriptor.
+//! The descriptor encoder of the front end with a configuration's parameters.
+using EncoderMaker =
+    std::function<std::unique_ptr<sequence_matching::FrameDescriptorEncoder>(const SystemConfig&)>;
+
+//! Sequence view cells over `inner` (front end `frontend`'s, with `config`) matching the
+//! descriptors `make_encoder` encodes; the search runs on a cpu backend. config.sequence must be
+//! enabled. make_encoder's exceptions (a front end without a sequence descriptor) pass through.
+//! (By front-end name: eval::make_sequence_eval_frontend in registry/frontend_registry.hpp.)
 std::unique_ptr<EvalFrontEnd> make_sequence_eval_frontend(const std::string& frontend,
+                                                          std::unique_ptr<EvalFrontEnd> inner,
+                                                          EncoderMaker make_encoder,
                                                           const SystemConfig& config);
 
 }  // namespace ratslam::eval

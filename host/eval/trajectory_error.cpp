@@ -9,10 +9,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/parameter_check.hpp"
 #include "io/frame_source.hpp"
 #include "io/numeric_csv.hpp"
 #include "io/tuc_dataset.hpp"
-#include "slam/parameter_check.hpp"
 
 namespace ratslam::eval {
 namespace {

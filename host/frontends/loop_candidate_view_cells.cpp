@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "slam/parameter_check.hpp"
+#include "common/parameter_check.hpp"
 
 namespace ratslam::frontends {
 
@@ -27,8 +27,8 @@ LoopCandidateViewCells::LoopCandidateViewCells(std::vector<double> frame_times,
   // Frame f covers (t_{f-1}, t_f] (frame 0 everything up to t_0): the first frame at or after a
   // time is the one that time falls in.
   auto frame_at = [&](double t) {
-    return static_cast<std::size_t>(
-        std::lower_bound(frame_times_.begin(), frame_times_.end(), t) - frame_times_.begin());
+    return static_cast<std::size_t>(std::lower_bound(frame_times_.begin(), frame_times_.end(), t) -
+                                    frame_times_.begin());
   };
   for (const TucLoopCandidate& c : candidates) {
     if (!(c.similarity >= params.threshold)) continue;
@@ -57,8 +57,7 @@ ViewMatch LoopCandidateViewCells::next(bool learn) {
     match.id = view_of_frame_[static_cast<std::size_t>(earlier)];
     match.error = 1.0 - match_similarity_[f];  // a distance, as the image front ends report
   } else if (!view_of_frame_.empty() && view_of_frame_.back() >= 0 &&
-             frame_times_[f] - frame_times_[cell_frames_[view_of_frame_.back()]] <
-                 view_period_s_) {
+             frame_times_[f] - frame_times_[cell_frames_[view_of_frame_.back()]] < view_period_s_) {
     match.id = view_of_frame_.back();  // still the same view: no new place yet
     match.error = 0.0;
   } else if (learn) {

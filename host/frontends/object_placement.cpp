@@ -5,8 +5,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common/parameter_check.hpp"
 #include "slam/angle_constants.hpp"
-#include "slam/parameter_check.hpp"
 
 namespace ratslam::frontends {
 namespace {

@@ -1,5 +1,6 @@
 // View cells that pre-process each frame (HSI, FT saliency, ...) and then run OpenRatSLAM's
-// template view cells (encode, SAD) on the result; and the matching `ratslam eval` front end.
+// template view cells (encode, SAD) on the result. (The matching `ratslam eval` front end:
+// eval/preprocessed_eval_frontend.hpp.)
 #pragma once
 
 #include <functional>
@@ -8,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "eval/eval_frontend.hpp"
+#include "frontends/hsi_params.hpp"
 #include "slam/view_cells.hpp"
 
 namespace ratslam::frontends {
@@ -16,9 +17,10 @@ namespace ratslam::frontends {
 //! An 8-bit BGR frame in, an 8-bit image (grey or BGR) out.
 using Preprocessor = std::function<cv::Mat(const cv::Mat&)>;
 
-//! A fresh preprocessor for a named front end: "hsi" (HsiPreprocessor with config.hsi),
-//! "ft" (ft_saliency), "raw" (identity). Throws std::invalid_argument otherwise.
-Preprocessor make_preprocessor(const std::string& name, const SystemConfig& config);
+//! The HSI front end's stage (HsiPreprocessor with `hsi`), a fresh one.
+Preprocessor hsi_preprocessor(const HsiPreprocessorParams& hsi);
+//! The FT front end's stage: frequency-tuned saliency (ft_saliency).
+Preprocessor ft_preprocessor();
 
 class PreprocessedViewCells final : public ViewCells {
  public:
@@ -38,10 +40,5 @@ class PreprocessedViewCells final : public ViewCells {
   Preprocessor preprocess_;
   TemplateViewCells cells_;
 };
-
-//! `ratslam eval` front end ("raw", "hsi", "ft"): the preprocessor runs in add_frame (once per
-//! frame, before the one encode), replay is the raw front end's on the encoded templates.
-std::unique_ptr<eval::EvalFrontEnd> make_preprocessed_eval_frontend(const std::string& name,
-                                                                    const SystemConfig& config);
 
 }  // namespace ratslam::frontends

@@ -9,8 +9,8 @@
 #include <string>
 #include <utility>
 
+#include "common/parameter_check.hpp"
 #include "slam/angle_constants.hpp"
-#include "slam/parameter_check.hpp"
 #include "slam/view_template_matcher.hpp"
 
 namespace ratslam::frontends {

@@ -12,7 +12,7 @@
 #include <string>
 #include <utility>
 
-#include "io/text_fields.hpp"
+#include "common/text_fields.hpp"
 
 namespace ratslam {
 namespace {

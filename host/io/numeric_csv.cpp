@@ -3,8 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "common/text_fields.hpp"
 #include "io/frame_source.hpp"
-#include "io/text_fields.hpp"
 
 namespace ratslam {
 

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/text_fields.hpp"
 #include "io/frame_source.hpp"
-#include "io/text_fields.hpp"
 
 namespace ratslam {
 namespace {

@@ -1,6 +1,6 @@
 // MotionSource: the motion of each frame of a sequence, from an odometry CSV (time,vtrans,vrot
-// per frame), a ROS bag's odometry topic, or visual odometry on the images. Shared by run_sequence and
-// localise_sequence.
+// per frame), a ROS bag's odometry topic, or visual odometry on the images. Shared by run_sequence
+// and localise_sequence.
 #pragma once
 
 #include <cstddef>
@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "config/system_config.hpp"
 #include "io/odometry_csv.hpp"
 #include "slam/motion.hpp"
-#include "slam/system_config.hpp"
 #include "slam/visual_odometry.hpp"
 
 namespace ratslam {

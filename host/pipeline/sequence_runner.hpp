@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "config/system_config.hpp"
 #include "eval/trajectory_error.hpp"
 #include "io/frame_source.hpp"
 #include "io/odometry_csv.hpp"
@@ -16,7 +17,6 @@
 #include "pipeline/trajectory_recorder.hpp"
 #include "ratslam/engine/backend.hpp"
 #include "slam/system.hpp"
-#include "slam/system_config.hpp"
 
 namespace ratslam {
 
@@ -85,7 +85,7 @@ struct RunSummary {
   double templates_read_fraction = 1.0;
   double seconds = 0.0;  //!< wall time of the SLAM loop (excluding output writing)
   double frames_per_second = 0.0;
-  std::vector<FrameResult> results;  //!< per frame, when RunOptions::keep_results
+  std::vector<FrameResult> results;            //!< per frame, when RunOptions::keep_results
   std::optional<TrajectoryAccuracy> accuracy;  //!< with RunOptions::trajectory_gt
 };
 

@@ -1,14 +1,14 @@
-// The view cells of a named front end (raw, hsi, ft, gist), wrapped in sequence view cells when
-// the config's [sequence] length is set: what `ratslam run`, `ratslam localise` and the Python
-// module build for --frontend / --sequence. (The semantic front end has its own factory, with
-// its detectors: frontends/semantic_run_options.hpp.)
+// The view cells of a named front end whose view cells come from the configuration alone (raw,
+// hsi, ft, gist: registry/frontend_registry.hpp), wrapped in sequence view cells when the
+// config's [sequence] length is set: what the Python module builds for frontend= / sequence=.
+// (`ratslam run` and `localise` use the registry directly, with the front ends' own options.)
 #pragma once
 
 #include <memory>
 #include <string>
 
+#include "config/system_config.hpp"
 #include "ratslam/engine/backend.hpp"
-#include "slam/system_config.hpp"
 #include "slam/view_cells.hpp"
 
 namespace ratslam {

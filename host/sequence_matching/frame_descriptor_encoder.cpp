@@ -2,11 +2,9 @@
 #include "sequence_matching/frame_descriptor_encoder.hpp"
 
 #include <opencv2/imgproc.hpp>
-#include <stdexcept>
+#include <utility>
 
 #include "frontends/gist_descriptor.hpp"
-#include "frontends/gsom_view_cells.hpp"
-#include "frontends/preprocessed_view_cells.hpp"
 #include "slam/view_template_matcher.hpp"
 
 namespace ratslam::sequence_matching {
@@ -15,12 +13,10 @@ namespace {
 // raw, hsi, ft: the front end's pre-processing, then OpenRatSLAM's template encoding.
 class TemplateDescriptorEncoder final : public FrameDescriptorEncoder {
  public:
-  TemplateDescriptorEncoder(const std::string& frontend, const SystemConfig& config)
-      : preprocess_(frontends::make_preprocessor(frontend, config)),
-        identity_(frontend == "raw"),
-        encoder_(config.view) {
+  TemplateDescriptorEncoder(frontends::Preprocessor preprocess, const ViewTemplateParams& view)
+      : preprocess_(std::move(preprocess)), identity_(!preprocess_), encoder_(view) {
     layout_.bytes = true;
-    layout_.sad_shape = sad_shape_of(config.view);
+    layout_.sad_shape = sad_shape_of(view);
   }
   const DescriptorLayout& layout() const override { return layout_; }
   FrameDescriptor encode(const cv::Mat& image, ChannelOrder order) const override {
@@ -73,16 +69,14 @@ class GistDescriptorEncoder final : public FrameDescriptorEncoder {
 
 }  // namespace
 
-std::vector<std::string> sequence_frontend_names() { return {"raw", "hsi", "ft", "gist"}; }
+std::unique_ptr<FrameDescriptorEncoder> make_template_descriptor_encoder(
+    frontends::Preprocessor preprocess, const ViewTemplateParams& view) {
+  return std::make_unique<TemplateDescriptorEncoder>(std::move(preprocess), view);
+}
 
-std::unique_ptr<FrameDescriptorEncoder> make_frame_descriptor_encoder(const std::string& frontend,
-                                                                      const SystemConfig& config) {
-  if (frontend == "gist")
-    return std::make_unique<GistDescriptorEncoder>(frontends::GsomParams{}.gist);
-  if (frontend == "raw" || frontend == "hsi" || frontend == "ft")
-    return std::make_unique<TemplateDescriptorEncoder>(frontend, config);
-  throw std::invalid_argument("sequence matching: front end '" + frontend +
-                              "' has no sequence descriptor (valid: raw, hsi, ft, gist)");
+std::unique_ptr<FrameDescriptorEncoder> make_gist_descriptor_encoder(
+    const frontends::GistParams& params) {
+  return std::make_unique<GistDescriptorEncoder>(params);
 }
 
 }  // namespace ratslam::sequence_matching

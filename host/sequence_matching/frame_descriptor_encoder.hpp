@@ -8,8 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "frontends/gist_descriptor.hpp"
+#include "frontends/preprocessed_view_cells.hpp"
 #include "sequence_matching/frame_descriptor.hpp"
-#include "slam/system_config.hpp"
 #include "slam/view_template_encoder.hpp"
 
 namespace ratslam::sequence_matching {
@@ -23,11 +24,13 @@ class FrameDescriptorEncoder {
   virtual FrameDescriptor encode(const cv::Mat& image, ChannelOrder order) const = 0;
 };
 
-//! The encoder of front end `frontend` ("raw", "hsi", "ft", "gist") with `config`'s parameters.
-//! Throws std::invalid_argument naming the front ends that have one for any other name.
-std::unique_ptr<FrameDescriptorEncoder> make_frame_descriptor_encoder(const std::string& frontend,
-                                                                      const SystemConfig& config);
-//! The front ends make_frame_descriptor_encoder accepts.
-std::vector<std::string> sequence_frontend_names();
+//! The template front ends' (raw, hsi, ft, ...): `preprocess` (empty: none, the raw front end),
+//! then OpenRatSLAM's template encoding with `view`, quantised to 8 bits.
+std::unique_ptr<FrameDescriptorEncoder> make_template_descriptor_encoder(
+    frontends::Preprocessor preprocess, const ViewTemplateParams& view);
+//! The gist front end's: the L2-normalised Gist descriptor with `params`.
+std::unique_ptr<FrameDescriptorEncoder> make_gist_descriptor_encoder(
+    const frontends::GistParams& params);
+//! (Which front end has which: registry/frontend_registry.hpp.)
 
 }  // namespace ratslam::sequence_matching

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "slam/parameter_check.hpp"
+#include "common/parameter_check.hpp"
 
 namespace ratslam::sequence_matching {
 

@@ -2,7 +2,7 @@
 
 #include <limits>
 
-#include "slam/parameter_check.hpp"
+#include "common/parameter_check.hpp"
 
 namespace ratslam {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "slam/parameter_check.hpp"
+#include "common/parameter_check.hpp"
 
 namespace ratslam {
 namespace {

@@ -14,11 +14,11 @@ std::shared_ptr<engine::ComputeBackend> or_cpu(std::shared_ptr<engine::ComputeBa
 }
 }  // namespace
 
-RatSlamSystem::RatSlamSystem(const SystemConfig& config,
+RatSlamSystem::RatSlamSystem(const SlamConfig& config,
                              std::shared_ptr<engine::ComputeBackend> backend)
     : RatSlamSystem(config, nullptr, or_cpu(std::move(backend))) {}
 
-RatSlamSystem::RatSlamSystem(const SystemConfig& config, std::unique_ptr<ViewCells> view_cells,
+RatSlamSystem::RatSlamSystem(const SlamConfig& config, std::unique_ptr<ViewCells> view_cells,
                              std::shared_ptr<engine::ComputeBackend> backend)
     : config_((config.validate(), config)),
       backend_(or_cpu(std::move(backend))),

@@ -14,7 +14,7 @@
 #include "slam/experience_map.hpp"
 #include "slam/motion.hpp"
 #include "slam/pose_cell_network.hpp"
-#include "slam/system_config.hpp"
+#include "slam/slam_config.hpp"
 #include "slam/view_cells.hpp"
 #include "slam/view_match.hpp"
 
@@ -56,10 +56,10 @@ class RatSlamSystem {
  public:
   //! Uses TemplateViewCells (the raw SAD front end). config is validated (throws ParameterError).
   //! backend: runs the template scan and the pose-cell step (null: the cpu backend).
-  explicit RatSlamSystem(const SystemConfig& config,
+  explicit RatSlamSystem(const SlamConfig& config,
                          std::shared_ptr<engine::ComputeBackend> backend = nullptr);
   //! With another front end's view cells.
-  RatSlamSystem(const SystemConfig& config, std::unique_ptr<ViewCells> view_cells,
+  RatSlamSystem(const SlamConfig& config, std::unique_ptr<ViewCells> view_cells,
                 std::shared_ptr<engine::ComputeBackend> backend = nullptr);
 
   //! Processes one frame with its motion (motion.dt = time since the previous frame; 0 on the
@@ -85,11 +85,11 @@ class RatSlamSystem {
   const ExperienceActionSelector& selector() const { return selector_; }
   std::size_t frames() const { return frames_; }  //!< frames stepped so far
   double time() const { return time_; }           //!< s
-  const SystemConfig& config() const { return config_; }
+  const SlamConfig& config() const { return config_; }
   const engine::ComputeBackend& backend() const { return *backend_; }
 
  private:
-  SystemConfig config_;
+  SlamConfig config_;
   std::shared_ptr<engine::ComputeBackend> backend_;
   std::unique_ptr<ViewCells> view_cells_;
   PoseCellNetwork pose_cells_;

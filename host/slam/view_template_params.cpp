@@ -3,7 +3,7 @@
 #include <limits>
 #include <string>
 
-#include "slam/parameter_check.hpp"
+#include "common/parameter_check.hpp"
 
 namespace ratslam {
 namespace {

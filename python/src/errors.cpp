@@ -4,8 +4,8 @@
 // the other standard exceptions (std::invalid_argument, e.g. ParameterError, -> ValueError;
 // std::runtime_error -> RuntimeError).
 #include "bindings.hpp"
+#include "config/ini_config.hpp"
 #include "io/frame_source.hpp"
-#include "io/ini_config.hpp"
 
 namespace ratslam::python {
 

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "bindings.hpp"
-#include "eval/evaluation.hpp"
+#include "config/ini_config.hpp"
 #include "eval/threshold_sweep.hpp"
-#include "io/ini_config.hpp"
+#include "pipeline/evaluation.hpp"
 
 namespace ratslam::python {
 namespace py = pybind11;

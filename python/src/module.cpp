@@ -4,7 +4,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
-#include "io/ini_config.hpp"
+#include "config/ini_config.hpp"
 
 PYBIND11_MODULE(ratslam, m) {
   m.doc() =

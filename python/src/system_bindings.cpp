@@ -9,8 +9,8 @@
 #include <string>
 
 #include "bindings.hpp"
+#include "config/ini_config.hpp"
 #include "image_array.hpp"
-#include "io/ini_config.hpp"
 #include "pipeline/view_cells_factory.hpp"
 #include "ratslam/engine/backend.hpp"
 #include "slam/system.hpp"

@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "io/ini_config.hpp"
+#include "config/ini_config.hpp"
 #include "pipeline/sequence_runner.hpp"
 #include "support/temp_dir.hpp"
 

@@ -5,7 +5,7 @@
 
 #include <filesystem>
 
-#include "io/ini_config.hpp"
+#include "config/ini_config.hpp"
 #include "pipeline/place_recognition_check.hpp"
 #include "pipeline/sequence_runner.hpp"
 #include "support/temp_dir.hpp"

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "eval/tiny_traversals.hpp"
+#include "registry/frontend_registry.hpp"
 #include "support/expect_error.hpp"
 #include "support/temp_dir.hpp"
 

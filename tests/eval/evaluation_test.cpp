@@ -1,4 +1,4 @@
-#include "eval/evaluation.hpp"
+#include "pipeline/evaluation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,10 +6,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "config/ini_config.hpp"
 #include "eval/perturbation.hpp"
 #include "eval/threshold_sweep.hpp"
 #include "eval/tiny_traversals.hpp"
-#include "io/ini_config.hpp"
 #include "support/expect_error.hpp"
 #include "support/temp_dir.hpp"
 

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "eval/evaluation.hpp"
 #include "eval/tiny_traversals.hpp"
+#include "pipeline/evaluation.hpp"
 #include "support/expect_error.hpp"
 #include "support/temp_dir.hpp"
 

@@ -10,7 +10,7 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
-#include "slam/system_config.hpp"
+#include "config/system_config.hpp"
 
 namespace ratslam::test {
 

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "slam/parameter_check.hpp"
+#include "common/parameter_check.hpp"
 
 namespace ratslam::frontends {
 namespace {

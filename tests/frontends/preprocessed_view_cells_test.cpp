@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "eval/eval_frontend.hpp"
+#include "registry/frontend_registry.hpp"
 
 namespace ratslam::frontends {
 namespace {
@@ -67,7 +68,6 @@ TEST(PreprocessedEvalFrontEnd, ReplayMatchesAFullRunForHsiAndFt) {
       EXPECT_EQ(m.is_new, replayed[k].is_new) << name << " frame " << k;
     }
   }
-  EXPECT_THROW(make_preprocessor("bogus", SystemConfig{}), std::invalid_argument);
 }
 
 }  // namespace

@@ -9,8 +9,8 @@
 #include <random>
 #include <vector>
 
-#include "io/ini_config.hpp"
-#include "slam/parameter_check.hpp"
+#include "common/parameter_check.hpp"
+#include "config/ini_config.hpp"
 #include "slam/system.hpp"
 
 namespace ratslam::frontends {

@@ -5,9 +5,12 @@
 # crashes to <build>/tests/fuzz/X-crash-*. docs/reliability.md says how to run them longer.
 set(RATSLAM_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzzer runs as a CTest test")
 
-# Coverage feedback for libFuzzer inside the host library (the code under test), not only in the
-# small fuzzer sources.
-target_compile_options(ratslam_host PRIVATE -fsanitize=fuzzer-no-link)
+# Coverage feedback for libFuzzer inside the host's layer libraries (the code under test), not
+# only in the small fuzzer sources.
+get_property(RATSLAM_FUZZ_COVERED_LIBRARIES GLOBAL PROPERTY RATSLAM_LAYER_LIBRARIES)
+foreach(library ${RATSLAM_FUZZ_COVERED_LIBRARIES})
+  target_compile_options(${library} PRIVATE -fsanitize=fuzzer-no-link)
+endforeach()
 
 file(GLOB RATSLAM_FUZZER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzzer.cpp)
 foreach(fuzzer_source ${RATSLAM_FUZZER_SOURCES})

@@ -1,6 +1,6 @@
 // Tests of the OpenRatSLAM INI reader: the three shipped config files must load unchanged and
 // give the documented values, the presets must equal them, and bad input must name the key.
-#include "io/ini_config.hpp"
+#include "config/ini_config.hpp"
 
 #include <gtest/gtest.h>
 
@@ -207,8 +207,8 @@ TEST(IniConfig, DemoPresetIsValidAndMatchesTheRoute) {
 
 TEST(IniConfig, PresetNamesAndUnknownPreset) {
   const auto names = preset_names();
-  ASSERT_EQ(names,
-            (std::vector<std::string>{"stlucia", "irat", "oxford", "demo", "gardens_point", "tuc"}));
+  ASSERT_EQ(names, (std::vector<std::string>{"stlucia", "irat", "oxford", "demo", "gardens_point",
+                                             "tuc"}));
   for (const auto& n : names) EXPECT_NO_THROW(preset_config(n)) << n;
   // The message lists the valid names.
   EXPECT_ERROR_MENTIONING(ConfigError, preset_config("nowhere"), {"nowhere", "stlucia"});

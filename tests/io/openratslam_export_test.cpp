@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "io/ini_config.hpp"
+#include "config/ini_config.hpp"
 #include "pipeline/sequence_runner.hpp"
 #include "support/temp_dir.hpp"
 #include "synth/demo_route.hpp"

@@ -20,7 +20,7 @@ if(NOT config)
 endif()
 get_filename_component(config_dir "${config}" DIRECTORY)
 foreach(file "${prefix}/bin/ratslam" "${prefix}/include/ratslam/host/slam/system.hpp"
-             "${prefix}/include/ratslam/host/io/ini_config.hpp"
+             "${prefix}/include/ratslam/host/config/ini_config.hpp"
              "${prefix}/include/ratslam/engine/backend.hpp"
              "${config_dir}/ratslamConfigVersion.cmake" "${config_dir}/ratslamTargets.cmake")
   if(NOT EXISTS "${file}")

@@ -12,8 +12,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "config/ini_config.hpp"
 #include "io/frame_source.hpp"
-#include "io/ini_config.hpp"
 #include "pipeline/sequence_runner.hpp"
 #include "slam/system.hpp"
 #include "support/expect_error.hpp"

@@ -10,8 +10,8 @@
 #include <sstream>
 #include <string>
 
+#include "config/ini_config.hpp"
 #include "io/frame_source.hpp"
-#include "io/ini_config.hpp"
 #include "io/tuc_dataset.hpp"
 #include "pipeline/sequence_runner.hpp"
 #include "pipeline/tuc_input.hpp"
@@ -74,8 +74,7 @@ Result run_route(const test::TempDir& dir, const Route& route,
   options.progress = false;
   options.plots = false;
   options.trajectory_gt = gt.string();
-  use_tuc_dataset(parse_tuc_dataset(route.input, "route.txt"), "route.txt",
-                  loops, input, options);
+  use_tuc_dataset(parse_tuc_dataset(route.input, "route.txt"), "route.txt", loops, input, options);
   Result r;
   r.run = run_sequence(preset_config("tuc"), input, options);
   std::ifstream summary(dir.path() / "out" / "summary.json");
@@ -124,8 +123,11 @@ TEST(TucRun, GroundTruthThatDoesNotCoverTheRunLeavesNoOutputs) {
   // The first lap's ground truth only, cut at a line end.
   const std::string& gt = route.ground_truth;
   route.ground_truth = gt.substr(0, gt.find('\n', gt.size() / 2) + 1);
-  test::expect_error_mentioning<InputError>([&] { run_route(dir, route, {0.5, 0.0}); },
-                                            {"GT.txt", "does not cover the run"});
+  test::expect_error_mentioning<InputError>(
+      [&] {
+        run_route(dir, route, {0.5, 0.0});
+      },
+      {"GT.txt", "does not cover the run"});
   EXPECT_FALSE(fs::exists(dir.path() / "out" / "summary.json"));
   EXPECT_FALSE(fs::exists(dir.path() / "out" / "frames.csv"));
 }

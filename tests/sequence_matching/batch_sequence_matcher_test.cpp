@@ -12,8 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "eval/batch_match_scoring.hpp"
+#include "registry/frontend_registry.hpp"
 #include "sequence_matching/batch_difference_image.hpp"
-#include "sequence_matching/batch_match_scoring.hpp"
 #include "sequence_matching/frame_descriptor_encoder.hpp"
 #include "sequence_matching/repeating_route.hpp"
 #include "support/temp_dir.hpp"

@@ -9,10 +9,11 @@
 #include <random>
 #include <vector>
 
+#include "common/parameter_check.hpp"
 #include "eval/sequence_eval_frontend.hpp"
 #include "frontends/gsom_view_cells.hpp"
+#include "registry/frontend_registry.hpp"
 #include "sequence_matching/sequence_state.hpp"
-#include "slam/parameter_check.hpp"
 #include "support/expect_error.hpp"
 
 namespace ratslam::sequence_matching {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "slam/parameter_check.hpp"
+#include "common/parameter_check.hpp"
 #include "support/expect_error.hpp"
 
 namespace ratslam {

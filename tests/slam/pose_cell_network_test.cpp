@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "slam/parameter_check.hpp"
+#include "common/parameter_check.hpp"
 #include "support/expect_error.hpp"
 
 namespace ratslam {

@@ -8,7 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
-#include "slam/parameter_check.hpp"
+#include "common/parameter_check.hpp"
 #include "support/expect_error.hpp"
 
 namespace ratslam {

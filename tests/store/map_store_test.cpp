@@ -12,8 +12,8 @@
 #include <sstream>
 #include <string>
 
+#include "config/ini_config.hpp"
 #include "frontends/gsom_view_cells.hpp"
-#include "io/ini_config.hpp"
 #include "pipeline/localise_runner.hpp"
 #include "pipeline/sequence_runner.hpp"
 #include "store/row_checksum.hpp"

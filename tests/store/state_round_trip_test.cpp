@@ -108,7 +108,7 @@ TEST_F(SystemRestore, HsiFrontEndContinuesExactly) {
   const SystemConfig config = preset_config("demo");
   expect_restore_continues_exactly(*frames_, 50, [&] {
     return std::make_unique<frontends::PreprocessedViewCells>(
-        frontends::make_preprocessor("hsi", config), config.view);
+        frontends::hsi_preprocessor(config.hsi), config.view);
   });
 }
 

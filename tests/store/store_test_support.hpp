@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "config/ini_config.hpp"
 #include "io/frame_source.hpp"
-#include "io/ini_config.hpp"
 #include "pipeline/motion_source.hpp"
 #include "pipeline/sequence_runner.hpp"
 #include "slam/system.hpp"

@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <opencv2/core.hpp>
 
-#include "io/ini_config.hpp"
+#include "config/ini_config.hpp"
 #include "slam/system.hpp"
 
 int main() {

@@ -1,4 +1,4 @@
-#include "frontends/semantic_eval_frontend.hpp"
+#include "eval/semantic_eval_frontend.hpp"
 
 #include <opencv2/imgproc.hpp>
 #include <utility>
@@ -6,13 +6,13 @@
 
 #include "slam/view_template_encoder.hpp"
 
-namespace ratslam::frontends {
+namespace ratslam::eval {
 namespace {
 
-class SemanticFrontEnd final : public eval::EvalFrontEnd {
+class SemanticFrontEnd final : public EvalFrontEnd {
  public:
   SemanticFrontEnd(const SystemConfig& config, detection::DetectorOptions detector,
-                   const SemanticParams& params)
+                   const frontends::SemanticParams& params)
       : view_(config.view),
         params_((params.validate(), params)),
         detector_options_(std::move(detector)),
@@ -33,14 +33,13 @@ class SemanticFrontEnd final : public eval::EvalFrontEnd {
   std::vector<ViewMatch> replay(double threshold, const std::vector<bool>* skip) const override {
     ViewTemplateParams view = view_;
     view.vt_match_threshold = threshold;
-    SemanticViewCells cells(view, params_, nullptr);
+    frontends::SemanticViewCells cells(view, params_, nullptr);
     std::vector<ViewMatch> matches;
     matches.reserve(frames_.size());
     for (std::size_t k = 0; k < frames_.size(); ++k) {
       const Frame& f = frames_[k];
-      matches.push_back(eval::replay_skips(skip, k)
-                            ? ViewMatch{}
-                            : cells.process_template(f.templ, f.boxes, f.size));
+      matches.push_back(replay_skips(skip, k) ? ViewMatch{}
+                                              : cells.process_template(f.templ, f.boxes, f.size));
     }
     return matches;
   }
@@ -49,7 +48,7 @@ class SemanticFrontEnd final : public eval::EvalFrontEnd {
                                              double threshold) const override {
     ViewTemplateParams view = config.view;
     view.vt_match_threshold = threshold;
-    return std::make_unique<SemanticViewCells>(
+    return std::make_unique<frontends::SemanticViewCells>(
         view, params_,
         std::shared_ptr<detection::ObjectDetector>(detection::make_detector(detector_options_)));
   }
@@ -63,7 +62,7 @@ class SemanticFrontEnd final : public eval::EvalFrontEnd {
     cv::Size size;
   };
   ViewTemplateParams view_;
-  SemanticParams params_;
+  frontends::SemanticParams params_;
   detection::DetectorOptions detector_options_;
   std::unique_ptr<detection::ObjectDetector> detector_;
   ViewTemplateEncoder encoder_;
@@ -72,10 +71,10 @@ class SemanticFrontEnd final : public eval::EvalFrontEnd {
 
 }  // namespace
 
-std::unique_ptr<eval::EvalFrontEnd> make_semantic_eval_frontend(
+std::unique_ptr<EvalFrontEnd> make_semantic_eval_frontend(
     const SystemConfig& config, const detection::DetectorOptions& detector,
-    const SemanticParams& params) {
+    const frontends::SemanticParams& params) {
   return std::make_unique<SemanticFrontEnd>(config, detector, params);
 }
 
-}  // namespace ratslam::frontends
+}  // namespace ratslam::eval

@@ -1,4 +1,4 @@
-#include "eval/evaluation.hpp"
+#include "pipeline/evaluation.hpp"
 
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
@@ -22,6 +22,7 @@
 #include "eval/threshold_sweep.hpp"
 #include "io/atomic_file.hpp"
 #include "pipeline/sequence_runner.hpp"
+#include "registry/frontend_registry.hpp"
 
 namespace ratslam::eval {
 namespace {
@@ -213,8 +214,8 @@ EvalResult run_evaluation(const EvalOptions& options) {
       e.result.experience_loops = score_experience_loop_closures(rs.results, truth);
       spdlog::info("{}: experience map closed {} true and {} false loops (P {:.3f}, R {:.3f})",
                    e.result.name, e.result.experience_loops->true_matches,
-                   e.result.experience_loops->false_matches,
-                   e.result.experience_loops->precision(), e.result.experience_loops->recall());
+                   e.result.experience_loops->false_matches, e.result.experience_loops->precision(),
+                   e.result.experience_loops->recall());
     } catch (const std::logic_error&) {
       throw;
     } catch (const std::exception& ex) {

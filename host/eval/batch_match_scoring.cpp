@@ -1,5 +1,5 @@
 // Batch matches scored with eval's ground truth and precision-recall points.
-#include "sequence_matching/batch_match_scoring.hpp"
+#include "eval/batch_match_scoring.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
+#include "config/system_config.hpp"
 #include "eval/ground_truth.hpp"
 #include "eval/loop_closure_metrics.hpp"
-#include "slam/system_config.hpp"
 
 namespace ratslam::eval {
 

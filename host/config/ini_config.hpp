@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "slam/system_config.hpp"
+#include "config/system_config.hpp"
 
 namespace ratslam {
 

@@ -1,7 +1,7 @@
 // OpenRatSLAM INI reader and the built-in presets. One table (kKeys) names every key the engine
 // understands, its section and the SystemConfig field it fills; parsing, duplicate detection and
 // type checking all go through that table, so adding a parameter means adding one row.
-#include "io/ini_config.hpp"
+#include "config/ini_config.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -14,8 +14,8 @@
 #include <utility>
 #include <variant>
 
-#include "io/text_fields.hpp"
-#include "slam/parameter_check.hpp"
+#include "common/parameter_check.hpp"
+#include "common/text_fields.hpp"
 
 namespace ratslam {
 namespace {

@@ -1,11 +1,10 @@
-// SystemConfig: every parameter of the RatSLAM system, grouped by the component that uses it.
-// Filled from an OpenRatSLAM INI file or a preset by host/io/ini_config.hpp.
+// SlamConfig: the parameters of the RatSLAM core (view templates, pose cells, experience map,
+// visual odometry), grouped by the component that uses it. The front ends' and sequence
+// matching's parameters are not here: config/system_config.hpp adds them for a whole run.
 #pragma once
 
 #include <string>
 
-#include "frontends/hsi_params.hpp"
-#include "sequence_matching/sequence_params.hpp"
 #include "slam/experience_map_params.hpp"
 #include "slam/pose_cell_params.hpp"
 #include "slam/view_template_params.hpp"
@@ -13,16 +12,12 @@
 
 namespace ratslam {
 
-struct SystemConfig {
+struct SlamConfig {
   std::string topic_root;  //!< `[general] topic_root` (ROS topic prefix; kept for bag input)
   ViewTemplateParams view;
   PoseCellParams pose_cells;
   ExperienceMapParams experience_map;
   VisualOdometryParams visual_odometry;
-  //! `[hsi]`: the HSI front end (--frontend hsi); unused by the other front ends.
-  frontends::HsiPreprocessorParams hsi;
-  //! `[sequence]`: sequence matching (`ratslam match`, `--sequence L`); off by default (length 0).
-  sequence_matching::SequenceParams sequence;
 
   //! Validates every group; throws ParameterError naming the first bad key.
   void validate() const {
@@ -30,8 +25,6 @@ struct SystemConfig {
     pose_cells.validate();
     experience_map.validate();
     visual_odometry.validate();
-    hsi.validate();
-    sequence.validate();
   }
 };
 

@@ -9,8 +9,8 @@
 #include "eval/eval_frontend.hpp"
 #include "frontends/gsom_view_cells.hpp"
 
-namespace ratslam::frontends {
+namespace ratslam::eval {
 
-std::unique_ptr<eval::EvalFrontEnd> make_gist_eval_frontend(const GsomParams& params = {});
+std::unique_ptr<EvalFrontEnd> make_gist_eval_frontend(const frontends::GsomParams& params = {});
 
-}  // namespace ratslam::frontends
+}  // namespace ratslam::eval

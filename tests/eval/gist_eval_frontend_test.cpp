@@ -1,4 +1,4 @@
-#include "frontends/gist_eval_frontend.hpp"
+#include "eval/gist_eval_frontend.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "eval/eval_frontend.hpp"
+#include "registry/frontend_registry.hpp"
 
 namespace ratslam::frontends {
 namespace {

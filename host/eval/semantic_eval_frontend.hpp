@@ -10,10 +10,10 @@
 #include "eval/eval_frontend.hpp"
 #include "frontends/semantic_view_cells.hpp"
 
-namespace ratslam::frontends {
+namespace ratslam::eval {
 
-std::unique_ptr<eval::EvalFrontEnd> make_semantic_eval_frontend(
+std::unique_ptr<EvalFrontEnd> make_semantic_eval_frontend(
     const SystemConfig& config, const detection::DetectorOptions& detector = {},
-    const SemanticParams& params = {});
+    const frontends::SemanticParams& params = {});
 
-}  // namespace ratslam::frontends
+}  // namespace ratslam::eval
