@@ -22,8 +22,8 @@ function(ratslam_layer_include_root folder out_var)
 endfunction()
 
 # ratslam_add_layer(<folder> [LINKS <target>...]): ratslam_<folder> from host/<folder>/*.cpp (an
-# INTERFACE library when the folder holds headers only), PUBLIC-linked to LINKS: the layers its
-# headers and sources include, and the third-party libraries. The static ones are listed in the
+# INTERFACE library when the folder holds headers only), PUBLIC-linked to LINKS: the layers right
+# below it (those further down come through them) and third-party libraries. The static ones are listed in the
 # global property RATSLAM_LAYER_LIBRARIES (tests/fuzz/ adds its coverage flag to each).
 function(ratslam_add_layer folder)
   cmake_parse_arguments(PARSE_ARGV 1 layer "" "" "LINKS")

@@ -13,6 +13,7 @@
 #include "image_array.hpp"
 #include "pipeline/view_cells_factory.hpp"
 #include "ratslam/engine/backend.hpp"
+#include "registry/frontend_registry.hpp"
 #include "slam/system.hpp"
 
 namespace ratslam::python {
@@ -104,7 +105,8 @@ class System {
       throw py::value_error("sequence must be >= 0, got " + std::to_string(sequence));
     if (sequence > 0) config.sequence.length = sequence;
     config.validate();
-    if (frontend == "raw" && !config.sequence.enabled()) return RatSlamSystem(config, backend);
+    const FrontEndEntry* entry = find_front_end(frontend);
+    if (entry && !needs_own_view_cells(*entry, config)) return RatSlamSystem(config, backend);
     return RatSlamSystem(config, make_view_cells(frontend, config, backend), backend);
   }
 

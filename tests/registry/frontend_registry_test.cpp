@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "config/ini_config.hpp"
 #include "pipeline/view_cells_factory.hpp"
 #include "sequence_matching/sequence_view_cells.hpp"
 #include "support/expect_error.hpp"
@@ -21,7 +22,9 @@ TEST(FrontEndRegistry, NamesAreUniqueAndEveryRunFrontEndHasAHelpLineAndAStoreKin
   for (const FrontEndEntry& e : front_end_registry()) {
     EXPECT_TRUE(seen.insert(e.name).second) << e.name;
     EXPECT_FALSE(e.help.empty()) << e.name;
-    if (e.make_view_cells) EXPECT_FALSE(e.view_cell_kind.empty()) << e.name;
+    if (e.make_view_cells) {
+      EXPECT_FALSE(e.view_cell_kind.empty()) << e.name;
+    }
   }
   EXPECT_EQ(find_front_end("bogus"), nullptr);
 }
@@ -47,7 +50,9 @@ TEST(FrontEndRegistry, MapStoreViewCellKinds) {
 TEST(FrontEndRegistry, OnlyRawWithoutSequencesLeavesTheViewCellsToTheSystem) {
   SystemConfig config;
   for (const FrontEndEntry& e : front_end_registry())
-    if (e.make_view_cells) EXPECT_EQ(needs_own_view_cells(e, config), e.name != "raw") << e.name;
+    if (e.make_view_cells) {
+      EXPECT_EQ(needs_own_view_cells(e, config), e.name != "raw") << e.name;
+    }
   config.sequence.length = 5;
   EXPECT_TRUE(needs_own_view_cells(*find_front_end("raw"), config));
 }
@@ -73,7 +78,7 @@ TEST(FrontEndRegistry, UnknownNamesAreRefusedNamingTheValidOnes) {
 }
 
 TEST(FrontEndRegistry, ViewCellsOfEachConfigOnlyFrontEndStartEmptyAndSequencesWrapThem) {
-  SystemConfig config;
+  SystemConfig config = preset_config("demo");
   for (const std::string name : {"raw", "hsi", "ft", "gist"}) {
     auto cells = make_view_cells(name, config, engine::create_backend(engine::BackendKind::kCpu));
     ASSERT_NE(cells, nullptr) << name;
