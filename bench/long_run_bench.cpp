@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
   }
   if (checkpoints.empty() || window == 0) return 2;
 
-  ratslam::SystemConfig config;  // OpenRatSLAM code defaults
+  ratslam::SlamConfig config;  // OpenRatSLAM code defaults
   config.view.template_x_size = kTemplateWidth;
   config.view.template_y_size = kTemplateHeight;
   config.view.vt_shift_match = kShift;
