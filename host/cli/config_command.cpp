@@ -6,7 +6,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/config_options.hpp"
-#include "io/ini_config.hpp"
+#include "config/ini_config.hpp"
 
 namespace ratslam::cli {
 namespace {

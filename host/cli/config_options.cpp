@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "io/ini_config.hpp"
+#include "config/ini_config.hpp"
 
 namespace ratslam::cli {
 

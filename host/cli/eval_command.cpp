@@ -13,11 +13,12 @@
 #include "cli/commands.hpp"
 #include "cli/config_options.hpp"
 #include "cli/output_option.hpp"
-#include "eval/evaluation.hpp"
+#include "config/ini_config.hpp"
 #include "eval/sequence_eval_frontend.hpp"
 #include "eval/threshold_sweep.hpp"
-#include "io/ini_config.hpp"
+#include "pipeline/evaluation.hpp"
 #include "pipeline/tuc_threshold_sweep.hpp"
+#include "registry/frontend_registry.hpp"
 
 namespace ratslam::cli {
 namespace {
@@ -134,10 +135,11 @@ void add_eval_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option(
          "--frontend", o.frontends,
-         "front end(s), comma separated (available: raw, hsi, ft, gist, semantic, "
-         "semantic_nolabels; gist sweeps "
-         "the GSOM novelty threshold; semantic uses the offline detectors, semantic_nolabels "
-         "none)")
+         "front end(s), comma separated (available: " +
+             join_front_end_names(eval::eval_frontend_names()) +
+             "; gist sweeps "
+             "the GSOM novelty threshold; semantic uses the offline detectors, semantic_nolabels "
+             "none)")
       ->delimiter(',')
       ->capture_default_str();
   add_config_options(cmd, args->config, ConfigCount::kMany, "default stlucia");

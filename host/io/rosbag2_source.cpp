@@ -17,15 +17,12 @@
 #include "io/odometry_track.hpp"
 #include "io/ros_image_decoding.hpp"
 #include "io/ros_topics.hpp"
-#include "store/sqlite_database.hpp"
+#include "io/sqlite_database.hpp"
 
 namespace ratslam {
 namespace {
 
 namespace fs = std::filesystem;
-using store::SqliteDatabase;
-using store::SqliteError;
-using store::SqliteStatement;
 
 bool starts_with_sqlite_header(const std::string& path) {
   static constexpr char kHeader[] = "SQLite format 3";  // and its NUL: 16 bytes

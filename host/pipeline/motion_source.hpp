@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "config/system_config.hpp"
 #include "io/odometry_csv.hpp"
 #include "slam/motion.hpp"
-#include "slam/system_config.hpp"
 #include "slam/visual_odometry.hpp"
 
 namespace ratslam {

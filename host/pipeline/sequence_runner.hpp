@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "config/system_config.hpp"
 #include "eval/trajectory_error.hpp"
 #include "io/frame_source.hpp"
 #include "io/odometry_csv.hpp"
@@ -16,7 +17,6 @@
 #include "pipeline/trajectory_recorder.hpp"
 #include "ratslam/engine/backend.hpp"
 #include "slam/system.hpp"
-#include "slam/system_config.hpp"
 
 namespace ratslam {
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "frontends/loop_candidate_view_cells.hpp"
-#include "slam/system_config.hpp"
+#include "config/system_config.hpp"
 
 namespace ratslam {
 

@@ -10,7 +10,7 @@
 #include <system_error>
 #include <utility>
 
-#include "io/ini_config.hpp"
+#include "config/ini_config.hpp"
 #include "store/row_io.hpp"
 #include "store/store_tables.hpp"
 #include "store/view_cell_kind.hpp"

@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "slam/system.hpp"
-#include "slam/system_config.hpp"
+#include "config/system_config.hpp"
 #include "slam/visual_odometry.hpp"
-#include "store/sqlite_database.hpp"
+#include "io/sqlite_database.hpp"
 
 namespace ratslam::store {
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "store/row_checksum.hpp"
-#include "store/sqlite_database.hpp"
+#include "io/sqlite_database.hpp"
 
 namespace ratslam::store {
 

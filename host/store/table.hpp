@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "store/row_io.hpp"
-#include "store/sqlite_database.hpp"
+#include "io/sqlite_database.hpp"
 
 namespace ratslam::store {
 

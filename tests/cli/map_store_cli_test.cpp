@@ -19,8 +19,8 @@
 #include <thread>
 #include <vector>
 
+#include "io/sqlite_database.hpp"
 #include "store/map_store.hpp"
-#include "store/sqlite_database.hpp"
 #include "support/temp_dir.hpp"
 #include "support/text_file.hpp"
 #include "synth/demo_route.hpp"
@@ -63,8 +63,8 @@ int run_cli(const std::vector<std::string>& args, const std::string& log) {
 }
 
 std::string integrity(const std::string& path) {
-  ratslam::store::SqliteDatabase db(path, ratslam::store::SqliteDatabase::Mode::kReadOnly);
-  ratslam::store::SqliteStatement check = db.prepare("PRAGMA integrity_check");
+  ratslam::SqliteDatabase db(path, ratslam::SqliteDatabase::Mode::kReadOnly);
+  ratslam::SqliteStatement check = db.prepare("PRAGMA integrity_check");
   std::string result;
   while (check.step()) result += check.column_text(0);
   return result;
@@ -94,9 +94,9 @@ class MapStoreCli : public testing::Test {
 std::size_t saved_frames(const std::string& path) {
   if (!fs::exists(path)) return 0;
   try {
-    ratslam::store::SqliteDatabase db(path, ratslam::store::SqliteDatabase::Mode::kReadOnly);
+    ratslam::SqliteDatabase db(path, ratslam::SqliteDatabase::Mode::kReadOnly);
     return static_cast<std::size_t>(db.query_int("SELECT COUNT(*) FROM frames"));
-  } catch (const ratslam::store::SqliteError&) {
+  } catch (const ratslam::SqliteError&) {
     return 0;  // caught between the writer's steps; ask again
   }
 }
@@ -188,7 +188,7 @@ TEST_F(MapStoreCli, LocaliseReportsEveryFrameAndStoreErrorsAreOneLine) {
 
   // A store of a newer format version: refused, naming the file and the version.
   {
-    ratslam::store::SqliteDatabase db(store, ratslam::store::SqliteDatabase::Mode::kReadWrite);
+    ratslam::SqliteDatabase db(store, ratslam::SqliteDatabase::Mode::kReadWrite);
     db.exec("PRAGMA user_version = 7");
   }
   EXPECT_EQ(run_cli({"localise", "--map", store, "--images", route_.image_dir, "--out",

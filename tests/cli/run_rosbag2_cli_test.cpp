@@ -72,7 +72,7 @@ class RunRosbag2Cli : public ::testing::Test {
         bag.topic("/demo/camera/image/compressed", "sensor_msgs/msg/CompressedImage");
     const std::int64_t odom = bag.topic("/demo/odom", "nav_msgs/msg/Odometry");
     bag.topic("/demo/imu", "sensor_msgs/msg/Imu");  // a topic the run does not read
-    store::SqliteTransaction transaction(bag.database());
+    SqliteTransaction transaction(bag.database());
     for (std::size_t i = 0; i < images.size(); ++i) {
       const double stamp = 1000.0 + rows[i].time;  // a bag clock that does not start at 0
       RosCompressedImage image;
@@ -167,7 +167,7 @@ TEST_F(RunRosbag2Cli, BadBagsFailInOneLineAndLeaveNoOutputs) {
   // A .db3 without the messages table.
   const std::string no_table = dir_->str("no_table.db3");
   {
-    store::SqliteDatabase db(no_table, store::SqliteDatabase::Mode::kCreate);
+    SqliteDatabase db(no_table, SqliteDatabase::Mode::kCreate);
     db.exec(
         "CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT, type TEXT,"
         " serialization_format TEXT, offered_qos_profiles TEXT)");
@@ -176,7 +176,7 @@ TEST_F(RunRosbag2Cli, BadBagsFailInOneLineAndLeaveNoOutputs) {
   const std::string truncated = dir_->str("truncated.db3");
   std::filesystem::copy_file(dir_->str("demo.db3"), truncated);
   {
-    store::SqliteDatabase db(truncated, store::SqliteDatabase::Mode::kReadWrite);
+    SqliteDatabase db(truncated, SqliteDatabase::Mode::kReadWrite);
     db.exec(
         "UPDATE messages SET data = substr(data, 1, 40) WHERE id = (SELECT id FROM messages"
         " WHERE topic_id = 1 ORDER BY timestamp LIMIT 1 OFFSET 30)");
@@ -185,14 +185,14 @@ TEST_F(RunRosbag2Cli, BadBagsFailInOneLineAndLeaveNoOutputs) {
   const std::string unknown_type = dir_->str("unknown_type.db3");
   std::filesystem::copy_file(dir_->str("demo.db3"), unknown_type);
   {
-    store::SqliteDatabase db(unknown_type, store::SqliteDatabase::Mode::kReadWrite);
+    SqliteDatabase db(unknown_type, SqliteDatabase::Mode::kReadWrite);
     db.exec("UPDATE topics SET type = 'sensor_msgs/msg/Foo' WHERE id = 1");
   }
   // The demo bag with frame 40 received last: after 119 frames its header stamp goes back.
   const std::string out_of_order = dir_->str("out_of_order.db3");
   std::filesystem::copy_file(dir_->str("demo.db3"), out_of_order);
   {
-    store::SqliteDatabase db(out_of_order, store::SqliteDatabase::Mode::kReadWrite);
+    SqliteDatabase db(out_of_order, SqliteDatabase::Mode::kReadWrite);
     db.exec(
         "UPDATE messages SET timestamp = 9000000000000000000 WHERE id = (SELECT id FROM"
         " messages WHERE topic_id = 1 ORDER BY timestamp LIMIT 1 OFFSET 40)");

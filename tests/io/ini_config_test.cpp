@@ -1,6 +1,6 @@
 // Tests of the OpenRatSLAM INI reader: the three shipped config files must load unchanged and
 // give the documented values, the presets must equal them, and bad input must name the key.
-#include "io/ini_config.hpp"
+#include "config/ini_config.hpp"
 
 #include <gtest/gtest.h>
 

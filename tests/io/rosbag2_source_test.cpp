@@ -257,7 +257,7 @@ TEST(Rosbag2Sequence, AMissingTableOrColumnIsNamed) {
   TempDir dir;
   const std::string path = dir.str("no_messages.db3");
   {
-    store::SqliteDatabase db(path, store::SqliteDatabase::Mode::kCreate);
+    SqliteDatabase db(path, SqliteDatabase::Mode::kCreate);
     db.exec(
         "CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT, type TEXT,"
         " serialization_format TEXT, offered_qos_profiles TEXT)");
@@ -267,7 +267,7 @@ TEST(Rosbag2Sequence, AMissingTableOrColumnIsNamed) {
       {"ROS 2 bag '" + path + "'", "no table 'messages'", "its tables: topics"});
   const std::string old = dir.str("no_column.db3");
   {
-    store::SqliteDatabase db(old, store::SqliteDatabase::Mode::kCreate);
+    SqliteDatabase db(old, SqliteDatabase::Mode::kCreate);
     db.exec(
         "CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT, type TEXT);"
         "CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER, timestamp INTEGER,"

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "slam/experience_map.hpp"
-#include "slam/parameter_check.hpp"
+#include "common/parameter_check.hpp"
 #include "support/expect_error.hpp"
 
 namespace ratslam {

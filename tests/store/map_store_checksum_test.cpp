@@ -190,15 +190,15 @@ TEST_F(StoreChecksums, AByteFlippedInThePoseCellsIsNamed) {
 TEST_F(StoreChecksums, AChangedConfigurationIsNamedOnOpen) {
   const std::string path = copy("config.db");
   {
-    store::SqliteDatabase db(path, store::SqliteDatabase::Mode::kReadWrite);
-    store::SqliteStatement read = db.prepare("SELECT value FROM meta WHERE key = 'config'");
+    SqliteDatabase db(path, SqliteDatabase::Mode::kReadWrite);
+    SqliteStatement read = db.prepare("SELECT value FROM meta WHERE key = 'config'");
     ASSERT_TRUE(read.step());
     std::string config = read.column_text(0);
     // One digit of a number changed: still a valid configuration, a different map.
     const std::size_t digit = config.find_first_of("123456789");
     ASSERT_NE(digit, std::string::npos);
     config[digit] = config[digit] == '9' ? '8' : static_cast<char>(config[digit] + 1);
-    store::SqliteStatement write = db.prepare("UPDATE meta SET value = ? WHERE key = 'config'");
+    SqliteStatement write = db.prepare("UPDATE meta SET value = ? WHERE key = 'config'");
     write.bind(1, config).run();
   }
   EXPECT_ERROR_MENTIONING(MapStoreError, MapStore::open(path, false),
@@ -209,7 +209,7 @@ TEST_F(StoreChecksums, ARowCopiedOverAnotherIsNamed) {
   // Row 4's values and checksum under id 5: every value is one a save wrote, but the key is not.
   const std::string path = copy("copied.db");
   {
-    store::SqliteDatabase db(path, store::SqliteDatabase::Mode::kReadWrite);
+    SqliteDatabase db(path, SqliteDatabase::Mode::kReadWrite);
     db.exec(
         "UPDATE experiences SET (x, y, th, view_id, time, pc_x, pc_y, pc_th, checksum) = "
         "(SELECT x, y, th, view_id, time, pc_x, pc_y, pc_th, checksum FROM experiences "
@@ -222,7 +222,7 @@ TEST_F(StoreChecksums, ARowCopiedOverAnotherIsNamed) {
 TEST_F(StoreChecksums, AVersionOneStoreIsRefusedNamingItsVersion) {
   const std::string path = copy("v1.db");
   {
-    store::SqliteDatabase db(path, store::SqliteDatabase::Mode::kReadWrite);
+    SqliteDatabase db(path, SqliteDatabase::Mode::kReadWrite);
     db.exec("PRAGMA user_version = 1");
   }
   EXPECT_ERROR_MENTIONING(MapStoreError, MapStore::open(path, true),

@@ -18,7 +18,7 @@
 #include <variant>
 #include <vector>
 
-#include "io/ini_config.hpp"
+#include "config/ini_config.hpp"
 #include "store/map_store.hpp"
 #include "store/row_checksum.hpp"
 #include "store/store_test_support.hpp"

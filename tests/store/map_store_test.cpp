@@ -12,8 +12,8 @@
 #include <sstream>
 #include <string>
 
+#include "config/ini_config.hpp"
 #include "frontends/gsom_view_cells.hpp"
-#include "io/ini_config.hpp"
 #include "pipeline/localise_runner.hpp"
 #include "pipeline/sequence_runner.hpp"
 #include "store/row_checksum.hpp"
@@ -33,10 +33,10 @@ using store::MapStoreError;
 using test::TempDir;
 
 // An objects row as MapStore::save writes it: the values, then their RowChecksum.
-void insert_object(store::SqliteDatabase& db, std::int64_t id, std::int64_t experience,
+void insert_object(SqliteDatabase& db, std::int64_t id, std::int64_t experience,
                    const std::string& label, double score, std::int64_t frame, double bearing,
                    std::int64_t has_range, double range, double extent) {
-  store::SqliteStatement insert =
+  SqliteStatement insert =
       db.prepare("INSERT INTO objects VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   store::RowChecksum sum("objects");
   sum.add(id).add(experience).add(label).add(score).add(frame).add(bearing).add(has_range);
@@ -341,7 +341,7 @@ TEST_F(MapStoreTest, MissingFileAndNotAStoreAreNamed) {
   EXPECT_ERROR_MENTIONING(MapStoreError, MapStore::open(tmp_.str("text.db"), false),
                           {"text.db", "not a ratslam map store"});
   {
-    store::SqliteDatabase other(tmp_.str("other.db"), store::SqliteDatabase::Mode::kCreate);
+    SqliteDatabase other(tmp_.str("other.db"), SqliteDatabase::Mode::kCreate);
     other.exec("CREATE TABLE t(x INTEGER); INSERT INTO t VALUES(1);");
   }
   EXPECT_ERROR_MENTIONING(MapStoreError, MapStore::open(tmp_.str("other.db"), true),
@@ -351,7 +351,7 @@ TEST_F(MapStoreTest, MissingFileAndNotAStoreAreNamed) {
 TEST_F(MapStoreTest, NewerFormatVersionIsRefused) {
   const std::string path = mapped_store();
   {
-    store::SqliteDatabase db(path, store::SqliteDatabase::Mode::kReadWrite);
+    SqliteDatabase db(path, SqliteDatabase::Mode::kReadWrite);
     db.exec("PRAGMA user_version = " + std::to_string(store::kMapStoreFormatVersion + 1));
   }
   EXPECT_ERROR_MENTIONING(MapStoreError, MapStore::open(path, false),
@@ -437,7 +437,7 @@ TEST_F(MapStoreTest, MapObjectsAreLoadedWithEveryFieldAndChecked) {
   // save writes them, checksum included.
   const std::string path = mapped_store();
   {
-    store::SqliteDatabase db(path, store::SqliteDatabase::Mode::kReadWrite);
+    SqliteDatabase db(path, SqliteDatabase::Mode::kReadWrite);
     insert_object(db, 0, 3, "person", 0.75, 12, 0.25, 1, 4.5, 0.6);
     insert_object(db, 1, 5, "bench", 0.5, 30, -1.0, 0, 0.0, 0.0);
   }
@@ -463,7 +463,7 @@ TEST_F(MapStoreTest, MapObjectsAreLoadedWithEveryFieldAndChecked) {
   EXPECT_DOUBLE_EQ(p.x, e.x + 4.5 * std::cos(wrap_pi(e.th + 0.25)));
 
   {
-    store::SqliteDatabase db(path, store::SqliteDatabase::Mode::kReadWrite);
+    SqliteDatabase db(path, SqliteDatabase::Mode::kReadWrite);
     insert_object(db, 2, 9999, "ghost", 0.5, 30, 0.0, 0, 0.0, 0.0);
   }
   const MapStore bad = MapStore::open(path, false);
@@ -474,7 +474,7 @@ TEST_F(MapStoreTest, MapObjectsAreLoadedWithEveryFieldAndChecked) {
 TEST_F(MapStoreTest, RowsThatDisagreeAreRejectedOnLoad) {
   const std::string path = mapped_store();
   {
-    store::SqliteDatabase db(path, store::SqliteDatabase::Mode::kReadWrite);
+    SqliteDatabase db(path, SqliteDatabase::Mode::kReadWrite);
     db.exec("DELETE FROM view_cells WHERE id = (SELECT MAX(id) FROM view_cells)");
   }
   const MapStore store = MapStore::open(path, false);
@@ -482,15 +482,15 @@ TEST_F(MapStoreTest, RowsThatDisagreeAreRejectedOnLoad) {
   EXPECT_ERROR_MENTIONING(MapStoreError, store.restore(system),
                           {path, "does not fit", "pose-cell records"});
   {
-    store::SqliteDatabase db(path, store::SqliteDatabase::Mode::kReadWrite);
+    SqliteDatabase db(path, SqliteDatabase::Mode::kReadWrite);
     db.exec("DELETE FROM frames WHERE frame = 3");
   }
   EXPECT_ERROR_MENTIONING(MapStoreError, MapStore::open(path, false),
                           {path, "frames", "79 frames", "after 80"});
   {
-    store::SqliteDatabase db(path, store::SqliteDatabase::Mode::kReadWrite);
+    SqliteDatabase db(path, SqliteDatabase::Mode::kReadWrite);
     // With a matching checksum, so the configuration's own check is what rejects it.
-    store::SqliteStatement update =
+    SqliteStatement update =
         db.prepare("UPDATE meta SET value = ?, checksum = ? WHERE key = 'config'");
     update.bind(1, std::string("nonsense_key=1"))
         .bind(2, store::RowChecksum("meta")

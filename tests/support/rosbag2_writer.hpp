@@ -7,14 +7,13 @@
 #include <string>
 #include <vector>
 
-#include "store/sqlite_database.hpp"
+#include "io/sqlite_database.hpp"
 
 namespace ratslam::test {
 
 class Rosbag2Writer {
  public:
-  explicit Rosbag2Writer(const std::string& path)
-      : db_(path, store::SqliteDatabase::Mode::kCreate) {
+  explicit Rosbag2Writer(const std::string& path) : db_(path, SqliteDatabase::Mode::kCreate) {
     // rosbag2's default write pragmas (no journal file, no fsync per message).
     db_.exec("PRAGMA journal_mode = MEMORY; PRAGMA synchronous = OFF;");
     db_.exec(
@@ -30,7 +29,7 @@ class Rosbag2Writer {
   //! Adds a topic; returns its id for write().
   std::int64_t topic(const std::string& name, const std::string& type,
                      const std::string& serialization_format = "cdr") {
-    store::SqliteStatement insert = db_.prepare(
+    SqliteStatement insert = db_.prepare(
         "INSERT INTO topics(name, type, serialization_format, offered_qos_profiles) "
         "VALUES (?, ?, ?, '')");
     insert.bind(1, name).bind(2, type).bind(3, serialization_format).run();
@@ -40,15 +39,15 @@ class Rosbag2Writer {
   //! A message received at `timestamp_ns` (rosbag2 plays messages in this order).
   void write(std::int64_t topic_id, std::int64_t timestamp_ns,
              const std::vector<std::uint8_t>& data) {
-    store::SqliteStatement insert =
+    SqliteStatement insert =
         db_.prepare("INSERT INTO messages(topic_id, timestamp, data) VALUES (?, ?, ?)");
     insert.bind(1, topic_id).bind(2, timestamp_ns).bind_blob(3, data.data(), data.size()).run();
   }
 
-  store::SqliteDatabase& database() { return db_; }
+  SqliteDatabase& database() { return db_; }
 
  private:
-  store::SqliteDatabase db_;
+  SqliteDatabase db_;
 };
 
 //! Receive time in ns for a message stamped `seconds`.

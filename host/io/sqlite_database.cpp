@@ -1,4 +1,4 @@
-#include "store/sqlite_database.hpp"
+#include "io/sqlite_database.hpp"
 
 #include <sqlite3.h>
 
@@ -6,7 +6,7 @@
 #include <limits>
 #include <utility>
 
-namespace ratslam::store {
+namespace ratslam {
 
 // ---- SqliteDatabase ----
 
@@ -178,4 +178,4 @@ void SqliteTransaction::commit() {
   open_ = false;
 }
 
-}  // namespace ratslam::store
+}  // namespace ratslam

@@ -1,7 +1,7 @@
 // `ratslam eval --frontend semantic`'s front end on short drawn sequences whose decisions can be
 // worked out by hand: two frames A (bright left half) and B (bright top half), far apart in SAD;
 // boxes from a detections file, so that identical pixels with different labels are told apart.
-#include "frontends/semantic_eval_frontend.hpp"
+#include "eval/semantic_eval_frontend.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,8 +14,10 @@
 #include "support/expect_error.hpp"
 #include "support/temp_dir.hpp"
 
-namespace ratslam::frontends {
+namespace ratslam::eval {
 namespace {
+
+using frontends::SemanticParams;
 
 SystemConfig small_config() {
   SystemConfig c;
@@ -143,4 +145,4 @@ TEST(SemanticEvalFrontEnd, AcceptsGreyFramesAndRefusesBadParameters) {
 }
 
 }  // namespace
-}  // namespace ratslam::frontends
+}  // namespace ratslam::eval

@@ -22,10 +22,10 @@
 #include <string>
 #include <vector>
 
+#include "config/system_config.hpp"
 #include "eval/ground_truth.hpp"
 #include "eval/loop_closure_metrics.hpp"
 #include "ratslam/engine/backend.hpp"
-#include "slam/system_config.hpp"
 
 namespace ratslam::eval {
 

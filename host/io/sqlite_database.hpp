@@ -1,6 +1,7 @@
 // SqliteDatabase, SqliteStatement, SqliteTransaction: a small RAII layer over SQLite's C API for
-// the map store. Every failure throws SqliteError naming the database file and SQLite's message,
-// so no caller checks a result code.
+// the map store and the ROS 2 bag reader (in io, the lower of the two layers). Every failure
+// throws SqliteError naming the database file and SQLite's message, so no caller checks a result
+// code.
 #pragma once
 
 #include <cstdint>
@@ -11,7 +12,7 @@
 struct sqlite3;
 struct sqlite3_stmt;
 
-namespace ratslam::store {
+namespace ratslam {
 
 //! A failed SQLite call; what() names the file, what was attempted and SQLite's message.
 class SqliteError : public std::runtime_error {
@@ -111,4 +112,4 @@ class SqliteTransaction {
   bool open_ = true;
 };
 
-}  // namespace ratslam::store
+}  // namespace ratslam

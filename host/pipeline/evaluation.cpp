@@ -1,4 +1,4 @@
-#include "eval/evaluation.hpp"
+#include "pipeline/evaluation.hpp"
 
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
@@ -26,6 +26,7 @@
 #include "io/output_folder.hpp"
 #include "io/progress_bar.hpp"
 #include "pipeline/sequence_runner.hpp"
+#include "registry/frontend_registry.hpp"
 
 namespace ratslam::eval {
 namespace {
