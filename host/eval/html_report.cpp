@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 
 #include "io/atomic_file.hpp"
 
@@ -452,8 +453,20 @@ std::string render_report_html(const std::string& eval_dir, const std::string& r
 
 void write_report(const std::string& eval_dir, const std::string& run_dir,
                   const std::string& out_path) {
-  const std::string page = render_report_html(eval_dir, run_dir);
+  // Checked before anything is written, so a bad path leaves nothing behind.
+  std::error_code ec;
+  if (fs::is_directory(out_path, ec))
+    throw std::runtime_error(out_path + ": is a folder (expected an HTML file path)");
   const fs::path parent = fs::path(out_path).parent_path();
+  for (fs::path p = parent; !p.empty(); p = p.parent_path()) {
+    if (fs::exists(p, ec)) {
+      if (!fs::is_directory(p, ec))
+        throw std::runtime_error(out_path + ": " + p.string() + " is not a folder");
+      break;
+    }
+    if (p == p.parent_path()) break;
+  }
+  const std::string page = render_report_html(eval_dir, run_dir);
   if (!parent.empty()) fs::create_directories(parent);
   write_file_atomically(out_path, page);
 }

@@ -7,6 +7,33 @@
 #include <utility>
 
 namespace ratslam {
+namespace {
+
+// "file:<path>?immutable=1", the path percent-escaped where a URI would misread it.
+std::string immutable_uri(const std::string& path) {
+  std::string uri = "file:";
+  // A relative path stays relative; "//" at the start would be read as an authority.
+  if (path.compare(0, 2, "//") == 0) uri += "/";
+  for (const char c : path) {
+    if (c == '%')
+      uri += "%25";
+    else if (c == '?')
+      uri += "%3f";
+    else if (c == '#')
+      uri += "%23";
+    else
+      uri += c;
+  }
+  return uri + "?immutable=1";
+}
+
+}  // namespace
+
+// ---- SqliteError ----
+
+bool SqliteError::is_damaged() const { return (code_ & 0xff) == SQLITE_CORRUPT; }
+
+std::string SqliteError::reason() const { return sqlite3_errstr(code_); }
 
 // ---- SqliteDatabase ----
 
@@ -22,8 +49,12 @@ SqliteDatabase::SqliteDatabase(const std::string& path, Mode mode) : path_(path)
     case Mode::kCreate:
       flags |= SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
       break;
+    case Mode::kImmutable:
+      flags |= SQLITE_OPEN_READONLY | SQLITE_OPEN_URI;
+      break;
   }
-  const int code = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);
+  const std::string name = mode == Mode::kImmutable ? immutable_uri(path) : path;
+  const int code = sqlite3_open_v2(name.c_str(), &db_, flags, nullptr);
   if (code != SQLITE_OK) {
     const std::string message = db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(code);
     sqlite3_close(db_);

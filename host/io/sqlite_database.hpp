@@ -20,6 +20,11 @@ class SqliteError : public std::runtime_error {
   SqliteError(const std::string& message, int code) : std::runtime_error(message), code_(code) {}
   //! SQLite's (extended) result code, e.g. SQLITE_NOTADB, SQLITE_CORRUPT.
   int code() const { return code_; }
+  //! True for SQLITE_CORRUPT (and its extended codes): the file is damaged or truncated.
+  bool is_damaged() const;
+  //! SQLite's own words for code(), without the file or statement ("database disk image is
+  //! malformed").
+  std::string reason() const;
 
  private:
   int code_;
@@ -72,6 +77,10 @@ class SqliteDatabase {
     kReadOnly,   //!< the file must exist
     kReadWrite,  //!< the file must exist
     kCreate,     //!< read-write, created if missing
+    //! Read-only, and SQLite takes the file to be unchanging (its `immutable` URI parameter): no
+    //! locks and no `-shm`/`-wal` files beside it. Only for a file that nothing is writing and
+    //! that has no `-wal` file holding part of its content.
+    kImmutable,
   };
   //! Opens `path`. Throws SqliteError naming the file if it cannot be opened.
   SqliteDatabase(const std::string& path, Mode mode);

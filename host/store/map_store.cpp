@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <random>
 #include <system_error>
@@ -47,19 +48,52 @@ std::vector<std::pair<std::string, std::string>> settings_entries(const std::str
   return entries;
 }
 
+// A path the store will be made at: not a folder, and in a folder that exists.
+void check_new_store_path(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw MapStoreError(path + ": is a folder, not a map store file");
+  if (fs::exists(path, ec))
+    throw MapStoreError(path +
+                        ": a map store already exists there (give --resume to continue "
+                        "it, or remove it)");
+  const fs::path parent = fs::path(path).parent_path();
+  if (parent.empty()) return;
+  if (!fs::exists(parent, ec))
+    throw MapStoreError(path + ": the folder " + parent.string() + " does not exist");
+  if (!fs::is_directory(parent, ec))
+    throw MapStoreError(path + ": " + parent.string() + " is not a folder");
+}
+
+// True when the file's header says WAL mode (bytes 18 and 19 are 2) but no `-wal` file is beside
+// it: the file holds all of its content, yet SQLite would make `-shm` and `-wal` files to read it.
+bool is_closed_wal_store(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char header[20] = {};
+  if (!in.read(header, sizeof header)) return false;
+  std::error_code ec;
+  return header[18] == 2 && header[19] == 2 && !fs::exists(path + "-wal", ec);
+}
+
 }  // namespace
 
 MapStore::MapStore(SqliteDatabase db) : db_(std::move(db)) {}
+
+MapStore::~MapStore() {
+  if (!writable_ || !db_.handle()) return;
+  try {
+    // Checkpoints the WAL into the file and removes it. If a reader holds the store, this fails
+    // after the busy timeout and the store stays in WAL mode, which is just as valid.
+    db_.exec("PRAGMA journal_mode = DELETE");
+  } catch (const SqliteError&) {
+  }
+}
 
 void MapStore::fail(const std::string& what) const { throw MapStoreError(path() + ": " + what); }
 
 MapStore MapStore::create(const std::string& path, const SystemConfig& config,
                           const std::string& front_end, const std::string& front_end_settings) {
+  check_new_store_path(path);
   std::error_code ec;
-  if (fs::exists(path, ec))
-    throw MapStoreError(path +
-                        ": a map store already exists there (give --resume to continue "
-                        "it, or remove it)");
   // Built under a temporary name, then renamed: a crash never leaves a half-made store at path.
   std::random_device rd;
   const std::string temp = path + ".creating-" + std::to_string(rd());
@@ -87,7 +121,13 @@ MapStore MapStore::create(const std::string& path, const SystemConfig& config,
     fs::rename(temp, path);
   } catch (const std::exception& e) {
     fs::remove(temp, ec);
-    throw MapStoreError(path + ": cannot create the map store: " + e.what());
+    // The reason without the temporary name, which means nothing to the user.
+    const auto* sqlite = dynamic_cast<const SqliteError*>(&e);
+    const auto* filesystem = dynamic_cast<const fs::filesystem_error*>(&e);
+    throw MapStoreError(path + ": cannot create the map store: " +
+                        (sqlite       ? sqlite->reason()
+                         : filesystem ? filesystem->code().message()
+                                      : std::string(e.what())));
   }
   return open(path, true);
 }
@@ -95,11 +135,17 @@ MapStore MapStore::create(const std::string& path, const SystemConfig& config,
 MapStore MapStore::open(const std::string& path, bool writable) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw MapStoreError(path + ": no such map store");
+  if (fs::is_directory(path, ec)) throw MapStoreError(path + ": is a folder, not a map store file");
   if (!fs::is_regular_file(path, ec)) throw MapStoreError(path + ": not a file");
+  // Read-only, a store whose last writer closed it needs no locks: opened as immutable, SQLite
+  // makes no -shm/-wal files. A store being written (or left by a killed run) has its -wal file,
+  // which holds its latest saves, so it is read through SQLite's locks as usual.
+  const SqliteDatabase::Mode mode = writable                    ? SqliteDatabase::Mode::kReadWrite
+                                    : is_closed_wal_store(path) ? SqliteDatabase::Mode::kImmutable
+                                                                : SqliteDatabase::Mode::kReadOnly;
   auto open_database = [&]() {
     try {
-      return SqliteDatabase(
-          path, writable ? SqliteDatabase::Mode::kReadWrite : SqliteDatabase::Mode::kReadOnly);
+      return SqliteDatabase(path, mode);
     } catch (const SqliteError& e) {
       throw MapStoreError(path + ": cannot open the map store (" + e.what() + ")");
     }
@@ -110,6 +156,8 @@ MapStore MapStore::open(const std::string& path, bool writable) {
     application_id = store.db_.query_int("PRAGMA application_id");
     version = store.db_.query_int("PRAGMA user_version");
   } catch (const SqliteError& e) {
+    // A truncated or overwritten file can fail here already, before the integrity check.
+    if (e.is_damaged()) throw MapStoreError(path + ": the map store is damaged: " + e.reason());
     throw MapStoreError(path + ": not a ratslam map store (" + e.what() + ")");
   }
   if (application_id != kMapStoreApplicationId)
@@ -140,6 +188,7 @@ MapStore MapStore::open(const std::string& path, bool writable) {
     if (!problems.empty())
       throw MapStoreError(path + ": the map store failed SQLite's integrity check: " + problems);
     if (writable) {
+      store.writable_ = true;
       store.db_.exec("PRAGMA journal_mode = WAL");
       // FULL: a committed save survives a power cut too, not only a killed process.
       store.db_.exec("PRAGMA synchronous = FULL");
@@ -147,7 +196,8 @@ MapStore MapStore::open(const std::string& path, bool writable) {
     store.format_version_ = static_cast<int>(version);
     store.read_header();
   } catch (const SqliteError& e) {
-    throw MapStoreError(path + ": the map store is damaged: " + e.what());
+    throw MapStoreError(path + ": the map store is damaged: " +
+                        (e.is_damaged() ? e.reason() : std::string(e.what())));
   }
   return store;
 }

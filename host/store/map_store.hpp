@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "slam/system.hpp"
 #include "config/system_config.hpp"
-#include "slam/visual_odometry.hpp"
 #include "io/sqlite_database.hpp"
+#include "slam/system.hpp"
+#include "slam/visual_odometry.hpp"
 
 namespace ratslam::store {
 
@@ -59,10 +59,15 @@ class MapStore {
   //! Opens an existing store, read-only or for resuming. Checks, in this order, that it exists,
   //! is an SQLite database, is a ratslam map store, has a format version this program reads,
   //! passes SQLite's integrity check, and holds a valid configuration whose rows match their
-  //! checksums; each failure is a MapStoreError naming the file and the problem.
+  //! checksums; each failure is a MapStoreError naming the file and the problem. Read-only, it
+  //! creates no file beside the store (see docs/map-store.md, "Reading a store").
   static MapStore open(const std::string& path, bool writable);
 
   MapStore(MapStore&&) = default;
+  MapStore& operator=(MapStore&&) = delete;
+  //! A store opened for writing is switched back to SQLite's rollback journal when closed, so a
+  //! finished store is one file and reading it later creates nothing beside it.
+  ~MapStore();
 
   const std::string& path() const { return db_.path(); }
   int format_version() const { return format_version_; }
@@ -102,6 +107,7 @@ class MapStore {
   [[noreturn]] void fail(const std::string& what) const;
 
   SqliteDatabase db_;
+  bool writable_ = false;
   int format_version_ = 0;
   SystemConfig config_;
   std::string front_end_;
