@@ -94,6 +94,18 @@ RigidAlignment align_rigid_2d(const std::vector<TimedPosition>& estimate,
   return a;
 }
 
+TimedPosition apply_alignment(const RigidAlignment& alignment, const TimedPosition& p) {
+  const double c = std::cos(alignment.rotation_rad), s = std::sin(alignment.rotation_rad);
+  return {p.time, c * p.x - s * p.y + alignment.tx, s * p.x + c * p.y + alignment.ty};
+}
+
+RigidAlignment inverse_alignment(const RigidAlignment& alignment) {
+  // p' = R p + t  =>  p = R^T p' - R^T t.
+  const double c = std::cos(alignment.rotation_rad), s = std::sin(alignment.rotation_rad);
+  return {-alignment.rotation_rad, -(c * alignment.tx + s * alignment.ty),
+          -(-s * alignment.tx + c * alignment.ty)};
+}
+
 TrajectoryError absolute_trajectory_error(const std::vector<TimedPosition>& trajectory,
                                           const std::vector<TimedPosition>& truth,
                                           const std::string& truth_name,
@@ -141,15 +153,14 @@ TrajectoryError absolute_trajectory_error(const std::vector<TimedPosition>& traj
   TrajectoryError error;
   error.alignment = align_rigid_2d(estimate, matched);
   error.points = estimate.size();
-  const double c = std::cos(error.alignment.rotation_rad);
-  const double s = std::sin(error.alignment.rotation_rad);
+  error.compared.reserve(estimate.size());
   double sum = 0.0;
   for (std::size_t i = 0; i < estimate.size(); ++i) {
-    const double x = c * estimate[i].x - s * estimate[i].y + error.alignment.tx;
-    const double y = s * estimate[i].x + c * estimate[i].y + error.alignment.ty;
-    const double d = std::hypot(x - matched[i].x, y - matched[i].y);
+    const TimedPosition a = apply_alignment(error.alignment, estimate[i]);
+    const double d = std::hypot(a.x - matched[i].x, a.y - matched[i].y);
     sum += d * d;
     error.max_m = std::max(error.max_m, d);
+    error.compared.push_back({matched[i].time, matched[i].x, matched[i].y, a.x, a.y, d});
   }
   error.rmse_m = std::sqrt(sum / static_cast<double>(estimate.size()));
   return error;

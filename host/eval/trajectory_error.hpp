@@ -30,11 +30,25 @@ struct RigidAlignment {
   double tx = 0.0, ty = 0.0;  //!< m, then this translation
 };
 
+//! `alignment` applied to (x, y).
+TimedPosition apply_alignment(const RigidAlignment& alignment, const TimedPosition& p);
+//! The transform that undoes `alignment` (ground-truth frame back into the estimate's).
+RigidAlignment inverse_alignment(const RigidAlignment& alignment);
+
+//! One ground-truth time as compared: the truth and the estimate there, after alignment.
+struct ComparedPosition {
+  double time = 0.0;                        //!< s
+  double truth_x = 0.0, truth_y = 0.0;      //!< m, ground-truth frame
+  double aligned_x = 0.0, aligned_y = 0.0;  //!< m, the estimate aligned into that frame
+  double error_m = 0.0;                     //!< distance between the two
+};
+
 struct TrajectoryError {
   double rmse_m = 0.0;
   double max_m = 0.0;
   std::size_t points = 0;  //!< ground-truth times compared
   RigidAlignment alignment;
+  std::vector<ComparedPosition> compared;  //!< one per ground-truth time compared, in order
 };
 
 //! Reads ground truth (CSV or TUC, see above). Throws InputError naming the file and line for a

@@ -22,6 +22,7 @@ const cv::Scalar kExpColour(40, 40, 190);      // dark red
 const cv::Scalar kStartColour(40, 160, 40);    // green
 const cv::Scalar kNewColour(200, 100, 20);     // blue
 const cv::Scalar kMatchedColour(30, 90, 230);  // orange-red
+const cv::Scalar kTruthColour(0, 160, 255);    // orange: apart from the map's blue and red
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 
 // Margins around the plot area, px: room for the title, tick labels and axis names.
@@ -122,7 +123,8 @@ std::string plural(std::size_t n, const char* word) {
 
 void write_experience_map_png(const std::vector<Experience>& experiences,
                               const std::vector<ExperienceLink>& links, const std::string& path,
-                              int size_px, const std::vector<PlottedObject>& objects) {
+                              int size_px, const std::vector<PlottedObject>& objects,
+                              const std::vector<PlottedPoint>& ground_truth) {
   check_size(size_px, size_px, "experience map plot");
   cv::Mat img(size_px, size_px, CV_8UC3, cv::Scalar(255, 255, 255));
   const cv::Rect area(kLeft, kTop, size_px - kLeft - kRight, size_px - kTop - kBottom);
@@ -138,6 +140,10 @@ void write_experience_map_png(const std::vector<Experience>& experiences,
       xmin = std::min(xmin, o.place.x), xmax = std::max(xmax, o.place.x);
       ymin = std::min(ymin, o.place.y), ymax = std::max(ymax, o.place.y);
     }
+  for (const PlottedPoint& p : ground_truth) {
+    xmin = std::min(xmin, p.x), xmax = std::max(xmax, p.x);
+    ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y);
+  }
   if (experiences.empty() && xmin > xmax) xmin = ymin = 0, xmax = ymax = 0;
   // A 1 m floor on the extent keeps 0/1 experiences (or a straight line) drawable.
   const double cx = 0.5 * (xmin + xmax), cy = 0.5 * (ymin + ymax);
@@ -153,6 +159,11 @@ void write_experience_map_png(const std::vector<Experience>& experiences,
   for (std::size_t i = 0; i < experiences.size(); ++i) index_of[experiences[i].id] = i;
   cv::Mat plot = img(area);  // clip lines and dots to the plot area
   const cv::Point2d offset(area.x, area.y);
+  // Under the map, so that where the two agree the map stays visible.
+  for (std::size_t i = 1; i < ground_truth.size(); ++i)
+    cv::line(plot, Axes::fixed(axes.to_px(ground_truth[i - 1].x, ground_truth[i - 1].y) - offset),
+             Axes::fixed(axes.to_px(ground_truth[i].x, ground_truth[i].y) - offset), kTruthColour,
+             2, cv::LINE_AA, 4);
   for (const ExperienceLink& link : links) {
     const auto a = index_of.find(link.from), b = index_of.find(link.to);
     if (a == index_of.end() || b == index_of.end()) continue;
@@ -194,6 +205,17 @@ void write_experience_map_png(const std::vector<Experience>& experiences,
     const cv::Point at(area.x + area.width - 150, area.y + 18 + 18 * static_cast<int>(i));
     cv::rectangle(img, cv::Rect(at.x, at.y - 9, 10, 10), palette[i % 8], cv::FILLED);
     text(img, labels[i], {at.x + 16, at.y}, Align::kLeft);
+  }
+
+  if (!ground_truth.empty()) {  // legend, top left of the plot area
+    const cv::Rect box(area.x + 8, area.y + 8, 150, 42);
+    cv::rectangle(img, box, cv::Scalar(255, 255, 255), cv::FILLED);
+    cv::rectangle(img, box, cv::Scalar(160, 160, 160), 1);
+    cv::line(img, {box.x + 8, box.y + 14}, {box.x + 28, box.y + 14}, kTruthColour, 2, cv::LINE_AA);
+    text(img, "ground truth", {box.x + 36, box.y + 18}, Align::kLeft, 0.42);
+    cv::line(img, {box.x + 8, box.y + 31}, {box.x + 28, box.y + 31}, kLinkColour, 1, cv::LINE_AA);
+    cv::circle(img, {box.x + 18, box.y + 31}, 3, kExpColour, cv::FILLED, cv::LINE_AA);
+    text(img, "experience map", {box.x + 36, box.y + 35}, Align::kLeft, 0.42);
   }
 
   std::string title = "Experience map: " + plural(experiences.size(), "experience") + ", " +

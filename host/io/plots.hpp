@@ -17,14 +17,23 @@ struct PlottedObject {
   std::string label;
 };
 
+//! A point of a trajectory drawn over the map, map frame, m.
+struct PlottedPoint {
+  double x = 0.0, y = 0.0;
+};
+
 //! Experiences as dots and links as lines, equal-aspect, axes in metres, counts in the title.
 //! Objects (the semantic map), one colour per label with a legend: a square at the centroid when
 //! the range is known, a short ray along the line of sight otherwise.
+//! `ground_truth` (already in the map frame, e.g. aligned with eval::inverse_alignment), when not
+//! empty, is drawn as an orange line under the map with a legend ("ground truth", "experience
+//! map"); empty, the image is exactly what it was without the argument.
 //! Any number of experiences (0 gives an empty, titled plot). Throws std::runtime_error if the
 //! file cannot be written.
 void write_experience_map_png(const std::vector<Experience>& experiences,
                               const std::vector<ExperienceLink>& links, const std::string& path,
-                              int size_px = 800, const std::vector<PlottedObject>& objects = {});
+                              int size_px = 800, const std::vector<PlottedObject>& objects = {},
+                              const std::vector<PlottedPoint>& ground_truth = {});
 
 //! Every object of the map, placed from its experience's relaxed pose.
 std::vector<PlottedObject> plotted_objects(const ExperienceMap& map);

@@ -9,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "eval/trajectory_csv.hpp"
 #include "io/atomic_file.hpp"
 #include "io/experience_map_io.hpp"
 #include "io/frame_source.hpp"
@@ -48,6 +49,9 @@ nlohmann::json summary_json_with_accuracy(const RunSummary& s) {
     j["ate_rmse_online_m"] = s.accuracy->online.rmse_m;
     j["ate_rmse_dead_reckoning_m"] = s.accuracy->dead_reckoning.rmse_m;
     j["ate_points"] = s.accuracy->final_map.points;
+    // The final map's alignment, so that a reader of trajectory.csv can draw it in the map frame.
+    const eval::RigidAlignment& a = s.accuracy->final_map.alignment;
+    j["ate_alignment"] = {{"rotation_rad", a.rotation_rad}, {"tx_m", a.tx}, {"ty_m", a.ty}};
   }
   return j;
 }
@@ -112,11 +116,11 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
     trajectory.emplace(motion.start_time());
   }
 
-  OutputFolder folder(
-      options.out_dir,
-      {"frames.csv", "summary.json", "experience_map.json", "experiences.csv", "links.csv",
-       "map.png", "templates.png", "vt_id.dat", "em_id.dat", "pose.dat", "map.dat"},
-      options.overwrite || options.resume);
+  OutputFolder folder(options.out_dir,
+                      {"frames.csv", "summary.json", "experience_map.json", "experiences.csv",
+                       "links.csv", "map.png", "templates.png", "vt_id.dat", "em_id.dat",
+                       "pose.dat", "map.dat", "trajectory.csv"},
+                      options.overwrite || options.resume);
   const fs::path out = folder.path();
   FramesCsvWriter frames_csv((out / "frames.csv").string());
   std::vector<TemplatePoint> template_points;
@@ -247,9 +251,19 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
 
   write_experience_map_json(map, (out / "experience_map.json").string());
   write_experience_map_csv(map, (out / "experiences.csv").string(), (out / "links.csv").string());
+  std::vector<PlottedPoint> truth_in_map;  // the ground truth where the final map put it
+  if (summary.accuracy) {
+    eval::write_trajectory_csv(summary.accuracy->final_map, (out / "trajectory.csv").string());
+    const eval::RigidAlignment to_map =
+        eval::inverse_alignment(summary.accuracy->final_map.alignment);
+    for (const eval::ComparedPosition& p : summary.accuracy->final_map.compared) {
+      const eval::TimedPosition q = eval::apply_alignment(to_map, {p.time, p.truth_x, p.truth_y});
+      truth_in_map.push_back({q.x, q.y});
+    }
+  }
   if (options.plots) {
     write_experience_map_png(map.experiences(), map.links(), (out / "map.png").string(), 800,
-                             plotted_objects(map));
+                             plotted_objects(map), truth_in_map);
     write_template_plot_png(template_points, (out / "templates.png").string());
   }
   if (openratslam) openratslam->commit(map);

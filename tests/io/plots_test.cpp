@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -146,4 +147,58 @@ TEST(TemplatePlotPng, EmptyInputIsFine) {
 TEST(TemplatePlotPng, UnwritablePathThrows) {
   TempDir dir;
   EXPECT_THROW(ratslam::write_template_plot_png({}, dir.str("missing/t.png")), std::runtime_error);
+}
+
+namespace {
+
+// Near the ground-truth orange (BGR 0, 160, 255), which nothing else on a map without objects is.
+bool truth_coloured(const cv::Vec3b& p) {
+  return p[0] <= 40 && std::abs(p[1] - 160) <= 40 && p[2] >= 215;
+}
+
+}  // namespace
+
+// A 10 m square of experiences; the ground truth crosses its middle along y = 5, where the map
+// has nothing. The plot centres on (5, 5), so the line runs along the plot area's middle row.
+TEST(ExperienceMapPng, GroundTruthIsDrawnWhereItPassesAndNowhereElse) {
+  TempDir dir;
+  const std::vector<Experience> exps = {exp_at(0, 0, 0), exp_at(1, 10, 0), exp_at(2, 10, 10),
+                                        exp_at(3, 0, 10)};
+  const std::vector<ExperienceLink> links = {link(0, 1), link(1, 2), link(2, 3), link(3, 0)};
+  const std::vector<ratslam::PlottedPoint> truth = {{2, 5}, {8, 5}};
+  ratslam::write_experience_map_png(exps, links, dir.str("plain.png"));
+  ratslam::write_experience_map_png(exps, links, dir.str("gt.png"), 800, {}, truth);
+  const cv::Mat plain = load(dir.str("plain.png"));
+  const cv::Mat gt = load(dir.str("gt.png"));
+  // Plot area of an 800 px map: x 72..776, y 58..744; its centre is (424, 401).
+  const int cx = 72 + (800 - 72 - 24) / 2, cy = 58 + (800 - 58 - 56) / 2;
+  EXPECT_TRUE(truth_coloured(gt.at<cv::Vec3b>(cy, cx)));
+  int on_line = 0, elsewhere = 0;
+  for (int y = 0; y < gt.rows; ++y)
+    for (int x = 0; x < gt.cols; ++x) {
+      EXPECT_FALSE(truth_coloured(plain.at<cv::Vec3b>(y, x))) << x << "," << y;
+      if (!truth_coloured(gt.at<cv::Vec3b>(y, x))) continue;
+      const bool in_legend = x >= 72 + 8 && x <= 72 + 158 && y >= 58 + 8 && y <= 58 + 50;
+      if (std::abs(y - cy) <= 2 && x > cx - 260 && x < cx + 260)
+        ++on_line;
+      else if (!in_legend)
+        ++elsewhere;
+    }
+  EXPECT_GT(on_line, 400);  // 6 m of line at about 64 px/m
+  EXPECT_EQ(elsewhere, 0);
+  // The map itself is where it was: the ground truth lies inside its extent, so the scale is
+  // the same, and the experiences are drawn over it.
+  // In pixels: 63.5 px/m (704 px over 10.8 m), the view from x = -0.54, y = -0.40 m.
+  const int corner_x = 106, corner_y = 719;  // experience 0 at (0, 0)
+  int same = 0, map_pixels = 0;
+  for (int y = corner_y - 5; y <= corner_y + 5; ++y)
+    for (int x = corner_x - 5; x <= corner_x + 5; ++x) {
+      const cv::Vec3b p = plain.at<cv::Vec3b>(y, x);
+      if (p[2] > 150 && p[1] < 80 && p[0] < 80) {  // experience red
+        ++map_pixels;
+        same += p == gt.at<cv::Vec3b>(y, x) ? 1 : 0;
+      }
+    }
+  EXPECT_GT(map_pixels, 5);
+  EXPECT_EQ(same, map_pixels);
 }
