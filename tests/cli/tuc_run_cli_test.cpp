@@ -3,11 +3,14 @@
 // one-line errors with no outputs.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "support/cli_runner.hpp"
 #include "support/temp_dir.hpp"
@@ -111,4 +114,43 @@ TEST(TucEvalCli, SweepsTheLoopThresholdIntoOneTable) {
   EXPECT_NE(r.err.find("'loop_threshold' = 2"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(fs::path(bad) / "summary.json"));
   EXPECT_FALSE(fs::exists(fs::path(bad) / "threshold_0.5"));
+}
+
+TEST(TucRunCli, GroundTruthGivesTrajectoryCsvAndIsDrawnOnTheMap) {
+  TempDir dir;
+  write_route(dir.path() / "in.txt", dir.path() / "gt.txt");
+  const fs::path out = dir.path() / "out";
+  const auto r =
+      run_cli("run --tuc " + (dir.path() / "in.txt").string() + " --trajectory-gt " +
+                  (dir.path() / "gt.txt").string() + " --view-period 0 --out " + out.string(),
+              dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream csv(out / "trajectory.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "time,gt_x,gt_y,map_x,map_y,error_m");
+  std::size_t rows = 0;
+  double sum_sq = 0;
+  while (std::getline(csv, line)) {
+    std::vector<double> f;
+    std::istringstream fields(line);
+    for (std::string v; std::getline(fields, v, ',');) f.push_back(std::stod(v));
+    ASSERT_EQ(f.size(), 6u) << line;
+    EXPECT_NEAR(std::hypot(f[3] - f[1], f[4] - f[2]), f[5], 1e-6) << line;
+    sum_sq += f[5] * f[5];
+    ++rows;
+  }
+  nlohmann::json summary;
+  std::ifstream(out / "summary.json") >> summary;
+  EXPECT_EQ(rows, summary["ate_points"].get<std::size_t>());
+  EXPECT_NEAR(std::sqrt(sum_sq / static_cast<double>(rows)), summary["ate_rmse_m"].get<double>(),
+              1e-6);
+  EXPECT_TRUE(summary.contains("ate_alignment"));
+  // The straight route's ground truth lies under its map: some map.png pixels are its orange.
+  const cv::Mat map = cv::imread((out / "map.png").string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(map.empty());
+  int orange = 0;
+  for (auto it = map.begin<cv::Vec3b>(); it != map.end<cv::Vec3b>(); ++it)
+    orange += (*it)[0] <= 40 && std::abs((*it)[1] - 160) <= 40 && (*it)[2] >= 215;
+  EXPECT_GT(orange, 100);
 }
