@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "eval/trajectory_error.hpp"
 #include "io/atomic_file.hpp"
 
 namespace ratslam::eval {
@@ -227,6 +228,59 @@ ReportMap read_report_map(const std::string& path) {
   return map;
 }
 
+namespace {
+
+nlohmann::json read_run_summary(const fs::path& run) {
+  const fs::path path = run / "summary.json";
+  std::ifstream in(path);
+  if (!in) return nlohmann::json::object();
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error("malformed '" + path.string() + "': " + e.what());
+  }
+}
+
+}  // namespace
+
+ReportMap read_report_run(const std::string& run_dir) {
+  const fs::path run(run_dir);
+  ReportMap map = read_report_map((run / "experience_map.json").string());
+  const fs::path csv = run / "trajectory.csv";
+  const nlohmann::json summary = read_run_summary(run);
+  if (!fs::exists(csv) || !summary.contains("ate_alignment")) return map;
+  RigidAlignment a;
+  try {
+    const auto& j = summary.at("ate_alignment");
+    a = {j.at("rotation_rad").get<double>(), j.at("tx_m").get<double>(),
+         j.at("ty_m").get<double>()};
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error("malformed ate_alignment in '" + (run / "summary.json").string() +
+                             "': " + e.what());
+  }
+  const RigidAlignment to_map = inverse_alignment(a);
+  for_each_csv_row(csv.string(), 6, true, [&](const std::vector<std::string>& f) {
+    const TimedPosition p =
+        apply_alignment(to_map, {std::stod(f[0]), std::stod(f[1]), std::stod(f[2])});
+    map.ground_truth.emplace_back(p.x, p.y);
+  });
+  return map;
+}
+
+std::string trajectory_accuracy_html(const std::string& run_dir) {
+  const nlohmann::json s = read_run_summary(fs::path(run_dir));
+  if (!s.contains("ate_rmse_m")) return "";
+  std::ostringstream html;
+  html << "<table class=\"ate\"><tr><th>absolute trajectory error (RMSE, m, after rigid "
+          "alignment)</th><th>final map</th><th>online</th><th>dead reckoning</th>"
+          "<th>ground-truth times</th></tr>\n<tr><td>"
+       << esc(run_dir) << "</td><td>" << fmt(s.value("ate_rmse_m", 0.0)) << "</td><td>"
+       << fmt(s.value("ate_rmse_online_m", 0.0)) << "</td><td>"
+       << fmt(s.value("ate_rmse_dead_reckoning_m", 0.0)) << "</td><td>" << s.value("ate_points", 0)
+       << "</td></tr></table>\n";
+  return html.str();
+}
+
 std::string pr_curves_svg(const std::vector<std::string>& names,
                           const std::vector<std::vector<PrPoint>>& curves) {
   Axes ax{0.0, 1.0, 0.0, 1.0};
@@ -302,6 +356,12 @@ std::string experience_map_svg(const ReportMap& map) {
       ymin = std::min(ymin, y);
       ymax = std::max(ymax, y);
     }
+    for (const auto& [x, y] : map.ground_truth) {
+      xmin = std::min(xmin, x);
+      xmax = std::max(xmax, x);
+      ymin = std::min(ymin, y);
+      ymax = std::max(ymax, y);
+    }
   }
   // Equal aspect: pad the shorter side so one metre is as long on both axes.
   Axes ax{0, 1, 0, 1};
@@ -319,6 +379,12 @@ std::string experience_map_svg(const ReportMap& map) {
                                      " experiences, " + std::to_string(map.links.size()) +
                                      " links)")
     << ax.frame("x (m)", "y (m)");
+  if (!map.ground_truth.empty()) {  // under the map, as in map.png
+    s << "<polyline class=\"ground-truth\" fill=\"none\" stroke=\"#ff9f00\" "
+         "stroke-width=\"2\" points=\"";
+    for (const auto& [x, y] : map.ground_truth) s << num(ax.px(x)) << ',' << num(ax.py(y)) << ' ';
+    s << "\"/>";
+  }
   for (const auto& [a, b] : map.links)
     s << "<line x1=\"" << num(ax.px(map.nodes[a].first)) << "\" y1=\""
       << num(ax.py(map.nodes[a].second)) << "\" x2=\"" << num(ax.px(map.nodes[b].first))
@@ -326,6 +392,9 @@ std::string experience_map_svg(const ReportMap& map) {
   for (const auto& [x, y] : map.nodes)
     s << "<circle cx=\"" << num(ax.px(x)) << "\" cy=\"" << num(ax.py(y))
       << "\" r=\"1.8\" fill=\"#d62728\"/>";
+  if (!map.ground_truth.empty())
+    s << legend({{"ground truth", "#ff9f00"}, {"experience map", "#1f77b4"}}, ax.left + 10,
+                ax.top + 16);
   s << "</svg>";
   return s.str();
 }
@@ -429,9 +498,8 @@ std::string render_report_html(const std::string& eval_dir, const std::string& r
 
   if (!run_dir.empty()) {
     html << "<h2>Experience map of " << esc(run_dir) << "</h2>\n"
-         << experience_map_svg(
-                read_report_map((fs::path(run_dir) / "experience_map.json").string()))
-         << "\n";
+         << experience_map_svg(read_report_run(run_dir)) << "\n"
+         << trajectory_accuracy_html(run_dir);
   }
   for (const auto& c : summary["configs"]) {
     const std::string name = c.value("name", std::string("config"));
@@ -442,7 +510,8 @@ std::string render_report_html(const std::string& eval_dir, const std::string& r
     const std::string run = c.value("run_dir", std::string());
     const fs::path map = dir / run / "experience_map.json";
     if (run_dir.empty() && !run.empty() && fs::exists(map))
-      html << experience_map_svg(read_report_map(map.string())) << "\n";
+      html << experience_map_svg(read_report_run((dir / run).string())) << "\n"
+           << trajectory_accuracy_html((dir / run).string());
     else if (c.contains("run_error"))
       html << "<p>No experience map: " << esc(c["run_error"].get<std::string>()) << "</p>\n";
   }

@@ -23,12 +23,20 @@ struct ReportFrame {
 struct ReportMap {
   std::vector<std::pair<double, double>> nodes;            //!< experience x, y
   std::vector<std::pair<std::size_t, std::size_t>> links;  //!< node indices
+  //! The run's ground truth in the map frame (empty when the run had none), drawn with the map.
+  std::vector<std::pair<double, double>> ground_truth;
 };
 
 //! Reads frames_NAME.csv. Throws std::runtime_error naming the file and line when malformed.
 std::vector<ReportFrame> read_report_frames(const std::string& path);
 //! Reads a run's experience_map.json. Throws std::runtime_error naming the file when malformed.
 ReportMap read_report_map(const std::string& path);
+//! A `ratslam run` folder's experience map; when the run had --trajectory-gt (trajectory.csv and
+//! summary.json's ate_alignment), also its ground truth, moved into the map frame with the
+//! inverse of the alignment. Throws std::runtime_error naming the file when one is malformed.
+ReportMap read_report_run(const std::string& run_dir);
+//! The run's ATE figures (summary.json) as an HTML table; "" for a run without them.
+std::string trajectory_accuracy_html(const std::string& run_dir);
 
 //! SVG of PR curves: one polyline per curve (points with at least one loop closure, by recall).
 std::string pr_curves_svg(const std::vector<std::string>& names,

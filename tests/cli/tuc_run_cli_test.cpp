@@ -146,11 +146,24 @@ TEST(TucRunCli, GroundTruthGivesTrajectoryCsvAndIsDrawnOnTheMap) {
   EXPECT_NEAR(std::sqrt(sum_sq / static_cast<double>(rows)), summary["ate_rmse_m"].get<double>(),
               1e-6);
   EXPECT_TRUE(summary.contains("ate_alignment"));
-  // The straight route's ground truth lies under its map: some map.png pixels are its orange.
-  const cv::Mat map = cv::imread((out / "map.png").string(), cv::IMREAD_COLOR);
-  ASSERT_FALSE(map.empty());
-  int orange = 0;
-  for (auto it = map.begin<cv::Vec3b>(); it != map.end<cv::Vec3b>(); ++it)
-    orange += (*it)[0] <= 40 && std::abs((*it)[1] - 160) <= 40 && (*it)[2] >= 215;
-  EXPECT_GT(orange, 100);
+  // The straight route's ground truth lies under its map, hidden by it, so only the legend shows
+  // its orange; a run without ground truth has none (tests/io/plots_test.cpp checks the line).
+  auto orange_pixels = [](const fs::path& png) {
+    const cv::Mat map = cv::imread(png.string(), cv::IMREAD_COLOR);
+    EXPECT_FALSE(map.empty()) << png;
+    int n = 0;
+    for (int y = 0; y < map.rows; ++y)
+      for (int x = 0; x < map.cols; ++x) {
+        const cv::Vec3b p = map.at<cv::Vec3b>(y, x);
+        n += p[0] <= 40 && std::abs(p[1] - 160) <= 40 && p[2] >= 215;
+      }
+    return n;
+  };
+  EXPECT_GT(orange_pixels(out / "map.png"), 10);
+  const auto plain = run_cli("run --tuc " + (dir.path() / "in.txt").string() +
+                                 " --view-period 0 --out " + (dir.path() / "plain").string(),
+                             dir);
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_EQ(orange_pixels(dir.path() / "plain" / "map.png"), 0);
+  EXPECT_FALSE(fs::exists(dir.path() / "plain" / "trajectory.csv"));
 }

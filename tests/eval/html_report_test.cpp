@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -112,4 +113,32 @@ TEST(HtmlReport, RendersInHeadlessChromium) {
 }
 
 }  // namespace
+}  // namespace ratslam::eval
+
+namespace ratslam::eval {
+
+// A run with ground truth: trajectory.csv's truth moved back into the map frame by the inverse
+// of summary.json's alignment (a turn of 90 degrees then (1, 2)), drawn and its ATE tabled.
+TEST(HtmlReport, RunWithGroundTruthDrawsItInTheMapFrame) {
+  test::TempDir dir;
+  std::ofstream(dir.str("experience_map.json"))
+      << R"({"experiences":[{"id":0,"x":0,"y":0},{"id":1,"x":1,"y":0}],"links":[]})";
+  std::ofstream(dir.str("summary.json"))
+      << R"({"ate_rmse_m":0.25,"ate_rmse_online_m":0.5,"ate_rmse_dead_reckoning_m":2,)"
+      << R"("ate_points":1,"ate_alignment":{"rotation_rad":1.5707963267948966,"tx_m":1,"ty_m":2}})";
+  // Map point (3, 0) turned 90 degrees is (0, 3), moved: (1, 5).
+  std::ofstream(dir.str("trajectory.csv")) << "time,gt_x,gt_y,map_x,map_y,error_m\n0,1,5,1,5,0\n";
+  const ReportMap map = read_report_run(dir.str());
+  ASSERT_EQ(map.ground_truth.size(), 1u);
+  EXPECT_NEAR(map.ground_truth[0].first, 3.0, 1e-9);
+  EXPECT_NEAR(map.ground_truth[0].second, 0.0, 1e-9);
+  EXPECT_NE(experience_map_svg(map).find("ground-truth"), std::string::npos);
+  const std::string table = trajectory_accuracy_html(dir.str());
+  EXPECT_NE(table.find("0.250"), std::string::npos) << table;
+  EXPECT_NE(table.find("2.000"), std::string::npos) << table;
+  std::remove(dir.str("trajectory.csv").c_str());
+  EXPECT_TRUE(read_report_run(dir.str()).ground_truth.empty());
+  EXPECT_EQ(experience_map_svg(read_report_run(dir.str())).find("ground-truth"), std::string::npos);
+}
+
 }  // namespace ratslam::eval
