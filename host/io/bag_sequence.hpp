@@ -16,14 +16,18 @@ enum class OdometryTopic {
   kIgnore,    //!< not read (visual odometry on the frames instead)
 };
 
-class BagSequence : public FrameSource {
+class BagSequence : public FrameSource, public FrameOdometry {
  public:
   //! -1: how many frames fall within the odometry is known only once their stamps are read.
   long long size() const override { return -1; }
+  //! This bag, unless it was opened with OdometryTopic::kIgnore (then the run uses visual
+  //! odometry, and motion() has zero speeds and dt from the stamps).
+  const FrameOdometry* odometry() const override {
+    return odometry_use_ == OdometryTopic::kRequired ? this : nullptr;
+  }
+  //! Frames read, from which topic, and how many were skipped outside the odometry's span.
+  std::string report() const override;
 
-  //! The Motion of the frame last returned by next() (dt = 0 for the first frame). With
-  //! OdometryTopic::kIgnore: zero speeds and dt from the stamps.
-  virtual const Motion& motion() const = 0;
   //! Header stamp of the frame last returned by next(), s.
   virtual double stamp() const = 0;
   virtual const std::string& image_topic() const = 0;
@@ -32,6 +36,12 @@ class BagSequence : public FrameSource {
   virtual std::size_t skipped_frames() const = 0;
   //! Number of odometry messages read (0 with OdometryTopic::kIgnore).
   virtual std::size_t odometry_messages() const = 0;
+
+ protected:
+  explicit BagSequence(OdometryTopic odometry_use) : odometry_use_(odometry_use) {}
+
+ private:
+  OdometryTopic odometry_use_;
 };
 
 }  // namespace ratslam

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "slam/motion.hpp"
+
 namespace ratslam {
 
 //! Thrown for a missing folder or file, an empty source, or an unreadable image; what() names
@@ -25,6 +27,15 @@ struct Frame {
   std::size_t segment = 0;  //!< which folder of a multi-folder stream (a traversal); else 0
 };
 
+//! Motion that arrives with the frames (a bag's odometry topic), as opposed to an odometry
+//! file beside the images or visual odometry on them.
+class FrameOdometry {
+ public:
+  virtual ~FrameOdometry() = default;
+  //! The Motion of the frame last returned by FrameSource::next() (dt = 0 for the first frame).
+  virtual const Motion& motion() const = 0;
+};
+
 class FrameSource {
  public:
   virtual ~FrameSource() = default;
@@ -32,6 +43,11 @@ class FrameSource {
   virtual bool next(Frame& frame) = 0;
   //! Number of frames, when known in advance (image lists); -1 for a video.
   virtual long long size() const = 0;
+  //! The source's own odometry, valid while the source lives; null when it brings none.
+  virtual const FrameOdometry* odometry() const { return nullptr; }
+  //! A line for the log once the input has been read (what was read, what was skipped); empty:
+  //! nothing to add.
+  virtual std::string report() const { return {}; }
 };
 
 //! Name order with digit runs compared as numbers ("2.jpg" < "10.jpg"; "Image009" < "Image010";

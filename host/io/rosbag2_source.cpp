@@ -97,7 +97,7 @@ struct Rosbag2Sequence::State {
 
 Rosbag2Sequence::Rosbag2Sequence(const std::string& bag_path, const std::string& topic_root,
                                  OdometryTopic odometry_topic_use)
-    : state_(std::make_unique<State>()) {
+    : BagSequence(odometry_topic_use), state_(std::make_unique<State>()) {
   State& s = *state_;
   s.db_path = database_file(bag_path);
   s.bag = "ROS 2 bag '" + s.db_path + "'";

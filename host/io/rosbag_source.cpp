@@ -31,7 +31,7 @@ struct RosbagSequence::State {
 
 RosbagSequence::RosbagSequence(const std::string& bag_path, const std::string& topic_root,
                                OdometryTopic odometry_topic_use)
-    : state_(std::make_unique<State>()) {
+    : BagSequence(odometry_topic_use), state_(std::make_unique<State>()) {
   State& s = *state_;
   s.bag_path = bag_path;
   try {

@@ -2,22 +2,40 @@
 
 #include <spdlog/spdlog.h>
 
-#include <chrono>
-#include <cmath>
 #include <filesystem>
-#include <iomanip>
-#include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "io/atomic_file.hpp"
 #include "io/frame_source.hpp"
 #include "io/output_folder.hpp"
-#include "io/progress_bar.hpp"
+#include "pipeline/frame_loop.hpp"
+#include "pipeline/localisation_csv_sink.hpp"
 #include "pipeline/motion_source.hpp"
 #include "store/map_store.hpp"
 
 namespace ratslam {
+namespace {
+
+// What localisation_summary.json counts frame by frame.
+class LocaliseTally final : public FrameSink {
+ public:
+  LocaliseTally(LocaliseSummary& summary, bool keep_results)
+      : summary_(summary), keep_(keep_results) {}
+  void add(const FrameEvent& event) override {
+    const LocalisationResult& r = *event.localised;
+    if (r.view.id >= 0) ++summary_.recognised_frames;
+    if (r.experience_id >= 0) ++summary_.localised_frames;
+    if (keep_) summary_.results.push_back(r);
+    ++summary_.frames;
+  }
+
+ private:
+  LocaliseSummary& summary_;
+  bool keep_;
+};
+
+}  // namespace
 
 LocaliseSummary localise_sequence(const SequenceInput& input, const LocaliseOptions& options) {
   namespace fs = std::filesystem;
@@ -53,51 +71,17 @@ LocaliseSummary localise_sequence(const SequenceInput& input, const LocaliseOpti
   OutputFolder folder(options.out_dir, {"localisation.csv", "localisation_summary.json"},
                       options.overwrite);
   const fs::path out = folder.path();
-  AtomicFile csv((out / "localisation.csv").string());
-  csv.stream() << "frame,time,template_id,match_error,experience_id,pose_cell_distance,pc_x,pc_y,"
-                  "pc_th,map_x,map_y,map_th\n"
-               << std::setprecision(std::numeric_limits<double>::max_digits10);
-  auto number = [&](double v) -> std::ostream& {
-    return std::isfinite(v) ? (csv.stream() << v) : (csv.stream() << "inf");
-  };
-
-  ProgressBar progress(options.progress ? source->size() : 0, stderr);
-  const auto start = std::chrono::steady_clock::now();
-  Frame frame;
-  cv::Size size;
-  std::size_t segment = 0;
-  double time = 0.0;
-  while (source->next(frame)) {
-    if (frame.index > 0 && frame.image.size() != size) {
-      if (frame.segment == segment)
-        throw InputError("image '" + frame.name + "' is " + std::to_string(frame.image.cols) + "x" +
-                         std::to_string(frame.image.rows) + " but earlier frames are " +
-                         std::to_string(size.width) + "x" + std::to_string(size.height));
-      motion.restart_visual_odometry(config);
-    }
-    size = frame.image.size();
-    segment = frame.segment;
-    const Motion m = motion.next(frame.index, frame.image);
-    LocalisationResult r = system.localise(frame.image, ChannelOrder::kBGR, m, frame.index);
-    time += m.dt;
-    r.time = time;
-    csv.stream() << r.frame << ',' << r.time << ',' << r.view.id << ',';
-    number(r.view.error) << ',' << r.experience_id << ',';
-    number(r.pose_cell_distance) << ',' << r.pose_cells.x << ',' << r.pose_cells.y << ','
-                                 << r.pose_cells.th << ',' << r.map_x << ',' << r.map_y << ','
-                                 << r.map_th << '\n';
-    if (r.view.id >= 0) ++summary.recognised_frames;
-    if (r.experience_id >= 0) ++summary.localised_frames;
-    if (options.keep_results) summary.results.push_back(r);
-    ++summary.frames;
-    if (options.progress) progress.update(static_cast<long long>(summary.frames));
-  }
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (options.progress) progress.finish(static_cast<long long>(summary.frames));
+  LocalisationCsvSink csv((out / "localisation.csv").string());
+  LocaliseTally tally(summary, options.keep_results);
+  const std::vector<FrameSink*> sinks = {&tally, &csv};
+  FrameLoopOptions loop;
+  loop.mode = FrameLoopMode::kLocalise;
+  loop.progress = options.progress;
+  summary.seconds = run_frame_loop(*source, motion, system, config, sinks, loop).seconds;
   if (summary.frames == 0) throw InputError("the input holds no frames");
   motion.check_consumed(summary.frames);
 
-  csv.commit();
+  for (FrameSink* sink : sinks) sink->finish(system, out);
   const nlohmann::json json = {{"map_store", options.map_store},
                                {"front_end", map.front_end()},
                                {"map_view_cells", summary.map_view_cells},

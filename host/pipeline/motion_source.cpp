@@ -1,6 +1,5 @@
 #include "pipeline/motion_source.hpp"
 
-#include "io/bag_sequence.hpp"
 #include "io/frame_source.hpp"
 
 namespace ratslam {
@@ -35,7 +34,7 @@ void MotionSource::restart_visual_odometry(const SystemConfig& config) {
 }
 
 Motion MotionSource::next(std::size_t frame, const cv::Mat& image) {
-  if (bag_) return bag_->motion();
+  if (carried_) return carried_->motion();
   if (visual_) {
     Motion m = visual_->process(image, ChannelOrder::kBGR);
     if (frame == 0) m.dt = 0.0;
@@ -52,7 +51,7 @@ Motion MotionSource::next(std::size_t frame, const cv::Mat& image) {
 }
 
 void MotionSource::check_consumed(std::size_t frames) const {
-  if (!bag_ && !visual_ && frames != rows_.size())
+  if (!carried_ && !visual_ && frames != rows_.size())
     throw InputError("odometry '" + source_ + "' has " + std::to_string(rows_.size()) +
                      " rows but the input has " + std::to_string(frames) + " frames");
 }

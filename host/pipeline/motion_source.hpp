@@ -1,5 +1,6 @@
 // MotionSource: the motion of each frame of a sequence, from an odometry CSV (time,vtrans,vrot
-// per frame), a ROS bag's odometry topic, or visual odometry on the images. Shared by run_sequence
+// per frame), the frame source's own odometry (a ROS bag's topic), or visual odometry on the
+// images. Shared by run_sequence
 // and localise_sequence.
 #pragma once
 
@@ -10,13 +11,12 @@
 #include <vector>
 
 #include "config/system_config.hpp"
+#include "io/frame_source.hpp"
 #include "io/odometry_csv.hpp"
 #include "slam/motion.hpp"
 #include "slam/visual_odometry.hpp"
 
 namespace ratslam {
-
-class BagSequence;
 
 class MotionSource {
  public:
@@ -26,9 +26,9 @@ class MotionSource {
   //! Samples already read (one per frame), named `source` in messages; the same checks.
   MotionSource(std::vector<OdometrySample> samples, const std::string& source,
                long long frame_count);
-  //! The bag's odometry, paired with its current frame (io/bag_sequence.hpp); the bag must
-  //! outlive this.
-  explicit MotionSource(const BagSequence& bag) : bag_(&bag) {}
+  //! The frame source's own odometry (FrameSource::odometry(): a bag's), read for the frame it
+  //! last returned; the source must outlive this.
+  explicit MotionSource(const FrameOdometry& odometry) : carried_(&odometry) {}
 
   //! Visual odometry compares consecutive frames; a new traversal of another image size
   //! starts it afresh (zero speed on that frame).
@@ -49,7 +49,7 @@ class MotionSource {
   double start_time() const { return rows_.empty() ? 0.0 : rows_.front().time; }
 
  private:
-  const BagSequence* bag_ = nullptr;
+  const FrameOdometry* carried_ = nullptr;
   std::optional<VisualOdometry> visual_;
   std::vector<OdometrySample> rows_;
   std::string source_;

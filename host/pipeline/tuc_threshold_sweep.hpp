@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "frontends/loop_candidate_view_cells.hpp"
 #include "config/system_config.hpp"
+#include "frontends/loop_candidate_view_cells.hpp"
 
 namespace ratslam {
 

@@ -1,0 +1,30 @@
+#include "pipeline/map_store_sink.hpp"
+
+namespace ratslam {
+
+MapStoreSink::MapStoreSink(store::MapStore& store, const MotionSource& motion,
+                           std::size_t save_interval, cv::Size last_size, std::size_t last_segment)
+    : store_(store),
+      motion_(motion),
+      save_interval_(save_interval),
+      size_(last_size),
+      segment_(last_segment) {}
+
+void MapStoreSink::add(const FrameEvent& event) {
+  size_ = event.frame.image.size();
+  segment_ = event.frame.segment;
+  unsaved_.push_back({*event.mapped, std::filesystem::path(event.frame.name).filename().string()});
+  if (unsaved_.size() >= save_interval_) save(event.system);
+}
+
+void MapStoreSink::finish(const RatSlamSystem& system, const std::filesystem::path&) {
+  if (!unsaved_.empty()) save(system);
+}
+
+void MapStoreSink::save(const RatSlamSystem& system) {
+  store_.save(system, unsaved_,
+              {size_.width, size_.height, segment_, motion_.visual(), motion_.visual_state()});
+  unsaved_.clear();
+}
+
+}  // namespace ratslam
