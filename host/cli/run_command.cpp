@@ -105,6 +105,7 @@ void execute(const RunArguments& args) {
 
 }  // namespace
 
+// Long: the table of `run`'s options, read top to bottom as `ratslam run --help` lists them.
 void add_run_command(CLI::App& app) {
   auto args = std::make_shared<RunArguments>();
   CLI::App* run = app.add_subcommand(

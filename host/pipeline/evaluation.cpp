@@ -83,45 +83,23 @@ void write_pr_csv(const std::vector<PrPoint>& curve, const std::string& path) {
   write_file_atomically(path, out.str());
 }
 
-EvalResult run_evaluation(const EvalOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  if (options.out_dir.empty()) throw std::invalid_argument("no output folder given");
-  if (options.frontends.empty()) throw std::invalid_argument("no front end given");
-  if (options.configs.empty()) throw std::invalid_argument("no configuration given");
+namespace {
+
+// One (front end, configuration) pair under evaluation; its front end encodes every frame once.
+struct EvalEntry {
+  EvalConfigResult result;
+  SystemConfig config;
+  std::unique_ptr<EvalFrontEnd> frontend;
+};
+
+// Every (front end, config) pair, each with a unique file-name stem.
+std::vector<EvalEntry> make_entries(const EvalOptions& options) {
   const bool sequences = options.sequence_length > 0;
-  const std::vector<double> thresholds =
-      !options.thresholds.empty()
-          ? options.thresholds
-          : parse_thresholds(sequences ? kDefaultSequenceThresholds : kDefaultThresholds);
-  const Perturbation perturbation = parse_perturbation(options.perturb);
-  const std::vector<EvalFrame> frames = list_eval_frames(options.image_folders);
-  std::vector<FrameOrigin> origins;
-  for (const EvalFrame& f : frames) origins.push_back(f.origin);
-  const LoopGroundTruth truth =
-      LoopGroundTruth::load(options.ground_truth, origins, options.tolerance, options.min_gap);
-
-  EvalResult result;
-  result.frames = frames.size();
-  result.positives = truth.positives();
-  result.ground_truth_kind =
-      truth.kind() == LoopGroundTruth::Kind::kTraversals ? "traversals" : "sequence";
-  result.tolerance = truth.tolerance();
-  result.min_gap = truth.min_gap();
-  result.perturbation = perturbation.describe();
-  spdlog::info("{} frames, {} with a true place to close a loop onto ({} ground truth)",
-               frames.size(), result.positives, result.ground_truth_kind);
-
-  // Every (front end, config) pair, each encoding every frame once.
-  struct Entry {
-    EvalConfigResult result;
-    SystemConfig config;
-    std::unique_ptr<EvalFrontEnd> frontend;
-  };
-  std::vector<Entry> entries;
+  std::vector<EvalEntry> entries;
   std::set<std::string> names;
   for (const std::string& fe : options.frontends) {
     for (const EvalConfiguration& c : options.configs) {
-      Entry e;
+      EvalEntry e;
       e.config = c.config;
       if (sequences) {
         e.config.sequence.length = options.sequence_length;
@@ -142,6 +120,147 @@ EvalResult run_evaluation(const EvalOptions& options) {
       entries.push_back(std::move(e));
     }
   }
+  return entries;
+}
+
+// Reads every frame once (perturbed from perturb_from_segment on), hands it to every front end
+// and returns the frames' mean image quality.
+ImageQualitySummary encode_frames(const std::vector<EvalFrame>& frames,
+                                  const Perturbation& perturbation, const EvalOptions& options,
+                                  std::vector<EvalEntry>& entries) {
+  ImageQualitySummary quality;
+  std::unique_ptr<FrameSource> source = open_eval_frames(frames);
+  Frame frame;
+  double cosine = 0.0;
+  ProgressBar progress(options.progress ? static_cast<long long>(frames.size()) : 0, stderr);
+  std::size_t encoded = 0;
+  while (source->next(frame)) {
+    ++encoded;
+    if (options.progress) progress.update(static_cast<long long>(encoded));
+    cv::Mat image = frame.image;
+    if (!perturbation.empty() && frame.segment >= options.perturb_from_segment) {
+      image = perturbation.apply(frame.image, frame.index);
+      cosine += cosine_similarity(frame.image, image);
+    } else {
+      cosine += 1.0;
+    }
+    quality.entropy += image_entropy(image);
+    quality.mean += pixel_mean(image);
+    quality.variance += pixel_variance(image);
+    for (EvalEntry& e : entries) e.frontend->add_frame(image);
+  }
+  if (options.progress) progress.finish(static_cast<long long>(encoded));
+  const double n = static_cast<double>(frames.size());
+  quality.entropy /= n;
+  quality.mean /= n;
+  quality.variance /= n;
+  quality.cosine_to_original = cosine / n;
+  return quality;
+}
+
+// The threshold sweep of one entry: its curve, summary and warnings, pr_NAME.csv and
+// frames_NAME.csv; returns the matches at the best threshold.
+std::vector<ViewMatch> sweep_thresholds(EvalEntry& e, const std::vector<double>& thresholds,
+                                        const std::vector<EvalFrame>& frames,
+                                        const LoopGroundTruth& truth, const fs::path& out) {
+  std::vector<PrPoint> curve(thresholds.size());
+  tbb::parallel_for(std::size_t{0}, thresholds.size(), [&](std::size_t i) {
+    curve[i] =
+        make_pr_point(thresholds[i], score_matches(e.frontend->replay(thresholds[i]), truth));
+  });
+  e.result.curve = curve;
+  e.result.summary = summarise_curve(curve);
+  const PrSummary& s = e.result.summary;
+  spdlog::info(
+      "{}: best F1 {:.3f} (P {:.3f}, R {:.3f}) at threshold {:.4g}, recall at 100% precision "
+      "{:.3f}, AUC {:.3f}, {} view cells",
+      e.result.name, s.best_f1, s.precision_at_best_f1, s.recall_at_best_f1, s.threshold_at_best_f1,
+      s.recall_at_100_precision, s.auc, s.view_cells);
+  e.result.warnings = result_warnings(curve, s, frames.size());
+  for (const std::string& w : e.result.warnings) spdlog::warn("{}: {}", e.result.name, w);
+  write_pr_csv(curve, (out / ("pr_" + e.result.name + ".csv")).string());
+
+  std::vector<ViewMatch> best = e.frontend->replay(s.threshold_at_best_f1);
+  std::vector<FrameScore> scores;
+  score_matches(best, truth, &scores);
+  write_frames_csv(frames, best, scores, truth,
+                   (out / ("frames_" + e.result.name + ".csv")).string());
+  return best;
+}
+
+// The full RatSLAM run of one entry at its best threshold (runs/NAME/): its experience-level
+// loop closures. A run that fails leaves the view-cell figures standing, with the reason.
+void run_full_map(EvalEntry& e, const std::vector<ViewMatch>& best,
+                  const std::vector<EvalFrame>& frames, const Perturbation& perturbation,
+                  const LoopGroundTruth& truth, const EvalOptions& options, const fs::path& out) {
+  const double t = e.result.summary.threshold_at_best_f1;
+  SystemConfig config = e.config;
+  if (options.sequence_length > 0)  // the sweep was over uniqueness; the front end keeps its own
+    config.sequence.uniqueness_threshold = t;
+  else
+    config.view.vt_match_threshold = t;
+  SequenceInput input;
+  input.frame_source = [&frames, &perturbation, &options] {
+    return open_eval_frames(frames, perturbation, options.perturb_from_segment);
+  };
+  RunOptions run;
+  run.out_dir = (out / "runs" / e.result.name).string();
+  run.progress = false;
+  run.keep_results = true;
+  run.backend = options.backend;
+  run.backend_options = options.backend_options;
+  const EvalFrontEnd& fe = *e.frontend;
+  run.make_view_cells = [&fe, t](const SystemConfig& c) { return fe.make_view_cells(c, t); };
+  try {
+    const RunSummary rs = run_sequence(config, input, run);
+    for (std::size_t f = 0; f < rs.results.size(); ++f)
+      if (rs.results[f].view.id != best[f].id || rs.results[f].view.is_new != best[f].is_new)
+        throw std::logic_error("the full run's view cells differ from the replay at frame " +
+                               std::to_string(f));
+    e.result.run_dir = "runs/" + e.result.name;
+    e.result.experience_loops = score_experience_loop_closures(rs.results, truth);
+    spdlog::info("{}: experience map closed {} true and {} false loops (P {:.3f}, R {:.3f})",
+                 e.result.name, e.result.experience_loops->true_matches,
+                 e.result.experience_loops->false_matches, e.result.experience_loops->precision(),
+                 e.result.experience_loops->recall());
+  } catch (const std::logic_error&) {
+    throw;
+  } catch (const std::exception& ex) {
+    e.result.run_error = ex.what();
+    spdlog::warn("{}: full run failed, no experience map: {}", e.result.name, ex.what());
+  }
+}
+
+}  // namespace
+
+EvalResult run_evaluation(const EvalOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  if (options.out_dir.empty()) throw std::invalid_argument("no output folder given");
+  if (options.frontends.empty()) throw std::invalid_argument("no front end given");
+  if (options.configs.empty()) throw std::invalid_argument("no configuration given");
+  const std::vector<double> thresholds =
+      !options.thresholds.empty()
+          ? options.thresholds
+          : parse_thresholds(options.sequence_length > 0 ? kDefaultSequenceThresholds
+                                                         : kDefaultThresholds);
+  const Perturbation perturbation = parse_perturbation(options.perturb);
+  const std::vector<EvalFrame> frames = list_eval_frames(options.image_folders);
+  std::vector<FrameOrigin> origins;
+  for (const EvalFrame& f : frames) origins.push_back(f.origin);
+  const LoopGroundTruth truth =
+      LoopGroundTruth::load(options.ground_truth, origins, options.tolerance, options.min_gap);
+
+  EvalResult result;
+  result.frames = frames.size();
+  result.positives = truth.positives();
+  result.ground_truth_kind =
+      truth.kind() == LoopGroundTruth::Kind::kTraversals ? "traversals" : "sequence";
+  result.tolerance = truth.tolerance();
+  result.min_gap = truth.min_gap();
+  result.perturbation = perturbation.describe();
+  spdlog::info("{} frames, {} with a true place to close a loop onto ({} ground truth)",
+               frames.size(), result.positives, result.ground_truth_kind);
+  std::vector<EvalEntry> entries = make_entries(options);
 
   // After the front ends and configurations are checked, so that those errors come first.
   if (result.positives == 0)  // every figure would be 0 or 1 and mean nothing
@@ -156,99 +275,12 @@ EvalResult run_evaluation(const EvalOptions& options) {
   OutputFolder folder(options.out_dir, {"summary.json", "pr_*.csv", "frames_*.csv", "runs"},
                       options.overwrite);
   const fs::path out = folder.path();
-  {
-    std::unique_ptr<FrameSource> source = open_eval_frames(frames);
-    Frame frame;
-    double cosine = 0.0;
-    ProgressBar progress(options.progress ? static_cast<long long>(frames.size()) : 0, stderr);
-    std::size_t encoded = 0;
-    while (source->next(frame)) {
-      ++encoded;
-      if (options.progress) progress.update(static_cast<long long>(encoded));
-      cv::Mat image = frame.image;
-      if (!perturbation.empty() && frame.segment >= options.perturb_from_segment) {
-        image = perturbation.apply(frame.image, frame.index);
-        cosine += cosine_similarity(frame.image, image);
-      } else {
-        cosine += 1.0;
-      }
-      result.image_quality.entropy += image_entropy(image);
-      result.image_quality.mean += pixel_mean(image);
-      result.image_quality.variance += pixel_variance(image);
-      for (Entry& e : entries) e.frontend->add_frame(image);
-    }
-    if (options.progress) progress.finish(static_cast<long long>(encoded));
-    const double n = static_cast<double>(frames.size());
-    result.image_quality.entropy /= n;
-    result.image_quality.mean /= n;
-    result.image_quality.variance /= n;
-    result.image_quality.cosine_to_original = cosine / n;
+  result.image_quality = encode_frames(frames, perturbation, options, entries);
+  for (EvalEntry& e : entries) {
+    const std::vector<ViewMatch> best = sweep_thresholds(e, thresholds, frames, truth, out);
+    if (options.full_runs) run_full_map(e, best, frames, perturbation, truth, options, out);
   }
-
-  for (Entry& e : entries) {
-    std::vector<PrPoint> curve(thresholds.size());
-    tbb::parallel_for(std::size_t{0}, thresholds.size(), [&](std::size_t i) {
-      curve[i] =
-          make_pr_point(thresholds[i], score_matches(e.frontend->replay(thresholds[i]), truth));
-    });
-    e.result.curve = curve;
-    e.result.summary = summarise_curve(curve);
-    const PrSummary& s = e.result.summary;
-    spdlog::info(
-        "{}: best F1 {:.3f} (P {:.3f}, R {:.3f}) at threshold {:.4g}, recall at 100% precision "
-        "{:.3f}, AUC {:.3f}, {} view cells",
-        e.result.name, s.best_f1, s.precision_at_best_f1, s.recall_at_best_f1,
-        s.threshold_at_best_f1, s.recall_at_100_precision, s.auc, s.view_cells);
-    e.result.warnings = result_warnings(curve, s, frames.size());
-    for (const std::string& w : e.result.warnings) spdlog::warn("{}: {}", e.result.name, w);
-    write_pr_csv(curve, (out / ("pr_" + e.result.name + ".csv")).string());
-
-    const std::vector<ViewMatch> best = e.frontend->replay(s.threshold_at_best_f1);
-    std::vector<FrameScore> scores;
-    score_matches(best, truth, &scores);
-    write_frames_csv(frames, best, scores, truth,
-                     (out / ("frames_" + e.result.name + ".csv")).string());
-
-    if (!options.full_runs) continue;
-    SystemConfig config = e.config;
-    if (sequences)  // the sweep was over uniqueness; the front end keeps its own threshold
-      config.sequence.uniqueness_threshold = s.threshold_at_best_f1;
-    else
-      config.view.vt_match_threshold = s.threshold_at_best_f1;
-    SequenceInput input;
-    input.frame_source = [&frames, &perturbation, &options] {
-      return open_eval_frames(frames, perturbation, options.perturb_from_segment);
-    };
-    RunOptions run;
-    run.out_dir = (out / "runs" / e.result.name).string();
-    run.progress = false;
-    run.keep_results = true;
-    run.backend = options.backend;
-    run.backend_options = options.backend_options;
-    const EvalFrontEnd& fe = *e.frontend;
-    const double t = s.threshold_at_best_f1;
-    run.make_view_cells = [&fe, t](const SystemConfig& c) { return fe.make_view_cells(c, t); };
-    try {
-      const RunSummary rs = run_sequence(config, input, run);
-      for (std::size_t f = 0; f < rs.results.size(); ++f)
-        if (rs.results[f].view.id != best[f].id || rs.results[f].view.is_new != best[f].is_new)
-          throw std::logic_error("the full run's view cells differ from the replay at frame " +
-                                 std::to_string(f));
-      e.result.run_dir = "runs/" + e.result.name;
-      e.result.experience_loops = score_experience_loop_closures(rs.results, truth);
-      spdlog::info("{}: experience map closed {} true and {} false loops (P {:.3f}, R {:.3f})",
-                   e.result.name, e.result.experience_loops->true_matches,
-                   e.result.experience_loops->false_matches, e.result.experience_loops->precision(),
-                   e.result.experience_loops->recall());
-    } catch (const std::logic_error&) {
-      throw;
-    } catch (const std::exception& ex) {
-      // The loop-closure numbers stand without the map; say why there is none.
-      e.result.run_error = ex.what();
-      spdlog::warn("{}: full run failed, no experience map: {}", e.result.name, ex.what());
-    }
-  }
-  for (Entry& e : entries) result.configs.push_back(std::move(e.result));
+  for (EvalEntry& e : entries) result.configs.push_back(std::move(e.result));
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_file_atomically((out / "summary.json").string(), eval_summary_json(result).dump(1) + "\n");
   folder.commit();

@@ -168,6 +168,8 @@ void summarise_map(const RatSlamSystem& system, RunSummary& summary) {
 
 }  // namespace
 
+// Long: a run's steps in order (input, outputs, store, sinks, loop, checks, summary), a few lines
+// each.
 RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
                         const RunOptions& options) {
   namespace fs = std::filesystem;
