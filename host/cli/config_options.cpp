@@ -3,6 +3,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cstddef>
 #include <filesystem>
 #include <stdexcept>
 
@@ -10,36 +11,36 @@
 
 namespace ratslam::cli {
 
+namespace {
+
+// The pixel regions --no-crop resets: the image crop and the visual odometry's two regions.
+constexpr int ViewTemplateParams::*kCropFields[] = {
+    &ViewTemplateParams::image_crop_x_min, &ViewTemplateParams::image_crop_x_max,
+    &ViewTemplateParams::image_crop_y_min, &ViewTemplateParams::image_crop_y_max};
+constexpr int VisualOdometryParams::*kOdometryRegionFields[] = {
+    &VisualOdometryParams::vtrans_image_x_min, &VisualOdometryParams::vtrans_image_x_max,
+    &VisualOdometryParams::vtrans_image_y_min, &VisualOdometryParams::vtrans_image_y_max,
+    &VisualOdometryParams::vrot_image_x_min,   &VisualOdometryParams::vrot_image_x_max,
+    &VisualOdometryParams::vrot_image_y_min,   &VisualOdometryParams::vrot_image_y_max};
+
+// Sets `fields` of `params` to their defaults (the full image); true if any was different.
+template <typename Params, std::size_t N>
+bool reset_to_defaults(Params& params, int Params::*const (&fields)[N]) {
+  const Params defaults;
+  bool changed = false;
+  for (int Params::*field : fields) {
+    changed = changed || params.*field != defaults.*field;
+    params.*field = defaults.*field;
+  }
+  return changed;
+}
+
+}  // namespace
+
 bool use_full_image(SystemConfig& c) {
-  const ViewTemplateParams view = c.view;
-  const VisualOdometryParams vo = c.visual_odometry;
-  const ViewTemplateParams full_view;
-  const VisualOdometryParams full;
-  c.view.image_crop_x_min = full_view.image_crop_x_min;
-  c.view.image_crop_x_max = full_view.image_crop_x_max;
-  c.view.image_crop_y_min = full_view.image_crop_y_min;
-  c.view.image_crop_y_max = full_view.image_crop_y_max;
-  c.visual_odometry.vtrans_image_x_min = full.vtrans_image_x_min;
-  c.visual_odometry.vtrans_image_x_max = full.vtrans_image_x_max;
-  c.visual_odometry.vtrans_image_y_min = full.vtrans_image_y_min;
-  c.visual_odometry.vtrans_image_y_max = full.vtrans_image_y_max;
-  c.visual_odometry.vrot_image_x_min = full.vrot_image_x_min;
-  c.visual_odometry.vrot_image_x_max = full.vrot_image_x_max;
-  c.visual_odometry.vrot_image_y_min = full.vrot_image_y_min;
-  c.visual_odometry.vrot_image_y_max = full.vrot_image_y_max;
-  const auto same_view = [](const ViewTemplateParams& a, const ViewTemplateParams& b) {
-    return a.image_crop_x_min == b.image_crop_x_min && a.image_crop_x_max == b.image_crop_x_max &&
-           a.image_crop_y_min == b.image_crop_y_min && a.image_crop_y_max == b.image_crop_y_max;
-  };
-  const auto same_vo = [](const VisualOdometryParams& a, const VisualOdometryParams& b) {
-    return a.vtrans_image_x_min == b.vtrans_image_x_min &&
-           a.vtrans_image_x_max == b.vtrans_image_x_max &&
-           a.vtrans_image_y_min == b.vtrans_image_y_min &&
-           a.vtrans_image_y_max == b.vtrans_image_y_max &&
-           a.vrot_image_x_min == b.vrot_image_x_min && a.vrot_image_x_max == b.vrot_image_x_max &&
-           a.vrot_image_y_min == b.vrot_image_y_min && a.vrot_image_y_max == b.vrot_image_y_max;
-  };
-  return !same_view(view, c.view) || !same_vo(vo, c.visual_odometry);
+  const bool view_changed = reset_to_defaults(c.view, kCropFields);
+  const bool odometry_changed = reset_to_defaults(c.visual_odometry, kOdometryRegionFields);
+  return view_changed || odometry_changed;
 }
 
 std::vector<LabelledConfig> ConfigChoice::resolve_all(const std::string& fallback) const {
