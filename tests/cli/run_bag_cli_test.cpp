@@ -3,18 +3,14 @@
 // odometry give as an image folder plus CSV.
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
-#include <iterator>
-#include <limits>
-#include <sstream>
 #include <string>
+#include <vector>
 
 #include "io/frame_source.hpp"
 #include "io/odometry_csv.hpp"
+#include "support/bag_cli_support.hpp"
 #include "support/bag_writer.hpp"
 #include "support/cli_runner.hpp"
 #include "support/temp_dir.hpp"
@@ -24,14 +20,9 @@ namespace ratslam {
 namespace {
 
 using test::CommandResult;
+using test::read_file;
 using test::run_cli;
 using test::TempDir;
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  EXPECT_TRUE(in.good()) << path;
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
 
 class RunBagCli : public ::testing::Test {
  protected:
@@ -40,23 +31,20 @@ class RunBagCli : public ::testing::Test {
   // odometry.csv and the route's image folder.
   static void SetUpTestSuite() {
     dir_ = new TempDir("ratslam_bag_cli");
-    DemoRouteParams params;
-    params.frames_per_lap = 60;
-    const DemoRoute route = generate_demo_route(params, dir_->str("route"));
+    const test::BagDemoRoute route = test::make_bag_demo_route(*dir_);
     image_dir_ = route.image_dir;
-    const std::vector<std::string> images = list_image_folder(route.image_dir);
-    const std::vector<OdometrySample> rows = load_odometry_csv(route.odometry_csv);
+    const std::vector<std::string>& images = route.images;
+    const std::vector<OdometrySample>& rows = route.rows;
     ASSERT_EQ(images.size(), rows.size());
     frames_ = images.size();
 
     // Odometry message i is stamped with frame i, so frame i's interval is exactly message i's.
     // The CSV for the comparison run holds the stamps as the bag stores them (nanoseconds).
-    std::ofstream csv(dir_->str("odometry.csv"));
-    csv << "time,vtrans,vrot\n" << std::setprecision(std::numeric_limits<double>::max_digits10);
+    std::ofstream csv = test::open_comparison_odometry_csv(dir_->str("odometry.csv"));
     rosbag::Bag bag(dir_->str("demo.bag"), rosbag::bagmode::Write);
     rosbag::Bag camera_only(dir_->str("camera.bag"), rosbag::bagmode::Write);
     for (std::size_t i = 0; i < images.size(); ++i) {
-      const double stamp = 1000.0 + rows[i].time;  // a bag clock that does not start at 0
+      const double stamp = test::bag_stamp(rows[i]);
       sensor_msgs::CompressedImage image;
       image.header = test::stamped(stamp);
       image.format = "png";
@@ -83,29 +71,8 @@ std::string RunBagCli::image_dir_;
 std::size_t RunBagCli::frames_ = 0;
 
 TEST_F(RunBagCli, BagRunEqualsTheImageFolderAndCsvRun) {
-  // The demo preset's topic_root is "demo": no --topic-root needed.
-  const CommandResult bag_run =
-      run_cli("run --preset demo --no-progress --bag " + dir_->str("demo.bag") + " --out " +
-                  dir_->str("bag_out"),
-              *dir_);
-  ASSERT_EQ(bag_run.status, 0) << bag_run.err;
-  EXPECT_NE(bag_run.err.find("/demo/camera/image/compressed"), std::string::npos) << bag_run.err;
-  const CommandResult csv_run =
-      run_cli("run --preset demo --no-progress --images " + image_dir_ + " --odometry " +
-                  dir_->str("odometry.csv") + " --out " + dir_->str("csv_out"),
-              *dir_);
-  ASSERT_EQ(csv_run.status, 0) << csv_run.err;
-
-  for (const char* name : {"frames.csv", "experiences.csv", "links.csv", "experience_map.json"})
-    EXPECT_EQ(read_file(dir_->str(std::string("bag_out/") + name)),
-              read_file(dir_->str(std::string("csv_out/") + name)))
-        << name;
-  // A run that did something: every frame, a map with loops closed.
-  const std::string frames_csv = read_file(dir_->str("bag_out/frames.csv"));
-  EXPECT_EQ(static_cast<std::size_t>(std::count(frames_csv.begin(), frames_csv.end(), '\n')),
-            frames_ + 1);
-  const std::string links = read_file(dir_->str("bag_out/links.csv"));
-  EXPECT_GT(std::count(links.begin(), links.end(), '\n'), 60);
+  test::expect_bag_run_equals_folder_run(*dir_, dir_->str("demo.bag"), image_dir_,
+                                         dir_->str("odometry.csv"), frames_);
 }
 
 TEST_F(RunBagCli, TopicRootOptionOverridesTheConfigAndAWrongRootIsNamed) {
@@ -137,18 +104,8 @@ TEST_F(RunBagCli, CameraOnlyBagRunsWithVisualOdometryAndOtherwiseNamesTheMissing
   EXPECT_NE(refused.err.find("no odometry topic /demo/odom"), std::string::npos) << refused.err;
   EXPECT_NE(refused.err.find("visual odometry"), std::string::npos) << refused.err;
 
-  const CommandResult vo =
-      run_cli("run --preset demo --no-progress --no-plots --visual-odometry --bag " +
-                  dir_->str("camera.bag") + " --out " + dir_->str("camera_vo"),
-              *dir_);
-  ASSERT_EQ(vo.status, 0) << vo.err;
-  // Visual odometry on the same frames as an image folder gives the same run.
-  const CommandResult folder = run_cli("run --preset demo --no-progress --no-plots --images " +
-                                           image_dir_ + " --out " + dir_->str("folder_vo"),
-                                       *dir_);
-  ASSERT_EQ(folder.status, 0) << folder.err;
-  EXPECT_EQ(read_file(dir_->str("camera_vo/experiences.csv")),
-            read_file(dir_->str("folder_vo/experiences.csv")));
+  test::expect_visual_odometry_bag_run_equals_folder_run(*dir_, dir_->str("camera.bag"), image_dir_,
+                                                         "camera_vo");
 }
 
 TEST_F(RunBagCli, BagWithAnOdometryCsvIsRefused) {

@@ -4,17 +4,13 @@
 // a bad bag fails with one line naming the problem and leaves no outputs.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
-#include <iterator>
-#include <limits>
-#include <sstream>
 #include <string>
 
 #include "io/frame_source.hpp"
 #include "io/odometry_csv.hpp"
+#include "support/bag_cli_support.hpp"
 #include "support/cdr_writer.hpp"
 #include "support/cli_runner.hpp"
 #include "support/rosbag2_writer.hpp"
@@ -25,24 +21,11 @@ namespace ratslam {
 namespace {
 
 using test::CommandResult;
+using test::error_lines;
 using test::nanoseconds;
+using test::read_file;
 using test::run_cli;
 using test::TempDir;
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  EXPECT_TRUE(in.good()) << path;
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-// The lines of stderr that report the failure ("ratslam: error: ...").
-std::vector<std::string> error_lines(const std::string& err) {
-  std::vector<std::string> lines;
-  std::istringstream in(err);
-  for (std::string line; std::getline(in, line);)
-    if (line.find("error") != std::string::npos) lines.push_back(line);
-  return lines;
-}
 
 bool holds_no_files(const std::string& folder) {
   if (!std::filesystem::exists(folder)) return true;
@@ -54,19 +37,16 @@ class RunRosbag2Cli : public ::testing::Test {
   // Two laps of 60 frames: enough for the second lap to recognise the first and close loops.
   static void SetUpTestSuite() {
     dir_ = new TempDir("ratslam_rosbag2_cli");
-    DemoRouteParams params;
-    params.frames_per_lap = 60;
-    const DemoRoute route = generate_demo_route(params, dir_->str("route"));
+    const test::BagDemoRoute route = test::make_bag_demo_route(*dir_);
     image_dir_ = route.image_dir;
-    const std::vector<std::string> images = list_image_folder(route.image_dir);
-    const std::vector<OdometrySample> rows = load_odometry_csv(route.odometry_csv);
+    const std::vector<std::string>& images = route.images;
+    const std::vector<OdometrySample>& rows = route.rows;
     ASSERT_EQ(images.size(), rows.size());
     frames_ = images.size();
 
     // Odometry message i is stamped with frame i. The CSV for the comparison run holds the
     // stamps as the bag stores them (sec + nanosec).
-    std::ofstream csv(dir_->str("odometry.csv"));
-    csv << "time,vtrans,vrot\n" << std::setprecision(std::numeric_limits<double>::max_digits10);
+    std::ofstream csv = test::open_comparison_odometry_csv(dir_->str("odometry.csv"));
     test::Rosbag2Writer bag(dir_->str("demo.db3"));
     const std::int64_t camera =
         bag.topic("/demo/camera/image/compressed", "sensor_msgs/msg/CompressedImage");
@@ -74,7 +54,7 @@ class RunRosbag2Cli : public ::testing::Test {
     bag.topic("/demo/imu", "sensor_msgs/msg/Imu");  // a topic the run does not read
     SqliteTransaction transaction(bag.database());
     for (std::size_t i = 0; i < images.size(); ++i) {
-      const double stamp = 1000.0 + rows[i].time;  // a bag clock that does not start at 0
+      const double stamp = test::bag_stamp(rows[i]);
       RosCompressedImage image;
       image.header = test::ros2_stamped(stamp);
       image.format = "png";
@@ -105,45 +85,16 @@ std::string RunRosbag2Cli::image_dir_;
 std::size_t RunRosbag2Cli::frames_ = 0;
 
 TEST_F(RunRosbag2Cli, Db3RunEqualsTheImageFolderAndCsvRun) {
-  const CommandResult bag_run =
-      run_cli("run --preset demo --no-progress --bag " + dir_->str("demo.db3") + " --out " +
-                  dir_->str("bag_out"),
-              *dir_);
-  ASSERT_EQ(bag_run.status, 0) << bag_run.err;
-  EXPECT_NE(bag_run.err.find("/demo/camera/image/compressed"), std::string::npos) << bag_run.err;
-  const CommandResult csv_run =
-      run_cli("run --preset demo --no-progress --images " + image_dir_ + " --odometry " +
-                  dir_->str("odometry.csv") + " --out " + dir_->str("csv_out"),
-              *dir_);
-  ASSERT_EQ(csv_run.status, 0) << csv_run.err;
-
-  for (const char* name : {"frames.csv", "experiences.csv", "links.csv", "experience_map.json"})
-    EXPECT_EQ(read_file(dir_->str(std::string("bag_out/") + name)),
-              read_file(dir_->str(std::string("csv_out/") + name)))
-        << name;
-  // A run that did something: every frame, a map with loops closed.
-  const std::string frames_csv = read_file(dir_->str("bag_out/frames.csv"));
-  EXPECT_EQ(static_cast<std::size_t>(std::count(frames_csv.begin(), frames_csv.end(), '\n')),
-            frames_ + 1);
-  const std::string links = read_file(dir_->str("bag_out/links.csv"));
-  EXPECT_GT(std::count(links.begin(), links.end(), '\n'), 60);
+  test::expect_bag_run_equals_folder_run(*dir_, dir_->str("demo.db3"), image_dir_,
+                                         dir_->str("odometry.csv"), frames_);
 }
 
 TEST_F(RunRosbag2Cli, ABagFolderRunsAsItsDb3AndVisualOdometryMatchesTheFolderRun) {
   std::filesystem::create_directories(dir_->str("bag_folder"));
   std::filesystem::copy_file(dir_->str("demo.db3"), dir_->str("bag_folder/bag_folder_0.db3"));
   std::ofstream(dir_->str("bag_folder/metadata.yaml")) << "rosbag2_bagfile_information:\n";
-  const CommandResult vo =
-      run_cli("run --preset demo --no-progress --no-plots --visual-odometry --bag " +
-                  dir_->str("bag_folder") + " --out " + dir_->str("folder_vo"),
-              *dir_);
-  ASSERT_EQ(vo.status, 0) << vo.err;
-  const CommandResult images = run_cli("run --preset demo --no-progress --no-plots --images " +
-                                           image_dir_ + " --out " + dir_->str("images_vo"),
-                                       *dir_);
-  ASSERT_EQ(images.status, 0) << images.err;
-  EXPECT_EQ(read_file(dir_->str("folder_vo/experiences.csv")),
-            read_file(dir_->str("images_vo/experiences.csv")));
+  test::expect_visual_odometry_bag_run_equals_folder_run(*dir_, dir_->str("bag_folder"), image_dir_,
+                                                         "folder_vo");
 }
 
 TEST_F(RunRosbag2Cli, AWrongTopicRootListsTheTopicsPresentInOneLine) {

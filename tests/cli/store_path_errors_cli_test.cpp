@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -17,20 +16,13 @@
 #include "synth/demo_route.hpp"
 
 namespace fs = std::filesystem;
+using ratslam::test::error_lines;
 using ratslam::test::read_text;
 using ratslam::test::run_cli;
 using ratslam::test::TempDir;
 
 namespace {
 
-// The lines of stderr that report a failure (the log's info lines go to stderr too).
-std::vector<std::string> error_lines(const std::string& err) {
-  std::vector<std::string> lines;
-  std::istringstream in(err);
-  for (std::string line; std::getline(in, line);)
-    if (line.find("error") != std::string::npos) lines.push_back(line);
-  return lines;
-}
 using Lines = std::vector<std::string>;
 
 // The names in a folder (not recursive).

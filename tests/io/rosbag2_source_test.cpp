@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "support/bag_test_support.hpp"
 #include "support/cdr_writer.hpp"
 #include "support/expect_error.hpp"
 #include "support/rosbag2_writer.hpp"
@@ -19,20 +20,15 @@ namespace ratslam {
 namespace {
 
 using test::CdrByteOrder;
+using test::expect_png_frames_paired_with_odometry;
+using test::expect_raw_frames_decoded_to_grey_and_bgr;
+using test::fill_raw_image;
 using test::nanoseconds;
+using test::random_image;
+using test::read_all;
 using test::Rosbag2Writer;
+using test::same_pixels;
 using test::TempDir;
-
-cv::Mat random_image(int type, unsigned seed) {
-  cv::Mat image(24, 40, type);
-  cv::RNG rng(seed);
-  rng.fill(image, cv::RNG::UNIFORM, 0, 256);
-  return image;
-}
-
-bool same_pixels(const cv::Mat& a, const cv::Mat& b) {
-  return a.size() == b.size() && a.type() == b.type() && cv::norm(a, b, cv::NORM_INF) == 0;
-}
 
 std::vector<std::uint8_t> png_message(double stamp, const cv::Mat& image,
                                       CdrByteOrder order = CdrByteOrder::kLittle) {
@@ -48,15 +44,7 @@ std::vector<std::uint8_t> raw_message(double stamp, const cv::Mat& image,
                                       const std::string& encoding, int padding = 0) {
   RosImage msg;
   msg.header = test::ros2_stamped(stamp);
-  msg.height = static_cast<std::uint32_t>(image.rows);
-  msg.width = static_cast<std::uint32_t>(image.cols);
-  msg.encoding = encoding;
-  const int row_bytes = image.cols * static_cast<int>(image.elemSize());
-  msg.step = static_cast<std::uint32_t>(row_bytes + padding);
-  msg.data.assign(static_cast<std::size_t>(msg.step) * msg.height, 0xAB);
-  for (int y = 0; y < image.rows; ++y)
-    std::copy(image.ptr<std::uint8_t>(y), image.ptr<std::uint8_t>(y) + row_bytes,
-              msg.data.begin() + static_cast<std::ptrdiff_t>(y) * msg.step);
+  fill_raw_image(msg, image, encoding, padding);
   return test::cdr_image(msg);
 }
 
@@ -81,18 +69,6 @@ void write_odometry(Rosbag2Writer& bag, const std::string& topic = "/irat_red/od
   }
 }
 
-std::vector<Frame> read_all(Rosbag2Sequence& bag, std::vector<Motion>* motions = nullptr,
-                            std::vector<double>* stamps = nullptr) {
-  std::vector<Frame> frames;
-  Frame frame;
-  while (bag.next(frame)) {
-    frames.push_back(frame);
-    if (motions) motions->push_back(bag.motion());
-    if (stamps) stamps->push_back(bag.stamp());
-  }
-  return frames;
-}
-
 TEST(Rosbag2Sequence, CompressedPngFramesComeBackExactlyWithPairedOdometry) {
   TempDir dir;
   const std::string path = dir.str("png.db3");
@@ -107,28 +83,7 @@ TEST(Rosbag2Sequence, CompressedPngFramesComeBackExactlyWithPairedOdometry) {
       bag.write(camera, nanoseconds(t), png_message(t, image));
   }
   Rosbag2Sequence bag(path, "irat_red");
-  EXPECT_TRUE(bag.compressed());
-  EXPECT_EQ(bag.image_topic(), "/irat_red/camera/image/compressed");
-  EXPECT_EQ(bag.odometry_messages(), 7u);
-  EXPECT_EQ(bag.size(), -1);
-  std::vector<Motion> motions;
-  std::vector<double> stamps;
-  const std::vector<Frame> frames = read_all(bag, &motions, &stamps);
-  ASSERT_EQ(frames.size(), 3u);
-  EXPECT_EQ(bag.skipped_frames(), 2u);  // 0.5 and 4.5 lie outside the odometry
-  EXPECT_TRUE(same_pixels(frames[0].image, grey));
-  EXPECT_TRUE(same_pixels(frames[1].image, colour));
-  EXPECT_TRUE(same_pixels(frames[2].image, colour));
-  for (std::size_t i = 0; i < frames.size(); ++i) EXPECT_EQ(frames[i].index, i);
-  EXPECT_EQ(frames[0].name, path + ":/irat_red/camera/image/compressed#1");
-  EXPECT_EQ(stamps, (std::vector<double>{1.25, 2.0, 2.75}));
-  EXPECT_EQ(motions[0].dt, 0.0);
-  EXPECT_EQ(motions[0].vtrans, 1.0);
-  // (1.25, 2.0]: 0.25 s at 1 m/s + 0.5 s at 2 m/s = 1.25 m in 0.75 s; -0.025 - 0.1 rad.
-  EXPECT_DOUBLE_EQ(motions[1].dt, 0.75);
-  EXPECT_DOUBLE_EQ(motions[1].vtrans, 1.25 / 0.75);
-  EXPECT_DOUBLE_EQ(motions[1].vrot, -0.125 / 0.75);
-  EXPECT_DOUBLE_EQ(motions[2].vtrans, 2.5 / 0.75);
+  expect_png_frames_paired_with_odometry(bag, path, grey, colour);
 }
 
 TEST(Rosbag2Sequence, RawMono8Bgr8AndRgb8InBothByteOrdersDecodeToGreyAndBgr) {
@@ -147,23 +102,9 @@ TEST(Rosbag2Sequence, RawMono8Bgr8AndRgb8InBothByteOrdersDecodeToGreyAndBgr) {
     bag.write(camera, nanoseconds(3.0), raw_message(3.0, rgb, "rgb8"));
     bag.write(camera, nanoseconds(3.5), raw_message(3.5, rgb, "rgb8", /*padding=*/5));
   }
+  // The odometry is big-endian CDR, the frames little-endian.
   Rosbag2Sequence bag(path, "/stlucia/");
-  EXPECT_FALSE(bag.compressed());
-  std::vector<Motion> motions;
-  const std::vector<Frame> frames = read_all(bag, &motions);
-  ASSERT_EQ(frames.size(), 5u);
-  EXPECT_TRUE(same_pixels(frames[0].image, grey));
-  EXPECT_TRUE(same_pixels(frames[1].image, grey));
-  EXPECT_TRUE(same_pixels(frames[2].image, bgr));
-  EXPECT_TRUE(same_pixels(frames[3].image, bgr));  // rgb8 swapped into BGR
-  EXPECT_TRUE(same_pixels(frames[4].image, bgr));
-  // One odometry message per frame interval (big-endian ones): its speeds exactly.
-  for (std::size_t i = 1; i < motions.size(); ++i) {
-    const double k = 1.0 + static_cast<double>(i);
-    EXPECT_EQ(motions[i].vtrans, k);
-    EXPECT_EQ(motions[i].vrot, -k / 10.0);
-    EXPECT_EQ(motions[i].dt, 0.5);
-  }
+  expect_raw_frames_decoded_to_grey_and_bgr(bag, grey, bgr);
 }
 
 TEST(Rosbag2Sequence, MessagesAreReadInReceiveOrderNotInsertionOrder) {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <opencv2/imgproc.hpp>
 
+#include "support/bag_test_support.hpp"
 #include "support/bag_writer.hpp"
 #include "support/expect_error.hpp"
 #include "support/temp_dir.hpp"
@@ -16,36 +17,18 @@ namespace ratslam {
 namespace {
 
 using test::compressed_image;
+using test::expect_png_frames_paired_with_odometry;
+using test::expect_raw_frames_decoded_to_grey_and_bgr;
 using test::odometry;
+using test::random_image;
 using test::raw_image;
+using test::read_all;
+using test::same_pixels;
 using test::TempDir;
-
-cv::Mat random_image(int type, unsigned seed) {
-  cv::Mat image(24, 40, type);
-  cv::RNG rng(seed);
-  rng.fill(image, cv::RNG::UNIFORM, 0, 256);
-  return image;
-}
-
-bool same_pixels(const cv::Mat& a, const cv::Mat& b) {
-  return a.size() == b.size() && a.type() == b.type() && cv::norm(a, b, cv::NORM_INF) == 0;
-}
 
 // Odometry every 0.5 s from 1.0 to 4.0 s: message k at 1 + 0.5k with (k m/s, -k/10 rad/s).
 void write_odometry(rosbag::Bag& bag, const std::string& topic = "/irat_red/odom") {
   for (int k = 0; k <= 6; ++k) test::write(bag, topic, odometry(1.0 + 0.5 * k, k, -k / 10.0));
-}
-
-std::vector<Frame> read_all(RosbagSequence& bag, std::vector<Motion>* motions = nullptr,
-                            std::vector<double>* stamps = nullptr) {
-  std::vector<Frame> frames;
-  Frame frame;
-  while (bag.next(frame)) {
-    frames.push_back(frame);
-    if (motions) motions->push_back(bag.motion());
-    if (stamps) stamps->push_back(bag.stamp());
-  }
-  return frames;
 }
 
 TEST(RosbagTopics, RootsResolveLikeRosGlobalNames) {
@@ -72,30 +55,7 @@ TEST(RosbagSequence, CompressedPngFramesComeBackExactlyWithPairedOdometry) {
     test::write(bag, topic, compressed_image(4.5, grey, ".png"));  // after it
   }
   RosbagSequence bag(path, "irat_red");
-  EXPECT_TRUE(bag.compressed());
-  EXPECT_EQ(bag.image_topic(), "/irat_red/camera/image/compressed");
-  EXPECT_EQ(bag.odometry_messages(), 7u);
-  std::vector<Motion> motions;
-  std::vector<double> stamps;
-  const std::vector<Frame> frames = read_all(bag, &motions, &stamps);
-  ASSERT_EQ(frames.size(), 3u);
-  EXPECT_EQ(bag.skipped_frames(), 2u);
-  EXPECT_TRUE(same_pixels(frames[0].image, grey));  // grey stays one channel
-  EXPECT_TRUE(same_pixels(frames[1].image, colour));
-  EXPECT_TRUE(same_pixels(frames[2].image, colour));
-  for (std::size_t i = 0; i < frames.size(); ++i) EXPECT_EQ(frames[i].index, i);
-  EXPECT_EQ(frames[0].name, path + ":/irat_red/camera/image/compressed#1");
-  EXPECT_EQ(stamps, (std::vector<double>{1.25, 2.0, 2.75}));
-  // Frame at 1.25: inside (1.0, 1.5], message 1's speeds, no duration.
-  EXPECT_EQ(motions[0].dt, 0.0);
-  EXPECT_EQ(motions[0].vtrans, 1.0);
-  // (1.25, 2.0]: 0.25 s at 1 m/s + 0.5 s at 2 m/s = 1.25 m in 0.75 s; -0.025 - 0.1 rad.
-  EXPECT_DOUBLE_EQ(motions[1].dt, 0.75);
-  EXPECT_DOUBLE_EQ(motions[1].vtrans, 1.25 / 0.75);
-  EXPECT_DOUBLE_EQ(motions[1].vrot, -0.125 / 0.75);
-  // (2.0, 2.75]: 0.5 s at 3 m/s + 0.25 s at 4 m/s = 2.5 m in 0.75 s.
-  EXPECT_DOUBLE_EQ(motions[2].vtrans, 2.5 / 0.75);
-  EXPECT_DOUBLE_EQ(motions[2].vrot, -0.25 / 0.75);
+  expect_png_frames_paired_with_odometry(bag, path, grey, colour);
 }
 
 TEST(RosbagSequence, CompressedJpegDecodesAsOpenCvDecodesTheSameBytes) {
@@ -141,22 +101,7 @@ TEST(RosbagSequence, RawMono8Bgr8AndRgb8DecodeToGreyAndBgr) {
     test::write(bag, topic, raw_image(3.5, rgb, "rgb8", /*padding=*/5));
   }
   RosbagSequence bag(path, "/stlucia/");
-  EXPECT_FALSE(bag.compressed());
-  std::vector<Motion> motions;
-  const std::vector<Frame> frames = read_all(bag, &motions);
-  ASSERT_EQ(frames.size(), 5u);
-  EXPECT_TRUE(same_pixels(frames[0].image, grey));
-  EXPECT_TRUE(same_pixels(frames[1].image, grey));
-  EXPECT_TRUE(same_pixels(frames[2].image, bgr));
-  EXPECT_TRUE(same_pixels(frames[3].image, bgr));  // rgb8 swapped into BGR
-  EXPECT_TRUE(same_pixels(frames[4].image, bgr));
-  // One odometry message per frame interval: its speeds exactly (message k at 1 + 0.5k).
-  for (std::size_t i = 1; i < motions.size(); ++i) {
-    const double k = 1.0 + static_cast<double>(i);
-    EXPECT_EQ(motions[i].vtrans, k);
-    EXPECT_EQ(motions[i].vrot, -k / 10.0);
-    EXPECT_EQ(motions[i].dt, 0.5);
-  }
+  expect_raw_frames_decoded_to_grey_and_bgr(bag, grey, bgr);
 }
 
 TEST(RosbagSequence, PrefersCompressedImagesWhenTheBagHasBoth) {

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "support/bag_test_support.hpp"
+
 namespace ratslam::test {
 
 inline std_msgs::Header stamped(double seconds) {
@@ -39,16 +41,7 @@ inline sensor_msgs::Image raw_image(double stamp, const cv::Mat& image, const st
                                     int padding = 0) {
   sensor_msgs::Image msg;
   msg.header = stamped(stamp);
-  msg.height = static_cast<std::uint32_t>(image.rows);
-  msg.width = static_cast<std::uint32_t>(image.cols);
-  msg.encoding = encoding;
-  const int row_bytes = image.cols * static_cast<int>(image.elemSize());
-  msg.step = static_cast<std::uint32_t>(row_bytes + padding);
-  msg.data.assign(static_cast<std::size_t>(msg.step) * msg.height, 0xAB);
-  for (int y = 0; y < image.rows; ++y) {
-    const std::uint8_t* row = image.ptr<std::uint8_t>(y);
-    std::copy(row, row + row_bytes, msg.data.begin() + static_cast<std::ptrdiff_t>(y) * msg.step);
-  }
+  fill_raw_image(msg, image, encoding, padding);
   return msg;
 }
 

@@ -1,6 +1,6 @@
 // run_cli: runs the built `ratslam` program (RATSLAM_CLI_PATH) with a shell argument string and
 // returns its exit status and stderr (or its status and all output: run_cli_capturing), for the
-// CLI tests.
+// CLI tests; error_lines picks the failure lines out of stderr.
 #pragma once
 
 #include <sys/wait.h>
@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "support/temp_dir.hpp"
 
@@ -47,6 +48,16 @@ inline CapturedRun run_cli_capturing(const std::string& args) {
   while (std::fgets(buf, sizeof buf, pipe)) r.output += buf;
   r.status = pclose(pipe);
   return r;
+}
+
+//! The lines of a run's stderr that report a failure ("ratslam: error: ..."; the log's info
+//! lines go to stderr too).
+inline std::vector<std::string> error_lines(const std::string& err) {
+  std::vector<std::string> lines;
+  std::istringstream in(err);
+  for (std::string line; std::getline(in, line);)
+    if (line.find("error") != std::string::npos) lines.push_back(line);
+  return lines;
 }
 
 }  // namespace ratslam::test
