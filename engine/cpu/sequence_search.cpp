@@ -126,6 +126,8 @@ BlockMin RingSearch::score_block(std::size_t begin, std::size_t end, float* out)
   return block;
 }
 
+// long: one search read top to bottom: valid ends per speed, block minima, then the best and
+// the exact second best outside the window, all over the same blocks.
 SequenceResult RingSearch::search(std::size_t end_begin, std::size_t end_end,
                                   std::vector<float>* scores) {
   check_search_ready(columns_, length_);

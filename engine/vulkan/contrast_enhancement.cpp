@@ -55,6 +55,8 @@ void VulkanSequenceSearch::grow_ring(std::size_t c, std::size_t floats) {
   chunk.stride = stride;
 }
 
+// long: one submission read top to bottom: buffers grown first (growth submits copies of its
+// own), then every chunk's copies, barriers and dispatches in order.
 void VulkanSequenceSearch::push_column(const float* distances, std::size_t n) {
   check_column(distances, n);
   if (n >= (std::size_t{1} << 31))

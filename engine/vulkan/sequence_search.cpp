@@ -82,6 +82,8 @@ std::size_t VulkanSequenceSearch::chunks_reached(std::size_t n) const {
   return (n + halo_ + chunk_entries_ - 1) / chunk_entries_;  // chunks c with c*C - H < n
 }
 
+// long: one submission read top to bottom: the line table, the chunks' dispatches, then the
+// host's reduction of their workgroup minima; all share the Dispatch list.
 SequenceResult VulkanSequenceSearch::search(std::size_t end_begin, std::size_t end_end,
                                             std::vector<float>* scores) {
   check_search_ready(columns_, length_);

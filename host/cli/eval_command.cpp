@@ -93,6 +93,7 @@ void execute(EvalArguments& args) {
 
 }  // namespace
 
+// long: one table of options, read top to bottom.
 void add_eval_command(CLI::App& app) {
   auto args = std::make_shared<EvalArguments>();
   eval::EvalOptions& o = args->options;

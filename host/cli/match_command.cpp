@@ -163,6 +163,196 @@ std::string matches_csv(const std::vector<sm::SequenceMatch>& matches, double th
   return out.str();
 }
 
+struct MatchInputs {
+  std::vector<std::string> reference_images, query_images;
+  std::unique_ptr<eval::LoopGroundTruth> truth;  //!< none without --ground-truth
+  std::vector<double> thresholds;                //!< --thresholds; empty: none given
+};
+
+// The two folders' images, the ground truth and the thresholds, checked before the work (sizes,
+// the search's fit, the truth file, the list), so a wrong input fails at once.
+MatchInputs read_match_inputs(const MatchArguments& args, const SystemConfig& config) {
+  MatchInputs in;
+  if (!args.thresholds.empty()) in.thresholds = eval::parse_thresholds(args.thresholds);
+  in.reference_images = list_image_folder(args.reference_dir);
+  in.query_images = list_image_folder(args.query_dir);
+  sm::BatchSequenceMatcher::check_fits(config.sequence.search_params(), in.reference_images.size(),
+                                       in.query_images.size());
+  check_compatible_sizes(in.reference_images[0], read_image(in.reference_images[0]),
+                         in.query_images[0], read_image(in.query_images[0]), config);
+  if (!args.ground_truth.empty())
+    in.truth = std::make_unique<eval::LoopGroundTruth>(sm::load_batch_ground_truth(
+        args.ground_truth, in.reference_images, in.query_images, args.tolerance));
+  return in;
+}
+
+struct EncodedFolders {
+  std::vector<sm::FrameDescriptor> references, queries;
+  double seconds = 0.0;
+};
+
+// Decodes and encodes every image of both folders, behind one progress bar when asked for.
+EncodedFolders encode_folders(const std::vector<std::string>& reference_images,
+                              const std::vector<std::string>& query_images,
+                              const sm::FrameDescriptorEncoder& encoder, bool progress) {
+  const auto start = Clock::now();
+  std::unique_ptr<ProgressBar> bar;
+  long long done = 0;
+  if (progress)
+    bar = std::make_unique<ProgressBar>(
+        static_cast<long long>(reference_images.size() + query_images.size()));
+  EncodedFolders encoded;
+  encoded.references = encode_folder(reference_images, encoder, bar.get(), &done);
+  encoded.queries = encode_folder(query_images, encoder, bar.get(), &done);
+  if (bar) bar->finish(done);
+  encoded.seconds = seconds_since(start);
+  return encoded;
+}
+
+struct MatchedQueries {
+  std::vector<sm::SequenceMatch> matches;
+  double seconds = 0.0;  //!< matching in all
+  sm::BatchMatchTimings timings;
+};
+
+// The difference matrix in tiles (its rows drawn into `image`) and every query's sequence
+// search, behind a progress bar when asked for.
+MatchedQueries match_queries(const sm::DescriptorLayout& layout,
+                             std::shared_ptr<engine::ComputeBackend> backend,
+                             const engine::SequenceSearchParams& search,
+                             const EncodedFolders& encoded, sm::BatchDifferenceImage& image,
+                             bool progress) {
+  const auto start = Clock::now();
+  sm::BatchSequenceMatcher matcher(layout, std::move(backend), search);
+  matcher.add_references(encoded.references);
+  std::unique_ptr<ProgressBar> bar;
+  if (progress) bar = std::make_unique<ProgressBar>(static_cast<long long>(encoded.queries.size()));
+  MatchedQueries matched;
+  matched.matches = matcher.match(
+      encoded.queries,
+      [&image](std::size_t first, const float* rows, std::size_t count) {
+        image.add_rows(first, rows, count);
+      },
+      [&bar](std::size_t n) {
+        if (bar) bar->update(static_cast<long long>(n));
+      });
+  if (bar) bar->finish(static_cast<long long>(encoded.queries.size()));
+  matched.seconds = seconds_since(start);
+  matched.timings = matcher.timings();
+  return matched;
+}
+
+// The uniqueness sweep of `matches` against `truth` (none: a result without configurations) as
+// configuration `c` (its name, front end and config given); no thresholds given: the exact ones
+// of the matches, else the configured one.
+eval::EvalResult sweep_against_truth(const std::vector<sm::SequenceMatch>& matches,
+                                     const eval::LoopGroundTruth* truth, std::size_t references,
+                                     std::vector<double> thresholds, const sm::SequenceParams& seq,
+                                     eval::EvalConfigResult c) {
+  eval::EvalResult result;
+  if (!truth) return result;
+  if (thresholds.empty()) thresholds = sm::exact_uniqueness_thresholds(matches);
+  if (thresholds.empty()) thresholds = {seq.uniqueness_threshold};
+  c.configured_threshold = seq.uniqueness_threshold;
+  c.curve = sm::sweep_uniqueness(matches, *truth, references, thresholds);
+  c.summary = eval::summarise_curve(c.curve);
+  result.positives = truth->positives();
+  result.ground_truth_kind = "traversals";
+  result.tolerance = truth->tolerance();
+  result.configs.push_back(std::move(c));
+  return result;
+}
+
+// The difference image's dots: one per declared match, true or false when there is ground truth.
+std::vector<sm::BatchDifferenceImage::Dot> declared_dots(
+    const std::vector<sm::SequenceMatch>& matches, const eval::LoopGroundTruth* truth,
+    std::size_t references, double threshold) {
+  std::vector<sm::BatchDifferenceImage::Dot> dots;
+  for (std::size_t q = 0; q < matches.size(); ++q) {
+    if (!matches[q].declared(threshold)) continue;
+    sm::BatchDifferenceImage::Dot d;
+    d.query = q;
+    d.reference = static_cast<std::size_t>(matches[q].reference);
+    if (truth)
+      d.kind = sm::batch_match_correct(*truth, references, q, d.reference)
+                   ? sm::BatchDifferenceImage::Dot::Kind::kTrue
+                   : sm::BatchDifferenceImage::Dot::Kind::kFalse;
+    dots.push_back(d);
+  }
+  return dots;
+}
+
+struct Decisions {
+  std::size_t decided = 0;   //!< queries the search decided
+  std::size_t declared = 0;  //!< of those, matches at uniqueness >= the threshold
+};
+
+Decisions count_decisions(const std::vector<sm::SequenceMatch>& matches, double threshold) {
+  Decisions d;
+  for (const sm::SequenceMatch& m : matches) {
+    d.decided += m.decided() ? 1 : 0;
+    d.declared += m.declared(threshold) ? 1 : 0;
+  }
+  return d;
+}
+
+// What summary.json says of the match beyond eval's keys: inputs, counts, backend, [sequence],
+// the stages' times.
+void add_match_summary(nlohmann::json& summary, const MatchArguments& args,
+                       const sm::SequenceParams& seq, const std::string& backend,
+                       const EncodedFolders& encoded, const MatchedQueries& matched,
+                       const Decisions& d) {
+  summary["command"] = "match";
+  summary["reference"] = args.reference_dir;
+  summary["query"] = args.query_dir;
+  summary["references"] = encoded.references.size();
+  summary["queries"] = encoded.queries.size();
+  summary["decided"] = d.decided;
+  summary["declared"] = d.declared;
+  summary["backend"] = backend;
+  summary["sequence"] = {{"length", seq.length},
+                         {"speeds", seq.speeds()},
+                         {"enhancement_radius", seq.enhancement_radius},
+                         {"uniqueness_radius", seq.uniqueness_radius},
+                         {"uniqueness_threshold", seq.uniqueness_threshold}};
+  summary["timings"] = {{"load_encode_s", encoded.seconds},
+                        {"difference_matrix_s", matched.timings.difference_matrix_s},
+                        {"sequence_search_s", matched.timings.sequence_search_s},
+                        {"matching_s", matched.seconds}};
+}
+
+// The table row `ratslam eval` prints for a configuration, on stdout.
+void print_summary_row(const eval::EvalConfigResult& c) {
+  const int width = std::max(32, static_cast<int>(c.name.size()));
+  std::printf("%-*s %8s %8s %8s %8s %8s %10s\n", width, "name", "best_f1", "P@bestF1", "R@bestF1",
+              "R@P100", "AUC", "uniq@F1");
+  std::printf("%-*s %8.3f %8.3f %8.3f %8.3f %8.3f %10.4f\n", width, c.name.c_str(),
+              c.summary.best_f1, c.summary.precision_at_best_f1, c.summary.recall_at_best_f1,
+              c.summary.recall_at_100_precision, c.summary.auc, c.summary.threshold_at_best_f1);
+}
+
+// Writes difference_matrix.png (declared matches as dots), pr_<name>.csv (with ground truth),
+// matches.csv and summary.json into `out`.
+void write_match_outputs(const fs::path& out, const sm::BatchDifferenceImage& image,
+                         const std::vector<sm::SequenceMatch>& matches,
+                         const eval::LoopGroundTruth* truth, std::size_t references,
+                         const sm::SequenceParams& seq, const eval::EvalResult& result,
+                         const nlohmann::json& summary) {
+  const std::vector<sm::BatchDifferenceImage::Dot> dots =
+      declared_dots(matches, truth, references, seq.uniqueness_threshold);
+  image.write_png(dots,
+                  std::to_string(matches.size()) + " queries x " + std::to_string(references) +
+                      " references, L=" + std::to_string(seq.length) + ", " +
+                      std::to_string(dots.size()) + " matches",
+                  (out / "difference_matrix.png").string());
+  if (truth)
+    eval::write_pr_csv(result.configs[0].curve,
+                       (out / ("pr_" + result.configs[0].name + ".csv")).string());
+  write_file_atomically((out / "matches.csv").string(),
+                        matches_csv(matches, seq.uniqueness_threshold));
+  write_file_atomically((out / "summary.json").string(), summary.dump(1) + "\n");
+}
+
 void execute(const MatchArguments& args) {
   const auto start = Clock::now();
   std::string label;
@@ -172,147 +362,55 @@ void execute(const MatchArguments& args) {
                       {"matches.csv", "difference_matrix.png", "summary.json", "pr_*.csv"},
                       args.overwrite);
   const sm::SequenceParams& seq = config.sequence;
-  const engine::SequenceSearchParams search = seq.search_params();
   const std::unique_ptr<sm::FrameDescriptorEncoder> encoder =
       sm::make_frame_descriptor_encoder(args.frontend, config);
-  std::vector<double> thresholds;
-  if (!args.thresholds.empty()) thresholds = eval::parse_thresholds(args.thresholds);
-
-  const std::vector<std::string> reference_images = list_image_folder(args.reference_dir);
-  const std::vector<std::string> query_images = list_image_folder(args.query_dir);
-  sm::BatchSequenceMatcher::check_fits(search, reference_images.size(), query_images.size());
-  check_compatible_sizes(reference_images[0], read_image(reference_images[0]), query_images[0],
-                         read_image(query_images[0]), config);
-  // Ground truth before the work, so a wrong file fails at once.
-  std::unique_ptr<eval::LoopGroundTruth> truth;
-  if (!args.ground_truth.empty())
-    truth = std::make_unique<eval::LoopGroundTruth>(sm::load_batch_ground_truth(
-        args.ground_truth, reference_images, query_images, args.tolerance));
+  MatchInputs inputs = read_match_inputs(args, config);
 
   std::shared_ptr<engine::ComputeBackend> backend(engine::create_backend(
       engine::parse_backend_kind(args.backend.backend), {args.backend.device}));
   spdlog::info(
       "match: {} reference and {} query images, front end {}, config {}, L = {}, "
       "backend {}",
-      reference_images.size(), query_images.size(), args.frontend, label, seq.length,
+      inputs.reference_images.size(), inputs.query_images.size(), args.frontend, label, seq.length,
       backend->name());
 
   // Stage 1: decode and encode every image.
-  const auto encode_start = Clock::now();
-  std::unique_ptr<ProgressBar> bar;
-  long long done = 0;
-  if (!args.no_progress)
-    bar = std::make_unique<ProgressBar>(
-        static_cast<long long>(reference_images.size() + query_images.size()));
-  const auto references = encode_folder(reference_images, *encoder, bar.get(), &done);
-  const auto queries = encode_folder(query_images, *encoder, bar.get(), &done);
-  if (bar) bar->finish(done);
-  const double encode_s = seconds_since(encode_start);
+  const EncodedFolders encoded =
+      encode_folders(inputs.reference_images, inputs.query_images, *encoder, !args.no_progress);
 
   // Stage 2: the difference matrix in tiles and the sequence search of every query.
-  const auto match_start = Clock::now();
-  sm::BatchSequenceMatcher matcher(encoder->layout(), backend, search);
-  matcher.add_references(references);
-  sm::BatchDifferenceImage image(queries.size(), references.size());
-  if (!args.no_progress)
-    bar = std::make_unique<ProgressBar>(static_cast<long long>(queries.size()));
-  const auto matches = matcher.match(
-      queries,
-      [&image](std::size_t first, const float* rows, std::size_t count) {
-        image.add_rows(first, rows, count);
-      },
-      [&bar](std::size_t n) {
-        if (bar) bar->update(static_cast<long long>(n));
-      });
-  if (bar) bar->finish(static_cast<long long>(queries.size()));
-  const double match_s = seconds_since(match_start);
-  const sm::BatchMatchTimings& t = matcher.timings();
-  std::size_t decided = 0, declared = 0;
-  for (const sm::SequenceMatch& m : matches) {
-    decided += m.decided() ? 1 : 0;
-    declared += m.declared(seq.uniqueness_threshold) ? 1 : 0;
-  }
+  sm::BatchDifferenceImage image(encoded.queries.size(), encoded.references.size());
+  const MatchedQueries matched = match_queries(encoder->layout(), backend, seq.search_params(),
+                                               encoded, image, !args.no_progress);
+  const std::vector<sm::SequenceMatch>& matches = matched.matches;
+  const sm::BatchMatchTimings& t = matched.timings;
+  const Decisions decisions = count_decisions(matches, seq.uniqueness_threshold);
   spdlog::info(
       "stages: load + encode {:.3f} s, difference matrix {:.3f} s, sequence search "
       "{:.3f} s (matching {:.3f} s in all); {} decided, {} declared at uniqueness >= {}",
-      encode_s, t.difference_matrix_s, t.sequence_search_s, match_s, decided, declared,
-      seq.uniqueness_threshold);
+      encoded.seconds, t.difference_matrix_s, t.sequence_search_s, matched.seconds,
+      decisions.decided, decisions.declared, seq.uniqueness_threshold);
 
   // Stage 3: the sweep against ground truth.
-  eval::EvalResult result;
-  result.frames = queries.size();
-  const std::string name =
-      safe_name(args.frontend + "_" + label + "_L" + std::to_string(seq.length));
-  if (truth) {
-    if (thresholds.empty()) thresholds = sm::exact_uniqueness_thresholds(matches);
-    if (thresholds.empty()) thresholds = {seq.uniqueness_threshold};
-    eval::EvalConfigResult c;
-    c.name = name;
-    c.frontend = args.frontend;
-    c.config = label;
-    c.configured_threshold = seq.uniqueness_threshold;
-    c.curve = sm::sweep_uniqueness(matches, *truth, references.size(), thresholds);
-    c.summary = eval::summarise_curve(c.curve);
-    result.positives = truth->positives();
-    result.ground_truth_kind = "traversals";
-    result.tolerance = truth->tolerance();
-    result.configs.push_back(std::move(c));
-  }
+  eval::EvalConfigResult identity;
+  identity.name = safe_name(args.frontend + "_" + label + "_L" + std::to_string(seq.length));
+  identity.frontend = args.frontend;
+  identity.config = label;
+  eval::EvalResult result =
+      sweep_against_truth(matches, inputs.truth.get(), encoded.references.size(),
+                          std::move(inputs.thresholds), seq, std::move(identity));
+  result.frames = encoded.queries.size();
   result.seconds = seconds_since(start);
 
   // Outputs, only now that everything has succeeded.
-  const fs::path out = folder.path();
-  std::vector<sm::BatchDifferenceImage::Dot> dots;
-  for (std::size_t q = 0; q < matches.size(); ++q) {
-    if (!matches[q].declared(seq.uniqueness_threshold)) continue;
-    sm::BatchDifferenceImage::Dot d;
-    d.query = q;
-    d.reference = static_cast<std::size_t>(matches[q].reference);
-    if (truth)
-      d.kind = sm::batch_match_correct(*truth, references.size(), q, d.reference)
-                   ? sm::BatchDifferenceImage::Dot::Kind::kTrue
-                   : sm::BatchDifferenceImage::Dot::Kind::kFalse;
-    dots.push_back(d);
-  }
-  image.write_png(dots,
-                  std::to_string(queries.size()) + " queries x " +
-                      std::to_string(references.size()) + " references, L=" +
-                      std::to_string(seq.length) + ", " + std::to_string(declared) + " matches",
-                  (out / "difference_matrix.png").string());
-  if (truth) eval::write_pr_csv(result.configs[0].curve, (out / ("pr_" + name + ".csv")).string());
-  write_file_atomically((out / "matches.csv").string(),
-                        matches_csv(matches, seq.uniqueness_threshold));
   nlohmann::json summary = eval::eval_summary_json(result);
-  if (!truth) summary.erase("ground_truth");
-  summary["command"] = "match";
-  summary["reference"] = args.reference_dir;
-  summary["query"] = args.query_dir;
-  summary["references"] = references.size();
-  summary["queries"] = queries.size();
-  summary["decided"] = decided;
-  summary["declared"] = declared;
-  summary["backend"] = backend->name();
-  summary["sequence"] = {{"length", seq.length},
-                         {"speeds", seq.speeds()},
-                         {"enhancement_radius", seq.enhancement_radius},
-                         {"uniqueness_radius", seq.uniqueness_radius},
-                         {"uniqueness_threshold", seq.uniqueness_threshold}};
-  summary["timings"] = {{"load_encode_s", encode_s},
-                        {"difference_matrix_s", t.difference_matrix_s},
-                        {"sequence_search_s", t.sequence_search_s},
-                        {"matching_s", match_s}};
-  write_file_atomically((out / "summary.json").string(), summary.dump(1) + "\n");
+  if (!inputs.truth) summary.erase("ground_truth");
+  add_match_summary(summary, args, seq, backend->name(), encoded, matched, decisions);
+  write_match_outputs(folder.path(), image, matches, inputs.truth.get(), encoded.references.size(),
+                      seq, result, summary);
   folder.commit();
 
-  if (truth) {
-    const eval::EvalConfigResult& c = result.configs[0];
-    const int width = std::max(32, static_cast<int>(c.name.size()));
-    std::printf("%-*s %8s %8s %8s %8s %8s %10s\n", width, "name", "best_f1", "P@bestF1", "R@bestF1",
-                "R@P100", "AUC", "uniq@F1");
-    std::printf("%-*s %8.3f %8.3f %8.3f %8.3f %8.3f %10.4f\n", width, c.name.c_str(),
-                c.summary.best_f1, c.summary.precision_at_best_f1, c.summary.recall_at_best_f1,
-                c.summary.recall_at_100_precision, c.summary.auc, c.summary.threshold_at_best_f1);
-  }
+  if (inputs.truth) print_summary_row(result.configs[0]);
   spdlog::info("outputs in {} ({:.1f} s)", args.out_dir, seconds_since(start));
 }
 

@@ -225,6 +225,8 @@ std::size_t LoopGroundTruth::positives() const {
   return static_cast<std::size_t>(std::count(positive_.begin(), positive_.end(), true));
 }
 
+// long: the three ground-truth formats read in one place, each branch short, sharing the
+// frame lookup that names a file and line.
 LoopGroundTruth LoopGroundTruth::load(const std::string& path,
                                       const std::vector<FrameOrigin>& frames, long long tolerance,
                                       std::size_t min_gap) {

@@ -400,6 +400,8 @@ std::string experience_map_svg(const ReportMap& map) {
   return s.str();
 }
 
+// long: the report page written top to bottom, one section after another (summary, warnings,
+// experience-level loops, the map, each configuration).
 std::string render_report_html(const std::string& eval_dir, const std::string& run_dir) {
   const fs::path dir(eval_dir);
   const fs::path summary_path = dir / "summary.json";

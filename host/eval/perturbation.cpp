@@ -142,6 +142,101 @@ std::string Perturbation::describe() const {
   return out;
 }
 
+namespace {
+
+using StepValues = std::vector<std::pair<std::string, std::string>>;
+
+// The KEY=VALUE pairs after a step's ':' (none without one).
+StepValues step_values(const std::string& text, std::string::size_type colon) {
+  StepValues values;
+  if (colon == std::string::npos) return values;
+  for (const std::string& kv : split_trimmed(text.substr(colon + 1), ',')) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos)
+      throw PerturbationError("perturbation '" + text + "': '" + kv + "' is not KEY=VALUE");
+    values.emplace_back(trim_whitespace(kv.substr(0, eq)), trim_whitespace(kv.substr(eq + 1)));
+  }
+  return values;
+}
+
+[[noreturn]] void unknown_key(const std::string& text, const std::string& key, const char* valid) {
+  throw PerturbationError("perturbation '" + text + "': unknown key '" + key +
+                          "' (valid: " + valid + ")");
+}
+
+// Each kind's keys, checked; `text` is the whole step, for the messages.
+PerturbationStep noise_step(const std::string& text, const StepValues& values) {
+  PerturbationStep step;
+  step.kind = PerturbationStep::Kind::kNoise;
+  bool has_sigma = false;
+  for (const auto& [key, value] : values) {
+    if (key == "sigma") {
+      step.sigma = parse_number(text, key, value);
+      has_sigma = true;
+      if (step.sigma < 0.0 || step.sigma > 1.0)
+        throw PerturbationError("perturbation '" + text + "': sigma must be in [0, 1]");
+    } else if (key == "seed") {
+      const double seed = parse_number(text, key, value);
+      if (seed < 0 || seed != std::floor(seed) || seed > 9.0e15)
+        throw PerturbationError("perturbation '" + text + "': seed must be a non-negative integer");
+      step.seed = static_cast<std::uint64_t>(seed);
+    } else {
+      unknown_key(text, key, "sigma, seed");
+    }
+  }
+  if (!has_sigma) step.sigma = noise_sigma_from_seed(step.seed);
+  return step;
+}
+
+PerturbationStep blur_step(const std::string& text, const StepValues& values) {
+  PerturbationStep step;
+  step.kind = PerturbationStep::Kind::kBlur;
+  step.length = 9;
+  for (const auto& [key, value] : values) {
+    if (key == "length") {
+      const double length = parse_number(text, key, value);
+      if (length < 1 || length > 501 || length != std::floor(length))
+        throw PerturbationError("perturbation '" + text +
+                                "': length must be an integer in [1, 501]");
+      step.length = static_cast<int>(length);
+    } else if (key == "angle") {
+      step.angle_deg = parse_number(text, key, value);
+    } else {
+      unknown_key(text, key, "length, angle");
+    }
+  }
+  return step;
+}
+
+PerturbationStep brightness_step(const std::string& text, const StepValues& values) {
+  PerturbationStep step;
+  step.kind = PerturbationStep::Kind::kBrightness;
+  bool given = false;
+  for (const auto& [key, value] : values) {
+    if (key != "offset") unknown_key(text, key, "offset");
+    step.offset = parse_number(text, key, value);
+    given = true;
+  }
+  if (!given) throw PerturbationError("perturbation '" + text + "': give offset=VALUE");
+  return step;
+}
+
+PerturbationStep gamma_step(const std::string& text, const StepValues& values) {
+  PerturbationStep step;
+  step.kind = PerturbationStep::Kind::kGamma;
+  bool given = false;
+  for (const auto& [key, value] : values) {
+    if (key != "g") unknown_key(text, key, "g");
+    step.gamma = parse_number(text, key, value);
+    given = true;
+    if (step.gamma <= 0.0) throw PerturbationError("perturbation '" + text + "': g must be > 0");
+  }
+  if (!given) throw PerturbationError("perturbation '" + text + "': give g=VALUE");
+  return step;
+}
+
+}  // namespace
+
 Perturbation parse_perturbation(const std::string& spec) {
   std::vector<PerturbationStep> steps;
   if (trim_whitespace(spec).empty()) return Perturbation();
@@ -149,81 +244,18 @@ Perturbation parse_perturbation(const std::string& spec) {
     if (text.empty()) throw PerturbationError("perturbation spec '" + spec + "' has an empty step");
     const auto colon = text.find(':');
     const std::string kind = trim_whitespace(text.substr(0, colon));
-    std::vector<std::pair<std::string, std::string>> values;
-    if (colon != std::string::npos) {
-      for (const std::string& kv : split_trimmed(text.substr(colon + 1), ',')) {
-        const auto eq = kv.find('=');
-        if (eq == std::string::npos)
-          throw PerturbationError("perturbation '" + text + "': '" + kv + "' is not KEY=VALUE");
-        values.emplace_back(trim_whitespace(kv.substr(0, eq)), trim_whitespace(kv.substr(eq + 1)));
-      }
-    }
-    PerturbationStep step;
-    bool has_sigma = false;
-    auto unknown = [&](const std::string& key, const char* valid) {
-      throw PerturbationError("perturbation '" + text + "': unknown key '" + key +
-                              "' (valid: " + valid + ")");
-    };
-    if (kind == "noise") {
-      step.kind = PerturbationStep::Kind::kNoise;
-      for (const auto& [key, value] : values) {
-        if (key == "sigma") {
-          step.sigma = parse_number(text, key, value);
-          has_sigma = true;
-          if (step.sigma < 0.0 || step.sigma > 1.0)
-            throw PerturbationError("perturbation '" + text + "': sigma must be in [0, 1]");
-        } else if (key == "seed") {
-          const double seed = parse_number(text, key, value);
-          if (seed < 0 || seed != std::floor(seed) || seed > 9.0e15)
-            throw PerturbationError("perturbation '" + text +
-                                    "': seed must be a non-negative integer");
-          step.seed = static_cast<std::uint64_t>(seed);
-        } else {
-          unknown(key, "sigma, seed");
-        }
-      }
-      if (!has_sigma) step.sigma = noise_sigma_from_seed(step.seed);
-    } else if (kind == "blur") {
-      step.kind = PerturbationStep::Kind::kBlur;
-      step.length = 9;
-      for (const auto& [key, value] : values) {
-        if (key == "length") {
-          const double length = parse_number(text, key, value);
-          if (length < 1 || length > 501 || length != std::floor(length))
-            throw PerturbationError("perturbation '" + text +
-                                    "': length must be an integer in [1, 501]");
-          step.length = static_cast<int>(length);
-        } else if (key == "angle") {
-          step.angle_deg = parse_number(text, key, value);
-        } else {
-          unknown(key, "length, angle");
-        }
-      }
-    } else if (kind == "brightness") {
-      step.kind = PerturbationStep::Kind::kBrightness;
-      bool given = false;
-      for (const auto& [key, value] : values) {
-        if (key != "offset") unknown(key, "offset");
-        step.offset = parse_number(text, key, value);
-        given = true;
-      }
-      if (!given) throw PerturbationError("perturbation '" + text + "': give offset=VALUE");
-    } else if (kind == "gamma") {
-      step.kind = PerturbationStep::Kind::kGamma;
-      bool given = false;
-      for (const auto& [key, value] : values) {
-        if (key != "g") unknown(key, "g");
-        step.gamma = parse_number(text, key, value);
-        given = true;
-        if (step.gamma <= 0.0)
-          throw PerturbationError("perturbation '" + text + "': g must be > 0");
-      }
-      if (!given) throw PerturbationError("perturbation '" + text + "': give g=VALUE");
-    } else {
+    const StepValues values = step_values(text, colon);
+    if (kind == "noise")
+      steps.push_back(noise_step(text, values));
+    else if (kind == "blur")
+      steps.push_back(blur_step(text, values));
+    else if (kind == "brightness")
+      steps.push_back(brightness_step(text, values));
+    else if (kind == "gamma")
+      steps.push_back(gamma_step(text, values));
+    else
       throw PerturbationError("perturbation '" + text + "': unknown kind '" + kind +
                               "' (valid: noise, blur, brightness, gamma)");
-    }
-    steps.push_back(step);
   }
   return Perturbation(std::move(steps));
 }

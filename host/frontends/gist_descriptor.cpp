@@ -106,6 +106,8 @@ const GistDescriptor::Bank& GistDescriptor::bank_for(int rows, int cols) const {
   return *bank_;
 }
 
+// long: LEAR's Gist in its order (planes, prefilter, the bank's filtered magnitudes, block
+// sums), each step filling the buffers of the next.
 std::vector<float> GistDescriptor::compute(const cv::Mat& image, ChannelOrder order) const {
   if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
     throw std::invalid_argument("gist: expects a non-empty 8-bit grey or 3-channel image");

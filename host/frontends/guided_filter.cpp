@@ -11,6 +11,8 @@ cv::Mat guided_filter(const cv::Mat& guide, const cv::Mat& input, int radius, do
   return q;
 }
 
+// long: He et al.'s guided filter as one sequence of fused per-pixel passes and box means over
+// the same per-thread scratch planes.
 void guided_filter(const cv::Mat& guide, const cv::Mat& input, int radius, double eps,
                    cv::Mat& out) {
   if (guide.empty() || guide.type() != CV_32FC1 || input.type() != CV_32FC1 ||

@@ -127,6 +127,72 @@ class ByteReader {
   std::size_t at_ = 0;
 };
 
+// A state the semantic view cells can restore: their kind, from cell 0, one label descriptor
+// per template.
+void check_state_kind_and_records(const ViewCellsState& state) {
+  if (state.kind != "semantic")
+    throw std::invalid_argument("view cells of kind '" + state.kind +
+                                "' cannot be restored as semantic templates");
+  if (state.first != 0) throw std::invalid_argument("view cells restore must start at cell 0");
+  if (state.annotations.size() != state.records.size())
+    throw std::invalid_argument(
+        "semantic view cells state: " + std::to_string(state.annotations.size()) +
+        " label descriptors for " + std::to_string(state.records.size()) + " templates");
+}
+
+// The front-end record of a saved state: frames seen, the label vocabulary, each label's total.
+struct FrontEndRecord {
+  std::uint64_t frames = 0;
+  LabelVocabulary vocabulary;
+  std::vector<long long> totals;
+};
+
+FrontEndRecord read_front_end_record(const std::vector<std::uint8_t>& bytes) {
+  ByteReader front(bytes, "the front-end record");
+  FrontEndRecord r;
+  r.frames = front.get<std::uint64_t>();
+  const std::size_t labels = front.count(sizeof(std::uint64_t));
+  for (std::size_t j = 0; j < labels; ++j) {
+    const std::string name = front.text(front.count(1));
+    if (r.vocabulary.id(name) != static_cast<int>(j))
+      throw std::invalid_argument("semantic view cells state: label '" + name +
+                                  "' is in the vocabulary twice");
+  }
+  r.totals.resize(front.count(sizeof(std::int64_t)));
+  if (r.totals.size() > labels)
+    throw std::invalid_argument("semantic view cells state: " + std::to_string(r.totals.size()) +
+                                " label totals for " + std::to_string(labels) + " labels");
+  for (long long& total : r.totals) {
+    total = front.get<std::int64_t>();
+    if (total < 0)
+      throw std::invalid_argument("semantic view cells state: a label total is negative");
+  }
+  front.expect_end();
+  return r;
+}
+
+// A saved template's label descriptor (`which` names the template in the messages), of at most
+// `labels` label types.
+SemanticDescriptor read_label_descriptor(const std::vector<std::uint8_t>& bytes,
+                                         const std::string& which, std::size_t labels) {
+  ByteReader annotation(bytes, "the label descriptor of " + which);
+  SemanticDescriptor d;
+  d.counts.resize(annotation.count(4 * sizeof(std::int32_t)));
+  if (d.counts.size() > labels)
+    throw std::invalid_argument("semantic view cells state: " + which + " counts " +
+                                std::to_string(d.counts.size()) + " label types of " +
+                                std::to_string(labels));
+  for (std::array<int, 4>& quadrants : d.counts)
+    for (int& c : quadrants) {
+      c = annotation.get<std::int32_t>();
+      if (c < 0)
+        throw std::invalid_argument("semantic view cells state: " + which +
+                                    " has a negative label count");
+    }
+  annotation.expect_end();
+  return d;
+}
+
 }  // namespace
 
 ViewCellsState SemanticViewCells::state(std::size_t first) const {
@@ -167,35 +233,10 @@ void SemanticViewCells::restore(const ViewCellsState& state) {
   last_semantic_.clear();
   last_boxes_.clear();
   last_objects_.clear();
-  if (state.kind != "semantic")
-    throw std::invalid_argument("view cells of kind '" + state.kind +
-                                "' cannot be restored as semantic templates");
-  if (state.first != 0) throw std::invalid_argument("view cells restore must start at cell 0");
-  if (state.annotations.size() != state.records.size())
-    throw std::invalid_argument(
-        "semantic view cells state: " + std::to_string(state.annotations.size()) +
-        " label descriptors for " + std::to_string(state.records.size()) + " templates");
+  check_state_kind_and_records(state);
 
-  ByteReader front(state.front_end, "the front-end record");
-  const std::uint64_t frames = front.get<std::uint64_t>();
-  LabelVocabulary vocabulary;
-  const std::size_t labels = front.count(sizeof(std::uint64_t));
-  for (std::size_t j = 0; j < labels; ++j) {
-    const std::string name = front.text(front.count(1));
-    if (vocabulary.id(name) != static_cast<int>(j))
-      throw std::invalid_argument("semantic view cells state: label '" + name +
-                                  "' is in the vocabulary twice");
-  }
-  std::vector<long long> totals(front.count(sizeof(std::int64_t)));
-  if (totals.size() > labels)
-    throw std::invalid_argument("semantic view cells state: " + std::to_string(totals.size()) +
-                                " label totals for " + std::to_string(labels) + " labels");
-  for (long long& total : totals) {
-    total = front.get<std::int64_t>();
-    if (total < 0)
-      throw std::invalid_argument("semantic view cells state: a label total is negative");
-  }
-  front.expect_end();
+  FrontEndRecord front = read_front_end_record(state.front_end);
+  const std::uint64_t frames = front.frames;
   if (frames < state.records.size())
     throw std::invalid_argument(
         "semantic view cells state: " + std::to_string(state.records.size()) +
@@ -211,29 +252,16 @@ void SemanticViewCells::restore(const ViewCellsState& state) {
                                   std::to_string(state.records[id].size()) + " bytes, expected " +
                                   std::to_string(bytes));
     pixels.insert(pixels.end(), state.records[id].begin(), state.records[id].end());
-    ByteReader annotation(state.annotations[id], "the label descriptor of " + which);
-    SemanticDescriptor d;
-    d.counts.resize(annotation.count(4 * sizeof(std::int32_t)));
-    if (d.counts.size() > labels)
-      throw std::invalid_argument("semantic view cells state: " + which + " counts " +
-                                  std::to_string(d.counts.size()) + " label types of " +
-                                  std::to_string(labels));
-    for (std::array<int, 4>& quadrants : d.counts)
-      for (int& c : quadrants) {
-        c = annotation.get<std::int32_t>();
-        if (c < 0)
-          throw std::invalid_argument("semantic view cells state: " + which +
-                                      " has a negative label count");
-      }
-    annotation.expect_end();
+    SemanticDescriptor d =
+        read_label_descriptor(state.annotations[id], which, front.vocabulary.size());
     descriptors.push_back(std::move(d));
   }
 
   if (!descriptors.empty()) store_->append(pixels.data(), descriptors.size());
   pixels_ = std::move(pixels);
   descriptors_ = std::move(descriptors);
-  vocabulary_ = std::move(vocabulary);
-  label_totals_ = std::move(totals);
+  vocabulary_ = std::move(front.vocabulary);
+  label_totals_ = std::move(front.totals);
   frames_ = static_cast<std::size_t>(frames);
 }
 
@@ -243,6 +271,8 @@ ViewMatch SemanticViewCells::process_template(const ViewTemplate& templ,
   return decide(templ, boxes, image_size, true);
 }
 
+// long: eq. 1-3 of Deng et al. in one pass: label weights, the coarse semantic filter, the
+// fused error over the candidates, then a match or a new template.
 ViewMatch SemanticViewCells::decide(const ViewTemplate& templ,
                                     const std::vector<detection::Detection>& boxes,
                                     cv::Size image_size, bool learn) {

@@ -121,6 +121,8 @@ std::string plural(std::size_t n, const char* word) {
 
 }  // namespace
 
+// long: one picture drawn layer by layer (axes, ground truth, links, experiences, objects,
+// legends), every layer through the same metre-to-pixel mapping.
 void write_experience_map_png(const std::vector<Experience>& experiences,
                               const std::vector<ExperienceLink>& links, const std::string& path,
                               int size_px, const std::vector<PlottedObject>& objects,

@@ -75,6 +75,69 @@ std::string sqlite_problem(const SqliteError& e, const std::string& db_path) {
   return message;
 }
 
+// Throws unless the database has rosbag2's two tables, naming the tables it has.
+void check_rosbag2_tables(SqliteDatabase& db, const std::string& bag) {
+  std::vector<std::string> tables;
+  SqliteStatement list = db.prepare("SELECT name FROM sqlite_master WHERE type = 'table'");
+  while (list.step()) tables.push_back(list.column_text(0));
+  for (const char* wanted : {"topics", "messages"}) {
+    if (std::find(tables.begin(), tables.end(), wanted) != tables.end()) continue;
+    std::string names;
+    for (const std::string& t : tables) names += (names.empty() ? "" : ", ") + t;
+    throw InputError(
+        bag + " has no table '" + wanted +
+        "': not rosbag2's SQLite storage (its tables: " + (names.empty() ? "none" : names) + ")");
+  }
+}
+
+// The topics table: topics by normalised name, the row ids of each stored name (a topic recorded
+// twice has two rows), and the serialisation of those not in CDR.
+struct TopicTable {
+  BagTopics topics;
+  std::map<std::string, std::vector<std::int64_t>> ids;
+  std::map<std::string, std::string> formats;
+};
+
+TopicTable read_topic_table(SqliteDatabase& db) {
+  TopicTable table;
+  SqliteStatement rows =
+      db.prepare("SELECT id, name, type, serialization_format FROM topics ORDER BY id");
+  while (rows.step()) {
+    const std::string name = rows.column_text(1);
+    BagTopic& topic = table.topics[normalise_ros_topic(name)];
+    topic.stored_name = name;
+    topic.types.insert(rows.column_text(2));
+    table.ids[name].push_back(rows.column_int(0));
+    const std::string format = rows.column_text(3);
+    if (format != "cdr") table.formats[name] = format;
+  }
+  return table;
+}
+
+// The messages of a topic's rows in play order: receive time, then insertion.
+SqliteStatement messages_of(SqliteDatabase& db, const TopicTable& table, const std::string& topic) {
+  std::string list;
+  for (std::int64_t id : table.ids.at(topic))
+    list += (list.empty() ? "" : ", ") + std::to_string(id);
+  return db.prepare("SELECT data FROM messages WHERE topic_id IN (" + list +
+                    ") ORDER BY timestamp, id");
+}
+
+// Every odometry message of `topic` as a track; messages are named <db3>:<topic>#<index>.
+OdometryTrack read_odometry_track(SqliteDatabase& db, const TopicTable& table,
+                                  const std::string& topic, const std::string& db_path,
+                                  const std::string& bag) {
+  std::vector<OdometrySample> samples;
+  SqliteStatement odometry = messages_of(db, table, topic);
+  while (odometry.step()) {
+    const std::vector<std::uint8_t> data = odometry.column_blob(0);
+    const RosOdometry msg = decode_cdr_odometry(
+        data.data(), data.size(), db_path + ":" + topic + "#" + std::to_string(samples.size()));
+    samples.push_back({msg.header.stamp.seconds(), msg.linear.x, msg.angular.z});
+  }
+  return OdometryTrack(std::move(samples), bag + " topic " + topic);
+}
+
 }  // namespace
 
 bool is_rosbag2(const std::string& path) {
@@ -109,69 +172,27 @@ Rosbag2Sequence::Rosbag2Sequence(const std::string& bag_path, const std::string&
   try {
     s.db.emplace(s.db_path, SqliteDatabase::Mode::kReadOnly);
     doing = "list its tables";
-    std::vector<std::string> tables;
-    SqliteStatement list = s.db->prepare("SELECT name FROM sqlite_master WHERE type = 'table'");
-    while (list.step()) tables.push_back(list.column_text(0));
-    for (const char* wanted : {"topics", "messages"}) {
-      if (std::find(tables.begin(), tables.end(), wanted) != tables.end()) continue;
-      std::string names;
-      for (const std::string& t : tables) names += (names.empty() ? "" : ", ") + t;
-      throw InputError(
-          s.bag + " has no table '" + wanted +
-          "': not rosbag2's SQLite storage (its tables: " + (names.empty() ? "none" : names) + ")");
-    }
-
-    // Topic ids by normalised name (a topic recorded twice has two rows).
+    check_rosbag2_tables(*s.db, s.bag);
     doing = "read its topics table";
-    BagTopics topics;
-    std::map<std::string, std::vector<std::int64_t>> ids;
-    std::map<std::string, std::string> formats;
-    SqliteStatement rows =
-        s.db->prepare("SELECT id, name, type, serialization_format FROM topics ORDER BY id");
-    while (rows.step()) {
-      const std::string name = rows.column_text(1);
-      BagTopic& topic = topics[normalise_ros_topic(name)];
-      topic.stored_name = name;
-      topic.types.insert(rows.column_text(2));
-      ids[name].push_back(rows.column_int(0));
-      const std::string format = rows.column_text(3);
-      if (format != "cdr") formats[name] = format;
-    }
+    TopicTable table = read_topic_table(*s.db);
     const ChosenBagTopics chosen =
-        choose_bag_topics(topics, topic_root, odometry_topic_use == OdometryTopic::kRequired,
+        choose_bag_topics(table.topics, topic_root, odometry_topic_use == OdometryTopic::kRequired,
                           {kRos2CompressedImageType, kRos2ImageType, kRos2OdometryType}, s.bag);
     for (const std::optional<std::string>& topic : {std::optional(chosen.image), chosen.odometry})
-      if (topic && formats.count(*topic))
-        throw InputError(s.bag + ": topic " + *topic + " is serialised as '" + formats[*topic] +
-                         "', expected cdr");
+      if (topic && table.formats.count(*topic))
+        throw InputError(s.bag + ": topic " + *topic + " is serialised as '" +
+                         table.formats[*topic] + "', expected cdr");
     s.image_topic = chosen.image;
     s.compressed = chosen.compressed;
-
-    // Row order is play order: receive time, then insertion.
-    auto messages_of = [&](const std::string& topic) {
-      std::string list;
-      for (std::int64_t id : ids.at(topic)) list += (list.empty() ? "" : ", ") + std::to_string(id);
-      return s.db->prepare("SELECT data FROM messages WHERE topic_id IN (" + list +
-                           ") ORDER BY timestamp, id");
-    };
 
     std::optional<OdometryTrack> track;
     if (chosen.odometry) {
       doing = "read topic " + *chosen.odometry;
-      std::vector<OdometrySample> samples;
-      SqliteStatement odometry = messages_of(*chosen.odometry);
-      while (odometry.step()) {
-        const std::vector<std::uint8_t> data = odometry.column_blob(0);
-        const RosOdometry msg = decode_cdr_odometry(
-            data.data(), data.size(),
-            s.db_path + ":" + *chosen.odometry + "#" + std::to_string(samples.size()));
-        samples.push_back({msg.header.stamp.seconds(), msg.linear.x, msg.angular.z});
-      }
-      track.emplace(std::move(samples), s.bag + " topic " + *chosen.odometry);
+      track.emplace(read_odometry_track(*s.db, table, *chosen.odometry, s.db_path, s.bag));
     }
     s.pairing.emplace(std::move(track));
     doing = "read topic " + s.image_topic;
-    s.images.emplace(messages_of(s.image_topic));
+    s.images.emplace(messages_of(*s.db, table, s.image_topic));
   } catch (const SqliteError& e) {
     if ((e.code() & 0xff) == SQLITE_NOTADB)
       throw InputError(s.bag + " is not an SQLite database, as rosbag2's sqlite3 storage is (" +

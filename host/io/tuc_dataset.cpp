@@ -25,6 +25,8 @@ constexpr LineType kHeading{"angle", 3, "angle t theta c"};
 
 }  // namespace
 
+// long: one line-by-line parser; its checks share the line number, the message helpers and
+// each line type's clock.
 TucDataset parse_tuc_dataset(const std::string& text, const std::string& source_name) {
   TucDataset data;
   std::istringstream in(text);

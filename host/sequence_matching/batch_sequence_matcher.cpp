@@ -60,6 +60,8 @@ std::size_t BatchSequenceMatcher::tile_queries_for(std::size_t references) {
   return std::clamp<std::size_t>(kMaxValues / std::max<std::size_t>(references, 1), 1, kMaxRows);
 }
 
+// long: one loop over tiles of queries: pack, distances, rows to the sink, then each query's
+// search, timed per stage.
 std::vector<SequenceMatch> BatchSequenceMatcher::match(
     const std::vector<FrameDescriptor>& queries, const DifferenceRowsSink& rows,
     const std::function<void(std::size_t)>& progress) {

@@ -108,6 +108,8 @@ std::unique_ptr<PoseGraphSolver> CeresPoseGraphSolver::fresh() const {
 
 std::size_t CeresPoseGraphSolver::loop_links() const { return problem_->loop_links; }
 
+// long: one solve in order (grow the problem, anchor it, warm-start, solve, write back), the
+// steps sharing the kept problem's state.
 void CeresPoseGraphSolver::solve(std::vector<Experience>& experiences,
                                  const std::vector<ExperienceLink>& links) {
   Problem& p = *problem_;

@@ -78,6 +78,7 @@ void ExperienceMap::switch_to(int dest, double rel_rad) {
   facing_ = wrap_pi(experiences_[dest].th + rel_rad);
 }
 
+// long: one switch over the three actions, then the correction that follows any of them.
 bool ExperienceMap::apply(const ExperienceAction& action, int view_id) {
   if (action.type == ExperienceActionType::kNone) return false;
 

@@ -308,6 +308,8 @@ void prepare_image_dir(const std::filesystem::path& dir) {
 
 }  // namespace
 
+// long: one loop over the route's frames that renders each frame and writes its odometry
+// row, its image and the ground truth together.
 DemoRoute generate_demo_route(const DemoRouteParams& params, const std::string& out_dir) {
   namespace fs = std::filesystem;
   check_params(params);
