@@ -1,10 +1,13 @@
 // Front-end stages on a real frame (Gardens Point night_right/Image100.jpg scaled to 640x360):
 //   BM_HsiStage       HSI + homomorphic filter on I + guided filter on S, back to grey
-//                     (/0 default DFT library, /1 cv::dft)
+//                     (/0 default DFT library, /1 cv::dft, /2 FFTW with measured plans)
 //   BM_HsiStageOneThread  the same with TBB limited to one thread
 //   BM_HsiStagePart   its parts on their own: /0 conversion + grey, /1 homomorphic, /2 guided
 //   BM_GistDescriptor the 512-float Gist descriptor (grey, 256x256, 4 scales x 8 orientations),
-//                     /0 with the default DFT library (FFTW when built with it), /1 with cv::dft
+//                     /0 with the default DFT library (FFTW when built with it), /1 with cv::dft,
+//                     /2 with FFTW and measured plans
+// The default FFTW plans are FFTW_ESTIMATE ones (the same in every process); /2 plans with
+// FFTW_MEASURE (frontends/fft_library.hpp), what the front ends did before, for the comparison.
 // Before the benchmarks, prints the HSI paper's Table 2 ablation (entropy, mean, variance of the
 // grey result for none / guided only / homomorphic only / both) on the full-size frame.
 // Skips (exit 0 with a message) when the data set is absent.
@@ -17,6 +20,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "eval/image_quality.hpp"
+#include "frontends/fft_library.hpp"
 #include "frontends/gist_descriptor.hpp"
 #include "frontends/guided_filter.hpp"
 #include "frontends/homomorphic_filter.hpp"
@@ -60,24 +64,35 @@ void print_ablation() {
   }
 }
 
-// Arg 0: the default DFT library (FFTW when built with it); arg 1: cv::dft.
+// Arg 0: the default DFT library (FFTW when built with it); 1: cv::dft; 2: FFTW, plans chosen by
+// measurement (FFTW_MEASURE) instead of FFTW_ESTIMATE. Returns the label.
+const char* choose_dft(const benchmark::State& state, ratslam::frontends::FftLibrary& library) {
+  using ratslam::frontends::FftLibrary;
+  using ratslam::frontends::FftwPlanning;
+  if (state.range(0) == 1) library = FftLibrary::kOpenCv;
+  ratslam::frontends::set_fftw_planning(state.range(0) == 2 ? FftwPlanning::kMeasured
+                                                            : FftwPlanning::kEstimated);
+  if (library == FftLibrary::kOpenCv) return "cv::dft";
+  return state.range(0) == 2 ? "fftw measured" : "fftw estimated";
+}
+
 void BM_HsiStage(benchmark::State& state) {
   const cv::Mat frame = frame_640x360();
   ratslam::frontends::HsiPreprocessorParams p;
-  if (state.range(0) == 1) p.homomorphic.fft = ratslam::frontends::FftLibrary::kOpenCv;
-  state.SetLabel(p.homomorphic.fft == ratslam::frontends::FftLibrary::kFftw ? "fftw" : "cv::dft");
+  state.SetLabel(choose_dft(state, p.homomorphic.fft));
   ratslam::frontends::HsiPreprocessor stage(p);
-  stage.apply(frame);  // warm-up: caches the filter's transfer function and buffers
+  stage.apply(frame);  // warm-up: caches the filter's transfer function, plans and buffers
   for (auto _ : state) benchmark::DoNotOptimize(stage.apply(frame));
+  ratslam::frontends::set_fftw_planning(ratslam::frontends::FftwPlanning::kEstimated);
 }
-BENCHMARK(BM_HsiStage)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_HsiStage)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // BM_HsiStage on one thread (TBB limited to one; the stage's parallel loops then run serially).
 void BM_HsiStageOneThread(benchmark::State& state) {
   const tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
   BM_HsiStage(state);
 }
-BENCHMARK(BM_HsiStageOneThread)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_HsiStageOneThread)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The HSI stage's parts, each on its own (the stage fuses some of them, so they do not add up
 // exactly): /0 the conversion both ways and grey with both filters off, /1 the homomorphic
@@ -106,17 +121,17 @@ void BM_HsiStagePart(benchmark::State& state) {
 }
 BENCHMARK(BM_HsiStagePart)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// Arg 0: the default DFT library (FFTW when built with it); arg 1: cv::dft.
+// Args as BM_HsiStage's.
 void BM_GistDescriptor(benchmark::State& state) {
   const cv::Mat frame = frame_640x360();
   ratslam::frontends::GistParams p;
-  if (state.range(0) == 1) p.fft = ratslam::frontends::FftLibrary::kOpenCv;
-  state.SetLabel(p.fft == ratslam::frontends::FftLibrary::kFftw ? "fftw" : "cv::dft");
+  state.SetLabel(choose_dft(state, p.fft));
   const ratslam::frontends::GistDescriptor gist(p);
   gist.compute(frame);  // warm-up: builds the filter bank and the DFT plans
   for (auto _ : state) benchmark::DoNotOptimize(gist.compute(frame));
+  ratslam::frontends::set_fftw_planning(ratslam::frontends::FftwPlanning::kEstimated);
 }
-BENCHMARK(BM_GistDescriptor)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GistDescriptor)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

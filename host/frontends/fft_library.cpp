@@ -1,7 +1,12 @@
 #include "frontends/fft_library.hpp"
 
+#include <atomic>
 #include <stdexcept>
 #include <string>
+
+#ifdef RATSLAM_HAVE_FFTW
+#include <fftw3.h>
+#endif
 
 namespace ratslam::frontends {
 
@@ -26,6 +31,26 @@ void check_fft_library(FftLibrary library, const char* who) {
 std::mutex& fftw_planner_mutex() {
   static std::mutex m;
   return m;
+}
+
+namespace {
+std::atomic<FftwPlanning> planning{FftwPlanning::kEstimated};
+}  // namespace
+
+void set_fftw_planning(FftwPlanning p) {
+  planning = p;
+#ifdef RATSLAM_HAVE_FFTW
+  std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+  fftwf_forget_wisdom();
+#endif
+}
+
+unsigned fftw_planner_flags() {
+#ifdef RATSLAM_HAVE_FFTW
+  return planning == FftwPlanning::kMeasured ? FFTW_MEASURE : FFTW_ESTIMATE;
+#else
+  return 0;
+#endif
 }
 
 }  // namespace ratslam::frontends

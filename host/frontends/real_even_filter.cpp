@@ -4,7 +4,7 @@
 #include <vector>
 
 #ifdef RATSLAM_HAVE_FFTW
-#include <fftw3.h>
+#include "frontends/fftw_buffers.hpp"
 #endif
 
 namespace ratslam::frontends {
@@ -14,13 +14,16 @@ struct RealEvenFilter::FftwPlans {
   fftwf_plan r2c = nullptr, c2r = nullptr;
 
   explicit FftwPlans(cv::Size size) {
-    // Planned on scratch buffers (FFTW_MEASURE overwrites them), executed on the callers'
-    // cv::Mat buffers: both are 64-byte aligned, which FFTW's new-array execution needs.
-    cv::Mat real(size, CV_32F), half(size.height, size.width / 2 + 1, CV_32FC2);
-    auto* spec = reinterpret_cast<fftwf_complex*>(half.ptr<float>());
+    // Planned on aligned scratch buffers, executed on the callers' aligned ones (fftw_buffers.hpp).
+    const std::size_t n = static_cast<std::size_t>(size.area());
+    const std::size_t half = static_cast<std::size_t>(size.height * (size.width / 2 + 1));
+    const FftwFloats real = fftw_floats(n);
+    const FftwComplexes spec = fftw_complexes(half);
     std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    r2c = fftwf_plan_dft_r2c_2d(size.height, size.width, real.ptr<float>(), spec, FFTW_MEASURE);
-    c2r = fftwf_plan_dft_c2r_2d(size.height, size.width, spec, real.ptr<float>(), FFTW_MEASURE);
+    r2c = fftwf_plan_dft_r2c_2d(size.height, size.width, real.get(), spec.get(),
+                                fftw_planner_flags());
+    c2r = fftwf_plan_dft_c2r_2d(size.height, size.width, spec.get(), real.get(),
+                                fftw_planner_flags());
     if (!r2c || !c2r) throw std::runtime_error("FFTW planning failed");
   }
   ~FftwPlans() {
@@ -72,18 +75,15 @@ void RealEvenFilter::apply(const cv::Mat& x, cv::Mat& out) const {
   out.create(size_, CV_32F);
 #ifdef RATSLAM_HAVE_FFTW
   if (library_ == FftLibrary::kFftw) {
-    // New-array execution needs the planning buffers' alignment (cv::Mat allocations are
-    // 64-byte aligned): a view may need a copy.
-    auto aligned = [](const cv::Mat& m) {
-      return m.isContinuous() && fftwf_alignment_of(const_cast<float*>(m.ptr<float>())) == 0;
-    };
-    const cv::Mat in = aligned(x) ? x : x.clone();
-    if (!aligned(out)) {
+    // New-array execution needs the planning buffers' alignment: a view may need a copy.
+    const cv::Mat in = fftw_aligned(x) ? x : x.clone();
+    if (!fftw_aligned(out)) {
       out.release();
       out.create(size_, CV_32F);
     }
     thread_local cv::Mat spec;  // the half spectrum, kept between calls (several sizes share it)
     spec.create(prepared_h_.size(), CV_32FC2);
+    CV_Assert(fftw_aligned(spec));  // a cv::Mat allocation
     auto* s = reinterpret_cast<fftwf_complex*>(spec.ptr<float>());
     fftwf_execute_dft_r2c(fftw_->r2c, const_cast<float*>(in.ptr<float>()), s);
     const std::size_t n = prepared_h_.total();
