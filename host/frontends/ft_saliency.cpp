@@ -3,16 +3,12 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "frontends/bgr_input.hpp"
+
 namespace ratslam::frontends {
 
 cv::Mat ft_saliency(const cv::Mat& image) {
-  cv::Mat bgr;
-  if (image.type() == CV_8UC1)
-    cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
-  else if (image.type() == CV_8UC3)
-    bgr = image;
-  else
-    throw std::invalid_argument("ft_saliency: need a CV_8UC1 or CV_8UC3 image");
+  const cv::Mat bgr = grey_or_bgr_as_bgr(image, "ft_saliency");
   cv::Mat lab;
   bgr.convertTo(lab, CV_32FC3, 1.0 / 255.0);
   cv::cvtColor(lab, lab, cv::COLOR_BGR2Lab);

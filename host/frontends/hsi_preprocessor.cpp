@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "frontends/bgr_input.hpp"
 #include "frontends/guided_filter.hpp"
 
 namespace ratslam::frontends {
@@ -113,13 +114,7 @@ cv::Mat HsiPreprocessor::apply(const cv::Mat& image) {
 }
 
 void HsiPreprocessor::run(const cv::Mat& image, int out_type, cv::Mat& out) {
-  cv::Mat bgr;
-  if (image.type() == CV_8UC1)
-    cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
-  else if (image.type() == CV_8UC3)
-    bgr = image;
-  else
-    throw std::invalid_argument("HsiPreprocessor: need a CV_8UC1 or CV_8UC3 image");
+  const cv::Mat bgr = grey_or_bgr_as_bgr(image, "HsiPreprocessor");
   const int rows = bgr.rows, cols = bgr.cols;
   const bool homomorphic = params_.use_homomorphic, guided = params_.use_guided;
 
