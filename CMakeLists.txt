@@ -91,6 +91,14 @@ ratslam_add_layer(registry LINKS ratslam_eval)
 ratslam_add_layer(store LINKS ratslam_registry ratslam_config ratslam_io SQLite::SQLite3)
 ratslam_add_layer(pipeline LINKS ratslam_registry ratslam_store)
 ratslam_add_layer(synth LINKS ratslam_io)
+# The live view (`--view`): a window drawn with OpenCV's highgui (Qt) on an X display. Only the
+# program and the live-view tests link it, not ratslam_host, so nothing else loads Qt.
+if(NOT TARGET opencv_highgui)
+  message(FATAL_ERROR "OpenCV's highgui module is missing (Debian: libopencv-highgui-dev, part of "
+                      "libopencv-dev); the live view (host/live_view/) needs it")
+endif()
+find_package(X11 REQUIRED)  # live_view_window.cpp asks Xlib whether the display opens
+ratslam_add_layer(live_view LINKS ratslam_pipeline opencv_highgui X11::X11)
 # Every layer: what the programs, tests, benchmarks, fuzzers, the Python module and the installed
 # package (ratslam::ratslam) link.
 add_library(ratslam_host INTERFACE)

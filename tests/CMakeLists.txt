@@ -30,6 +30,9 @@ foreach(test_source ${RATSLAM_TEST_SOURCES})
     # These tests write bags: ROS 1 ones with rosbag_storage, ROS 2 ones with Fast CDR.
     target_link_libraries(${test_name} PRIVATE ratslam_rosbag_deps fastcdr)
   endif()
+  if(test_source MATCHES "/live_view/")
+    target_link_libraries(${test_name} PRIVATE ratslam_live_view)  # not part of ratslam_host
+  endif()
   if(test_source MATCHES "/cli/")
     add_dependencies(${test_name} ratslam)  # these tests run the program itself
   endif()
@@ -45,6 +48,7 @@ endforeach()
 # The CMake package: install the project, build a consumer against it.
 add_subdirectory(package)
 add_subdirectory(layering)  # an upward include between the host's layers fails to compile
+add_subdirectory(live_view)  # the live view's window, under xvfb-run
 
 if(RATSLAM_SANITIZE)
   add_subdirectory(fuzz)  # the libFuzzer targets and their bounded runs

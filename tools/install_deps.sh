@@ -14,6 +14,7 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-pytest
   chromium
   opencv-data
+  libx11-dev xvfb xauth
   clang libclang-rt-14-dev lld
 )
 

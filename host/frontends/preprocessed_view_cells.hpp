@@ -33,6 +33,9 @@ class PreprocessedViewCells final : public ViewCells {
   ViewMatch recognise(const cv::Mat& image, ChannelOrder order) override;
   ViewCellsState state(std::size_t first = 0) const override { return cells_.state(first); }
   void restore(const ViewCellsState& state) override { cells_.restore(state); }
+  //! The stored template; the current frame's is left empty (the preprocessor may keep state,
+  //! so the view must not run it a second time).
+  cv::Mat template_image(int id) const override { return cells_.template_image(id); }
 
  private:
   cv::Mat preprocessed(const cv::Mat& image, ChannelOrder order) const;

@@ -51,6 +51,24 @@ void TemplateViewCells::restore(const ViewCellsState& state) {
   }
 }
 
+cv::Mat TemplateViewCells::template_image(int id) const {
+  if (id < 0 || static_cast<std::size_t>(id) >= matcher_.size()) return {};
+  const ViewTemplateParams& p = encoder_.params();
+  // The matcher owns the bytes; clone so the image outlives later additions.
+  return cv::Mat(p.template_y_size, p.template_x_size, CV_8UC1,
+                 const_cast<std::uint8_t*>(matcher_.pixels(id)))
+      .clone();
+}
+
+cv::Mat TemplateViewCells::frame_template_image(const cv::Mat& image, ChannelOrder order) const {
+  const ViewTemplateParams& p = encoder_.params();
+  const std::vector<std::uint8_t> bytes =
+      ViewTemplateMatcher::quantise(encoder_.encode(image, order).pixels);
+  return cv::Mat(p.template_y_size, p.template_x_size, CV_8UC1,
+                 const_cast<std::uint8_t*>(bytes.data()))
+      .clone();
+}
+
 ViewMatch TemplateViewCells::process_template(ViewTemplate templ) {
   const TemplateMatch found = matcher_.match(templ);
   ViewMatch result;

@@ -59,6 +59,16 @@ class ViewCells {
   //! left unset): RatSlamSystem attaches them to the experience current after that frame.
   //! Front ends without a detector see none.
   virtual std::vector<MapObject> last_frame_objects() const { return {}; }
+
+  //! For the live view (`--view`) only, never called otherwise: view cell `id` drawn as an 8-bit
+  //! image (grey or BGR), or an empty Mat when the front end's cells are not images or `id` is not
+  //! a cell (the view then says "no image").
+  virtual cv::Mat template_image(int /*id*/) const { return {}; }
+  //! For the live view only: `image` as this front end would encode it, drawn like
+  //! template_image; changes nothing. Empty when the front end cannot say without side effects.
+  virtual cv::Mat frame_template_image(const cv::Mat& /*image*/, ChannelOrder /*order*/) const {
+    return {};
+  }
 };
 
 //! OpenRatSLAM's local view cells: encode, SAD-match against all templates, and create a new
@@ -75,6 +85,10 @@ class TemplateViewCells final : public ViewCells {
   ViewMatch recognise(const cv::Mat& image, ChannelOrder order) override;
   ViewCellsState state(std::size_t first = 0) const override;
   void restore(const ViewCellsState& state) override;
+  //! The template's X x Y 8-bit pixels as a grey image (a copy).
+  cv::Mat template_image(int id) const override;
+  //! The frame's template (encoded now, as process would) as a grey X x Y image.
+  cv::Mat frame_template_image(const cv::Mat& image, ChannelOrder order) const override;
 
   //! Matching decision on an already encoded template (used by process and by tests).
   ViewMatch process_template(ViewTemplate templ);

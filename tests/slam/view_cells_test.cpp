@@ -144,5 +144,28 @@ TEST(TemplateViewCells, WorksThroughTheViewCellsInterface) {
   EXPECT_EQ(cells.size(), 1u);
 }
 
+// The live view's images: stored cells and the current frame's template as X x Y grey images.
+TEST(TemplateViewCells, TemplateImagesAreTheTemplatesBytes) {
+  TemplateViewCells cells(small_params());
+  const ViewCells& view = cells;
+  EXPECT_TRUE(view.template_image(0).empty());  // no cell yet
+  cells.process(stripes(), ChannelOrder::kBGR);
+  const cv::Mat stored = view.template_image(0);
+  ASSERT_EQ(stored.size(), cv::Size(4, 2));
+  ASSERT_EQ(stored.type(), CV_8UC1);
+  const cv::Mat expected = (cv::Mat_<uchar>(2, 4) << 255, 0, 255, 0, 255, 0, 255, 0);
+  EXPECT_EQ(cv::countNonZero(stored != expected), 0);
+  EXPECT_TRUE(view.template_image(1).empty());
+  EXPECT_TRUE(view.template_image(-1).empty());
+  // The frame's own template, encoded without learning: nothing is stored.
+  const cv::Mat current = view.frame_template_image(top_half(), ChannelOrder::kBGR);
+  ASSERT_EQ(current.size(), cv::Size(4, 2));
+  // Rows 1,1,1,1 / 0,0,0,0 against the stripes 1,0,1,0 / 1,0,1,0: four pixels differ.
+  EXPECT_EQ(cv::countNonZero(current != view.template_image(0)), 4);
+  EXPECT_EQ(cells.size(), 1u);
+  const cv::Mat same = view.frame_template_image(stripes(), ChannelOrder::kBGR);
+  EXPECT_EQ(cv::countNonZero(same != stored), 0);
+}
+
 }  // namespace
 }  // namespace ratslam
