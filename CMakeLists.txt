@@ -109,7 +109,7 @@ file(GLOB RATSLAM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/cli/*.c
 add_executable(ratslam ${RATSLAM_CLI_SOURCES})
 ratslam_layer_include_root(cli RATSLAM_CLI_INCLUDE_ROOT)
 target_include_directories(ratslam PRIVATE ${RATSLAM_CLI_INCLUDE_ROOT})
-target_link_libraries(ratslam PRIVATE ratslam_host CLI11::CLI11)
+target_link_libraries(ratslam PRIVATE ratslam_host ratslam_live_view CLI11::CLI11)
 # One unity batch for the subcommands: each file otherwise compiles the header-only CLI11 again
 # (about 12 s of CPU per file); the program links the whole host anyway, so batching costs it
 # nothing (cmake/ratslam_build_speed.cmake says why the library itself is not batched).

@@ -3,7 +3,7 @@
 # Installed layout (under CMAKE_INSTALL_PREFIX):
 #   bin/ratslam                           the command-line program
 #   lib/libratslam_{slam,io,frontends,...}.a, libratslam_engine*.a   one per layer
-#   include/ratslam/host/{common,slam,io,pipeline,synth,eval,...}/*.hpp   host headers (not cli/)
+#   include/ratslam/host/{common,slam,io,pipeline,synth,eval,...}/*.hpp   host headers (not cli/, live_view/)
 #   include/ratslam/engine/*.hpp          the engine's public headers
 #   lib/cmake/ratslam/ratslamConfig.cmake, ratslamConfigVersion.cmake, ratslamTargets*.cmake
 #
@@ -96,7 +96,8 @@ install(TARGETS ratslam_package ${RATSLAM_PACKAGE_LIBRARIES}
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/host/"
         DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/ratslam/host"
         FILES_MATCHING PATTERN "*.hpp"
-        PATTERN "cli" EXCLUDE)
+        PATTERN "cli" EXCLUDE
+        PATTERN "live_view" EXCLUDE)  # the program's window: its library is not in the package
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/engine/include/"
         DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
         FILES_MATCHING PATTERN "*.hpp")

@@ -8,6 +8,7 @@
 #include "cli/commands.hpp"
 #include "cli/config_options.hpp"
 #include "cli/frontend_option.hpp"
+#include "cli/live_view_option.hpp"
 #include "cli/output_option.hpp"
 #include "cli/semantic_run_options.hpp"
 #include "cli/sequence_input_options.hpp"
@@ -27,6 +28,7 @@ struct LocaliseArguments {
   bool no_progress = false;
   //! The front ends' own options (a semantic map's detector: kind the map's if empty).
   FrontEndOptions front_end_options;
+  bool view = false;  //!< --view: the live view window
 };
 
 void execute(const LocaliseArguments& args) {
@@ -35,6 +37,7 @@ void execute(const LocaliseArguments& args) {
   options.out_dir = args.out_dir;
   options.overwrite = args.overwrite;
   options.progress = !args.no_progress;
+  options.make_live_view = live_view_factory(args.view, "ratslam localise");
   options.config = args.config.resolve_given();
   RunOptions run_options;
   args.backend.apply(run_options);
@@ -76,6 +79,7 @@ void add_localise_command(CLI::App& app) {
                   "odometry CSV (time,vtrans,vrot per frame); default: visual odometry");
   add_output_options(cmd, args->out_dir, args->overwrite);
   cmd->add_flag("--no-progress", args->no_progress, "do not draw the progress line");
+  add_live_view_option(cmd, args->view);
   add_backend_option(cmd, args->backend);
   frontends::add_semantic_localise_options(cmd, args->front_end_options.semantic_localise_detector);
   cmd->callback([args] { execute(*args); });

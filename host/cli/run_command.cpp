@@ -10,6 +10,7 @@
 #include "cli/commands.hpp"
 #include "cli/config_options.hpp"
 #include "cli/frontend_option.hpp"
+#include "cli/live_view_option.hpp"
 #include "cli/output_option.hpp"
 #include "cli/semantic_run_options.hpp"
 #include "cli/sequence_input_options.hpp"
@@ -43,6 +44,7 @@ struct RunArguments {
   frontends::LoopCandidateParams loop_candidates;
   std::string trajectory_gt;
   std::string map_solver;  //!< --map-solver (empty: the config's map_solver)
+  bool view = false;       //!< --view: the live view window
 };
 
 void execute(const RunArguments& args) {
@@ -87,6 +89,7 @@ void execute(const RunArguments& args) {
   options.map_save_interval = args.map_save_interval;
   options.resume = args.resume;
   options.trajectory_gt = args.trajectory_gt;
+  options.make_live_view = live_view_factory(args.view, "ratslam run");
   if (!args.tuc.empty())
     use_tuc_dataset(load_tuc_dataset(args.tuc), args.tuc, args.loop_candidates, input, options);
   const RunSummary s = run_sequence(config, input, options);
@@ -176,6 +179,7 @@ void add_run_command(CLI::App& app) {
                   "experience map back end: relax (OpenRatSLAM's relaxation) or ceres (robust "
                   "pose graph after each loop link); overrides [ratslam] map_solver");
   run->add_flag("--no-progress", args->no_progress, "do not draw the progress line");
+  add_live_view_option(run, args->view);
   add_backend_option(run, args->backend);
   run->add_flag("--no-plots", args->no_plots, "skip map.png and templates.png");
   auto* export_flag = run->add_flag(

@@ -73,7 +73,11 @@ LocaliseSummary localise_sequence(const SequenceInput& input, const LocaliseOpti
   const fs::path out = folder.path();
   LocalisationCsvSink csv((out / "localisation.csv").string());
   LocaliseTally tally(summary, options.keep_results);
-  const std::vector<FrameSink*> sinks = {&tally, &csv};
+  const std::unique_ptr<FrameSink> live_view =
+      options.make_live_view ? options.make_live_view() : nullptr;
+  std::vector<FrameSink*> sinks = {&tally};
+  if (live_view) sinks.push_back(live_view.get());
+  sinks.push_back(&csv);
   FrameLoopOptions loop;
   loop.mode = FrameLoopMode::kLocalise;
   loop.progress = options.progress;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/frame_sink.hpp"
 #include "pipeline/sequence_runner.hpp"
 #include "slam/system.hpp"
 
@@ -30,6 +31,8 @@ struct LocaliseOptions {
   std::function<std::unique_ptr<ViewCells>(const std::string& front_end, const SystemConfig&,
                                            const std::string& front_end_settings)>
       make_view_cells;
+  //! The live view (`--view`), as RunOptions::make_live_view. Empty: none.
+  std::function<std::unique_ptr<FrameSink>()> make_live_view;
 };
 
 struct LocaliseSummary {

@@ -213,6 +213,8 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
   RunTally tally(summary, options.keep_results);
   ExperienceMapSink experience_map;
   MapPlotSink plots(trajectory ? &*trajectory : nullptr);
+  const std::unique_ptr<FrameSink> live_view =
+      options.make_live_view ? options.make_live_view() : nullptr;
   // Finishing order: the store first (as a save during the run), the ground truth before the
   // plot that draws it, frames.csv last (its presence marks a completed run).
   std::vector<FrameSink*> sinks;
@@ -222,6 +224,7 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
   sinks.push_back(&experience_map);
   if (options.plots) sinks.push_back(&plots);
   if (openratslam) sinks.push_back(&*openratslam);
+  if (live_view) sinks.push_back(live_view.get());
   sinks.push_back(&frames_csv);
   for (const store::StoredFrame& saved : saved_frames)
     for (FrameSink* sink : sinks) sink->replay(saved.result);

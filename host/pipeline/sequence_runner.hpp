@@ -13,6 +13,7 @@
 #include "eval/trajectory_error.hpp"
 #include "io/frame_source.hpp"
 #include "io/odometry_csv.hpp"
+#include "pipeline/frame_sink.hpp"
 #include "pipeline/motion_source.hpp"
 #include "pipeline/trajectory_recorder.hpp"
 #include "ratslam/engine/backend.hpp"
@@ -76,6 +77,10 @@ struct RunOptions {
   //! (pipeline/trajectory_recorder.hpp). Empty: none. Not with resume.
   std::string trajectory_gt;
   eval::TrajectoryErrorParams trajectory_error;
+  //! The live view (`--view`: live_view/live_view_sink.hpp), made once the input and the output
+  //! folder are checked and given every frame; it writes no file. Empty: none, and nothing of it
+  //! runs. (A factory, so that this layer needs no window library.)
+  std::function<std::unique_ptr<FrameSink>()> make_live_view;
 };
 
 struct RunSummary {

@@ -12,6 +12,9 @@ add_executable(live_view_window_xvfb live_view_window_xvfb.cpp)
 target_link_libraries(live_view_window_xvfb PRIVATE ratslam_host ratslam_live_view X11::X11 GTest::gtest
                                                     GTest::gtest_main)
 target_include_directories(live_view_window_xvfb PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+# It also runs the program with --view (tests/support/cli_runner.hpp).
+target_compile_definitions(live_view_window_xvfb PRIVATE RATSLAM_CLI_PATH="$<TARGET_FILE:ratslam>")
+add_dependencies(live_view_window_xvfb ratslam)
 if(RATSLAM_XVFB_RUN)
   # -a: the first free display number, so parallel tests do not collide; 24-bit colour.
   add_test(NAME live_view_window_xvfb

@@ -6,9 +6,11 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -17,6 +19,7 @@
 #include "io/odometry_csv.hpp"
 #include "live_view/live_view_sink.hpp"
 #include "live_view/live_view_window.hpp"
+#include "support/cli_runner.hpp"
 #include "support/temp_dir.hpp"
 #include "synth/demo_route.hpp"
 
@@ -159,6 +162,40 @@ TEST(LiveViewWindow, ShowsTheRunOnTheDisplay) {
 
   // And the whole window is the picture the renderer made, pixel for pixel.
   EXPECT_EQ(cv::norm(shot, render_live_view(last), cv::NORM_INF), 0.0);
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// `ratslam run --view` and `ratslam localise --view` on the display: they finish, and the
+// window changes none of their outputs.
+TEST(LiveViewCli, ViewChangesNoOutput) {
+  test::TempDir dir("live_view_cli_xvfb");
+  DemoRouteParams p;
+  p.laps = 2;
+  p.frames_per_lap = 30;
+  const DemoRoute route = generate_demo_route(p, dir.str("route"));
+  const std::string input =
+      " --preset demo --images " + route.image_dir + " --odometry " + route.odometry_csv;
+  for (const std::string view : {"", " --view"}) {
+    const std::string out = dir.str(view.empty() ? "plain" : "view");
+    const test::CommandResult run = test::run_cli(
+        "run" + input + " --out " + out + " --map " + out + ".db --no-progress" + view, dir);
+    ASSERT_EQ(run.status, 0) << run.err;
+    const test::CommandResult localise =
+        test::run_cli("localise --map " + out + ".db --images " + route.image_dir + " --odometry " +
+                          route.odometry_csv + " --out " + out + "-localise --no-progress" + view,
+                      dir);
+    ASSERT_EQ(localise.status, 0) << localise.err;
+  }
+  for (const std::string file :
+       {"/frames.csv", "/experience_map.json", "-localise/localisation.csv"})
+    EXPECT_EQ(read_file(dir.str("view") + file), read_file(dir.str("plain") + file)) << file;
+  EXPECT_FALSE(read_file(dir.str("plain") + "/frames.csv").empty());
 }
 
 TEST(LiveViewWindow, RefusesWithoutADisplay) {

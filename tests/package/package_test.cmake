@@ -27,9 +27,11 @@ foreach(file "${prefix}/bin/ratslam" "${prefix}/include/ratslam/host/slam/system
     message(FATAL_ERROR "not installed: ${file}")
   endif()
 endforeach()
-if(EXISTS "${prefix}/include/ratslam/host/cli")
-  message(FATAL_ERROR "the program's cli/ headers are installed")
-endif()
+foreach(program_only cli live_view)  # headers of the program only, whose code is not installed
+  if(EXISTS "${prefix}/include/ratslam/host/${program_only}")
+    message(FATAL_ERROR "the program's ${program_only}/ headers are installed")
+  endif()
+endforeach()
 # The installed package must not point back into the source or build tree.
 file(GLOB target_files "${config_dir}/ratslamTargets*.cmake")
 foreach(file ${target_files})
