@@ -49,7 +49,11 @@ void LiveViewWindow::show(const cv::Mat& picture) {
 bool LiveViewWindow::is_open() const {
   // Before the first picture the window exists but may not be mapped yet.
   if (closed_ || !shown_) return !closed_;
-  closed_ = cv::getWindowProperty(title_, cv::WND_PROP_VISIBLE) < 1.0;
+  try {
+    closed_ = cv::getWindowProperty(title_, cv::WND_PROP_VISIBLE) < 1.0;
+  } catch (const cv::Exception&) {
+    closed_ = true;  // Qt's highgui throws once its last window is gone
+  }
   return !closed_;
 }
 

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <memory>
+#include <opencv2/highgui.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -162,6 +163,18 @@ TEST(LiveViewWindow, ShowsTheRunOnTheDisplay) {
 
   // And the whole window is the picture the renderer made, pixel for pixel.
   EXPECT_EQ(cv::norm(shot, render_live_view(last), cv::NORM_INF), 0.0);
+
+  // Closed (as by its close button): the sink stops drawing, and no new window appears.
+  cv::destroyWindow(title);
+  shown.pump(100);
+  EXPECT_FALSE(shown.is_open());
+  const Frame frame{last_frame, paths.size(), "again", 0};
+  const Motion still{0.0, 0.0, 0.1};
+  const FrameResult result = system.step(frame.image, ChannelOrder::kBGR, still);
+  sink.add(FrameEvent{frame, still, system, &result, nullptr});
+  shown.pump(100);
+  EXPECT_EQ(sink.pictures(), paths.size());
+  EXPECT_TRUE(screenshot(title).empty());
 }
 
 std::string read_file(const std::string& path) {
