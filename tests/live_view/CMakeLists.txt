@@ -2,8 +2,7 @@
 # xvfb-run), its pixels read back from the X server. Not a *_test.cpp: the suite's other programs
 # run without a display, this one only under xvfb-run. When xvfb-run is missing it is registered
 # as a test that fails saying so, not left out (tools/install_deps.sh installs xvfb and xauth).
-# The sanitized build leaves it out: Qt and fontconfig keep allocations to process exit, which
-# LeakSanitizer would report.
+# The sanitized build leaves it out: a Qt window leaks inside libdbus-1 (docs/reliability.md).
 if(RATSLAM_SANITIZE)
   return()
 endif()
