@@ -121,9 +121,11 @@ ExperienceAction ExperienceActionSelector::select(const PoseCellPose& best, int 
   const std::vector<int>& candidates = experiences_of_view_[view_id];
   if (candidates.empty()) return create_node();
 
-  const double delta_pc = distance(corrected, experiences_[current_].pose);
   const double threshold = params_.exp_delta_pc_threshold;
-  if (!(delta_pc > threshold || view_changed)) return action;  // kNone
+  if (current_ >= 0) {
+    const double delta_pc = distance(corrected, experiences_[current_].pose);
+    if (!(delta_pc > threshold || view_changed)) return action;  // kNone
+  }
 
   // Nearest other experience of this view; the current one is excluded (we are leaving it).
   int nearest = -1;
@@ -137,12 +139,19 @@ ExperienceAction ExperienceActionSelector::select(const PoseCellPose& best, int 
     }
   }
   if (nearest >= 0 && nearest_delta < threshold) {
+    // Detached (detach()), there is no experience to link from: only switch.
+    action.type =
+        current_ >= 0 ? ExperienceActionType::kCreateEdge : ExperienceActionType::kSetNode;
     current_ = nearest;
-    action.type = ExperienceActionType::kCreateEdge;
     action.dest_id = nearest;
     return action;
   }
   return create_node();
+}
+
+void ExperienceActionSelector::detach() {
+  current_ = -1;
+  previous_view_ = -1;
 }
 
 }  // namespace ratslam

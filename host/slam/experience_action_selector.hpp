@@ -32,7 +32,13 @@ class ExperienceActionSelector {
   //! taken as best.th - view_delta_th_cells) against the current experience: if the view has no
   //! experience -> kCreateNode; if delta_pc > threshold or the view changed, the nearest other
   //! experience of this view within the threshold -> kCreateEdge, else kCreateNode; else kNone.
+  //! Detached (detach(): no current experience while experiences exist), the nearest
+  //! experience of the view within the threshold -> kSetNode (nothing to link from), else
+  //! kCreateNode.
   ExperienceAction select(const PoseCellPose& best, int view_id, double view_delta_th_cells);
+  //! No current experience and no previous view: the next frame's view is taken as new, and a
+  //! recognised one switches to its experience without a link (a new session: map_session).
+  void detach();
 
   //! Localisation without learning: the experience of view `view_id` nearest to `best` (heading
   //! corrected as in select), whatever the distance; -1 if the view has none. `distance`

@@ -69,6 +69,13 @@ void ExperienceMap::add_link(int from, int to, double rel_rad) {
   links_.push_back(link);
 }
 
+void ExperienceMap::detach() {
+  current_ = -1;
+  accum_dx_ = accum_dy_ = 0.0;
+  accum_dt_ = 0.0;
+  facing_ = wrap_pi(params_.exp_initial_em_deg * kPi / 180.0);
+}
+
 void ExperienceMap::switch_to(int dest, double rel_rad) {
   // Switching to the experience we are at keeps the dead reckoning, as OpenRatSLAM does.
   if (dest == current_) return;
@@ -120,7 +127,8 @@ bool ExperienceMap::apply(const ExperienceAction& action, int view_id) {
       if (action.dest_id < 0 || action.dest_id >= size)
         throw std::invalid_argument("experience action switches to unknown experience " +
                                     std::to_string(action.dest_id));
-      if (action.type == ExperienceActionType::kCreateEdge)
+      // Detached (a new session before its first recognised place): no link to make.
+      if (action.type == ExperienceActionType::kCreateEdge && current_ >= 0)
         add_link(current_, action.dest_id, action.relative_rad);
       switch_to(action.dest_id, action.relative_rad);
       break;

@@ -85,6 +85,12 @@ class ExperienceMap {
   //! kCreateNode dest_id (when >= 0) is not size(), or a switch's dest_id is unknown.
   bool apply(const ExperienceAction& action, int view_id);
 
+  //! Starts dead reckoning afresh, at no experience (a new session, whose start has no known
+  //! relation to where the last one ended): the next kCreateNode makes an unlinked experience
+  //! at the origin plus the motion since, and the first switch to a stored experience (a
+  //! recognised place) joins the session onto the map. The experiences and links stay.
+  void detach();
+
   //! One relaxation pass over all links (Gauss-Seidel, exp_correction).
   void relax_once();
 

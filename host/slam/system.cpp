@@ -96,6 +96,11 @@ LocalisationResult RatSlamSystem::localise(const cv::Mat& image, ChannelOrder or
   return result;
 }
 
+void RatSlamSystem::begin_session() {
+  selector_.detach();
+  map_.detach();
+}
+
 SystemState RatSlamSystem::state() const {
   SystemState state;
   state.frames = frames_;

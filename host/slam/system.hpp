@@ -73,6 +73,14 @@ class RatSlamSystem {
   LocalisationResult localise(const cv::Mat& image, ChannelOrder order, const Motion& motion,
                               std::size_t frame);
 
+  //! The frames from now on are a new session (`ratslam run --extend`), which starts at no
+  //! known place: the experience selector and the experience map detach from the current
+  //! experience (the map's dead reckoning starts afresh at the origin), so the session joins the
+  //! map where it recognises a stored place, never by a link from where the last one ended. The
+  //! view cells and the pose cells keep their state; a recognised view moves the pose-cell
+  //! packet as in any frame. Frame numbers and time go on.
+  void begin_session();
+
   SystemState state() const;
   //! Continues from a saved state. Throws std::invalid_argument when a component rejects its
   //! part or the parts disagree (view cell counts, experience counts, view ids); the system

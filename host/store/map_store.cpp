@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -75,6 +76,15 @@ bool is_closed_wal_store(const std::string& path) {
 }
 
 }  // namespace
+
+std::string utc_timestamp_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
 
 MapStore::MapStore(SqliteDatabase db) : db_(std::move(db)) {}
 
@@ -171,11 +181,11 @@ MapStore MapStore::open(const std::string& path, bool writable) {
   if (version < 1)
     throw MapStoreError(path + ": map-store format version " + std::to_string(version) +
                         " is not valid");
-  if (version < kMapStoreFormatVersion)
+  if (version < kOldestReadableMapStoreFormatVersion)
     // Version 1 kept no checksums: nothing could tell its values are intact, so it is not read.
     throw MapStoreError(path + ": map-store format version " + std::to_string(version) +
                         " is older than this program reads (version " +
-                        std::to_string(kMapStoreFormatVersion) +
+                        std::to_string(kOldestReadableMapStoreFormatVersion) +
                         ", which added row checksums); make the map again with this ratslam");
   try {
     // Catches a truncated file or damaged pages before any of it is trusted.
@@ -188,8 +198,9 @@ MapStore MapStore::open(const std::string& path, bool writable) {
     if (!problems.empty())
       throw MapStoreError(path + ": the map store failed SQLite's integrity check: " + problems);
     if (writable) {
+      // WAL mode comes with the first save (MapStore::save), so a store opened for writing and
+      // then refused (another configuration, another image size) is left exactly as it was.
       store.writable_ = true;
-      store.db_.exec("PRAGMA journal_mode = WAL");
       // FULL: a committed save survives a power cut too, not only a killed process.
       store.db_.exec("PRAGMA synchronous = FULL");
     }
@@ -247,6 +258,70 @@ void MapStore::read_header() {
   saved_view_cells_ = static_cast<std::size_t>(db_.query_int("SELECT COUNT(*) FROM view_cells"));
   saved_links_ = static_cast<std::size_t>(db_.query_int("SELECT COUNT(*) FROM links"));
   saved_objects_ = static_cast<std::size_t>(db_.query_int("SELECT COUNT(*) FROM objects"));
+  read_sessions();
+}
+
+void MapStore::read_sessions() {
+  sessions_.clear();
+  if (format_version_ < 3) {
+    // Before the sessions table every store held one run.
+    if (frames_ > 0) sessions_.push_back({1, 0, frames_, "", ""});
+    return;
+  }
+  SqliteStatement rows = db_.prepare(sessions_table().select_sql("ORDER BY session"));
+  std::size_t next_frame = 0;
+  while (rows.step()) {
+    RowReader reader(rows, sessions_table().name());
+    const SessionRow row = sessions_table().read(reader);
+    const std::string what = "session " + std::to_string(row.session);
+    reader.verify(path(), what);
+    if (row.session != static_cast<std::int64_t>(sessions_.size()) + 1)
+      fail("table sessions has " + what + " where session " + std::to_string(sessions_.size() + 1) +
+           " belongs");
+    if (row.first_frame != static_cast<std::int64_t>(next_frame))
+      fail("table sessions: " + what + " starts at frame " + std::to_string(row.first_frame) +
+           ", not right after the previous session (frame " + std::to_string(next_frame) + ")");
+    if (row.frames < 1)
+      fail("table sessions: " + what + " holds " + std::to_string(row.frames) + " frames");
+    next_frame += static_cast<std::size_t>(row.frames);
+    sessions_.push_back({static_cast<int>(row.session), static_cast<std::size_t>(row.first_frame),
+                         static_cast<std::size_t>(row.frames), row.input, row.started});
+  }
+  if (next_frame != frames_)
+    fail("table sessions covers " + std::to_string(next_frame) + " frames but table frames holds " +
+         std::to_string(frames_));
+}
+
+void MapStore::begin_session(const std::string& input, const std::string& started,
+                             std::optional<std::size_t> first_frame) {
+  const std::size_t first = first_frame.value_or(frames_);
+  if (first < frames_)
+    fail("cannot begin a session at frame " + std::to_string(first) + ": frames 0 to " +
+         std::to_string(frames_ - 1) + " are saved");
+  if (sessions_.empty() && first != 0)
+    fail("the first session begins at frame 0, not " + std::to_string(first));
+  if (!sessions_.empty() && first == sessions_.back().first_frame) {
+    sessions_.back().input = input;
+    sessions_.back().started = started;
+    return;
+  }
+  if (!sessions_.empty() && first < sessions_.back().first_frame)
+    fail("cannot begin a session at frame " + std::to_string(first) + ", before session " +
+         std::to_string(sessions_.back().number) + " (frame " +
+         std::to_string(sessions_.back().first_frame) + ")");
+  const int number = sessions_.empty() ? 1 : sessions_.back().number + 1;
+  sessions_.push_back({number, first, 0, input, started});
+}
+
+void MapStore::check_same_image_size(int width, int height) const {
+  if (frames_ == 0) return;
+  const SequenceProgress saved = load_progress();
+  if (saved.image_width != width || saved.image_height != height)
+    fail("made from " + std::to_string(saved.image_width) + "x" +
+         std::to_string(saved.image_height) + " images, not " + std::to_string(width) + "x" +
+         std::to_string(height) +
+         " (the templates and the visual odometry are cut from pixel "
+         "positions, so a map extends only with images of its own size)");
 }
 
 void MapStore::check_same_run(const SystemConfig& config, const std::string& front_end) const {

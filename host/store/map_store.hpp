@@ -19,10 +19,14 @@
 
 namespace ratslam::store {
 
-//! The map-store format this program writes and the only one it reads. Raise it with any change
-//! to the schema or to a blob's layout. Version 2 added a checksum to every row and the semantic
-//! front end; version-1 stores are refused naming their version (docs/map-store.md).
-constexpr int kMapStoreFormatVersion = 2;
+//! The map-store format this program writes. Raise it with any change to the schema or to a
+//! blob's layout. Version 2 added a checksum to every row and the semantic front end; version 3
+//! the `sessions` table. Version-2 stores are read as one session and become version 3 with their
+//! first save (which only adds the table); version-1 stores are refused naming their version
+//! (docs/map-store.md).
+constexpr int kMapStoreFormatVersion = 3;
+//! The oldest format this program reads.
+constexpr int kOldestReadableMapStoreFormatVersion = 2;
 //! SQLite's application_id of a ratslam map store ("RSMS"): tells one from any other database.
 constexpr std::int32_t kMapStoreApplicationId = 0x52534D53;
 
@@ -37,7 +41,21 @@ class MapStoreError : public std::runtime_error {
 struct StoredFrame {
   FrameResult result;
   std::string name;  //!< the frame's file name (no folder): a resume checks the input is the same
+  int session = 0;   //!< load_frames: the session it belongs to (1, 2, ...); ignored by save
 };
+
+//! One session of a map: a run, or a later run that extended the map (`ratslam run --extend`).
+//! Its frames are first_frame .. first_frame + frames - 1; session n + 1 starts right after n.
+struct MapSession {
+  int number = 1;               //!< 1, 2, ...
+  std::size_t first_frame = 0;  //!< the store's frame number of its first frame
+  std::size_t frames = 0;       //!< frames saved in it so far
+  std::string input;            //!< what it ran on ("images route/images"); "" before version 3
+  std::string started;          //!< UTC start, ISO 8601 ("2026-12-17T14:19:20Z"); "" likewise
+};
+
+//! Now as MapSession::started writes it (UTC, ISO 8601, whole seconds).
+std::string utc_timestamp_now();
 
 //! Where the sequence runner stands, beyond the system's own state.
 struct SequenceProgress {
@@ -77,17 +95,36 @@ class MapStore {
   const std::string& front_end_settings() const { return front_end_settings_; }
   //! Frames saved so far (0 for a store that was never saved into).
   std::size_t frames() const { return frames_; }
+  //! The sessions, in order: as saved, plus one begun and not saved into yet. A version-2 store
+  //! holds one session covering its frames (input and start unknown: ""); a store never saved
+  //! into holds none.
+  const std::vector<MapSession>& sessions() const { return sessions_; }
+  //! A new session (number: the last one's + 1) from frame `first_frame` on (default: the next
+  //! frame to be saved; a store that holds the frames of several sessions at once, as the
+  //! Python module's save, gives each). A store whose last session is continued (`--resume`)
+  //! needs no call; a save into a store without a session begins one with an empty input. A
+  //! session begun at the frame the last one begins at replaces it (it holds no frames yet).
+  //! Writes nothing: the session's row comes with the next save. Throws MapStoreError for a
+  //! first frame already saved or before the last session's.
+  void begin_session(const std::string& input, const std::string& started,
+                     std::optional<std::size_t> first_frame = std::nullopt);
 
   //! Throws MapStoreError naming the first key whose value differs (or the front end);
   //! `[general] topic_root` (a ROS topic prefix) is not compared.
   void check_same_run(const SystemConfig& config, const std::string& front_end) const;
   //! Throws MapStoreError naming the first front-end setting whose value differs.
   void check_same_front_end_settings(const std::string& front_end_settings) const;
+  //! Throws MapStoreError unless the store's last saved frame was width x height pixels (a
+  //! session that extends the map must see the same images: the templates and the visual
+  //! odometry are cut from pixel positions). A store never saved into accepts any size.
+  void check_same_image_size(int width, int height) const;
 
   //! Saves the system after `frames.back()` in one transaction: the frames since the last save
   //! (which must continue it), new view cells (all of them for a front end whose cells change),
-  //! every experience (relaxation moves them), new links and objects, and the remaining state.
-  //! Nothing is changed when it throws.
+  //! every experience (relaxation moves them), new links and objects, the sessions and the
+  //! remaining state. The first save switches the store to WAL mode and turns a version-2 store
+  //! into version 3 (adds the sessions table), so a store opened for writing but never saved
+  //! into is left as it was. Nothing is changed when it throws.
   void save(const RatSlamSystem& system, const std::vector<StoredFrame>& frames,
             const SequenceProgress& progress);
 
@@ -104,6 +141,7 @@ class MapStore {
  private:
   MapStore(SqliteDatabase db);
   void read_header();
+  void read_sessions();
   [[noreturn]] void fail(const std::string& what) const;
 
   SqliteDatabase db_;
@@ -114,6 +152,8 @@ class MapStore {
   std::string front_end_settings_;
   std::size_t frames_ = 0;
   std::size_t saved_view_cells_ = 0, saved_links_ = 0, saved_objects_ = 0;
+  std::vector<MapSession> sessions_;
+  bool saved_since_open_ = false;  //!< a save switched the store to WAL mode
 };
 
 }  // namespace ratslam::store

@@ -232,6 +232,12 @@ std::vector<StoredFrame> MapStore::load_frames() const {
     for_each_numbered_row(
         db_, frames_table(), "frame", &FrameRow::frame, "frame",
         [&](FrameRow&& row) { frames.push_back(stored_frame(std::move(row), path())); });
+    // Sessions cover the frames in order (read_sessions checked it).
+    std::size_t s = 0;
+    for (StoredFrame& f : frames) {
+      while (s + 1 < sessions_.size() && f.result.frame >= sessions_[s + 1].first_frame) ++s;
+      f.session = sessions_.empty() ? 0 : sessions_[s].number;
+    }
   } catch (const SqliteError& e) {
     fail(std::string("the map store is damaged: ") + e.what());
   }

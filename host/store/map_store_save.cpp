@@ -3,6 +3,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "store/map_store.hpp"
@@ -113,8 +114,39 @@ void MapStore::save(const RatSlamSystem& system, const std::vector<StoredFrame>&
   if (system.frames() != frames_ + frames.size())
     fail("save after " + std::to_string(system.frames()) + " frames holds " +
          std::to_string(frames.size()) + " new frames after " + std::to_string(frames_));
+  if (sessions_.empty()) begin_session("", "");
+  // The sessions after this save (the members change only once it is committed): each runs to
+  // the next one's first frame, the last to the last frame saved.
+  std::vector<MapSession> sessions = sessions_;
+  const std::size_t total = frames_ + frames.size();
+  for (std::size_t k = 0; k < sessions.size(); ++k) {
+    const std::size_t end = k + 1 < sessions.size() ? sessions[k + 1].first_frame : total;
+    if (end > total || end < sessions[k].first_frame ||
+        (k + 1 < sessions.size() && end == sessions[k].first_frame))
+      fail("cannot save: session " + std::to_string(sessions[k].number) + " begins at frame " +
+           std::to_string(sessions[k].first_frame) + " and would hold no frames");
+    sessions[k].frames = end - sessions[k].first_frame;
+  }
   try {
+    if (!saved_since_open_) {
+      // Switched only now, so that opening a store that is then refused changes nothing.
+      db_.exec("PRAGMA journal_mode = WAL");
+      saved_since_open_ = true;
+    }
     SqliteTransaction transaction(db_);
+
+    if (format_version_ < kMapStoreFormatVersion) {
+      // Version 2 to 3 only adds the sessions table: the rows there are kept, checksums and all.
+      db_.exec(sessions_table().create_sql());
+      db_.exec("PRAGMA user_version = " + std::to_string(kMapStoreFormatVersion));
+      SqliteStatement meta = db_.prepare(meta_table().insert_sql(true));
+      meta_table().insert(meta, {"format_version", std::to_string(kMapStoreFormatVersion)});
+    }
+    SqliteStatement session = db_.prepare(sessions_table().insert_sql(true));
+    for (const MapSession& s : sessions)
+      if (s.frames > 0)
+        sessions_table().insert(
+            session, {s.number, as_int(s.first_frame), as_int(s.frames), s.input, s.started});
 
     SqliteStatement frame = db_.prepare(frames_table().insert_sql());
     for (const StoredFrame& f : frames) frames_table().insert(frame, frame_row(f));
@@ -157,6 +189,8 @@ void MapStore::save(const RatSlamSystem& system, const std::vector<StoredFrame>&
     throw MapStoreError(path() + ": cannot save: " + e.what());
   }
   frames_ += frames.size();
+  format_version_ = kMapStoreFormatVersion;
+  sessions_ = std::move(sessions);
   saved_view_cells_ = system.view_cells().size();
   saved_links_ = system.experience_map().links().size();
   saved_objects_ = system.experience_map().objects().size();

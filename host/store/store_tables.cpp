@@ -127,12 +127,22 @@ const Table<RunStateRow>& run_state_table() {
   return table;
 }
 
+const Table<SessionRow>& sessions_table() {
+  using R = SessionRow;
+  static const Table<R> table("sessions", {{"session", &R::session, kPrimaryKey},
+                                           {"first_frame", &R::first_frame},
+                                           {"frames", &R::frames},
+                                           {"input", &R::input},
+                                           {"started", &R::started}});
+  return table;
+}
+
 std::string map_store_schema() {
   std::string sql;
   for (const std::string& statement :
        {meta_table().create_sql(), config_table().create_sql(), view_cells_table().create_sql(),
         experiences_table().create_sql(), links_table().create_sql(), objects_table().create_sql(),
-        frames_table().create_sql(), run_state_table().create_sql()})
+        frames_table().create_sql(), run_state_table().create_sql(), sessions_table().create_sql()})
     sql += statement + ";\n";
   return sql;
 }

@@ -1,4 +1,4 @@
-// The map store's tables (format version 2, docs/map-store.md): one row struct per table, its
+// The map store's tables (format version 3, docs/map-store.md): one row struct per table, its
 // fields as SQLite holds them, and the table's one description (table.hpp), from which its
 // schema, inserts, selects and row reading all come. A column is added, removed or reordered
 // here and nowhere else (and kMapStoreFormatVersion raised: map_store.hpp).
@@ -63,6 +63,13 @@ struct FrameRow {
   double pc_x = 0., pc_y = 0., pc_th = 0.;
   double map_x = 0., map_y = 0., map_th = 0.;
 };
+//! `sessions`: one per session (a run, or a run that extended the map), number 1, 2, ...; its
+//! frames are first_frame .. first_frame + frames - 1, right after the previous session's.
+struct SessionRow {
+  std::int64_t session = 0, first_frame = 0, frames = 0;
+  std::string input;    //!< what the session ran on ("images route/images", "bag x.bag", ...)
+  std::string started;  //!< when it started: UTC, ISO 8601 ("2026-12-17T14:19:20Z")
+};
 //! `run_state`: the one row (id 1) of everything else the run carries between frames.
 struct RunStateRow {
   std::int64_t id = 1;
@@ -86,6 +93,7 @@ const Table<LinkRow>& links_table();
 const Table<ObjectRow>& objects_table();
 const Table<FrameRow>& frames_table();
 const Table<RunStateRow>& run_state_table();
+const Table<SessionRow>& sessions_table();  //!< format version 3 on
 
 //! Every table's CREATE TABLE statement, in the order above, each ending in ";\n".
 std::string map_store_schema();

@@ -114,5 +114,21 @@ TEST(ExperienceActionSelector, RejectsNonFiniteInput) {
   EXPECT_THROW(ExperienceActionSelector{bad}, std::invalid_argument);
 }
 
+TEST(ExperienceActionSelector, DetachedARecognisedViewSwitchesWithoutALink) {
+  ExperienceActionSelector s{PoseCellParams{}};
+  s.select(pose(10, 10, 18), 0, 0.0);  // exp 0
+  s.select(pose(14, 10, 18), 1, 0.0);  // exp 1
+  s.detach();                          // a new session
+  EXPECT_EQ(s.current_experience(), -1);
+  // View 0 near experience 0 (1 cell): a switch, with nothing to link from.
+  expect_action(s.select(pose(11, 10, 18), 0, 0.0), Type::kSetNode, -1, 0);
+  EXPECT_EQ(s.current_experience(), 0);
+  s.detach();
+  // The same view 3 cells from its experience: a new node (no link from anywhere).
+  expect_action(s.select(pose(13, 10, 18), 0, 0.0), Type::kCreateNode, -1, 2);
+  // Then as usual: view 1 near experience 1 is a loop closure from experience 2.
+  expect_action(s.select(pose(14, 10.5, 18), 1, 0.0), Type::kCreateEdge, 2, 1);
+}
+
 }  // namespace
 }  // namespace ratslam

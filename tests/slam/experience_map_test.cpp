@@ -459,5 +459,37 @@ TEST(ExperienceMap, RejectsBadObjects) {
   EXPECT_TRUE(map.objects().empty());
 }
 
+TEST(ExperienceMap, DetachedDeadReckoningStartsAfreshAndASwitchMakesNoLink) {
+  ExperienceMap map(params(0));
+  map.on_odometry(1.0, 0.0, 1.0);
+  ASSERT_TRUE(map.apply(create_node(-1, 0), 0));  // at (1, 0)
+  map.on_odometry(1.0, kPi / 2, 2.0);             // turn north, 2 m
+  ASSERT_TRUE(map.apply(create_node(0, 1), 1));   // at (1, 2)
+  ASSERT_EQ(map.links().size(), 1u);
+  map.on_odometry(3.0, 0.0, 1.0);  // 3 m further north, not yet an experience
+  map.detach();                    // a new session: from the origin, facing east again
+  EXPECT_EQ(map.current_id(), -1);
+  EXPECT_NEAR(map.robot_x(), 0.0, kTol);
+  EXPECT_NEAR(map.robot_y(), 0.0, kTol);
+  EXPECT_NEAR(map.robot_th(), 0.0, kTol);
+  map.on_odometry(0.5, 0.0, 1.0);
+  // A new experience of the session: at the origin plus the 0.5 m since, and unlinked.
+  ASSERT_TRUE(map.apply(create_node(-1, 2), 2));
+  expect_pose(map.experiences()[2], 0.5, 0.0, 0.0);
+  EXPECT_EQ(map.links().size(), 1u);
+  map.detach();
+  // A recognised place switches to its experience without a link (kCreateEdge too, detached).
+  ExperienceAction set_node;
+  set_node.type = ExperienceActionType::kSetNode;
+  set_node.dest_id = 1;
+  ASSERT_TRUE(map.apply(set_node, 1));
+  EXPECT_EQ(map.current_id(), 1);
+  map.detach();
+  ASSERT_TRUE(map.apply(create_edge(-1, 0, 0.0), 0));
+  EXPECT_EQ(map.current_id(), 0);
+  EXPECT_EQ(map.links().size(), 1u);
+  EXPECT_EQ(map.experiences().size(), 3u);
+}
+
 }  // namespace
 }  // namespace ratslam

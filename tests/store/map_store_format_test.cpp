@@ -1,9 +1,11 @@
 // The map store's on-disk format, pinned: a store saved from a hand-made state holds exactly the
-// schema of format version 2 (sqlite_master) and exactly the golden rows below, checksums
-// included; and a store built by hand with the schema text that version 2 has always written,
-// holding those rows, loads back to the hand-made state. The checksums were recorded from the
-// store code as it was before the table descriptions (8296460), so both directions hold between
-// that code and this.
+// schema of format version 3 (sqlite_master: version 2's tables, then `sessions`) and exactly the
+// golden rows below, checksums included; a store built by hand with the schema text that version
+// 2 has always written, holding version 2's rows, loads back to the hand-made state as one
+// session; and its first save makes it version 3 without touching its rows. The version-2
+// checksums were recorded from the store code as it was before the table descriptions (8296460),
+// so both directions hold between that code and this; the sessions row's and the version-3
+// format_version row's were recorded when version 3 was made.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
@@ -11,6 +13,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <string>
@@ -77,8 +81,17 @@ CREATE TABLE run_state(id INTEGER PRIMARY KEY CHECK (id = 1),
                        checksum INTEGER NOT NULL);
 )sql";
 
-const char* const kTables[] = {"meta",  "config",  "view_cells", "experiences",
-                               "links", "objects", "frames",     "run_state"};
+// The table version 3 added, as it writes it.
+const char* const kSessionsSchema =
+    "CREATE TABLE sessions(session INTEGER PRIMARY KEY, first_frame INTEGER NOT NULL, "
+    "frames INTEGER NOT NULL, input TEXT NOT NULL, started TEXT NOT NULL, "
+    "checksum INTEGER NOT NULL)";
+
+const std::vector<std::string> kVersion2Tables = {"meta",  "config",  "view_cells", "experiences",
+                                                  "links", "objects", "frames",     "run_state"};
+const std::vector<std::string> kVersion3Tables = {"meta",        "config",    "view_cells",
+                                                  "experiences", "links",     "objects",
+                                                  "frames",      "run_state", "sessions"};
 
 // One CREATE statement with its whitespace made canonical: runs of blanks become one space, with
 // none just inside parentheses and none before a comma or semicolon.
@@ -97,13 +110,14 @@ std::string canonical_sql(const std::string& sql) {
   return out;
 }
 
-// The CREATE statements of kVersion2Schema, canonical, in order.
-std::vector<std::string> version2_statements() {
+// The CREATE statements of kVersion2Schema, then kSessionsSchema, canonical, in order.
+std::vector<std::string> version3_statements() {
   std::vector<std::string> statements;
   std::string text = kVersion2Schema;
   std::size_t begin = 0;
   for (std::size_t end; (end = text.find(';', begin)) != std::string::npos; begin = end + 1)
     statements.push_back(canonical_sql(text.substr(begin, end - begin)));
+  statements.push_back(canonical_sql(kSessionsSchema));
   return statements;
 }
 
@@ -314,16 +328,26 @@ SequenceProgress hand_progress() {
   return p;
 }
 
+// The hand-made run's one session.
+const char* const kHandInput = "images hand/images";
+const char* const kHandStarted = "2026-12-17T14:19:20Z";
+// Recorded when version 3 was made (RowChecksum over the table name and the row's values).
+constexpr std::int64_t kFormatVersion3Checksum = -3871867733196811581;
+constexpr std::int64_t kHandSessionChecksum = -2592431642398245244;
+
 // The rows the hand-made run gives, in table order, each ending in its checksum as recorded from
 // the store code before the table descriptions. meta's config row and the config table depend on
 // every configuration key; they are checked against io/ini_config instead (golden_config_rows).
-std::map<std::string, std::vector<Row>> golden_rows() {
+// Version 3 differs in meta's format_version row and the sessions table (one session).
+std::map<std::string, std::vector<Row>> golden_rows(int version) {
   const double inf = std::numeric_limits<double>::infinity();
   const Blob empty;
   std::map<std::string, std::vector<Row>> g;
   g["meta"] = {
       {std::string("byte_order"), std::string("little"), i(5846134909909436038)},
-      {std::string("format_version"), std::string("2"), i(-3871868832708439792)},
+      version == 2
+          ? Row{std::string("format_version"), std::string("2"), i(-3871868832708439792)}
+          : Row{std::string("format_version"), std::string("3"), i(kFormatVersion3Checksum)},
       {std::string("front_end"), std::string("raw"), i(-8108369598116750726)},
       {std::string("front_end_settings"), std::string(""), i(7968649458299969614)},
       {std::string("program"), std::string("ratslam 0.1.0"), i(5598374284255292872)},
@@ -376,6 +400,9 @@ std::map<std::string, std::vector<Row>> golden_rows() {
                      doubles({2.5}),
                      empty,
                      i(3621142445411393432)}};
+  if (version >= 3)
+    g["sessions"] = {{i(1), i(0), i(3), std::string(kHandInput), std::string(kHandStarted),
+                      i(kHandSessionChecksum)}};
   return g;
 }
 
@@ -391,24 +418,26 @@ void add_config_rows(const SystemConfig& config, std::map<std::string, std::vect
 }
 
 // Every table of the store at `path`, rows in key order.
-std::map<std::string, std::vector<Row>> stored_rows(const std::string& path) {
+std::map<std::string, std::vector<Row>> stored_rows(const std::string& path,
+                                                    const std::vector<std::string>& tables) {
   RawDatabase db(path, SQLITE_OPEN_READONLY);
   std::map<std::string, std::vector<Row>> rows;
-  for (const char* table : kTables) {
-    const std::string t = table;
-    const std::string order = t == "meta"     ? "key"
-                              : t == "config" ? "section, key"
-                              : t == "frames" ? "frame"
-                                              : "id";
+  for (const std::string& t : tables) {
+    const std::string order = t == "meta"       ? "key"
+                              : t == "config"   ? "section, key"
+                              : t == "frames"   ? "frame"
+                              : t == "sessions" ? "session"
+                                                : "id";
     rows[t] = db.rows("SELECT * FROM " + t + " ORDER BY " + order);
   }
   return rows;
 }
 
 void expect_same_rows(const std::map<std::string, std::vector<Row>>& stored,
-                      const std::map<std::string, std::vector<Row>>& golden) {
-  for (const char* table : kTables) {
-    SCOPED_TRACE(std::string("table ") + table);
+                      const std::map<std::string, std::vector<Row>>& golden,
+                      const std::vector<std::string>& tables) {
+  for (const std::string& table : tables) {
+    SCOPED_TRACE("table " + table);
     const std::vector<Row>& s = stored.at(table);
     const std::vector<Row>& g = golden.at(table);
     ASSERT_EQ(s.size(), g.size());
@@ -419,8 +448,9 @@ void expect_same_rows(const std::map<std::string, std::vector<Row>>& stored,
 }
 
 // golden_rows with the configuration's rows, each table in key order (as stored_rows reads).
-std::map<std::string, std::vector<Row>> golden_with_config(const SystemConfig& config) {
-  std::map<std::string, std::vector<Row>> g = golden_rows();
+std::map<std::string, std::vector<Row>> golden_with_config(const SystemConfig& config,
+                                                           int version) {
+  std::map<std::string, std::vector<Row>> g = golden_rows(version);
   add_config_rows(config, g);
   auto text = [](const Value& v) { return std::get<std::string>(v); };
   std::sort(g["meta"].begin(), g["meta"].end(),
@@ -431,46 +461,69 @@ std::map<std::string, std::vector<Row>> golden_with_config(const SystemConfig& c
   return g;
 }
 
-TEST(MapStoreFormat, ANewStoreHasTheVersion2SchemaAndTheGoldenRows) {
+TEST(MapStoreFormat, ANewStoreHasTheVersion3SchemaAndTheGoldenRows) {
   TempDir dir("ratslam_store_format");
   const std::string path = dir.str("run.db");
   const SystemConfig config = small_config();
   {
     MapStore store = MapStore::create(path, config, "raw");
+    store.begin_session(kHandInput, kHandStarted);
     RatSlamSystem system(config);
     system.restore(hand_state());
     store.save(system, hand_frames(), hand_progress());
   }
   RawDatabase db(path, SQLITE_OPEN_READONLY);
   EXPECT_TRUE(db.rows("PRAGMA application_id") == std::vector<Row>{{i(0x52534D53)}});
-  EXPECT_TRUE(db.rows("PRAGMA user_version") == std::vector<Row>{{i(2)}});
+  EXPECT_TRUE(db.rows("PRAGMA user_version") == std::vector<Row>{{i(3)}});
   const std::vector<Row> master =
       db.rows("SELECT type, name, tbl_name, sql FROM sqlite_master ORDER BY rowid");
-  const std::vector<std::string> expected = version2_statements();
+  const std::vector<std::string> expected = version3_statements();
   ASSERT_EQ(master.size(), expected.size());
   for (std::size_t t = 0; t < expected.size(); ++t) {
-    SCOPED_TRACE(kTables[t]);
+    SCOPED_TRACE(kVersion3Tables[t]);
     EXPECT_EQ(std::get<std::string>(master[t][0]), "table");
-    EXPECT_EQ(std::get<std::string>(master[t][1]), kTables[t]);
+    EXPECT_EQ(std::get<std::string>(master[t][1]), kVersion3Tables[t]);
     EXPECT_EQ(canonical_sql(std::get<std::string>(master[t][3])), expected[t]);
   }
-  expect_same_rows(stored_rows(path), golden_with_config(config));
+  expect_same_rows(stored_rows(path, kVersion3Tables), golden_with_config(config, 3),
+                   kVersion3Tables);
+  // The recorded checksums are the ones RowChecksum gives (so they were not recorded wrongly).
+  EXPECT_EQ(kFormatVersion3Checksum,
+            RowChecksum("meta").add(std::string("format_version")).add(std::string("3")).value());
+  EXPECT_EQ(kHandSessionChecksum, RowChecksum("sessions")
+                                      .add(std::int64_t{1})
+                                      .add(std::int64_t{0})
+                                      .add(std::int64_t{3})
+                                      .add(std::string(kHandInput))
+                                      .add(std::string(kHandStarted))
+                                      .value());
+}
+
+// A version-2 store made by hand: the old schema text and the old rows.
+void write_version2_store(const std::string& path, const SystemConfig& config) {
+  RawDatabase db(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  db.exec(kVersion2Schema);
+  db.exec("PRAGMA application_id = 1381190995; PRAGMA user_version = 2");
+  for (const auto& [table, rows] : golden_with_config(config, 2))
+    for (const Row& row : rows) db.insert(table, row);
 }
 
 TEST(MapStoreFormat, AStoreWithTheVersion2SchemaTextAndGoldenRowsLoads) {
   TempDir dir("ratslam_store_format");
   const std::string path = dir.str("run.db");
   const SystemConfig config = small_config();
-  {
-    RawDatabase db(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
-    db.exec(kVersion2Schema);
-    db.exec("PRAGMA application_id = 1381190995; PRAGMA user_version = 2");
-    for (const auto& [table, rows] : golden_with_config(config))
-      for (const Row& row : rows) db.insert(table, row);
-  }
+  write_version2_store(path, config);
   const MapStore store = MapStore::open(path, false);
+  EXPECT_EQ(store.format_version(), 2);
   EXPECT_EQ(store.front_end(), "raw");
   EXPECT_EQ(store.frames(), 3u);
+  // Before sessions were recorded a store held one run: one session, its input and start unknown.
+  ASSERT_EQ(store.sessions().size(), 1u);
+  EXPECT_EQ(store.sessions()[0].number, 1);
+  EXPECT_EQ(store.sessions()[0].first_frame, 0u);
+  EXPECT_EQ(store.sessions()[0].frames, 3u);
+  EXPECT_EQ(store.sessions()[0].input, "");
+  EXPECT_EQ(store.sessions()[0].started, "");
   const std::optional<SystemState> state = store.load_state();
   ASSERT_TRUE(state.has_value());
   test::expect_same_states(*state, hand_state());
@@ -480,6 +533,7 @@ TEST(MapStoreFormat, AStoreWithTheVersion2SchemaTextAndGoldenRowsLoads) {
     EXPECT_EQ(frames[f].name, expected[f].name);
     test::expect_same_frames(frames[f].result, expected[f].result);
     EXPECT_EQ(frames[f].result.action.relative_rad, expected[f].result.action.relative_rad);
+    EXPECT_EQ(frames[f].session, 1);
   }
   const SequenceProgress p = store.load_progress(), q = hand_progress();
   EXPECT_EQ(p.image_width, q.image_width);
@@ -494,6 +548,79 @@ TEST(MapStoreFormat, AStoreWithTheVersion2SchemaTextAndGoldenRowsLoads) {
   RatSlamSystem system(config);
   store.restore(system);
   test::expect_same_states(system.state(), hand_state());
+}
+
+TEST(MapStoreFormat, AVersion2StoreBecomesVersion3WithItsFirstSaveKeepingItsRows) {
+  TempDir dir("ratslam_store_format");
+  const std::string path = dir.str("run.db");
+  const SystemConfig config = small_config();
+  write_version2_store(path, config);
+  {
+    // Opened for writing but not saved into: still version 2, byte for byte.
+    std::ifstream before_file(path, std::ios::binary);
+    const std::string before((std::istreambuf_iterator<char>(before_file)), {});
+    { MapStore untouched = MapStore::open(path, true); }
+    std::ifstream after_file(path, std::ios::binary);
+    EXPECT_EQ(std::string((std::istreambuf_iterator<char>(after_file)), {}), before);
+  }
+  {
+    // A second session of one frame (frame 3), as `run --extend` saves it.
+    MapStore store = MapStore::open(path, true);
+    store.begin_session("images second/images", "2026-12-18T09:00:00Z");
+    SystemState state = hand_state();
+    state.frames = 4;
+    state.time = 4.0;
+    RatSlamSystem system(config);
+    system.restore(state);
+    StoredFrame frame = hand_frames()[2];
+    frame.result.frame = 3;
+    frame.name = "g0.png";
+    store.save(system, {frame}, hand_progress());
+  }
+  RawDatabase db(path, SQLITE_OPEN_READONLY);
+  EXPECT_TRUE(db.rows("PRAGMA user_version") == std::vector<Row>{{i(3)}});
+  std::map<std::string, std::vector<Row>> stored = stored_rows(path, kVersion3Tables);
+  const std::map<std::string, std::vector<Row>> v2 = golden_with_config(config, 2),
+                                                v3 = golden_with_config(config, 3);
+  // meta as version 3 writes it; the old config, view cells and frames rows as they were.
+  expect_same_rows(stored, v3, {"meta", "config", "view_cells", "experiences", "links", "objects"});
+  ASSERT_EQ(stored["frames"].size(), 4u);
+  stored["frames"].pop_back();
+  expect_same_rows(stored, v2, {"frames"});
+  const std::vector<Row> sessions = {
+      v3.at("sessions")[0],
+      {i(2), i(3), i(1), std::string("images second/images"), std::string("2026-12-18T09:00:00Z"),
+       RowChecksum("sessions")
+           .add(std::int64_t{2})
+           .add(std::int64_t{3})
+           .add(std::int64_t{1})
+           .add(std::string("images second/images"))
+           .add(std::string("2026-12-18T09:00:00Z"))
+           .value()}};
+  // The old session's input and start stay unknown ("").
+  Row old_session = {i(1),
+                     i(0),
+                     i(3),
+                     std::string(""),
+                     std::string(""),
+                     RowChecksum("sessions")
+                         .add(std::int64_t{1})
+                         .add(std::int64_t{0})
+                         .add(std::int64_t{3})
+                         .add(std::string(""))
+                         .add(std::string(""))
+                         .value()};
+  ASSERT_EQ(stored["sessions"].size(), 2u);
+  EXPECT_TRUE(stored["sessions"][0] == old_session) << describe(stored["sessions"][0]);
+  EXPECT_TRUE(stored["sessions"][1] == sessions[1]) << describe(stored["sessions"][1]);
+  const MapStore store = MapStore::open(path, false);
+  EXPECT_EQ(store.format_version(), 3);
+  ASSERT_EQ(store.sessions().size(), 2u);
+  EXPECT_EQ(store.sessions()[1].first_frame, 3u);
+  const std::vector<StoredFrame> frames = store.load_frames();
+  ASSERT_EQ(frames.size(), 4u);
+  EXPECT_EQ(frames[2].session, 1);
+  EXPECT_EQ(frames[3].session, 2);
 }
 
 }  // namespace
