@@ -12,11 +12,32 @@
 #include "config/ini_config.hpp"
 #include "eval/threshold_sweep.hpp"
 #include "pipeline/evaluation.hpp"
+#include "registry/frontend_registry.hpp"
 
 namespace ratslam::python {
 namespace py = pybind11;
 
 void bind_evaluation(py::module_& m) {
+  // The front ends come from the registry (registry/frontend_registry.hpp), not a hand list.
+  std::vector<std::string> frontends = eval::eval_frontend_names();
+  for (std::string& f : frontends) f = "'" + f + "'";
+  static const std::string doc =
+      R"(Loop-closure precision/recall over a threshold sweep, as `ratslam eval` does.
+
+images: image folders (traversals in order); ground_truth: correspondence CSV, pair CSV or
+matrix image; out_dir: where summary.json, pr_*.csv, frames_*.csv and runs/ go;
+presets / configs: parameter sets side by side (built-in names / INI files);
+frontends: )" +
+      join_front_end_names(frontends) +
+      R"(; thresholds: 'a:b:n', 't1,t2,...' or a list of floats
+('' : the default sweep); tolerance: places either side counted true (-1: 3 for traversals,
+0 for one sequence); min_gap: one sequence, nearer matches not counted; perturb: e.g.
+'noise:sigma=0.05,seed=3'; perturb_from: first perturbed traversal; full_runs: the full
+RatSLAM run at each best threshold; sequence: L > 0 evaluates sequence view cells of length L
+over each front end, sweeping the uniqueness threshold.
+
+Returns summary.json as a dict: {'frames', 'positives', 'configs': [{'name', 'best_f1', ...,
+'curve': [...]}], ...}.)";
   m.def(
       "evaluate",
       [](const std::vector<std::string>& images, const std::string& ground_truth,
@@ -60,20 +81,7 @@ void bind_evaluation(py::module_& m) {
       py::arg("frontends") = std::vector<std::string>{"raw"}, py::arg("thresholds") = "",
       py::arg("tolerance") = -1, py::arg("min_gap") = 10, py::arg("perturb") = "",
       py::arg("perturb_from") = 0, py::arg("full_runs") = true, py::arg("sequence") = 0,
-      R"(Loop-closure precision/recall over a threshold sweep, as `ratslam eval` does.
-
-images: image folders (traversals in order); ground_truth: correspondence CSV, pair CSV or
-matrix image; out_dir: where summary.json, pr_*.csv, frames_*.csv and runs/ go;
-presets / configs: parameter sets side by side (built-in names / INI files);
-frontends: 'raw', 'hsi', 'ft', 'gist'; thresholds: 'a:b:n', 't1,t2,...' or a list of floats
-('' : the default sweep); tolerance: places either side counted true (-1: 3 for traversals,
-0 for one sequence); min_gap: one sequence, nearer matches not counted; perturb: e.g.
-'noise:sigma=0.05,seed=3'; perturb_from: first perturbed traversal; full_runs: the full
-RatSLAM run at each best threshold; sequence: L > 0 evaluates sequence view cells of length L
-over each front end, sweeping the uniqueness threshold.
-
-Returns summary.json as a dict: {'frames', 'positives', 'configs': [{'name', 'best_f1', ...,
-'curve': [...]}], ...}.)");
+      doc.c_str());
 }
 
 }  // namespace ratslam::python

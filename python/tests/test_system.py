@@ -70,9 +70,10 @@ def test_repeated_frame_is_recognised(tiny_config):
     second = system.step(b, vtrans=0.5, vrot=0.0, dt=0.1)
     again = system.step(a, vtrans=0.5, vrot=0.0, dt=0.1)
     # Two different textures make two templates; the repeat matches the first exactly.
-    assert (first.view_id, first.is_new) == (0, True)
-    assert (second.view_id, second.is_new) == (1, True)
-    assert (again.view_id, again.is_new) == (0, False)
+    assert (first.template_id, first.template_new) == (0, True)
+    assert (second.template_id, second.template_new) == (1, True)
+    assert (again.template_id, again.template_new) == (0, False)
+    assert (again.view_id, again.is_new) == (0, False)  # the names before the CSV rule
     assert again.match_error == pytest.approx(0.0, abs=1e-12)
     assert math.isinf(first.match_error)  # nothing stored to compare with
     assert system.templates == 2 and system.frames == 3
@@ -88,31 +89,32 @@ def test_grey_and_bgr_frames_of_the_same_scene_give_the_same_template(tiny_confi
     system = ratslam.System.from_config(tiny_config)
     system.step(grey)
     result = system.step(bgr, vtrans=0.1, dt=0.1)
-    assert (result.view_id, result.is_new) == (0, False)
+    assert (result.template_id, result.template_new) == (0, False)
     rgb = system.step(bgr[:, :, ::-1], vtrans=0.1, dt=0.1, rgb=True)  # a strided view
-    assert (rgb.view_id, rgb.is_new) == (0, False)
+    assert (rgb.template_id, rgb.template_new) == (0, False)
 
 
 def test_experiences_grow_along_a_route_and_arrays_have_the_right_dtypes(tiny_config):
     rng = np.random.default_rng(3)
     system = ratslam.System.from_config(tiny_config)
-    assert system.experiences().shape == (0,)
-    assert system.links().shape == (0,)
+    assert system.experiences.shape == (0,)
+    assert system.links.shape == (0,)
     counts = []
     results = []
     for _ in range(30):
         results.append(system.step(block_texture(rng), vtrans=1.0, vrot=0.05, dt=0.5))
-        counts.append(len(system.experiences()))
+        counts.append(len(system.experiences))
     # Every frame is a new place: a new view cell, hence a new experience, every frame.
     assert counts == list(range(1, 31))
-    assert [r.view_id for r in results] == list(range(30))
-    assert all(r.is_new for r in results)
+    assert [r.template_id for r in results] == list(range(30))
+    assert all(r.template_new for r in results)
     assert results[0].action == "create_node"
     assert {r.action for r in results} <= {"none", "create_node", "create_edge", "set_node"}
-    exps = system.experiences()
-    links = system.links()
-    assert exps.dtype.names == ("id", "x", "y", "th", "view_id", "time")
-    assert links.dtype.names == ("from", "to", "d", "heading_rad", "facing_rad", "dt")
+    exps = system.experiences
+    links = system.links
+    # The columns of experiences.csv and links.csv.
+    assert exps.dtype.names == ("id", "x", "y", "th", "template_id", "time")
+    assert links.dtype.names == ("from", "to", "d", "heading", "facing", "dt")
     assert exps.dtype["id"] == np.int32 and exps.dtype["x"] == np.float64
     assert links.dtype["from"] == np.int32 and links.dtype["d"] == np.float64
     assert exps.shape == (counts[-1],)
@@ -123,7 +125,7 @@ def test_experiences_grow_along_a_route_and_arrays_have_the_right_dtypes(tiny_co
     assert list(links["from"]) == list(range(29)) and list(links["to"]) == list(range(1, 30))
     np.testing.assert_allclose(links["d"], 0.5)
     np.testing.assert_allclose(links["dt"], 0.5)
-    np.testing.assert_allclose(links["facing_rad"], 0.025)
+    np.testing.assert_allclose(links["facing"], 0.025)
     np.testing.assert_allclose(np.diff(exps["time"]), 0.5)
     # The route is driven forwards at 1 m/s: the map's last experience lies away from the first.
     assert math.hypot(exps["x"][-1] - exps["x"][0], exps["y"][-1] - exps["y"][0]) > 1.0
@@ -131,7 +133,7 @@ def test_experiences_grow_along_a_route_and_arrays_have_the_right_dtypes(tiny_co
     assert last.experience_id in set(exps["id"].tolist())
     x, y, th = last.map_pose
     assert all(math.isfinite(v) for v in (x, y, th))
-    best = system.pose_cell_best()
+    best = system.pose_cell_best
     assert len(best) == 3 and all(isinstance(v, float) for v in best)
     assert best == last.pose_cells
 
@@ -179,8 +181,8 @@ def test_sequence_view_cells_recognise_a_repeated_route_whose_single_frames_repe
             image = np.clip(looks[look].astype(np.int16) + noise, 0, 255).astype(np.uint8)
             r = system.step(image, 1.0, 0.0, 0.1)
             p = plain.step(image, 1.0, 0.0, 0.1)
-            if p.is_new:
-                made_at[p.view_id] = frame
+            if p.template_new:
+                made_at[p.template_id] = frame
             if lap == 0:
                 assert r.matched_frame == -1
                 continue
@@ -189,7 +191,7 @@ def test_sequence_view_cells_recognise_a_repeated_route_whose_single_frames_repe
                     recognised_right += 1
                 else:
                     wrong += 1
-            if not p.is_new and made_at[p.view_id] == place:
+            if not p.template_new and made_at[p.template_id] == place:
                 plain_right += 1
     assert recognised_right >= 80 - 11 - 5  # all but the first L - 1 and a few
     assert wrong == 0
