@@ -18,6 +18,7 @@
 #include "pipeline/sequence_runner.hpp"
 #include "pipeline/tuc_input.hpp"
 #include "registry/frontend_registry.hpp"
+#include "store/map_store.hpp"
 
 namespace ratslam::cli {
 namespace {
@@ -38,6 +39,8 @@ struct RunArguments {
   std::string map_store;
   std::size_t map_save_interval = 100;
   bool resume = false;
+  bool extend = false;
+  bool frontend_given = false;        //!< --frontend given (else raw; --extend: the map's)
   FrontEndOptions front_end_options;  //!< the front ends' own options (--detector, ...)
   std::string tuc;                    //!< --tuc: a TUC map-only input (odom2 + loop lines)
   frontends::LoopCandidateParams loop_candidates;
@@ -45,18 +48,42 @@ struct RunArguments {
   std::string map_solver;  //!< --map-solver (empty: the config's map_solver)
 };
 
+// --extend without --config/--preset or --frontend: the map's own (the store is only read here).
+void use_the_maps_own(const RunArguments& args, SystemConfig& config, std::string& frontend) {
+  const store::MapStore map = store::MapStore::open(args.map_store, false);
+  if (args.config.empty()) {
+    if (!args.config.overrides.empty() || args.config.no_crop)
+      throw std::invalid_argument(
+          "--set and --no-crop change a configuration: give --config or --preset with them");
+    config = map.config();
+    spdlog::info("the configuration of {}", args.map_store);
+  }
+  if (!args.frontend_given) frontend = map.front_end();
+}
+
 void execute(const RunArguments& args) {
-  // Map-only TUC input has its own preset (metre-scale pose cells for indoor runs).
-  SystemConfig config = args.config.resolve_one(args.tuc.empty() ? "stlucia" : "tuc").config;
+  SystemConfig config;
+  std::string frontend = args.frontend;
+  if (args.extend && (args.config.empty() || !args.frontend_given)) {
+    if (!args.config.empty()) config = args.config.resolve_one("").config;
+    use_the_maps_own(args, config, frontend);
+  } else {
+    // Map-only TUC input has its own preset (metre-scale pose cells for indoor runs).
+    config = args.config.resolve_one(args.tuc.empty() ? "stlucia" : "tuc").config;
+  }
   if (args.sequence_length > 0) config.sequence.length = args.sequence_length;
   if (!args.map_solver.empty()) config.experience_map.map_solver = args.map_solver;
   config.validate();
-  const FrontEndEntry& front_end = *find_front_end(args.frontend);  // --frontend checks the name
+  const FrontEndEntry* entry = find_front_end(frontend);  // --frontend checks the name
+  if (!entry || !entry->make_view_cells)
+    throw std::invalid_argument(args.map_store + ": made with front end '" + frontend +
+                                "', which `ratslam run` does not offer");
+  const FrontEndEntry& front_end = *entry;
   if (config.sequence.enabled() && !front_end.make_frame_descriptor_encoder)
     throw std::invalid_argument(
         "--sequence works with --frontend " +
         join_front_end_names(sequence_matching::sequence_frontend_names(), " or ") + ", not " +
-        args.frontend);
+        frontend);
   SequenceInput input = args.input;
   if (!args.tuc.empty() && !input.odometry_csv.empty())
     throw InputError("--tuc brings its own odometry: give no --odometry with it");
@@ -82,10 +109,11 @@ void execute(const RunArguments& args) {
   }
   if (front_end.store_settings)
     options.front_end_settings = front_end.store_settings(args.front_end_options);
-  options.front_end = args.frontend;
+  options.front_end = frontend;
   options.map_store = args.map_store;
   options.map_save_interval = args.map_save_interval;
   options.resume = args.resume;
+  options.extend = args.extend;
   options.trajectory_gt = args.trajectory_gt;
   if (!args.tuc.empty())
     use_tuc_dataset(load_tuc_dataset(args.tuc), args.tuc, args.loop_candidates, input, options);
@@ -134,7 +162,8 @@ void add_run_command(CLI::App& app) {
   run->add_option("--frontend", args->frontend, front_end_option_help())
       ->check(CLI::IsMember(
           front_end_names([](const FrontEndEntry& e) { return bool(e.make_view_cells); })))
-      ->capture_default_str();
+      ->capture_default_str()
+      ->each([args](const std::string&) { args->frontend_given = true; });
   auto* map = run->add_option("--map", args->map_store,
                               "SQLite map store to save the run into as it goes (must not exist "
                               "unless --resume; docs/map-store.md)");
@@ -143,9 +172,17 @@ void add_run_command(CLI::App& app) {
       ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}))
       ->needs(map)
       ->capture_default_str();
-  run->add_flag("--resume", args->resume,
-                "continue the run saved in --map (same input, configuration and front end)")
-      ->needs(map);
+  auto* resume =
+      run->add_flag("--resume", args->resume,
+                    "continue the run saved in --map (same input, configuration and front end)");
+  resume->needs(map);
+  run->add_flag("--extend", args->extend,
+                "add this input to the map saved in --map as a new session, which localises "
+                "against the map and keeps learning (same configuration, front end and image "
+                "size; without --config/--preset and --frontend, the map's own; "
+                "docs/map-store.md)")
+      ->needs(map)
+      ->excludes(resume);
   run->add_option("--sequence", args->sequence_length,
                   "sequence view cells of this length (SeqSLAM-style sequence matching over the "
                   "front end's descriptors; overrides [sequence] length)")

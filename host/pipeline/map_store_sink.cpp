@@ -3,12 +3,20 @@
 namespace ratslam {
 
 MapStoreSink::MapStoreSink(store::MapStore& store, const MotionSource& motion,
-                           std::size_t save_interval, cv::Size last_size, std::size_t last_segment)
+                           std::size_t save_interval, cv::Size last_size, std::size_t last_segment,
+                           const std::optional<NewSession>& new_session)
     : store_(store),
       motion_(motion),
       save_interval_(save_interval),
       size_(last_size),
-      segment_(last_segment) {}
+      segment_(last_segment) {
+  // Nothing is written yet: the session's row comes with the first save.
+  if (new_session) store_.begin_session(new_session->input, new_session->started);
+}
+
+void MapStoreSink::check_first_frame(const Frame& frame) const {
+  store_.check_same_image_size(frame.image.cols, frame.image.rows);
+}
 
 void MapStoreSink::add(const FrameEvent& event) {
   size_ = event.frame.image.size();

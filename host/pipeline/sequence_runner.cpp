@@ -14,8 +14,10 @@
 #include "io/rosbag2_source.hpp"
 #include "io/rosbag_source.hpp"
 #include "pipeline/experience_map_sink.hpp"
+#include "pipeline/first_frame_check.hpp"
 #include "pipeline/frame_loop.hpp"
 #include "pipeline/frames_csv_sink.hpp"
+#include "pipeline/input_description.hpp"
 #include "pipeline/map_plot_sink.hpp"
 #include "pipeline/map_store_sink.hpp"
 #include "pipeline/motion_source.hpp"
@@ -107,12 +109,28 @@ class RunTally final : public FrameSink {
   bool keep_;
 };
 
-// The map store of a run: a new one, or the saved run to continue (`--resume`), restored into
-// `system` and `motion`; `resumed` then receives its progress and frames.
+// The map store of a run: a new one, the saved map to add a session to (`--extend`: restored
+// into `system`, which begins the session), or the saved run to continue (`--resume`), restored
+// into `system` and `motion`; `resumed` then receives its progress and the frames of its last
+// session (the one being continued).
 store::MapStore open_run_store(const SystemConfig& config, const RunOptions& options,
                                RatSlamSystem& system, MotionSource& motion,
                                store::SequenceProgress& resumed,
                                std::vector<store::StoredFrame>& saved_frames) {
+  if (options.extend) {
+    // Opened for writing, but nothing is written before the first save: a refusal below (or
+    // the first frame's size check) leaves the store as it was.
+    store::MapStore map_store = store::MapStore::open(options.map_store, true);
+    map_store.check_same_run(config, options.front_end);
+    map_store.check_same_front_end_settings(options.front_end_settings);
+    map_store.restore(system);
+    system.begin_session();
+    const std::size_t sessions = map_store.sessions().size();
+    spdlog::info("extending {} ({} frames in {} session{}, {} view cells, {} experiences)",
+                 options.map_store, map_store.frames(), sessions, sessions == 1 ? "" : "s",
+                 system.view_cells().size(), system.experience_map().experiences().size());
+    return map_store;
+  }
   if (!options.resume || !std::filesystem::exists(options.map_store)) {
     if (options.resume)
       spdlog::info("{} does not exist: nothing to resume, starting a new map", options.map_store);
@@ -134,7 +152,17 @@ store::MapStore open_run_store(const SystemConfig& config, const RunOptions& opt
     throw store::MapStoreError(options.map_store + ": saved visual odometry: " + e.what());
   }
   saved_frames = map_store.load_frames();
-  spdlog::info("resuming {} after its {} saved frames", options.map_store, saved_frames.size());
+  // An extended map continues its last session: the frames of that session's input.
+  if (!map_store.sessions().empty()) {
+    const store::MapSession& last = map_store.sessions().back();
+    saved_frames.erase(saved_frames.begin(),
+                       saved_frames.begin() + static_cast<std::ptrdiff_t>(last.first_frame));
+    if (map_store.sessions().size() > 1)
+      spdlog::info("resuming session {} of {} after its {} saved frames", last.number,
+                   options.map_store, saved_frames.size());
+    else
+      spdlog::info("resuming {} after its {} saved frames", options.map_store, saved_frames.size());
+  }
   return map_store;
 }
 
@@ -146,6 +174,11 @@ void check_run_options(const RunOptions& options) {
     throw std::invalid_argument("the map store save interval must be at least 1 frame");
   if (!options.map_store.empty() && options.resume && options.openratslam_export)
     throw std::invalid_argument("--openratslam-export cannot be combined with --resume");
+  if (options.extend && options.map_store.empty())
+    throw std::invalid_argument("--extend adds a session to a map store: give --map");
+  if (options.extend && options.resume)
+    throw std::invalid_argument(
+        "--extend and --resume: give --resume alone to continue an interrupted --extend run");
 }
 
 // The counts of the finished map (the frame counts are RunTally's).
@@ -205,8 +238,15 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
   std::optional<MapStoreSink> store_sink;
   if (!options.map_store.empty()) {
     map_store.emplace(open_run_store(config, options, system, motion, resumed, saved_frames));
+    std::optional<MapStoreSink::NewSession> session;
+    if (options.extend || map_store->frames() == 0)
+      session = MapStoreSink::NewSession{describe_input(input), store::utc_timestamp_now()};
     store_sink.emplace(*map_store, motion, options.map_save_interval,
-                       cv::Size(resumed.image_width, resumed.image_height), resumed.segment);
+                       cv::Size(resumed.image_width, resumed.image_height), resumed.segment,
+                       session);
+    if (options.extend)
+      source = std::make_unique<FirstFrameCheck>(
+          std::move(source), [&](const Frame& frame) { store_sink->check_first_frame(frame); });
   }
 
   RunSummary summary;

@@ -68,6 +68,13 @@ struct RunOptions {
   //! Continue the run saved in map_store: same input, configuration and front end; its frames
   //! are skipped and the outputs cover the whole sequence. A missing store starts a new one.
   bool resume = false;
+  //! Add this input to the map saved in map_store as a new session (docs/map-store.md,
+  //! "Sessions"): the store must exist and have this run's configuration, front end, front-end
+  //! settings and image size (MapStoreError naming the difference, the store unchanged); its
+  //! system is restored, begins a session (RatSlamSystem::begin_session) and keeps learning.
+  //! frames.csv holds this session's frames (numbered on from the store's), the map outputs the
+  //! whole map. Not with resume (a resume of an interrupted extension continues its session).
+  bool extend = false;
   //! out_dir may hold an earlier run's outputs: they are removed first (else that is an error;
   //! io/output_folder.hpp). A resumed run overwrites its own.
   bool overwrite = false;

@@ -83,9 +83,8 @@ def test_a_loaded_map_extended_by_a_second_session_closes_onto_the_first(tiny_co
     links = second.links
     crossing = [(a, b) for a, b in zip(links["from"], links["to"]) if (a < old) != (b < old)]
     assert crossing
-    # The second session is not joined by a link from where the first one ended: every link
-    # into it was made at a recognised place, never from experience old - 1 to a new one.
-    assert not any(a == old - 1 and b >= old for a, b in crossing)
+    # The second session began at no experience: not linked on from where the first one ended.
+    assert results[0].action_src == -1
     assert [s["session"] for s in second.sessions] == [1, 2]
     assert second.sessions[1]["first_frame"] == 40 and second.sessions[1]["frames"] == 40
     # Saved again, both sessions come back.
