@@ -355,7 +355,7 @@ TEST_F(MapStoreTest, NewerFormatVersionIsRefused) {
     db.exec("PRAGMA user_version = " + std::to_string(store::kMapStoreFormatVersion + 1));
   }
   EXPECT_ERROR_MENTIONING(MapStoreError, MapStore::open(path, false),
-                          {path, "format version 3", "newer", "up to version 2"});
+                          {path, "format version 4", "newer", "up to version 3"});
 }
 
 // A damaged store: SQLite reports it on open (integrity check) or while reading it; either way
