@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "slam/angle_constants.hpp"
 
@@ -84,7 +86,8 @@ void ExperienceActionSelector::restore(const ExperienceSelectorState& state) {
 }
 
 ExperienceAction ExperienceActionSelector::select(const PoseCellPose& best, int view_id,
-                                                  double view_delta_th_cells) {
+                                                  double view_delta_th_cells,
+                                                  const LoopLinkGate& gate) {
   if (!std::isfinite(best.x) || !std::isfinite(best.y) || !std::isfinite(best.th) ||
       !std::isfinite(view_delta_th_cells))
     throw std::invalid_argument("ExperienceActionSelector::select: pose is not finite");
@@ -135,6 +138,24 @@ ExperienceAction ExperienceActionSelector::select(const PoseCellPose& best, int 
       nearest_delta = d;
       nearest = id;
     }
+  }
+  if (gate && nearest >= 0 && nearest_delta < threshold && !gate(nearest)) {
+    // Rejected: the next nearest within the threshold, in the same order, until one passes.
+    std::vector<std::pair<double, int>> within;
+    for (int id : candidates) {
+      if (id == current_ || id == nearest) continue;
+      const double d = distance(corrected, experiences_[id].pose);
+      if (d < threshold) within.emplace_back(d, id);
+    }
+    std::stable_sort(within.begin(), within.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    nearest = -1;
+    for (const auto& [d, id] : within)
+      if (gate(id)) {
+        nearest = id;
+        nearest_delta = d;
+        break;
+      }
   }
   if (nearest >= 0 && nearest_delta < threshold) {
     current_ = nearest;

@@ -3,6 +3,7 @@
 // and decides per frame whether to create an experience, close a loop, or do nothing.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "slam/experience_action.hpp"
@@ -22,6 +23,9 @@ struct ExperienceSelectorState {
   int previous_view = -1;               //!< view cell of the last frame
 };
 
+//! Whether a loop link to this experience may be made (the experience map's consistency gate).
+using LoopLinkGate = std::function<bool(int experience_id)>;
+
 class ExperienceActionSelector {
  public:
   explicit ExperienceActionSelector(const PoseCellParams& params);
@@ -32,7 +36,10 @@ class ExperienceActionSelector {
   //! taken as best.th - view_delta_th_cells) against the current experience: if the view has no
   //! experience -> kCreateNode; if delta_pc > threshold or the view changed, the nearest other
   //! experience of this view within the threshold -> kCreateEdge, else kCreateNode; else kNone.
-  ExperienceAction select(const PoseCellPose& best, int view_id, double view_delta_th_cells);
+  //! `gate` (if set) is asked about each experience within the threshold, nearest first, and
+  //! the nearest it accepts is linked to; if it accepts none -> kCreateNode.
+  ExperienceAction select(const PoseCellPose& best, int view_id, double view_delta_th_cells,
+                          const LoopLinkGate& gate = {});
 
   //! Localisation without learning: the experience of view `view_id` nearest to `best` (heading
   //! corrected as in select), whatever the distance; -1 if the view has none. `distance`

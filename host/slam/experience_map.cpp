@@ -67,6 +67,7 @@ void ExperienceMap::add_link(int from, int to, double rel_rad) {
   link.dt = accum_dt_;  // time since leaving `from` (OpenRatSLAM: since start, defect 3)
   links_from_[from].push_back(static_cast<int>(links_.size()));
   links_.push_back(link);
+  travelled_ += link.d;
 }
 
 void ExperienceMap::switch_to(int dest, double rel_rad) {
@@ -109,6 +110,7 @@ bool ExperienceMap::apply(const ExperienceAction& action, int view_id) {
       experiences_.push_back(e);
       links_from_.emplace_back();
       if (current_ >= 0) add_link(current_, e.id, 0.0);
+      travelled_at_.push_back(travelled_);  // after its creating link
       // Always a real switch (e.id is never current), the first node included: OpenRatSLAM
       // skipped the reset there because its current id already was 0, so the offset driven
       // before the first node was counted again in the second.
@@ -187,6 +189,9 @@ void ExperienceMap::restore(const ExperienceMapState& state) {
                                   " has a non-finite pose or time");
   }
   std::vector<std::vector<int>> links_from(state.experiences.size());
+  std::vector<double> travelled_at(state.experiences.size(), 0.0);
+  double travelled = 0.0;
+  int newest = 0;  // as the pose-graph solver reads the links: one to a newer experience made it
   for (std::size_t i = 0; i < state.links.size(); ++i) {
     const ExperienceLink& l = state.links[i];
     if (l.from < 0 || l.from >= size || l.to < 0 || l.to >= size)
@@ -197,6 +202,11 @@ void ExperienceMap::restore(const ExperienceMapState& state) {
       throw std::invalid_argument("experience map state: link " + std::to_string(i) +
                                   " holds a non-finite value");
     links_from[l.from].push_back(static_cast<int>(i));  // creation order, as add_link
+    travelled += l.d;
+    if (l.to > newest) {
+      newest = l.to;
+      travelled_at[l.to] = travelled;
+    }
   }
   for (const MapObject& o : state.objects)
     if (o.experience_id < 0 || o.experience_id >= size)
@@ -212,6 +222,8 @@ void ExperienceMap::restore(const ExperienceMapState& state) {
   links_ = state.links;
   objects_ = state.objects;
   links_from_ = std::move(links_from);
+  travelled_at_ = std::move(travelled_at);
+  travelled_ = travelled;
   current_ = state.current;
   accum_dx_ = state.accum_dx;
   accum_dy_ = state.accum_dy;
@@ -230,6 +242,19 @@ double ExperienceMap::robot_y() const {
 }
 
 double ExperienceMap::robot_th() const { return facing_; }
+
+double ExperienceMap::travelled_since(int id) const {
+  return travelled_ - travelled_at_.at(static_cast<std::size_t>(id)) +
+         std::hypot(accum_dx_, accum_dy_);
+}
+
+bool ExperienceMap::loop_link_consistent(int dest) const {
+  const Experience& e = experiences_.at(static_cast<std::size_t>(dest));
+  if (params_.exp_loop_gate_m <= 0.0) return true;
+  const double bound =
+      params_.exp_loop_gate_m + params_.exp_loop_gate_fraction * travelled_since(dest);
+  return std::hypot(robot_x() - e.x, robot_y() - e.y) <= bound;
+}
 
 void ExperienceMap::add_object(const MapObject& object) {
   if (object.experience_id < 0 || object.experience_id >= static_cast<int>(experiences_.size()))

@@ -85,6 +85,15 @@ class ExperienceMap {
   //! kCreateNode dest_id (when >= 0) is not size(), or a switch's dest_id is unknown.
   bool apply(const ExperienceAction& action, int view_id);
 
+  //! Odometry driven since experience `id` was made, m: the lengths of every link made after
+  //! the one that created it, plus the dead reckoning since the current experience. Throws
+  //! std::out_of_range for an unknown id.
+  double travelled_since(int id) const;
+  //! The loop-link gate (exp_loop_gate_m, exp_loop_gate_fraction): true when the gate is off,
+  //! or when the robot's map position lies within exp_loop_gate_m + exp_loop_gate_fraction *
+  //! travelled_since(dest) of experience `dest`. Throws std::out_of_range for an unknown id.
+  bool loop_link_consistent(int dest) const;
+
   //! One relaxation pass over all links (Gauss-Seidel, exp_correction).
   void relax_once();
 
@@ -121,6 +130,9 @@ class ExperienceMap {
   std::vector<ExperienceLink> links_;
   std::vector<MapObject> objects_;
   std::vector<std::vector<int>> links_from_;  // per experience: indices into links_
+  // For travelled_since, derived from links_ (restore rebuilds them; nothing more is saved):
+  std::vector<double> travelled_at_;  // per experience: sum of link lengths up to its creation
+  double travelled_ = 0.0;            // sum of every link's length
   int current_ = -1;
   double accum_dx_ = 0.0, accum_dy_ = 0.0;  // dead reckoning since the current experience
   double accum_dt_ = 0.0;                   // time since the current experience

@@ -14,6 +14,9 @@ void ExperienceMapParams::validate() const {
   // check_range also rejects NaN and infinity.
   check_range("exp_initial_em_deg", exp_initial_em_deg, -360.0, 360.0);
   check_range("exp_bounded_loops", exp_bounded_loops, 0, std::numeric_limits<int>::max());
+  // 0 is off; a gate tighter than a millimetre would reject every loop.
+  if (exp_loop_gate_m != 0.0) check_range("exp_loop_gate_m", exp_loop_gate_m, 1e-3, 1e9);
+  check_range("exp_loop_gate_fraction", exp_loop_gate_fraction, 0.0, 1e3);
   solver_kind();
   robust_kind();
   check_range("map_robust_scale", map_robust_scale, 1e-6, 1e6);

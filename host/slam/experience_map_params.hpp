@@ -29,6 +29,18 @@ struct ExperienceMapParams {
   //! runs none except after an action that adds a loop link, then N passes, so a frame without
   //! a loop costs nothing however large the map.
   int exp_bounded_loops = 0;
+  //! `exp_loop_gate_m` (ours), m: 0 (default) accepts every loop link the pose cells propose
+  //! (OpenRatSLAM). > 0 rejects a loop link when the map distance between the robot (its current
+  //! experience plus the dead reckoning since) and the experience it would link to exceeds
+  //! exp_loop_gate_m + exp_loop_gate_fraction * (distance travelled since that experience was
+  //! made): a place the map puts much farther away than odometry could have drifted is a false
+  //! match the pose-cell torus let through (it wraps: far places share cells). The selector then
+  //! tries the next experience of the view, or makes a new one.
+  double exp_loop_gate_m = 0.0;
+  //! `exp_loop_gate_fraction` (ours), m per m travelled: how fast that bound grows with the
+  //! odometry driven since the linked experience was made (its possible drift). Used only when
+  //! exp_loop_gate_m > 0.
+  double exp_loop_gate_fraction = 0.1;
 
   //! `map_solver` (ours): "relax" (OpenRatSLAM's relaxation) or "ceres" (pose graph).
   std::string map_solver = "relax";
