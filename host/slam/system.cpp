@@ -53,8 +53,12 @@ FrameResult RatSlamSystem::step(const cv::Mat& image, ChannelOrder order, const 
   if (frames_ > 0) pose_cells_.on_odometry(motion.vtrans, motion.vrot, motion.dt);
   map_.on_odometry(motion.vtrans, motion.vrot, motion.dt);
 
+  // The map vetoes a loop link it finds inconsistent (exp_loop_gate_m; off by default).
+  LoopLinkGate gate;
+  if (config_.experience_map.exp_loop_gate_m > 0.0)
+    gate = [this](int id) { return map_.loop_link_consistent(id); };
   result.action =
-      selector_.select(pose_cells_.best(), result.view.id, pose_cells_.view_delta_th_cells());
+      selector_.select(pose_cells_.best(), result.view.id, pose_cells_.view_delta_th_cells(), gate);
   map_.apply(result.action, result.view.id);
   // The semantic map: what the front end saw is attached where the robot now is.
   if (map_.current_id() >= 0)
