@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/parameter_check.hpp"
+#include "config/ini_config.hpp"
 #include "slam/experience_action_selector.hpp"
 #include "slam/experience_map.hpp"
 #include "support/expect_error.hpp"
@@ -116,6 +117,23 @@ TEST(ExperienceMapLoopGate, BadValuesAreErrorsNamingTheKey) {
                           "exp_loop_gate_fraction");
   EXPECT_NO_THROW(gated(0.0, 0.1).validate());
   EXPECT_NO_THROW(gated(5.0, 0.0).validate());
+}
+
+TEST(ExperienceMapLoopGate, IniKeysAreReadAndCheckedByName) {
+  const SystemConfig c =
+      parse_ini_config("[ratslam]\nexp_loop_gate_m = 5\nexp_loop_gate_fraction = 0.2\n", "t.ini",
+                       preset_config("tuc"));
+  EXPECT_EQ(c.experience_map.exp_loop_gate_m, 5.0);
+  EXPECT_EQ(c.experience_map.exp_loop_gate_fraction, 0.2);
+  EXPECT_EQ(SystemConfig{}.experience_map.exp_loop_gate_m, 0.0);  // off unless asked for
+  EXPECT_ERROR_MENTIONING(
+      ConfigError,
+      parse_ini_config("[ratslam]\nexp_loop_gate_m = -5\n", "t.ini", preset_config("tuc")),
+      "exp_loop_gate_m");
+  EXPECT_ERROR_MENTIONING(
+      ConfigError,
+      parse_ini_config("[ratslam]\nexp_loop_gate_fraction = x\n", "t.ini", preset_config("tuc")),
+      "exp_loop_gate_fraction");
 }
 
 // ---- the selector's side ------------------------------------------------------------------
