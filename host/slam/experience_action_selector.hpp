@@ -3,6 +3,7 @@
 // and decides per frame whether to create an experience, close a loop, or do nothing.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "slam/experience_action.hpp"
@@ -22,6 +23,9 @@ struct ExperienceSelectorState {
   int previous_view = -1;               //!< view cell of the last frame
 };
 
+//! Whether a loop link to this experience may be made (the experience map's consistency gate).
+using LoopLinkGate = std::function<bool(int experience_id)>;
+
 class ExperienceActionSelector {
  public:
   explicit ExperienceActionSelector(const PoseCellParams& params);
@@ -35,7 +39,10 @@ class ExperienceActionSelector {
   //! Detached (detach(): no current experience while experiences exist), the nearest
   //! experience of the view within the threshold -> kSetNode (nothing to link from), else
   //! kCreateNode.
-  ExperienceAction select(const PoseCellPose& best, int view_id, double view_delta_th_cells);
+  //! `gate` (if set) is asked about each experience within the threshold, nearest first, and
+  //! the nearest it accepts is linked to; if it accepts none -> kCreateNode.
+  ExperienceAction select(const PoseCellPose& best, int view_id, double view_delta_th_cells,
+                          const LoopLinkGate& gate = {});
   //! No current experience and no previous view: the next frame's view is taken as new, and a
   //! recognised one switches to its experience without a link (a new session: map_session).
   void detach();
