@@ -63,9 +63,10 @@ void use_the_maps_own(const RunArguments& args, SystemConfig& config, std::strin
   if (!args.frontend_given) frontend = map.front_end();
 }
 
-void execute(const RunArguments& args) {
+// The run's configuration and front end: the options', or with --extend the map's own.
+SystemConfig resolve_run_config(const RunArguments& args, std::string& frontend) {
   SystemConfig config;
-  std::string frontend = args.frontend;
+  frontend = args.frontend;
   if (args.extend && (args.config.empty() || !args.frontend_given)) {
     if (!args.config.empty()) config = args.config.resolve_one("").config;
     use_the_maps_own(args, config, frontend);
@@ -76,23 +77,12 @@ void execute(const RunArguments& args) {
   if (args.sequence_length > 0) config.sequence.length = args.sequence_length;
   if (!args.map_solver.empty()) config.experience_map.map_solver = args.map_solver;
   config.validate();
-  const FrontEndEntry* entry = find_front_end(frontend);  // --frontend checks the name
-  if (!entry || !entry->make_view_cells)
-    throw std::invalid_argument(args.map_store + ": made with front end '" + frontend +
-                                "', which `ratslam run` does not offer");
-  const FrontEndEntry& front_end = *entry;
-  if (config.sequence.enabled() && !front_end.make_frame_descriptor_encoder)
-    throw std::invalid_argument(
-        "--sequence works with --frontend " +
-        join_front_end_names(sequence_matching::sequence_frontend_names(), " or ") + ", not " +
-        frontend);
-  SequenceInput input = args.input;
-  if (!args.tuc.empty() && !input.odometry_csv.empty())
-    throw InputError("--tuc brings its own odometry: give no --odometry with it");
-  if (!input.bag.empty() && !args.topic_root_given) {
-    input.bag_topic_root = config.topic_root;
-    spdlog::info("bag topics under the config's topic_root '{}'", config.topic_root);
-  }
+  return config;
+}
+
+// RunOptions from the command line, the front end's view cells and store settings included.
+RunOptions run_options(const RunArguments& args, const FrontEndEntry& front_end,
+                       const SystemConfig& config, const std::string& frontend) {
   RunOptions options;
   options.out_dir = args.out_dir;
   options.overwrite = args.overwrite;
@@ -118,6 +108,30 @@ void execute(const RunArguments& args) {
   options.extend = args.extend;
   options.trajectory_gt = args.trajectory_gt;
   options.make_live_view = live_view_factory(args.view, "ratslam run");
+  return options;
+}
+
+void execute(const RunArguments& args) {
+  std::string frontend;
+  const SystemConfig config = resolve_run_config(args, frontend);
+  const FrontEndEntry* entry = find_front_end(frontend);  // --frontend checks the name
+  if (!entry || !entry->make_view_cells)
+    throw std::invalid_argument(args.map_store + ": made with front end '" + frontend +
+                                "', which `ratslam run` does not offer");
+  const FrontEndEntry& front_end = *entry;
+  if (config.sequence.enabled() && !front_end.make_frame_descriptor_encoder)
+    throw std::invalid_argument(
+        "--sequence works with --frontend " +
+        join_front_end_names(sequence_matching::sequence_frontend_names(), " or ") + ", not " +
+        frontend);
+  SequenceInput input = args.input;
+  if (!args.tuc.empty() && !input.odometry_csv.empty())
+    throw InputError("--tuc brings its own odometry: give no --odometry with it");
+  if (!input.bag.empty() && !args.topic_root_given) {
+    input.bag_topic_root = config.topic_root;
+    spdlog::info("bag topics under the config's topic_root '{}'", config.topic_root);
+  }
+  RunOptions options = run_options(args, front_end, config, frontend);
   if (!args.tuc.empty())
     use_tuc_dataset(load_tuc_dataset(args.tuc), args.tuc, args.loop_candidates, input, options);
   const RunSummary s = run_sequence(config, input, options);
@@ -136,7 +150,7 @@ void execute(const RunArguments& args) {
 
 }  // namespace
 
-// Long: the table of `run`'s options, read top to bottom as `ratslam run --help` lists them.
+// long: the table of `run`'s options, read top to bottom as `ratslam run --help` lists them.
 void add_run_command(CLI::App& app) {
   auto args = std::make_shared<RunArguments>();
   CLI::App* run = app.add_subcommand(

@@ -199,9 +199,64 @@ void summarise_map(const RatSlamSystem& system, RunSummary& summary) {
   summary.frames_per_second = summary.seconds > 0 ? summary.frames / summary.seconds : 0.0;
 }
 
+// Every file a run may write (OutputFolder: what --overwrite removes).
+const std::vector<std::string> kRunOutputs = {
+    "frames.csv", "summary.json",  "experience_map.json", "experiences.csv", "links.csv",
+    "map.png",    "templates.png", "vt_id.dat",           "em_id.dat",       "pose.dat",
+    "map.dat",    "trajectory.csv"};
+
+// A run's map store and its sink; not movable once the sink refers to the store.
+struct RunStore {
+  std::optional<store::MapStore> store;
+  store::SequenceProgress resumed;               //!< the saved progress (--resume)
+  std::vector<store::StoredFrame> saved_frames;  //!< the frames to skip (--resume)
+  std::optional<MapStoreSink> sink;
+};
+
+// Opens (or makes) the run's store into `run_store` and makes its sink; with --extend, `source`
+// is wrapped so that the first frame's size is checked against the map before the system sees
+// it.
+void open_run_store_sink(const SystemConfig& config, const SequenceInput& input,
+                         const RunOptions& options, RatSlamSystem& system, MotionSource& motion,
+                         std::unique_ptr<FrameSource>& source, RunStore& run_store) {
+  run_store.store.emplace(
+      open_run_store(config, options, system, motion, run_store.resumed, run_store.saved_frames));
+  std::optional<MapStoreSink::NewSession> session;
+  if (options.extend || run_store.store->frames() == 0)
+    session = MapStoreSink::NewSession{describe_input(input), store::utc_timestamp_now()};
+  const store::SequenceProgress& resumed = run_store.resumed;
+  run_store.sink.emplace(*run_store.store, motion, options.map_save_interval,
+                         cv::Size(resumed.image_width, resumed.image_height), resumed.segment,
+                         session);
+  if (options.extend) {
+    MapStoreSink& sink = *run_store.sink;
+    source = std::make_unique<FirstFrameCheck>(
+        std::move(source), [&sink](const Frame& frame) { sink.check_first_frame(frame); });
+  }
+}
+
+// The loop's options; a resumed run skips the frames already in the store, checking only that
+// the input is the one they were made from.
+FrameLoopOptions loop_options(const RunOptions& options, const RunStore& run_store) {
+  FrameLoopOptions loop;
+  loop.progress = options.progress;
+  loop.skip = run_store.saved_frames.size();
+  loop.last_size = cv::Size(run_store.resumed.image_width, run_store.resumed.image_height);
+  loop.last_segment = run_store.resumed.segment;
+  const std::vector<store::StoredFrame>& saved = run_store.saved_frames;
+  loop.check_skipped = [&saved](const Frame& frame) {
+    const std::string file_name = std::filesystem::path(frame.name).filename().string();
+    if (file_name != saved[frame.index].name)
+      throw InputError("frame " + std::to_string(frame.index) + " is '" + file_name +
+                       "' but the map store's frame " + std::to_string(frame.index) + " was '" +
+                       saved[frame.index].name + "': --resume needs the same input");
+  };
+  return loop;
+}
+
 }  // namespace
 
-// Long: a run's steps in order (input, outputs, store, sinks, loop, checks, summary), a few lines
+// long: a run's steps in order (input, outputs, store, sinks, loop, checks, summary), a few lines
 // each.
 RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
                         const RunOptions& options) {
@@ -221,33 +276,17 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
   if (!options.trajectory_gt.empty())
     trajectory.emplace(options.trajectory_gt, options.trajectory_error, motion.start_time());
 
-  OutputFolder folder(options.out_dir,
-                      {"frames.csv", "summary.json", "experience_map.json", "experiences.csv",
-                       "links.csv", "map.png", "templates.png", "vt_id.dat", "em_id.dat",
-                       "pose.dat", "map.dat", "trajectory.csv"},
-                      options.overwrite || options.resume);
+  OutputFolder folder(options.out_dir, kRunOutputs, options.overwrite || options.resume);
   const fs::path out = folder.path();
   FramesCsvSink frames_csv((out / "frames.csv").string());
   std::optional<OpenRatSlamExportSink> openratslam;
   if (options.openratslam_export)
     openratslam.emplace(out.string(), options.openratslam_map_period_s);
 
-  std::optional<store::MapStore> map_store;
-  store::SequenceProgress resumed;
-  std::vector<store::StoredFrame> saved_frames;
-  std::optional<MapStoreSink> store_sink;
-  if (!options.map_store.empty()) {
-    map_store.emplace(open_run_store(config, options, system, motion, resumed, saved_frames));
-    std::optional<MapStoreSink::NewSession> session;
-    if (options.extend || map_store->frames() == 0)
-      session = MapStoreSink::NewSession{describe_input(input), store::utc_timestamp_now()};
-    store_sink.emplace(*map_store, motion, options.map_save_interval,
-                       cv::Size(resumed.image_width, resumed.image_height), resumed.segment,
-                       session);
-    if (options.extend)
-      source = std::make_unique<FirstFrameCheck>(
-          std::move(source), [&](const Frame& frame) { store_sink->check_first_frame(frame); });
-  }
+  RunStore run_store;
+  if (!options.map_store.empty())
+    open_run_store_sink(config, input, options, system, motion, source, run_store);
+  const std::vector<store::StoredFrame>& saved_frames = run_store.saved_frames;
 
   RunSummary summary;
   RunTally tally(summary, options.keep_results);
@@ -258,7 +297,7 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
   // Finishing order: the store first (as a save during the run), the ground truth before the
   // plot that draws it, frames.csv last (its presence marks a completed run).
   std::vector<FrameSink*> sinks;
-  if (store_sink) sinks.push_back(&*store_sink);
+  if (run_store.sink) sinks.push_back(&*run_store.sink);
   sinks.push_back(&tally);
   if (trajectory) sinks.push_back(&*trajectory);
   sinks.push_back(&experience_map);
@@ -269,20 +308,8 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
   for (const store::StoredFrame& saved : saved_frames)
     for (FrameSink* sink : sinks) sink->replay(saved.result);
 
-  FrameLoopOptions loop;
-  loop.progress = options.progress;
-  loop.skip = saved_frames.size();
-  loop.last_size = cv::Size(resumed.image_width, resumed.image_height);
-  loop.last_segment = resumed.segment;
-  // Already in the store: only check that the input is the one it was made from.
-  loop.check_skipped = [&](const Frame& frame) {
-    const std::string file_name = fs::path(frame.name).filename().string();
-    if (file_name != saved_frames[frame.index].name)
-      throw InputError("frame " + std::to_string(frame.index) + " is '" + file_name +
-                       "' but the map store's frame " + std::to_string(frame.index) + " was '" +
-                       saved_frames[frame.index].name + "': --resume needs the same input");
-  };
-  const FrameLoopResult ran = run_frame_loop(*source, motion, system, config, sinks, loop);
+  const FrameLoopResult ran =
+      run_frame_loop(*source, motion, system, config, sinks, loop_options(options, run_store));
   if (ran.input_frames < saved_frames.size())
     throw InputError("the input has " + std::to_string(ran.input_frames) +
                      " frames but the map store already holds " +

@@ -85,6 +85,8 @@ void ExperienceActionSelector::restore(const ExperienceSelectorState& state) {
   previous_view_ = state.previous_view;
 }
 
+// long: OpenRatSLAM's one decision read top to bottom (no view, no experience, stay, the
+// nearest other experience through the gate, else a new one).
 ExperienceAction ExperienceActionSelector::select(const PoseCellPose& best, int view_id,
                                                   double view_delta_th_cells,
                                                   const LoopLinkGate& gate) {

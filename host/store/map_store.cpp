@@ -142,6 +142,31 @@ MapStore MapStore::create(const std::string& path, const SystemConfig& config,
   return open(path, true);
 }
 
+namespace {
+
+// Refuses a file that is not a map store, or one of a format version this program does not read.
+void check_format(const std::string& path, std::int64_t application_id, std::int64_t version) {
+  if (application_id != kMapStoreApplicationId)
+    throw MapStoreError(path + ": not a ratslam map store (its SQLite application_id is " +
+                        std::to_string(application_id) + ", a map store's is " +
+                        std::to_string(kMapStoreApplicationId) + ")");
+  if (version > kMapStoreFormatVersion)
+    throw MapStoreError(path + ": map-store format version " + std::to_string(version) +
+                        " is newer than this program reads (up to version " +
+                        std::to_string(kMapStoreFormatVersion) + "); use a newer ratslam");
+  if (version < 1)
+    throw MapStoreError(path + ": map-store format version " + std::to_string(version) +
+                        " is not valid");
+  if (version < kOldestReadableMapStoreFormatVersion)
+    // Version 1 kept no checksums: nothing could tell its values are intact, so it is not read.
+    throw MapStoreError(path + ": map-store format version " + std::to_string(version) +
+                        " is older than this program reads (version " +
+                        std::to_string(kOldestReadableMapStoreFormatVersion) +
+                        ", which added row checksums); make the map again with this ratslam");
+}
+
+}  // namespace
+
 MapStore MapStore::open(const std::string& path, bool writable) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw MapStoreError(path + ": no such map store");
@@ -170,23 +195,7 @@ MapStore MapStore::open(const std::string& path, bool writable) {
     if (e.is_damaged()) throw MapStoreError(path + ": the map store is damaged: " + e.reason());
     throw MapStoreError(path + ": not a ratslam map store (" + e.what() + ")");
   }
-  if (application_id != kMapStoreApplicationId)
-    throw MapStoreError(path + ": not a ratslam map store (its SQLite application_id is " +
-                        std::to_string(application_id) + ", a map store's is " +
-                        std::to_string(kMapStoreApplicationId) + ")");
-  if (version > kMapStoreFormatVersion)
-    throw MapStoreError(path + ": map-store format version " + std::to_string(version) +
-                        " is newer than this program reads (up to version " +
-                        std::to_string(kMapStoreFormatVersion) + "); use a newer ratslam");
-  if (version < 1)
-    throw MapStoreError(path + ": map-store format version " + std::to_string(version) +
-                        " is not valid");
-  if (version < kOldestReadableMapStoreFormatVersion)
-    // Version 1 kept no checksums: nothing could tell its values are intact, so it is not read.
-    throw MapStoreError(path + ": map-store format version " + std::to_string(version) +
-                        " is older than this program reads (version " +
-                        std::to_string(kOldestReadableMapStoreFormatVersion) +
-                        ", which added row checksums); make the map again with this ratslam");
+  check_format(path, application_id, version);
   try {
     // Catches a truncated file or damaged pages before any of it is trusted.
     SqliteStatement check = store.db_.prepare("PRAGMA integrity_check(10)");

@@ -106,6 +106,7 @@ RunStateRow run_state_row(const RatSlamSystem& system, const ExperienceSelectorS
 
 }  // namespace
 
+// long: one save transaction, written table by table in the schema's order, then the counts.
 void MapStore::save(const RatSlamSystem& system, const std::vector<StoredFrame>& frames,
                     const SequenceProgress& progress) {
   if (!frames.empty() && frames.front().result.frame != frames_)
