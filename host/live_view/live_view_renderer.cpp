@@ -125,11 +125,13 @@ void draw_map(cv::Mat& img, const LiveViewLayout& layout, const LiveViewScene& s
     const Experience& e = scene.experiences[scene.current_experience];
     cv::circle(map, px(e.x, e.y) - offset, 4, kMapCurrentColour, cv::FILLED, cv::LINE_8);
   }
-  const cv::Point robot = px(scene.robot_x, scene.robot_y) - offset;
-  const cv::Point heading(static_cast<int>(std::lround(12.0 * std::cos(scene.robot_th))),
-                          static_cast<int>(std::lround(-12.0 * std::sin(scene.robot_th))));
-  cv::circle(map, robot, 6, kMapRobotColour, 2, cv::LINE_8);
-  cv::line(map, robot, robot + heading, kMapRobotColour, 2, cv::LINE_8);
+  if (scene.robot_known) {
+    const cv::Point robot = px(scene.robot_x, scene.robot_y) - offset;
+    const cv::Point heading(static_cast<int>(std::lround(12.0 * std::cos(scene.robot_th))),
+                            static_cast<int>(std::lround(-12.0 * std::sin(scene.robot_th))));
+    cv::circle(map, robot, 6, kMapRobotColour, 2, cv::LINE_8);
+    cv::line(map, robot, robot + heading, kMapRobotColour, 2, cv::LINE_8);
+  }
   put_title(img, layout.map, "experience map", cv::Scalar(60, 60, 60));
 }
 
@@ -176,8 +178,13 @@ cv::Point2d MapFit::to_panel(double x, double y) const {
 }
 
 MapFit fit_map(const LiveViewScene& scene) {
-  double min_x = scene.robot_x, max_x = scene.robot_x;
-  double min_y = scene.robot_y, max_y = scene.robot_y;
+  // The box starts at the robot, or without one at the first experience (else the origin).
+  const bool anchor_robot = scene.robot_known || scene.experiences.empty();
+  const double x0 =
+      anchor_robot ? (scene.robot_known ? scene.robot_x : 0.0) : scene.experiences.front().x;
+  const double y0 =
+      anchor_robot ? (scene.robot_known ? scene.robot_y : 0.0) : scene.experiences.front().y;
+  double min_x = x0, max_x = x0, min_y = y0, max_y = y0;
   for (const Experience& e : scene.experiences) {
     min_x = std::min(min_x, e.x);
     max_x = std::max(max_x, e.x);

@@ -39,6 +39,9 @@ struct LiveViewScene {
   std::vector<ExperienceLink> links;
   int current_experience = -1;                          //!< -1: none
   double robot_x = 0.0, robot_y = 0.0, robot_th = 0.0;  //!< m, m, rad (map frame)
+  //! false: where the robot is is not known (`localise` on a frame it placed nowhere): no robot
+  //! drawn, and the map fitted to the experiences alone.
+  bool robot_known = true;
 };
 
 //! Where each panel lies in the picture.

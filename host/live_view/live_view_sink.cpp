@@ -41,6 +41,7 @@ LiveViewScene scene_of(const FrameEvent& event) {
     scene.robot_x = event.localised->map_x;
     scene.robot_y = event.localised->map_y;
     scene.robot_th = event.localised->map_th;
+    scene.robot_known = event.localised->experience_id >= 0;  // else map_x, map_y mean nothing
   }
   return scene;
 }

@@ -59,6 +59,23 @@ TEST(LiveViewRenderer, MapDrawsLinksExperiencesCurrentAndRobot) {
   EXPECT_EQ(img.at<cv::Vec3b>(470, 720), bgr(kMapBackground));  // the link is one pixel wide
 }
 
+TEST(LiveViewRenderer, AnUnknownRobotIsNotDrawnNorFitted) {
+  LiveViewScene scene;
+  scene.experiences = {experience(0, 0, 0), experience(1, 10, 0)};
+  scene.links = {link(0, 1)};
+  scene.robot_x = 100;  // meaningless: localise placed this frame nowhere
+  scene.robot_y = 100;
+  scene.robot_known = false;
+  const cv::Mat img = render_live_view(scene);
+  // Fitted as with the robot on experience 1 (above): the experiences at x = 500 and 940.
+  EXPECT_EQ(img.at<cv::Vec3b>(480, 500), bgr(kMapExperienceColour));
+  EXPECT_EQ(img.at<cv::Vec3b>(480, 940), bgr(kMapExperienceColour));
+  const cv::Rect panel = live_view_layout().map;
+  cv::Mat robot_pixels;
+  cv::inRange(img(panel), kMapRobotColour, kMapRobotColour, robot_pixels);
+  EXPECT_EQ(cv::countNonZero(robot_pixels), 0);
+}
+
 TEST(LiveViewRenderer, MapHasYUpAndEqualScales) {
   LiveViewScene scene;
   scene.experiences = {experience(0, 0, 0), experience(1, 10, 0), experience(2, 0, 8)};
