@@ -10,12 +10,15 @@
 #include <string>
 #include <vector>
 
+#include "support/map_elements.hpp"
 #include "support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using ratslam::Experience;
 using ratslam::ExperienceLink;
 using ratslam::TemplatePoint;
+using ratslam::test::experience_at;
+using ratslam::test::link_between;
 using ratslam::test::TempDir;
 
 namespace {
@@ -25,21 +28,6 @@ bool has_partial(const TempDir& dir) {
   for (const auto& e : fs::directory_iterator(dir.path()))
     if (e.path().string().find(".partial") != std::string::npos) return true;
   return false;
-}
-
-Experience exp_at(int id, double x, double y) {
-  Experience e;
-  e.id = id;
-  e.x = x;
-  e.y = y;
-  return e;
-}
-
-ExperienceLink link(int from, int to) {
-  ExperienceLink l;
-  l.from = from;
-  l.to = to;
-  return l;
 }
 
 cv::Mat load(const std::string& path) {
@@ -59,9 +47,10 @@ int non_white(const cv::Mat& img) {
 
 TEST(ExperienceMapPng, WritesPngOfRequestedSize) {
   TempDir dir;
-  const std::vector<Experience> exps{exp_at(0, 0, 0), exp_at(1, 10, 0), exp_at(2, 10, 5),
-                                     exp_at(3, 0, 5)};
-  const std::vector<ExperienceLink> links{link(0, 1), link(1, 2), link(2, 3), link(3, 0)};
+  const std::vector<Experience> exps{experience_at(0, 0, 0), experience_at(1, 10, 0),
+                                     experience_at(2, 10, 5), experience_at(3, 0, 5)};
+  const std::vector<ExperienceLink> links{link_between(0, 1), link_between(1, 2),
+                                          link_between(2, 3), link_between(3, 0)};
   ratslam::write_experience_map_png(exps, links, dir.str("map.png"));
   EXPECT_EQ(load(dir.str("map.png")).size(), cv::Size(800, 800));
   ratslam::write_experience_map_png(exps, links, dir.str("small.png"), 300);
@@ -72,9 +61,9 @@ TEST(ExperienceMapPng, WritesPngOfRequestedSize) {
 TEST(ExperienceMapPng, LinkIsDrawnBetweenItsExperiences) {
   TempDir dir;
   // Two experiences on a horizontal line: the link adds non-white pixels along one row band.
-  const std::vector<Experience> exps{exp_at(0, -20, 3), exp_at(1, 20, 3)};
+  const std::vector<Experience> exps{experience_at(0, -20, 3), experience_at(1, 20, 3)};
   ratslam::write_experience_map_png(exps, {}, dir.str("no_link.png"));
-  ratslam::write_experience_map_png(exps, {link(0, 1)}, dir.str("link.png"));
+  ratslam::write_experience_map_png(exps, {link_between(0, 1)}, dir.str("link.png"));
   const cv::Mat without = load(dir.str("no_link.png"));
   const cv::Mat with = load(dir.str("link.png"));
   cv::Mat diff;
@@ -94,7 +83,8 @@ TEST(ExperienceMapPng, LinkIsDrawnBetweenItsExperiences) {
     EXPECT_TRUE(c[0] < 250 || c[1] < 250 || c[2] < 250);
   }
   // A link naming an unknown experience is skipped, not a crash.
-  EXPECT_NO_THROW(ratslam::write_experience_map_png(exps, {link(0, 7)}, dir.str("bad.png")));
+  EXPECT_NO_THROW(
+      ratslam::write_experience_map_png(exps, {link_between(0, 7)}, dir.str("bad.png")));
 }
 
 TEST(ExperienceMapPng, EmptyAndSingleExperience) {
@@ -103,7 +93,7 @@ TEST(ExperienceMapPng, EmptyAndSingleExperience) {
   const cv::Mat empty = load(dir.str("empty.png"));
   EXPECT_EQ(empty.size(), cv::Size(800, 800));
   EXPECT_GT(non_white(empty), 0) << "title and axes are drawn";
-  ratslam::write_experience_map_png({exp_at(0, 5, -2)}, {}, dir.str("one.png"));
+  ratslam::write_experience_map_png({experience_at(0, 5, -2)}, {}, dir.str("one.png"));
   EXPECT_EQ(load(dir.str("one.png")).size(), cv::Size(800, 800));
   EXPECT_FALSE(has_partial(dir));
 }
@@ -162,9 +152,10 @@ bool truth_coloured(const cv::Vec3b& p) {
 // has nothing. The plot centres on (5, 5), so the line runs along the plot area's middle row.
 TEST(ExperienceMapPng, GroundTruthIsDrawnWhereItPassesAndNowhereElse) {
   TempDir dir;
-  const std::vector<Experience> exps = {exp_at(0, 0, 0), exp_at(1, 10, 0), exp_at(2, 10, 10),
-                                        exp_at(3, 0, 10)};
-  const std::vector<ExperienceLink> links = {link(0, 1), link(1, 2), link(2, 3), link(3, 0)};
+  const std::vector<Experience> exps = {experience_at(0, 0, 0), experience_at(1, 10, 0),
+                                        experience_at(2, 10, 10), experience_at(3, 0, 10)};
+  const std::vector<ExperienceLink> links = {link_between(0, 1), link_between(1, 2),
+                                             link_between(2, 3), link_between(3, 0)};
   const std::vector<ratslam::PlottedPoint> truth = {{2, 5}, {8, 5}};
   ratslam::write_experience_map_png(exps, links, dir.str("plain.png"));
   ratslam::write_experience_map_png(exps, links, dir.str("gt.png"), 800, {}, truth);

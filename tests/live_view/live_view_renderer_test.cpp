@@ -7,6 +7,8 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "support/map_elements.hpp"
+
 namespace ratslam::live_view {
 namespace {
 
@@ -20,21 +22,6 @@ cv::Vec3b colour_map_of(int level) {
   return coloured.at<cv::Vec3b>(0, 0);
 }
 
-Experience experience(int id, double x, double y) {
-  Experience e;
-  e.id = id;
-  e.x = x;
-  e.y = y;
-  return e;
-}
-
-ExperienceLink link(int from, int to) {
-  ExperienceLink l;
-  l.from = from;
-  l.to = to;
-  return l;
-}
-
 TEST(LiveViewRenderer, PictureHasTheLayoutsSize) {
   const cv::Mat img = render_live_view(LiveViewScene{});
   EXPECT_EQ(img.size(), live_view_layout().size);
@@ -43,8 +30,8 @@ TEST(LiveViewRenderer, PictureHasTheLayoutsSize) {
 
 TEST(LiveViewRenderer, MapDrawsLinksExperiencesCurrentAndRobot) {
   LiveViewScene scene;
-  scene.experiences = {experience(0, 0, 0), experience(1, 10, 0)};
-  scene.links = {link(0, 1)};
+  scene.experiences = {test::experience_at(0, 0, 0), test::experience_at(1, 10, 0)};
+  scene.links = {test::link_between(0, 1)};
   scene.current_experience = 1;
   scene.robot_x = 10;  // the robot sits on experience 1, heading +x
   const cv::Mat img = render_live_view(scene);
@@ -61,8 +48,8 @@ TEST(LiveViewRenderer, MapDrawsLinksExperiencesCurrentAndRobot) {
 
 TEST(LiveViewRenderer, AnUnknownRobotIsNotDrawnNorFitted) {
   LiveViewScene scene;
-  scene.experiences = {experience(0, 0, 0), experience(1, 10, 0)};
-  scene.links = {link(0, 1)};
+  scene.experiences = {test::experience_at(0, 0, 0), test::experience_at(1, 10, 0)};
+  scene.links = {test::link_between(0, 1)};
   scene.robot_x = 100;  // meaningless: localise placed this frame nowhere
   scene.robot_y = 100;
   scene.robot_known = false;
@@ -78,7 +65,8 @@ TEST(LiveViewRenderer, AnUnknownRobotIsNotDrawnNorFitted) {
 
 TEST(LiveViewRenderer, MapHasYUpAndEqualScales) {
   LiveViewScene scene;
-  scene.experiences = {experience(0, 0, 0), experience(1, 10, 0), experience(2, 0, 8)};
+  scene.experiences = {test::experience_at(0, 0, 0), test::experience_at(1, 10, 0),
+                       test::experience_at(2, 0, 8)};
   scene.robot_x = 10;
   scene.robot_y = 8;
   const cv::Mat img = render_live_view(scene);
@@ -199,8 +187,8 @@ TEST(LiveViewRenderer, RejectsActivityOfTheWrongSize) {
 
 TEST(LiveViewRenderer, RejectsALinkToAMissingExperience) {
   LiveViewScene scene;
-  scene.experiences = {experience(0, 0, 0)};
-  scene.links = {link(0, 1)};
+  scene.experiences = {test::experience_at(0, 0, 0)};
+  scene.links = {test::link_between(0, 1)};
   EXPECT_THROW(render_live_view(scene), std::invalid_argument);
 }
 
