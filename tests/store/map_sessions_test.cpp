@@ -292,7 +292,7 @@ class MapSessionsDemo : public ::testing::Test {
     ASSERT_EQ(route_.size(), 2 * lap_);
   }
   TempDir dir_{"ratslam_map_sessions_demo"};
-  const DemoRouteParams params_;
+  const DemoRouteParams params_{};
   const std::size_t lap_ = static_cast<std::size_t>(params_.frames_per_lap);
   const SystemConfig config_ = preset_config("demo");
   std::vector<RouteFrame> route_;
