@@ -8,7 +8,10 @@ FIRST_RUN and EXTEND_RUN are the output folders of the run that made the map and
 as in Gardens Point Walking and Nordland). Prints: frames of the new session that matched a view
 cell of the first, how many of those lie within N frames of the true place (the first session's
 frames that used that view cell), frames that ran on the first session's experiences, and the
-links that join the two sessions' experiences.
+links that join the two sessions' experiences, and the map-level placement of the new session's
+frames (as `ratslam eval`'s map_localised / map_wrong / map_new, docs/results.md "Map-level
+scores"): on an experience made by a first-session frame within N frames of the true place, made
+by a first-session frame elsewhere, or made in the new session.
 """
 import argparse
 import csv
@@ -41,8 +44,18 @@ def main():
         frames_of.setdefault(int(row["template_id"]), []).append(int(row["frame"]))
     first_cells = max(frames_of) + 1
     first_experiences = max(int(r["experience_id"]) for r in first) + 1
+    maker = {}  # experience id -> first-session frame index that made it (first current after)
+    for i, row in enumerate(first):
+        maker.setdefault(int(row["experience_id"]), i)
     matched = right = on_first = 0
+    localised = wrong = 0
     for i, row in enumerate(second):
+        e = int(row["experience_id"])
+        if e in maker:
+            if abs(maker[e] - i) <= args.tolerance:
+                localised += 1
+            else:
+                wrong += 1
         cell = int(row["template_id"])
         if cell < first_cells and row["template_new"] == "0":
             matched += 1
@@ -57,6 +70,11 @@ def main():
           f"{right} of them within {args.tolerance} frames of the true place")
     print(f"on the first session's experiences: {on_first}")
     print(f"links between the sessions' experiences: {cross}")
+    n = len(second)
+    made_new = n - localised - wrong
+    precision = localised / (localised + wrong) if localised + wrong else 1.0
+    print(f"map: localised {localised / n:.3f}, wrong {wrong / n:.3f}, new {made_new / n:.3f}, "
+          f"precision {precision:.3f}")
 
 
 if __name__ == "__main__":

@@ -82,13 +82,22 @@ void execute(EvalArguments& args) {
   int width = 32;
   for (const eval::EvalConfigResult& c : r.configs)
     width = std::max(width, static_cast<int>(c.name.size()));
-  std::printf("%-*s %8s %8s %8s %8s %8s %8s %10s\n", width, "name", "best_f1", "P@bestF1",
-              "R@bestF1", "R@P100", "AUC", "thresh", "view_cells");
-  for (const eval::EvalConfigResult& c : r.configs)
-    std::printf("%-*s %8.3f %8.3f %8.3f %8.3f %8.3f %8.4f %10zu\n", width, c.name.c_str(),
+  // The map columns (full runs only): fractions of the frames with a true place on the map at
+  // the true place, at a wrong place, on a new experience, and the map precision.
+  std::printf("%-*s %8s %8s %8s %8s %8s %8s %10s %8s %8s %8s %8s\n", width, "name", "best_f1",
+              "P@bestF1", "R@bestF1", "R@P100", "AUC", "thresh", "view_cells", "map_loc",
+              "map_wrng", "map_new", "map_P");
+  for (const eval::EvalConfigResult& c : r.configs) {
+    std::printf("%-*s %8.3f %8.3f %8.3f %8.3f %8.3f %8.4f %10zu", width, c.name.c_str(),
                 c.summary.best_f1, c.summary.precision_at_best_f1, c.summary.recall_at_best_f1,
                 c.summary.recall_at_100_precision, c.summary.auc, c.summary.threshold_at_best_f1,
                 c.summary.view_cells);
+    if (const auto& m = c.map_localisation)
+      std::printf(" %8.3f %8.3f %8.3f %8.3f\n", m->localised_fraction(), m->wrong_fraction(),
+                  m->new_fraction(), m->precision());
+    else
+      std::printf(" %8s %8s %8s %8s\n", "-", "-", "-", "-");
+  }
 }
 
 }  // namespace

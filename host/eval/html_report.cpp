@@ -208,6 +208,20 @@ std::vector<ReportFrame> read_report_frames(const std::string& path) {
   return frames;
 }
 
+std::vector<ReportMapFrame> read_report_map_frames(const std::string& path) {
+  std::vector<ReportMapFrame> frames;
+  for_each_csv_row(path, 5, true, [&](const std::vector<std::string>& f) {
+    ReportMapFrame r;
+    r.frame = std::stoul(f[0]);
+    r.segment = std::stoul(f[1]);
+    r.experience_id = std::stoi(f[2]);
+    r.maker_frame = std::stoll(f[3]);
+    r.placement = f[4];
+    frames.push_back(r);
+  });
+  return frames;
+}
+
 ReportMap read_report_map(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read '" + path + "'");
@@ -341,6 +355,36 @@ std::string template_plot_svg(const std::vector<ReportFrame>& frames) {
                {"match, not a loop closure", "#1f77b4"},
                {"true loop closure", "#2ca02c"},
                {"false loop closure", "#d62728"}},
+              ax.left + 10, ax.top + 16)
+    << "</svg>";
+  return s.str();
+}
+
+std::string map_placement_svg(const std::vector<ReportMapFrame>& frames) {
+  double max_frame = 1.0;
+  for (const ReportMapFrame& f : frames)
+    max_frame = std::max(max_frame, static_cast<double>(f.frame));
+  Axes ax{0.0, max_frame, 0.0, max_frame};
+  ax.width = 900;
+  std::ostringstream s;
+  s << ax.open("map-placement", "Which experience each frame sits on")
+    << ax.frame("frame", "frame that made its experience");
+  auto colour_of = [](const std::string& placement) {
+    if (placement == "localised") return "#2ca02c";
+    if (placement == "wrong") return "#d62728";
+    if (placement == "new") return "#ff9f00";
+    return "#bbbbbb";
+  };
+  for (const ReportMapFrame& f : frames) {
+    if (f.maker_frame < 0) continue;
+    s << "<circle class=\"mp-" << esc(f.placement) << "\" cx=\"" << num(ax.px(f.frame))
+      << "\" cy=\"" << num(ax.py(static_cast<double>(f.maker_frame))) << "\" r=\"1.8\" fill=\""
+      << colour_of(f.placement) << "\"/>";
+  }
+  s << legend({{"no true place", "#bbbbbb"},
+               {"on the map at the true place", "#2ca02c"},
+               {"at a wrong place", "#d62728"},
+               {"new experience", "#ff9f00"}},
               ax.left + 10, ax.top + 16)
     << "</svg>";
   return s.str();
@@ -510,6 +554,14 @@ std::string render_report_html(const std::string& eval_dir, const std::string& r
          << "</h2>\n";
     const fs::path frames = dir / ("frames_" + name + ".csv");
     if (fs::exists(frames)) html << template_plot_svg(read_report_frames(frames.string())) << "\n";
+    const fs::path map_frames = dir / ("map_frames_" + name + ".csv");
+    if (fs::exists(map_frames))
+      html << "<p>Map: " << fmt(c.value("map_localised", 0.0)) << " of the frames with a true "
+           << "place on the map at the true place, " << fmt(c.value("map_wrong", 0.0))
+           << " at a wrong place, " << fmt(c.value("map_new", 0.0))
+           << " on a new experience (map precision " << fmt(c.value("map_precision", 0.0))
+           << ").</p>\n"
+           << map_placement_svg(read_report_map_frames(map_frames.string())) << "\n";
     const std::string run = c.value("run_dir", std::string());
     const fs::path map = dir / run / "experience_map.json";
     if (run_dir.empty() && !run.empty() && fs::exists(map))

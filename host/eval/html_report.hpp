@@ -20,6 +20,15 @@ struct ReportFrame {
   std::string outcome;  //!< "new", "not_loop", "true", "false"
 };
 
+//! One row of map_frames_NAME.csv (eval/map_localisation.hpp).
+struct ReportMapFrame {
+  std::size_t frame = 0;
+  std::size_t segment = 0;
+  int experience_id = -1;
+  long long maker_frame = -1;  //!< the frame that made its experience (-1: none)
+  std::string placement;       //!< "localised", "wrong", "new", "-"
+};
+
 struct ReportMap {
   std::vector<std::pair<double, double>> nodes;            //!< experience x, y
   std::vector<std::pair<std::size_t, std::size_t>> links;  //!< node indices
@@ -29,6 +38,8 @@ struct ReportMap {
 
 //! Reads frames_NAME.csv. Throws std::runtime_error naming the file and line when malformed.
 std::vector<ReportFrame> read_report_frames(const std::string& path);
+//! Reads map_frames_NAME.csv. Throws std::runtime_error naming the file and line.
+std::vector<ReportMapFrame> read_report_map_frames(const std::string& path);
 //! Reads a run's experience_map.json. Throws std::runtime_error naming the file when malformed.
 ReportMap read_report_map(const std::string& path);
 //! A `ratslam run` folder's experience map; when the run had --trajectory-gt (trajectory.csv and
@@ -43,6 +54,9 @@ std::string pr_curves_svg(const std::vector<std::string>& names,
                           const std::vector<std::vector<PrPoint>>& curves);
 //! SVG of template id against frame, coloured by outcome, traversal boundaries marked.
 std::string template_plot_svg(const std::vector<ReportFrame>& frames);
+//! Which experience each frame sits on, drawn as the frame that made it against the frame:
+//! a revisit on the map follows the first traversal's frames; coloured by placement.
+std::string map_placement_svg(const std::vector<ReportMapFrame>& frames);
 //! SVG of the experience map (equal aspect): links as lines, experiences as dots.
 std::string experience_map_svg(const ReportMap& map);
 

@@ -17,6 +17,7 @@
 #include "eval/eval_frontend.hpp"
 #include "eval/experience_loop_closures.hpp"
 #include "eval/image_quality.hpp"
+#include "eval/map_localisation.hpp"
 #include "eval/perturbation.hpp"
 #include "eval/result_warnings.hpp"
 #include "eval/sequence_eval_frontend.hpp"
@@ -68,6 +69,17 @@ void write_frames_csv(const std::vector<EvalFrame>& frames, const std::vector<Vi
         << scores[f].reference << "," << outcome_name(scores[f].outcome) << ","
         << (truth.has_true_place(f) ? 1 : 0) << "\n";
   }
+  write_file_atomically(path, out.str());
+}
+
+void write_map_frames_csv(const std::vector<EvalFrame>& frames,
+                          const std::vector<FrameResult>& results,
+                          const MapLocalisationScores& scores, const std::string& path) {
+  std::ostringstream out;
+  out << "frame,segment,experience_id,maker_frame,placement\n";
+  for (std::size_t f = 0; f < results.size(); ++f)
+    out << f << "," << frames[f].origin.segment << "," << results[f].experience_id << ","
+        << scores.maker[f] << "," << map_placement_name(scores.placement[f]) << "\n";
   write_file_atomically(path, out.str());
 }
 
@@ -223,6 +235,17 @@ void run_full_map(EvalEntry& e, const std::vector<ViewMatch>& best,
                  e.result.name, e.result.experience_loops->true_matches,
                  e.result.experience_loops->false_matches, e.result.experience_loops->precision(),
                  e.result.experience_loops->recall());
+    std::vector<int> experience_of_frame;
+    for (const FrameResult& r : rs.results) experience_of_frame.push_back(r.experience_id);
+    e.result.map_localisation = score_map_localisation(experience_of_frame, truth);
+    const MapLocalisationScores& m = *e.result.map_localisation;
+    spdlog::info(
+        "{}: of {} frames with a true place, {:.3f} on the map at the true place, {:.3f} at a "
+        "wrong place, {:.3f} on a new experience (map precision {:.3f})",
+        e.result.name, m.frames, m.localised_fraction(), m.wrong_fraction(), m.new_fraction(),
+        m.precision());
+    write_map_frames_csv(frames, rs.results, m,
+                         (out / ("map_frames_" + e.result.name + ".csv")).string());
   } catch (const std::logic_error&) {
     throw;
   } catch (const std::exception& ex) {
@@ -272,7 +295,8 @@ EvalResult run_evaluation(const EvalOptions& options) {
              ? ": a traversal ground truth needs two or more --images traversals, the later "
                "ones closing onto the earlier"
              : ": nothing to evaluate"));
-  OutputFolder folder(options.out_dir, {"summary.json", "pr_*.csv", "frames_*.csv", "runs"},
+  OutputFolder folder(options.out_dir,
+                      {"summary.json", "pr_*.csv", "frames_*.csv", "map_frames_*.csv", "runs"},
                       options.overwrite);
   const fs::path out = folder.path();
   result.image_quality = encode_frames(frames, perturbation, options, entries);
@@ -321,6 +345,17 @@ nlohmann::json eval_summary_json(const EvalResult& r) {
                                        {"false", x.false_matches},
                                        {"positives", x.positives},
                                        {"experiences", x.view_cells}};
+    }
+    if (c.map_localisation) {  // per frame with a true place: which experience it sits on
+      const MapLocalisationScores& m = *c.map_localisation;
+      j["map_localised"] = m.localised_fraction();
+      j["map_wrong"] = m.wrong_fraction();
+      j["map_new"] = m.new_fraction();
+      j["map_precision"] = m.precision();
+      j["map_frames"] = {{"scored", m.frames},
+                         {"localised", m.localised},
+                         {"wrong", m.wrong},
+                         {"new", m.made_new}};
     }
     configs.push_back(j);
   }

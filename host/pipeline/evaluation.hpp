@@ -14,6 +14,8 @@
 //   frames_NAME.csv     per frame at the best-F1 threshold: frame,segment,image,template_id,
 //                       template_new,match_error,reference_frame,outcome,has_true_place
 //   runs/NAME/          the full run at the best-F1 threshold (`ratslam run` outputs)
+//   map_frames_NAME.csv the full run per frame: frame,segment,experience_id,maker_frame,placement
+//                       (eval/map_localisation.hpp: localised, wrong, new; - without a true place)
 #pragma once
 
 #include <cstddef>
@@ -25,6 +27,7 @@
 #include "config/system_config.hpp"
 #include "eval/ground_truth.hpp"
 #include "eval/loop_closure_metrics.hpp"
+#include "eval/map_localisation.hpp"
 #include "ratslam/engine/backend.hpp"
 
 namespace ratslam::eval {
@@ -73,6 +76,9 @@ struct EvalConfigResult {
   //! The full run's experience-level loop closures (eval/experience_loop_closures.hpp), judged
   //! with the view cells' ground truth; empty when there was no full run.
   std::optional<MatchCounts> experience_loops;
+  //! The full run's map-level scores (eval/map_localisation.hpp): which experience each frame
+  //! with a true place sits on; empty when there was no full run.
+  std::optional<MapLocalisationScores> map_localisation;
   //! Why the best point says little (eval/result_warnings.hpp); empty when it stands.
   std::vector<std::string> warnings;
 };

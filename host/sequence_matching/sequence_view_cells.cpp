@@ -70,6 +70,7 @@ ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {
     match.id = template_of_frame_[j];
     match.error = column_[j];
     match.frame = last_.end;
+    match.sequence = true;
   } else {
     match = hold_back_single_frame_loop(inner_->process(image, order), t);
   }
@@ -100,6 +101,7 @@ ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order)
   match.id = template_of_frame_[j];
   match.error = column_[j];
   match.frame = last_.end;
+  match.sequence = true;
   return match;
 }
 

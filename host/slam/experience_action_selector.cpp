@@ -25,6 +25,15 @@ ExperienceActionSelector::ExperienceActionSelector(const PoseCellParams& params)
   params_.validate();
 }
 
+PoseCellPose ExperienceActionSelector::heading_corrected(const PoseCellPose& best,
+                                                         double view_delta_th_cells) const {
+  PoseCellPose corrected = best;
+  const double nth = params_.pc_dim_th;
+  corrected.th = best.th - view_delta_th_cells;
+  corrected.th -= nth * std::floor(corrected.th / nth);
+  return corrected;
+}
+
 double ExperienceActionSelector::distance(const PoseCellPose& a, const PoseCellPose& b) const {
   const double n = params_.pc_dim_xy, nth = params_.pc_dim_th;
   const double dx = ring_distance(a.x, b.x, n);
@@ -37,10 +46,7 @@ int ExperienceActionSelector::nearest_experience(const PoseCellPose& best, int v
                                                  double view_delta_th_cells,
                                                  double* distance_out) const {
   if (view_id < 0 || static_cast<std::size_t>(view_id) >= experiences_of_view_.size()) return -1;
-  PoseCellPose corrected = best;
-  const double nth = params_.pc_dim_th;
-  corrected.th = best.th - view_delta_th_cells;
-  corrected.th -= nth * std::floor(corrected.th / nth);
+  const PoseCellPose corrected = heading_corrected(best, view_delta_th_cells);
   int nearest = -1;
   double nearest_delta = std::numeric_limits<double>::infinity();
   for (int id : experiences_of_view_[view_id]) {
@@ -52,6 +58,13 @@ int ExperienceActionSelector::nearest_experience(const PoseCellPose& best, int v
   }
   if (distance_out) *distance_out = nearest_delta;
   return nearest;
+}
+
+double ExperienceActionSelector::distance_to(const PoseCellPose& best, int id,
+                                             double view_delta_th_cells) const {
+  const Record& r = experiences_.at(id);
+  const PoseCellPose corrected = heading_corrected(best, view_delta_th_cells);
+  return distance(corrected, r.pose);
 }
 
 ExperienceSelectorState ExperienceActionSelector::state() const {
@@ -89,7 +102,7 @@ void ExperienceActionSelector::restore(const ExperienceSelectorState& state) {
 // nearest other experience through the gate, else a new one).
 ExperienceAction ExperienceActionSelector::select(const PoseCellPose& best, int view_id,
                                                   double view_delta_th_cells,
-                                                  const LoopLinkGate& gate) {
+                                                  const LoopLinkGate& gate, int anchor) {
   if (!std::isfinite(best.x) || !std::isfinite(best.y) || !std::isfinite(best.th) ||
       !std::isfinite(view_delta_th_cells))
     throw std::invalid_argument("ExperienceActionSelector::select: pose is not finite");
@@ -116,12 +129,21 @@ ExperienceAction ExperienceActionSelector::select(const PoseCellPose& best, int 
 
   if (experiences_.empty()) return create_node();
 
-  // The stored poses are uncorrected; the heading of the current pose is taken back by the
-  // view's offset so that a panoramic view seen rotated still matches its experience.
-  PoseCellPose corrected = best;
-  const double nth = params_.pc_dim_th;
-  corrected.th = best.th - view_delta_th_cells;
-  corrected.th -= nth * std::floor(corrected.th / nth);
+  const PoseCellPose corrected = heading_corrected(best, view_delta_th_cells);
+
+  // A place named by the matched frame: no pose-cell distance is asked (the packet may be far,
+  // or the view cell may name many places); only the gate can refuse a link to it.
+  if (anchor >= 0 && static_cast<std::size_t>(anchor) < experiences_.size() &&
+      experiences_[anchor].view_id == view_id) {
+    if (anchor == current_) return action;  // kNone: still there
+    if (current_ < 0 || !gate || gate(anchor)) {
+      action.type =
+          current_ >= 0 ? ExperienceActionType::kCreateEdge : ExperienceActionType::kSetNode;
+      current_ = anchor;
+      action.dest_id = anchor;
+      return action;
+    }
+  }
 
   const std::vector<int>& candidates = experiences_of_view_[view_id];
   if (candidates.empty()) return create_node();

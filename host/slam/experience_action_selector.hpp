@@ -41,8 +41,16 @@ class ExperienceActionSelector {
   //! kCreateNode.
   //! `gate` (if set) is asked about each experience within the threshold, nearest first, and
   //! the nearest it accepts is linked to; if it accepts none -> kCreateNode.
+  //! `anchor` >= 0 (exp_anchor: the experience the robot was on after the earlier frame a
+  //! sequence matched; its view must be `view_id`) replaces the pose-cell rule: the current
+  //! experience -> kNone; else kCreateEdge to it (kSetNode detached) if the gate accepts it;
+  //! rejected by the gate, or of another view, the rule above decides as if there were none.
   ExperienceAction select(const PoseCellPose& best, int view_id, double view_delta_th_cells,
-                          const LoopLinkGate& gate = {});
+                          const LoopLinkGate& gate = {}, int anchor = -1);
+  //! The pose-cell pose experience `id` was made at. Throws std::out_of_range for an unknown id.
+  const PoseCellPose& experience_pose(int id) const { return experiences_.at(id).pose; }
+  //! The view cell of experience `id`. Throws std::out_of_range for an unknown id.
+  int experience_view(int id) const { return experiences_.at(id).view_id; }
   //! No current experience and no previous view: the next frame's view is taken as new, and a
   //! recognised one switches to its experience without a link (a new session: map_session).
   void detach();
@@ -52,6 +60,10 @@ class ExperienceActionSelector {
   //! (if not null) receives the pose-cell distance to it.
   int nearest_experience(const PoseCellPose& best, int view_id, double view_delta_th_cells,
                          double* distance) const;
+
+  //! Pose-cell distance from `best` (heading corrected as in select) to experience `id`.
+  //! Throws std::out_of_range for an unknown id.
+  double distance_to(const PoseCellPose& best, int id, double view_delta_th_cells) const;
 
   int current_experience() const { return current_; }
   std::size_t size() const { return experiences_.size(); }
@@ -64,6 +76,9 @@ class ExperienceActionSelector {
  private:
   using Record = ExperienceSelectorState::Experience;
   double distance(const PoseCellPose& a, const PoseCellPose& b) const;
+  //! The stored poses are uncorrected; the current heading is taken back by the view's offset so
+  //! that a panoramic view seen rotated still matches its experience.
+  PoseCellPose heading_corrected(const PoseCellPose& best, double view_delta_th_cells) const;
 
   PoseCellParams params_;
   std::vector<Record> experiences_;

@@ -86,7 +86,7 @@ PoseCellNetwork::PoseCellNetwork(const PoseCellParams& params,
   cells_[index(n_ / 2, n_ / 2, nth_ / 2)] = 1.0;
 }
 
-void PoseCellNetwork::on_view(int view_id, bool is_new, double relative_rad) {
+void PoseCellNetwork::on_view(int view_id, bool is_new, double relative_rad, bool inject) {
   const int count = static_cast<int>(views_.size());
   if (!std::isfinite(relative_rad))
     throw std::invalid_argument("PoseCellNetwork::on_view: relative_rad is not finite");
@@ -101,7 +101,7 @@ void PoseCellNetwork::on_view(int view_id, bool is_new, double relative_rad) {
   } else {
     // Defect 2 of the reference: set on every message, not only when energy is injected.
     vt_delta_pc_th_ = relative_rad * nth_ / kTwoPi;
-    if (view_id < count - kRecentViewsWithoutInjection) {
+    if (inject && view_id < count - kRecentViewsWithoutInjection) {
       ViewCellRecord& view = views_[view_id];
       // Holding the same view raises its decay, so a held view stops injecting after two frames.
       if (view_id == current_view_) view.decay += params_.vt_active_decay;
@@ -120,6 +120,23 @@ void PoseCellNetwork::on_view(int view_id, bool is_new, double relative_rad) {
   for (ViewCellRecord& view : views_)
     view.decay = std::max(view.decay - params_.pc_vt_restore, params_.vt_active_decay);
   current_view_ = view_id;
+}
+
+void PoseCellNetwork::anchor(const PoseCellPose& pose, ExperienceAnchorKind kind) {
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.th))
+    throw std::invalid_argument("PoseCellNetwork::anchor: pose is not finite");
+  if (kind == ExperienceAnchorKind::kTemplate) return;
+  const int x = round_to_cell(pose.x, n_);
+  const int y = round_to_cell(pose.y, n_);
+  const double th = wrap_coord(pose.th + vt_delta_pc_th_, nth_);
+  const int th_cell = round_to_cell(th, nth_);
+  if (kind == ExperienceAnchorKind::kInject) {
+    cells_[index(x, y, th_cell)] += params_.exp_anchor_energy;
+    return;
+  }
+  std::fill(cells_.begin(), cells_.end(), 0.0);
+  cells_[index(x, y, th_cell)] = 1.0;
+  best_ = {wrap_coord(pose.x, n_), wrap_coord(pose.y, n_), th};
 }
 
 PoseCellState PoseCellNetwork::state() const {

@@ -59,7 +59,17 @@ class PoseCellNetwork {
   //! message then restores every template's decay by pc_vt_restore (floor vt_active_decay).
   //! Throws std::invalid_argument if is_new and view_id != count, if a known id is not below
   //! count, or if relative_rad is not finite.
-  void on_view(int view_id, bool is_new, double relative_rad);
+  //! inject = false keeps every other effect of the message (the view's record, decays, heading
+  //! offset, current view) but adds no energy: the place comes from elsewhere (anchor()).
+  void on_view(int view_id, bool is_new, double relative_rad, bool inject = true);
+
+  //! A place named by an earlier frame (exp_anchor): `pose` is that place's pose-cell pose
+  //! (uncorrected, as the selector stores it); the heading is offset by the last view message's
+  //! view_delta_th_cells, as a view injection's is. kInject adds exp_anchor_energy at the
+  //! nearest cell (no decay: the evidence is a whole sequence, not a held view); kReseat clears
+  //! the grid to that one cell = 1 and makes it best(). kTemplate does nothing. Throws
+  //! std::invalid_argument for a non-finite pose.
+  void anchor(const PoseCellPose& pose, ExperienceAnchorKind kind);
 
   //! Odometry step over one frame: excitation, inhibition, global inhibition, normalisation,
   //! translation by vtrans*dt metres along each layer's heading, rotation by vrot*dt rad, then

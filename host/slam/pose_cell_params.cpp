@@ -52,6 +52,16 @@ void PoseCellParams::validate() const {
   check_non_negative("pc_vt_restore", pc_vt_restore);
   check_non_negative("vt_active_decay", vt_active_decay);
   check_positive("exp_delta_pc_threshold", exp_delta_pc_threshold);
+  check_non_negative("exp_anchor_energy", exp_anchor_energy);
+  anchor_kind();
+}
+
+ExperienceAnchorKind PoseCellParams::anchor_kind() const {
+  if (exp_anchor == "template") return ExperienceAnchorKind::kTemplate;
+  if (exp_anchor == "inject") return ExperienceAnchorKind::kInject;
+  if (exp_anchor == "reseat") return ExperienceAnchorKind::kReseat;
+  check_rule(false, "exp_anchor", "must be template, inject or reseat, got '" + exp_anchor + "'");
+  return ExperienceAnchorKind::kTemplate;
 }
 
 }  // namespace ratslam

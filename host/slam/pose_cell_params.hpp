@@ -2,7 +2,17 @@
 // decision (OpenRatSLAM section [ratslam], pc_* and vt_* injection keys, exp_delta_pc_threshold).
 #pragma once
 
+#include <string>
+
 namespace ratslam {
+
+//! What a view match that names an earlier frame (a sequence match, ViewMatch::sequence) does to
+//! the pose cells and the experience decision (`exp_anchor`).
+enum class ExperienceAnchorKind {
+  kTemplate,  //!< OpenRatSLAM's rule for every match: the template's view cell decides
+  kInject,    //!< the frame's experience is the place; energy is injected at its pose-cell pose
+  kReseat,    //!< the frame's experience is the place; the packet is moved to its pose-cell pose
+};
 
 struct PoseCellParams {
   int pc_dim_xy = 21;                   //!< `pc_dim_xy`: cells per x and y axis (N)
@@ -18,9 +28,24 @@ struct PoseCellParams {
   double vt_active_decay = 1.0;         //!< `vt_active_decay`: decay added while a view is held
   double exp_delta_pc_threshold = 2.0;  //!< `exp_delta_pc_threshold`: cells; beyond it, a new
                                         //!< experience (or a switch to a near one)
+  //! `exp_anchor` (ours): "template" (default, OpenRatSLAM: a sequence match is a view match
+  //! like any other: the matched template's view cell injects at the pose-cell pose stored when
+  //! the template was made, and the experience is the view's nearest by pose-cell distance),
+  //! "inject" or "reseat": the experience the robot was on after the matched earlier frame is
+  //! the place, so the selector switches to it (linking from the current one, through the loop
+  //! gate), and the pose cells get that experience's pose-cell pose instead of the template's:
+  //! pc_vt_inject_energy added there without decay ("inject"), or the packet moved there
+  //! ("reseat": the grid cleared to one cell). A template names a place only as well as the
+  //! front end keeps templates apart; the matched frame names the place the sequence found.
+  std::string exp_anchor = "template";
+  //! `exp_anchor_energy` (ours), with exp_anchor = inject: the energy added at the anchored
+  //! experience's pose-cell pose (the packet's activity sums to 1 after each step).
+  double exp_anchor_energy = 0.15;
 
   //! Throws ParameterError naming the key if a value is out of range.
   void validate() const;
+  //! exp_anchor as an enum; throws ParameterError as validate() does.
+  ExperienceAnchorKind anchor_kind() const;
 };
 
 }  // namespace ratslam

@@ -26,7 +26,8 @@ RatSlamSystem::RatSlamSystem(const SlamConfig& config, std::unique_ptr<ViewCells
                              : std::make_unique<TemplateViewCells>(config.view, backend_)),
       pose_cells_(config.pose_cells, backend_),
       selector_(config.pose_cells),
-      map_(config.experience_map) {}
+      map_(config.experience_map),
+      anchor_kind_(config.pose_cells.anchor_kind()) {}
 
 namespace {
 void check_motion(const Motion& motion, std::size_t frame) {
@@ -47,7 +48,8 @@ FrameResult RatSlamSystem::step(const cv::Mat& image, ChannelOrder order, const 
   result.time = time_;
 
   result.view = view_cells_->process(image, order);
-  pose_cells_.on_view(result.view.id, result.view.is_new, result.view.relative_rad);
+  const int anchor = anchored_experience(result.view);
+  inject_view(result.view, anchor);
 
   // OpenRatSLAM runs the dynamics on every odometry message except the first.
   if (frames_ > 0) pose_cells_.on_odometry(motion.vtrans, motion.vrot, motion.dt);
@@ -57,8 +59,11 @@ FrameResult RatSlamSystem::step(const cv::Mat& image, ChannelOrder order, const 
   LoopLinkGate gate;
   if (config_.experience_map.exp_loop_gate_m > 0.0)
     gate = [this](int id) { return map_.loop_link_consistent(id); };
+  // Only a re-seated packet is placed by the anchor alone; an injection is evidence the
+  // pose-cell rule weighs (the anchored experience is one of the view's).
   result.action =
-      selector_.select(pose_cells_.best(), result.view.id, pose_cells_.view_delta_th_cells(), gate);
+      selector_.select(pose_cells_.best(), result.view.id, pose_cells_.view_delta_th_cells(), gate,
+                       anchor_kind_ == ExperienceAnchorKind::kReseat ? anchor : -1);
   map_.apply(result.action, result.view.id);
   // The semantic map: what the front end saw is attached where the robot now is.
   if (map_.current_id() >= 0)
@@ -69,6 +74,8 @@ FrameResult RatSlamSystem::step(const cv::Mat& image, ChannelOrder order, const 
     }
 
   result.experience_id = map_.current_id();
+  frame_experiences_.resize(frames_, -1);  // a restored state may have named fewer frames
+  frame_experiences_.push_back(result.experience_id);
   result.pose_cells = pose_cells_.best();
   result.map_x = map_.robot_x();
   result.map_y = map_.robot_y();
@@ -83,11 +90,17 @@ LocalisationResult RatSlamSystem::localise(const cv::Mat& image, ChannelOrder or
   LocalisationResult result;
   result.frame = frame;
   result.view = view_cells_->recognise(image, order);
-  if (result.view.id >= 0) pose_cells_.on_view(result.view.id, false, result.view.relative_rad);
+  const int anchor = anchored_experience(result.view);
+  if (result.view.id >= 0) inject_view(result.view, anchor);
   pose_cells_.on_odometry(motion.vtrans, motion.vrot, motion.dt);
   result.pose_cells = pose_cells_.best();
   result.pose_cell_distance = std::numeric_limits<double>::infinity();
-  if (result.view.id >= 0)
+  if (anchor >= 0 && anchor_kind_ == ExperienceAnchorKind::kReseat) {
+    // The matched frame names the place; the distance says how far the packet was.
+    result.experience_id = anchor;
+    result.pose_cell_distance =
+        selector_.distance_to(result.pose_cells, anchor, pose_cells_.view_delta_th_cells());
+  } else if (result.view.id >= 0)
     result.experience_id =
         selector_.nearest_experience(result.pose_cells, result.view.id,
                                      pose_cells_.view_delta_th_cells(), &result.pose_cell_distance);
@@ -98,6 +111,20 @@ LocalisationResult RatSlamSystem::localise(const cv::Mat& image, ChannelOrder or
     result.map_th = e.th;
   }
   return result;
+}
+
+int RatSlamSystem::anchored_experience(const ViewMatch& view) const {
+  if (anchor_kind_ == ExperienceAnchorKind::kTemplate || !view.sequence || view.frame < 0 ||
+      static_cast<std::size_t>(view.frame) >= frame_experiences_.size())
+    return -1;
+  const int id = frame_experiences_[static_cast<std::size_t>(view.frame)];
+  // The matched frame's experience carries the frame's view cell unless the frame had none.
+  return id >= 0 && selector_.experience_view(id) == view.id ? id : -1;
+}
+
+void RatSlamSystem::inject_view(const ViewMatch& view, int anchor) {
+  pose_cells_.on_view(view.id, view.is_new, view.relative_rad, anchor < 0);
+  if (anchor >= 0) pose_cells_.anchor(selector_.experience_pose(anchor), anchor_kind_);
 }
 
 void RatSlamSystem::begin_session() {
@@ -113,6 +140,7 @@ SystemState RatSlamSystem::state() const {
   state.pose_cells = pose_cells_.state();
   state.selector = selector_.state();
   state.map = map_.state();
+  state.frame_experiences = frame_experiences_;
   return state;
 }
 
@@ -139,10 +167,21 @@ void RatSlamSystem::restore(const SystemState& state) {
     throw std::invalid_argument("saved selector and map disagree on the current experience");
   if (!std::isfinite(state.time) || state.time < 0)
     throw std::invalid_argument("saved time is not a finite, non-negative number");
+  if (state.frame_experiences.size() > state.frames)
+    throw std::invalid_argument("saved state names the experiences of " +
+                                std::to_string(state.frame_experiences.size()) +
+                                " frames but has " + std::to_string(state.frames));
+  for (std::size_t f = 0; f < state.frame_experiences.size(); ++f) {
+    const int id = state.frame_experiences[f];
+    if (id < -1 || id >= static_cast<int>(state.map.experiences.size()))
+      throw std::invalid_argument("saved frame " + std::to_string(f) + " is on experience " +
+                                  std::to_string(id) + ", which the saved map lacks");
+  }
   view_cells_->restore(state.view_cells);
   pose_cells_.restore(state.pose_cells);
   selector_.restore(state.selector);
   map_.restore(state.map);
+  frame_experiences_ = state.frame_experiences;
   frames_ = state.frames;
   time_ = state.time;
 }

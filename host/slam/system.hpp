@@ -7,6 +7,7 @@
 #include <memory>
 #include <opencv2/core.hpp>
 #include <ostream>
+#include <vector>
 
 #include "ratslam/engine/backend.hpp"
 #include "slam/experience_action.hpp"
@@ -50,6 +51,11 @@ struct SystemState {
   PoseCellState pose_cells;
   ExperienceSelectorState selector;
   ExperienceMapState map;
+  //! The experience current after each frame, by frame (-1: none yet): where a sequence match
+  //! of that frame puts the robot under exp_anchor. The map store keeps it in its frames table,
+  //! so saving ignores it and loading fills it; shorter than `frames` (e.g. empty), the frames
+  //! beyond it name no experience.
+  std::vector<int> frame_experiences;
 };
 
 class RatSlamSystem {
@@ -97,12 +103,20 @@ class RatSlamSystem {
   const engine::ComputeBackend& backend() const { return *backend_; }
 
  private:
+  //! exp_anchor: the experience a match naming earlier frame `view.frame` puts the robot on
+  //! (-1: none, the template's view cell decides as OpenRatSLAM's).
+  int anchored_experience(const ViewMatch& view) const;
+  //! The view's input to the pose cells: the template's injection, or the anchored place's.
+  void inject_view(const ViewMatch& view, int anchor);
+
   SlamConfig config_;
   std::shared_ptr<engine::ComputeBackend> backend_;
   std::unique_ptr<ViewCells> view_cells_;
   PoseCellNetwork pose_cells_;
   ExperienceActionSelector selector_;
   ExperienceMap map_;
+  ExperienceAnchorKind anchor_kind_ = ExperienceAnchorKind::kTemplate;
+  std::vector<int> frame_experiences_;  // SystemState::frame_experiences
   std::size_t frames_ = 0;
   double time_ = 0.0;
 };

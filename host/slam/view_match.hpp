@@ -18,6 +18,10 @@ struct ViewMatch {
   //! template `id` is the one active at that frame). -1: the match is to the frame that made
   //! template `id`, as for every single-frame front end.
   long long frame = -1;
+  //! Sequence view cells: true when the frame's sequence recognised `frame` (a place named by
+  //! an earlier frame, not by a template); false for every other match, including a front-end
+  //! match held back onto the previous frame (frame = t - 1).
+  bool sequence = false;
 };
 
 //! How much of the template store the scans read (exact pruning reads less than all of it).
@@ -28,7 +32,7 @@ struct ViewScanStatistics {
 
 inline void PrintTo(const ViewMatch& m, std::ostream* os) {
   *os << "ViewMatch{id=" << m.id << ", new=" << m.is_new << ", error=" << m.error
-      << ", rel=" << m.relative_rad << ", frame=" << m.frame << "}";
+      << ", rel=" << m.relative_rad << ", frame=" << m.frame << ", sequence=" << m.sequence << "}";
 }
 
 }  // namespace ratslam

@@ -189,6 +189,11 @@ std::optional<SystemState> MapStore::load_state() const {
       return std::nullopt;
     }
     apply_run_state(*state, path(), s);
+    // Where each saved frame left the robot (exp_anchor: a sequence match of that frame).
+    for_each_numbered_row(
+        db_, frames_table(), "frame", &FrameRow::frame, "frame", [&](FrameRow&& row) {
+          s.frame_experiences.push_back(as_index(row.experience_id, "frame experience_id", path()));
+        });
   } catch (const SqliteError& e) {
     fail(std::string("the map store is damaged: ") + e.what());
   }

@@ -132,3 +132,35 @@ TEST(ExperienceActionSelector, DetachedARecognisedViewSwitchesWithoutALink) {
 
 }  // namespace
 }  // namespace ratslam
+
+namespace ratslam {
+namespace {
+
+// exp_anchor: a sequence match names the experience; the pose-cell distance is not asked.
+TEST(ExperienceActionSelector, AnchorLinksToTheNamedExperienceWhereverThePacketIs) {
+  ExperienceActionSelector s{PoseCellParams{}};
+  expect_action(s.select(pose(10, 10, 18), 0, 0.0), Type::kCreateNode, -1, 0);
+  expect_action(s.select(pose(15, 10, 18), 1, 0.0), Type::kCreateNode, 0, 1);
+  expect_action(s.select(pose(3, 3, 5), 0, 0.0), Type::kCreateNode, 1, 2);  // view 0 again, far
+  // The packet is 7+ cells from experience 0, yet the anchor puts the robot there.
+  expect_action(s.select(pose(3, 3, 5), 0, 0.0, {}, 0), Type::kCreateEdge, 2, 0);
+  // Already there: nothing, even with the packet far away.
+  expect_action(s.select(pose(18, 18, 30), 0, 0.0, {}, 0), Type::kNone, 0, -1);
+  // An anchor of another view is no anchor: view 1's own rule (packet far from experience 1).
+  expect_action(s.select(pose(3, 15, 5), 1, 0.0, {}, 0), Type::kCreateNode, 0, 3);
+}
+
+TEST(ExperienceActionSelector, AnchorRefusedByTheGateFallsBackToThePoseCellRule) {
+  ExperienceActionSelector s{PoseCellParams{}};
+  expect_action(s.select(pose(10, 10, 18), 0, 0.0), Type::kCreateNode, -1, 0);
+  expect_action(s.select(pose(15, 10, 18), 1, 0.0), Type::kCreateNode, 0, 1);
+  const LoopLinkGate refuse_all = [](int) { return false; };
+  // Refused, and the packet is far from experience 0: a new experience of view 0.
+  expect_action(s.select(pose(15, 15, 18), 0, 0.0, refuse_all, 0), Type::kCreateNode, 1, 2);
+  // Detached, there is no link to gate: the anchor only switches.
+  s.detach();
+  expect_action(s.select(pose(1, 1, 1), 1, 0.0, refuse_all, 1), Type::kSetNode, -1, 1);
+}
+
+}  // namespace
+}  // namespace ratslam

@@ -559,3 +559,64 @@ TEST(PoseCellNetwork, InconsistentViewMessagesThrow) {
 
 }  // namespace
 }  // namespace ratslam
+
+namespace ratslam {
+namespace {
+
+TEST(PoseCellNetwork, ReseatAnchorMovesThePacketToTheNamedPose) {
+  PoseCellNetwork net(defaults());
+  net.on_view(0, true, 0.0);
+  net.on_odometry(0.0, 0.0, 1.0);  // spread the packet at the centre
+  net.anchor({3.2, 17.6, 4.4}, ExperienceAnchorKind::kReseat);
+  const auto& a = net.activity();
+  EXPECT_DOUBLE_EQ(std::accumulate(a.begin(), a.end(), 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(a[idx(defaults(), 3, 18, 4)], 1.0);  // the nearest cell
+  EXPECT_DOUBLE_EQ(net.best().x, 3.2);
+  EXPECT_DOUBLE_EQ(net.best().y, 17.6);
+  EXPECT_DOUBLE_EQ(net.best().th, 4.4);
+  net.find_best();  // the grid agrees: one cell, decoded at its centre
+  EXPECT_NEAR(net.best().x, 3.0, 1e-9);
+  EXPECT_NEAR(net.best().y, 18.0, 1e-9);
+}
+
+TEST(PoseCellNetwork, InjectAnchorAddsOneInjectionAtThePoseAndTemplateNothing) {
+  PoseCellNetwork net(defaults());
+  const std::vector<double> before = net.activity();
+  net.anchor({5.0, 6.0, 7.0}, ExperienceAnchorKind::kTemplate);
+  EXPECT_EQ(net.activity(), before);
+  net.anchor({5.0, 6.0, 7.0}, ExperienceAnchorKind::kInject);
+  EXPECT_DOUBLE_EQ(net.activity()[idx(defaults(), 5, 6, 7)], defaults().pc_vt_inject_energy);
+  // Injecting again adds again: no decay for a place a sequence named.
+  net.anchor({5.0, 6.0, 7.0}, ExperienceAnchorKind::kInject);
+  EXPECT_DOUBLE_EQ(net.activity()[idx(defaults(), 5, 6, 7)], 2 * defaults().pc_vt_inject_energy);
+  EXPECT_THROW(net.anchor({NAN, 0.0, 0.0}, ExperienceAnchorKind::kReseat), std::invalid_argument);
+}
+
+TEST(PoseCellNetwork, ViewWithoutInjectionKeepsItsBookkeepingButAddsNoEnergy) {
+  PoseCellParams p = defaults();
+  PoseCellNetwork with(p), without(p);
+  for (int id = 0; id < 12; ++id) {  // 12 views: view 0 is older than the 10 newest
+    with.on_view(id, true, 0.0);
+    without.on_view(id, true, 0.0);
+  }
+  with.on_view(0, false, kCellRad);
+  without.on_view(0, false, kCellRad, false);
+  EXPECT_NE(with.activity(), without.activity());
+  EXPECT_DOUBLE_EQ(without.view_delta_th_cells(), 1.0);
+  EXPECT_EQ(without.state().current_view, 0);
+  EXPECT_DOUBLE_EQ(std::accumulate(without.activity().begin(), without.activity().end(), 0.0), 1.0);
+}
+
+TEST(PoseCellParams, ExpAnchorTakesItsThreeNamesOnly) {
+  PoseCellParams p;
+  EXPECT_EQ(p.anchor_kind(), ExperienceAnchorKind::kTemplate);
+  p.exp_anchor = "reseat";
+  EXPECT_EQ(p.anchor_kind(), ExperienceAnchorKind::kReseat);
+  p.exp_anchor = "inject";
+  EXPECT_EQ(p.anchor_kind(), ExperienceAnchorKind::kInject);
+  p.exp_anchor = "frame";
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "exp_anchor");
+}
+
+}  // namespace
+}  // namespace ratslam

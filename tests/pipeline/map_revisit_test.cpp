@@ -1,0 +1,143 @@
+// Issue 21: a revisit recognised by its sequence must land on the first traversal's
+// experiences. A generated two-lap route whose single frames are ambiguous (a random walk over a
+// few looks) but whose sequences are not, driven with drifting odometry on the second lap (scale
+// and heading bias, as visual odometry drifts), through the raw front end with sequence view
+// cells and the whole RatSlamSystem. Scored per frame with the eval's map-level rule
+// (eval/map_localisation.hpp).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <random>
+#include <vector>
+
+#include "config/system_config.hpp"
+#include "eval/ground_truth.hpp"
+#include "eval/map_localisation.hpp"
+#include "pipeline/view_cells_factory.hpp"
+#include "slam/system.hpp"
+
+namespace ratslam {
+namespace {
+
+constexpr int kPlaces = 150;  // places per lap, one metre apart on a circle
+constexpr int kLooks = 12;    // distinct looks: every place has ~12 exact twins on the lap
+
+cv::Mat frame_of(int look, int lap, int place) {
+  std::mt19937 rng_look(100 + look);
+  std::mt19937 noise(1000 * lap + place);
+  std::uniform_int_distribution<int> level(30, 220), jitter(-4, 4);
+  cv::Mat image(32, 64, CV_8UC1);
+  for (int by = 0; by < 4; ++by)
+    for (int bx = 0; bx < 8; ++bx) {
+      const int v = level(rng_look);
+      for (int y = by * 8; y < by * 8 + 8; ++y)
+        for (int x = bx * 8; x < bx * 8 + 8; ++x)
+          image.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>(v + jitter(noise));
+    }
+  return image;
+}
+
+SystemConfig route_config(const char* anchor, double vt_match_threshold) {
+  SystemConfig c;
+  c.view.template_x_size = 16;
+  c.view.template_y_size = 8;
+  c.view.vt_shift_match = 0;
+  c.view.vt_step_match = 1;
+  c.view.vt_match_threshold = vt_match_threshold;
+  c.pose_cells.exp_anchor = anchor;
+  c.sequence.length = 10;
+  c.sequence.enhancement_radius = 5;
+  c.sequence.uniqueness_radius = 5;
+  c.sequence.exclude_recent = 30;
+  c.sequence.uniqueness_threshold = 1.0;
+  c.sequence.single_frame_loops = false;  // lap 1 makes no loop of its own from one frame
+  return c;
+}
+
+struct RouteRun {
+  eval::MapLocalisationScores scores;
+  std::size_t view_cells = 0;
+  std::size_t sequence_matches = 0;  // second-lap frames the sequence recognised
+};
+
+// Two laps; the second one's odometry reads 25 % long and turns 0.01 rad per frame too far.
+RouteRun run_route(const SystemConfig& config) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> pick(0, kLooks - 1);
+  std::vector<int> looks(kPlaces);
+  for (int& l : looks) l = pick(rng);
+
+  auto backend =
+      std::shared_ptr<engine::ComputeBackend>(engine::create_backend(engine::BackendKind::kCpu));
+  RatSlamSystem system(config, make_view_cells("raw", config, backend), backend);
+  const double turn = 2.0 * 3.14159265358979 / kPlaces;  // one lap is one circle
+  std::vector<int> experience_of_frame;
+  std::vector<std::size_t> segments;
+  std::vector<long long> places;
+  RouteRun run;
+  for (int lap = 0; lap < 2; ++lap)
+    for (int p = 0; p < kPlaces; ++p) {
+      Motion m;
+      m.dt = lap == 0 && p == 0 ? 0.0 : 1.0;
+      m.vtrans = lap == 0 ? 1.0 : 1.25;
+      m.vrot = lap == 0 ? turn : turn + 0.01;
+      const FrameResult r = system.step(frame_of(looks[p], lap, p), ChannelOrder::kBGR, m);
+      if (lap == 1 && r.view.sequence) ++run.sequence_matches;
+      experience_of_frame.push_back(r.experience_id);
+      segments.push_back(static_cast<std::size_t>(lap));
+      places.push_back(p);
+    }
+  const eval::LoopGroundTruth truth = eval::LoopGroundTruth::traversals(segments, places, 2);
+  run.scores = eval::score_map_localisation(experience_of_frame, truth);
+  run.view_cells = system.view_cells().size();
+  std::size_t stale = 0;
+  for (int f = 0; f < kPlaces; ++f) stale += f - run.scores.maker[f] > 3;
+  std::printf(
+      "%s: lap 1 frames on an experience made > 3 frames before: %zu; localised %.3f "
+      "wrong %.3f new %.3f, %zu sequence matches, %zu view cells, %zu experiences\n",
+      config.pose_cells.exp_anchor.c_str(), stale, run.scores.localised_fraction(),
+      run.scores.wrong_fraction(), run.scores.new_fraction(), run.sequence_matches, run.view_cells,
+      system.experience_map().experiences().size());
+  return run;
+}
+
+TEST(MapRevisit, SequenceAnchoredRevisitLandsOnTheFirstLapsExperiences) {
+  const RouteRun anchored = run_route(route_config("reseat", 0.05));
+  const RouteRun openratslam = run_route(route_config("template", 0.05));
+  // The sequence recognises nearly all of lap 2 in both (the view cells do not see exp_anchor).
+  EXPECT_EQ(anchored.sequence_matches, openratslam.sequence_matches);
+  EXPECT_GE(anchored.sequence_matches, static_cast<std::size_t>(kPlaces * 0.75));
+  EXPECT_EQ(anchored.scores.frames, static_cast<std::size_t>(kPlaces));
+  EXPECT_GE(anchored.scores.localised_fraction(), 0.85);
+  EXPECT_GE(anchored.scores.precision(), 0.97);
+  // OpenRatSLAM's rule under the drift: the template's pose and the drifting packet disagree.
+  EXPECT_LT(openratslam.scores.localised_fraction(), anchored.scores.localised_fraction() - 0.2);
+  RecordProperty("anchored_localised", std::to_string(anchored.scores.localised_fraction()));
+  RecordProperty("template_localised", std::to_string(openratslam.scores.localised_fraction()));
+}
+
+TEST(MapRevisit, CollapsedFrontEndStillPlacesSequenceMatches) {
+  // A threshold no frame exceeds: one template for every frame, so template ids name no place.
+  const RouteRun anchored = run_route(route_config("reseat", 10.0));
+  const RouteRun openratslam = run_route(route_config("template", 10.0));
+  EXPECT_EQ(anchored.view_cells, 1u);
+  EXPECT_GE(anchored.sequence_matches, static_cast<std::size_t>(kPlaces * 0.75));
+  EXPECT_GE(anchored.scores.localised_fraction(), 0.85);
+  EXPECT_GE(anchored.scores.precision(), 0.97);
+  EXPECT_LT(openratslam.scores.localised_fraction(), 0.5);
+}
+
+TEST(MapRevisit, InjectAnchorAlsoKeepsTheRevisit) {
+  // Injected at the matched frame's experience, the packet moves there over a few frames and the
+  // pose-cell rule then finds the experience: fewer frames than re-seating, more than OpenRatSLAM.
+  const RouteRun inject = run_route(route_config("inject", 0.05));
+  const RouteRun openratslam = run_route(route_config("template", 0.05));
+  EXPECT_GE(inject.scores.localised_fraction(), 0.5);
+  EXPECT_GE(inject.scores.localised_fraction(), openratslam.scores.localised_fraction() + 0.3);
+  EXPECT_GE(inject.scores.precision(), 0.9);
+}
+
+}  // namespace
+}  // namespace ratslam
