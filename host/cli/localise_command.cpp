@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cli/backend_option.hpp"
 #include "cli/commands.hpp"
@@ -28,7 +29,10 @@ struct LocaliseArguments {
   bool no_progress = false;
   //! The front ends' own options (a semantic map's detector: kind the map's if empty).
   FrontEndOptions front_end_options;
-  bool view = false;  //!< --view: the live view window
+  bool view = false;         //!< --view: the live view window
+  std::string ground_truth;  //!< --ground-truth: map-level scores
+  std::vector<std::string> map_image_folders;
+  long long tolerance = -1;
 };
 
 void execute(const LocaliseArguments& args) {
@@ -39,6 +43,9 @@ void execute(const LocaliseArguments& args) {
   options.progress = !args.no_progress;
   options.make_live_view = live_view_factory(args.view, "ratslam localise");
   options.config = args.config.resolve_given();
+  options.ground_truth = args.ground_truth;
+  options.map_image_folders = args.map_image_folders;
+  options.tolerance = args.tolerance;
   RunOptions run_options;
   args.backend.apply(run_options);
   options.backend = run_options.backend;
@@ -81,6 +88,17 @@ void add_localise_command(CLI::App& app) {
   cmd->add_flag("--no-progress", args->no_progress, "do not draw the progress line");
   add_live_view_option(cmd, args->view);
   add_backend_option(cmd, args->backend);
+  cmd->add_option("--ground-truth", args->ground_truth,
+                  "ground truth as eval reads it: map-level scores of the localised frames in "
+                  "localisation_summary.json (needs --map-images and --images)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--map-images", args->map_image_folders,
+                  "with --ground-truth: the folders the map was made from, in order")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--tolerance", args->tolerance,
+                  "with --ground-truth: places either side that still count as the true place "
+                  "(default 3 for traversals, 0 for a single sequence)")
+      ->check(CLI::Range(0LL, 100000LL));
   frontends::add_semantic_localise_options(cmd, args->front_end_options.semantic_localise_detector);
   cmd->callback([args] { execute(*args); });
 }

@@ -53,6 +53,7 @@ class SequenceEvalFrontEnd final : public EvalFrontEnd {
         m.id = matches[j].id;  // the template active at frame j (j < k: already final)
         m.frame = decisions_[k].end;
         m.sequence = true;
+        m.sequence_uniqueness = decisions_[k].uniqueness;
         m.error = decisions_[k].score;
         matches[k] = m;
       } else if (!p.single_frame_loops && !matches[k].is_new && k > 0 &&

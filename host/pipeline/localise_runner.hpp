@@ -33,6 +33,15 @@ struct LocaliseOptions {
       make_view_cells;
   //! The live view (`--view`), as RunOptions::make_live_view. Empty: none.
   std::function<std::unique_ptr<FrameSink>()> make_live_view;
+  //! With ground truth (`--ground-truth`, any form eval reads), the map-level scores of the
+  //! localised frames (eval/map_localisation.hpp) go into localisation_summary.json: the map's
+  //! frames are those of map_image_folders (the folders the map was made from, in order, which
+  //! must list exactly the store's frames), the localised ones those of the input's folders,
+  //! a later traversal. Empty: no scores.
+  std::string ground_truth;
+  std::vector<std::string> map_image_folders;
+  long long tolerance = -1;  //!< < 0: 3 for traversals, 0 for a single sequence
+  std::size_t min_gap = 10;  //!< single sequence: see eval
 };
 
 struct LocaliseSummary {
@@ -42,6 +51,9 @@ struct LocaliseSummary {
   std::size_t map_view_cells = 0, map_experiences = 0;
   double seconds = 0.0;
   std::vector<LocalisationResult> results;  //!< per frame, when keep_results
+  //! With LocaliseOptions::ground_truth: the localised frames on the map (their true place's
+  //! experience, a wrong one, or none: map_new) among those with a true place.
+  std::size_t map_scored = 0, map_localised = 0, map_wrong = 0;
 };
 
 //! Loads the map, runs RatSlamSystem::localise on every frame and writes into out_dir

@@ -71,6 +71,7 @@ ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {
     match.error = column_[j];
     match.frame = last_.end;
     match.sequence = true;
+    match.sequence_uniqueness = last_.uniqueness;
   } else {
     match = hold_back_single_frame_loop(inner_->process(image, order), t);
   }
@@ -102,6 +103,7 @@ ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order)
   match.error = column_[j];
   match.frame = last_.end;
   match.sequence = true;
+  match.sequence_uniqueness = last_.uniqueness;
   return match;
 }
 

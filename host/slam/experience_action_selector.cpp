@@ -133,8 +133,7 @@ ExperienceAction ExperienceActionSelector::select(const PoseCellPose& best, int 
 
   // A place named by the matched frame: no pose-cell distance is asked (the packet may be far,
   // or the view cell may name many places); only the gate can refuse a link to it.
-  if (anchor >= 0 && static_cast<std::size_t>(anchor) < experiences_.size() &&
-      experiences_[anchor].view_id == view_id) {
+  if (anchor >= 0 && static_cast<std::size_t>(anchor) < experiences_.size()) {
     if (anchor == current_) return action;  // kNone: still there
     if (current_ < 0 || !gate || gate(anchor)) {
       action.type =

@@ -41,16 +41,15 @@ class ExperienceActionSelector {
   //! kCreateNode.
   //! `gate` (if set) is asked about each experience within the threshold, nearest first, and
   //! the nearest it accepts is linked to; if it accepts none -> kCreateNode.
-  //! `anchor` >= 0 (exp_anchor: the experience the robot was on after the earlier frame a
-  //! sequence matched; its view must be `view_id`) replaces the pose-cell rule: the current
-  //! experience -> kNone; else kCreateEdge to it (kSetNode detached) if the gate accepts it;
-  //! rejected by the gate, or of another view, the rule above decides as if there were none.
+  //! `anchor` >= 0 (exp_anchor: the experience that names the earlier frame a sequence matched,
+  //! whatever its view) replaces the pose-cell rule: the current experience -> kNone; else
+  //! kCreateEdge to it (kSetNode detached) if the gate accepts it; rejected by the gate, the
+  //! rule above decides as if there were none.
   ExperienceAction select(const PoseCellPose& best, int view_id, double view_delta_th_cells,
                           const LoopLinkGate& gate = {}, int anchor = -1);
   //! The pose-cell pose experience `id` was made at. Throws std::out_of_range for an unknown id.
   const PoseCellPose& experience_pose(int id) const { return experiences_.at(id).pose; }
-  //! The view cell of experience `id`. Throws std::out_of_range for an unknown id.
-  int experience_view(int id) const { return experiences_.at(id).view_id; }
+
   //! No current experience and no previous view: the next frame's view is taken as new, and a
   //! recognised one switches to its experience without a link (a new session: map_session).
   void detach();

@@ -53,6 +53,7 @@ void PoseCellParams::validate() const {
   check_non_negative("vt_active_decay", vt_active_decay);
   check_positive("exp_delta_pc_threshold", exp_delta_pc_threshold);
   check_non_negative("exp_anchor_energy", exp_anchor_energy);
+  check_non_negative("exp_anchor_uniqueness", exp_anchor_uniqueness);
   anchor_kind();
 }
 

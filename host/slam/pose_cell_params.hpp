@@ -41,6 +41,11 @@ struct PoseCellParams {
   //! `exp_anchor_energy` (ours), with exp_anchor = inject: the energy added at the anchored
   //! experience's pose-cell pose (the packet's activity sums to 1 after each step).
   double exp_anchor_energy = 0.15;
+  //! `exp_anchor_uniqueness` (ours): a sequence match anchors only when its uniqueness
+  //! (ViewMatch::sequence_uniqueness, [sequence] uniqueness_threshold's units) reaches this; a
+  //! less unique one is a template match as under "template". 0: every sequence match anchors.
+  //! The map keeps what it is given, so it may ask more of a match than the view cells do.
+  double exp_anchor_uniqueness = 0.0;
 
   //! Throws ParameterError naming the key if a value is out of range.
   void validate() const;

@@ -1,5 +1,6 @@
 #include "slam/system.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -76,6 +77,7 @@ FrameResult RatSlamSystem::step(const cv::Mat& image, ChannelOrder order, const 
   result.experience_id = map_.current_id();
   frame_experiences_.resize(frames_, -1);  // a restored state may have named fewer frames
   frame_experiences_.push_back(result.experience_id);
+  remember_latest_made();
   result.pose_cells = pose_cells_.best();
   result.map_x = map_.robot_x();
   result.map_y = map_.robot_y();
@@ -115,11 +117,20 @@ LocalisationResult RatSlamSystem::localise(const cv::Mat& image, ChannelOrder or
 
 int RatSlamSystem::anchored_experience(const ViewMatch& view) const {
   if (anchor_kind_ == ExperienceAnchorKind::kTemplate || !view.sequence || view.frame < 0 ||
-      static_cast<std::size_t>(view.frame) >= frame_experiences_.size())
+      static_cast<std::size_t>(view.frame) >= frame_experiences_.size() ||
+      !(view.sequence_uniqueness >= config_.pose_cells.exp_anchor_uniqueness))
     return -1;
-  const int id = frame_experiences_[static_cast<std::size_t>(view.frame)];
-  // The matched frame's experience carries the frame's view cell unless the frame had none.
-  return id >= 0 && selector_.experience_view(id) == view.id ? id : -1;
+  // The experience made last at or before the matched frame: the place that frame was learned
+  // at. (The experience the robot was on there may be an older one a loop of that traversal,
+  // true or false, had switched to, and would carry that loop's place instead.)
+  return latest_made_[static_cast<std::size_t>(view.frame)];
+}
+
+void RatSlamSystem::remember_latest_made() {
+  // Experience ids are given in creation order, so the latest made is the largest seen so far.
+  const std::size_t f = latest_made_.size();
+  const int before = f > 0 ? latest_made_[f - 1] : -1;
+  latest_made_.push_back(std::max(before, frame_experiences_[f]));
 }
 
 void RatSlamSystem::inject_view(const ViewMatch& view, int anchor) {
@@ -182,6 +193,8 @@ void RatSlamSystem::restore(const SystemState& state) {
   selector_.restore(state.selector);
   map_.restore(state.map);
   frame_experiences_ = state.frame_experiences;
+  latest_made_.clear();
+  while (latest_made_.size() < frame_experiences_.size()) remember_latest_made();
   frames_ = state.frames;
   time_ = state.time;
 }

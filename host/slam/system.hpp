@@ -103,8 +103,9 @@ class RatSlamSystem {
   const engine::ComputeBackend& backend() const { return *backend_; }
 
  private:
-  //! exp_anchor: the experience a match naming earlier frame `view.frame` puts the robot on
-  //! (-1: none, the template's view cell decides as OpenRatSLAM's).
+  //! exp_anchor: the experience a match naming earlier frame `view.frame` puts the robot on, the
+  //! one made last at or before that frame (-1: none, the template's view cell decides as
+  //! OpenRatSLAM's).
   int anchored_experience(const ViewMatch& view) const;
   //! The view's input to the pose cells: the template's injection, or the anchored place's.
   void inject_view(const ViewMatch& view, int anchor);
@@ -116,7 +117,10 @@ class RatSlamSystem {
   ExperienceActionSelector selector_;
   ExperienceMap map_;
   ExperienceAnchorKind anchor_kind_ = ExperienceAnchorKind::kTemplate;
+  //! latest_made_ gains frame frame_experiences_.size()'s entry (frame_experiences_ has it).
+  void remember_latest_made();
   std::vector<int> frame_experiences_;  // SystemState::frame_experiences
+  std::vector<int> latest_made_;        // per frame: the experience made last up to it
   std::size_t frames_ = 0;
   double time_ = 0.0;
 };

@@ -22,6 +22,9 @@ struct ViewMatch {
   //! an earlier frame, not by a template); false for every other match, including a front-end
   //! match held back onto the previous frame (frame = t - 1).
   bool sequence = false;
+  //! With `sequence`: how unique the sequence match was ((second - best) / L, the sequence
+  //! search's enhanced units); 0 otherwise.
+  double sequence_uniqueness = 0.0;
 };
 
 //! How much of the template store the scans read (exact pruning reads less than all of it).

@@ -146,8 +146,10 @@ TEST(ExperienceActionSelector, AnchorLinksToTheNamedExperienceWhereverThePacketI
   expect_action(s.select(pose(3, 3, 5), 0, 0.0, {}, 0), Type::kCreateEdge, 2, 0);
   // Already there: nothing, even with the packet far away.
   expect_action(s.select(pose(18, 18, 30), 0, 0.0, {}, 0), Type::kNone, 0, -1);
-  // An anchor of another view is no anchor: view 1's own rule (packet far from experience 1).
-  expect_action(s.select(pose(3, 15, 5), 1, 0.0, {}, 0), Type::kCreateNode, 0, 3);
+  // The anchor names the place whatever the view: view 1 seen, experience 2 (of view 0) named.
+  expect_action(s.select(pose(3, 15, 5), 1, 0.0, {}, 2), Type::kCreateEdge, 0, 2);
+  // Without one, view 1's own rule (the packet far from experience 1): a new experience.
+  expect_action(s.select(pose(3, 15, 5), 1, 0.0), Type::kCreateNode, 2, 3);
 }
 
 TEST(ExperienceActionSelector, AnchorRefusedByTheGateFallsBackToThePoseCellRule) {
