@@ -120,10 +120,17 @@ int RatSlamSystem::anchored_experience(const ViewMatch& view) const {
       static_cast<std::size_t>(view.frame) >= frame_experiences_.size() ||
       !(view.sequence_uniqueness >= config_.pose_cells.exp_anchor_uniqueness))
     return -1;
-  // The experience made last at or before the matched frame: the place that frame was learned
-  // at. (The experience the robot was on there may be an older one a loop of that traversal,
-  // true or false, had switched to, and would carry that loop's place instead.)
-  return latest_made_[static_cast<std::size_t>(view.frame)];
+  // The experience made nearest the matched frame (the last made at or before it, or the next
+  // one made after it, whichever was made closer): the place that frame was learned at. (The
+  // experience the robot was on there may be an older one a loop of that traversal, true or
+  // false, had switched to, and would carry that loop's place instead.)
+  const auto j = static_cast<std::size_t>(view.frame);
+  const int before = latest_made_[j];
+  const int after = before + 1;
+  if (static_cast<std::size_t>(after) < made_at_.size() &&
+      (before < 0 || made_at_[after] - j < j - made_at_[before]))
+    return after;
+  return before;
 }
 
 void RatSlamSystem::remember_latest_made() {
@@ -131,6 +138,7 @@ void RatSlamSystem::remember_latest_made() {
   const std::size_t f = latest_made_.size();
   const int before = f > 0 ? latest_made_[f - 1] : -1;
   latest_made_.push_back(std::max(before, frame_experiences_[f]));
+  if (latest_made_.back() > before) made_at_.push_back(f);  // ids come one at a time
 }
 
 void RatSlamSystem::inject_view(const ViewMatch& view, int anchor) {
@@ -194,6 +202,7 @@ void RatSlamSystem::restore(const SystemState& state) {
   map_.restore(state.map);
   frame_experiences_ = state.frame_experiences;
   latest_made_.clear();
+  made_at_.clear();
   while (latest_made_.size() < frame_experiences_.size()) remember_latest_made();
   frames_ = state.frames;
   time_ = state.time;

@@ -104,8 +104,7 @@ class RatSlamSystem {
 
  private:
   //! exp_anchor: the experience a match naming earlier frame `view.frame` puts the robot on, the
-  //! one made last at or before that frame (-1: none, the template's view cell decides as
-  //! OpenRatSLAM's).
+  //! one made nearest that frame (-1: none, the template's view cell decides as OpenRatSLAM's).
   int anchored_experience(const ViewMatch& view) const;
   //! The view's input to the pose cells: the template's injection, or the anchored place's.
   void inject_view(const ViewMatch& view, int anchor);
@@ -121,6 +120,7 @@ class RatSlamSystem {
   void remember_latest_made();
   std::vector<int> frame_experiences_;  // SystemState::frame_experiences
   std::vector<int> latest_made_;        // per frame: the experience made last up to it
+  std::vector<std::size_t> made_at_;    // per experience: the frame it was first current after
   std::size_t frames_ = 0;
   double time_ = 0.0;
 };

@@ -10,6 +10,7 @@
 #include <memory>
 #include <opencv2/core.hpp>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "config/system_config.hpp"
@@ -17,6 +18,8 @@
 #include "eval/map_localisation.hpp"
 #include "pipeline/view_cells_factory.hpp"
 #include "slam/system.hpp"
+#include "store/map_store.hpp"
+#include "support/temp_dir.hpp"
 
 namespace ratslam {
 namespace {
@@ -62,33 +65,52 @@ struct RouteRun {
   std::size_t sequence_matches = 0;  // second-lap frames the sequence recognised
 };
 
+struct RouteFrame {
+  cv::Mat image;
+  Motion motion;
+};
+
 // Two laps; the second one's odometry reads 25 % long and turns 0.01 rad per frame too far.
-RouteRun run_route(const SystemConfig& config) {
+std::vector<RouteFrame> route_frames() {
   std::mt19937 rng(7);
   std::uniform_int_distribution<int> pick(0, kLooks - 1);
   std::vector<int> looks(kPlaces);
   for (int& l : looks) l = pick(rng);
-
-  auto backend =
-      std::shared_ptr<engine::ComputeBackend>(engine::create_backend(engine::BackendKind::kCpu));
-  RatSlamSystem system(config, make_view_cells("raw", config, backend), backend);
   const double turn = 2.0 * 3.14159265358979 / kPlaces;  // one lap is one circle
-  std::vector<int> experience_of_frame;
-  std::vector<std::size_t> segments;
-  std::vector<long long> places;
-  RouteRun run;
+  std::vector<RouteFrame> frames;
   for (int lap = 0; lap < 2; ++lap)
     for (int p = 0; p < kPlaces; ++p) {
       Motion m;
       m.dt = lap == 0 && p == 0 ? 0.0 : 1.0;
       m.vtrans = lap == 0 ? 1.0 : 1.25;
       m.vrot = lap == 0 ? turn : turn + 0.01;
-      const FrameResult r = system.step(frame_of(looks[p], lap, p), ChannelOrder::kBGR, m);
-      if (lap == 1 && r.view.sequence) ++run.sequence_matches;
-      experience_of_frame.push_back(r.experience_id);
-      segments.push_back(static_cast<std::size_t>(lap));
-      places.push_back(p);
+      frames.push_back({frame_of(looks[p], lap, p), m});
     }
+  return frames;
+}
+
+std::unique_ptr<RatSlamSystem> make_system(const SystemConfig& config) {
+  auto backend =
+      std::shared_ptr<engine::ComputeBackend>(engine::create_backend(engine::BackendKind::kCpu));
+  return std::make_unique<RatSlamSystem>(config, make_view_cells("raw", config, backend), backend);
+}
+
+RouteRun run_route(const SystemConfig& config) {
+  const std::unique_ptr<RatSlamSystem> owned = make_system(config);
+  RatSlamSystem& system = *owned;
+  std::vector<int> experience_of_frame;
+  std::vector<std::size_t> segments;
+  std::vector<long long> places;
+  RouteRun run;
+  const std::vector<RouteFrame> frames = route_frames();
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const FrameResult r = system.step(frames[f].image, ChannelOrder::kBGR, frames[f].motion);
+    const std::size_t lap = f / kPlaces;
+    if (lap == 1 && r.view.sequence) ++run.sequence_matches;
+    experience_of_frame.push_back(r.experience_id);
+    segments.push_back(lap);
+    places.push_back(static_cast<long long>(f % kPlaces));
+  }
   const eval::LoopGroundTruth truth = eval::LoopGroundTruth::traversals(segments, places, 2);
   run.scores = eval::score_map_localisation(experience_of_frame, truth);
   run.view_cells = system.view_cells().size();
@@ -137,6 +159,44 @@ TEST(MapRevisit, InjectAnchorAlsoKeepsTheRevisit) {
   EXPECT_GE(inject.scores.localised_fraction(), 0.5);
   EXPECT_GE(inject.scores.localised_fraction(), openratslam.scores.localised_fraction() + 0.3);
   EXPECT_GE(inject.scores.precision(), 0.9);
+}
+
+// A run saved into a map store part way through lap 2 and restored from it anchors exactly as
+// the uninterrupted run: the per-frame experiences come back from the store's frames table.
+TEST(MapRevisit, ARestoredRunAnchorsAsTheUninterruptedOne) {
+  const SystemConfig config = route_config("reseat", 0.05);
+  const std::vector<RouteFrame> frames = route_frames();
+  std::vector<FrameResult> whole;
+  {
+    const std::unique_ptr<RatSlamSystem> system = make_system(config);
+    for (const RouteFrame& f : frames)
+      whole.push_back(system->step(f.image, ChannelOrder::kBGR, f.motion));
+  }
+  test::TempDir dir;
+  const std::string path = dir.str("route.db");
+  const std::size_t cut = kPlaces + 40;
+  {
+    const std::unique_ptr<RatSlamSystem> system = make_system(config);
+    store::MapStore map = store::MapStore::create(path, config, "raw");
+    std::vector<store::StoredFrame> stored;
+    for (std::size_t f = 0; f < cut; ++f) {
+      store::StoredFrame s;
+      s.result = system->step(frames[f].image, ChannelOrder::kBGR, frames[f].motion);
+      s.name = "frame" + std::to_string(f);
+      stored.push_back(s);
+    }
+    map.save(*system, stored, store::SequenceProgress{});
+  }
+  const std::unique_ptr<RatSlamSystem> resumed = make_system(config);
+  store::MapStore::open(path, false).restore(*resumed);
+  std::size_t anchored = 0;
+  for (std::size_t f = cut; f < frames.size(); ++f) {
+    const FrameResult r = resumed->step(frames[f].image, ChannelOrder::kBGR, frames[f].motion);
+    EXPECT_EQ(r.experience_id, whole[f].experience_id) << "frame " << f;
+    EXPECT_EQ(r.action.type, whole[f].action.type) << "frame " << f;
+    anchored += r.view.sequence;
+  }
+  EXPECT_GT(anchored, 50u);  // the part after the cut is anchored, not just followed
 }
 
 }  // namespace
