@@ -68,6 +68,7 @@ const KeyEntry kKeys[] = {
     RATSLAM_INI_KEY("ratslam", pose_cells, exp_anchor),  // ours: slam/pose_cell_params.hpp
     RATSLAM_INI_KEY("ratslam", pose_cells, exp_anchor_energy),
     RATSLAM_INI_KEY("ratslam", pose_cells, exp_anchor_uniqueness),
+    RATSLAM_INI_KEY("ratslam", pose_cells, exp_anchor_window),
 
     RATSLAM_INI_KEY("ratslam", experience_map, exp_correction),
     RATSLAM_INI_KEY("ratslam", experience_map, exp_loops),

@@ -54,6 +54,7 @@ void PoseCellParams::validate() const {
   check_positive("exp_delta_pc_threshold", exp_delta_pc_threshold);
   check_non_negative("exp_anchor_energy", exp_anchor_energy);
   check_non_negative("exp_anchor_uniqueness", exp_anchor_uniqueness);
+  check_range("exp_anchor_window", exp_anchor_window, 0, 1000000);
   anchor_kind();
 }
 

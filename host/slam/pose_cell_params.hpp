@@ -41,11 +41,16 @@ struct PoseCellParams {
   //! `exp_anchor_energy` (ours), with exp_anchor = inject: the energy added at the anchored
   //! experience's pose-cell pose (the packet's activity sums to 1 after each step).
   double exp_anchor_energy = 0.15;
-  //! `exp_anchor_uniqueness` (ours): a sequence match anchors only when its uniqueness
-  //! (ViewMatch::sequence_uniqueness, [sequence] uniqueness_threshold's units) reaches this; a
-  //! less unique one is a template match as under "template". 0: every sequence match anchors.
-  //! The map keeps what it is given, so it may ask more of a match than the view cells do.
+  //! `exp_anchor_uniqueness` (ours): a sequence match moves the robot to another place (a jump)
+  //! only when its uniqueness (ViewMatch::sequence_uniqueness, [sequence] uniqueness_threshold's
+  //! units) reaches this; a less unique one anchors only where it continues the place the robot
+  //! is at (the target made within exp_anchor_window frames of the current experience), and is
+  //! otherwise a template match as under "template". 0: every sequence match anchors. The map
+  //! keeps what it is given, so it may ask more of a jump than the view cells ask of a match.
   double exp_anchor_uniqueness = 0.0;
+  //! `exp_anchor_window` (ours), frames: how far apart (in the frames that made them) the
+  //! anchored and the current experience may be for a match to count as a continuation.
+  int exp_anchor_window = 10;
 
   //! Throws ParameterError naming the key if a value is out of range.
   void validate() const;

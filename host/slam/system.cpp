@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -117,8 +118,7 @@ LocalisationResult RatSlamSystem::localise(const cv::Mat& image, ChannelOrder or
 
 int RatSlamSystem::anchored_experience(const ViewMatch& view) const {
   if (anchor_kind_ == ExperienceAnchorKind::kTemplate || !view.sequence || view.frame < 0 ||
-      static_cast<std::size_t>(view.frame) >= frame_experiences_.size() ||
-      !(view.sequence_uniqueness >= config_.pose_cells.exp_anchor_uniqueness))
+      static_cast<std::size_t>(view.frame) >= frame_experiences_.size())
     return -1;
   // The experience made nearest the matched frame (the last made at or before it, or the next
   // one made after it, whichever was made closer): the place that frame was learned at. (The
@@ -127,10 +127,19 @@ int RatSlamSystem::anchored_experience(const ViewMatch& view) const {
   const auto j = static_cast<std::size_t>(view.frame);
   const int before = latest_made_[j];
   const int after = before + 1;
-  if (static_cast<std::size_t>(after) < made_at_.size() &&
-      (before < 0 || made_at_[after] - j < j - made_at_[before]))
-    return after;
-  return before;
+  const int target = static_cast<std::size_t>(after) < made_at_.size() &&
+                             (before < 0 || made_at_[after] - j < j - made_at_[before])
+                         ? after
+                         : before;
+  if (target < 0 || view.sequence_uniqueness >= config_.pose_cells.exp_anchor_uniqueness)
+    return target;
+  // Less unique than a jump needs: still taken where it continues the place the robot is at
+  // (a revisit already joined), never as a jump to somewhere else.
+  const int current = map_.current_id();
+  if (current < 0 || static_cast<std::size_t>(current) >= made_at_.size()) return -1;
+  const auto a = static_cast<long long>(made_at_[target]);
+  const auto b = static_cast<long long>(made_at_[current]);
+  return std::abs(a - b) <= config_.pose_cells.exp_anchor_window ? target : -1;
 }
 
 void RatSlamSystem::remember_latest_made() {

@@ -161,6 +161,19 @@ TEST(MapRevisit, InjectAnchorAlsoKeepsTheRevisit) {
   EXPECT_GE(inject.scores.precision(), 0.9);
 }
 
+// exp_anchor_uniqueness: a match less unique than that never jumps the robot to another place;
+// it anchors only where it continues the place the robot is at.
+TEST(MapRevisit, AJumpNeedsTheUniquenessAContinuationDoesNot) {
+  SystemConfig no_jumps = route_config("reseat", 0.05);
+  no_jumps.pose_cells.exp_anchor_uniqueness = 1e9;  // no match is that unique
+  const RouteRun gated = run_route(no_jumps);
+  const RouteRun openratslam = run_route(route_config("template", 0.05));
+  // Measured: 0.687 against 0.093 (template) and 0.900 (every match may jump). Where the template's rule happens to find the right experience, continuations keep it.
+  EXPECT_GT(gated.scores.localised_fraction(), openratslam.scores.localised_fraction());
+  EXPECT_LT(gated.scores.localised_fraction(),
+            run_route(route_config("reseat", 0.05)).scores.localised_fraction());
+}
+
 // A run saved into a map store part way through lap 2 and restored from it anchors exactly as
 // the uninterrupted run: the per-frame experiences come back from the store's frames table.
 TEST(MapRevisit, ARestoredRunAnchorsAsTheUninterruptedOne) {
