@@ -17,6 +17,7 @@
 #include "eval/ground_truth.hpp"
 #include "eval/map_localisation.hpp"
 #include "pipeline/view_cells_factory.hpp"
+#include "sequence_matching/block_look_frame.hpp"
 #include "slam/system.hpp"
 #include "store/map_store.hpp"
 #include "support/temp_dir.hpp"
@@ -26,21 +27,6 @@ namespace {
 
 constexpr int kPlaces = 150;  // places per lap, one metre apart on a circle
 constexpr int kLooks = 12;    // distinct looks: every place has ~12 exact twins on the lap
-
-cv::Mat frame_of(int look, int lap, int place) {
-  std::mt19937 rng_look(100 + look);
-  std::mt19937 noise(1000 * lap + place);
-  std::uniform_int_distribution<int> level(30, 220), jitter(-4, 4);
-  cv::Mat image(32, 64, CV_8UC1);
-  for (int by = 0; by < 4; ++by)
-    for (int bx = 0; bx < 8; ++bx) {
-      const int v = level(rng_look);
-      for (int y = by * 8; y < by * 8 + 8; ++y)
-        for (int x = bx * 8; x < bx * 8 + 8; ++x)
-          image.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>(v + jitter(noise));
-    }
-  return image;
-}
 
 SystemConfig route_config(const char* anchor, double vt_match_threshold) {
   SystemConfig c;
@@ -84,7 +70,7 @@ std::vector<RouteFrame> route_frames() {
       m.dt = lap == 0 && p == 0 ? 0.0 : 1.0;
       m.vtrans = lap == 0 ? 1.0 : 1.25;
       m.vrot = lap == 0 ? turn : turn + 0.01;
-      frames.push_back({frame_of(looks[p], lap, p), m});
+      frames.push_back({test::block_look_frame(looks[p], lap, p), m});
     }
   return frames;
 }
@@ -168,7 +154,8 @@ TEST(MapRevisit, AJumpNeedsTheUniquenessAContinuationDoesNot) {
   no_jumps.pose_cells.exp_anchor_uniqueness = 1e9;  // no match is that unique
   const RouteRun gated = run_route(no_jumps);
   const RouteRun openratslam = run_route(route_config("template", 0.05));
-  // Measured: 0.687 against 0.093 (template) and 0.900 (every match may jump). Where the template's rule happens to find the right experience, continuations keep it.
+  // Measured: 0.687 against 0.093 (template) and 0.900 (every match may jump). Where the template's
+  // rule happens to find the right experience, continuations keep it.
   EXPECT_GT(gated.scores.localised_fraction(), openratslam.scores.localised_fraction());
   EXPECT_LT(gated.scores.localised_fraction(),
             run_route(route_config("reseat", 0.05)).scores.localised_fraction());
