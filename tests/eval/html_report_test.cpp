@@ -44,7 +44,13 @@ TEST(HtmlReport, HasEveryPlotAndTheTable) {
   const std::string eval_dir = evaluate_tiny(dir);
   const std::string html = render_report_html(eval_dir);
   EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
-  EXPECT_EQ(count(html, "<svg"), 1u + 2u + 2u);  // PR curves, 2 template plots, 2 maps
+  // PR curves, 2 template plots, 2 map-placement plots, 2 maps
+  EXPECT_EQ(count(html, "<svg"), 1u + 2u + 2u + 2u);
+  EXPECT_EQ(count(html, "class=\"map-placement\""), 2u);
+  // Every frame of lap b has a true place: one point each, coloured by its placement.
+  EXPECT_EQ(count(html, "class=\"mp-localised\"") + count(html, "class=\"mp-wrong\"") +
+                count(html, "class=\"mp-new\""),
+            2u * 8u);
   EXPECT_EQ(count(html, "class=\"pr-curves\""), 1u);
   EXPECT_EQ(count(html, "class=\"pr-curve\""), 2u);
   EXPECT_EQ(count(html, "class=\"template-plot\""), 2u);
@@ -105,8 +111,9 @@ TEST(HtmlReport, RendersInHeadlessChromium) {
   std::stringstream text;
   text << in.rdbuf();
   const std::string rendered = text.str();
-  EXPECT_EQ(count(rendered, "<svg"), 5u);
+  EXPECT_EQ(count(rendered, "<svg"), 7u);
   EXPECT_NE(rendered.find("pr-curve"), std::string::npos);
+  EXPECT_NE(rendered.find("map-placement"), std::string::npos);
   EXPECT_NE(rendered.find("template-plot"), std::string::npos);
   EXPECT_NE(rendered.find("experience-map"), std::string::npos);
   EXPECT_GT(fs::file_size(shot), 10000u);
