@@ -81,6 +81,8 @@ const KeyEntry kKeys[] = {
     RATSLAM_INI_KEY("ratslam", experience_map, map_loop_sigma_m),
     RATSLAM_INI_KEY("ratslam", experience_map, map_loop_sigma_rad),
     RATSLAM_INI_KEY("ratslam", experience_map, map_solver_iterations),
+    RATSLAM_INI_KEY("ratslam", experience_map, map_local_size),
+    RATSLAM_INI_KEY("ratslam", experience_map, map_final_solve),
 
     RATSLAM_INI_KEY("visual_odometry", visual_odometry, vtrans_image_x_min),
     RATSLAM_INI_KEY("visual_odometry", visual_odometry, vtrans_image_x_max),

@@ -41,9 +41,20 @@ nlohmann::json summary_json(const RunSummary& s) {
           {"frames_per_second", s.frames_per_second}};
 }
 
+// The solve counts only with map_solver ceres, so that other runs' summaries stay as they were.
+void add_map_solves(const RunSummary& s, nlohmann::json& j) {
+  if (!s.map_solves) return;
+  const MapSolveCounts& c = *s.map_solves;
+  j["map_solves"] = {{"local", c.local},
+                     {"whole", c.whole},
+                     {"not_converged", c.not_converged},
+                     {"failed", c.failed}};
+}
+
 // The metric errors only with --trajectory-gt, so that other runs' summaries stay as they were.
 nlohmann::json summary_json_with_accuracy(const RunSummary& s) {
   nlohmann::json j = summary_json(s);
+  add_map_solves(s, j);
   if (s.accuracy) {
     j["ate_rmse_m"] = s.accuracy->final_map.rmse_m;
     j["ate_rmse_online_m"] = s.accuracy->online.rmse_m;
@@ -197,6 +208,16 @@ void summarise_map(const RatSlamSystem& system, RunSummary& summary) {
   summary.loop_closures =
       summary.experiences > 0 ? summary.links - (summary.experiences - 1) : summary.links;
   summary.frames_per_second = summary.seconds > 0 ? summary.frames / summary.seconds : 0.0;
+  if (system.config().experience_map.solver_kind() == MapSolverKind::kCeres) {
+    const MapSolveCounts& c = map.solve_counts();
+    summary.map_solves = c;
+    if (c.not_converged + c.failed > 0)
+      spdlog::warn(
+          "experience map: {} of {} pose-graph solves did not converge and {} failed "
+          "(map_solver_iterations {}; summary.json map_solves)",
+          c.not_converged, c.local + c.whole, c.failed,
+          system.config().experience_map.map_solver_iterations);
+  }
 }
 
 // Every file a run may write (OutputFolder: what --overwrite removes).
@@ -320,6 +341,7 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
   if (summary.frames == 0) throw InputError("the input holds no frames");
   motion.check_consumed(summary.frames);
 
+  system.finish_run();  // before anything reads the final map
   summarise_map(system, summary);
   for (FrameSink* sink : sinks) sink->finish(system, out);
   if (trajectory) summary.accuracy = trajectory->accuracy();

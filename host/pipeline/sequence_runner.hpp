@@ -103,6 +103,8 @@ struct RunSummary {
   double frames_per_second = 0.0;
   std::vector<FrameResult> results;            //!< per frame, when RunOptions::keep_results
   std::optional<TrajectoryAccuracy> accuracy;  //!< with RunOptions::trajectory_gt
+  //! The map's pose-graph solves (map_solver ceres only): how many, and how many stopped early.
+  std::optional<MapSolveCounts> map_solves;
 };
 
 //! The frame source of `input`; throws InputError unless exactly one input is given.

@@ -11,6 +11,13 @@
 // same problem, block for block. Warm-started: each solve starts from the map's current poses.
 // Switch variables (switchable constraints) restart at 1 on every solve, so nothing but the
 // graph and the poses decides the result (the map store needs to save nothing more).
+//
+// Local (solve_local, map_local_size N > 0): a new problem per loop link holding only the N
+// experiences nearest the link's ends and the links touching them, the experiences beyond
+// held constant; the whole-graph problem is then built only when a whole solve is asked for.
+//
+// Every solve's Ceres summary is checked: a result Ceres does not call usable (a failure) is not
+// written back, and one stopped by the iteration cap is reported as not converged.
 #pragma once
 
 #include <memory>
@@ -23,13 +30,17 @@ namespace ratslam {
 
 class CeresPoseGraphSolver : public PoseGraphSolver {
  public:
-  //! Uses params' map_robust, map_robust_scale, map_link_sigma_*, map_solver_iterations
-  //! (validated: throws ParameterError).
+  //! Uses params' map_robust, map_robust_scale, map_link_sigma_*, map_solver_iterations,
+  //! map_local_size (validated: throws ParameterError).
   explicit CeresPoseGraphSolver(const ExperienceMapParams& params);
   ~CeresPoseGraphSolver() override;
 
-  void solve(std::vector<Experience>& experiences,
-             const std::vector<ExperienceLink>& links) override;
+  PoseGraphSolveReport solve(std::vector<Experience>& experiences,
+                             const std::vector<ExperienceLink>& links) override;
+  //! With map_local_size 0, solve().
+  PoseGraphSolveReport solve_local(std::vector<Experience>& experiences,
+                                   const std::vector<ExperienceLink>& links,
+                                   std::size_t loop) override;
   std::unique_ptr<PoseGraphSolver> fresh() const override;
 
   //! Loop links seen so far (every link but the ones that created an experience).

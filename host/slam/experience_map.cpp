@@ -1,5 +1,7 @@
 #include "slam/experience_map.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -147,7 +149,10 @@ bool ExperienceMap::apply(const ExperienceAction& action, int view_id) {
   const bool loop_link_added =
       action.type == ExperienceActionType::kCreateEdge && links_.size() > links_before;
   if (solver_) {
-    if (loop_link_added) (*solver_).solve(experiences_, links_);
+    if (loop_link_added)
+      count(params_.map_local_size > 0
+                ? (*solver_).solve_local(experiences_, links_, links_.size() - 1)
+                : (*solver_).solve(experiences_, links_));
   } else if (params_.exp_bounded_loops == 0) {
     for (int i = 0; i < params_.exp_loops; ++i) relax_once();
   } else if (loop_link_added) {
@@ -179,6 +184,36 @@ void ExperienceMap::relax_once() {
       to.th = wrap_pi(to.th - delta * c);
     }
   }
+}
+
+void ExperienceMap::solve_whole() {
+  if (solver_) count((*solver_).solve(experiences_, links_));
+}
+
+void ExperienceMap::finish_run() {
+  if (params_.map_local_size > 0 && params_.map_final_solve == 1) solve_whole();
+}
+
+void ExperienceMap::count(const PoseGraphSolveReport& report) {
+  if (!report.ran) return;
+  ++(report.local ? solve_counts_.local : solve_counts_.whole);
+  if (report.converged) return;
+  ++(report.usable ? solve_counts_.not_converged : solve_counts_.failed);
+  // Each one is logged up to a limit, so that a run whose every solve hits the cap still has a
+  // readable log; the counts (summary.json map_solves) hold them all.
+  constexpr std::size_t kLogged = 10;
+  const std::size_t early = solve_counts_.not_converged + solve_counts_.failed;
+  if (early > kLogged) return;
+  spdlog::warn(
+      "experience map: {} solve {} ({} experiences free, {} held) at {} experiences {} after {} "
+      "iterations (cost {:.6g} -> {:.6g}): {}{}",
+      report.local ? "local" : "whole-graph", solve_counts_.local + solve_counts_.whole,
+      report.moved, report.fixed, experiences_.size(),
+      report.usable ? "did not converge" : "failed", report.iterations, report.initial_cost,
+      report.final_cost, report.termination,
+      report.usable ? "; its result is kept (the best iterate)" : "; the map keeps its poses");
+  if (early == kLogged)
+    spdlog::warn("experience map: further solves that stop early are only counted");
 }
 
 ExperienceMapState ExperienceMap::state() const {

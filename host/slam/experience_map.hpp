@@ -62,6 +62,15 @@ struct ExperienceMapState {
   double time = 0.0;                      //!< s since start
 };
 
+//! The pose-graph solves a map ran (map_solver ceres), counted since it was made; not saved
+//! (a restored map counts its own).
+struct MapSolveCounts {
+  std::size_t local = 0;          //!< local solves (a loop link with map_local_size > 0)
+  std::size_t whole = 0;          //!< whole-graph solves
+  std::size_t not_converged = 0;  //!< stopped by map_solver_iterations (the result was kept)
+  std::size_t failed = 0;         //!< the solver failed: the map kept its poses
+};
+
 class ExperienceMap {
  public:
   explicit ExperienceMap(const ExperienceMapParams& params);
@@ -79,8 +88,10 @@ class ExperienceMap {
   //! kCreateEdge, as OpenRatSLAM), not the stored poses. Then the map is corrected: with
   //! map_solver relax and exp_bounded_loops 0, exp_loops relaxation passes (OpenRatSLAM); with
   //! exp_bounded_loops N > 0, N passes but only if the action added a loop link (a kCreateEdge
-  //! link); with map_solver ceres, a pose-graph solve only if it added a loop link. Returns
-  //! false for kNone (nothing done).
+  //! link); with map_solver ceres, a pose-graph solve only if it added a loop link (of the
+  //! whole graph, or with map_local_size > 0 of the region it affects). A solve that does not
+  //! converge or fails is logged and counted (solve_counts()). Returns false for kNone (nothing
+  //! done).
   //! Throws std::invalid_argument if src_id (when >= 0) is not the current experience, if a
   //! kCreateNode dest_id (when >= 0) is not size(), or a switch's dest_id is unknown.
   bool apply(const ExperienceAction& action, int view_id);
@@ -101,6 +112,14 @@ class ExperienceMap {
 
   //! One relaxation pass over all links (Gauss-Seidel, exp_correction).
   void relax_once();
+  //! map_solver ceres: solves the whole graph now (logged and counted as a loop's solve is).
+  //! relax: nothing (its passes already visit every link).
+  void solve_whole();
+  //! The end of a run: with map_solver ceres, map_local_size > 0 and map_final_solve 1, one
+  //! whole-graph solve (so a finished run's map is the least-squares one, as without local
+  //! solves); otherwise nothing.
+  void finish_run();
+  const MapSolveCounts& solve_counts() const { return solve_counts_; }
 
   //! Attaches an object to an experience. Throws std::invalid_argument for an unknown
   //! experience id or a non-finite bearing/range, or a negative range or extent.
@@ -144,6 +163,8 @@ class ExperienceMap {
   double facing_ = 0.0;                     // rad
   double time_ = 0.0;
   PoseGraphSolverHandle solver_;  // map_solver ceres; empty for relax
+  MapSolveCounts solve_counts_;
+  void count(const PoseGraphSolveReport& report);
 };
 
 //! Wraps an angle to (-pi, pi].

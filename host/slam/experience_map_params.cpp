@@ -25,6 +25,10 @@ void ExperienceMapParams::validate() const {
   check_range("map_loop_sigma_m", map_loop_sigma_m, 1e-9, 1e6);
   check_range("map_loop_sigma_rad", map_loop_sigma_rad, 1e-9, 10.0);
   check_range("map_solver_iterations", map_solver_iterations, 1, 100000);
+  // A region holds at least the new link's two ends; 0 is off (the whole graph).
+  if (map_local_size != 0)
+    check_range("map_local_size", map_local_size, 2, std::numeric_limits<int>::max());
+  check_range("map_final_solve", map_final_solve, 0, 1);
 }
 
 MapSolverKind ExperienceMapParams::solver_kind() const {

@@ -61,6 +61,16 @@ struct ExperienceMapParams {
   double map_loop_sigma_rad = 0.2;
   //! `map_solver_iterations` (ceres): most Levenberg-Marquardt iterations per solve.
   int map_solver_iterations = 20;
+  //! `map_local_size` (ceres, ours): 0 (default) solves the whole graph after every loop link.
+  //! N >= 2 solves only the N experiences nearest the new link's two ends (breadth first over
+  //! the links, slam/loop_region.hpp), holding the experiences just outside them where they are,
+  //! so a loop closure costs O(N) however large the map; the whole graph is then solved once at
+  //! the end of a run (map_final_solve) or on request (ExperienceMap::solve_whole()).
+  int map_local_size = 0;
+  //! `map_final_solve` (ceres, ours): 1 (default) ends a run with map_local_size > 0 by one
+  //! whole-graph solve, so that the final map is the least-squares map; 0 leaves the map as the
+  //! last local solve left it. No effect with map_local_size 0 (the last loop solved it whole).
+  int map_final_solve = 1;
 
   //! Throws ParameterError naming the key if a value is out of range or a name is unknown.
   void validate() const;

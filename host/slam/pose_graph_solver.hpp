@@ -5,7 +5,9 @@
 // must be rebuildable from the graph alone.
 #pragma once
 
+#include <cstddef>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "slam/experience_map_params.hpp"
@@ -15,15 +17,36 @@ namespace ratslam {
 struct Experience;
 struct ExperienceLink;
 
+//! What one solve did, so that a solve that stopped early or failed is reported, not hidden.
+struct PoseGraphSolveReport {
+  bool ran = false;       //!< false: nothing to solve (no links), nothing moved
+  bool local = false;     //!< a local solve (map_local_size), not the whole graph
+  bool usable = true;     //!< the result was written back (false: the poses are as they were)
+  bool converged = true;  //!< stopped by a convergence test, not the iteration cap or a failure
+  int iterations = 0;     //!< iterations run
+  std::size_t moved = 0;  //!< experiences the solve was free to move
+  std::size_t fixed = 0;  //!< experiences held where they were (the gauge, a region's boundary)
+  double initial_cost = 0.0, final_cost = 0.0;  //!< half the sum of squared whitened errors
+  std::string termination;                      //!< why it stopped, in the solver's words
+};
+
 class PoseGraphSolver {
  public:
   virtual ~PoseGraphSolver() = default;
   //! Moves `experiences` (starting from their current poses) to fit `links`. Links are in
   //! creation order: a link to an experience newer than every one the links before it touch is
   //! the odometry that created it (experience 0 exists without one); every other is a loop link.
-  //! The graph only ever grows between calls, unless the solver is replaced by fresh().
-  virtual void solve(std::vector<Experience>& experiences,
-                     const std::vector<ExperienceLink>& links) = 0;
+  //! The graph only ever grows between calls, unless the solver is replaced by fresh(). A result
+  //! the solver cannot vouch for (report.usable false) is not written back.
+  virtual PoseGraphSolveReport solve(std::vector<Experience>& experiences,
+                                     const std::vector<ExperienceLink>& links) = 0;
+  //! As solve(), but only the region the loop link links[loop] affects moves (map_local_size
+  //! experiences nearest its ends; slam/loop_region.hpp); the experiences just outside the
+  //! region are held where they are and the rest is not read. When the region is the whole
+  //! graph this is the whole-graph problem, block for block.
+  virtual PoseGraphSolveReport solve_local(std::vector<Experience>& experiences,
+                                           const std::vector<ExperienceLink>& links,
+                                           std::size_t loop) = 0;
   //! A solver with the same settings and nothing cached (for a copied or restored map).
   virtual std::unique_ptr<PoseGraphSolver> fresh() const = 0;
 };

@@ -87,6 +87,8 @@ class RatSlamSystem {
   //! must then not be used further.
   void restore(const SystemState& state);
 
+  //! The end of a run (ExperienceMap::finish_run: the closing whole-graph solve).
+  void finish_run() { map_.finish_run(); }
   const ExperienceMap& experience_map() const { return map_; }
   const PoseCellNetwork& pose_cells() const { return pose_cells_; }
   const ViewCells& view_cells() const { return *view_cells_; }

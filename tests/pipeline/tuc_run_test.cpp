@@ -65,7 +65,8 @@ struct Result {
 };
 
 Result run_route(const test::TempDir& dir, const Route& route,
-                 const frontends::LoopCandidateParams& loops) {
+                 const frontends::LoopCandidateParams& loops,
+                 const SystemConfig& config = preset_config("tuc")) {
   const fs::path gt = dir.path() / "GT.txt";
   std::ofstream(gt) << route.ground_truth;
   SequenceInput input;
@@ -76,7 +77,7 @@ Result run_route(const test::TempDir& dir, const Route& route,
   options.trajectory_gt = gt.string();
   use_tuc_dataset(parse_tuc_dataset(route.input, "route.txt"), "route.txt", loops, input, options);
   Result r;
-  r.run = run_sequence(preset_config("tuc"), input, options);
+  r.run = run_sequence(config, input, options);
   std::ifstream summary(dir.path() / "out" / "summary.json");
   summary >> r.summary;
   return r;
@@ -115,6 +116,33 @@ TEST(TucRun, LoopCandidatesCloseTheLoopAndReduceTheError) {
   EXPECT_GT(held.run.loop_closures, 0u);
   EXPECT_LT(held.run.experiences, r.run.experiences / 2);
   EXPECT_LT(held.summary["ate_rmse_m"].get<double>(), dr);
+}
+
+TEST(TucRun, CeresSolvesThatStopEarlyAreCountedInTheSummary) {
+  // One iteration per solve: every loop's local solve stops at the cap (the drift is metres),
+  // and so does the final whole-graph solve; each is counted, none silently.
+  SystemConfig config = preset_config("tuc");
+  config.experience_map.map_solver = "ceres";
+  config.experience_map.map_local_size = 20;
+  config.experience_map.map_solver_iterations = 1;
+  test::TempDir dir;
+  const Result r = run_route(dir, make_route(0.03), {0.5, 0.0}, config);
+  ASSERT_GT(r.run.loop_closures, 0u);
+  const nlohmann::json& solves = r.summary.at("map_solves");
+  EXPECT_EQ(solves.at("local"), r.run.loop_closures);  // one per loop link
+  EXPECT_EQ(solves.at("whole"), 1);                    // the end of the run
+  EXPECT_EQ(solves.at("failed"), 0);
+  EXPECT_GE(solves.at("not_converged").get<std::size_t>(), 1u);
+  EXPECT_EQ(solves.at("not_converged"), r.run.map_solves->not_converged);
+  // Uncapped, the same run converges every time; relax writes no such counts at all.
+  config.experience_map.map_solver_iterations = 200;
+  test::TempDir uncapped;
+  EXPECT_EQ(run_route(uncapped, make_route(0.03), {0.5, 0.0}, config)
+                .summary.at("map_solves")
+                .at("not_converged"),
+            0);
+  test::TempDir relax;
+  EXPECT_FALSE(run_route(relax, make_route(0.03), {0.5, 0.0}).summary.contains("map_solves"));
 }
 
 TEST(TucRun, GroundTruthThatDoesNotCoverTheRunLeavesNoOutputs) {

@@ -1,17 +1,25 @@
 // The Ceres pose-graph back end on hand-built graphs whose true poses are known: a square with a
 // true loop comes back to the true poses; one false loop link pulls plain least squares away
 // while the robust treatments keep the square. Also: the experience map runs it only after a
-// loop link, a restored or copied map continues exactly, and the bounded relaxation.
+// loop link, a restored or copied map continues exactly, and the bounded relaxation; local
+// solves (map_local_size) equal the whole solve when their region is the whole graph and touch
+// nothing outside it otherwise; a solve stopped by the iteration cap or a failure is reported,
+// logged and counted, and a failed one is not written back.
 #include "slam/ceres_pose_graph_solver.hpp"
 
 #include <gtest/gtest.h>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
-#include "slam/experience_map.hpp"
 #include "common/parameter_check.hpp"
+#include "slam/experience_map.hpp"
 #include "support/expect_error.hpp"
 
 namespace ratslam {
@@ -344,6 +352,207 @@ TEST(ExperienceMapBoundedRelax, PassesRunOnlyAfterALoopLink) {
   ExperienceMap untouched(frozen);
   drive(untouched, d, 0, d.actions.size());
   EXPECT_NE(a.state().experiences[2].x, untouched.state().experiences[2].x);
+}
+
+// ---- local solves (map_local_size) and the solver's report ----------------------------------
+
+ExperienceMapParams local_params(const std::string& robust, int size) {
+  ExperienceMapParams p = ceres_params(robust);
+  p.map_local_size = size;
+  return p;
+}
+
+TEST(CeresLocalSolve, ARegionHoldingTheWholeGraphIsTheWholeSolve) {
+  // The same problem block for block, so the stated tolerance (1e-9 m and rad) is loose: in
+  // practice the two agree to the bit.
+  const std::vector<Experience> truth = square(5);
+  std::vector<ExperienceLink> links = square_links(truth);
+  links.push_back(exact_link(truth[12], truth[7]));  // a second loop, across the square
+  for (const std::string robust : {"none", "huber", "cauchy", "dcs", "switchable"}) {
+    std::vector<Experience> whole = drifted(truth, links, 0.03);
+    std::vector<Experience> local = whole;
+    CeresPoseGraphSolver a(ceres_params(robust)), b(local_params(robust, 1000));
+    const PoseGraphSolveReport ra = a.solve(whole, links);
+    const PoseGraphSolveReport rb = b.solve_local(local, links, links.size() - 1);
+    EXPECT_FALSE(ra.local);
+    EXPECT_TRUE(rb.local);
+    EXPECT_TRUE(ra.converged && rb.converged) << robust;
+    EXPECT_EQ(rb.moved, truth.size() - 1);  // all but the gauge
+    EXPECT_EQ(rb.fixed, 1u);
+    EXPECT_EQ(ra.moved, rb.moved);
+    EXPECT_EQ(ra.iterations, rb.iterations) << robust;
+    ASSERT_GT(max_position_error(whole, drifted(truth, links, 0.03)), 0.1);  // it did move
+    for (std::size_t i = 0; i < whole.size(); ++i) {
+      EXPECT_NEAR(whole[i].x, local[i].x, 1e-9) << robust << " " << i;
+      EXPECT_NEAR(whole[i].y, local[i].y, 1e-9) << robust << " " << i;
+      EXPECT_NEAR(angle_difference(whole[i].th, local[i].th), 0.0, 1e-9) << robust << " " << i;
+    }
+  }
+}
+
+TEST(CeresLocalSolve, ASmallRegionMovesOnlyItselfAndHoldsItsBoundary) {
+  const std::vector<Experience> truth = square(10);               // 40 experiences, 1 m apart
+  const std::vector<ExperienceLink> links = square_links(truth);  // the loop 39 -> 0 last
+  const std::vector<Experience> before = drifted(truth, links, 0.01);
+  std::vector<Experience> map = before;
+  const ExperienceMapParams p = local_params("none", 8);
+  CeresPoseGraphSolver solver(p);
+  const PoseGraphSolveReport r = solver.solve_local(map, links, links.size() - 1);
+  // Breadth first from 39 and 0, a ring at a time: 38 and 1, 37 and 2, 36 and 3.
+  const std::vector<int> region = {0, 1, 2, 3, 36, 37, 38, 39};
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.moved, 7u);  // experience 0 is still the gauge
+  EXPECT_EQ(r.fixed, 3u);  // it, and the boundary 4 and 35
+  for (std::size_t i = 0; i < map.size(); ++i) {
+    const bool free = std::find(region.begin(), region.end(), static_cast<int>(i)) != region.end();
+    const bool same =
+        map[i].x == before[i].x && map[i].y == before[i].y && map[i].th == before[i].th;
+    EXPECT_EQ(same, !free || i == 0) << i;  // everything else untouched, to the bit
+  }
+  // The whole graph's cost falls (only the region's links changed), though not as far as the
+  // whole solve takes it.
+  std::vector<Experience> whole = before;
+  CeresPoseGraphSolver(ceres_params("none")).solve(whole, links);
+  const double cost_before = weighted_error({before, links, {}}, p);
+  const double cost_local = weighted_error({map, links, {}}, p);
+  // (34.3 -> 24.4 here: the odometry links next to the boundary take up part of the loop's
+  // error.)
+  EXPECT_LT(cost_local, 0.8 * cost_before);
+  EXPECT_LT(r.final_cost, r.initial_cost);
+  EXPECT_LT(weighted_error({whole, links, {}}, p), cost_local);
+}
+
+TEST(CeresSolveReport, TheIterationCapIsReportedAsNotConvergedAndItsBestIterateKept) {
+  const std::vector<Experience> truth = square(5);
+  const std::vector<ExperienceLink> links = square_links(truth);
+  const std::vector<Experience> before = drifted(truth, links, 0.05);
+  for (const bool local : {false, true}) {
+    ExperienceMapParams p = local_params("none", local ? 1000 : 0);
+    p.map_solver_iterations = 3;
+    std::vector<Experience> map = before;
+    CeresPoseGraphSolver solver(p);
+    const PoseGraphSolveReport r =
+        local ? solver.solve_local(map, links, links.size() - 1) : solver.solve(map, links);
+    EXPECT_TRUE(r.ran);
+    EXPECT_TRUE(r.usable);
+    EXPECT_FALSE(r.converged) << r.termination;
+    EXPECT_EQ(r.iterations, 3);
+    EXPECT_NE(r.termination.find("iterations"), std::string::npos) << r.termination;
+    EXPECT_LT(r.final_cost, r.initial_cost);
+    EXPECT_GT(max_position_error(map, before), 0.1);  // kept: the best iterate Ceres found
+  }
+  // Uncapped, the same solve converges.
+  std::vector<Experience> map = before;
+  CeresPoseGraphSolver solver(ceres_params("none"));
+  EXPECT_TRUE(solver.solve(map, links).converged);
+}
+
+TEST(CeresSolveReport, AFailedSolveIsNotWrittenBack) {
+  const std::vector<Experience> truth = square(5);
+  const std::vector<ExperienceLink> links = square_links(truth);
+  std::vector<Experience> before = drifted(truth, links, 0.05);
+  before[7].x = std::nan("");  // the cost cannot be evaluated
+  for (const bool local : {false, true}) {
+    std::vector<Experience> map = before;
+    CeresPoseGraphSolver solver(local_params("dcs", local ? 1000 : 0));
+    const PoseGraphSolveReport r =
+        local ? solver.solve_local(map, links, links.size() - 1) : solver.solve(map, links);
+    EXPECT_TRUE(r.ran);
+    EXPECT_FALSE(r.usable) << r.termination;
+    EXPECT_FALSE(r.converged);
+    for (std::size_t i = 0; i < map.size(); ++i) {
+      if (i == 7) continue;
+      EXPECT_EQ(map[i].x, before[i].x) << i;
+      EXPECT_EQ(map[i].y, before[i].y) << i;
+    }
+  }
+}
+
+// The default logger's lines while the object lives.
+class CapturedLog {
+ public:
+  CapturedLog() : previous_(spdlog::default_logger()) {
+    spdlog::set_default_logger(std::make_shared<spdlog::logger>(
+        "captured", std::make_shared<spdlog::sinks::ostream_sink_mt>(text_)));
+  }
+  ~CapturedLog() { spdlog::set_default_logger(previous_); }
+  std::string text() const { return text_.str(); }
+
+ private:
+  std::ostringstream text_;
+  std::shared_ptr<spdlog::logger> previous_;
+};
+
+TEST(ExperienceMapCeres, ASolveStoppedByTheCapIsLoggedAndCounted) {
+  ExperienceMapParams p = ceres_params("none");
+  p.map_solver_iterations = 1;
+  ExperienceMap map(p);
+  const Drive d = square_drive(4);
+  CapturedLog log;
+  drive(map, d, 0, d.actions.size());
+  EXPECT_EQ(map.solve_counts().whole, 1u);  // the one loop link
+  EXPECT_EQ(map.solve_counts().local, 0u);
+  EXPECT_EQ(map.solve_counts().not_converged, 1u);
+  EXPECT_EQ(map.solve_counts().failed, 0u);
+  EXPECT_NE(log.text().find("whole-graph solve 1"), std::string::npos) << log.text();
+  EXPECT_NE(log.text().find("did not converge after 1 iterations"), std::string::npos);
+  // With room to converge: counted, not logged.
+  ExperienceMap uncapped(ceres_params("none"));
+  CapturedLog quiet;
+  drive(uncapped, d, 0, d.actions.size());
+  EXPECT_EQ(uncapped.solve_counts().whole, 1u);
+  EXPECT_EQ(uncapped.solve_counts().not_converged, 0u);
+  EXPECT_EQ(quiet.text(), "");
+}
+
+TEST(ExperienceMapCeres, LocalSolvesThenTheFinalWholeSolveGiveTheWholeGraphsMap) {
+  const Drive d = square_drive(4);
+  Drive twice = d;  // a second loop link, to experience 1
+  twice.vrot.push_back(0.0);
+  twice.actions.push_back(create_edge(static_cast<int>(d.actions.size()) - 2, 1));
+  ExperienceMap whole(ceres_params("none"));
+  ExperienceMap wide(local_params("none", 1000));  // every region is the whole graph
+  ExperienceMap narrow(local_params("none", 4));
+  drive(whole, twice, 0, twice.actions.size());
+  drive(wide, twice, 0, twice.actions.size());
+  drive(narrow, twice, 0, twice.actions.size());
+  EXPECT_EQ(whole.solve_counts().whole, 2u);
+  EXPECT_EQ(narrow.solve_counts().local, 2u);
+  EXPECT_EQ(narrow.solve_counts().whole, 0u);
+  for (std::size_t i = 0; i < whole.experiences().size(); ++i) {
+    EXPECT_NEAR(whole.experiences()[i].x, wide.experiences()[i].x, 1e-9) << i;
+    EXPECT_NEAR(whole.experiences()[i].y, wide.experiences()[i].y, 1e-9) << i;
+  }
+  const double narrow_gap = max_position_error(whole.experiences(), narrow.experiences());
+  EXPECT_GT(narrow_gap, 1e-3);  // four experiences per loop cannot spread the drift as far
+  whole.finish_run();           // map_local_size 0: nothing to do
+  EXPECT_EQ(whole.solve_counts().whole, 2u);
+  ExperienceMapParams kept_params = local_params("none", 4);
+  kept_params.map_final_solve = 0;
+  ExperienceMap kept(kept_params);
+  drive(kept, twice, 0, twice.actions.size());
+  kept.finish_run();
+  EXPECT_EQ(kept.solve_counts().whole, 0u);
+  narrow.finish_run();  // the whole graph from where the local solves left it: the same minimum
+  EXPECT_EQ(narrow.solve_counts().whole, 1u);
+  EXPECT_EQ(narrow.solve_counts().not_converged, 0u);
+  // Within Ceres' stopping tolerances (relative cost change 1e-6) of each other, started apart.
+  EXPECT_LT(max_position_error(whole.experiences(), narrow.experiences()), 1e-3);
+}
+
+TEST(MapSolverParams, LocalSolveKeysAreChecked) {
+  ExperienceMapParams p;
+  p.map_local_size = 1;  // a region holds at least the link's two ends
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "map_local_size");
+  p.map_local_size = -5;
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "map_local_size");
+  p = ExperienceMapParams{};
+  p.map_final_solve = 2;
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "map_final_solve");
+  p = ExperienceMapParams{};
+  EXPECT_EQ(p.map_local_size, 0);  // the whole graph, as before local solves existed
+  p.map_local_size = 2;
+  EXPECT_NO_THROW(p.validate());
 }
 
 }  // namespace
