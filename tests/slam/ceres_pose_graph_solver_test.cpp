@@ -96,6 +96,12 @@ ExperienceMapParams ceres_params(const std::string& robust) {
   return p;
 }
 
+ExperienceMapParams local_params(const std::string& robust, int size) {
+  ExperienceMapParams p = ceres_params(robust);
+  p.map_local_size = size;
+  return p;
+}
+
 TEST(CeresPoseGraphSolver, SquareWithATrueLoopComesBackToTheTruePoses) {
   const std::vector<Experience> truth = square(1);  // the four corners
   const std::vector<ExperienceLink> links = square_links(truth);
@@ -304,8 +310,12 @@ TEST(ExperienceMapCeres, SolvesOnlyAfterALoopLinkAndThenFitsIt) {
     EXPECT_EQ(last.experiences[i].x, after.experiences[i].x);
 }
 
-TEST(ExperienceMapCeres, RestoredAndCopiedMapsContinueExactly) {
-  ExperienceMapParams p = ceres_params("switchable");
+// Also with local solves, whose link index is rebuilt from the graph after a restore or copy.
+class RestoredAndCopied : public ::testing::TestWithParam<int> {};
+INSTANTIATE_TEST_SUITE_P(ExperienceMapCeres, RestoredAndCopied, ::testing::Values(0, 4));
+
+TEST_P(RestoredAndCopied, MapsContinueExactly) {
+  ExperienceMapParams p = local_params("switchable", GetParam());
   const Drive d = square_drive(4);
   const Drive twice = [&] {
     Drive t = d;
@@ -355,12 +365,6 @@ TEST(ExperienceMapBoundedRelax, PassesRunOnlyAfterALoopLink) {
 }
 
 // ---- local solves (map_local_size) and the solver's report ----------------------------------
-
-ExperienceMapParams local_params(const std::string& robust, int size) {
-  ExperienceMapParams p = ceres_params(robust);
-  p.map_local_size = size;
-  return p;
-}
 
 TEST(CeresLocalSolve, ARegionHoldingTheWholeGraphIsTheWholeSolve) {
   // The same problem block for block, so the stated tolerance (1e-9 m and rad) is loose: in
