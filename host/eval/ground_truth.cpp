@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -103,6 +104,77 @@ LoopPairList read_loop_pair_csv(const std::string& path) {
   return list;
 }
 
+namespace {
+
+constexpr const char* kReferenceListHeader = "query_index,query_file,ref_indices";
+
+// A non-negative integer field, or a GroundTruthError naming what it is and where.
+std::size_t parse_index(const std::string& text, const std::string& what,
+                        const std::string& place) {
+  std::size_t value = 0;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || ec != std::errc() || ptr != text.data() + text.size())
+    throw GroundTruthError(place + ": " + what + " '" + text + "' is not a non-negative integer");
+  return value;
+}
+
+bool is_reference_list_header(const std::vector<std::string>& header) {
+  return header.size() == 3 && header[0] == "query_index" && header[1] == "query_file" &&
+         header[2] == "ref_indices";
+}
+
+}  // namespace
+
+std::vector<ReferenceListEntry> read_reference_list_csv(const std::string& path) {
+  const auto lines = read_lines(path);
+  if (!is_reference_list_header(split_trimmed(lines[0].second, ',')))
+    throw GroundTruthError(where(path, lines[0].first) + ": expected a header '" +
+                           kReferenceListHeader + "', got '" + lines[0].second + "'");
+  std::vector<ReferenceListEntry> entries;
+  std::set<std::size_t> seen;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const auto& [number, line] = lines[i];
+    const std::string place = where(path, number);
+    const std::vector<std::string> fields = split_trimmed(line, ',');
+    if (fields.size() != 3)
+      throw GroundTruthError(place + ": expected 3 fields (" + kReferenceListHeader + "), got " +
+                             std::to_string(fields.size()));
+    ReferenceListEntry e;
+    e.line = number;
+    e.query_index = parse_index(fields[0], "query_index", place);
+    if (!seen.insert(e.query_index).second)
+      throw GroundTruthError(place + ": query_index " + fields[0] + " appears twice");
+    e.query_file = fields[1];
+    for (const std::string& ref : split_trimmed(fields[2], ';'))
+      if (!ref.empty()) e.references.push_back(parse_index(ref, "reference index", place));
+    if (e.references.empty())
+      throw GroundTruthError(place + ": query " + fields[0] +
+                             " has an empty reference list (leave a query without true places "
+                             "out of the file)");
+    entries.push_back(std::move(e));
+  }
+  if (entries.empty()) throw GroundTruthError("ground truth '" + path + "' has no rows");
+  return entries;
+}
+
+std::pair<double, double> utm_of_file_name(const std::string& file) {
+  // "@east@north@zone@..." (the part before the first '@' is ignored, often empty).
+  const std::vector<std::string> fields = split_trimmed(file, '@');
+  auto number_at = [&](std::size_t i, double* out) {
+    if (i >= fields.size() || fields[i].empty()) return false;
+    const std::string& t = fields[i];
+    const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), *out);
+    return ec == std::errc() && ptr == t.data() + t.size() && std::isfinite(*out);
+  };
+  std::pair<double, double> utm;
+  if (fields.size() < 4 || !number_at(1, &utm.first) || !number_at(2, &utm.second))
+    throw GroundTruthError(
+        "image '" + file +
+        "' has no UTM coordinates in its name (expected "
+        "'@<easting>@<northing>@...', as the VPR dataset downloaders name them)");
+  return utm;
+}
+
 std::vector<std::pair<std::size_t, std::size_t>> read_loop_matrix(const std::string& path,
                                                                   std::size_t* size) {
   cv::Mat m;
@@ -161,10 +233,50 @@ LoopGroundTruth LoopGroundTruth::sequence(std::size_t frames,
   return t;
 }
 
+LoopGroundTruth LoopGroundTruth::reference_lists(std::vector<std::size_t> segments,
+                                                 std::vector<std::vector<std::size_t>> true_refs,
+                                                 std::vector<bool> scored, std::size_t tolerance) {
+  if (segments.size() != true_refs.size() || segments.size() != scored.size())
+    throw std::invalid_argument("LoopGroundTruth: segments and reference lists differ in length");
+  LoopGroundTruth t;
+  t.kind_ = Kind::kReferenceLists;
+  t.frames_ = segments.size();
+  t.tolerance_ = static_cast<long long>(tolerance);
+  for (std::size_t f = 0; f < t.frames_; ++f) {
+    if (segments[f] > 1 || (f > 0 && segments[f] < segments[f - 1]))
+      throw std::invalid_argument("LoopGroundTruth: references (0) must come before queries (1)");
+    auto& refs = true_refs[f];
+    for (std::size_t r : refs)
+      if (r >= t.frames_ || segments[r] != 0 || segments[f] != 1)
+        throw std::invalid_argument("LoopGroundTruth: a true reference that is not a reference");
+    std::sort(refs.begin(), refs.end());
+    refs.erase(std::unique(refs.begin(), refs.end()), refs.end());
+  }
+  t.segments_ = std::move(segments);
+  t.true_refs_ = std::move(true_refs);
+  t.scored_ = std::move(scored);
+  t.compute_positives();
+  return t;
+}
+
+const char* LoopGroundTruth::kind_name() const {
+  switch (kind_) {
+    case Kind::kTraversals:
+      return "traversals";
+    case Kind::kSequence:
+      return "sequence";
+    case Kind::kReferenceLists:
+      return "reference_lists";
+  }
+  return "unknown";
+}
+
 bool LoopGroundTruth::counts(std::size_t query, std::size_t reference) const {
   if (query >= frames_ || reference >= frames_ || reference >= query) return false;
   if (kind_ == Kind::kTraversals)
     return places_[query] >= 0 && segments_[reference] < segments_[query];
+  if (kind_ == Kind::kReferenceLists)
+    return scored_[query] && segments_[reference] == 0 && segments_[query] == 1;
   return query - reference >= min_gap_;
 }
 
@@ -175,6 +287,7 @@ bool LoopGroundTruth::correct(std::size_t query, std::size_t reference) const {
     return a >= 0 && b >= 0 && (a > b ? a - b : b - a) <= tolerance_;
   }
   // Some true reference r' with |reference - r'| <= tolerance.
+  if (kind_ == Kind::kReferenceLists && segments_[reference] != 0) return false;
   const auto& refs = true_refs_[query];
   const long long lo = static_cast<long long>(reference) - tolerance_;
   auto it = std::lower_bound(refs.begin(), refs.end(),
@@ -207,6 +320,10 @@ void LoopGroundTruth::compute_positives() {
     }
     return;
   }
+  if (kind_ == Kind::kReferenceLists) {  // every listed reference is a candidate
+    for (std::size_t q = 0; q < frames_; ++q) positive_[q] = !true_refs_[q].empty();
+    return;
+  }
   for (std::size_t q = 0; q < frames_; ++q) {
     if (q < min_gap_) continue;
     // The earliest reference a true pair reaches is r' - tolerance; it must be at most q - gap.
@@ -225,13 +342,120 @@ std::size_t LoopGroundTruth::positives() const {
   return static_cast<std::size_t>(std::count(positive_.begin(), positive_.end(), true));
 }
 
-// long: the three ground-truth formats read in one place, each branch short, sharing the
-// frame lookup that names a file and line.
+namespace {
+
+// The stream's reference frames (segment 0) and query frames (segment 1), in order; anything
+// else is an error naming the ground truth.
+struct ReferencesAndQueries {
+  std::vector<std::size_t> references, queries;  // stream frame indices
+  std::vector<std::size_t> segments;             // per frame, 0 or 1
+};
+
+ReferencesAndQueries split_references_and_queries(const std::string& path,
+                                                  const std::vector<FrameOrigin>& frames) {
+  ReferencesAndQueries rq;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const std::size_t s = frames[f].segment;
+    if (s > 1)
+      throw GroundTruthError("ground truth '" + path +
+                             "' lists true references per query: give two image folders, the "
+                             "references then the queries (got a third, '" +
+                             frames[f].folder + "')");
+    (s == 0 ? rq.references : rq.queries).push_back(f);
+    rq.segments.push_back(s);
+  }
+  if (rq.references.empty() || rq.queries.empty())
+    throw GroundTruthError("ground truth '" + path +
+                           "' lists true references per query: give two image folders, the "
+                           "references then the queries");
+  return rq;
+}
+
+LoopGroundTruth load_reference_list(const std::string& path, const std::vector<FrameOrigin>& frames,
+                                    long long tolerance) {
+  const std::vector<ReferenceListEntry> entries = read_reference_list_csv(path);
+  const ReferencesAndQueries rq = split_references_and_queries(path, frames);
+  std::vector<std::vector<std::size_t>> true_refs(frames.size());
+  std::vector<bool> scored(frames.size(), false);
+  for (const ReferenceListEntry& e : entries) {
+    const std::string place = where(path, e.line);
+    if (e.query_index >= rq.queries.size())
+      throw GroundTruthError(place + ": query_index " + std::to_string(e.query_index) +
+                             " is out of range: the query folder has " +
+                             std::to_string(rq.queries.size()) + " images");
+    const std::size_t q = rq.queries[e.query_index];
+    if (!e.query_file.empty() && file_name(e.query_file) != frames[q].file)
+      throw GroundTruthError(place + ": query_file '" + e.query_file + "' is not query image " +
+                             std::to_string(e.query_index) + " of the query folder (that is '" +
+                             frames[q].file + "')");
+    scored[q] = true;
+    for (std::size_t r : e.references) {
+      if (r >= rq.references.size())
+        throw GroundTruthError(place + ": reference index " + std::to_string(r) + " of query " +
+                               std::to_string(e.query_index) +
+                               " is out of range: the reference folder has " +
+                               std::to_string(rq.references.size()) + " images");
+      true_refs[q].push_back(rq.references[r]);
+    }
+  }
+  return LoopGroundTruth::reference_lists(
+      rq.segments, std::move(true_refs), std::move(scored),
+      static_cast<std::size_t>(std::max<long long>(tolerance, 0)));
+}
+
+// The downloaders' layout: the true references of a query are the database images within
+// `radius` metres (UTM easting/northing from the file names).
+LoopGroundTruth load_utm_folder(const std::string& path, const std::vector<FrameOrigin>& frames,
+                                long long tolerance, double radius) {
+  const fs::path dir(path);
+  if (!fs::is_directory(dir / "database") || !fs::is_directory(dir / "queries"))
+    throw GroundTruthError("ground truth '" + path +
+                           "' is a folder but has no 'database' and 'queries' folders (the VPR "
+                           "downloaders' layout, UTM coordinates in the file names)");
+  if (!(radius > 0) || !std::isfinite(radius))
+    throw GroundTruthError("--positive-radius must be a positive number of metres");
+  const ReferencesAndQueries rq = split_references_and_queries(path, frames);
+  const std::string& ref_folder = frames[rq.references[0]].folder;
+  const std::string& query_folder = frames[rq.queries[0]].folder;
+  if (ref_folder != "database" || query_folder != "queries")
+    throw GroundTruthError("UTM ground truth '" + path +
+                           "': give its 'database' folder then its 'queries' folder as the "
+                           "images (got '" +
+                           ref_folder + "' and '" + query_folder + "')");
+  std::vector<std::pair<double, double>> utm(frames.size());
+  for (std::size_t f = 0; f < frames.size(); ++f) utm[f] = utm_of_file_name(frames[f].file);
+  std::vector<std::vector<std::size_t>> true_refs(frames.size());
+  const double r2 = radius * radius;
+  for (std::size_t q : rq.queries)
+    for (std::size_t r : rq.references) {
+      const double dx = utm[q].first - utm[r].first, dy = utm[q].second - utm[r].second;
+      if (dx * dx + dy * dy <= r2) true_refs[q].push_back(r);
+    }
+  std::vector<bool> scored(frames.size());  // every query has coordinates
+  for (std::size_t q : rq.queries) scored[q] = true;
+  return LoopGroundTruth::reference_lists(
+      rq.segments, std::move(true_refs), std::move(scored),
+      static_cast<std::size_t>(std::max<long long>(tolerance, 0)));
+}
+
+}  // namespace
+
+// long: the ground-truth formats read in one place, each branch short, sharing the frame lookup
+// that names a file and line.
 LoopGroundTruth LoopGroundTruth::load(const std::string& path,
                                       const std::vector<FrameOrigin>& frames, long long tolerance,
-                                      std::size_t min_gap) {
+                                      std::size_t min_gap, double positive_radius) {
   if (!fs::exists(path)) throw GroundTruthError("ground truth '" + path + "' does not exist");
+  if (fs::is_directory(path)) return load_utm_folder(path, frames, tolerance, positive_radius);
   const std::string ext = lower_extension(path);
+  if (ext == ".npy")  // VPR-Bench's is a pickled object array: never unpickled here
+    throw GroundTruthError("ground truth '" + path +
+                           "' is a NumPy file (VPR-Bench's ground_truth_new.npy holds pickled "
+                           "objects, which ratslam does not read): convert it with `python3 "
+                           "tools/vprbench_ground_truth.py " +
+                           path +
+                           " --query-folder QUERY_FOLDER --out ground_truth.csv` and "
+                           "pass the CSV");
   const bool matrix =
       ext == ".bmp" || ext == ".png" || ext == ".pgm" || ext == ".tif" || ext == ".tiff";
   if (matrix) {
@@ -246,6 +470,7 @@ LoopGroundTruth LoopGroundTruth::load(const std::string& path,
   }
   const auto lines = read_lines(path);
   const std::vector<std::string> header = split_trimmed(lines[0].second, ',');
+  if (is_reference_list_header(header)) return load_reference_list(path, frames, tolerance);
   if (!header.empty() && header[0] == "index") {
     const CorrespondenceTable table = read_correspondence_csv(path);
     // Column of each traversal folder, then place of each (column, file name).

@@ -11,6 +11,15 @@
 //    an N x N matrix image (pixel (r, c) non-zero: frame r shows the place of earlier frame c).
 //    A match of frame q onto a template made at frame r counts when q - r >= min_gap; it is true
 //    when (q, r') is a ground-truth pair for some |r - r'| <= tolerance.
+//  * Reference lists (VPR datasets: a reference folder, then a query folder): each query frame
+//    has a list of true reference frames, from a per-query list CSV
+//    (`query_index,query_file,ref_indices`, indices 0-based in each folder's natural name order,
+//    ref_indices `;`-separated; VPR-Bench's ground_truth_new.npy converts to it with
+//    tools/vprbench_ground_truth.py) or from UTM coordinates in the file names (the common VPR
+//    downloaders' `database/` and `queries/` folders, names `@east@north@...`: the references
+//    within positive_radius metres). A query matching reference r counts (only references are
+//    candidates; a query the list CSV leaves out is not scored); it is true when some listed r'
+//    has |r - r'| <= tolerance (default 0).
 #pragma once
 
 #include <cstddef>
@@ -28,6 +37,9 @@ class GroundTruthError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+//! Metres within which a database image is a true place of a query (UTM ground truth).
+inline constexpr double kDefaultPositiveRadius = 25.0;
 
 //! Where a frame of the evaluated stream comes from.
 struct FrameOrigin {
@@ -49,6 +61,23 @@ struct LoopPairList {
   std::vector<int> lines;  //!< source line of each pair (for error messages)
 };
 
+//! One row of a per-query list CSV.
+struct ReferenceListEntry {
+  std::size_t query_index = 0;          //!< 0-based, in the query folder's natural name order
+  std::string query_file;               //!< its file name ("" in the file: not checked)
+  std::vector<std::size_t> references;  //!< 0-based reference indices, as listed (>= 1)
+  int line = 0;                         //!< source line (for error messages)
+};
+
+//! Reads `query_index,query_file,ref_indices` rows (ref_indices `;`-separated). Throws
+//! GroundTruthError (file:line) for a wrong header or field count, a bad or negative index, a
+//! query index given twice, or an empty reference list.
+std::vector<ReferenceListEntry> read_reference_list_csv(const std::string& path);
+
+//! The UTM easting and northing in a VPR downloader's file name (`@east@north@...`). Throws
+//! GroundTruthError naming the file when it holds none.
+std::pair<double, double> utm_of_file_name(const std::string& file);
+
 //! Reads `index,<name>,<name>...` rows. Throws GroundTruthError (file:line) for a missing or
 //! wrong header, a wrong field count, a bad, negative or duplicate index.
 CorrespondenceTable read_correspondence_csv(const std::string& path);
@@ -63,7 +92,7 @@ std::vector<std::pair<std::size_t, std::size_t>> read_loop_matrix(const std::str
 //! The per-frame ground truth of one evaluated stream.
 class LoopGroundTruth {
  public:
-  enum class Kind { kTraversals, kSequence };
+  enum class Kind { kTraversals, kSequence, kReferenceLists };
 
   //! Traversals: place[f] is frame f's place index (-1: unknown, not scored).
   static LoopGroundTruth traversals(std::vector<std::size_t> segments,
@@ -73,14 +102,27 @@ class LoopGroundTruth {
                                   std::vector<std::pair<std::size_t, std::size_t>> pairs,
                                   std::size_t min_gap, std::size_t tolerance);
 
-  //! Loads `path` (correspondence CSV, pair CSV or matrix image, told apart by extension and
-  //! header) and maps it onto the stream. tolerance < 0: 3 for traversals, 0 for a sequence.
-  //! Throws GroundTruthError when a traversal folder is not a column, an image is not in the
-  //! stream, or the matrix size differs from the frame count.
+  //! Reference lists: segments[f] is 0 for a reference frame, 1 for a query frame (references
+  //! first); true_refs[f] the true reference frames of query frame f (stream indices); scored[f]
+  //! whether the ground truth speaks of query f at all (a query left out of a list CSV is not
+  //! scored, like a frame missing from a correspondence table).
+  static LoopGroundTruth reference_lists(std::vector<std::size_t> segments,
+                                         std::vector<std::vector<std::size_t>> true_refs,
+                                         std::vector<bool> scored, std::size_t tolerance);
+
+  //! Loads `path` (correspondence CSV, pair CSV, per-query list CSV, matrix image, or a folder
+  //! with `database/` and `queries/`: UTM in the file names; told apart by kind, extension and
+  //! header) and maps it onto the stream. tolerance < 0: 3 for traversals, 0 otherwise. Throws
+  //! GroundTruthError when a traversal folder is not a column, an image is not in the stream,
+  //! the matrix size differs from the frame count, a list entry names a query or reference the
+  //! folders do not have, or `path` is VPR-Bench's .npy (the message says how to convert it).
   static LoopGroundTruth load(const std::string& path, const std::vector<FrameOrigin>& frames,
-                              long long tolerance, std::size_t min_gap);
+                              long long tolerance, std::size_t min_gap,
+                              double positive_radius = kDefaultPositiveRadius);
 
   Kind kind() const { return kind_; }
+  //! "traversals", "sequence" or "reference_lists" (summary.json's ground_truth kind).
+  const char* kind_name() const;
   std::size_t frames() const { return frames_; }
   long long tolerance() const { return tolerance_; }
   std::size_t min_gap() const { return min_gap_; }
@@ -103,7 +145,9 @@ class LoopGroundTruth {
   std::size_t min_gap_ = 0;
   std::vector<std::size_t> segments_;
   std::vector<long long> places_;
-  std::vector<std::vector<std::size_t>> true_refs_;  //!< sequence: sorted references per query
+  //! sequence, reference lists: sorted true references per query
+  std::vector<std::vector<std::size_t>> true_refs_;
+  std::vector<bool> scored_;  //!< reference lists: the query is in the ground truth
   std::vector<bool> positive_;
 };
 
