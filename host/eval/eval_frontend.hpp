@@ -34,6 +34,13 @@ class EvalFrontEnd {
                                                      double threshold) const = 0;
   //! The threshold the configuration itself uses.
   virtual double configured_threshold() const = 0;
+
+  //! Whether the front end ranks earlier frames (last_frame_distances), for Recall@N.
+  virtual bool ranks() const { return false; }
+  //! The newest added frame's distance to every earlier frame (size: frames added - 1; lower is
+  //! more alike; +infinity: not ranked), in the units the front end decides by: Recall@N's ranked
+  //! list (eval/recall_at_n.hpp). Empty when the front end does not rank.
+  virtual std::vector<float> last_frame_distances() const { return {}; }
 };
 
 //! Whether replay's frame k is skipped (skip may be null).

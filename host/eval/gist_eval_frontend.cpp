@@ -3,21 +3,25 @@
 #include <string>
 #include <vector>
 
+#include "sequence_matching/distance_column_store.hpp"
+
 namespace ratslam::eval {
 namespace {
 
 class GistEvalFrontEnd final : public EvalFrontEnd {
  public:
   explicit GistEvalFrontEnd(const frontends::GsomParams& params)
-      : params_(params), gist_(params.gist) {
-    params_.validate();
-  }
+      : params_((params.validate(), params)),
+        gist_(params.gist),
+        distances_(gist_layout(gist_.dimension()),
+                   engine::create_backend(engine::BackendKind::kCpu)) {}
 
   std::string name() const override { return "gist"; }
 
   void add_frame(const cv::Mat& image) override {
     std::vector<float> v = gist_.compute(image, ChannelOrder::kBGR);
     frontends::normalise_l2(v);
+    distances_.append_values(v.data(), 1);
     descriptors_.push_back(std::move(v));
   }
 
@@ -42,10 +46,29 @@ class GistEvalFrontEnd final : public EvalFrontEnd {
 
   double configured_threshold() const override { return params_.novelty_threshold; }
 
+  bool ranks() const override { return true; }
+  // L2 distance between the unit descriptors (the GSOM's novelty measure is its square, against
+  // neurons rather than frames), against every earlier frame.
+  std::vector<float> last_frame_distances() const override {
+    if (descriptors_.size() < 2) return {};
+    std::vector<float> column(descriptors_.size());
+    distances_.column({{}, descriptors_.back()}, column.data());
+    column.pop_back();  // itself
+    return column;
+  }
+
  private:
+  static sequence_matching::DescriptorLayout gist_layout(std::size_t dimension) {
+    sequence_matching::DescriptorLayout layout;
+    layout.bytes = false;
+    layout.dimension = dimension;
+    return layout;
+  }
+
   frontends::GsomParams params_;
   frontends::GistDescriptor gist_;
   std::vector<std::vector<float>> descriptors_;
+  mutable sequence_matching::DistanceColumnStore distances_;  // every frame's descriptor
 };
 
 }  // namespace

@@ -3,7 +3,9 @@
 #include <utility>
 
 #include "frontends/preprocessed_view_cells.hpp"
+#include "sequence_matching/distance_column_store.hpp"
 #include "slam/view_template_encoder.hpp"
+#include "slam/view_template_matcher.hpp"
 
 namespace ratslam::eval {
 
@@ -17,12 +19,15 @@ class PreprocessedFrontEnd final : public EvalFrontEnd {
         make_preprocessor_(std::move(make_preprocessor)),
         preprocess_(make_preprocessor_(config)),
         params_(config.view),
-        encoder_(config.view) {}
+        encoder_(config.view),
+        distances_(template_layout(config.view),
+                   engine::create_backend(engine::BackendKind::kCpu)) {}
 
   std::string name() const override { return name_; }
 
   void add_frame(const cv::Mat& image) override {
     templates_.push_back(encoder_.encode(preprocess_(image), ChannelOrder::kBGR));
+    distances_.append_bytes(ViewTemplateMatcher::quantise(templates_.back().pixels).data(), 1);
   }
 
   std::vector<ViewMatch> replay(double threshold, const std::vector<bool>* skip) const override {
@@ -46,13 +51,33 @@ class PreprocessedFrontEnd final : public EvalFrontEnd {
 
   double configured_threshold() const override { return params_.vt_match_threshold; }
 
+  bool ranks() const override { return true; }
+  // The template matcher's own distance (mean |difference| per pixel, best over the shifts, on
+  // the 8-bit templates it stores), against every earlier frame's template, not only the kept
+  // templates: computed here, only when asked, so a sequence front end over this one pays nothing.
+  std::vector<float> last_frame_distances() const override {
+    if (templates_.size() < 2) return {};
+    std::vector<float> column(templates_.size());
+    distances_.column({ViewTemplateMatcher::quantise(templates_.back().pixels), {}}, column.data());
+    column.pop_back();  // itself
+    return column;
+  }
+
  private:
+  static sequence_matching::DescriptorLayout template_layout(const ViewTemplateParams& view) {
+    sequence_matching::DescriptorLayout layout;
+    layout.bytes = true;
+    layout.sad_shape = sad_shape_of(view);
+    return layout;
+  }
+
   std::string name_;
   PreprocessorMaker make_preprocessor_;
   frontends::Preprocessor preprocess_;
   ViewTemplateParams params_;
   ViewTemplateEncoder encoder_;
   std::vector<ViewTemplate> templates_;
+  mutable sequence_matching::DistanceColumnStore distances_;  // every frame's template
 };
 
 }  // namespace

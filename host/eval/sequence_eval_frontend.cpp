@@ -1,6 +1,7 @@
 // Sequence view cells under evaluation: one search per frame, replays per uniqueness threshold.
 #include "eval/sequence_eval_frontend.hpp"
 
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -28,6 +29,7 @@ class SequenceEvalFrontEnd final : public EvalFrontEnd {
     // a frame-level probe whose inner front end is never asked (it recognises nothing itself).
     probe_ = std::make_unique<sequence_matching::SequenceViewCells>(
         std::make_unique<NeverRecognises>(), make_encoder_(config_), config_.sequence, backend_);
+    probe_->keep_scores(true);
   }
 
   std::string name() const override { return frontend_ + "_seq" + std::to_string(length()); }
@@ -36,6 +38,8 @@ class SequenceEvalFrontEnd final : public EvalFrontEnd {
     inner_->add_frame(image);
     probe_->process(image, ChannelOrder::kBGR);
     decisions_.push_back(probe_->last_decision());
+    last_scores_ = probe_->last_scores();
+    last_scores_.resize(decisions_.size() - 1, std::numeric_limits<float>::infinity());
   }
 
   std::vector<ViewMatch> replay(double threshold, const std::vector<bool>* skip) const override {
@@ -77,6 +81,12 @@ class SequenceEvalFrontEnd final : public EvalFrontEnd {
 
   double configured_threshold() const override { return config_.sequence.uniqueness_threshold; }
 
+  // The sequence score of every end (the sum of the L enhanced differences along its best line,
+  // lower is better) over the ends the search looks at (older than exclude_recent); frames before
+  // the L-th, or with too few stored frames for the enhancement window, rank nothing.
+  bool ranks() const override { return true; }
+  std::vector<float> last_frame_distances() const override { return last_scores_; }
+
  private:
   // The probe's stand-in for the front end: every frame the sequence does not decide is "new".
   class NeverRecognises final : public ViewCells {
@@ -105,6 +115,7 @@ class SequenceEvalFrontEnd final : public EvalFrontEnd {
   std::shared_ptr<engine::ComputeBackend> backend_;
   std::unique_ptr<sequence_matching::SequenceViewCells> probe_;
   std::vector<SequenceDecision> decisions_;
+  std::vector<float> last_scores_;  // the newest frame's score per end
 };
 
 }  // namespace

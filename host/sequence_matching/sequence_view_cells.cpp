@@ -38,6 +38,7 @@ SequenceViewCells::SequenceViewCells(std::unique_ptr<ViewCells> inner,
 
 SequenceDecision SequenceViewCells::search(const FrameDescriptor& d, std::size_t end_limit) {
   SequenceDecision decision;
+  scores_.clear();
   const std::size_t n = store_.size();
   if (n == 0) return decision;  // the first frame has nothing to compare with
   column_.resize(n);
@@ -46,7 +47,7 @@ SequenceDecision SequenceViewCells::search(const FrameDescriptor& d, std::size_t
   const std::size_t window = 2 * static_cast<std::size_t>(params_.enhancement_radius) + 1;
   if (search_->columns() < static_cast<std::size_t>(params_.length) || n < window || end_limit == 0)
     return decision;
-  const engine::SequenceResult r = search_->search(0, end_limit);
+  const engine::SequenceResult r = search_->search(0, end_limit, keep_scores_ ? &scores_ : nullptr);
   decision.searched = true;
   if (r.end < 0) return decision;
   decision.end = r.end;

@@ -79,6 +79,11 @@ class SequenceViewCells final : public ViewCells {
 
   //! The last processed (or recognised) frame's search.
   const SequenceDecision& last_decision() const { return last_; }
+  //! Keep every end's score of each search (off by default): eval's Recall@N ranks by them.
+  void keep_scores(bool keep) { keep_scores_ = keep; }
+  //! With keep_scores: the last search's score of every stored frame as an end (+infinity outside
+  //! the searched range); empty when the last frame was not searched.
+  const std::vector<float>& last_scores() const { return scores_; }
   const SequenceParams& params() const { return params_; }
   std::size_t frames() const { return template_of_frame_.size(); }
 
@@ -102,7 +107,9 @@ class SequenceViewCells final : public ViewCells {
   std::vector<long long> last_active_;  // template id -> last frame it was active at
   std::vector<float> column_;
   SequenceDecision last_;
-  bool localising_ = false;  // recognise() has cleared the mapping run's columns
+  bool keep_scores_ = false;
+  std::vector<float> scores_;  // keep_scores: the last search's scores per end
+  bool localising_ = false;    // recognise() has cleared the mapping run's columns
 };
 
 }  // namespace ratslam::sequence_matching
