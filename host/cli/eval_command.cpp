@@ -13,6 +13,7 @@
 #include "cli/commands.hpp"
 #include "cli/config_options.hpp"
 #include "cli/output_option.hpp"
+#include "cli/recall_at_columns.hpp"
 #include "config/ini_config.hpp"
 #include "eval/sequence_eval_frontend.hpp"
 #include "eval/threshold_sweep.hpp"
@@ -34,6 +35,7 @@ struct EvalArguments {
   std::string map_solver;  //!< --map-solver (empty: each config's map_solver)
   TucSweepOptions tuc;     //!< --tuc: a loop-threshold sweep of a TUC run instead
   std::string loop_thresholds = "0.5,0.6,0.7,0.8,0.9,1";
+  std::string recall_at = eval::kDefaultRecallAt;
 };
 
 //! `eval --tuc`: one run per loop threshold with one configuration, the ATE table on stdout.
@@ -75,6 +77,7 @@ void execute(EvalArguments& args) {
   if (!args.thresholds.empty()) o.thresholds = eval::parse_thresholds(args.thresholds);
   o.full_runs = !args.no_runs;
   o.min_gap = static_cast<std::size_t>(args.min_gap);
+  o.recall_at = eval::parse_recall_at(args.recall_at);
   const eval::EvalResult r = eval::run_evaluation(o);
   spdlog::info("{} configuration(s), {} thresholds, {:.1f} s; outputs in {}", r.configs.size(),
                r.configs.empty() ? 0 : r.configs[0].curve.size(), r.seconds, o.out_dir);
@@ -82,13 +85,18 @@ void execute(EvalArguments& args) {
   int width = 32;
   for (const eval::EvalConfigResult& c : r.configs)
     width = std::max(width, static_cast<int>(c.name.size()));
-  std::printf("%-*s %8s %8s %8s %8s %8s %8s %10s\n", width, "name", "best_f1", "P@bestF1",
-              "R@bestF1", "R@P100", "AUC", "thresh", "view_cells");
-  for (const eval::EvalConfigResult& c : r.configs)
-    std::printf("%-*s %8.3f %8.3f %8.3f %8.3f %8.3f %8.4f %10zu\n", width, c.name.c_str(),
+  std::printf("%-*s %8s %8s %8s %8s %8s %8s %10s", width, "name", "best_f1", "P@bestF1", "R@bestF1",
+              "R@P100", "AUC", "thresh", "view_cells");
+  for (std::size_t n : o.recall_at) std::printf(" %7s", ("R@" + std::to_string(n)).c_str());
+  std::printf("\n");
+  for (const eval::EvalConfigResult& c : r.configs) {
+    std::printf("%-*s %8.3f %8.3f %8.3f %8.3f %8.3f %8.4f %10zu", width, c.name.c_str(),
                 c.summary.best_f1, c.summary.precision_at_best_f1, c.summary.recall_at_best_f1,
                 c.summary.recall_at_100_precision, c.summary.auc, c.summary.threshold_at_best_f1,
                 c.summary.view_cells);
+    print_recall_at_n(c.recall_at_n, o.recall_at.size());
+    std::printf("\n");
+  }
 }
 
 }  // namespace
@@ -105,8 +113,10 @@ void add_eval_command(CLI::App& app) {
   auto* ground_truth =
       cmd->add_option("--ground-truth", o.ground_truth,
                       "ground truth: correspondence CSV (index,<folder>,...), pair CSV "
-                      "(query_image,matching_image) or N x N matrix image")
-          ->check(CLI::ExistingFile);
+                      "(query_image,matching_image), N x N matrix image, per-query list CSV "
+                      "(query_index,query_file,ref_indices; with --images REF --images QUERY) "
+                      "or a folder with database/ and queries/ (UTM in the file names)")
+          ->check(CLI::ExistingPath);
   auto* tuc = cmd->add_option("--tuc", args->tuc.tuc,
                               "instead of images: sweep --loop-thresholds over this TUC input "
                               "(one run each; summary.json holds the ATE per threshold)")
@@ -130,6 +140,10 @@ void add_eval_command(CLI::App& app) {
                   "places (frames) either side that still count as the true place "
                   "(default 3 for traversals, 0 for a single sequence)")
       ->check(CLI::Range(0LL, 100000LL));
+  cmd->add_option("--positive-radius", o.positive_radius,
+                  "UTM ground truth: metres within which a database image is a true place")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--min-gap", args->min_gap,
                   "single sequence: matches onto frames closer than this do not count")
       ->check(CLI::Range(1LL, 1000000LL))
@@ -164,6 +178,10 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("--map-solver", args->map_solver,
                   "experience map back end of the full runs: relax or ceres (overrides every "
                   "config's [ratslam] map_solver)");
+  cmd->add_option("--recall-at", args->recall_at,
+                  "the N of Recall@N, comma separated (each query's N best-ranked earlier "
+                  "frames; docs/results.md defines the ranking)")
+      ->capture_default_str();
   cmd->add_flag("--no-runs", args->no_runs,
                 "skip the full RatSLAM run at each best threshold (no experience maps)");
   cmd->callback([args] { execute(*args); });

@@ -11,6 +11,8 @@
 //   summary.json           counts, the [sequence] settings, stage timings; with --ground-truth
 //                          eval's "configs" entry (best F1, recall at 100 % precision, AUC, curve)
 //   pr_NAME.csv            with --ground-truth: the uniqueness sweep, eval's format
+//   recall_at_n_NAME.csv   with --ground-truth: Recall@N, each query's references ranked by
+//                          sequence score (eval's format)
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -29,8 +31,10 @@
 #include "cli/commands.hpp"
 #include "cli/config_options.hpp"
 #include "cli/output_option.hpp"
+#include "cli/recall_at_columns.hpp"
 #include "config/ini_config.hpp"
 #include "eval/batch_match_scoring.hpp"
+#include "eval/recall_at_n.hpp"
 #include "eval/threshold_sweep.hpp"
 #include "io/atomic_file.hpp"
 #include "io/frame_source.hpp"
@@ -64,6 +68,8 @@ struct MatchArguments {
   bool overwrite = false;
   BackendChoice backend;
   bool no_progress = false;
+  std::string recall_at = eval::kDefaultRecallAt;
+  double positive_radius = eval::kDefaultPositiveRadius;
 };
 
 double seconds_since(Clock::time_point start) {
@@ -181,8 +187,9 @@ MatchInputs read_match_inputs(const MatchArguments& args, const SystemConfig& co
   check_compatible_sizes(in.reference_images[0], read_image(in.reference_images[0]),
                          in.query_images[0], read_image(in.query_images[0]), config);
   if (!args.ground_truth.empty())
-    in.truth = std::make_unique<eval::LoopGroundTruth>(sm::load_batch_ground_truth(
-        args.ground_truth, in.reference_images, in.query_images, args.tolerance));
+    in.truth = std::make_unique<eval::LoopGroundTruth>(
+        sm::load_batch_ground_truth(args.ground_truth, in.reference_images, in.query_images,
+                                    args.tolerance, args.positive_radius));
   return in;
 }
 
@@ -211,23 +218,33 @@ EncodedFolders encode_folders(const std::vector<std::string>& reference_images,
 
 struct MatchedQueries {
   std::vector<sm::SequenceMatch> matches;
+  //! With ground truth: first_correct_rank of every query (kNoCorrectCandidate: not searched).
+  std::vector<std::size_t> ranks;
   double seconds = 0.0;  //!< matching in all
   sm::BatchMatchTimings timings;
 };
 
 // The difference matrix in tiles (its rows drawn into `image`) and every query's sequence
-// search, behind a progress bar when asked for.
+// search (with ground truth, its references ranked by score), behind a progress bar when asked.
 MatchedQueries match_queries(const sm::DescriptorLayout& layout,
                              std::shared_ptr<engine::ComputeBackend> backend,
                              const engine::SequenceSearchParams& search,
                              const EncodedFolders& encoded, sm::BatchDifferenceImage& image,
-                             bool progress) {
+                             const eval::LoopGroundTruth* truth, bool progress) {
   const auto start = Clock::now();
   sm::BatchSequenceMatcher matcher(layout, std::move(backend), search);
   matcher.add_references(encoded.references);
   std::unique_ptr<ProgressBar> bar;
   if (progress) bar = std::make_unique<ProgressBar>(static_cast<long long>(encoded.queries.size()));
   MatchedQueries matched;
+  const std::size_t references = encoded.references.size();
+  matched.ranks.assign(encoded.queries.size(), eval::kNoCorrectCandidate);
+  sm::EndScoresSink rank;
+  if (truth)
+    rank = [&](std::size_t q, const std::vector<float>& scores) {
+      if (truth->has_true_place(references + q))
+        matched.ranks[q] = eval::first_correct_rank(scores, references + q, *truth);
+    };
   matched.matches = matcher.match(
       encoded.queries,
       [&image](std::size_t first, const float* rows, std::size_t count) {
@@ -235,7 +252,8 @@ MatchedQueries match_queries(const sm::DescriptorLayout& layout,
       },
       [&bar](std::size_t n) {
         if (bar) bar->update(static_cast<long long>(n));
-      });
+      },
+      rank);
   if (bar) bar->finish(static_cast<long long>(encoded.queries.size()));
   matched.seconds = seconds_since(start);
   matched.timings = matcher.timings();
@@ -246,6 +264,8 @@ MatchedQueries match_queries(const sm::DescriptorLayout& layout,
 // configuration `c` (its name, front end and config given); no thresholds given: the exact ones
 // of the matches, else the configured one.
 eval::EvalResult sweep_against_truth(const std::vector<sm::SequenceMatch>& matches,
+                                     const std::vector<std::size_t>& ranks,
+                                     const std::vector<std::size_t>& recall_at,
                                      const eval::LoopGroundTruth* truth, std::size_t references,
                                      std::vector<double> thresholds, const sm::SequenceParams& seq,
                                      eval::EvalConfigResult c) {
@@ -256,8 +276,12 @@ eval::EvalResult sweep_against_truth(const std::vector<sm::SequenceMatch>& match
   c.configured_threshold = seq.uniqueness_threshold;
   c.curve = sm::sweep_uniqueness(matches, *truth, references, thresholds);
   c.summary = eval::summarise_curve(c.curve);
+  eval::RecallAtNCounter counter(recall_at);
+  for (std::size_t q = 0; q < ranks.size(); ++q)
+    if (truth->has_true_place(references + q)) counter.add(ranks[q]);
+  c.recall_at_n = counter.result();
   result.positives = truth->positives();
-  result.ground_truth_kind = "traversals";
+  result.ground_truth_kind = truth->kind_name();
   result.tolerance = truth->tolerance();
   result.configs.push_back(std::move(c));
   return result;
@@ -324,11 +348,15 @@ void add_match_summary(nlohmann::json& summary, const MatchArguments& args,
 // The table row `ratslam eval` prints for a configuration, on stdout.
 void print_summary_row(const eval::EvalConfigResult& c) {
   const int width = std::max(32, static_cast<int>(c.name.size()));
-  std::printf("%-*s %8s %8s %8s %8s %8s %10s\n", width, "name", "best_f1", "P@bestF1", "R@bestF1",
+  std::printf("%-*s %8s %8s %8s %8s %8s %10s", width, "name", "best_f1", "P@bestF1", "R@bestF1",
               "R@P100", "AUC", "uniq@F1");
-  std::printf("%-*s %8.3f %8.3f %8.3f %8.3f %8.3f %10.4f\n", width, c.name.c_str(),
+  for (const eval::RecallAtN& r : c.recall_at_n)
+    std::printf(" %7s", ("R@" + std::to_string(r.n)).c_str());
+  std::printf("\n%-*s %8.3f %8.3f %8.3f %8.3f %8.3f %10.4f", width, c.name.c_str(),
               c.summary.best_f1, c.summary.precision_at_best_f1, c.summary.recall_at_best_f1,
               c.summary.recall_at_100_precision, c.summary.auc, c.summary.threshold_at_best_f1);
+  print_recall_at_n(c.recall_at_n, c.recall_at_n.size());
+  std::printf("\n");
 }
 
 // Writes difference_matrix.png (declared matches as dots), pr_<name>.csv (with ground truth),
@@ -345,9 +373,13 @@ void write_match_outputs(const fs::path& out, const sm::BatchDifferenceImage& im
                       " references, L=" + std::to_string(seq.length) + ", " +
                       std::to_string(dots.size()) + " matches",
                   (out / "difference_matrix.png").string());
-  if (truth)
+  if (truth) {
     eval::write_pr_csv(result.configs[0].curve,
                        (out / ("pr_" + result.configs[0].name + ".csv")).string());
+    eval::write_recall_at_n_csv(
+        result.configs[0].recall_at_n,
+        (out / ("recall_at_n_" + result.configs[0].name + ".csv")).string());
+  }
   write_file_atomically((out / "matches.csv").string(),
                         matches_csv(matches, seq.uniqueness_threshold));
   write_file_atomically((out / "summary.json").string(), summary.dump(1) + "\n");
@@ -358,9 +390,11 @@ void execute(const MatchArguments& args) {
   std::string label;
   const SystemConfig config = resolve_config(args, &label);
   // Checked before the work; removed again if anything below fails.
-  OutputFolder folder(args.out_dir,
-                      {"matches.csv", "difference_matrix.png", "summary.json", "pr_*.csv"},
-                      args.overwrite);
+  const std::vector<std::size_t> recall_at = eval::parse_recall_at(args.recall_at);
+  OutputFolder folder(
+      args.out_dir,
+      {"matches.csv", "difference_matrix.png", "summary.json", "pr_*.csv", "recall_at_n_*.csv"},
+      args.overwrite);
   const sm::SequenceParams& seq = config.sequence;
   const std::unique_ptr<sm::FrameDescriptorEncoder> encoder =
       sm::make_frame_descriptor_encoder(args.frontend, config);
@@ -380,8 +414,9 @@ void execute(const MatchArguments& args) {
 
   // Stage 2: the difference matrix in tiles and the sequence search of every query.
   sm::BatchDifferenceImage image(encoded.queries.size(), encoded.references.size());
-  const MatchedQueries matched = match_queries(encoder->layout(), backend, seq.search_params(),
-                                               encoded, image, !args.no_progress);
+  const MatchedQueries matched =
+      match_queries(encoder->layout(), backend, seq.search_params(), encoded, image,
+                    inputs.truth.get(), !args.no_progress);
   const std::vector<sm::SequenceMatch>& matches = matched.matches;
   const sm::BatchMatchTimings& t = matched.timings;
   const Decisions decisions = count_decisions(matches, seq.uniqueness_threshold);
@@ -396,9 +431,9 @@ void execute(const MatchArguments& args) {
   identity.name = safe_name(args.frontend + "_" + label + "_L" + std::to_string(seq.length));
   identity.frontend = args.frontend;
   identity.config = label;
-  eval::EvalResult result =
-      sweep_against_truth(matches, inputs.truth.get(), encoded.references.size(),
-                          std::move(inputs.thresholds), seq, std::move(identity));
+  eval::EvalResult result = sweep_against_truth(
+      matches, matched.ranks, recall_at, inputs.truth.get(), encoded.references.size(),
+      std::move(inputs.thresholds), seq, std::move(identity));
   result.frames = encoded.queries.size();
   result.seconds = seconds_since(start);
 
@@ -427,8 +462,14 @@ void add_match_command(CLI::App& app) {
   cmd->add_option("--query", args->query_dir, "query image folder (natural order)")->required();
   add_output_options(cmd, args->out_dir, args->overwrite);
   cmd->add_option("--ground-truth", args->ground_truth,
-                  "correspondence CSV (index,<reference folder>,<query folder>,...)")
-      ->check(CLI::ExistingFile);
+                  "correspondence CSV (index,<reference folder>,<query folder>,...), per-query "
+                  "list CSV (query_index,query_file,ref_indices) or a folder with database/ and "
+                  "queries/ (UTM in the file names)")
+      ->check(CLI::ExistingPath);
+  cmd->add_option("--positive-radius", args->positive_radius,
+                  "UTM ground truth: metres within which a database image is a true place")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--tolerance", args->tolerance,
                   "places either side that still count as the true place (default 3)")
       ->check(CLI::Range(0LL, 100000LL));
@@ -448,6 +489,10 @@ void add_match_command(CLI::App& app) {
   cmd->add_option("--thresholds", args->thresholds,
                   "uniqueness thresholds a:b:n or t1,t2,... (default: every distinct uniqueness, "
                   "the exact curve)");
+  cmd->add_option("--recall-at", args->recall_at,
+                  "the N of Recall@N, comma separated (each query's references ranked by sequence "
+                  "score)")
+      ->capture_default_str();
   cmd->callback([args] { execute(*args); });
 }
 

@@ -21,15 +21,18 @@ void add_origins(const std::vector<std::string>& images, std::size_t segment,
 eval::LoopGroundTruth load_batch_ground_truth(const std::string& path,
                                               const std::vector<std::string>& reference_images,
                                               const std::vector<std::string>& query_images,
-                                              long long tolerance) {
+                                              long long tolerance, double positive_radius) {
   std::vector<eval::FrameOrigin> origins;
   add_origins(reference_images, 0, &origins);
   add_origins(query_images, 1, &origins);
-  eval::LoopGroundTruth truth = eval::LoopGroundTruth::load(path, origins, tolerance, 0);
-  if (truth.kind() != eval::LoopGroundTruth::Kind::kTraversals)
+  eval::LoopGroundTruth truth =
+      eval::LoopGroundTruth::load(path, origins, tolerance, 0, positive_radius);
+  if (truth.kind() == eval::LoopGroundTruth::Kind::kSequence)
     throw eval::GroundTruthError("ground truth '" + path +
                                  "' is a single-sequence pair list or matrix; `ratslam match` "
-                                 "needs a correspondence table (index,<reference>,<query>)");
+                                 "needs a correspondence table (index,<reference>,<query>), a "
+                                 "per-query list (query_index,query_file,ref_indices) or a UTM "
+                                 "folder (database/, queries/)");
   return truth;
 }
 

@@ -19,12 +19,13 @@
 namespace ratslam::sequence_matching {
 
 //! The ground truth of `path` over the reference images then the query images (full paths; the
-//! folder name must be a column of a correspondence table). tolerance < 0: eval's default (3).
+//! folder name must be a column of a correspondence table), or a per-query list CSV or UTM
+//! folder (eval/ground_truth.hpp). tolerance < 0: eval's default (3 for a table, else 0).
 //! Throws eval::GroundTruthError naming the file and the problem.
-eval::LoopGroundTruth load_batch_ground_truth(const std::string& path,
-                                              const std::vector<std::string>& reference_images,
-                                              const std::vector<std::string>& query_images,
-                                              long long tolerance);
+eval::LoopGroundTruth load_batch_ground_truth(
+    const std::string& path, const std::vector<std::string>& reference_images,
+    const std::vector<std::string>& query_images, long long tolerance,
+    double positive_radius = eval::kDefaultPositiveRadius);
 
 //! Is query q's match onto reference j true? (q, j as indices of their own traversals.)
 bool batch_match_correct(const eval::LoopGroundTruth& truth, std::size_t references,

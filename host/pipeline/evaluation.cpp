@@ -83,6 +83,14 @@ void write_pr_csv(const std::vector<PrPoint>& curve, const std::string& path) {
   write_file_atomically(path, out.str());
 }
 
+void write_recall_at_n_csv(const std::vector<RecallAtN>& recall, const std::string& path) {
+  std::ostringstream out;
+  out << "n,recall,hits,queries\n";
+  for (const RecallAtN& r : recall)
+    out << r.n << "," << number(r.recall()) << "," << r.hits << "," << r.queries << "\n";
+  write_file_atomically(path, out.str());
+}
+
 namespace {
 
 // One (front end, configuration) pair under evaluation; its front end encodes every frame once.
@@ -90,6 +98,7 @@ struct EvalEntry {
   EvalConfigResult result;
   SystemConfig config;
   std::unique_ptr<EvalFrontEnd> frontend;
+  std::vector<std::size_t> ranks;  //!< first_correct_rank of each frame with a true place
 };
 
 // Every (front end, config) pair, each with a unique file-name stem.
@@ -124,10 +133,11 @@ std::vector<EvalEntry> make_entries(const EvalOptions& options) {
 }
 
 // Reads every frame once (perturbed from perturb_from_segment on), hands it to every front end
-// and returns the frames' mean image quality.
+// (and, for a frame with a true place, ranks the earlier frames: Recall@N) and returns the
+// frames' mean image quality.
 ImageQualitySummary encode_frames(const std::vector<EvalFrame>& frames,
                                   const Perturbation& perturbation, const EvalOptions& options,
-                                  std::vector<EvalEntry>& entries) {
+                                  const LoopGroundTruth& truth, std::vector<EvalEntry>& entries) {
   ImageQualitySummary quality;
   std::unique_ptr<FrameSource> source = open_eval_frames(frames);
   Frame frame;
@@ -147,7 +157,12 @@ ImageQualitySummary encode_frames(const std::vector<EvalFrame>& frames,
     quality.entropy += image_entropy(image);
     quality.mean += pixel_mean(image);
     quality.variance += pixel_variance(image);
-    for (EvalEntry& e : entries) e.frontend->add_frame(image);
+    for (EvalEntry& e : entries) {
+      e.frontend->add_frame(image);
+      const std::size_t f = encoded - 1;
+      if (e.frontend->ranks() && truth.has_true_place(f))
+        e.ranks.push_back(first_correct_rank(e.frontend->last_frame_distances(), f, truth));
+    }
   }
   if (options.progress) progress.finish(static_cast<long long>(encoded));
   const double n = static_cast<double>(frames.size());
@@ -158,9 +173,10 @@ ImageQualitySummary encode_frames(const std::vector<EvalFrame>& frames,
   return quality;
 }
 
-// The threshold sweep of one entry: its curve, summary and warnings, pr_NAME.csv and
-// frames_NAME.csv; returns the matches at the best threshold.
+// The threshold sweep of one entry: its curve, summary, Recall@N and warnings, pr_NAME.csv,
+// recall_at_n_NAME.csv and frames_NAME.csv; returns the matches at the best threshold.
 std::vector<ViewMatch> sweep_thresholds(EvalEntry& e, const std::vector<double>& thresholds,
+                                        const std::vector<std::size_t>& recall_at,
                                         const std::vector<EvalFrame>& frames,
                                         const LoopGroundTruth& truth, const fs::path& out) {
   std::vector<PrPoint> curve(thresholds.size());
@@ -170,6 +186,16 @@ std::vector<ViewMatch> sweep_thresholds(EvalEntry& e, const std::vector<double>&
   });
   e.result.curve = curve;
   e.result.summary = summarise_curve(curve);
+  if (e.frontend->ranks()) {
+    RecallAtNCounter counter(recall_at);
+    for (std::size_t rank : e.ranks) counter.add(rank);
+    e.result.recall_at_n = counter.result();
+    std::string line;
+    for (const RecallAtN& r : e.result.recall_at_n)
+      line += fmt::format("{}R@{} {:.3f}", line.empty() ? "" : ", ", r.n, r.recall());
+    spdlog::info("{}: {} ({} queries with a true place)", e.result.name, line,
+                 e.result.recall_at_n.front().queries);
+  }
   const PrSummary& s = e.result.summary;
   spdlog::info(
       "{}: best F1 {:.3f} (P {:.3f}, R {:.3f}) at threshold {:.4g}, recall at 100% precision "
@@ -179,6 +205,9 @@ std::vector<ViewMatch> sweep_thresholds(EvalEntry& e, const std::vector<double>&
   e.result.warnings = result_warnings(curve, s, frames.size());
   for (const std::string& w : e.result.warnings) spdlog::warn("{}: {}", e.result.name, w);
   write_pr_csv(curve, (out / ("pr_" + e.result.name + ".csv")).string());
+  if (!e.result.recall_at_n.empty())
+    write_recall_at_n_csv(e.result.recall_at_n,
+                          (out / ("recall_at_n_" + e.result.name + ".csv")).string());
 
   std::vector<ViewMatch> best = e.frontend->replay(s.threshold_at_best_f1);
   std::vector<FrameScore> scores;
@@ -247,14 +276,13 @@ EvalResult run_evaluation(const EvalOptions& options) {
   const std::vector<EvalFrame> frames = list_eval_frames(options.image_folders);
   std::vector<FrameOrigin> origins;
   for (const EvalFrame& f : frames) origins.push_back(f.origin);
-  const LoopGroundTruth truth =
-      LoopGroundTruth::load(options.ground_truth, origins, options.tolerance, options.min_gap);
+  const LoopGroundTruth truth = LoopGroundTruth::load(
+      options.ground_truth, origins, options.tolerance, options.min_gap, options.positive_radius);
 
   EvalResult result;
   result.frames = frames.size();
   result.positives = truth.positives();
-  result.ground_truth_kind =
-      truth.kind() == LoopGroundTruth::Kind::kTraversals ? "traversals" : "sequence";
+  result.ground_truth_kind = truth.kind_name();
   result.tolerance = truth.tolerance();
   result.min_gap = truth.min_gap();
   result.perturbation = perturbation.describe();
@@ -272,12 +300,15 @@ EvalResult run_evaluation(const EvalOptions& options) {
              ? ": a traversal ground truth needs two or more --images traversals, the later "
                "ones closing onto the earlier"
              : ": nothing to evaluate"));
-  OutputFolder folder(options.out_dir, {"summary.json", "pr_*.csv", "frames_*.csv", "runs"},
+  if (options.recall_at.empty()) throw std::invalid_argument("no --recall-at value given");
+  OutputFolder folder(options.out_dir,
+                      {"summary.json", "pr_*.csv", "recall_at_n_*.csv", "frames_*.csv", "runs"},
                       options.overwrite);
   const fs::path out = folder.path();
-  result.image_quality = encode_frames(frames, perturbation, options, entries);
+  result.image_quality = encode_frames(frames, perturbation, options, truth, entries);
   for (EvalEntry& e : entries) {
-    const std::vector<ViewMatch> best = sweep_thresholds(e, thresholds, frames, truth, out);
+    const std::vector<ViewMatch> best =
+        sweep_thresholds(e, thresholds, options.recall_at, frames, truth, out);
     if (options.full_runs) run_full_map(e, best, frames, perturbation, truth, options, out);
   }
   for (EvalEntry& e : entries) result.configs.push_back(std::move(e.result));
@@ -311,6 +342,13 @@ nlohmann::json eval_summary_json(const EvalResult& r) {
                         {"threshold_at_best_f1", s.threshold_at_best_f1},
                         {"configured_threshold", c.configured_threshold},
                         {"run_dir", c.run_dir}};
+    if (!c.recall_at_n.empty()) {
+      nlohmann::json recall = nlohmann::json::array();
+      for (const RecallAtN& at : c.recall_at_n)
+        recall.push_back(
+            {{"n", at.n}, {"recall", at.recall()}, {"hits", at.hits}, {"queries", at.queries}});
+      j["recall_at_n"] = recall;
+    }
     if (!c.run_error.empty()) j["run_error"] = c.run_error;
     if (!c.warnings.empty()) j["warnings"] = c.warnings;
     if (c.experience_loops) {  // beside the view-cell figures, from the full run's map

@@ -9,8 +9,10 @@
 // Outputs in out_dir:
 //   summary.json        {"configs": [{"name", "best_f1", "precision_at_best_f1",
 //                        "recall_at_best_f1", "recall_at_100_precision", "auc", "view_cells",
-//                        "curve": [{"threshold", "precision", "recall", "f1"}...], ...}...], ...}
+//                        "curve": [{"threshold", "precision", "recall", "f1"}...],
+//                        "recall_at_n": [{"n", "recall", "hits", "queries"}...], ...}...], ...}
 //   pr_NAME.csv threshold,precision,recall,f1,true_matches,false_matches,positives,view_cells
+//   recall_at_n_NAME.csv n,recall,hits,queries (eval/recall_at_n.hpp; front ends that rank)
 //   frames_NAME.csv     per frame at the best-F1 threshold: frame,segment,image,template_id,
 //                       template_new,match_error,reference_frame,outcome,has_true_place
 //   runs/NAME/          the full run at the best-F1 threshold (`ratslam run` outputs)
@@ -25,6 +27,7 @@
 #include "config/system_config.hpp"
 #include "eval/ground_truth.hpp"
 #include "eval/loop_closure_metrics.hpp"
+#include "eval/recall_at_n.hpp"
 #include "ratslam/engine/backend.hpp"
 
 namespace ratslam::eval {
@@ -42,6 +45,8 @@ struct EvalOptions {
   std::string ground_truth;
   long long tolerance = -1;  //!< < 0: 3 for traversals, 0 for a single sequence
   std::size_t min_gap = 10;  //!< single sequence: matches closer than this many frames not counted
+  //! UTM ground truth (a database/ + queries/ folder): metres within which a reference is true.
+  double positive_radius = kDefaultPositiveRadius;
   std::vector<std::string> frontends{"raw"};
   std::vector<EvalConfiguration> configs;
   std::string perturb;                   //!< perturbation spec (empty: none)
@@ -58,6 +63,8 @@ struct EvalOptions {
   engine::BackendKind backend = engine::BackendKind::kCpu;
   engine::BackendOptions backend_options;
   bool progress = true;  //!< progress line on stderr while the frames are encoded
+  //! The N of Recall@N (--recall-at; parse_recall_at's rules), ascending.
+  std::vector<std::size_t> recall_at{1, 5, 10, 20};
 };
 
 struct EvalConfigResult {
@@ -75,6 +82,9 @@ struct EvalConfigResult {
   std::optional<MatchCounts> experience_loops;
   //! Why the best point says little (eval/result_warnings.hpp); empty when it stands.
   std::vector<std::string> warnings;
+  //! Recall@N for each EvalOptions::recall_at (eval/recall_at_n.hpp); empty when the front end
+  //! does not rank earlier frames (EvalFrontEnd::ranks).
+  std::vector<RecallAtN> recall_at_n;
 };
 
 struct ImageQualitySummary {
@@ -103,6 +113,10 @@ EvalResult run_evaluation(const EvalOptions& options);
 //! Writes pr_NAME.csv (header threshold,precision,recall,f1,true_matches,false_matches,
 //! positives,view_cells; one row per point) atomically; `ratslam match` writes the same file.
 void write_pr_csv(const std::vector<PrPoint>& curve, const std::string& path);
+
+//! Writes recall_at_n_NAME.csv (header n,recall,hits,queries; one row per N) atomically;
+//! `ratslam match` writes the same file.
+void write_recall_at_n_csv(const std::vector<RecallAtN>& recall, const std::string& path);
 
 //! summary.json's document.
 nlohmann::json eval_summary_json(const EvalResult& result);

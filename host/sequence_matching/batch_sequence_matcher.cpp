@@ -64,7 +64,7 @@ std::size_t BatchSequenceMatcher::tile_queries_for(std::size_t references) {
 // search, timed per stage.
 std::vector<SequenceMatch> BatchSequenceMatcher::match(
     const std::vector<FrameDescriptor>& queries, const DifferenceRowsSink& rows,
-    const std::function<void(std::size_t)>& progress) {
+    const std::function<void(std::size_t)>& progress, const EndScoresSink& scores) {
   const std::size_t n = store_.size();
   check_fits(params_, n, queries.size());
   timings_ = {};
@@ -73,7 +73,7 @@ std::vector<SequenceMatch> BatchSequenceMatcher::match(
   std::unique_ptr<engine::SequenceSearch> search = backend_->create_sequence_search(params_);
 
   std::vector<SequenceMatch> out(queries.size());
-  std::vector<float> distances;
+  std::vector<float> distances, end_scores;
   std::vector<std::uint8_t> packed_bytes;
   std::vector<float> packed_values;
   for (std::size_t first = 0; first < queries.size(); first += tile) {
@@ -115,7 +115,8 @@ std::vector<SequenceMatch> BatchSequenceMatcher::match(
     for (std::size_t q = 0; q < count; ++q) {
       search->push_column(distances.data() + q * n, n);
       if (search->columns() < static_cast<std::size_t>(params_.length)) continue;
-      const engine::SequenceResult r = search->search(0, n);
+      const engine::SequenceResult r = search->search(0, n, scores ? &end_scores : nullptr);
+      if (scores) scores(first + q, end_scores);
       SequenceMatch& m = out[first + q];
       if (r.end < 0) continue;  // no valid line anywhere: no decision
       m.reference = r.end;

@@ -43,6 +43,10 @@ struct SequenceMatch {
 using DifferenceRowsSink =
     std::function<void(std::size_t first, const float* rows, std::size_t count)>;
 
+//! Receives a searched query's score of every reference as an end (lower is better, +infinity
+//! where no line is valid): Recall@N's ranking. Queries before the L-th are never searched.
+using EndScoresSink = std::function<void(std::size_t query, const std::vector<float>& scores)>;
+
 //! Seconds spent in each stage of match() (wall clock).
 struct BatchMatchTimings {
   double difference_matrix_s = 0.0;  //!< distance tiles on the backend
@@ -73,10 +77,12 @@ class BatchSequenceMatcher {
   static std::size_t tile_queries_for(std::size_t references);
 
   //! One decision per query, in order (check_fits first). `rows`, if set, sees every tile of
-  //! the difference matrix; `progress`, if set, is called with the queries done so far.
+  //! the difference matrix; `progress`, if set, is called with the queries done so far;
+  //! `scores`, if set, every searched query's score per end.
   std::vector<SequenceMatch> match(const std::vector<FrameDescriptor>& queries,
                                    const DifferenceRowsSink& rows = {},
-                                   const std::function<void(std::size_t)>& progress = {});
+                                   const std::function<void(std::size_t)>& progress = {},
+                                   const EndScoresSink& scores = {});
 
   //! The stage times of the last match().
   const BatchMatchTimings& timings() const { return timings_; }

@@ -3,6 +3,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <variant>
@@ -24,8 +25,10 @@ void bind_evaluation(py::module_& m) {
   static const std::string doc =
       R"(Loop-closure precision/recall over a threshold sweep, as `ratslam eval` does.
 
-images: image folders (traversals in order); ground_truth: correspondence CSV, pair CSV or
-matrix image; out_dir: where summary.json, pr_*.csv, frames_*.csv and runs/ go;
+images: image folders (traversals in order); ground_truth: correspondence CSV, pair CSV,
+matrix image, per-query list CSV (query_index,query_file,ref_indices) or a folder with
+database/ and queries/ (UTM in the file names); out_dir: where summary.json, pr_*.csv,
+recall_at_n_*.csv, frames_*.csv and runs/ go;
 presets / configs: parameter sets side by side (built-in names / INI files);
 frontends: )" +
       join_front_end_names(frontends) +
@@ -34,7 +37,8 @@ frontends: )" +
 0 for one sequence); min_gap: one sequence, nearer matches not counted; perturb: e.g.
 'noise:sigma=0.05,seed=3'; perturb_from: first perturbed traversal; full_runs: the full
 RatSLAM run at each best threshold; sequence: L > 0 evaluates sequence view cells of length L
-over each front end, sweeping the uniqueness threshold.
+over each front end, sweeping the uniqueness threshold; recall_at: the N of Recall@N
+('1,5,10,20'); positive_radius: UTM ground truth, metres within which a reference is true.
 
 Returns summary.json as a dict: {'frames', 'positives', 'configs': [{'name', 'best_f1', ...,
 'curve': [...]}], ...}.)";
@@ -45,7 +49,7 @@ Returns summary.json as a dict: {'frames', 'positives', 'configs': [{'name', 'be
          const std::vector<std::string>& configs, const std::vector<std::string>& frontends,
          const std::variant<std::string, std::vector<double>>& thresholds, long long tolerance,
          std::size_t min_gap, const std::string& perturb, std::size_t perturb_from, bool full_runs,
-         int sequence) {
+         int sequence, const std::string& recall_at, double positive_radius) {
         eval::EvalOptions options;
         options.image_folders = images;
         options.ground_truth = ground_truth;
@@ -59,6 +63,10 @@ Returns summary.json as a dict: {'frames', 'positives', 'configs': [{'name', 'be
         if (sequence < 0)
           throw py::value_error("sequence must be >= 0, got " + std::to_string(sequence));
         options.sequence_length = sequence;
+        options.recall_at = eval::parse_recall_at(recall_at);
+        if (!(positive_radius > 0) || !std::isfinite(positive_radius))
+          throw py::value_error("positive_radius must be a positive number of metres");
+        options.positive_radius = positive_radius;
         for (const std::string& f : configs)
           options.configs.push_back({std::filesystem::path(f).stem().string(), load_ini_config(f)});
         for (const std::string& p : presets) options.configs.push_back({p, preset_config(p)});
@@ -81,7 +89,8 @@ Returns summary.json as a dict: {'frames', 'positives', 'configs': [{'name', 'be
       py::arg("frontends") = std::vector<std::string>{"raw"}, py::arg("thresholds") = "",
       py::arg("tolerance") = -1, py::arg("min_gap") = 10, py::arg("perturb") = "",
       py::arg("perturb_from") = 0, py::arg("full_runs") = true, py::arg("sequence") = 0,
-      doc.c_str());
+      py::arg("recall_at") = eval::kDefaultRecallAt,
+      py::arg("positive_radius") = eval::kDefaultPositiveRadius, doc.c_str());
 }
 
 }  // namespace ratslam::python

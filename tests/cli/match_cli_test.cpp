@@ -107,11 +107,45 @@ TEST_F(MatchCli, WritesMatchesMatrixSummaryAndAReport) {
   EXPECT_NEAR(c["best_f1"].get<double>(), 2 * (53.0 / 60.0) / (1 + 53.0 / 60.0), 1e-9);
   EXPECT_GT(c["auc"].get<double>(), 0.8);
   EXPECT_TRUE(fs::exists(fs::path(out) / "pr_raw_route_L8.csv"));
+  // Each searched query ranks its own reference first; the first L - 1 are never searched.
+  ASSERT_EQ(c["recall_at_n"].size(), 4u);
+  for (const auto& n : c["recall_at_n"]) {
+    EXPECT_EQ(n["hits"], 53);
+    EXPECT_EQ(n["queries"], 60);
+  }
+  EXPECT_EQ(read_csv(fs::path(out) / "recall_at_n_raw_route_L8.csv")[1],
+            (std::vector<std::string>{"1", "0.8833333333", "53", "60"}));
+  EXPECT_NE(r.output.find("R@20"), std::string::npos) << r.output;
 
   const std::string html = dir_.str("report.html");
   const Result rep = run("report --eval " + out + " --out " + html);
   ASSERT_EQ(rep.status, 0) << rep.output;
   EXPECT_GT(fs::file_size(html), 1000u);
+}
+
+// The same ground truth as a per-query list CSV (query q's true reference is q) gives the same
+// figures; --recall-at picks the N.
+TEST_F(MatchCli, PerQueryListCsvGivesTheTablesFigures) {
+  std::ofstream list(dir_.str("list.csv"));
+  list << "query_index,query_file,ref_indices\n";
+  for (int q = 0; q < 60; ++q) list << q << ",," << q << "\n";
+  list.close();
+  const std::string table = dir_.str("table"), listed = dir_.str("listed");
+  const std::string common = " --config " + route_ini(dir_) + " --tolerance 0 --recall-at 1,2";
+  ASSERT_EQ(run(base(table) + common + " --ground-truth " + route_.ground_truth).status, 0);
+  const Result r = run(base(listed) + common + " --ground-truth " + dir_.str("list.csv"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream a(fs::path(table) / "summary.json"), b(fs::path(listed) / "summary.json");
+  const auto ja = nlohmann::json::parse(a), jb = nlohmann::json::parse(b);
+  EXPECT_EQ(jb["ground_truth"]["kind"], "reference_lists");
+  for (const char* key : {"best_f1", "auc", "recall_at_100_precision", "curve", "recall_at_n"})
+    EXPECT_EQ(ja["configs"][0][key], jb["configs"][0][key]) << key;
+  EXPECT_EQ(jb["configs"][0]["recall_at_n"].size(), 2u);
+  const Result bad = run(base(dir_.str("bad")) + common.substr(0, common.find(" --recall-at")) +
+                         " --recall-at 0 --ground-truth " + dir_.str("list.csv"));
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.output.find("--recall-at"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir_.path() / "bad" / "summary.json"));
 }
 
 TEST_F(MatchCli, SequenceOptionOverridesTheConfigAndNoTruthStillWritesMatches) {

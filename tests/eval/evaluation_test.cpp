@@ -99,6 +99,56 @@ TEST(RunEvaluation, TinyTraversalsKnownAnswer) {
   std::getline(pr, header);
   EXPECT_EQ(header,
             "threshold,precision,recall,f1,true_matches,false_matches,positives,view_cells");
+  // Every lap_b frame's nearest lap_a frame is its own place: Recall@N is 1 at every N.
+  ASSERT_EQ(c.recall_at_n.size(), 4u);
+  for (const RecallAtN& n : c.recall_at_n) {
+    EXPECT_EQ(n.hits, 12u) << "N " << n.n;
+    EXPECT_EQ(n.queries, 12u);
+  }
+  EXPECT_EQ(summary["configs"][0]["recall_at_n"][1]["n"], 5);
+  EXPECT_DOUBLE_EQ(summary["configs"][0]["recall_at_n"][0]["recall"].get<double>(), 1.0);
+  std::ifstream recall(out / "recall_at_n_raw_tiny.csv");
+  std::getline(recall, header);
+  EXPECT_EQ(header, "n,recall,hits,queries");
+  std::getline(recall, header);
+  EXPECT_EQ(header, "1,1,12,12");
+}
+
+// The same ground truth as a per-query list CSV (VPR-Bench's form, lap_a the references, lap_b
+// the queries) gives the correspondence table's figures; a list that leaves queries out scores
+// only the listed ones.
+TEST(RunEvaluation, PerQueryListCsvGivesTheTablesFigures) {
+  test::TempDir dir;
+  const auto data = test::make_tiny_traversals(dir.path() / "data", 8);
+  std::ofstream list(dir.path() / "list.csv");
+  list << "query_index,query_file,ref_indices\n";
+  for (int p = 0; p < 8; ++p) list << p << ",img" << p << ".png," << p << "\n";
+  list.close();
+  EvalOptions o;
+  o.image_folders = {data.lap_a, data.lap_b};
+  o.tolerance = 0;
+  o.configs = {{"tiny", test::tiny_config()}};
+  o.thresholds = {0.0, 0.05, 1.0};
+  o.full_runs = false;
+  o.recall_at = {1, 2};
+  o.ground_truth = data.ground_truth;
+  o.out_dir = dir.str("table");
+  const EvalResult table = run_evaluation(o);
+  o.ground_truth = dir.str("list.csv");
+  o.out_dir = dir.str("list");
+  const EvalResult listed = run_evaluation(o);
+  EXPECT_EQ(listed.ground_truth_kind, "reference_lists");
+  EXPECT_EQ(listed.positives, table.positives);
+  const EvalConfigResult &a = listed.configs[0], &b = table.configs[0];
+  ASSERT_EQ(a.curve.size(), b.curve.size());
+  for (std::size_t i = 0; i < a.curve.size(); ++i) {
+    EXPECT_EQ(a.curve[i].counts.true_matches, b.curve[i].counts.true_matches) << i;
+    EXPECT_EQ(a.curve[i].counts.false_matches, b.curve[i].counts.false_matches) << i;
+  }
+  EXPECT_DOUBLE_EQ(a.summary.auc, b.summary.auc);
+  ASSERT_EQ(a.recall_at_n.size(), 2u);
+  EXPECT_EQ(a.recall_at_n[0].hits, b.recall_at_n[0].hits);
+  EXPECT_EQ(a.recall_at_n[0].queries, 8u);
 }
 
 TEST(RunEvaluation, SeveralFrontEndConfigsSideBySideWithPerturbation) {
