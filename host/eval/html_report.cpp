@@ -311,6 +311,32 @@ std::string pr_curves_svg(const std::vector<std::string>& names,
   return s.str();
 }
 
+std::string recall_at_n_svg(const std::vector<ReportRecallCurve>& curves) {
+  double max_n = 1.0;
+  for (const ReportRecallCurve& c : curves)
+    for (const auto& [n, r] : c.points) max_n = std::max(max_n, static_cast<double>(n));
+  Axes ax{0.0, max_n, 0.0, 1.0};
+  std::ostringstream s;
+  s << ax.open("recall-at-n", "Recall@N") << ax.frame("N (candidates ranked)", "Recall@N");
+  std::vector<std::pair<std::string, std::string>> items;
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    const char* colour = kPalette[c % std::size(kPalette)];
+    s << "<polyline class=\"recall-curve\" fill=\"none\" stroke-width=\"2\" stroke=\"" << colour
+      << "\" points=\"";
+    for (const auto& [n, r] : curves[c].points)
+      s << num(ax.px(static_cast<double>(n))) << "," << num(ax.py(r)) << " ";
+    s << "\"/>";
+    for (const auto& [n, r] : curves[c].points)
+      s << "<circle cx=\"" << num(ax.px(static_cast<double>(n))) << "\" cy=\"" << num(ax.py(r))
+        << "\" r=\"3\" fill=\"" << colour << "\"><title>R@" << n << " " << fmt(r)
+        << "</title></circle>";
+    items.emplace_back(curves[c].name, colour);
+  }
+  s << legend(items, ax.width - ax.right - 200, ax.height - ax.bottom - 16 * items.size())
+    << "</svg>";
+  return s.str();
+}
+
 std::string template_plot_svg(const std::vector<ReportFrame>& frames) {
   double max_frame = 1.0, max_id = 1.0;
   for (const ReportFrame& f : frames) {
@@ -498,6 +524,30 @@ std::string render_report_html(const std::string& eval_dir, const std::string& r
     html << "</table>\n";
   }
   html << "<h2>Precision-recall curves</h2>\n" << pr_curves_svg(names, curves) << "\n";
+  // Recall@N (front ends that rank), beside the PR curves: the figure VPR papers give.
+  std::vector<ReportRecallCurve> recalls;
+  for (const auto& c : summary["configs"]) {
+    if (!c.contains("recall_at_n") || !c["recall_at_n"].is_array()) continue;
+    ReportRecallCurve curve;
+    curve.name = c.value("name", std::string("config"));
+    for (const auto& p : c["recall_at_n"])
+      curve.points.emplace_back(p.value("n", std::size_t{0}), p.value("recall", 0.0));
+    recalls.push_back(std::move(curve));
+  }
+  if (!recalls.empty()) {
+    html << "<h2>Recall@N</h2>\n<p>A query's candidates (earlier frames it may close a loop "
+            "onto, or the references) ranked by the front end's distance; a hit when one of "
+            "the N best is a true place (docs/results.md).</p>\n<table id=\"recall_at_n\">"
+            "<tr><th>configuration</th>";
+    for (const auto& [n, r] : recalls.front().points) html << "<th>R@" << n << "</th>";
+    html << "</tr>\n";
+    for (const ReportRecallCurve& c : recalls) {
+      html << "<tr><td>" << esc(c.name) << "</td>";
+      for (const auto& [n, r] : c.points) html << "<td>" << fmt(r) << "</td>";
+      html << "</tr>\n";
+    }
+    html << "</table>\n" << recall_at_n_svg(recalls) << "\n";
+  }
 
   if (!run_dir.empty()) {
     html << "<h2>Experience map of " << esc(run_dir) << "</h2>\n"

@@ -4,7 +4,9 @@
 // the experience map of each configuration's full run (or of one given run folder).
 #pragma once
 
+#include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "eval/loop_closure_metrics.hpp"
@@ -41,6 +43,14 @@ std::string trajectory_accuracy_html(const std::string& run_dir);
 //! SVG of PR curves: one polyline per curve (points with at least one loop closure, by recall).
 std::string pr_curves_svg(const std::vector<std::string>& names,
                           const std::vector<std::vector<PrPoint>>& curves);
+//! One configuration's Recall@N points (n ascending), as summary.json's "recall_at_n" holds them.
+struct ReportRecallCurve {
+  std::string name;
+  std::vector<std::pair<std::size_t, double>> points;  //!< (N, Recall@N)
+};
+//! SVG of Recall@N against N: one polyline per configuration, recall from 0 to 1.
+std::string recall_at_n_svg(const std::vector<ReportRecallCurve>& curves);
+
 //! SVG of template id against frame, coloured by outcome, traversal boundaries marked.
 std::string template_plot_svg(const std::vector<ReportFrame>& frames);
 //! SVG of the experience map (equal aspect): links as lines, experiences as dots.

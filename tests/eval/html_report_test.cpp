@@ -44,9 +44,14 @@ TEST(HtmlReport, HasEveryPlotAndTheTable) {
   const std::string eval_dir = evaluate_tiny(dir);
   const std::string html = render_report_html(eval_dir);
   EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
-  EXPECT_EQ(count(html, "<svg"), 1u + 2u + 2u);  // PR curves, 2 template plots, 2 maps
+  // PR curves, Recall@N, 2 template plots, 2 maps
+  EXPECT_EQ(count(html, "<svg"), 1u + 1u + 2u + 2u);
   EXPECT_EQ(count(html, "class=\"pr-curves\""), 1u);
   EXPECT_EQ(count(html, "class=\"pr-curve\""), 2u);
+  EXPECT_EQ(count(html, "class=\"recall-at-n\""), 1u);
+  EXPECT_EQ(count(html, "class=\"recall-curve\""), 2u);
+  EXPECT_NE(html.find("<table id=\"recall_at_n\">"), std::string::npos);
+  EXPECT_NE(html.find("<th>R@20</th>"), std::string::npos);
   EXPECT_EQ(count(html, "class=\"template-plot\""), 2u);
   EXPECT_EQ(count(html, "class=\"experience-map\""), 2u);
   EXPECT_EQ(count(html, "class=\"tp-true\""), 2u * 8u);  // best threshold: all 8 closures true
@@ -78,6 +83,14 @@ TEST(SvgPlots, EmptyInputsStillDraw) {
   EXPECT_NE(pr_curves_svg({}, {}).find("</svg>"), std::string::npos);
   EXPECT_NE(template_plot_svg({}).find("</svg>"), std::string::npos);
   EXPECT_NE(experience_map_svg({}).find("0 experiences"), std::string::npos);
+  EXPECT_NE(recall_at_n_svg({}).find("</svg>"), std::string::npos);
+}
+
+TEST(SvgPlots, RecallAtNPointsLieWhereTheirValuesSay) {
+  // Default axes: x over [0, 20] and y over [0, 1] map onto [60, 620] x [370, 30].
+  const std::string svg = recall_at_n_svg({{"a", {{1, 0.5}, {20, 1.0}}}});
+  EXPECT_NE(svg.find("points=\"88,200 620,30 \""), std::string::npos) << svg;
+  EXPECT_NE(svg.find("R@20 1.000"), std::string::npos);
 }
 
 // Opens the page in headless Chromium (Debian's `chromium`) and checks the rendered DOM holds
