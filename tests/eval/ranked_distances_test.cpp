@@ -56,7 +56,7 @@ TEST(RankedDistances, GistRanksTheSameImageFirst) {
 TEST(RankedDistances, SequenceScoresRankWhereSingleFramesCannot) {
   const test::RepeatingRoute route = test::make_repeating_route(60, 4, 6);
   SystemConfig c = small_templates();
-  c.sequence.length = 6;
+  c.sequence.length = 8;
   c.sequence.enhancement_radius = 5;
   c.sequence.uniqueness_radius = 5;
   c.sequence.exclude_recent = 30;
@@ -84,14 +84,17 @@ TEST(RankedDistances, SequenceScoresRankWhereSingleFramesCannot) {
         ASSERT_TRUE(std::isinf(scores[j])) << "frame " << f << " end " << j;
       if (truth.has_true_place(f)) {
         raw_ranks.add(first_correct_rank(raw->last_frame_distances(), f, truth));
-        sequence_ranks.add(first_correct_rank(scores, f, truth));
+        const std::size_t rank = first_correct_rank(scores, f, truth);
+        sequence_ranks.add(rank);
+        // Past the first L - 1 queries (whose true line would reach back before the query lap),
+        // the true place ranks first.
+        if (f >= 60 + 7) EXPECT_EQ(rank, 0u) << "query " << f - 60;
       }
       ++f;
     }
   EXPECT_EQ(sequence_ranks.result()[0].queries, 60u);
   EXPECT_LT(raw_ranks.result()[0].recall(), 0.25);
-  // All but the first L - 1 queries, whose sequences reach back into the reference lap.
-  EXPECT_GE(sequence_ranks.result()[0].hits, 60u - 5u);
+  EXPECT_GE(sequence_ranks.result()[0].hits, 60u - 7u);
 }
 
 }  // namespace
