@@ -43,6 +43,8 @@ TEST(EvalCli, WritesSummaryCurvesAndReport) {
   EXPECT_DOUBLE_EQ(summary["configs"][0]["best_f1"].get<double>(), 1.0);
   EXPECT_EQ(summary["configs"][0]["curve"].size(), 3u);
   EXPECT_TRUE(fs::exists(fs::path(out) / "pr_raw_tiny.csv"));
+  EXPECT_TRUE(fs::exists(fs::path(out) / "recall_at_n_raw_tiny.csv"));
+  EXPECT_NE(r.output.find("R@20"), std::string::npos) << r.output;  // the table's columns
   // 8 true matches at best: too few to lean on, and eval says so (log and summary.json).
   ASSERT_TRUE(summary["configs"][0].contains("warnings")) << summary.dump(1);
   EXPECT_NE(summary["configs"][0]["warnings"][0].get<std::string>().find("rests on 8 true"),
@@ -86,6 +88,25 @@ TEST(EvalCli, ErrorsNameTheProblem) {
   r = run("report --eval " + dir.str() + " --out " + dir.str("r.html"));
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("summary.json"), std::string::npos) << r.output;
+  // VPR-Bench's pickled .npy: one line saying how to convert it; bad --recall-at and
+  // --positive-radius values are refused before any work.
+  std::ofstream(dir.str("ground_truth_new.npy")) << "\x93NUMPY";
+  r = run("eval --images " + data.lap_a + " --images " + data.lap_b + " --ground-truth " +
+          dir.str("ground_truth_new.npy") + " --config " + tiny_ini(dir) + " --out " +
+          dir.str("npy"));
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("tools/vprbench_ground_truth.py"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir.path() / "npy"));
+  for (const char* bad : {"--recall-at 0", "--recall-at 5,x", "--positive-radius -1"}) {
+    r = run("eval --images " + data.lap_a + " --images " + data.lap_b + " --ground-truth " +
+            data.ground_truth + " --config " + tiny_ini(dir) + " " + bad + " --out " +
+            dir.str("bad"));
+    EXPECT_NE(r.status, 0) << bad;
+    EXPECT_NE(r.output.find(std::string(bad).substr(0, std::string(bad).find(' '))),
+              std::string::npos)
+        << r.output;
+    EXPECT_FALSE(fs::exists(dir.path() / "bad")) << bad;
+  }
 }
 
 }  // namespace
