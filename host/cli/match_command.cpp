@@ -173,6 +173,7 @@ struct MatchInputs {
   std::vector<std::string> reference_images, query_images;
   std::unique_ptr<eval::LoopGroundTruth> truth;  //!< none without --ground-truth
   std::vector<double> thresholds;                //!< --thresholds; empty: none given
+  std::vector<std::size_t> recall_at;            //!< --recall-at
 };
 
 // The two folders' images, the ground truth and the thresholds, checked before the work (sizes,
@@ -180,6 +181,7 @@ struct MatchInputs {
 MatchInputs read_match_inputs(const MatchArguments& args, const SystemConfig& config) {
   MatchInputs in;
   if (!args.thresholds.empty()) in.thresholds = eval::parse_thresholds(args.thresholds);
+  in.recall_at = eval::parse_recall_at(args.recall_at);
   in.reference_images = list_image_folder(args.reference_dir);
   in.query_images = list_image_folder(args.query_dir);
   sm::BatchSequenceMatcher::check_fits(config.sequence.search_params(), in.reference_images.size(),
@@ -390,7 +392,6 @@ void execute(const MatchArguments& args) {
   std::string label;
   const SystemConfig config = resolve_config(args, &label);
   // Checked before the work; removed again if anything below fails.
-  const std::vector<std::size_t> recall_at = eval::parse_recall_at(args.recall_at);
   OutputFolder folder(
       args.out_dir,
       {"matches.csv", "difference_matrix.png", "summary.json", "pr_*.csv", "recall_at_n_*.csv"},
@@ -432,7 +433,7 @@ void execute(const MatchArguments& args) {
   identity.frontend = args.frontend;
   identity.config = label;
   eval::EvalResult result = sweep_against_truth(
-      matches, matched.ranks, recall_at, inputs.truth.get(), encoded.references.size(),
+      matches, matched.ranks, inputs.recall_at, inputs.truth.get(), encoded.references.size(),
       std::move(inputs.thresholds), seq, std::move(identity));
   result.frames = encoded.queries.size();
   result.seconds = seconds_since(start);

@@ -426,6 +426,39 @@ std::string experience_map_svg(const ReportMap& map) {
   return s.str();
 }
 
+namespace {
+
+// The Recall@N table and plot of the configurations that rank (summary.json's "recall_at_n");
+// "" when none does.
+std::string recall_at_n_section(const nlohmann::json& configs) {
+  std::vector<ReportRecallCurve> recalls;
+  for (const auto& c : configs) {
+    if (!c.contains("recall_at_n") || !c["recall_at_n"].is_array()) continue;
+    ReportRecallCurve curve;
+    curve.name = c.value("name", std::string("config"));
+    for (const auto& p : c["recall_at_n"])
+      curve.points.emplace_back(p.value("n", std::size_t{0}), p.value("recall", 0.0));
+    recalls.push_back(std::move(curve));
+  }
+  if (recalls.empty()) return "";
+  std::ostringstream html;
+  html << "<h2>Recall@N</h2>\n<p>A query's candidates (earlier frames it may close a loop onto, "
+          "or the references) ranked by the front end's distance; a hit when one of the N best "
+          "is a true place (docs/results.md).</p>\n<table id=\"recall_at_n\"><tr>"
+          "<th>configuration</th>";
+  for (const auto& [n, r] : recalls.front().points) html << "<th>R@" << n << "</th>";
+  html << "</tr>\n";
+  for (const ReportRecallCurve& c : recalls) {
+    html << "<tr><td>" << esc(c.name) << "</td>";
+    for (const auto& [n, r] : c.points) html << "<td>" << fmt(r) << "</td>";
+    html << "</tr>\n";
+  }
+  html << "</table>\n" << recall_at_n_svg(recalls) << "\n";
+  return html.str();
+}
+
+}  // namespace
+
 // long: the report page written top to bottom, one section after another (summary, warnings,
 // experience-level loops, the map, each configuration).
 std::string render_report_html(const std::string& eval_dir, const std::string& run_dir) {
@@ -524,30 +557,7 @@ std::string render_report_html(const std::string& eval_dir, const std::string& r
     html << "</table>\n";
   }
   html << "<h2>Precision-recall curves</h2>\n" << pr_curves_svg(names, curves) << "\n";
-  // Recall@N (front ends that rank), beside the PR curves: the figure VPR papers give.
-  std::vector<ReportRecallCurve> recalls;
-  for (const auto& c : summary["configs"]) {
-    if (!c.contains("recall_at_n") || !c["recall_at_n"].is_array()) continue;
-    ReportRecallCurve curve;
-    curve.name = c.value("name", std::string("config"));
-    for (const auto& p : c["recall_at_n"])
-      curve.points.emplace_back(p.value("n", std::size_t{0}), p.value("recall", 0.0));
-    recalls.push_back(std::move(curve));
-  }
-  if (!recalls.empty()) {
-    html << "<h2>Recall@N</h2>\n<p>A query's candidates (earlier frames it may close a loop "
-            "onto, or the references) ranked by the front end's distance; a hit when one of "
-            "the N best is a true place (docs/results.md).</p>\n<table id=\"recall_at_n\">"
-            "<tr><th>configuration</th>";
-    for (const auto& [n, r] : recalls.front().points) html << "<th>R@" << n << "</th>";
-    html << "</tr>\n";
-    for (const ReportRecallCurve& c : recalls) {
-      html << "<tr><td>" << esc(c.name) << "</td>";
-      for (const auto& [n, r] : c.points) html << "<td>" << fmt(r) << "</td>";
-      html << "</tr>\n";
-    }
-    html << "</table>\n" << recall_at_n_svg(recalls) << "\n";
-  }
+  html << recall_at_n_section(summary["configs"]);  // beside the PR curves
 
   if (!run_dir.empty()) {
     html << "<h2>Experience map of " << esc(run_dir) << "</h2>\n"
