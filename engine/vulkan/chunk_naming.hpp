@@ -2,11 +2,11 @@
 // batch size, the chunk arithmetic and the debug names of their per-chunk buffers.
 #pragma once
 
+#include <vulkan/vulkan.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <string>
-
-#include <vulkan/vulkan.h>
 
 namespace ratslam::engine::vulkan {
 

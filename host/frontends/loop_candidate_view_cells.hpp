@@ -64,10 +64,10 @@ class LoopCandidateViewCells final : public ViewCells {
 
   std::vector<double> frame_times_;
   double view_period_s_ = 0.0;
-  std::vector<long long> match_of_frame_;   //!< per frame: earlier frame it revisits, or -1
-  std::vector<double> match_similarity_;    //!< per frame: that candidate's s
-  std::vector<int> view_of_frame_;          //!< per processed frame: its view cell (-1: none)
-  std::vector<std::size_t> cell_frames_;    //!< per view cell: the frame that made it
+  std::vector<long long> match_of_frame_;  //!< per frame: earlier frame it revisits, or -1
+  std::vector<double> match_similarity_;   //!< per frame: that candidate's s
+  std::vector<int> view_of_frame_;         //!< per processed frame: its view cell (-1: none)
+  std::vector<std::size_t> cell_frames_;   //!< per view cell: the frame that made it
   std::size_t matched_frames_ = 0;
   std::size_t unused_ = 0;
 };

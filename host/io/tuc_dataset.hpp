@@ -29,7 +29,7 @@ struct TucLoopCandidate {
 };
 
 struct TucPosition {
-  double time = 0.0;  //!< s
+  double time = 0.0;        //!< s
   double x = 0.0, y = 0.0;  //!< m
 };
 
@@ -39,10 +39,10 @@ struct TucHeading {
 };
 
 struct TucDataset {
-  std::vector<TucOdometry> odometry;     //!< times strictly increasing
-  std::vector<TucLoopCandidate> loops;   //!< t1 non-decreasing (the file groups them by t1)
-  std::vector<TucPosition> positions;    //!< point2; times strictly increasing
-  std::vector<TucHeading> headings;      //!< angle; times strictly increasing
+  std::vector<TucOdometry> odometry;    //!< times strictly increasing
+  std::vector<TucLoopCandidate> loops;  //!< t1 non-decreasing (the file groups them by t1)
+  std::vector<TucPosition> positions;   //!< point2; times strictly increasing
+  std::vector<TucHeading> headings;     //!< angle; times strictly increasing
 };
 
 //! Parses TUC text. Throws InputError (io/frame_source.hpp) naming `source_name` and the line for:

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "store/row_checksum.hpp"
 #include "io/sqlite_database.hpp"
+#include "store/row_checksum.hpp"
 
 namespace ratslam::store {
 

@@ -12,8 +12,8 @@
 #include <variant>
 #include <vector>
 
-#include "store/row_io.hpp"
 #include "io/sqlite_database.hpp"
+#include "store/row_io.hpp"
 
 namespace ratslam::store {
 

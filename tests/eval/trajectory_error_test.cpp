@@ -25,8 +25,7 @@ std::vector<TimedPosition> moved(const std::vector<TimedPosition>& in, double ra
   return out;
 }
 
-const std::vector<TimedPosition> kSquare = {
-    {0, 0, 0}, {1, 4, 0}, {2, 4, 3}, {3, 0, 3}, {4, -1, 1}};
+const std::vector<TimedPosition> kSquare = {{0, 0, 0}, {1, 4, 0}, {2, 4, 3}, {3, 0, 3}, {4, -1, 1}};
 
 TEST(TrajectoryError, RotatedAndTranslatedCopyHasZeroError) {
   const auto estimate = moved(kSquare, 0.7, -12.0, 5.5);
@@ -70,10 +69,14 @@ TEST(TrajectoryError, InterpolatesTheTrajectoryAtGroundTruthTimes) {
 TEST(TrajectoryError, GroundTruthMustCoverTheRun) {
   const std::vector<TimedPosition> trajectory = {{0, 0, 0}, {10, 1, 0}};
   test::expect_error_mentioning<InputError>(
-      [&] { absolute_trajectory_error(trajectory, {{0, 0, 0}, {5, 0, 0}}, "gt.csv"); },
+      [&] {
+        absolute_trajectory_error(trajectory, {{0, 0, 0}, {5, 0, 0}}, "gt.csv");
+      },
       {"gt.csv", "does not cover the run"});
   test::expect_error_mentioning<InputError>(
-      [&] { absolute_trajectory_error(trajectory, {{3, 0, 0}, {10, 0, 0}}, "gt.csv"); },
+      [&] {
+        absolute_trajectory_error(trajectory, {{3, 0, 0}, {10, 0, 0}}, "gt.csv");
+      },
       {"gt.csv", "does not cover"});
   // Within the tolerance (1 s by default) it does.
   EXPECT_EQ(absolute_trajectory_error(trajectory, {{0.5, 0, 0}, {9.5, 1, 0}}, "gt").points, 2u);
@@ -126,8 +129,8 @@ TEST(TrajectoryGroundTruth, ReadsCsvAndTucPoints) {
 
 TEST(TrajectoryGroundTruth, BadInputNamesFileAndLine) {
   auto bad = [](const std::string& text, std::initializer_list<std::string> fragments) {
-    test::expect_error_mentioning<InputError>(
-        [&] { parse_trajectory_ground_truth(text, "g.csv"); }, fragments);
+    test::expect_error_mentioning<InputError>([&] { parse_trajectory_ground_truth(text, "g.csv"); },
+                                              fragments);
   };
   bad("time,x,y\n0,0,0\n0,1,1\n", {"g.csv:3", "increase"});
   bad("0,0,0\n1,nan,0\n", {"g.csv:2", "'x'", "not finite"});
@@ -136,8 +139,8 @@ TEST(TrajectoryGroundTruth, BadInputNamesFileAndLine) {
   bad("", {"g.csv", "no ground-truth rows"});
   bad("angle 0 1 0\n", {"g.csv", "no point2"});
   bad("point2 1 0 0 0 0 0 0\npoint2 0.5 0 0 0 0 0 0\n", {"g.csv:2"});
-  test::expect_error_mentioning<InputError>(
-      [] { load_trajectory_ground_truth("/no/such/gt.csv"); }, {"/no/such/gt.csv"});
+  test::expect_error_mentioning<InputError>([] { load_trajectory_ground_truth("/no/such/gt.csv"); },
+                                            {"/no/such/gt.csv"});
 }
 
 }  // namespace

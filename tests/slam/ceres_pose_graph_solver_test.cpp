@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "slam/experience_map.hpp"
 #include "common/parameter_check.hpp"
+#include "slam/experience_map.hpp"
 #include "support/expect_error.hpp"
 
 namespace ratslam {

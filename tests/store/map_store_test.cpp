@@ -36,8 +36,7 @@ using test::TempDir;
 void insert_object(SqliteDatabase& db, std::int64_t id, std::int64_t experience,
                    const std::string& label, double score, std::int64_t frame, double bearing,
                    std::int64_t has_range, double range, double extent) {
-  SqliteStatement insert =
-      db.prepare("INSERT INTO objects VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  SqliteStatement insert = db.prepare("INSERT INTO objects VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   store::RowChecksum sum("objects");
   sum.add(id).add(experience).add(label).add(score).add(frame).add(bearing).add(has_range);
   sum.add(range).add(extent);
