@@ -64,10 +64,6 @@ std::vector<double> gaussian_kernel_3d(int side, double sigma) {
   return w;
 }
 
-}  // namespace ratslam::engine
-
-namespace ratslam::engine {
-
 void SequenceSearchParams::validate() const {
   auto fail = [](const std::string& what) {
     throw std::invalid_argument("SequenceSearchParams: " + what);

@@ -49,6 +49,9 @@ endforeach()
 add_subdirectory(package)
 add_subdirectory(layering)  # an upward include between the host's layers fails to compile
 add_subdirectory(live_view)  # the live view's window, under xvfb-run
+if(NOT RATSLAM_SANITIZE)
+  add_subdirectory(lint)  # format_check, source_lint, tidy_check: once, not again sanitized
+endif()
 
 if(RATSLAM_SANITIZE)
   add_subdirectory(fuzz)  # the libFuzzer targets and their bounded runs

@@ -16,6 +16,7 @@ packages=(
   opencv-data
   libx11-dev xvfb xauth
   clang libclang-rt-14-dev lld
+  clang-format clang-tidy
 )
 
 missing=()

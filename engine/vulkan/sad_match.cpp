@@ -29,10 +29,10 @@ VulkanSadStore::VulkanSadStore(std::shared_ptr<Context> context, const SadShape&
       stride_words_(static_cast<std::uint32_t>(ceil_div(pixels_, 4))),
       commands_(*context_),
       match_pipeline_(*context_, Kernel::kSadMatch, spec_constants(), 5, sizeof(SadMatchPush)),
-      query_(*context_, stride_words_ * 4u, MemoryUse::kDevice, "sad_match.query"),
+      query_(*context_, VkDeviceSize{stride_words_} * 4u, MemoryUse::kDevice, "sad_match.query"),
       queries_(*context_, MemoryUse::kDevice, "similarity_matrix.queries", false) {
   const Limits& limits = context_->limits();
-  const VkDeviceSize stride_bytes = stride_words_ * 4u;
+  const VkDeviceSize stride_bytes = VkDeviceSize{stride_words_} * 4u;
   // Every per-chunk buffer within max_buffer_bytes: pixels, 8-byte results, 16-byte group bests.
   chunk_capacity_ =
       std::min<std::uint64_t>({limits.max_buffer_bytes / stride_bytes, limits.max_buffer_bytes / 8,
@@ -72,7 +72,7 @@ void VulkanSadStore::ensure_staging(VkDeviceSize bytes) {
 }
 
 void VulkanSadStore::append(const std::uint8_t* pixels, std::size_t count) {
-  const VkDeviceSize stride_bytes = stride_words_ * 4u;
+  const VkDeviceSize stride_bytes = VkDeviceSize{stride_words_} * 4u;
   const std::uint32_t local = context_->limits().local_size;
   const std::size_t batch_limit = std::max<std::size_t>(1, kStagingBytes / (stride_bytes + 4));
   while (count > 0) {
@@ -134,7 +134,7 @@ SadMatch VulkanSadStore::match(const std::uint8_t* query, const SadQuery& option
   if (size_ == 0) return best;
   const std::uint32_t local = context_->limits().local_size;
 
-  ensure_staging(stride_words_ * 4u);
+  ensure_staging(VkDeviceSize{stride_words_} * 4u);
   pack(query, 1, static_cast<std::uint32_t*>(staging_.mapped()));
   SadMatchPush push{};
   for (std::size_t i = 0; i < pixels_; ++i) push.query_sum += query[i];

@@ -19,7 +19,7 @@ void VulkanSadStore::similarity(const std::uint8_t* queries, std::size_t count,
                                 std::uint32_t* out) {
   if (size_ == 0 || count == 0) return;
   const Limits& limits = context_->limits();
-  const VkDeviceSize stride_bytes = stride_words_ * 4u;
+  const VkDeviceSize stride_bytes = VkDeviceSize{stride_words_} * 4u;
   if (!similarity_pipeline_)
     similarity_pipeline_ = std::make_unique<ComputePipeline>(
         *context_, Kernel::kSimilarityMatrix, spec_constants(), 3, sizeof(SimilarityPush));

@@ -9,8 +9,6 @@
 
 namespace ratslam {
 
-namespace {}  // namespace
-
 double wrap_pi(double angle) {
   // Angles already in range come back bit-identical (no add/subtract round trip).
   if (angle > -kPi && angle <= kPi) return angle;

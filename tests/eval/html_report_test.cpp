@@ -113,9 +113,6 @@ TEST(HtmlReport, RendersInHeadlessChromium) {
 }
 
 }  // namespace
-}  // namespace ratslam::eval
-
-namespace ratslam::eval {
 
 // A run with ground truth: trajectory.csv's truth moved back into the map frame by the inverse
 // of summary.json's alignment (a turn of 90 degrees then (1, 2)), drawn and its ATE tabled.
