@@ -2,7 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cstdlib>
+#include <string>
+
 #include "backend_factories.hpp"
+#include "ratslam/engine/vulkan_device_name.hpp"
 
 namespace ratslam::engine {
 
@@ -15,6 +19,12 @@ BackendKind parse_backend_kind(const std::string& name) {
                               "' (valid: reference, cpu, vulkan, auto)");
 }
 
+std::string named_vulkan_device(const BackendOptions& options) {
+  if (!options.vulkan_device.empty()) return options.vulkan_device;
+  const char* env = std::getenv("RATSLAM_VULKAN_DEVICE");
+  return env ? env : "";
+}
+
 std::unique_ptr<ComputeBackend> create_backend(BackendKind kind, const BackendOptions& options) {
   switch (kind) {
     case BackendKind::kReference:
@@ -24,6 +34,18 @@ std::unique_ptr<ComputeBackend> create_backend(BackendKind kind, const BackendOp
     case BackendKind::kVulkan:
       return create_vulkan_backend(options, /*prefer_gpu_only=*/false);
     case BackendKind::kAuto:
+      // A device the user named must exist: falling back to the cpu backend would hide a typo
+      // or a stale RATSLAM_VULKAN_DEVICE. Named, it is used even if it is lavapipe.
+      if (const std::string named = named_vulkan_device(options); !named.empty()) {
+        try {
+          return create_vulkan_backend(options, /*prefer_gpu_only=*/false);
+        } catch (const BackendUnavailable& e) {
+          throw BackendUnavailable(
+              "backend auto: the Vulkan device '" + named + "' named by " +
+              (options.vulkan_device.empty() ? "RATSLAM_VULKAN_DEVICE" : "--device") +
+              " is not usable: " + e.what());
+        }
+      }
       // A software rasteriser (lavapipe) is slower than the cpu backend, so auto only takes a
       // real GPU; `--backend vulkan` still runs on lavapipe.
       try {

@@ -22,6 +22,13 @@ struct BackendChoice {
     options.backend = engine::parse_backend_kind(backend);
     options.backend_options.vulkan_device = device;
   }
+  //! The backend itself, for commands that build one without a RunOptions (`match`); the same
+  //! checks as apply().
+  std::shared_ptr<engine::ComputeBackend> create() const {
+    RunOptions options;
+    apply(options);
+    return engine::create_backend(options.backend, options.backend_options);
+  }
 };
 
 inline void add_backend_option(CLI::App* command, BackendChoice& choice) {
@@ -33,7 +40,8 @@ inline void add_backend_option(CLI::App* command, BackendChoice& choice) {
       ->capture_default_str();
   command->add_option("--device", choice.device,
                       "Vulkan device: index or part of its name (default: "
-                      "$RATSLAM_VULKAN_DEVICE, else the first discrete GPU)");
+                      "$RATSLAM_VULKAN_DEVICE, else the first discrete GPU); a named device "
+                      "must exist, also under --backend auto");
 }
 
 }  // namespace ratslam::cli

@@ -366,8 +366,7 @@ void execute(const MatchArguments& args) {
       sm::make_frame_descriptor_encoder(args.frontend, config);
   MatchInputs inputs = read_match_inputs(args, config);
 
-  std::shared_ptr<engine::ComputeBackend> backend(engine::create_backend(
-      engine::parse_backend_kind(args.backend.backend), {args.backend.device}));
+  const std::shared_ptr<engine::ComputeBackend> backend = args.backend.create();
   spdlog::info(
       "match: {} reference and {} query images, front end {}, config {}, L = {}, "
       "backend {}",

@@ -3,10 +3,14 @@
 // every kernel, and template buffers that grow without losing what they hold.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <random>
 #include <vector>
 
+#include "ratslam/engine/vulkan_device_name.hpp"
 #include "support/expect_error.hpp"
 #include "support/template_data.hpp"
 #include "vulkan_test_support.hpp"
@@ -77,6 +81,30 @@ TEST(VulkanContextTest, EnvironmentOverrideAppliesUnlessTheOptionIsSet) {
   RATSLAM_VULKAN_OR_SKIP(backend, options);  // the option wins over the environment
 }
 
+// A device the user named must exist under --backend auto too: falling back to the cpu backend
+// would hide the typo (or a stale RATSLAM_VULKAN_DEVICE). Needs no device: with none, the
+// named one is missing all the more.
+TEST(VulkanContextTest, AutoRefusesANamedDeviceThatIsNotThere) {
+  BackendOptions options;
+  options.vulkan_device = "no-such-gpu";
+  test::expect_error_mentioning<BackendUnavailable>(
+      [&] { create_backend(BackendKind::kAuto, options); }, {"no-such-gpu", "--device"});
+  ScopedEnv env("RATSLAM_VULKAN_DEVICE", "stale-gpu");
+  test::expect_error_mentioning<BackendUnavailable>([] { create_backend(BackendKind::kAuto); },
+                                                    {"stale-gpu", "RATSLAM_VULKAN_DEVICE"});
+  EXPECT_EQ(named_vulkan_device({}), "stale-gpu");
+  // Where devices exist, the message lists them.
+  BackendOptions probe;
+  probe.vulkan_device = "0";
+  try {
+    create_backend(BackendKind::kVulkan, probe);
+  } catch (const BackendUnavailable&) {
+    return;  // no device at all: nothing to list
+  }
+  test::expect_error_mentioning<BackendUnavailable>(
+      [&] { create_backend(BackendKind::kAuto, options); }, {"no-such-gpu", "available: 0: "});
+}
+
 TEST(VulkanContextTest, AutoTakesOnlyARealGpu) {
   BackendOptions options;
   RATSLAM_VULKAN_OR_SKIP(backend, options);
@@ -92,9 +120,34 @@ TEST(VulkanContextTest, ReportsDeviceLimits) {
   const auto d = vulkan_diagnostics(*backend);
   ASSERT_TRUE(d.has_value());
   EXPECT_FALSE(vulkan_diagnostics(*create_backend(BackendKind::kReference)).has_value());
-  EXPECT_GT(d->max_buffer_bytes, 0u);
-  EXPECT_LE(d->max_buffer_bytes, d->device_storage_range);
-  EXPECT_GT(d->max_groups, 0u);
+  // The device's limits are at least what Vulkan 1.1 guarantees every implementation
+  // (maxStorageBufferRange 2^27, maxMemoryAllocationSize 2^30, maxComputeWorkGroupCount 65535)...
+  EXPECT_GE(d->device_storage_range, std::uint64_t{1} << 27);
+  EXPECT_GE(d->device_max_allocation, std::uint64_t{1} << 30);
+  EXPECT_GE(d->device_max_group_count_x, 65535u);
+  // ...and, without the RATSLAM_VULKAN_* overrides, the effective ones are exactly the rule of
+  // context.cpp: one buffer within both the range and one allocation, groups within x and y,
+  // the kernels' workgroup of 64 (every device allows 128 invocations).
+  if (!std::getenv("RATSLAM_VULKAN_MAX_BUFFER_BYTES"))
+    EXPECT_EQ(d->max_buffer_bytes, std::min(d->device_storage_range, d->device_max_allocation));
+  if (!std::getenv("RATSLAM_VULKAN_MAX_GROUPS")) {
+    EXPECT_LE(d->max_groups, d->device_max_group_count_x);
+    EXPECT_GE(d->max_groups, 65535u);
+  }
+  if (!std::getenv("RATSLAM_VULKAN_LOCAL_SIZE")) EXPECT_EQ(d->local_size, 64u);
+  // Overrides lower the effective limits and only those.
+  {
+    ScopedEnv bytes("RATSLAM_VULKAN_MAX_BUFFER_BYTES", "4096");
+    ScopedEnv groups("RATSLAM_VULKAN_MAX_GROUPS", "7");
+    ScopedEnv local("RATSLAM_VULKAN_LOCAL_SIZE", "32");
+    RATSLAM_VULKAN_OR_SKIP(lowered, options);
+    const auto l = vulkan_diagnostics(*lowered);
+    EXPECT_EQ(l->max_buffer_bytes, 4096u);
+    EXPECT_EQ(l->max_groups, 7u);
+    EXPECT_EQ(l->local_size, 32u);
+    EXPECT_EQ(l->device_storage_range, d->device_storage_range);
+    EXPECT_EQ(l->device_max_allocation, d->device_max_allocation);
+  }
   std::cout << "[ limits   ] " << d->device_name << ": maxStorageBufferRange "
             << d->device_storage_range << ", maxMemoryAllocationSize " << d->device_max_allocation
             << ", maxComputeWorkGroupCount[0] " << d->device_max_group_count_x << ", local size "
