@@ -9,6 +9,7 @@
 
 #include "config/ini_config.hpp"
 #include "pipeline/sequence_runner.hpp"
+#include "support/shared_data.hpp"
 #include "support/temp_dir.hpp"
 
 namespace ratslam {
@@ -53,9 +54,7 @@ void expect_same_run(const RunSummary& a, const RunSummary& b, double pose_toler
 
 class BackendEquivalence : public ::testing::Test {
  protected:
-  void SetUp() override {
-    if (!std::filesystem::exists(kImages)) GTEST_SKIP() << "dataset not found at " << kImages;
-  }
+  void SetUp() override { RATSLAM_SHARED_DATA_OR_SKIP(kImages); }
   test::TempDir dir_;
 };
 
@@ -72,8 +71,7 @@ TEST_F(BackendEquivalence, VulkanRunEqualsCpuRun) {
   try {
     vulkan = run_on(engine::BackendKind::kVulkan, dir_, "vulkan");
   } catch (const engine::BackendUnavailable& e) {
-    const char* ci = std::getenv("CI");
-    if (ci != nullptr && std::string(ci) == "true") FAIL() << "CI must have lavapipe: " << e.what();
+    if (test::running_in_ci()) FAIL() << "CI must have lavapipe: " << e.what();
     GTEST_SKIP() << e.what();
   }
   const RunSummary cpu = run_on(engine::BackendKind::kCpu, dir_, "cpu");

@@ -8,6 +8,7 @@
 #include "config/ini_config.hpp"
 #include "pipeline/place_recognition_check.hpp"
 #include "pipeline/sequence_runner.hpp"
+#include "support/shared_data.hpp"
 #include "support/temp_dir.hpp"
 
 namespace ratslam {
@@ -17,8 +18,8 @@ const std::filesystem::path kData =
     std::filesystem::path(RATSLAM_SHARED_DATA_DIR) / "gardens_point_walking";
 
 TEST(GardensPointEndToEnd, DayRightRecognisesDayLeftPlaces) {
-  if (!std::filesystem::exists(kData / "day_left"))
-    GTEST_SKIP() << "dataset not found at " << kData;
+  RATSLAM_SHARED_DATA_OR_SKIP(kData / "day_left");
+  RATSLAM_SHARED_DATA_OR_SKIP(kData / "day_right");
   test::TempDir dir;
   SequenceInput input;
   input.image_folders = {(kData / "day_left").string(), (kData / "day_right").string()};

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "support/shared_data.hpp"
+
 namespace ratslam::frontends {
 namespace {
 
@@ -49,7 +51,7 @@ struct RefCase {
 };
 
 TEST(GistDescriptor, MatchesLearReferenceOutputs) {
-  if (!fs::exists(kRefDir / "scene.ppm")) GTEST_SKIP() << "no " << kRefDir;
+  RATSLAM_SHARED_DATA_OR_SKIP(kRefDir / "scene.ppm");
   const cv::Mat rgb = load_ppm_rgb(kRefDir / "scene.ppm");
   const std::vector<RefCase> cases = {{"scene.no_arg.result", 4, {8, 8, 4}},
                                       {"scene.nblocks4.result", 4, {8, 8, 4}},

@@ -8,6 +8,7 @@
 
 #include "io/frame_source.hpp"
 #include "support/expect_error.hpp"
+#include "support/shared_data.hpp"
 
 namespace ratslam {
 namespace {
@@ -103,7 +104,7 @@ TEST(TucDataset, MissingFileIsNamed) {
 // The real files, where present: the counts the dataset's README gives.
 TEST(TucDataset, ReadsTheShippedFiles) {
   const std::filesystem::path dir = std::filesystem::path(RATSLAM_SHARED_DATA_DIR) / "tuc_slam";
-  if (!std::filesystem::exists(dir / "Corridor_Input.txt")) GTEST_SKIP() << "no TUC data";
+  RATSLAM_SHARED_DATA_OR_SKIP(dir / "Corridor_Input.txt");
   const TucDataset input = load_tuc_dataset((dir / "Corridor_Input.txt").string());
   EXPECT_EQ(input.odometry.size(), 22692u);
   EXPECT_EQ(input.loops.size(), 10019u);

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "ratslam/engine/backend.hpp"
+#include "support/running_in_ci.hpp"
 
 namespace ratslam::test {
 
@@ -34,11 +35,6 @@ struct BackendName {
     return backend_label(info.param);
   }
 };
-
-inline bool running_in_ci() {
-  const char* ci = std::getenv("CI");
-  return ci != nullptr && std::string(ci) == "true";
-}
 
 class BackendTest : public testing::TestWithParam<engine::BackendKind> {
  protected:
