@@ -122,9 +122,26 @@ const KeyEntry kKeys[] = {
 
 #undef RATSLAM_INI_KEY
 
-// [draw] holds viewer settings only; any key there is accepted and ignored.
 const char* const kSections[] = {"general", "ratslam",  "visual_odometry",
                                  "hsi",     "sequence", "draw"};
+
+// [draw] holds OpenRatSLAM's viewer settings (its main_lv, main_pc and main_em read these and no
+// others): accepted and ignored, as we draw nothing live from the config. Any other key there is
+// a typo, reported like everywhere else.
+const char* const kIgnoredDrawKeys[] = {"enable",         "vt_window_width", "vt_window_height",
+                                        "posecells_size", "exp_map_size",    "media_path",
+                                        "image_file"};
+
+bool is_ignored_draw_key(const std::string& key) {
+  return std::find(std::begin(kIgnoredDrawKeys), std::end(kIgnoredDrawKeys), key) !=
+         std::end(kIgnoredDrawKeys);
+}
+
+std::string ignored_draw_keys() {
+  std::string list;
+  for (const char* key : kIgnoredDrawKeys) list += (list.empty() ? "" : ", ") + std::string(key);
+  return list;
+}
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(),
@@ -246,7 +263,12 @@ SystemConfig parse_ini_config(const std::string& text, const std::string& source
     if (!seen_keys.insert(section + "/" + key).second) {
       ctx.fail("duplicate key '" + key + "' in section [" + section + "]");
     }
-    if (section == "draw") continue;
+    if (section == "draw") {
+      if (!is_ignored_draw_key(key))
+        ctx.fail("unknown key '" + key +
+                 "' in section [draw] (its known keys, all ignored: " + ignored_draw_keys() + ")");
+      continue;
+    }
 
     const KeyEntry* entry = find_key(section, key);
     if (entry == nullptr) ctx.fail("unknown key '" + key + "' in section [" + section + "]");

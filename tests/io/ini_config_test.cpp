@@ -9,6 +9,7 @@
 #include <string>
 
 #include "support/expect_error.hpp"
+#include "support/shared_data.hpp"
 #include "support/temp_dir.hpp"
 
 namespace ratslam {
@@ -16,10 +17,7 @@ namespace {
 
 const std::string kConfigDir = std::string(RATSLAM_SHARED_DATA_DIR) + "/openratslam_configs";
 
-#define SKIP_WITHOUT_CONFIGS()                                                \
-  if (!std::filesystem::is_directory(kConfigDir)) {                           \
-    GTEST_SKIP() << "shared OpenRatSLAM configs not found in " << kConfigDir; \
-  }
+#define SKIP_WITHOUT_CONFIGS() RATSLAM_SHARED_DATA_OR_SKIP(kConfigDir)
 
 // Every field of SystemConfig, so a preset that drifts from its file fails here.
 void expect_same(const SystemConfig& a, const SystemConfig& b) {
@@ -218,7 +216,7 @@ TEST(IniConfig, CrlfWhitespaceAndCommentsAccepted) {
   const std::string text =
       "; comment\r\n[general]\r\ntopic_root = abc \r\n   \t\r\n"
       "# another\r\n[ratslam]\r\ntemplate_x_size=12\r\n  vt_match_threshold\t=\t0.07\r\n"
-      "vt_panoramic = true\r\n[draw]\r\nmedia_path=@MEDIA_PATH@\r\nanything_else = 3\r\n";
+      "vt_panoramic = true\r\n[draw]\r\nmedia_path=@MEDIA_PATH@\r\n";
   const SystemConfig c = parse_ini_config(text, "crlf.ini", valid_base());
   EXPECT_EQ(c.topic_root, "abc");
   EXPECT_EQ(c.view.template_x_size, 12);
@@ -241,6 +239,17 @@ TEST(IniConfig, UnknownKeyNamesFileLineAndKey) {
                {"test.ini", ":3", "vt_match_treshold"});
   // A real key in the wrong section is unknown there.
   expect_error("[general]\nexp_loops=3\n", {"test.ini:2", "exp_loops", "general"});
+}
+
+// [draw]: OpenRatSLAM's viewer keys are ignored; anything else there is a typo.
+TEST(IniConfig, DrawKeysOpenRatSlamReadsAreIgnoredOthersAreErrors) {
+  const SystemConfig c = parse_ini_config(
+      "[draw]\nenable=1\nvt_window_width=416\nvt_window_height=480\nposecells_size=250\n"
+      "exp_map_size=500\nmedia_path=/tmp\nimage_file=x.png\n",
+      "draw.ini", valid_base());
+  expect_same(c, valid_base());
+  expect_error("[draw]\nenable=1\nvt_window_widht=416\n",
+               {"test.ini:3", "vt_window_widht", "[draw]", "vt_window_width", "image_file"});
 }
 
 TEST(IniConfig, UnknownSectionNamesFileAndLine) {
