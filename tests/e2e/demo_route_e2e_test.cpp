@@ -29,17 +29,22 @@ TEST(DemoRouteEndToEnd, SecondLapRecognisesFirstLapAndClosesLoops) {
   ASSERT_EQ(s.frames, static_cast<std::size_t>(params.laps * params.frames_per_lap));
   const PlaceRecognitionCount count =
       count_lap_recognitions(s.results, static_cast<std::size_t>(params.frames_per_lap), 3);
-  // Most of lap 2 must match lap 1's templates, and nearly all of those at the right place.
-  EXPECT_GE(count.recognised, count.frames / 2)
-      << "recognised " << count.recognised << " of " << count.frames;
-  EXPECT_GE(count.correct, count.recognised * 9 / 10)
-      << count.correct << " correct of " << count.recognised;
+  // The route and the run are deterministic (and the same on every backend), so the counts are
+  // exact: what `ratslam demo` prints ("480 frames: 169 templates, 172 experiences, 173 links,
+  // 2 loop-closure links; 240 of 240 frames recognised a first-lap template, 240 of them at the
+  // right place"). A change to any of them is a change of behaviour to look at, not noise.
+  // Every frame of lap 2 matches lap 1's template of its place.
+  EXPECT_EQ(count.frames, 240u);
+  EXPECT_EQ(count.recognised, 240u);
+  EXPECT_EQ(count.correct, 240u);
   // Lap 2 closes onto lap 1, and the count is of links, not of frames that switched experience:
   // every link is either the one that came with a new experience or a loop closure.
-  EXPECT_GE(s.loop_closures, 1u);
+  EXPECT_EQ(s.loop_closures, 2u);
+  EXPECT_EQ(s.experiences, 172u);
+  EXPECT_EQ(s.links, 173u);
   EXPECT_EQ(s.loop_closures + s.experiences - 1, s.links);
-  // Lap 2 reuses lap 1's templates, so far fewer templates than frames.
-  EXPECT_LT(s.templates, static_cast<std::size_t>(params.frames_per_lap) * 3 / 2);
+  // Lap 2 reuses lap 1's templates: 169 templates for 480 frames.
+  EXPECT_EQ(s.templates, 169u);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <opencv2/core.hpp>
@@ -43,7 +45,74 @@ int non_white(const cv::Mat& img) {
   return n;
 }
 
+// Where plots.cpp draws (x, y) metres on a size x size map of experiences spanning
+// [x0, x1] x [y0, y1]: the plot area (72..size-24, 58..size-56) centred on the extent, equal
+// aspect, the extent (at least 1 m) padded by 8 %.
+cv::Point expected_px(double x, double y, double x0, double x1, double y0, double y1,
+                      int size = 800) {
+  const double w = size - 72 - 24, h = size - 58 - 56;
+  const double px_per_m =
+      std::min(w / (std::max(1.0, x1 - x0) * 1.08), h / (std::max(1.0, y1 - y0) * 1.08));
+  return {static_cast<int>(std::lround(72 + 0.5 * w + (x - 0.5 * (x0 + x1)) * px_per_m)),
+          static_cast<int>(std::lround(58 + 0.5 * h - (y - 0.5 * (y0 + y1)) * px_per_m))};
+}
+
+bool near(const cv::Vec3b& p, const cv::Vec3b& want, int tolerance) {
+  for (int c = 0; c < 3; ++c)
+    if (std::abs(p[c] - want[c]) > tolerance) return false;
+  return true;
+}
+
+// plots.cpp's colours (BGR): experiences dark red, links light steel blue, the start green.
+const cv::Vec3b kExperienceRed(40, 40, 190), kLinkBlue(200, 150, 90), kStartGreen(40, 160, 40);
+
+// Pixels of `colour` (within `tolerance`) in the plot area of a size x size map.
+std::vector<cv::Point> pixels_coloured(const cv::Mat& img, const cv::Vec3b& colour, int tolerance,
+                                       int size = 800) {
+  std::vector<cv::Point> found;
+  for (int y = 58; y < size - 56; ++y)
+    for (int x = 72; x < size - 24; ++x)
+      if (near(img.at<cv::Vec3b>(y, x), colour, tolerance)) found.push_back({x, y});
+  return found;
+}
+
+double distance(cv::Point a, cv::Point b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
 }  // namespace
+
+// A 10 m x 5 m rectangle of four experiences joined in a ring: each experience is a red dot at its
+// place, each link's middle is link blue, the first experience is ringed green, and nothing red
+// or green is drawn anywhere else.
+TEST(ExperienceMapPng, DrawsExperiencesWhereTheyAreAndLinksBetweenThem) {
+  TempDir dir;
+  const std::vector<Experience> exps{experience_at(0, 0, 0), experience_at(1, 10, 0),
+                                     experience_at(2, 10, 5), experience_at(3, 0, 5)};
+  const std::vector<ExperienceLink> links{link_between(0, 1), link_between(1, 2),
+                                          link_between(2, 3), link_between(3, 0)};
+  ratslam::write_experience_map_png(exps, links, dir.str("map.png"));
+  const cv::Mat img = load(dir.str("map.png"));
+  std::vector<cv::Point> at;
+  for (const Experience& e : exps) at.push_back(expected_px(e.x, e.y, 0, 10, 0, 5));
+  for (std::size_t i = 0; i < at.size(); ++i)
+    EXPECT_TRUE(near(img.at<cv::Vec3b>(at[i]), kExperienceRed, 10))
+        << "experience " << i << " at " << at[i];
+  for (const ExperienceLink& l : links) {
+    const cv::Point mid = (at[l.from] + at[l.to]) / 2;
+    int blue = 0;  // a 1 px anti-aliased line: at least one pixel across it is the link colour
+    for (int d = -1; d <= 1; ++d)
+      for (int e = -1; e <= 1; ++e)
+        blue += near(img.at<cv::Vec3b>(mid + cv::Point(d, e)), kLinkBlue, 25);
+    EXPECT_GT(blue, 0) << "link " << l.from << "-" << l.to << " at " << mid;
+  }
+  for (const cv::Point& p : pixels_coloured(img, kExperienceRed, 10)) {
+    double nearest = 1e9;
+    for (const cv::Point& a : at) nearest = std::min(nearest, distance(p, a));
+    EXPECT_LE(nearest, 4.0) << "red at " << p << " far from every experience";
+  }
+  const std::vector<cv::Point> green = pixels_coloured(img, kStartGreen, 20);
+  EXPECT_GT(green.size(), 20u);
+  for (const cv::Point& p : green) EXPECT_LE(distance(p, at[0]), 8.0) << p;
+}
 
 TEST(ExperienceMapPng, WritesPngOfRequestedSize) {
   TempDir dir;
@@ -93,8 +162,21 @@ TEST(ExperienceMapPng, EmptyAndSingleExperience) {
   const cv::Mat empty = load(dir.str("empty.png"));
   EXPECT_EQ(empty.size(), cv::Size(800, 800));
   EXPECT_GT(non_white(empty), 0) << "title and axes are drawn";
+  EXPECT_TRUE(pixels_coloured(empty, kExperienceRed, 10).empty()) << "no experience drawn";
+  EXPECT_TRUE(pixels_coloured(empty, kStartGreen, 20).empty()) << "no start drawn";
+  // One experience: a red dot ringed green in the middle of the plot, nothing red elsewhere.
   ratslam::write_experience_map_png({experience_at(0, 5, -2)}, {}, dir.str("one.png"));
-  EXPECT_EQ(load(dir.str("one.png")).size(), cv::Size(800, 800));
+  const cv::Mat one = load(dir.str("one.png"));
+  EXPECT_EQ(one.size(), cv::Size(800, 800));
+  const cv::Point centre = expected_px(5, -2, 5, 5, -2, -2);
+  EXPECT_EQ(centre, cv::Point(72 + 352, 58 + 343));
+  EXPECT_TRUE(near(one.at<cv::Vec3b>(centre), kExperienceRed, 10)) << one.at<cv::Vec3b>(centre);
+  const std::vector<cv::Point> red = pixels_coloured(one, kExperienceRed, 10);
+  EXPECT_FALSE(red.empty());
+  for (const cv::Point& p : red) EXPECT_LE(distance(p, centre), 4.0) << p;
+  const std::vector<cv::Point> green = pixels_coloured(one, kStartGreen, 20);
+  EXPECT_GT(green.size(), 20u);
+  for (const cv::Point& p : green) EXPECT_LE(distance(p, centre), 8.0) << p;
   EXPECT_FALSE(has_partial(dir));
 }
 
