@@ -62,7 +62,7 @@ std::vector<double> exact_uniqueness_thresholds(const std::vector<SequenceMatch>
                                                 std::size_t max_points) {
   std::vector<double> values;
   for (const SequenceMatch& m : matches)
-    if (m.decided() && std::isfinite(m.uniqueness)) values.push_back(m.uniqueness);
+    if (m.decided() && m.has_second()) values.push_back(m.uniqueness);
   std::sort(values.begin(), values.end());
   values.erase(std::unique(values.begin(), values.end()), values.end());
   if (values.size() <= max_points || max_points < 2) return values;

@@ -3,7 +3,8 @@
 // same ground-truth files as `ratslam eval` (Nordland and Gardens Point `index,<folder>,...`
 // tables) and query q matching reference j is true when their places lie within ±tolerance.
 //
-// At a uniqueness threshold t, a query's match is declared when uniqueness >= t; declared matches
+// At a uniqueness threshold t, a query's match is declared by SequenceMatch::declared(t) (a
+// second candidate and uniqueness >= t, sequence_uniqueness.hpp); declared matches
 // are true or false (precision), and recall is over the queries that have a true place among the
 // references (including the first L-1 queries, which never get a decision).
 #pragma once
@@ -36,9 +37,9 @@ eval::MatchCounts score_batch_matches(const std::vector<SequenceMatch>& matches,
                                       const eval::LoopGroundTruth& truth, std::size_t references,
                                       double threshold);
 
-//! The thresholds that give every distinct outcome: each distinct finite uniqueness of a decided
-//! query (ascending), thinned to at most max_points evenly ranked values. Empty when no query
-//! was decided with a finite uniqueness.
+//! The thresholds that give every distinct outcome: each distinct uniqueness of a decided query
+//! with a second candidate (ascending), thinned to at most max_points evenly ranked values.
+//! Empty when no query has one (then no threshold declares a match).
 std::vector<double> exact_uniqueness_thresholds(const std::vector<SequenceMatch>& matches,
                                                 std::size_t max_points = 1000);
 

@@ -19,12 +19,6 @@ double seconds_since(Clock::time_point start) {
 
 }  // namespace
 
-double sequence_uniqueness(float best, float second, int length) {
-  if (!std::isfinite(best)) return 0.0;
-  if (!std::isfinite(second)) return std::numeric_limits<double>::infinity();
-  return (static_cast<double>(second) - best) / length;
-}
-
 BatchSequenceMatcher::BatchSequenceMatcher(const DescriptorLayout& layout,
                                            std::shared_ptr<engine::ComputeBackend> backend,
                                            const engine::SequenceSearchParams& params,
@@ -39,7 +33,8 @@ void BatchSequenceMatcher::add_references(const std::vector<FrameDescriptor>& re
 }
 
 void BatchSequenceMatcher::check_fits(const engine::SequenceSearchParams& params,
-                                      std::size_t references, std::size_t queries) {
+                                      std::size_t references, std::size_t queries,
+                                      std::uint64_t ring_limit_bytes) {
   if (references == 0) throw std::invalid_argument("sequence matching: no reference frames");
   if (static_cast<std::size_t>(params.length) > queries)
     throw std::invalid_argument("sequence.length " + std::to_string(params.length) +
@@ -52,6 +47,7 @@ void BatchSequenceMatcher::check_fits(const engine::SequenceSearchParams& params
         "sequence.enhancement_radius " + std::to_string(params.enhancement_radius) +
         ": the window 2R+1 = " + std::to_string(window) + " is wider than the " +
         std::to_string(references) + " reference frames");
+  check_resident_ring(params.length, references, ring_limit_bytes);
 }
 
 std::size_t BatchSequenceMatcher::tile_queries_for(std::size_t references) {
@@ -122,7 +118,7 @@ std::vector<SequenceMatch> BatchSequenceMatcher::match(
       m.second_end = r.second_end;
       m.score = r.score;
       m.second_score = r.second_score;
-      m.uniqueness = sequence_uniqueness(r.score, r.second_score, params_.length);
+      m.uniqueness = sequence_uniqueness(r, params_.length).value;
     }
     timings_.sequence_search_s += seconds_since(search_start);
     if (progress) progress(first + count);

@@ -6,8 +6,9 @@
 // reference is searched as a candidate end.
 //
 // Online in the queries: the decision of query q uses only queries q-L+1 .. q, so the first L-1
-// queries get no decision (SequenceMatch::decided() is false for them). A match is declared when
-// its uniqueness (second score - best score) / L reaches the threshold (sequence_params.hpp).
+// queries get no decision (SequenceMatch::decided() is false for them). A match is declared by
+// the rule online sequence matching uses (sequence_uniqueness.hpp): a second candidate outside
+// ±uniqueness_radius exists and (second score - best score) / L reaches the threshold.
 #pragma once
 
 #include <cstddef>
@@ -20,6 +21,8 @@
 #include "ratslam/engine/backend.hpp"
 #include "sequence_matching/distance_column_store.hpp"
 #include "sequence_matching/frame_descriptor.hpp"
+#include "sequence_matching/resident_ring.hpp"
+#include "sequence_matching/sequence_uniqueness.hpp"
 
 namespace ratslam::sequence_matching {
 
@@ -29,13 +32,17 @@ struct SequenceMatch {
   std::int64_t second_end = -1;  //!< where the second score is (-1: no candidate outside ±radius)
   float score = std::numeric_limits<float>::infinity();         //!< best score (lower is better)
   float second_score = std::numeric_limits<float>::infinity();  //!< best outside ±radius
-  //! (second_score - score) / L in z-scores per frame; +infinity when there is no second
-  //! candidate (nothing to confuse the best with); 0 without a decision.
+  //! (second_score - score) / L in z-scores per frame; 0 without a decision or without a
+  //! second candidate (sequence_uniqueness.hpp).
   double uniqueness = 0.0;
 
   bool decided() const { return reference >= 0; }
-  //! A match is declared at `threshold` when decided and uniqueness >= threshold.
-  bool declared(double threshold) const { return decided() && uniqueness >= threshold; }
+  bool has_second() const { return second_end >= 0; }
+  //! A match is declared at `threshold` by sequence_uniqueness.hpp's rule: decided, with a
+  //! second candidate, and uniqueness >= threshold.
+  bool declared(double threshold) const {
+    return decided() && SequenceUniqueness{has_second(), uniqueness}.unique_at(threshold);
+  }
 };
 
 //! Receives the rows of the difference matrix as they are computed (for the heat map):
@@ -65,10 +72,12 @@ class BatchSequenceMatcher {
   const engine::SequenceSearchParams& params() const { return params_; }
 
   //! Throws std::invalid_argument naming the value when `queries` queries cannot be matched
-  //! against `references` references: no references, a sequence longer than the queries, or an
-  //! enhancement window 2R+1 wider than the references.
+  //! against `references` references: no references, a sequence longer than the queries, an
+  //! enhancement window 2R+1 wider than the references, or a resident ring of L columns over the
+  //! references larger than ring_limit_bytes (resident_ring.hpp; 0: no limit).
   static void check_fits(const engine::SequenceSearchParams& params, std::size_t references,
-                         std::size_t queries);
+                         std::size_t queries,
+                         std::uint64_t ring_limit_bytes = resident_ring_limit_bytes());
   //! Query rows per tile: at most 512, and at most 2^24 matrix values (64 MiB of floats).
   static std::size_t tile_queries_for(std::size_t references);
 
@@ -88,9 +97,5 @@ class BatchSequenceMatcher {
   std::size_t tile_queries_;
   BatchMatchTimings timings_;
 };
-
-//! Uniqueness of a search result: (second - best) / length, +infinity when second is infinite,
-//! 0 when there is no best.
-double sequence_uniqueness(float best, float second, int length);
 
 }  // namespace ratslam::sequence_matching

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "slam/angle_constants.hpp"
+
 namespace ratslam::sequence_matching {
 
 DistanceColumnStore::DistanceColumnStore(const DescriptorLayout& layout,
@@ -67,6 +69,20 @@ void DistanceColumnStore::columns(const void* queries, std::size_t count, float*
     for (std::size_t i = 0; i < n; ++i)
       out[q * n + i] = std::sqrt(std::max(0.0f, gist_scratch_[i]));
   }
+}
+
+double DistanceColumnStore::relative_rad(const FrameDescriptor& query, std::size_t index) {
+  if (!sad_ || !layout_.sad_shape.panoramic) return 0.0;
+  if (index >= size() || query.bytes.size() != layout_.size())
+    throw std::invalid_argument("DistanceColumnStore::relative_rad: frame " +
+                                std::to_string(index) + " of " + std::to_string(size()) +
+                                ", or a query of the wrong size");
+  // The column kept only each frame's best SAD; its offset comes from the per-template scan.
+  engine::SadPerTemplate per;
+  sad_->match(query.bytes.data(), engine::SadQuery{}, &per);
+  double rad = 2.0 * kPi * per.offset[index] / layout_.sad_shape.width;
+  if (rad > kPi) rad -= 2.0 * kPi;
+  return rad;
 }
 
 }  // namespace ratslam::sequence_matching

@@ -34,6 +34,10 @@ class DistanceColumnStore {
   //! A block of the difference matrix: out[q * size() + i] for `count` queries given back to
   //! back (bytes or floats, layout().size() each). The 8-bit kernel takes them as one batch.
   void columns(const void* queries, std::size_t count, float* out);
+  //! The heading of `query` relative to stored descriptor `index` (< size()), rad in (-pi, pi]:
+  //! its best offset as a share of the template width, as the raw view cells turn it into
+  //! ViewMatch::relative_rad. 0 unless the layout is 8-bit and panoramic (one SAD scan then).
+  double relative_rad(const FrameDescriptor& query, std::size_t index);
 
  private:
   DescriptorLayout layout_;

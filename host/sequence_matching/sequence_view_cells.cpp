@@ -8,7 +8,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "sequence_matching/resident_ring.hpp"
 #include "sequence_matching/sequence_state.hpp"
+#include "sequence_matching/sequence_uniqueness.hpp"
 
 namespace ratslam::sequence_matching {
 namespace {
@@ -51,10 +53,9 @@ SequenceDecision SequenceViewCells::search(const FrameDescriptor& d, std::size_t
   if (r.end < 0) return decision;
   decision.end = r.end;
   decision.score = r.score;
-  // Without a second candidate outside the uniqueness window nothing says the best is unique.
-  if (r.second_end < 0) return decision;
-  decision.has_second = true;
-  decision.uniqueness = (static_cast<double>(r.second_score) - r.score) / params_.length;
+  const SequenceUniqueness u = sequence_uniqueness(r, params_.length);  // the shared rule
+  decision.has_second = u.has_second;
+  decision.uniqueness = u.value;
   decision.recognised = decision.recognised_at(params_.uniqueness_threshold);
   return decision;
 }
@@ -62,6 +63,7 @@ SequenceDecision SequenceViewCells::search(const FrameDescriptor& d, std::size_t
 ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {
   const FrameDescriptor d = encoder_->encode(image, order);
   const std::size_t t = store_.size();
+  check_resident_ring(params_.length, t);  // this frame's column has t entries
   const std::size_t exclude = static_cast<std::size_t>(params_.exclude_recent);
   last_ = search(d, t > exclude ? t - exclude : 0);
   ViewMatch match;
@@ -69,6 +71,7 @@ ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {
     const auto j = static_cast<std::size_t>(last_.end);
     match.id = template_of_frame_[j];
     match.error = column_[j];
+    match.relative_rad = store_.relative_rad(d, j);
     match.frame = last_.end;
   } else {
     match = hold_back_single_frame_loop(inner_->process(image, order), t);
@@ -89,6 +92,7 @@ ViewMatch SequenceViewCells::hold_back_single_frame_loop(const ViewMatch& match,
 
 ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order) {
   const FrameDescriptor d = encoder_->encode(image, order);
+  check_resident_ring(params_.length, store_.size());
   if (!localising_) {  // the resident columns were the mapping run's: a new session starts
     search_->clear();
     localising_ = true;
@@ -99,6 +103,7 @@ ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order)
   ViewMatch match;
   match.id = template_of_frame_[j];
   match.error = column_[j];
+  match.relative_rad = store_.relative_rad(d, j);
   match.frame = last_.end;
   return match;
 }

@@ -6,13 +6,14 @@
 // route (docs/architecture.md, "Sequence view cells", says what that choice measured). A frame
 // t > 0 brings one distance column against frames 0 .. t-1 to the backend's SequenceSearch; once
 // L columns are resident, the ends j < t - exclude_recent are searched. When the best end is
-// unique enough ((second - best) / L >= uniqueness_threshold), the frame recognises frame j's
-// place: the ViewMatch is the template active at frame j (ViewMatch::frame = j) and the front
-// end's view cells do not see the frame. Otherwise (no decision yet, or not unique) the front
-// end's view cells decide as they do alone (match or novelty); with single_frame_loops = 0 a
-// match of theirs onto a template not active within the last exclude_recent frames is held
-// back, and the frame stays at the previous frame's template (ViewMatch::frame = t - 1). Frames before the L-th, or with
-// fewer than 2R+1 or no searchable stored frames, get no sequence decision.
+// unique enough (sequence_uniqueness.hpp's rule), the frame recognises frame j's place: the
+// ViewMatch is the template active at frame j (ViewMatch::frame = j, and, panoramic, the
+// heading of the frame's best shift against frame j) and the front end's view cells do not see
+// the frame. Otherwise (no decision yet, or not unique) the front end's view cells decide as they
+// do alone (match or novelty); with single_frame_loops = 0 a match of theirs onto a template not
+// active within the last exclude_recent frames is held back, and the frame stays at the previous
+// frame's template (ViewMatch::frame = t - 1). Frames before the L-th, or with fewer than 2R+1
+// or no searchable stored frames, get no sequence decision.
 #pragma once
 
 #include <cstddef>
@@ -24,6 +25,7 @@
 #include "sequence_matching/distance_column_store.hpp"
 #include "sequence_matching/frame_descriptor_encoder.hpp"
 #include "sequence_matching/sequence_params.hpp"
+#include "sequence_matching/sequence_uniqueness.hpp"
 #include "slam/view_cells.hpp"
 
 namespace ratslam::sequence_matching {
@@ -37,8 +39,11 @@ struct SequenceDecision {
   double uniqueness = 0.0;  //!< (second - best) / L; 0 without a second candidate
   bool recognised = false;  //!< recognised_at(the view cells' threshold): the frame matched `end`
 
-  //! The decision rule at uniqueness threshold u (eval replays it for every u).
-  bool recognised_at(double u) const { return has_second && uniqueness >= u; }
+  //! The decision rule at uniqueness threshold u (eval replays it for every u):
+  //! sequence_uniqueness.hpp's, the one `ratslam match` uses.
+  bool recognised_at(double u) const {
+    return SequenceUniqueness{has_second, uniqueness}.unique_at(u);
+  }
 };
 
 //! True when a match of frame t onto template `id` closes a loop: the template was not active

@@ -5,12 +5,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "eval/tiny_traversals.hpp"
 #include "sequence_matching/repeating_route.hpp"
 #include "support/cli_runner.hpp"
 #include "support/temp_dir.hpp"
@@ -129,6 +131,52 @@ TEST_F(MatchCli, SequenceOptionOverridesTheConfigAndNoTruthStillWritesMatches) {
   EXPECT_FALSE(fs::exists(fs::path(out) / "pr_raw_route_L12.csv"));
 }
 
+// The threshold counts of a pr_NAME.csv (eval's format): threshold -> true + false matches.
+std::map<std::string, int> declared_by_threshold(const fs::path& pr_csv) {
+  std::map<std::string, int> declared;
+  const auto rows = read_csv(pr_csv);
+  for (std::size_t i = 1; i < rows.size(); ++i)
+    declared[rows[i][0]] = std::stoi(rows[i][4]) + std::stoi(rows[i][5]);
+  return declared;
+}
+
+// One decision rule online and in batch (sequence_uniqueness.hpp): a planted case where no end
+// has a rival outside ±uniqueness_radius (the radius covers every frame). `eval --sequence`
+// (online) decides nothing there; `match` used to declare every decided query at every
+// threshold. Now both declare no match at any threshold. The front end's own single frames are
+// off (vt_match_threshold 0: the lap_b frames carry noise), so eval's counts are the sequence's.
+TEST(MatchAndEval, DecideAPlantedCaseWithoutASecondCandidateAlike) {
+  ratslam::test::TempDir dir;
+  const auto data = ratslam::test::make_tiny_traversals(dir.path() / "data", 8);
+  const std::string ini = dir.str("planted.ini");
+  std::ofstream(ini) << "[ratslam]\ntemplate_x_size=16\ntemplate_y_size=8\nvt_shift_match=1\n"
+                        "vt_step_match=1\nvt_match_threshold=0\n[sequence]\nlength=3\n"
+                        "enhancement_radius=1\nuniqueness_radius=20\nexclude_recent=3\n";
+  const std::string common = " --config " + ini + " --ground-truth " + data.ground_truth +
+                             " --tolerance 0 --thresholds 0,0.5 --backend cpu --no-progress";
+  const Result m = run("match --reference " + data.lap_a + " --query " + data.lap_b + " --out " +
+                       dir.str("match") + common);
+  ASSERT_EQ(m.status, 0) << m.output;
+  const Result e = run("eval --images " + data.lap_a + " --images " + data.lap_b +
+                       " --frontend raw --sequence 3 --no-runs --out " + dir.str("eval") + common);
+  ASSERT_EQ(e.status, 0) << e.output;
+  std::map<std::string, fs::path> pr;
+  for (const char* run_dir : {"match", "eval"})
+    for (const auto& f : fs::directory_iterator(dir.path() / run_dir))
+      if (f.path().filename().string().rfind("pr_", 0) == 0) pr[run_dir] = f.path();
+  ASSERT_EQ(pr.size(), 2u);
+  const std::map<std::string, int> batch = declared_by_threshold(pr["match"]);
+  const std::map<std::string, int> online = declared_by_threshold(pr["eval"]);
+  ASSERT_EQ(batch.size(), 2u);
+  EXPECT_EQ(batch, online);
+  for (const auto& [threshold, declared] : batch) EXPECT_EQ(declared, 0) << threshold;
+  // Batch: the queries with L frames are decided (a best end) but none is declared.
+  std::ifstream in(dir.path() / "match" / "summary.json");
+  const auto s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["decided"], 6);
+  EXPECT_EQ(s["declared"], 0);
+}
+
 // Each failure names the value and leaves no output that looks complete.
 TEST_F(MatchCli, ErrorsNameTheProblemAndWriteNothing) {
   const std::string out = dir_.str("out");
@@ -171,6 +219,13 @@ TEST_F(MatchCli, ErrorsNameTheProblemAndWriteNothing) {
   expect_failure("match --reference " + route_.reference + " --query " + odd.string() + " --out " +
                      out + " --config " + ini,
                  "differ in size: 64x32");
+  // --device is checked as in `run`: not with the cpu backend, and a named device must exist
+  // (under --backend auto too, where it used to fall back to cpu silently).
+  expect_failure(base(out) + " --config " + ini + " --device 0", "--device 0");
+  expect_failure(base(out) + " --config " + ini + " --device 0", "--backend cpu");
+  expect_failure("match --reference " + route_.reference + " --query " + route_.query + " --out " +
+                     out + " --config " + ini + " --no-progress --device no-such-gpu",
+                 "no-such-gpu");
   // A ground truth that does not name the folders.
   const std::string other_gt = dir_.str("other.csv");
   std::ofstream(other_gt) << "index,summer,winter\n0,summer/a.png,winter/a.png\n";

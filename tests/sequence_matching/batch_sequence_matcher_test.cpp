@@ -17,6 +17,7 @@
 #include "sequence_matching/batch_difference_image.hpp"
 #include "sequence_matching/frame_descriptor_encoder.hpp"
 #include "sequence_matching/repeating_route.hpp"
+#include "support/expect_error.hpp"
 #include "support/temp_dir.hpp"
 
 namespace ratslam::sequence_matching {
@@ -198,12 +199,73 @@ TEST(BatchSequenceMatcher, TileSizeIsBounded) {
   EXPECT_EQ(BatchSequenceMatcher::tile_queries_for(std::size_t{1} << 30), 1u);
 }
 
-TEST(SequenceUniqueness, IsTheScoreGapPerFrame) {
-  EXPECT_DOUBLE_EQ(sequence_uniqueness(1.0f, 3.0f, 2), 1.0);
-  EXPECT_TRUE(std::isinf(sequence_uniqueness(1.0f, std::numeric_limits<float>::infinity(), 2)));
-  EXPECT_EQ(sequence_uniqueness(std::numeric_limits<float>::infinity(),
-                                std::numeric_limits<float>::infinity(), 2),
-            0.0);
+TEST(SequenceUniqueness, IsTheScoreGapPerFrameAndNeedsASecondCandidate) {
+  engine::SequenceResult r;
+  r.end = 4;
+  r.score = 1.0f;
+  r.second_end = 9;
+  r.second_score = 3.0f;
+  EXPECT_TRUE(sequence_uniqueness(r, 2).has_second);
+  EXPECT_DOUBLE_EQ(sequence_uniqueness(r, 2).value, 1.0);
+  EXPECT_TRUE(sequence_uniqueness(r, 2).unique_at(1.0));
+  EXPECT_FALSE(sequence_uniqueness(r, 2).unique_at(1.01));
+  // No candidate outside the uniqueness window: no match at any threshold, 0 included.
+  r.second_end = -1;
+  r.second_score = engine::SequenceResult::kNoScore;
+  EXPECT_FALSE(sequence_uniqueness(r, 2).has_second);
+  EXPECT_EQ(sequence_uniqueness(r, 2).value, 0.0);
+  EXPECT_FALSE(sequence_uniqueness(r, 2).unique_at(0.0));
+  // No best at all.
+  EXPECT_FALSE(sequence_uniqueness(engine::SequenceResult{}, 2).unique_at(0.0));
+}
+
+// Three references all within ±uniqueness_radius of any best end: every query is decided (it has
+// a best end) but nothing shows the best is unique, so no threshold declares it, as online
+// (SequenceViewCells gives such a frame no sequence decision).
+TEST(BatchSequenceMatcher, WithoutASecondCandidateNothingIsDeclared) {
+  DescriptorLayout layout;
+  layout.sad_shape.width = 1;
+  layout.sad_shape.height = 1;
+  auto pixel = [](std::uint8_t v) {
+    FrameDescriptor d;
+    d.bytes = {v};
+    return d;
+  };
+  engine::SequenceSearchParams p;
+  p.length = 2;
+  p.speeds = {1.0};
+  p.enhancement_radius = 1;
+  p.uniqueness_radius = 5;
+  BatchSequenceMatcher matcher(layout, reference_backend(), p);
+  matcher.add_references({pixel(0), pixel(255), pixel(0)});
+  const auto m = matcher.match({pixel(0), pixel(255), pixel(0)});
+  ASSERT_EQ(m.size(), 3u);
+  for (std::size_t q = 1; q < 3; ++q) {
+    EXPECT_TRUE(m[q].decided()) << q;
+    EXPECT_FALSE(m[q].has_second()) << q;
+    EXPECT_EQ(m[q].uniqueness, 0.0) << q;
+    EXPECT_FALSE(m[q].declared(0.0)) << q;
+  }
+  EXPECT_TRUE(exact_uniqueness_thresholds(m).empty());
+}
+
+TEST(ResidentRing, RefusesWhatCannotFitWithTheEstimate) {
+  EXPECT_EQ(resident_ring_bytes(1000, 1000000), 4000000000u);  // the 4 GB
+  EXPECT_NO_THROW(check_resident_ring(1000, 1000000, 4000000000u));
+  test::expect_error_mentioning<std::invalid_argument>(
+      [] { check_resident_ring(1000, 1000000, 2000000000u); },
+      {"sequence.length 1000", "1000000 stored frames", "4.0 GB", "2.0 GB"});
+  EXPECT_NO_THROW(check_resident_ring(1000, 1000000, 0));  // memory unknown: no limit
+  // The machine's bound: half of its memory, far above a small run's ring.
+  EXPECT_GT(resident_ring_limit_bytes(), resident_ring_bytes(1000, 10000));
+  // Batch: the references' ring, before any work.
+  engine::SequenceSearchParams p;
+  p.length = 1000;
+  p.enhancement_radius = 10;
+  test::expect_error_mentioning<std::invalid_argument>(
+      [&] { BatchSequenceMatcher::check_fits(p, 1000000, 1000, 1000000000u); },
+      {"sequence.length 1000", "4.0 GB"});
+  EXPECT_NO_THROW(BatchSequenceMatcher::check_fits(p, 1000000, 1000, 0));
 }
 
 // Three places seen in both traversals, tolerance 0: hand-counted outcomes.
@@ -211,8 +273,10 @@ TEST(BatchMatchScoring, CountsDeclaredMatchesAgainstTheTruth) {
   const auto truth = eval::LoopGroundTruth::traversals({0, 0, 0, 1, 1, 1}, {0, 1, 2, 0, 1, 2}, 0);
   std::vector<SequenceMatch> m(3);
   m[1].reference = 1;  // true
+  m[1].second_end = 2;  // a rival outside the window: the uniqueness means something
   m[1].uniqueness = 2.0;
   m[2].reference = 0;  // false
+  m[2].second_end = 2;
   m[2].uniqueness = 0.5;
   eval::MatchCounts c = score_batch_matches(m, truth, 3, 0.0);
   EXPECT_EQ(c.true_matches, 1u);
@@ -236,6 +300,7 @@ TEST(BatchMatchScoring, ThinsALongSweepToTheRequestedPoints) {
   std::vector<SequenceMatch> m(50);
   for (std::size_t q = 0; q < m.size(); ++q) {
     m[q].reference = 0;
+    m[q].second_end = 1;
     m[q].uniqueness = static_cast<double>(q);
   }
   const auto t = exact_uniqueness_thresholds(m, 11);

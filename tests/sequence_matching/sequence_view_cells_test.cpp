@@ -14,6 +14,7 @@
 #include "frontends/gsom_view_cells.hpp"
 #include "registry/frontend_registry.hpp"
 #include "sequence_matching/sequence_state.hpp"
+#include "slam/angle_constants.hpp"
 #include "support/expect_error.hpp"
 
 namespace ratslam::sequence_matching {
@@ -116,17 +117,75 @@ TEST(SequenceViewCells, RecognisedFramesFeedTheTemplateActiveThere) {
   const std::vector<cv::Mat> frames = two_laps();
   auto cells = make_cells(c);
   std::vector<int> active;  // template active at each frame
-  for (const cv::Mat& f : frames) {
-    const ViewMatch m = cells->process(f, ChannelOrder::kBGR);
+  int recognised = 0;
+  for (int f = 0; f < static_cast<int>(frames.size()); ++f) {
+    const ViewMatch m = cells->process(frames[f], ChannelOrder::kBGR);
+    const SequenceDecision& d = cells->last_decision();
+    EXPECT_EQ(m.frame >= 0, d.recognised) << "frame " << f;
     if (m.frame >= 0) {
+      ++recognised;
       EXPECT_FALSE(m.is_new);
+      EXPECT_EQ(m.frame, f - kPlaces) << "frame " << f;  // only second-lap frames, at their place
       EXPECT_EQ(m.id, active[m.frame]);
-      EXPECT_EQ(cells->last_decision().end, m.frame);
-      EXPECT_GE(cells->last_decision().uniqueness, c.sequence.uniqueness_threshold);
+      EXPECT_EQ(d.end, m.frame);
+      EXPECT_TRUE(d.has_second);
+      EXPECT_GE(d.uniqueness, c.sequence.uniqueness_threshold);
     }
     active.push_back(m.id);
   }
+  // Every second-lap frame whose sequence of L frames lies in the second lap is recognised.
+  EXPECT_GE(recognised, kPlaces - (c.sequence.length - 1));
   EXPECT_EQ(cells->frames(), frames.size());
+}
+
+// Circular column shift of a 64-column frame by `columns` (a panoramic camera turned).
+cv::Mat turned(const cv::Mat& image, int columns) {
+  cv::Mat out(image.size(), image.type());
+  for (int x = 0; x < image.cols; ++x)
+    image.col(x).copyTo(out.col(((x + columns) % image.cols + image.cols) % image.cols));
+  return out;
+}
+
+// A panoramic camera that comes round the second lap turned by a quarter: a frame recognised by
+// its sequence carries the rotation of its best shift against the recognised frame, as a
+// single-frame panoramic match does (ViewMatch::relative_rad, 2 pi offset / width).
+TEST(SequenceViewCells, PanoramicRecognitionCarriesTheRotation) {
+  SystemConfig c = route_config(14);
+  c.view.vt_panoramic = true;
+  constexpr int kPlacesHere = 60;
+  const std::vector<int> looks = place_looks();
+  std::vector<cv::Mat> frames;
+  for (int lap = 0; lap < 2; ++lap)
+    for (int p = 0; p < kPlacesHere; ++p) {
+      const cv::Mat f = frame_of(looks[p], lap, p);
+      frames.push_back(lap == 0 ? f : turned(f, 16));  // 16 of 64 columns: 4 template columns
+    }
+  auto cells = make_cells(c);
+  // The 16-column template sees the turn as 4 of its columns. The stored frame's column
+  // (c + o) mod 16 meets the query's column c: the turned query's column c is the stored frame's
+  // column c - 4, so o = -4 = 12, a heading of 2 pi 12 / 16 - 2 pi = -pi / 2.
+  const double want = -kPi / 2;
+  int recognised = 0;
+  for (int f = 0; f < static_cast<int>(frames.size()); ++f) {
+    const ViewMatch m = cells->process(frames[f], ChannelOrder::kBGR);
+    if (m.frame < 0) continue;
+    ++recognised;
+    EXPECT_EQ(m.frame, f - kPlacesHere) << "frame " << f;
+    EXPECT_NEAR(m.relative_rad, want, 1e-12) << "frame " << f;
+  }
+  EXPECT_GE(recognised, kPlacesHere - (c.sequence.length - 1));
+
+  // Localisation against the first lap recognises the turned frames with the same rotation.
+  auto loc = make_cells(c);
+  for (int f = 0; f < kPlacesHere; ++f) loc->process(frames[f], ChannelOrder::kBGR);
+  int localised = 0;
+  for (int f = kPlacesHere; f < 2 * kPlacesHere; ++f) {
+    const ViewMatch m = loc->recognise(frames[f], ChannelOrder::kBGR);
+    if (m.frame < 0) continue;
+    ++localised;
+    EXPECT_NEAR(m.relative_rad, want, 1e-12) << "frame " << f;
+  }
+  EXPECT_GE(localised, kPlacesHere - (c.sequence.length - 1));
 }
 
 TEST(SequenceViewCells, NoDecisionBeforeLColumns) {
