@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 #include "eval/threshold_sweep.hpp"
 #include "eval/tiny_traversals.hpp"
 #include "support/expect_error.hpp"
+#include "support/shared_data.hpp"
 #include "support/temp_dir.hpp"
 
 namespace ratslam::eval {
@@ -122,8 +124,27 @@ TEST(RunEvaluation, SeveralFrontEndConfigsSideBySideWithPerturbation) {
   EXPECT_EQ(r.configs[1].name, "raw_coarse");
   EXPECT_EQ(r.configs[2].name, "raw_fine_2");  // names stay unique
   EXPECT_EQ(r.perturbation, "noise:sigma=0.02,seed=1");
-  EXPECT_LT(r.image_quality.cosine_to_original, 1.0);
-  EXPECT_GT(r.image_quality.entropy, 0.0);
+  // The noise's measured effect against the same frames unperturbed: half of the frames (lap_b)
+  // get zero-mean Gaussian noise of sigma = 0.02 * 255 = 5.1 levels, so the mean stays and the
+  // cosine drops by about half of sigma^2 / (2 E[x^2]) (the second-order term of the angle). The
+  // variance would grow by half of sigma^2, but these block textures have many values near 0
+  // and 255, where clipping pulls the noisy pixels back in (measured: 2.5 lower, not 13 higher),
+  // so only its bound is checked: the change is less than sigma^2.
+  EvalOptions plain_options = o;
+  plain_options.perturb.clear();
+  plain_options.out_dir = dir.str("plain");
+  const ImageQualitySummary plain = run_evaluation(plain_options).image_quality;
+  const ImageQualitySummary& noisy = r.image_quality;
+  EXPECT_EQ(plain.cosine_to_original, 1.0);
+  const double sigma2 = 0.02 * 255 * 0.02 * 255;
+  EXPECT_NEAR(noisy.mean, plain.mean, 0.5);
+  EXPECT_LT(std::abs(noisy.variance - plain.variance), sigma2);
+  const double second_moment = plain.variance + plain.mean * plain.mean;
+  const double drop = 0.5 * sigma2 / (2.0 * second_moment);
+  EXPECT_GT(1.0 - noisy.cosine_to_original, 0.5 * drop);
+  EXPECT_LT(1.0 - noisy.cosine_to_original, 2.0 * drop);
+  // Noise spreads the histogram of the block textures: more bits.
+  EXPECT_GT(noisy.entropy, plain.entropy + 0.2);
   // The same perturbation gives the same numbers again.
   o.out_dir = dir.str("again");
   const EvalResult again = run_evaluation(o);
@@ -155,7 +176,7 @@ TEST(RunEvaluation, BadInputsAreNamed) {
 // Real data: Gardens Point day_left -> day_right with the gardens_point preset, a short sweep.
 TEST(RunEvaluation, GardensPointSummaryHasTheSchema) {
   const fs::path data = fs::path(RATSLAM_SHARED_DATA_DIR) / "gardens_point_walking";
-  if (!fs::exists(data / "ground_truth.csv")) GTEST_SKIP() << "dataset not found at " << data;
+  RATSLAM_SHARED_DATA_OR_SKIP(data / "ground_truth.csv");
   test::TempDir dir;
   EvalOptions o;
   o.image_folders = {(data / "day_left").string(), (data / "day_right").string()};
