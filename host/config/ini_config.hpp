@@ -20,8 +20,10 @@ class ConfigError : public std::runtime_error {
 
 //! Parses INI text. Keys absent from the text keep the values already in `base` (the OpenRatSLAM
 //! code defaults when `base` is default-constructed). Accepts `key=value` and `key = value`,
-//! CRLF line ends, blank and whitespace-only lines, `#`/`;` comments. The [draw] section's keys
-//! (viewer settings) are accepted and ignored. `source_name` appears in error messages.
+//! CRLF line ends, blank and whitespace-only lines, `#`/`;` comments. The [draw] keys that
+//! OpenRatSLAM reads (enable, vt_window_width, vt_window_height, posecells_size, exp_map_size,
+//! media_path, image_file: viewer settings) are accepted and ignored; any other key there is an
+//! error. `source_name` appears in error messages.
 //! Validates the result (ParameterError is rethrown as ConfigError naming the key).
 SystemConfig parse_ini_config(const std::string& text, const std::string& source_name,
                               SystemConfig base = SystemConfig{});

@@ -9,7 +9,9 @@ namespace ratslam::sequence_matching {
 
 struct SequenceParams {
   //! `length`: L, the frames of one sequence (the query and the L - 1 before it). 0 = off (the
-  //! front end decides alone); `--sequence L` sets it.
+  //! front end decides alone); `--sequence L` sets it. The search keeps L columns of one float
+  //! per stored frame resident (resident_ring.hpp): a run or a match whose L x frames x 4 bytes
+  //! would pass half of the machine's memory is refused, naming the estimate.
   int length = 0;
   //! `speed_min`, `speed_max`, `speed_step`: the speeds searched, stored frames per query frame:
   //! speed_min, speed_min + step, ... up to speed_max (inclusive, within 1e-9).
@@ -21,7 +23,8 @@ struct SequenceParams {
   //! `uniqueness_radius`: the second-best end is taken outside ±this many frames of the best.
   int uniqueness_radius = 10;
   //! `uniqueness_threshold`: a sequence match is declared when uniqueness =
-  //! (second score - best score) / L reaches this (enhanced units: z-scores per frame).
+  //! (second score - best score) / L reaches this (enhanced units: z-scores per frame), and
+  //! never without a second candidate (sequence_uniqueness.hpp).
   double uniqueness_threshold = 0.5;
   //! `exclude_recent` (online only): the newest frames of the store that a query may not match,
   //! so a route is not recognised as itself a moment ago (at least L frames).
