@@ -10,6 +10,12 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#if defined(__SSE2__) || defined(_M_X64)
+#include <emmintrin.h>
+#elif defined(__ARM_NEON)
+#include <arm_neon.h>
+#endif
+
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
@@ -22,17 +28,49 @@ namespace ratslam::engine::cpu {
 namespace {
 
 constexpr std::size_t kBlock = 2048;  // candidate ends per task (and per block minimum)
-// A tile of ends summed together in registers: kTileVectors vectors of kLanes floats (SSE2).
-using Lanes = float __attribute__((vector_size(16)));
+// A tile of ends summed together in registers: kTileVectors vectors of kLanes floats. The four
+// operations below are SSE2 or NEON intrinsics where the target has them (every x86-64 and
+// AArch64 compiler), plain floats elsewhere; each lane computes exactly what the scalar tail
+// does (float additions in the same order, then the lower of the two values), so the scores are
+// the same whichever path is compiled.
 constexpr std::size_t kLanes = 4;
 constexpr std::size_t kTileVectors = 4;
 constexpr std::size_t kTile = kLanes * kTileVectors;
 
-Lanes load(const float* p) {  // unaligned
-  Lanes v;
-  std::memcpy(&v, p, sizeof(v));
-  return v;
+#if defined(__SSE2__) || defined(_M_X64)
+using Lanes = __m128;
+Lanes zero_lanes() { return _mm_setzero_ps(); }
+Lanes load(const float* p) { return _mm_loadu_ps(p); }  // unaligned
+Lanes add(Lanes a, Lanes b) { return _mm_add_ps(a, b); }
+Lanes lower(Lanes a, Lanes b) { return _mm_min_ps(a, b); }  // a < b ? a : b, lane by lane
+void store(float* p, Lanes v) { _mm_storeu_ps(p, v); }
+#elif defined(__ARM_NEON)
+using Lanes = float32x4_t;
+Lanes zero_lanes() { return vdupq_n_f32(0.0f); }
+Lanes load(const float* p) { return vld1q_f32(p); }
+Lanes add(Lanes a, Lanes b) { return vaddq_f32(a, b); }
+Lanes lower(Lanes a, Lanes b) { return vminq_f32(a, b); }  // the values are never NaN
+void store(float* p, Lanes v) { vst1q_f32(p, v); }
+#else
+struct Lanes {
+  float v[kLanes];
+};
+Lanes zero_lanes() { return {}; }
+Lanes load(const float* p) {
+  Lanes l;
+  std::memcpy(l.v, p, sizeof(l.v));
+  return l;
 }
+Lanes add(Lanes a, Lanes b) {
+  for (std::size_t i = 0; i < kLanes; ++i) a.v[i] += b.v[i];
+  return a;
+}
+Lanes lower(Lanes a, Lanes b) {
+  for (std::size_t i = 0; i < kLanes; ++i) a.v[i] = a.v[i] < b.v[i] ? a.v[i] : b.v[i];
+  return a;
+}
+void store(float* p, Lanes v) { std::memcpy(p, v.v, sizeof(v.v)); }
+#endif
 
 struct BlockMin {
   float score = SequenceResult::kNoScore;
@@ -102,17 +140,16 @@ BlockMin RingSearch::score_block(std::size_t begin, std::size_t end, float* out)
     const std::size_t count = hi - lo;
     // kTile ends at a time, their sums held in registers across the L columns (one load per
     // addition instead of a load and a store of a partial sum too). GCC does not vectorise this
-    // nest by itself, hence the vector type.
+    // nest by itself with the sums in registers, hence the explicit lanes.
     std::size_t t = 0;
     for (; t + kTile <= count; t += kTile) {
-      Lanes sums[kTileVectors] = {};
+      Lanes sums[kTileVectors];
+      for (Lanes& s : sums) s = zero_lanes();
       for (std::size_t k = 0; k < length_; ++k)
-        for (std::size_t v = 0; v < kTileVectors; ++v) sums[v] += load(runs[k] + t + v * kLanes);
-      for (std::size_t v = 0; v < kTileVectors; ++v) {
-        const Lanes old = load(best + t + v * kLanes);
-        const Lanes lower = sums[v] < old ? sums[v] : old;  // std::min, lane by lane
-        std::memcpy(best + t + v * kLanes, &lower, sizeof(lower));
-      }
+        for (std::size_t v = 0; v < kTileVectors; ++v)
+          sums[v] = add(sums[v], load(runs[k] + t + v * kLanes));
+      for (std::size_t v = 0; v < kTileVectors; ++v)
+        store(best + t + v * kLanes, lower(sums[v], load(best + t + v * kLanes)));
     }
     for (; t < count; ++t) {
       float sum = 0.0f;
