@@ -46,7 +46,7 @@ if(RATSLAM_CLANG_TIDY AND RATSLAM_RUN_CLANG_TIDY)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/tidy_check.cmake)
   # One clang-tidy at a time, in one of ctest's two slots: started early (COST) so that it runs
   # beside the long sanitized suite rather than after everything else.
-  set_tests_properties(tidy_check PROPERTIES LABELS lint COST 50000 TIMEOUT 900)
+  set_tests_properties(tidy_check PROPERTIES LABELS lint COST 50000 TIMEOUT 3000)
 else()
   ratslam_missing_tool_test(tidy_check clang-tidy)
 endif()

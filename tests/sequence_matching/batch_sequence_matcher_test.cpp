@@ -272,7 +272,7 @@ TEST(ResidentRing, RefusesWhatCannotFitWithTheEstimate) {
 TEST(BatchMatchScoring, CountsDeclaredMatchesAgainstTheTruth) {
   const auto truth = eval::LoopGroundTruth::traversals({0, 0, 0, 1, 1, 1}, {0, 1, 2, 0, 1, 2}, 0);
   std::vector<SequenceMatch> m(3);
-  m[1].reference = 1;  // true
+  m[1].reference = 1;   // true
   m[1].second_end = 2;  // a rival outside the window: the uniqueness means something
   m[1].uniqueness = 2.0;
   m[2].reference = 0;  // false
