@@ -140,7 +140,7 @@ void add_eval_command(CLI::App& app) {
              join_front_end_names(eval::eval_frontend_names()) +
              "; gist sweeps "
              "the GSOM novelty threshold; semantic uses the offline detectors, semantic_nolabels "
-             "none)")
+             "none; with --sequence, A+B such as raw+gist fuses the sequence descriptors)")
       ->delimiter(',')
       ->capture_default_str();
   add_config_options(cmd, args->config, ConfigCount::kMany, "default stlucia");

@@ -434,7 +434,9 @@ void add_match_command(CLI::App& app) {
       ->check(CLI::Range(0LL, 100000LL));
   cmd->add_option("--frontend", args->frontend,
                   "front end whose descriptor is matched: " +
-                      join_front_end_names(sm::sequence_frontend_names()))
+                      join_front_end_names(sm::sequence_frontend_names()) +
+                      ", or several joined by '+' (raw+gist: their distances fused, each column "
+                      "z-scored, then averaged)")
       ->capture_default_str();
   cmd->add_option("--sequence", args->sequence_length,
                   "sequence length L (overrides [sequence] length; default " +

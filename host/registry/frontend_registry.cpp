@@ -1,5 +1,8 @@
 #include "registry/frontend_registry.hpp"
 
+#include <map>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 #include <utility>
 
@@ -116,6 +119,38 @@ std::vector<FrontEndEntry> make_registry() {
   return r;
 }
 
+const FrontEndEntry* find_registered(const std::string& name) {
+  for (const FrontEndEntry& e : front_end_registry())
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+// "raw+gist": the sequence descriptors of every part, fused; the rest is the first part's.
+std::unique_ptr<FrontEndEntry> make_fused_entry(const std::string& name) {
+  const std::vector<std::string> parts = split_front_end_name(name);
+  if (parts.size() < 2) return nullptr;
+  std::set<std::string> seen;
+  for (const std::string& p : parts) {
+    const FrontEndEntry* e = find_registered(p);
+    if (!e || !e->make_frame_descriptor_encoder || !seen.insert(p).second) return nullptr;
+  }
+  const FrontEndEntry& first = *find_registered(parts.front());
+  auto e = std::make_unique<FrontEndEntry>(first);
+  e->name = name;
+  e->help = "fused sequence descriptors of " + join_front_end_names(parts, " and ");
+  e->system_view_cells = false;
+  for (const std::string& p : parts)
+    e->config_only = e->config_only && find_registered(p)->config_only;
+  e->fused_parts = parts;
+  e->make_frame_descriptor_encoder = [parts](const SystemConfig& c) {
+    std::vector<std::unique_ptr<FrameDescriptorEncoder>> encoders;
+    for (const std::string& p : parts)
+      encoders.push_back(find_registered(p)->make_frame_descriptor_encoder(c));
+    return sequence_matching::make_fused_descriptor_encoder(std::move(encoders));
+  };
+  return e;
+}
+
 }  // namespace
 
 const std::vector<FrontEndEntry>& front_end_registry() {
@@ -123,10 +158,26 @@ const std::vector<FrontEndEntry>& front_end_registry() {
   return registry;
 }
 
+std::vector<std::string> split_front_end_name(const std::string& name) {
+  std::vector<std::string> parts;
+  std::size_t from = 0;
+  for (;;) {
+    const std::size_t plus = name.find('+', from);
+    parts.push_back(name.substr(from, plus == std::string::npos ? std::string::npos : plus - from));
+    if (plus == std::string::npos) return parts;
+    from = plus + 1;
+  }
+}
+
 const FrontEndEntry* find_front_end(const std::string& name) {
-  for (const FrontEndEntry& e : front_end_registry())
-    if (e.name == name) return &e;
-  return nullptr;
+  if (name.find('+') == std::string::npos) return find_registered(name);
+  // Fused entries are made on first use; the map keeps them (and their addresses) for good.
+  static std::mutex mutex;
+  static std::map<std::string, std::unique_ptr<FrontEndEntry>> fused;
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto it = fused.find(name);
+  if (it == fused.end()) it = fused.emplace(name, make_fused_entry(name)).first;
+  return it->second.get();
 }
 
 std::vector<std::string> front_end_names(const std::function<bool(const FrontEndEntry&)>& has) {
@@ -166,7 +217,12 @@ std::unique_ptr<ViewCells> make_front_end_view_cells(const FrontEndEntry& entry,
       return entry.make_localise_view_cells(r, *stored_settings);
     return entry.make_view_cells(r);
   };
-  if (!request.config.sequence.enabled()) return own(request);
+  if (!request.config.sequence.enabled()) {
+    if (!entry.fused_parts.empty())
+      throw std::invalid_argument("--frontend " + entry.name +
+                                  " fuses sequence descriptors: it needs --sequence L");
+    return own(request);
+  }
   // Sequence view cells keep their descriptors in the same backend as the front end's cells.
   std::shared_ptr<engine::ComputeBackend> backend = request.backend();
   const ViewCellsRequest shared{request.config, [backend] { return backend; }, request.options};
@@ -191,12 +247,21 @@ std::unique_ptr<EvalFrontEnd> make_eval_frontend(const std::string& name,
   if (!e || !e->make_eval_frontend)
     throw std::invalid_argument("unknown front end '" + name +
                                 "' (valid: " + join_front_end_names(eval_frontend_names()) + ")");
+  if (!e->fused_parts.empty())
+    throw std::invalid_argument("front end " + name +
+                                " fuses sequence descriptors: evaluate it with --sequence L");
   return e->make_eval_frontend(config);
 }
 
 std::unique_ptr<EvalFrontEnd> make_sequence_eval_frontend(const std::string& name,
                                                           const SystemConfig& config) {
-  std::unique_ptr<EvalFrontEnd> inner = make_eval_frontend(name, config);
+  const FrontEndEntry* e = find_front_end(name);
+  if (e && !e->fused_parts.empty() && !e->make_eval_frontend)
+    throw std::invalid_argument("front end " + name + ": its first part has no evaluation");
+  // A fused front end's frames that no sequence decides go to its first part's front end.
+  std::unique_ptr<EvalFrontEnd> inner = e && !e->fused_parts.empty()
+                                            ? e->make_eval_frontend(config)
+                                            : make_eval_frontend(name, config);
   EncoderMaker encoder = [name](const SystemConfig& c) {
     return sequence_matching::make_frame_descriptor_encoder(name, c);
   };
@@ -216,9 +281,10 @@ std::unique_ptr<FrameDescriptorEncoder> make_frame_descriptor_encoder(const std:
                                                                       const SystemConfig& config) {
   const FrontEndEntry* e = find_front_end(frontend);
   if (!e || !e->make_frame_descriptor_encoder)
-    throw std::invalid_argument("sequence matching: front end '" + frontend +
-                                "' has no sequence descriptor (valid: " +
-                                join_front_end_names(sequence_frontend_names()) + ")");
+    throw std::invalid_argument(
+        "sequence matching: front end '" + frontend +
+        "' has no sequence descriptor (valid: " + join_front_end_names(sequence_frontend_names()) +
+        ", or two or more of them joined by '+', e.g. raw+gist)");
   return e->make_frame_descriptor_encoder(config);
 }
 

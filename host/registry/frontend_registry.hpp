@@ -63,12 +63,20 @@ struct FrontEndEntry {
   //! What the map store keeps of the options (front_end_settings, "key = value" lines); empty:
   //! nothing ("").
   std::function<std::string(const FrontEndOptions&)> store_settings;
+  //! A fused front end ("raw+gist"): its parts' names, in order; empty: not fused. A fused entry
+  //! matches sequences on the fused descriptor (make_fused_descriptor_encoder) and is otherwise
+  //! its first part (view cells, evaluation front end, store settings); it needs sequences on.
+  std::vector<std::string> fused_parts;
 };
 
 //! Every front end, in the order the help and the error messages list them.
 const std::vector<FrontEndEntry>& front_end_registry();
-//! The entry named `name`, or null.
+//! The entry named `name`, or null. A `+`-joined set of two or more distinct front ends with a
+//! sequence descriptor ("raw+gist") names a fused entry (FrontEndEntry::fused_parts), made on
+//! first use and kept for the program's life.
 const FrontEndEntry* find_front_end(const std::string& name);
+//! `name` split at '+' (one element when there is none).
+std::vector<std::string> split_front_end_name(const std::string& name);
 //! The names of the entries `has` holds for, in registry order.
 std::vector<std::string> front_end_names(const std::function<bool(const FrontEndEntry&)>& has);
 //! "a, b, c" (`last` "or": "a, b or c").

@@ -80,34 +80,25 @@ std::vector<SequenceMatch> BatchSequenceMatcher::match(
     const std::size_t count = std::min(tile, queries.size() - first);
     // The tile's descriptors back to back, as the store's batch kernel takes them.
     const auto tile_start = Clock::now();
-    const std::size_t size = layout.size();
-    const void* packed = nullptr;
-    if (layout.bytes) {
-      packed_bytes.resize(count * size);
-      for (std::size_t q = 0; q < count; ++q) {
-        const auto& b = queries[first + q].bytes;
-        if (b.size() != size)
-          throw std::invalid_argument("sequence matching: query " + std::to_string(first + q) +
-                                      " has " + std::to_string(b.size()) + " values, expected " +
-                                      std::to_string(size));
-        std::copy(b.begin(), b.end(), packed_bytes.begin() + static_cast<std::ptrdiff_t>(q * size));
-      }
-      packed = packed_bytes.data();
-    } else {
-      packed_values.resize(count * size);
-      for (std::size_t q = 0; q < count; ++q) {
-        const auto& v = queries[first + q].values;
-        if (v.size() != size)
-          throw std::invalid_argument("sequence matching: query " + std::to_string(first + q) +
-                                      " has " + std::to_string(v.size()) + " values, expected " +
-                                      std::to_string(size));
-        std::copy(v.begin(), v.end(),
-                  packed_values.begin() + static_cast<std::ptrdiff_t>(q * size));
-      }
-      packed = packed_values.data();
+    const std::size_t byte_size = layout.byte_size();
+    const std::size_t value_size = layout.value_size();
+    packed_bytes.resize(count * byte_size);
+    packed_values.resize(count * value_size);
+    for (std::size_t q = 0; q < count; ++q) {
+      const FrameDescriptor& d = queries[first + q];
+      if (d.bytes.size() != byte_size || d.values.size() != value_size)
+        throw std::invalid_argument(
+            "sequence matching: query " + std::to_string(first + q) + " has " +
+            std::to_string(layout.bytes && !layout.fused() ? d.bytes.size() : d.values.size()) +
+            " values, expected " +
+            std::to_string(layout.fused() ? byte_size + value_size : layout.size()));
+      std::copy(d.bytes.begin(), d.bytes.end(),
+                packed_bytes.begin() + static_cast<std::ptrdiff_t>(q * byte_size));
+      std::copy(d.values.begin(), d.values.end(),
+                packed_values.begin() + static_cast<std::ptrdiff_t>(q * value_size));
     }
     distances.resize(count * n);
-    store_.columns(packed, count, distances.data());
+    store_.columns(packed_bytes.data(), packed_values.data(), count, distances.data());
     timings_.difference_matrix_s += seconds_since(tile_start);
     if (rows) rows(first, distances.data(), count);
 

@@ -12,15 +12,85 @@ DistanceColumnStore::DistanceColumnStore(const DescriptorLayout& layout,
                                          std::shared_ptr<engine::ComputeBackend> backend)
     : layout_(layout), backend_(std::move(backend)) {
   if (!backend_) throw std::invalid_argument("DistanceColumnStore: no backend");
+  if (layout_.fused()) {
+    for (const DescriptorLayout& part : layout_.parts) {
+      if (part.fused()) throw std::invalid_argument("DistanceColumnStore: a fused part is fused");
+      parts_.emplace_back(part, backend_);
+    }
+    return;
+  }
   if (layout_.bytes)
     sad_ = backend_->create_sad_store(layout_.sad_shape);
   else
     gist_ = backend_->create_gist_store(layout_.dimension);
 }
 
-std::size_t DistanceColumnStore::size() const { return sad_ ? sad_->size() : gist_->size(); }
+std::size_t DistanceColumnStore::size() const {
+  if (!parts_.empty()) return parts_.front().size();
+  return sad_ ? sad_->size() : gist_->size();
+}
+
+namespace {
+
+void check_fused_sizes(const DescriptorLayout& layout, const FrameDescriptor& d, const char* what) {
+  if (d.bytes.size() != layout.byte_size() || d.values.size() != layout.value_size())
+    throw std::invalid_argument(std::string("DistanceColumnStore: a fused ") + what + " of " +
+                                std::to_string(d.bytes.size()) + " bytes and " +
+                                std::to_string(d.values.size()) + " floats, expected " +
+                                std::to_string(layout.byte_size()) + " and " +
+                                std::to_string(layout.value_size()));
+}
+
+}  // namespace
+
+void z_score_column(float* column, std::size_t n) {
+  if (n == 0) return;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) sum += column[i];
+  const double mean = sum / static_cast<double>(n);
+  double squares = 0.0;
+  for (std::size_t i = 0; i < n; ++i) squares += (column[i] - mean) * (column[i] - mean);
+  const double sd = std::sqrt(squares / static_cast<double>(n));
+  // Below float resolution of the mean the spread is rounding, not distance.
+  if (!(sd > 1e-7 * std::max(1.0, std::abs(mean)))) {
+    std::fill(column, column + n, 0.0f);
+    return;
+  }
+  for (std::size_t i = 0; i < n; ++i) column[i] = static_cast<float>((column[i] - mean) / sd);
+}
+
+void DistanceColumnStore::append_frames(const std::uint8_t* bytes, const float* values,
+                                        std::size_t count) {
+  if (parts_.empty()) {
+    if (layout_.bytes)
+      append_bytes(bytes, count);
+    else
+      append_values(values, count);
+    return;
+  }
+  const std::size_t byte_stride = layout_.byte_size();
+  const std::size_t value_stride = layout_.value_size();
+  for (std::size_t k = 0; k < count; ++k) {
+    std::size_t byte_at = k * byte_stride;
+    std::size_t value_at = k * value_stride;
+    for (DistanceColumnStore& part : parts_) {
+      if (part.layout().bytes) {
+        part.append_bytes(bytes + byte_at, 1);
+        byte_at += part.layout().size();
+      } else {
+        part.append_values(values + value_at, 1);
+        value_at += part.layout().size();
+      }
+    }
+  }
+}
 
 void DistanceColumnStore::append(const FrameDescriptor& d) {
+  if (!parts_.empty()) {
+    check_fused_sizes(layout_, d, "descriptor");
+    append_frames(d.bytes.data(), d.values.data(), 1);
+    return;
+  }
   const std::size_t have = layout_.bytes ? d.bytes.size() : d.values.size();
   if (have != layout_.size())
     throw std::invalid_argument("DistanceColumnStore: a descriptor of " + std::to_string(have) +
@@ -32,16 +102,23 @@ void DistanceColumnStore::append(const FrameDescriptor& d) {
 }
 
 void DistanceColumnStore::append_bytes(const std::uint8_t* bytes, std::size_t count) {
+  if (!parts_.empty()) throw std::invalid_argument("DistanceColumnStore: fused: append_frames");
   if (!sad_) throw std::invalid_argument("DistanceColumnStore: float descriptors expected");
   sad_->append(bytes, count);
 }
 
 void DistanceColumnStore::append_values(const float* values, std::size_t count) {
+  if (!parts_.empty()) throw std::invalid_argument("DistanceColumnStore: fused: append_frames");
   if (!gist_) throw std::invalid_argument("DistanceColumnStore: 8-bit descriptors expected");
   gist_->append(values, count);
 }
 
 void DistanceColumnStore::column(const FrameDescriptor& query, float* out) {
+  if (!parts_.empty()) {
+    check_fused_sizes(layout_, query, "query");
+    columns(query.bytes.data(), query.values.data(), 1, out);
+    return;
+  }
   const std::size_t have = layout_.bytes ? query.bytes.size() : query.values.size();
   if (have != layout_.size())
     throw std::invalid_argument("DistanceColumnStore: a query of " + std::to_string(have) +
@@ -50,7 +127,49 @@ void DistanceColumnStore::column(const FrameDescriptor& query, float* out) {
           out);
 }
 
+void DistanceColumnStore::columns(const std::uint8_t* bytes, const float* values, std::size_t count,
+                                  float* out, std::size_t against) {
+  if (parts_.empty()) {
+    columns(layout_.bytes ? static_cast<const void*>(bytes) : values, count, out);
+    return;
+  }
+  const std::size_t n = size();
+  if (n == 0 || count == 0) return;
+  std::fill(out, out + count * n, 0.0f);
+  part_column_.resize(count * n);
+  const std::size_t byte_stride = layout_.byte_size();
+  const std::size_t value_stride = layout_.value_size();
+  std::size_t byte_at = 0;
+  std::size_t value_at = 0;
+  for (DistanceColumnStore& part : parts_) {
+    // This part's queries back to back, as its own store takes them.
+    const std::size_t size = part.layout().size();
+    const void* packed = nullptr;
+    if (part.layout().bytes) {
+      part_bytes_.resize(count * size);
+      for (std::size_t q = 0; q < count; ++q)
+        std::copy_n(bytes + q * byte_stride + byte_at, size, part_bytes_.begin() + q * size);
+      byte_at += size;
+      packed = part_bytes_.data();
+    } else {
+      part_values_.resize(count * size);
+      for (std::size_t q = 0; q < count; ++q)
+        std::copy_n(values + q * value_stride + value_at, size, part_values_.begin() + q * size);
+      value_at += size;
+      packed = part_values_.data();
+    }
+    part.columns(packed, count, part_column_.data());
+    for (std::size_t q = 0; q < count; ++q)
+      z_score_column(part_column_.data() + q * n, std::min(n, against));
+    for (std::size_t i = 0; i < count * n; ++i) out[i] += part_column_[i];
+  }
+  const auto parts = static_cast<float>(parts_.size());
+  for (std::size_t i = 0; i < count * n; ++i) out[i] /= parts;
+}
+
 void DistanceColumnStore::columns(const void* queries, std::size_t count, float* out) {
+  if (!parts_.empty())
+    throw std::invalid_argument("DistanceColumnStore: fused queries have bytes and floats");
   const std::size_t n = size();
   if (n == 0 || count == 0) return;
   if (sad_) {

@@ -3,6 +3,12 @@
 // are in the front end's own units: mean |difference| per compared pixel in [0, 1] for 8-bit
 // templates (best over the template shifts, as the raw view cells measure it), L2 distance for
 // float vectors (the square root of gist_distance's squared distance).
+//
+// A fused layout (--frontend raw+gist) keeps one store per part. Its column is the mean of the
+// parts' columns, each first z-scored over the column itself ((d - mean) / standard deviation
+// over the query's distances to every stored frame; a column with no spread counts 0), so every
+// part weighs the same whatever its units; the result is in z units (mean 0 over the column),
+// which the sequence search's local contrast enhancement takes as it takes any distance.
 #pragma once
 
 #include <cstddef>
@@ -26,14 +32,25 @@ class DistanceColumnStore {
   //! Appends one descriptor. Throws std::invalid_argument for the wrong kind or size.
   void append(const FrameDescriptor& descriptor);
   //! Appends `count` descriptors given back to back (bytes or floats, layout().size() each).
+  //! Not fused layouts only (std::invalid_argument otherwise).
   void append_bytes(const std::uint8_t* bytes, std::size_t count);
   void append_values(const float* values, std::size_t count);
+  //! Appends `count` descriptors of any layout: descriptor k's bytes at bytes + k *
+  //! layout().byte_size(), its floats at values + k * layout().value_size() (either null when
+  //! that size is 0).
+  void append_frames(const std::uint8_t* bytes, const float* values, std::size_t count);
 
   //! out[i] = distance of `query` to stored descriptor i, for every i < size().
   void column(const FrameDescriptor& query, float* out);
   //! A block of the difference matrix: out[q * size() + i] for `count` queries given back to
   //! back (bytes or floats, layout().size() each). The 8-bit kernel takes them as one batch.
   void columns(const void* queries, std::size_t count, float* out);
+  //! The same for any layout, queries given as append_frames takes them. `against`: a fused
+  //! column is normalised over its first `against` entries (default all; fewer when the
+  //! stored frames after them were not there yet when the column was first made, see
+  //! SequenceViewCells::restore), the rest of it is unspecified.
+  void columns(const std::uint8_t* bytes, const float* values, std::size_t count, float* out,
+               std::size_t against = static_cast<std::size_t>(-1));
 
  private:
   DescriptorLayout layout_;
@@ -42,6 +59,14 @@ class DistanceColumnStore {
   std::unique_ptr<engine::GistStore> gist_;
   std::vector<std::uint32_t> sad_scratch_;
   std::vector<float> gist_scratch_;
+  std::vector<DistanceColumnStore> parts_;  // fused: one store per part
+  std::vector<std::uint8_t> part_bytes_;    // fused: one part's queries back to back
+  std::vector<float> part_values_;
+  std::vector<float> part_column_;
 };
+
+//! Replaces column[0 .. n) by its z-scores ((d - mean) / population standard deviation); all 0
+//! when the standard deviation is 0 (every distance the same, or n = 1).
+void z_score_column(float* column, std::size_t n);
 
 }  // namespace ratslam::sequence_matching

@@ -2,6 +2,7 @@
 #include "sequence_matching/frame_descriptor_encoder.hpp"
 
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
 #include <utility>
 
 #include "frontends/gist_descriptor.hpp"
@@ -67,7 +68,43 @@ class GistDescriptorEncoder final : public FrameDescriptorEncoder {
   DescriptorLayout layout_;
 };
 
+// raw+gist, ...: every part's descriptor, bytes and floats each back to back in part order.
+class FusedDescriptorEncoder final : public FrameDescriptorEncoder {
+ public:
+  explicit FusedDescriptorEncoder(std::vector<std::unique_ptr<FrameDescriptorEncoder>> parts)
+      : parts_(std::move(parts)) {
+    if (parts_.size() < 2)
+      throw std::invalid_argument("a fused descriptor needs at least two front ends");
+    for (const auto& p : parts_) {
+      if (p->layout().fused())
+        throw std::invalid_argument("a fused descriptor's part is itself fused");
+      layout_.parts.push_back(p->layout());
+    }
+  }
+  const DescriptorLayout& layout() const override { return layout_; }
+  FrameDescriptor encode(const cv::Mat& image, ChannelOrder order) const override {
+    FrameDescriptor d;
+    d.bytes.reserve(layout_.byte_size());
+    d.values.reserve(layout_.value_size());
+    for (const auto& p : parts_) {
+      const FrameDescriptor part = p->encode(image, order);
+      d.bytes.insert(d.bytes.end(), part.bytes.begin(), part.bytes.end());
+      d.values.insert(d.values.end(), part.values.begin(), part.values.end());
+    }
+    return d;
+  }
+
+ private:
+  std::vector<std::unique_ptr<FrameDescriptorEncoder>> parts_;
+  DescriptorLayout layout_;
+};
+
 }  // namespace
+
+std::unique_ptr<FrameDescriptorEncoder> make_fused_descriptor_encoder(
+    std::vector<std::unique_ptr<FrameDescriptorEncoder>> parts) {
+  return std::make_unique<FusedDescriptorEncoder>(std::move(parts));
+}
 
 std::unique_ptr<FrameDescriptorEncoder> make_template_descriptor_encoder(
     frontends::Preprocessor preprocess, const ViewTemplateParams& view) {

@@ -1,6 +1,7 @@
 // FrameDescriptorEncoder: one frame -> the descriptor its front end would match (--frontend raw,
 // hsi, ft: the pre-processing and OpenRatSLAM template encoding, quantised to 8 bits as the
-// template store holds it; gist: the L2-normalised Gist descriptor the GSOM compares).
+// template store holds it; gist: the L2-normalised Gist descriptor the GSOM compares; raw+gist:
+// both, fused).
 #pragma once
 
 #include <memory>
@@ -31,6 +32,11 @@ std::unique_ptr<FrameDescriptorEncoder> make_template_descriptor_encoder(
 //! The gist front end's: the L2-normalised Gist descriptor with `params`.
 std::unique_ptr<FrameDescriptorEncoder> make_gist_descriptor_encoder(
     const frontends::GistParams& params);
+//! A fused descriptor (--frontend raw+gist): every part's, in order (DescriptorLayout::parts;
+//! DistanceColumnStore says how their distances combine). Throws std::invalid_argument for
+//! fewer than two parts or a fused part.
+std::unique_ptr<FrameDescriptorEncoder> make_fused_descriptor_encoder(
+    std::vector<std::unique_ptr<FrameDescriptorEncoder>> parts);
 //! (Which front end has which: registry/frontend_registry.hpp.)
 
 }  // namespace ratslam::sequence_matching

@@ -39,6 +39,46 @@ class Reader {
   std::size_t at_ = 0;
 };
 
+void read_template_ids(Reader& in, std::uint64_t count, SequenceFrames* frames) {
+  frames->template_of_frame.resize(count);
+  for (std::uint64_t i = 0; i < count; ++i) {
+    const auto id = in.get<std::int32_t>();
+    if (id < 0)
+      throw std::invalid_argument("sequence view cells state: frame " + std::to_string(i) +
+                                  " has template " + std::to_string(id));
+    frames->template_of_frame[i] = id;
+  }
+  if (!in.done()) throw std::invalid_argument("sequence view cells state: trailing bytes");
+}
+
+// Kind 2: every frame's bytes, then every frame's floats (sequence_state.hpp).
+void read_fused_frames(Reader& in, std::uint8_t kind, std::size_t total,
+                       const DescriptorLayout& layout, SequenceFrames* frames) {
+  if (kind != 2 || !layout.fused())
+    throw std::invalid_argument(std::string("sequence view cells state: ") +
+                                (kind == 2 ? "fused descriptors, this front end's are not fused"
+                                           : "descriptors not fused, this front end's are"));
+  const auto byte_size = in.get<std::uint64_t>();
+  const auto value_size = in.get<std::uint64_t>();
+  if (byte_size != layout.byte_size() || value_size != layout.value_size())
+    throw std::invalid_argument(
+        "sequence view cells state: fused descriptors of " + std::to_string(byte_size) +
+        " bytes and " + std::to_string(value_size) + " floats, this front end makes " +
+        std::to_string(layout.byte_size()) + " and " + std::to_string(layout.value_size()));
+  const auto count = in.get<std::uint64_t>();
+  const std::uint64_t per = byte_size + value_size * sizeof(float);
+  if (per != 0 && count > total / per)
+    throw std::invalid_argument("sequence view cells state: truncated (" + std::to_string(count) +
+                                " frames announced)");
+  const std::uint8_t* bytes = in.take(count * byte_size);
+  frames->bytes.assign(bytes, bytes + count * byte_size);
+  const std::uint8_t* values = in.take(count * value_size * sizeof(float));
+  frames->values.resize(count * value_size);
+  if (!frames->values.empty())
+    std::memcpy(frames->values.data(), values, count * value_size * sizeof(float));
+  read_template_ids(in, count, frames);
+}
+
 }  // namespace
 
 std::vector<std::uint8_t> pack_sequence_state(const std::vector<std::uint8_t>& front_end,
@@ -47,6 +87,17 @@ std::vector<std::uint8_t> pack_sequence_state(const std::vector<std::uint8_t>& f
   std::vector<std::uint8_t> out;
   put<std::uint64_t>(out, front_end.size());
   out.insert(out.end(), front_end.begin(), front_end.end());
+  if (layout.fused()) {
+    put<std::uint8_t>(out, 2);
+    put<std::uint64_t>(out, layout.byte_size());
+    put<std::uint64_t>(out, layout.value_size());
+    put<std::uint64_t>(out, frames.template_of_frame.size());
+    out.insert(out.end(), frames.bytes.begin(), frames.bytes.end());
+    const auto* p = reinterpret_cast<const std::uint8_t*>(frames.values.data());
+    out.insert(out.end(), p, p + frames.values.size() * sizeof(float));
+    for (int id : frames.template_of_frame) put<std::int32_t>(out, id);
+    return out;
+  }
   put<std::uint8_t>(out, layout.bytes ? 1 : 0);
   put<std::uint64_t>(out, layout.size());
   put<std::uint64_t>(out, frames.template_of_frame.size());
@@ -67,7 +118,12 @@ std::vector<std::uint8_t> unpack_sequence_state(const std::vector<std::uint8_t>&
   const auto own_size = in.get<std::uint64_t>();
   const std::uint8_t* own = in.take(own_size);
   std::vector<std::uint8_t> front_end(own, own + own_size);
-  const bool bytes = in.get<std::uint8_t>() == 1;
+  const auto kind = in.get<std::uint8_t>();
+  if (kind == 2 || layout.fused()) {
+    read_fused_frames(in, kind, packed.size(), layout, frames);
+    return front_end;
+  }
+  const bool bytes = kind == 1;
   const auto size = in.get<std::uint64_t>();
   if (bytes != layout.bytes || size != layout.size())
     throw std::invalid_argument("sequence view cells state: descriptors of " +
@@ -88,15 +144,7 @@ std::vector<std::uint8_t> unpack_sequence_state(const std::vector<std::uint8_t>&
     frames->values.resize(count * size);
     std::memcpy(frames->values.data(), descriptors, count * size * sizeof(float));
   }
-  frames->template_of_frame.resize(count);
-  for (std::uint64_t i = 0; i < count; ++i) {
-    const auto id = in.get<std::int32_t>();
-    if (id < 0)
-      throw std::invalid_argument("sequence view cells state: frame " + std::to_string(i) +
-                                  " has template " + std::to_string(id));
-    frames->template_of_frame[i] = id;
-  }
-  if (!in.done()) throw std::invalid_argument("sequence view cells state: trailing bytes");
+  read_template_ids(in, count, frames);
   return front_end;
 }
 

@@ -3,7 +3,9 @@
 //
 // Layout, little-endian as the map store's byte order says: u64 length of the front end's
 // bytes, those bytes; u8 descriptor kind (1 = 8-bit, 0 = float); u64 descriptor size (bytes or
-// floats); u64 frame count F; F descriptors back to back; F int32 template ids.
+// floats); u64 frame count F; F descriptors back to back; F int32 template ids. A fused
+// descriptor (kind 2): u64 bytes and u64 floats per descriptor, u64 F, F * bytes bytes, F *
+// floats floats, F int32 template ids.
 #pragma once
 
 #include <cstdint>
@@ -14,8 +16,8 @@
 namespace ratslam::sequence_matching {
 
 struct SequenceFrames {
-  std::vector<std::uint8_t> bytes;  //!< 8-bit layouts: F * size bytes
-  std::vector<float> values;        //!< float layouts: F * size floats
+  std::vector<std::uint8_t> bytes;  //!< F * layout.byte_size() bytes
+  std::vector<float> values;        //!< F * layout.value_size() floats
   std::vector<int> template_of_frame;
 };
 

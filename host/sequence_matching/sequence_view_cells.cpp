@@ -105,10 +105,8 @@ ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order)
 
 void SequenceViewCells::append_frame(const FrameDescriptor& d, int template_id) {
   store_.append(d);
-  if (encoder_->layout().bytes)
-    bytes_.insert(bytes_.end(), d.bytes.begin(), d.bytes.end());
-  else
-    values_.insert(values_.end(), d.values.begin(), d.values.end());
+  bytes_.insert(bytes_.end(), d.bytes.begin(), d.bytes.end());      // (one of the two is empty
+  values_.insert(values_.end(), d.values.begin(), d.values.end());  // unless fused)
   if (template_id >= 0) {
     if (static_cast<std::size_t>(template_id) >= last_active_.size())
       last_active_.resize(static_cast<std::size_t>(template_id) + 1, -1);
@@ -149,18 +147,15 @@ void SequenceViewCells::restore(const ViewCellsState& state) {
     last_active_[id] = static_cast<long long>(t);
   }
   if (n == 0) return;
-  if (encoder_->layout().bytes)
-    store_.append_bytes(bytes_.data(), n);
-  else
-    store_.append_values(values_.data(), n);
-  const std::size_t per = encoder_->layout().size();
+  store_.append_frames(bytes_.data(), values_.data(), n);
+  const std::size_t byte_size = encoder_->layout().byte_size();
+  const std::size_t value_size = encoder_->layout().value_size();
   const std::size_t keep = static_cast<std::size_t>(params_.length) - 1;
   std::vector<float> full(n);
   for (std::size_t t = std::max<std::size_t>(1, n > keep ? n - keep : 0); t < n; ++t) {
-    if (encoder_->layout().bytes)
-      store_.columns(bytes_.data() + t * per, 1, full.data());
-    else
-      store_.columns(values_.data() + t * per, 1, full.data());
+    // A column of frame t is its distances to frames 0 .. t-1 only (the store holds all n).
+    store_.columns(bytes_.data() + t * byte_size, values_.data() + t * value_size, 1, full.data(),
+                   t);
     search_->push_column(full.data(), t);
   }
   last_ = SequenceDecision{};
