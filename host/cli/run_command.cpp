@@ -15,6 +15,7 @@
 #include "cli/semantic_run_options.hpp"
 #include "cli/sequence_input_options.hpp"
 #include "config/ini_config.hpp"
+#include "eval/result_warnings.hpp"
 #include "io/tuc_dataset.hpp"
 #include "pipeline/sequence_runner.hpp"
 #include "pipeline/tuc_input.hpp"
@@ -140,6 +141,9 @@ void execute(const RunArguments& args) {
       "{} loop-closure links, {:.1f} frames/s, {:.1f}% of stored templates read; outputs in {}",
       s.frames, s.templates, s.recognised_frames, s.experiences, s.links, s.loop_closures,
       s.frames_per_second, 100.0 * s.templates_read_fraction, args.out_dir);
+  // As `ratslam eval` warns for a collapsed store (eval/result_warnings.hpp).
+  const std::string collapse = eval::template_collapse_warning(s.templates, s.frames);
+  if (!collapse.empty()) spdlog::warn("{}", collapse);
   if (s.accuracy)
     spdlog::info(
         "ATE (RMSE after rigid alignment): final map {:.3f} m, online {:.3f} m, dead "
@@ -176,9 +180,20 @@ void add_run_command(CLI::App& app) {
                   "brings its own)")
       ->excludes(bag);
   add_output_options(run, args->out_dir, args->overwrite);
-  run->add_option("--frontend", args->frontend, front_end_option_help())
-      ->check(CLI::IsMember(
-          front_end_names([](const FrontEndEntry& e) { return bool(e.make_view_cells); })))
+  run->add_option("--frontend", args->frontend,
+                  front_end_option_help() +
+                      "; A+B (e.g. raw+gist, with --sequence): the fused sequence descriptors "
+                      "of A and B, A's view cells")
+      ->check(CLI::Validator(
+          [](std::string& name) -> std::string {
+            const FrontEndEntry* e = find_front_end(name);
+            if (e && e->make_view_cells) return "";
+            return "unknown front end '" + name + "' (valid: " +
+                   join_front_end_names(front_end_names(
+                       [](const FrontEndEntry& f) { return bool(f.make_view_cells); })) +
+                   ", or sequence front ends joined by '+')";
+          },
+          "FRONTEND"))
       ->capture_default_str()
       ->each([args](const std::string&) { args->frontend_given = true; });
   auto* map = run->add_option("--map", args->map_store,

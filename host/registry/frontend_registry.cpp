@@ -284,7 +284,7 @@ std::unique_ptr<FrameDescriptorEncoder> make_frame_descriptor_encoder(const std:
     throw std::invalid_argument(
         "sequence matching: front end '" + frontend +
         "' has no sequence descriptor (valid: " + join_front_end_names(sequence_frontend_names()) +
-        ", or two or more of them joined by '+', e.g. raw+gist)");
+        "); fused: two or more of them joined by '+', e.g. raw+gist");
   return e->make_frame_descriptor_encoder(config);
 }
 

@@ -96,7 +96,9 @@ TEST(FusedDescriptor, ColumnIsTheMeanOfThePartsZScores) {
   for (int i = 0; i < kFrames; ++i) EXPECT_NEAR(got[i], 0.5f * (r[i] + g[i]), 1e-5) << i;
   // Both parts agree on the place, so the fused column does too, well below every other.
   for (int i = 0; i < kFrames; ++i) {
-    if (i != 2) EXPECT_LT(got[2] + 0.5f, got[i]) << i;
+    if (i != 2) {
+      EXPECT_LT(got[2] + 0.5f, got[i]) << i;
+    }
   }
 
   // The batch form (what `ratslam match` packs) gives the same column.
@@ -133,10 +135,11 @@ TEST(FusedDescriptor, RegistryNamesAndErrors) {
 // Mixed bytes and floats through a save and a restore: the resumed cells decide exactly as the
 // uninterrupted ones (the restored columns are normalised over the frames they had online).
 TEST(FusedDescriptor, SequenceViewCellsResumeExactly) {
-  const SystemConfig c = small_config(6);
-  constexpr int kPlaces = 30;
+  SystemConfig c = small_config(5);
+  c.sequence.exclude_recent = 15;
+  constexpr int kPlaces = 20;
   std::mt19937 rng(5);
-  std::uniform_int_distribution<int> look(0, 7);  // 8 looks for 30 places: twins everywhere
+  std::uniform_int_distribution<int> look(0, 5);  // 6 looks for 20 places: twins everywhere
   std::vector<int> looks(kPlaces);
   for (int& l : looks) l = look(rng);
   std::vector<cv::Mat> frames;
@@ -148,18 +151,21 @@ TEST(FusedDescriptor, SequenceViewCellsResumeExactly) {
     auto backend = cpu();
     return make_front_end_view_cells(entry, {c, [backend] { return backend; }, none});
   };
+  // One run, its state saved at `stop` (Gist costs ~20 ms a frame: no second run to `stop`).
   auto whole = make();
+  const std::size_t stop = kPlaces + 8;
   std::vector<ViewMatch> expected;
-  for (const cv::Mat& f : frames) expected.push_back(whole->process(f, ChannelOrder::kBGR));
+  ViewCellsState saved;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    if (f == stop) saved = whole->state();
+    expected.push_back(whole->process(frames[f], ChannelOrder::kBGR));
+  }
   int correct = 0;
   for (int f = kPlaces; f < 2 * kPlaces; ++f) correct += expected[f].frame == f - kPlaces;
   EXPECT_GE(correct, kPlaces - c.sequence.length);  // revisits found despite the twins
 
-  auto first = make();
-  const std::size_t stop = kPlaces + 10;
-  for (std::size_t f = 0; f < stop; ++f) first->process(frames[f], ChannelOrder::kBGR);
   auto resumed = make();
-  resumed->restore(first->state());
+  resumed->restore(saved);
   for (std::size_t f = stop; f < frames.size(); ++f) {
     const ViewMatch m = resumed->process(frames[f], ChannelOrder::kBGR);
     ASSERT_EQ(m.id, expected[f].id) << "frame " << f;
