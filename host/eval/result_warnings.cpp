@@ -27,4 +27,18 @@ std::vector<std::string> result_warnings(const std::vector<PrPoint>& curve,
   return warnings;
 }
 
+std::string template_collapse_warning(std::size_t templates, std::size_t frames,
+                                      const ResultWarningLimits& limits) {
+  constexpr std::size_t kMinFrames = 20;
+  if (frames < kMinFrames) return "";
+  if (static_cast<double>(templates) >= limits.min_view_cell_fraction * static_cast<double>(frames))
+    return "";
+  return "the view cells collapsed: " + std::to_string(templates) + " template" +
+         (templates == 1 ? "" : "s") + " for " + std::to_string(frames) +
+         " frames, so nearly every frame matched one of a few templates and the map says little "
+         "about where the images were taken; the configuration does not suit these images (try "
+         "a lower vt_match_threshold or another preset, or `ratslam tune` on a short labelled "
+         "stretch)";
+}
+
 }  // namespace ratslam::eval

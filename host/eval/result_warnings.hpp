@@ -25,4 +25,10 @@ std::vector<std::string> result_warnings(const std::vector<PrPoint>& curve,
                                          const PrSummary& summary, std::size_t frames,
                                          const ResultWarningLimits& limits = {});
 
+//! `ratslam run`'s form of the first warning: a run of `frames` frames that made `templates`
+//! templates, fewer than limits.min_view_cell_fraction of its frames (and at least 20 frames,
+//! below which a short run may well revisit one place); empty when fine.
+std::string template_collapse_warning(std::size_t templates, std::size_t frames,
+                                      const ResultWarningLimits& limits = {});
+
 }  // namespace ratslam::eval

@@ -11,6 +11,7 @@ namespace {
 using ratslam::eval::PrPoint;
 using ratslam::eval::PrSummary;
 using ratslam::eval::result_warnings;
+using ratslam::eval::template_collapse_warning;
 
 PrPoint point(double threshold, std::size_t true_matches, std::size_t positives,
               std::size_t view_cells) {
@@ -55,6 +56,15 @@ TEST(ResultWarnings, NothingToJudgeGivesNoWarning) {
   EXPECT_TRUE(result_warnings({}, best_at(0), 400).empty());
   EXPECT_TRUE(result_warnings({point(0.1, 0, 0, 0)}, best_at(3), 400).empty());  // bad index
   EXPECT_TRUE(result_warnings({point(0.1, 0, 0, 0)}, best_at(0), 0).empty());
+}
+
+// `ratslam run`'s form: the case (4 templates for 111 frames) warns, 6 of 111 does not.
+TEST(ResultWarnings, RunTemplateCollapse) {
+  const std::string w = template_collapse_warning(4, 111);
+  EXPECT_NE(w.find("4 templates for 111 frames"), std::string::npos) << w;
+  EXPECT_NE(template_collapse_warning(1, 40).find("1 template for"), std::string::npos);
+  EXPECT_TRUE(template_collapse_warning(6, 111).empty());  // 5.4 % >= 5 %
+  EXPECT_TRUE(template_collapse_warning(1, 19).empty());   // too short to judge
 }
 
 }  // namespace
