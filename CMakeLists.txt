@@ -91,6 +91,8 @@ ratslam_add_layer(registry LINKS ratslam_eval)
 ratslam_add_layer(store LINKS ratslam_registry ratslam_config ratslam_io SQLite::SQLite3)
 ratslam_add_layer(pipeline LINKS ratslam_registry ratslam_store)
 ratslam_add_layer(synth LINKS ratslam_io)
+# `ratslam tune`: trials of a search space on a calibration set (host/tune/).
+ratslam_add_layer(tune LINKS ratslam_pipeline)
 # The live view (`--view`): a window drawn with OpenCV's highgui (Qt) on an X display. Only the
 # program and the live-view tests link it, not ratslam_host, so nothing else loads Qt.
 if(NOT TARGET opencv_highgui)
@@ -102,7 +104,7 @@ ratslam_add_layer(live_view LINKS ratslam_pipeline opencv_highgui X11::X11)
 # Every layer: what the programs, tests, benchmarks, fuzzers, the Python module and the installed
 # package (ratslam::ratslam) link.
 add_library(ratslam_host INTERFACE)
-target_link_libraries(ratslam_host INTERFACE ratslam_pipeline ratslam_synth)
+target_link_libraries(ratslam_host INTERFACE ratslam_pipeline ratslam_synth ratslam_tune)
 
 # The command-line program: one file per subcommand.
 file(GLOB RATSLAM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/cli/*.cpp)

@@ -15,6 +15,8 @@ void add_localise_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 //! `ratslam match`: batch sequence matching of a query traversal against a reference one.
 void add_match_command(CLI::App& app);
+//! `ratslam tune`: search a space of settings on a calibration set, choose on one part.
+void add_tune_command(CLI::App& app);
 //! `ratslam config`: print a preset or config file as INI.
 void add_config_command(CLI::App& app);
 //! `ratslam report`: a self-contained HTML page of an evaluation.

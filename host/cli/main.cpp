@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   ratslam::cli::add_localise_command(app);
   ratslam::cli::add_eval_command(app);
   ratslam::cli::add_match_command(app);
+  ratslam::cli::add_tune_command(app);
   ratslam::cli::add_report_command(app);
   ratslam::cli::add_config_command(app);
   try {

@@ -1,0 +1,213 @@
+// `ratslam tune`: search a declared space of settings on a calibration set (a reference and a
+// query traversal with ground truth), choose on the first part of the queries, report on the
+// rest, and write the chosen INI and a report (host/tune/). For batch schedulers the same work
+// splits into --trials-out (the trial list), --run-trial K (one trial) and --merge (the pick).
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "cli/config_options.hpp"
+#include "cli/output_option.hpp"
+#include "io/atomic_file.hpp"
+#include "io/frame_source.hpp"
+#include "io/output_folder.hpp"
+#include "tune/calibration.hpp"
+#include "tune/tune_report.hpp"
+#include "tune/tune_spec.hpp"
+
+namespace ratslam::cli {
+// (A named namespace of its own: the subcommands compile as one unity batch.)
+namespace tune_command {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+//! The base configuration without --config or --preset: no pixel crop, so any image size works.
+constexpr const char* kTuneDefaultPreset = "gardens_point";
+
+struct TuneArguments {
+  std::string reference_dir, query_dir, ground_truth, space_file, out_dir;
+  long long tolerance = -1;
+  double split = 0.5;
+  std::string frontend = "raw";
+  ConfigChoice config;
+  bool overwrite = false;
+  std::string trials_out;          // --trials-out FILE
+  std::string trials_file;         // --trials FILE (with --run-trial or --merge)
+  long long run_trial = -1;        // --run-trial K
+  std::vector<std::string> merge;  // --merge DIR...
+};
+
+std::string trial_file_name(std::size_t k) { return "trial_" + std::to_string(k) + ".json"; }
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot be read");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": not JSON: " + e.what());
+  }
+}
+
+tune::TuneSpec spec_of(const TuneArguments& args) {
+  if (args.reference_dir.empty() || args.query_dir.empty() || args.ground_truth.empty())
+    throw InputError("tune needs --reference, --query and --ground-truth (or --trials FILE)");
+  tune::TuneSpec spec;
+  LabelledConfig base = args.config.resolve_one(kTuneDefaultPreset);
+  spec.base = tune::tune_base_config(base.config);
+  spec.base_label = base.label;
+  spec.default_frontend = args.frontend;
+  spec.set.reference_images = list_image_folder(args.reference_dir);
+  spec.set.query_images = list_image_folder(args.query_dir);
+  spec.set.ground_truth = args.ground_truth;
+  spec.set.tolerance = args.tolerance;
+  spec.set.split = args.split;
+  spec.set.choose_queries();  // a split that leaves a part empty fails now
+  spec.space = args.space_file.empty() ? tune::default_search_space()
+                                       : tune::load_search_space(args.space_file);
+  return spec;
+}
+
+void log_pick(const tune::TrialResult& c) {
+  spdlog::info(
+      "chosen: trial {} ({}), choose best F1 {:.3f} at uniqueness {}; report F1 at that "
+      "threshold {:.3f}, report best F1 {:.3f}",
+      c.index, c.label, c.choose.summary.best_f1, c.choose.summary.threshold_at_best_f1,
+      c.report_at_chosen_threshold.f1, c.report.summary.best_f1);
+}
+
+void write_outputs(const TuneArguments& args, const tune::TuneSpec& spec,
+                   const std::vector<tune::TrialResult>& results, double seconds) {
+  OutputFolder folder(args.out_dir, tune::tune_output_files(), args.overwrite);
+  const std::size_t chosen = tune::pick_trial(results);
+  tune::write_tune_outputs(folder.path().string(), spec, results, chosen, seconds);
+  folder.commit();
+  log_pick(results[chosen]);
+  spdlog::info("outputs in {}", args.out_dir);
+}
+
+void execute(const TuneArguments& args) {
+  const auto start = Clock::now();
+  const bool batch = args.run_trial >= 0 || !args.merge.empty();
+  if (batch && args.trials_file.empty())
+    throw InputError("--run-trial and --merge read the trial list: give --trials FILE");
+  if (!batch && args.trials_out.empty() && args.out_dir.empty())
+    throw InputError("tune needs --out DIR (or --trials-out FILE)");
+  const tune::TuneSpec spec =
+      batch ? tune::spec_from_json(read_json(args.trials_file)) : spec_of(args);
+  const std::vector<tune::Trial> trials =
+      tune::enumerate_trials(spec.space, spec.base, spec.default_frontend);
+  if (!args.trials_out.empty()) {
+    write_file_atomically(args.trials_out, tune::spec_json(spec).dump(1) + "\n");
+    spdlog::info(
+        "{} trials in {}: run each with `ratslam tune --trials {} --run-trial K --out DIR`,"
+        " then `--merge DIR`",
+        trials.size(), args.trials_out, args.trials_out);
+    return;
+  }
+  if (args.out_dir.empty()) throw InputError("--run-trial and --merge need --out DIR");
+  if (args.run_trial >= 0) {
+    const auto k = static_cast<std::size_t>(args.run_trial);
+    if (k >= trials.size())
+      throw InputError("--run-trial " + std::to_string(k) + ": the list has " +
+                       std::to_string(trials.size()) + " trials (0.." +
+                       std::to_string(trials.size() - 1) + ")");
+    OutputFolder folder(args.out_dir, {trial_file_name(k)}, args.overwrite);
+    const tune::TrialResult r =
+        tune::run_trial(spec.set, trials[k], spec.base, spec.default_frontend, nullptr);
+    write_file_atomically((fs::path(folder.path()) / trial_file_name(k)).string(),
+                          tune::trial_result_json(r).dump(1) + "\n");
+    folder.commit();
+    spdlog::info("trial {} ({}): {}", k, r.label,
+                 r.error.empty() ? "choose best F1 " + std::to_string(r.choose.summary.best_f1)
+                                 : "failed: " + r.error);
+    return;
+  }
+  std::vector<tune::TrialResult> results;
+  if (!args.merge.empty()) {
+    // Every trial once, from whichever folder holds it.
+    results.resize(trials.size());
+    std::vector<bool> found(trials.size(), false);
+    for (const std::string& dir : args.merge)
+      for (std::size_t k = 0; k < trials.size(); ++k) {
+        const fs::path p = fs::path(dir) / trial_file_name(k);
+        if (found[k] || !fs::exists(p)) continue;
+        results[k] = tune::trial_result_from_json(read_json(p.string()));
+        if (results[k].index != k)
+          throw InputError(p.string() + " holds trial " + std::to_string(results[k].index));
+        found[k] = true;
+      }
+    for (std::size_t k = 0; k < trials.size(); ++k)
+      if (!found[k])
+        throw InputError("--merge: no " + trial_file_name(k) + " in the folders given (trial " +
+                         std::to_string(k) + ", " + trials[k].label() + ")");
+  } else {
+    spdlog::info("tune: {} trials on {} references and {} queries (choose: the first {}), base {}",
+                 trials.size(), spec.set.reference_images.size(), spec.set.query_images.size(),
+                 spec.set.choose_queries(), spec.base_label);
+    results = tune::run_trials(spec.set, trials, spec.base, spec.default_frontend);
+  }
+  write_outputs(args, spec, results, std::chrono::duration<double>(Clock::now() - start).count());
+}
+
+}  // namespace
+}  // namespace tune_command
+
+void add_tune_command(CLI::App& app) {
+  using tune_command::TuneArguments;
+  auto args = std::make_shared<TuneArguments>();
+  CLI::App* cmd = app.add_subcommand(
+      "tune",
+      "Search a space of settings on a calibration set (reference + query traversals with "
+      "ground truth): choose on the first part of the queries, report on the rest, write the "
+      "chosen INI and a report");
+  cmd->add_option("--reference", args->reference_dir, "reference image folder (natural order)");
+  cmd->add_option("--query", args->query_dir, "query image folder (natural order)");
+  cmd->add_option("--ground-truth", args->ground_truth,
+                  "correspondence CSV (index,<reference folder>,<query folder>,...)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--tolerance", args->tolerance,
+                  "places either side that still count as the true place (default 3)")
+      ->check(CLI::Range(0LL, 100000LL));
+  cmd->add_option("--split", args->split,
+                  "fraction of the queries, from the first, that chooses; the rest reports")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 0.99));
+  cmd->add_option("--space", args->space_file,
+                  "search space: INI ([space] setting = v1, v2, ...) or JSON ({\"setting\": "
+                  "[v1, v2]}); settings: frontend or section.key (default: frontend raw, gist, "
+                  "raw+gist x sequence.length 10, 20 x sequence.enhancement_radius 5, 10, 20)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--frontend", args->frontend, "front end when the space has no frontend axis")
+      ->capture_default_str();
+  add_config_options(cmd, args->config, ConfigCount::kOne,
+                     std::string("default ") + tune_command::kTuneDefaultPreset +
+                         "; the base every trial's settings are applied to");
+  cmd->add_option("--out", args->out_dir, "output folder (chosen.ini, report.md, ...)");
+  cmd->add_flag("--overwrite", args->overwrite,
+                "the output folder may hold an earlier tuning's outputs: remove exactly those");
+  cmd->add_option("--trials-out", args->trials_out,
+                  "write the trial list (JSON, everything a trial needs) and stop: for batch "
+                  "schedulers (Slurm arrays: one --run-trial per task, then --merge)");
+  cmd->add_option("--trials", args->trials_file, "the trial list --trials-out wrote")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--run-trial", args->run_trial,
+                  "run trial K of --trials alone; writes trial_K.json into --out")
+      ->check(CLI::Range(0LL, 1000000LL));
+  cmd->add_option("--merge", args->merge,
+                  "folders holding trial_K.json of every trial of --trials: pick and write the "
+                  "outputs into --out");
+  cmd->callback([args] { tune_command::execute(*args); });
+}
+
+}  // namespace ratslam::cli

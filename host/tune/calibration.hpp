@@ -1,0 +1,106 @@
+// The calibration set of `ratslam tune` and one trial's scores on it.
+//
+// A calibration set is a reference traversal and a query traversal with ground truth (the
+// `ratslam match` inputs). Its queries are split in two at `split` (a fraction of the query
+// count): the first part (queries 0 .. m-1) chooses, the second (m .. n-1) reports. Each part is
+// matched as a traversal of its own against all the references, so nothing of the report part
+// (not even as the earlier frames of a sequence, nor in the contrast enhancement, which runs
+// along the references) reaches a score of the choose part. The scores are `ratslam match`'s:
+// the batch sequence matcher and its uniqueness sweep against the ground truth.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "config/system_config.hpp"
+#include "eval/loop_closure_metrics.hpp"
+#include "sequence_matching/frame_descriptor.hpp"
+#include "tune/search_space.hpp"
+
+namespace ratslam::tune {
+
+struct CalibrationSet {
+  std::vector<std::string> reference_images;  //!< full paths, in order
+  std::vector<std::string> query_images;      //!< full paths, in order
+  std::string ground_truth;                   //!< correspondence CSV (match --ground-truth)
+  long long tolerance = -1;                   //!< places either side; < 0: 3
+  double split = 0.5;  //!< fraction of the queries (from the first) that chooses, in (0, 1)
+
+  //! m: the queries 0 .. m-1 choose. Throws std::invalid_argument for a split that leaves a
+  //! part empty.
+  std::size_t choose_queries() const;
+};
+
+//! One part's scores: the exact uniqueness sweep's curve and its summary.
+struct PartScores {
+  std::vector<eval::PrPoint> curve;
+  eval::PrSummary summary;
+  std::size_t queries = 0;
+  eval::PrPoint at_fixed_threshold;  //!< score_part's fixed_threshold, when given
+};
+
+struct TrialResult {
+  std::size_t index = 0;
+  std::string label;     //!< Trial::label()
+  std::string frontend;  //!< the trial's front end
+  std::string error;     //!< not empty: the trial failed (why); no scores
+  PartScores choose;     //!< the choosing part: what the pick reads
+  PartScores report;     //!< the report part (its own best F1 is an oracle figure)
+  //! The report part at the choose part's best-F1 threshold: the honest figure.
+  eval::PrPoint report_at_chosen_threshold;
+  double seconds = 0.0;
+};
+
+//! Every frame's descriptor of one front end with one configuration, shared by the trials that
+//! differ only in [sequence] settings.
+struct EncodedSet {
+  sequence_matching::DescriptorLayout layout;
+  std::vector<sequence_matching::FrameDescriptor> references, queries;
+};
+
+//! Encodings by key (front end and every non-[sequence] setting); thread-safe.
+class EncodingCache {
+ public:
+  //! The encoding of `set` for `frontend` with `config`, encoded now (images in parallel) unless
+  //! already there. Throws std::invalid_argument naming an image that cannot be read or encoded.
+  std::shared_ptr<const EncodedSet> get(const CalibrationSet& set, const std::string& frontend,
+                                        const SystemConfig& config);
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<std::once_flag>> once_;
+  std::map<std::string, std::shared_ptr<const EncodedSet>> done_;
+};
+
+//! The key an encoding is shared under.
+std::string encoding_key(const std::string& frontend, const SystemConfig& config);
+
+//! Runs trial `trial` (front end default `default_frontend`) on `set`: its configuration is
+//! `base` with the trial's settings; exclude_recent is raised to L as `ratslam match` does. A
+//! trial whose settings do not fit the data (a sequence longer than a part, an enhancement window
+//! wider than the references) comes back with `error` set, not thrown; bad input files throw.
+//! `cache` may be null (encode for this trial alone).
+TrialResult run_trial(const CalibrationSet& set, const Trial& trial, const SystemConfig& base,
+                      const std::string& default_frontend, EncodingCache* cache);
+
+//! Matches queries first_query .. first_query + queries - 1 alone (a traversal of their own)
+//! against every reference and sweeps them against their ground truth; fixed_threshold (may be
+//! null): also the point at that uniqueness threshold.
+PartScores score_part(const EncodedSet& encoded, std::size_t first_query, std::size_t queries,
+                      const SystemConfig& config, const CalibrationSet& set,
+                      const double* fixed_threshold = nullptr);
+
+}  // namespace ratslam::tune
+
+namespace ratslam::tune {
+
+//! Every trial, in parallel on all cores (TBB), sharing encodings; results in trial order.
+std::vector<TrialResult> run_trials(const CalibrationSet& set, const std::vector<Trial>& trials,
+                                    const SystemConfig& base, const std::string& default_frontend);
+
+}  // namespace ratslam::tune

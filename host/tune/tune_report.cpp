@@ -1,0 +1,143 @@
+// The pick and the tuning's outputs.
+#include "tune/tune_report.hpp"
+
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+#include "config/ini_config.hpp"
+#include "io/atomic_file.hpp"
+#include "pipeline/evaluation.hpp"
+
+namespace ratslam::tune {
+namespace {
+
+std::string fixed3(double v) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(3) << v;
+  return out.str();
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string trials_csv(const std::vector<TrialResult>& results, std::size_t chosen) {
+  std::ostringstream out;
+  out << "trial,settings,frontend,chosen,choose_best_f1,choose_threshold,choose_auc,"
+         "choose_recall_at_100_precision,report_best_f1,report_f1_at_chosen_threshold,"
+         "report_precision_at_chosen_threshold,report_recall_at_chosen_threshold,seconds,error\n";
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const TrialResult& r = results[i];
+    out << r.index << "," << csv_field(r.label) << "," << csv_field(r.frontend) << ","
+        << (i == chosen ? 1 : 0) << ",";
+    if (r.error.empty())
+      out << r.choose.summary.best_f1 << "," << r.choose.summary.threshold_at_best_f1 << ","
+          << r.choose.summary.auc << "," << r.choose.summary.recall_at_100_precision << ","
+          << r.report.summary.best_f1 << "," << r.report_at_chosen_threshold.f1 << ","
+          << r.report_at_chosen_threshold.precision << "," << r.report_at_chosen_threshold.recall;
+    else
+      out << ",,,,,,,";
+    out << "," << r.seconds << "," << csv_field(r.error) << "\n";
+  }
+  return out.str();
+}
+
+std::string report_md(const TuneSpec& spec, const std::vector<TrialResult>& results,
+                      std::size_t chosen, double seconds) {
+  const TrialResult& c = results[chosen];
+  const std::size_t m = spec.set.choose_queries();
+  std::ostringstream out;
+  out << "# ratslam tune\n\n"
+      << spec.set.reference_images.size() << " references, " << spec.set.query_images.size()
+      << " queries; base configuration " << spec.base_label << "; " << results.size()
+      << " trials in " << fixed3(seconds) << " s.\n\n"
+      << "**Split.** Queries 0.." << m - 1 << " choose (matched alone against every reference), "
+      << "queries " << m << ".." << spec.set.query_images.size() - 1
+      << " report (matched alone too); the pick reads the choose part only.\n\n"
+      << "**Chosen:** trial " << c.index << ", " << c.label << " (front end " << c.frontend
+      << "), uniqueness threshold " << c.choose.summary.threshold_at_best_f1 << ": choose best F1 "
+      << fixed3(c.choose.summary.best_f1) << "; report F1 at that threshold "
+      << fixed3(c.report_at_chosen_threshold.f1) << " (P "
+      << fixed3(c.report_at_chosen_threshold.precision) << ", R "
+      << fixed3(c.report_at_chosen_threshold.recall) << "), report best F1 "
+      << fixed3(c.report.summary.best_f1) << " (oracle).\n\n"
+      << "Use it as `--config chosen.ini --frontend " << c.frontend << "`.\n\n"
+      << "| trial | settings | choose best F1 | threshold | choose AUC | report F1 at threshold | "
+         "report best F1 | s |\n|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const TrialResult& r = results[i];
+    out << "| " << r.index << (i == chosen ? " **chosen**" : "") << " | " << r.label << " | ";
+    if (r.error.empty())
+      out << fixed3(r.choose.summary.best_f1) << " | " << r.choose.summary.threshold_at_best_f1
+          << " | " << fixed3(r.choose.summary.auc) << " | "
+          << fixed3(r.report_at_chosen_threshold.f1) << " | " << fixed3(r.report.summary.best_f1);
+    else
+      out << "failed: " << r.error << " | | | |";
+    out << " | " << fixed3(r.seconds) << " |\n";
+  }
+  out << "\nCurves of the chosen trial: pr_choose.csv, pr_report.csv (threshold = uniqueness).\n";
+  return out.str();
+}
+
+}  // namespace
+
+std::size_t pick_trial(const std::vector<TrialResult>& results) {
+  std::size_t best = results.size();
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (!results[i].error.empty()) continue;
+    if (best == results.size() ||
+        results[i].choose.summary.best_f1 > results[best].choose.summary.best_f1)
+      best = i;
+  }
+  if (best == results.size()) throw SearchSpaceError("tune: every trial failed");
+  return best;
+}
+
+SystemConfig chosen_config(const TuneSpec& spec, const TrialResult& chosen) {
+  SystemConfig c = trial_of(spec.space, chosen.index).config(spec.base);
+  c.sequence.uniqueness_threshold = chosen.choose.summary.threshold_at_best_f1;
+  c.validate();
+  return c;
+}
+
+std::vector<std::string> tune_output_files() {
+  return {"chosen.ini",    "trials.csv", "pr_choose.csv",
+          "pr_report.csv", "report.md",  "summary.json"};
+}
+
+void write_tune_outputs(const std::string& out, const TuneSpec& spec,
+                        const std::vector<TrialResult>& results, std::size_t chosen,
+                        double seconds) {
+  namespace fs = std::filesystem;
+  const fs::path dir(out);
+  const TrialResult& c = results.at(chosen);
+  const std::string ini = "# ratslam tune: trial " + std::to_string(c.index) + " (" + c.label +
+                          "); use with --frontend " + c.frontend + "\n" +
+                          format_ini_config(chosen_config(spec, c));
+  write_file_atomically((dir / "chosen.ini").string(), ini);
+  write_file_atomically((dir / "trials.csv").string(), trials_csv(results, chosen));
+  eval::write_pr_csv(c.choose.curve, (dir / "pr_choose.csv").string());
+  eval::write_pr_csv(c.report.curve, (dir / "pr_report.csv").string());
+  write_file_atomically((dir / "report.md").string(), report_md(spec, results, chosen, seconds));
+  nlohmann::json trials = nlohmann::json::array();
+  for (const TrialResult& r : results) trials.push_back(trial_result_json(r));
+  nlohmann::json summary = {
+      {"chosen_trial", c.index},
+      {"chosen_frontend", c.frontend},
+      {"chosen_settings", c.label},
+      {"chosen_threshold", c.choose.summary.threshold_at_best_f1},
+      {"choose_queries", spec.set.choose_queries()},
+      {"report_queries", spec.set.query_images.size() - spec.set.choose_queries()},
+      {"choose_best_f1", c.choose.summary.best_f1},
+      {"report_f1_at_chosen_threshold", c.report_at_chosen_threshold.f1},
+      {"report_best_f1", c.report.summary.best_f1},
+      {"seconds", seconds},
+      {"trials", trials}};
+  write_file_atomically((dir / "summary.json").string(), summary.dump(1) + "\n");
+}
+
+}  // namespace ratslam::tune

@@ -1,0 +1,31 @@
+// The pick of `ratslam tune` and what it writes: the chosen INI, the table of every trial, the
+// chosen trial's curves on both parts, a Markdown report and summary.json.
+//
+// The pick reads the choose part only: the trial with the highest best F1 there (ties: the lower
+// trial index); its uniqueness threshold at that best F1 becomes the chosen INI's
+// `[sequence] uniqueness_threshold`. The report part is reported, never read by the pick.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "tune/tune_spec.hpp"
+
+namespace ratslam::tune {
+
+//! The index into `results` of the chosen trial. Throws SearchSpaceError when every trial failed.
+std::size_t pick_trial(const std::vector<TrialResult>& results);
+
+//! The chosen configuration: `spec.base` with the trial's settings and the threshold.
+SystemConfig chosen_config(const TuneSpec& spec, const TrialResult& chosen);
+
+//! Files written into `out` (an existing folder): chosen.ini, trials.csv, pr_choose.csv,
+//! pr_report.csv, report.md, summary.json.
+std::vector<std::string> tune_output_files();
+//! Writes them, each atomically; `seconds`: the tuning's wall time.
+void write_tune_outputs(const std::string& out, const TuneSpec& spec,
+                        const std::vector<TrialResult>& results, std::size_t chosen,
+                        double seconds);
+
+}  // namespace ratslam::tune

@@ -1,0 +1,133 @@
+// The spec and the trial results as JSON.
+#include "tune/tune_spec.hpp"
+
+#include "config/ini_config.hpp"
+
+namespace ratslam::tune {
+namespace {
+
+using nlohmann::json;
+
+json curve_json(const std::vector<eval::PrPoint>& curve) {
+  json out = json::array();
+  for (const eval::PrPoint& p : curve)
+    out.push_back({p.threshold, p.counts.true_matches, p.counts.false_matches, p.counts.positives,
+                   p.counts.view_cells});
+  return out;
+}
+
+std::vector<eval::PrPoint> curve_from_json(const json& j) {
+  std::vector<eval::PrPoint> curve;
+  for (const json& p : j) {
+    eval::MatchCounts c;
+    c.true_matches = p.at(1).get<std::size_t>();
+    c.false_matches = p.at(2).get<std::size_t>();
+    c.positives = p.at(3).get<std::size_t>();
+    c.view_cells = p.at(4).get<std::size_t>();
+    curve.push_back(eval::make_pr_point(p.at(0).get<double>(), c));
+  }
+  return curve;
+}
+
+json part_json(const PartScores& s) {
+  return {{"queries", s.queries},
+          {"curve", curve_json(s.curve)},
+          {"fixed", curve_json({s.at_fixed_threshold})}};
+}
+
+PartScores part_from_json(const json& j) {
+  PartScores s;
+  s.queries = j.at("queries").get<std::size_t>();
+  s.curve = curve_from_json(j.at("curve"));
+  s.summary = eval::summarise_curve(s.curve);  // recomputed: the curve is the record
+  s.at_fixed_threshold = curve_from_json(j.at("fixed")).at(0);
+  return s;
+}
+
+}  // namespace
+
+SystemConfig tune_base_config(SystemConfig base) {
+  if (base.sequence.length == 0) base.sequence.length = kDefaultTuneSequenceLength;
+  base.validate();
+  return base;
+}
+
+json spec_json(const TuneSpec& spec) {
+  json space = json::array();
+  for (const SearchAxis& a : spec.space.axes)
+    space.push_back({{"setting", a.setting}, {"values", a.values}});
+  json trials = json::array();
+  for (std::size_t k = 0; k < spec.space.trials(); ++k) {
+    const Trial t = trial_of(spec.space, k);
+    json settings = json::object();
+    for (const auto& [s, v] : t.settings) settings[s] = v;
+    trials.push_back({{"index", k}, {"settings", settings}});
+  }
+  return {{"reference_images", spec.set.reference_images},
+          {"query_images", spec.set.query_images},
+          {"ground_truth", spec.set.ground_truth},
+          {"tolerance", spec.set.tolerance},
+          {"split", spec.set.split},
+          {"base_config", format_ini_config(spec.base)},
+          {"base_label", spec.base_label},
+          {"default_frontend", spec.default_frontend},
+          {"space", space},
+          {"trials", trials}};
+}
+
+TuneSpec spec_from_json(const json& j) {
+  try {
+    TuneSpec s;
+    s.set.reference_images = j.at("reference_images").get<std::vector<std::string>>();
+    s.set.query_images = j.at("query_images").get<std::vector<std::string>>();
+    s.set.ground_truth = j.at("ground_truth").get<std::string>();
+    s.set.tolerance = j.at("tolerance").get<long long>();
+    s.set.split = j.at("split").get<double>();
+    s.base =
+        parse_ini_config(j.at("base_config").get<std::string>(), "the trials file's base_config");
+    s.base_label = j.at("base_label").get<std::string>();
+    s.default_frontend = j.at("default_frontend").get<std::string>();
+    for (const json& a : j.at("space"))
+      s.space.axes.push_back(
+          {a.at("setting").get<std::string>(), a.at("values").get<std::vector<std::string>>()});
+    return s;
+  } catch (const json::exception& e) {
+    throw SearchSpaceError(std::string("trials file: ") + e.what());
+  } catch (const ConfigError& e) {
+    throw SearchSpaceError(std::string("trials file: ") + e.what());
+  }
+}
+
+json trial_result_json(const TrialResult& r) {
+  json j = {{"index", r.index},
+            {"label", r.label},
+            {"frontend", r.frontend},
+            {"error", r.error},
+            {"seconds", r.seconds}};
+  if (r.error.empty()) {
+    j["choose"] = part_json(r.choose);
+    j["report"] = part_json(r.report);
+  }
+  return j;
+}
+
+TrialResult trial_result_from_json(const json& j) {
+  try {
+    TrialResult r;
+    r.index = j.at("index").get<std::size_t>();
+    r.label = j.at("label").get<std::string>();
+    r.frontend = j.at("frontend").get<std::string>();
+    r.error = j.at("error").get<std::string>();
+    r.seconds = j.at("seconds").get<double>();
+    if (r.error.empty()) {
+      r.choose = part_from_json(j.at("choose"));
+      r.report = part_from_json(j.at("report"));
+      r.report_at_chosen_threshold = r.report.at_fixed_threshold;
+    }
+    return r;
+  } catch (const json::exception& e) {
+    throw SearchSpaceError(std::string("trial result: ") + e.what());
+  }
+}
+
+}  // namespace ratslam::tune

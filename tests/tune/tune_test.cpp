@@ -1,0 +1,207 @@
+// `ratslam tune`'s layer on a tiny synthetic calibration set: the search space's product and
+// files, the split (no query of the report part ever reaches a choice), the JSON path of the
+// batch schedulers (same pick as the local path).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
+
+#include "support/expect_error.hpp"
+#include "support/temp_dir.hpp"
+#include "tune/calibration.hpp"
+#include "tune/tune_report.hpp"
+#include "tune/tune_spec.hpp"
+
+namespace ratslam::tune {
+namespace {
+
+constexpr int kPlaces = 40;
+
+// 64x32 blocks: place p looks like texture p % 9 (single frames are ambiguous, runs are not);
+// `noise` seeds the jitter.
+cv::Mat place_image(int texture, int noise) {
+  std::mt19937 look(50 + texture), jit(noise);
+  std::uniform_int_distribution<int> level(30, 220), jitter(-6, 6);
+  cv::Mat image(32, 64, CV_8UC1);
+  for (int by = 0; by < 4; ++by)
+    for (int bx = 0; bx < 8; ++bx) {
+      const int v = level(look);
+      for (int y = by * 8; y < by * 8 + 8; ++y)
+        for (int x = bx * 8; x < bx * 8 + 8; ++x)
+          image.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>(v + jitter(jit));
+    }
+  return image;
+}
+
+int texture_of(int place) {
+  static const std::vector<int> t = [] {
+    std::mt19937 rng(3);
+    std::uniform_int_distribution<int> pick(0, 8);
+    std::vector<int> v(kPlaces);
+    for (int& x : v) x = pick(rng);
+    return v;
+  }();
+  return t[place];
+}
+
+std::string image_name(int i) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "img%03d.png", i);
+  return name;
+}
+
+// ref/ and qry/ (query q is place q); `report_look_offset` != 0 gives the report part's queries
+// other looks (what must not change any choice).
+CalibrationSet make_set(const test::TempDir& dir, const std::string& query_folder,
+                        int report_look_offset) {
+  std::filesystem::create_directories(dir.path() / "ref");
+  std::filesystem::create_directories(dir.path() / query_folder);
+  CalibrationSet set;
+  std::ofstream truth(dir.str("truth_" + query_folder + ".csv"));
+  truth << "index,ref," << query_folder << "\n";
+  for (int p = 0; p < kPlaces; ++p) {
+    const std::string r = dir.str("ref/" + image_name(p));
+    const std::string q = dir.str(query_folder + "/" + image_name(p));
+    cv::imwrite(r, place_image(texture_of(p), p));
+    const int look = p >= kPlaces / 2 ? texture_of(p) + report_look_offset : texture_of(p);
+    cv::imwrite(q, place_image(look, 1000 + p));
+    set.reference_images.push_back(r);
+    set.query_images.push_back(q);
+    truth << p << ",ref/" << image_name(p) << "," << query_folder << "/" << image_name(p) << "\n";
+  }
+  set.ground_truth = dir.str("truth_" + query_folder + ".csv");
+  set.tolerance = 1;
+  set.split = 0.5;
+  return set;
+}
+
+SystemConfig tiny_base() {
+  SystemConfig c;
+  c.view.template_x_size = 16;
+  c.view.template_y_size = 8;
+  c.view.vt_shift_match = 0;
+  c.view.vt_step_match = 1;
+  c.sequence.length = 4;
+  c.sequence.enhancement_radius = 3;
+  c.sequence.uniqueness_radius = 3;
+  c.sequence.exclude_recent = 50;  // online only; batch matching raises it to L anyway
+  return c;
+}
+
+SearchSpace tiny_space() {
+  return parse_search_space_ini(
+      "[space]\nsequence.length = 2, 5\nsequence.enhancement_radius = 2, 6\n", "tiny");
+}
+
+TEST(SearchSpace, ProductOrderAndFiles) {
+  const SearchSpace ini = parse_search_space_ini(
+      "# a comment\n[space]\nfrontend = raw, gist\nsequence.length = 5, 10, 20\n", "space.ini");
+  const SearchSpace json = parse_search_space_json(
+      R"({"frontend": ["raw", "gist"], "sequence.length": [5, 10, 20]})", "space.json");
+  ASSERT_EQ(ini.trials(), 6u);
+  ASSERT_EQ(json.trials(), 6u);
+  for (std::size_t k = 0; k < 6; ++k)
+    EXPECT_EQ(trial_of(ini, k).settings, trial_of(json, k).settings);
+  // The last axis fastest.
+  EXPECT_EQ(trial_of(ini, 1).label(), "frontend=raw sequence.length=10");
+  EXPECT_EQ(trial_of(ini, 3).label(), "frontend=gist sequence.length=5");
+  EXPECT_EQ(trial_of(ini, 5).frontend("raw"), "gist");
+  test::expect_error_mentioning<SearchSpaceError>(
+      [] { parse_search_space_ini("[grid]\n", "s.ini"); }, {"s.ini:1", "[grid]"});
+  test::expect_error_mentioning<SearchSpaceError>(
+      [] { parse_search_space_ini("[space]\nlength = 5\n", "s.ini"); }, {"s.ini:2", "length"});
+  test::expect_error_mentioning<SearchSpaceError>(
+      [] { parse_search_space_json(R"({"sequence.length": 5})", "s.json"); },
+      {"s.json", "sequence.length"});
+  // A value the INI parser refuses names the trial and the key.
+  const SearchSpace bad = parse_search_space_ini("[space]\nsequence.speed_min = 0.8, -1\n", "b");
+  test::expect_error_mentioning<SearchSpaceError>(
+      [&] { enumerate_trials(bad, tiny_base(), "raw"); }, {"trial 1", "speed_min"});
+  const SearchSpace fe = parse_search_space_ini("[space]\nfrontend = raw+semantic\n", "f");
+  test::expect_error_mentioning<SearchSpaceError>([&] { enumerate_trials(fe, tiny_base(), "raw"); },
+                                                  {"raw+semantic", "sequences"});
+}
+
+// The property the split promises: changing every query of the report part changes no score of
+// the choose part, hence no choice; the report scores do change (the test can fail).
+TEST(Tune, ReportPartNeverChooses) {
+  test::TempDir dir("ratslam_tune");
+  const CalibrationSet same = make_set(dir, "qry", 0);
+  const CalibrationSet other = make_set(dir, "qrx", 4);
+  const SystemConfig base = tiny_base();
+  const std::vector<Trial> trials = enumerate_trials(tiny_space(), base, "raw");
+  const std::vector<TrialResult> a = run_trials(same, trials, base, "raw");
+  const std::vector<TrialResult> b = run_trials(other, trials, base, "raw");
+  ASSERT_EQ(a.size(), 4u);
+  bool report_differs = false;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_TRUE(a[k].error.empty()) << a[k].error;
+    ASSERT_EQ(a[k].choose.curve.size(), b[k].choose.curve.size()) << k;
+    for (std::size_t i = 0; i < a[k].choose.curve.size(); ++i) {
+      EXPECT_EQ(a[k].choose.curve[i].threshold, b[k].choose.curve[i].threshold);
+      EXPECT_EQ(a[k].choose.curve[i].counts.true_matches, b[k].choose.curve[i].counts.true_matches);
+      EXPECT_EQ(a[k].choose.curve[i].counts.false_matches,
+                b[k].choose.curve[i].counts.false_matches);
+    }
+    report_differs = report_differs || a[k].report.summary.best_f1 != b[k].report.summary.best_f1;
+  }
+  EXPECT_TRUE(report_differs);
+  EXPECT_EQ(pick_trial(a), pick_trial(b));
+  // The sequences find this route: the pick is good on both parts of the unchanged set.
+  const TrialResult& chosen = a[pick_trial(a)];
+  EXPECT_GT(chosen.choose.summary.best_f1, 0.8);
+  EXPECT_GT(chosen.report_at_chosen_threshold.f1, 0.5);
+  EXPECT_EQ(chosen.choose.queries, 20u);
+  EXPECT_EQ(chosen.report.queries, 20u);
+}
+
+// The batch-scheduler path: the spec through JSON, each trial alone, the results through JSON,
+// the pick: the same as the local path, and the chosen INI carries the threshold.
+TEST(Tune, TrialsThroughJsonPickAsLocally) {
+  test::TempDir dir("ratslam_tune");
+  TuneSpec spec;
+  spec.set = make_set(dir, "qry", 0);
+  spec.base = tiny_base();
+  spec.space = tiny_space();
+  const std::vector<Trial> trials = enumerate_trials(spec.space, spec.base, "raw");
+  const std::vector<TrialResult> local = run_trials(spec.set, trials, spec.base, "raw");
+
+  const TuneSpec back = spec_from_json(nlohmann::json::parse(spec_json(spec).dump()));
+  const std::vector<Trial> back_trials = enumerate_trials(back.space, back.base, "raw");
+  std::vector<TrialResult> merged;
+  for (const Trial& t : back_trials) {
+    const TrialResult r = run_trial(back.set, t, back.base, back.default_frontend, nullptr);
+    merged.push_back(trial_result_from_json(nlohmann::json::parse(trial_result_json(r).dump())));
+  }
+  ASSERT_EQ(merged.size(), local.size());
+  for (std::size_t k = 0; k < local.size(); ++k) {
+    EXPECT_EQ(merged[k].choose.summary.best_f1, local[k].choose.summary.best_f1);
+    EXPECT_EQ(merged[k].report_at_chosen_threshold.f1, local[k].report_at_chosen_threshold.f1);
+  }
+  EXPECT_EQ(pick_trial(merged), pick_trial(local));
+  const TrialResult& c = local[pick_trial(local)];
+  const SystemConfig chosen = chosen_config(spec, c);
+  EXPECT_EQ(chosen.sequence.uniqueness_threshold, c.choose.summary.threshold_at_best_f1);
+  EXPECT_EQ(chosen.sequence.length,
+            trial_of(spec.space, c.index).config(spec.base).sequence.length);
+
+  write_tune_outputs(dir.str(), spec, local, pick_trial(local), 1.0);
+  for (const std::string& f : tune_output_files())
+    EXPECT_TRUE(std::filesystem::exists(dir.path() / f)) << f;
+}
+
+TEST(Tune, ATrialThatDoesNotFitFailsAlone) {
+  test::TempDir dir("ratslam_tune");
+  const CalibrationSet set = make_set(dir, "qry", 0);
+  const SearchSpace space = parse_search_space_ini("[space]\nsequence.length = 4, 30\n", "s");
+  const std::vector<TrialResult> r =
+      run_trials(set, enumerate_trials(space, tiny_base(), "raw"), tiny_base(), "raw");
+  EXPECT_TRUE(r[0].error.empty());
+  EXPECT_NE(r[1].error.find("longer than the 20 query frames"), std::string::npos) << r[1].error;
+  EXPECT_EQ(pick_trial(r), 0u);
+}
+
+}  // namespace
+}  // namespace ratslam::tune
