@@ -11,7 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libvulkan-dev glslc mesa-vulkan-drivers vulkan-validationlayers
   librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libroscpp-core-dev libfastcdr-dev
-  pybind11-dev python3-dev python3-numpy python3-pytest
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-distributed
   chromium
   opencv-data
   libx11-dev xvfb xauth

@@ -30,4 +30,5 @@ PYBIND11_MODULE(ratslam, m) {
   ratslam::python::bind_errors(m);
   ratslam::python::bind_system(m);
   ratslam::python::bind_evaluation(m);
+  ratslam::python::bind_tune(m);
 }

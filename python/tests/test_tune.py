@@ -1,0 +1,61 @@
+"""ratslam.tune: the local path and the Dask path (a local cluster of two worker processes on
+127.0.0.1) pick the same trial and write the same chosen INI."""
+import numpy as np
+import pytest
+
+import ratslam
+from conftest import block_texture, write_pgm
+
+SPACE = "[space]\nsequence.length = 2, 4\nsequence.enhancement_radius = 2, 5\n"
+
+
+@pytest.fixture
+def route(tmp_path):
+    """30 places (10 looks, so single frames are ambiguous) as ref/ and, with noise, qry/."""
+    rng = np.random.default_rng(7)
+    looks = [block_texture(rng) for _ in range(10)]
+    order = rng.integers(0, 10, size=30)
+    (tmp_path / "ref").mkdir()
+    (tmp_path / "qry").mkdir()
+    rows = ["index,ref,qry"]
+    for p, k in enumerate(order):
+        noise = rng.integers(-5, 6, size=looks[k].shape)
+        query = np.clip(looks[k].astype(np.int16) + noise, 0, 255).astype(np.uint8)
+        name = "img%02d.pgm" % p
+        write_pgm(tmp_path / "ref" / name, looks[k])
+        write_pgm(tmp_path / "qry" / name, query)
+        rows.append("%d,ref/%s,qry/%s" % (p, name, name))
+    (tmp_path / "truth.csv").write_text("\n".join(rows) + "\n")
+    (tmp_path / "space.ini").write_text(SPACE)
+    (tmp_path / "tiny.ini").write_text(
+        "[ratslam]\ntemplate_x_size=16\ntemplate_y_size=8\nvt_shift_match=0\n")
+    return tmp_path
+
+
+def tune_into(route, out, client=None):
+    return ratslam.tune(str(route / "ref"), str(route / "qry"), str(route / "truth.csv"),
+                        str(route / out), space=str(route / "space.ini"),
+                        config=str(route / "tiny.ini"), tolerance=1, client=client)
+
+
+def test_tune_locally_writes_the_chosen_ini(route):
+    summary = tune_into(route, "local")
+    assert summary["trials"] == 4
+    assert 0 <= summary["chosen_trial"] < 4
+    assert summary["choose_best_f1"] > 0.5
+    ini = (route / "local" / "chosen.ini").read_text()
+    assert "uniqueness_threshold=" in ini.replace(" ", "")
+
+
+def test_dask_cluster_picks_as_the_local_path(route):
+    distributed = pytest.importorskip("distributed")
+    local = tune_into(route, "local")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        assert len(client.scheduler_info()["workers"]) == 2
+        remote = tune_into(route, "dask", client=client)
+    assert remote == local
+    assert (route / "dask" / "chosen.ini").read_text() == \
+        (route / "local" / "chosen.ini").read_text()
+    assert (route / "dask" / "trials.csv").read_text().count("\n") == 5
