@@ -47,6 +47,7 @@ def test_tune_locally_writes_the_chosen_ini(route):
     assert "uniqueness_threshold=" in ini.replace(" ", "")
 
 
+@pytest.mark.filterwarnings("ignore::DeprecationWarning")  # tornado, inside distributed
 def test_dask_cluster_picks_as_the_local_path(route):
     distributed = pytest.importorskip("distributed")
     local = tune_into(route, "local")
