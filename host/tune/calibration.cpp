@@ -3,6 +3,7 @@
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
@@ -81,7 +82,10 @@ std::shared_ptr<const EncodedSet> EncodingCache::get(const CalibrationSet& set,
   // The first trial with this key encodes; the others wait for it (an exception lets the next
   // caller try again, as call_once does).
   std::call_once(*once, [&] {
-    auto encoded = encode_set(set, frontend, config);
+    // Isolated: while its images are encoded this thread runs none of the caller's other tasks
+    // (one of which could be a trial waiting on this very once_flag).
+    std::shared_ptr<const EncodedSet> encoded;
+    tbb::this_task_arena::isolate([&] { encoded = encode_set(set, frontend, config); });
     const std::lock_guard<std::mutex> lock(mutex_);
     done_[key] = std::move(encoded);
   });
@@ -158,6 +162,16 @@ namespace ratslam::tune {
 std::vector<TrialResult> run_trials(const CalibrationSet& set, const std::vector<Trial>& trials,
                                     const SystemConfig& base, const std::string& default_frontend) {
   EncodingCache cache;
+  // Every distinct encoding first, one after another (each on all cores): a trial task that
+  // waited inside another's encoding would hold its thread idle, or, stolen by the encoding
+  // thread itself, wait on its own call_once.
+  for (const Trial& t : trials) {
+    try {
+      cache.get(set, t.frontend(default_frontend), t.config(base));
+    } catch (const ConfigError&) {
+      // run_trial reports it for that trial
+    }
+  }
   std::vector<TrialResult> results(trials.size());
   tbb::parallel_for(std::size_t{0}, trials.size(), [&](std::size_t i) {
     results[i] = run_trial(set, trials[i], base, default_frontend, &cache);
