@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ratslam/engine/gist_distance.hpp"
+#include "read_range_check.hpp"
 
 namespace ratslam::engine {
 
@@ -29,6 +30,11 @@ class HostGistStore : public GistStore {
   }
 
   std::size_t size() const override { return values_.size() / dimension_; }
+
+  void read(std::size_t first, std::size_t count, float* out) override {
+    check_read_range("GistStore", first, count, size());
+    std::copy_n(values_.begin() + first * dimension_, count * dimension_, out);
+  }
 
  protected:
   std::vector<float> values_;  // size() * dimension() floats, vector by vector

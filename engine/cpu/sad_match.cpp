@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "cpu/cpu_kernels.hpp"
+#include "read_range_check.hpp"
 
 namespace ratslam::engine::cpu {
 namespace {
@@ -143,6 +144,7 @@ class SadStore final : public SadTemplateStore {
   SadMatch match(const std::uint8_t* query, const SadQuery& options,
                  SadPerTemplate* per_template) override;
   void similarity(const std::uint8_t* queries, std::size_t count, std::uint32_t* out) override;
+  void read(std::size_t first, std::size_t count, std::uint8_t* out) override;
 
  private:
   // What one call needs to know about its query.
@@ -214,6 +216,17 @@ void SadStore::append(const std::uint8_t* pixels, std::size_t count) {
       lo = std::min(lo, r);
       hi = std::max(hi, r);
     }
+  }
+}
+
+void SadStore::read(std::size_t first, std::size_t count, std::uint8_t* out) {
+  check_read_range("SadTemplateStore", first, count, size());
+  // The templates are kept transposed (append): back to row-major, the repeat left out.
+  const std::size_t width = static_cast<std::size_t>(shape_.width);
+  for (std::size_t n = 0; n < count; ++n) {
+    const std::uint8_t* src = templ(first + n);
+    std::uint8_t* dst = out + n * pixels_;
+    for (std::size_t i = 0; i < pixels_; ++i) dst[(i % height_) * width + i / height_] = src[i];
   }
 }
 

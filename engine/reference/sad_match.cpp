@@ -2,11 +2,13 @@
 // then every offset, the SAD accumulated in double row by row, abandoning the offset once the
 // partial sum exceeds the best so far (it can then only lose). Strict comparisons keep the
 // lowest template index, then the lowest offset, on ties.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
 
+#include "read_range_check.hpp"
 #include "reference/reference_kernels.hpp"
 
 namespace ratslam::engine::reference {
@@ -31,6 +33,11 @@ class SadStore final : public SadTemplateStore {
   }
 
   std::size_t size() const override { return sums_.size(); }
+
+  void read(std::size_t first, std::size_t count, std::uint8_t* out) override {
+    check_read_range("SadTemplateStore", first, count, size());
+    std::copy_n(pixels_.begin() + first * template_bytes(), count * template_bytes(), out);
+  }
 
   SadMatch match(const std::uint8_t* query, const SadQuery& options,
                  SadPerTemplate* per_template) override {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "read_range_check.hpp"
 #include "vulkan/chunk_naming.hpp"
 #include "vulkan/vulkan_kernels.hpp"
 
@@ -81,6 +82,27 @@ void VulkanGistStore::append(const float* vectors, std::size_t count) {
     size_ += n;
     vectors += n * dimension_;
     count -= n;
+  }
+}
+
+void VulkanGistStore::read(std::size_t first, std::size_t count, float* out) {
+  check_read_range("GistStore", first, count, size_);
+  const VkDeviceSize vector_bytes = dimension_ * sizeof(float);
+  const std::size_t batch_limit = std::max<std::size_t>(1, kStagingBytes / vector_bytes);
+  while (count > 0) {
+    const Chunk& chunk = chunks_[first / chunk_capacity_];  // every chunk but the last is full
+    const std::size_t n = std::min({count, chunk.first + chunk.count - first, batch_limit});
+    if (!read_back_ || read_back_.size() < n * vector_bytes)
+      read_back_ = Buffer(*context_, std::max<VkDeviceSize>(n * vector_bytes, 4096),
+                          MemoryUse::kReadback, "gist_distance.read_back");
+    VkCommandBuffer cmd = commands_.begin();
+    copy_buffer(cmd, chunk.vectors.buffer(), (first - chunk.first) * vector_bytes, read_back_, 0,
+                n * vector_bytes);
+    commands_.submit_and_wait();
+    std::memcpy(out, read_back_.mapped(), n * vector_bytes);
+    first += n;
+    count -= n;
+    out += n * dimension_;
   }
 }
 

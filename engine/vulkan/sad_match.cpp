@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "read_range_check.hpp"
 #include "vulkan/chunk_naming.hpp"
 #include "vulkan/vulkan_kernels.hpp"
 
@@ -121,6 +122,31 @@ void VulkanSadStore::append(const std::uint8_t* pixels, std::size_t count) {
     size_ += n;
     pixels += n * pixels_;
     count -= n;
+  }
+}
+
+void VulkanSadStore::read(std::size_t first, std::size_t count, std::uint8_t* out) {
+  check_read_range("SadTemplateStore", first, count, size_);
+  const VkDeviceSize stride_bytes = stride_words_ * 4u;
+  const std::size_t batch_limit = std::max<std::size_t>(1, kStagingBytes / stride_bytes);
+  while (count > 0) {
+    const SadChunk& chunk = chunks_[first / chunk_capacity_];  // every chunk but the last is full
+    const std::size_t n = std::min({count, chunk.first + chunk.count - first, batch_limit});
+    if (!read_back_ || read_back_.size() < n * stride_bytes)
+      read_back_ = Buffer(*context_, std::max<VkDeviceSize>(n * stride_bytes, 4096),
+                          MemoryUse::kReadback, "sad_match.read_back");
+    VkCommandBuffer cmd = commands_.begin();
+    copy_buffer(cmd, chunk.templates.buffer(), (first - chunk.first) * stride_bytes, read_back_, 0,
+                n * stride_bytes);
+    commands_.submit_and_wait();
+    const auto* words = static_cast<const std::uint32_t*>(read_back_.mapped());
+    for (std::size_t t = 0; t < n; ++t)  // as pack() made them: four pixels a word, first lowest
+      for (std::size_t i = 0; i < pixels_; ++i)
+        out[t * pixels_ + i] =
+            static_cast<std::uint8_t>(words[t * stride_words_ + (i >> 2)] >> ((i & 3u) * 8u));
+    first += n;
+    count -= n;
+    out += n * pixels_;
   }
 }
 

@@ -43,6 +43,7 @@ class VulkanSadStore final : public SadTemplateStore {
   SadMatch match(const std::uint8_t* query, const SadQuery& options,
                  SadPerTemplate* per_template) override;
   void similarity(const std::uint8_t* queries, std::size_t count, std::uint32_t* out) override;
+  void read(std::size_t first, std::size_t count, std::uint8_t* out) override;
 
  private:
   std::vector<std::uint32_t> spec_constants() const;
@@ -62,6 +63,7 @@ class VulkanSadStore final : public SadTemplateStore {
   Buffer staging_;                                        // uploads (templates, sums, queries)
   Buffer query_;                                          // one packed query (device)
   GrowableBuffer queries_;  // a batch of packed queries for similarity() (device)
+  Buffer read_back_;        // templates copied back for read(), made on first use
 };
 
 class VulkanGistStore final : public GistStore {
@@ -72,6 +74,7 @@ class VulkanGistStore final : public GistStore {
   void update(std::size_t index, const float* vector) override;
   std::size_t size() const override { return size_; }
   GistMatch match(const float* query, std::vector<float>* distances) override;
+  void read(std::size_t first, std::size_t count, float* out) override;
 
  private:
   struct Chunk {
@@ -91,6 +94,7 @@ class VulkanGistStore final : public GistStore {
   ComputePipeline pipeline_;
   Buffer staging_;
   Buffer query_;
+  Buffer read_back_;  // vectors copied back for read(), made on first use
 };
 
 //! The pose-cell step: two convolution passes on the device, sum and normalisation on the host.

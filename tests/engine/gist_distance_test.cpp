@@ -3,6 +3,7 @@
 // orders); the nearest index must be identical (inputs keep the best well separated).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -88,6 +89,23 @@ TEST_P(GistDistanceTest, EmptyStoreHasNoMatch) {
   EXPECT_EQ(m.index, -1);
   EXPECT_TRUE(std::isinf(m.distance));
   EXPECT_TRUE(distances.empty());
+}
+
+TEST_P(GistDistanceTest, ReadGivesBackTheStoredVectors) {
+  std::mt19937 rng(3);
+  auto store = backend_->create_gist_store(32);
+  std::vector<float> vectors = random_vectors(20, 32, rng);
+  store->append(vectors.data(), 20);
+  const auto replacement = random_vectors(1, 32, rng);
+  store->update(7, replacement.data());
+  std::copy(replacement.begin(), replacement.end(), vectors.begin() + 7 * 32);
+  std::vector<float> back(20 * 32);
+  store->read(0, 20, back.data());
+  EXPECT_EQ(back, vectors);
+  std::vector<float> one(32);
+  store->read(19, 1, one.data());
+  EXPECT_TRUE(std::equal(one.begin(), one.end(), vectors.begin() + 19 * 32));
+  EXPECT_THROW(store->read(19, 2, one.data()), std::out_of_range);
 }
 
 RATSLAM_INSTANTIATE_BACKEND_SUITE(GistDistanceTest);

@@ -3,6 +3,7 @@
 // against its own full scan.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -200,6 +201,27 @@ TEST_P(SadMatchTest, AppendingInPiecesEqualsAppendingAtOnce) {
   }
   EXPECT_EQ(actual_->size(), 200u);
   expect_same(test::planted_query(shape, pixels.data() + 150 * 600, 25, 5, rng));
+}
+
+TEST_P(SadMatchTest, ReadGivesBackTheAppendedTemplates) {
+  std::mt19937 rng(11);
+  for (const SadShape& shape : shapes()) {
+    SCOPED_TRACE(testing::Message()
+                 << shape.width << "x" << shape.height << (shape.panoramic ? " panoramic" : ""));
+    const std::size_t bytes = template_bytes(shape);
+    const std::vector<std::uint8_t> pixels = test::drifting_templates(shape, 40, rng);
+    actual_ = backend_->create_sad_store(shape);
+    actual_->append(pixels.data(), 25);
+    actual_->append(pixels.data() + 25 * bytes, 15);
+    std::vector<std::uint8_t> back(40 * bytes);
+    actual_->read(0, 40, back.data());
+    EXPECT_EQ(back, pixels);
+    std::vector<std::uint8_t> part(3 * bytes);
+    actual_->read(24, 3, part.data());  // across the two appends
+    EXPECT_TRUE(std::equal(part.begin(), part.end(), pixels.begin() + 24 * bytes));
+    actual_->read(40, 0, part.data());  // nothing, at the end
+    EXPECT_THROW(actual_->read(38, 3, part.data()), std::out_of_range);
+  }
 }
 
 RATSLAM_INSTANTIATE_BACKEND_SUITE(SadMatchTest);

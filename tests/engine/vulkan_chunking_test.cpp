@@ -65,6 +65,11 @@ TEST_F(ForcedLimitsTest, SadMatchAndSimilarityEqualTheReferenceAcrossChunks) {
     want->similarity(queries.data(), m, want_matrix.data());
     got->similarity(queries.data(), m, got_matrix.data());
     EXPECT_EQ(want_matrix, got_matrix);
+
+    // Read back from the device across chunk ends: the appended pixels.
+    std::vector<std::uint8_t> back((n - 3) * bytes);
+    got->read(3, n - 3, back.data());
+    EXPECT_TRUE(std::equal(back.begin(), back.end(), pixels.begin() + 3 * bytes));
   }
   test::expect_validation_clean(*backend);
 }
@@ -86,6 +91,11 @@ TEST_F(ForcedLimitsTest, GistDistanceEqualsTheReferenceAcrossChunks) {
     want->update(index, moved.data());
     got->update(index, moved.data());
   }
+  for (std::size_t index : {0, 9, 10, 150, 202})
+    std::copy(moved.begin(), moved.end(), vectors.begin() + index * dimension);
+  std::vector<float> back(203 * dimension);
+  got->read(0, 203, back.data());  // across chunk ends, the updates included
+  EXPECT_EQ(back, vectors);
   std::vector<float> query(vectors.begin() + 150 * dimension, vectors.begin() + 151 * dimension);
   query[3] += 0.01f;
   std::vector<float> want_distances, got_distances;

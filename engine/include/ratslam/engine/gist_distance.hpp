@@ -30,6 +30,10 @@ class GistStore {
   //! every squared distance (resized to size()). Float arithmetic: backends agree within a
   //! relative 1e-5 on distances (sums are accumulated in different orders).
   virtual GistMatch match(const float* query, std::vector<float>* distances = nullptr) = 0;
+  //! Copies vectors first, ..., first + count - 1 into `out` (count * dimension() floats), so a
+  //! caller that saves them needs no copy of its own. Throws std::out_of_range beyond size().
+  //! Vulkan reads them back from the device.
+  virtual void read(std::size_t first, std::size_t count, float* out) = 0;
 
  protected:
   explicit GistStore(std::size_t dimension) : dimension_(dimension) {}

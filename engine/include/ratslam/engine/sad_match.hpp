@@ -80,6 +80,11 @@ class SadTemplateStore {
   //! over all offsets (no prefilter). queries: count * width*height bytes.
   virtual void similarity(const std::uint8_t* queries, std::size_t count, std::uint32_t* out) = 0;
 
+  //! Copies templates first, ..., first + count - 1 into `out` as append() took them (count *
+  //! width*height bytes), so a caller that saves them needs no copy of its own. Throws
+  //! std::out_of_range beyond size(). Vulkan reads them back from the device.
+  virtual void read(std::size_t first, std::size_t count, std::uint8_t* out) = 0;
+
  protected:
   explicit SadTemplateStore(const SadShape& shape) : shape_(shape) {}
   SadShape shape_;
