@@ -140,6 +140,15 @@ store::MapStore open_run_store(const SystemConfig& config, const RunOptions& opt
   store::MapStore map_store = store::MapStore::open(options.map_store, true);
   map_store.check_same_run(config, options.front_end);
   map_store.check_same_front_end_settings(options.front_end_settings);
+  if (map_store.frames() == 0) {
+    // Killed before its first save: the store holds the configuration and nothing else, so the
+    // run starts again from frame 0 (the progress it would compare is not there).
+    spdlog::info(
+        "{} holds no saved frame yet (the run stopped before its first save): resuming "
+        "from frame 0",
+        options.map_store);
+    return map_store;
+  }
   map_store.restore(system);
   resumed = map_store.load_progress();
   if (resumed.visual_odometry != motion.visual())

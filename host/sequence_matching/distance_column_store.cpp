@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -19,6 +20,20 @@ DistanceColumnStore::DistanceColumnStore(const DescriptorLayout& layout,
 }
 
 std::size_t DistanceColumnStore::size() const { return sad_ ? sad_->size() : gist_->size(); }
+
+std::size_t DistanceColumnStore::descriptor_bytes() const {
+  return layout_.bytes ? layout_.size() : layout_.size() * sizeof(float);
+}
+
+void DistanceColumnStore::read(std::size_t first, std::size_t count, std::uint8_t* out) const {
+  if (sad_) {
+    sad_->read(first, count, out);
+    return;
+  }
+  std::vector<float> values(count * layout_.dimension);
+  gist_->read(first, count, values.data());
+  if (!values.empty()) std::memcpy(out, values.data(), values.size() * sizeof(float));
+}
 
 void DistanceColumnStore::append(const FrameDescriptor& d) {
   const std::size_t have = layout_.bytes ? d.bytes.size() : d.values.size();

@@ -1,8 +1,8 @@
-// DistanceColumnStore: every frame's descriptor, resident in a compute backend, and the distance
-// column of a query against all of them (no pruning): the input of sequence search. Distances
-// are in the front end's own units: mean |difference| per compared pixel in [0, 1] for 8-bit
-// templates (best over the template shifts, as the raw view cells measure it), L2 distance for
-// float vectors (the square root of gist_distance's squared distance).
+// DistanceColumnStore: every frame's descriptor, resident in a compute backend (its only copy), and
+// the distance column of a query against all of them (no pruning): the input of sequence search.
+// Distances are in the front end's own units: mean |difference| per compared pixel in [0, 1] for
+// 8-bit templates (best over the template shifts, as the raw view cells measure it), L2 distance
+// for float vectors (the square root of gist_distance's squared distance).
 #pragma once
 
 #include <cstddef>
@@ -28,6 +28,13 @@ class DistanceColumnStore {
   //! Appends `count` descriptors given back to back (bytes or floats, layout().size() each).
   void append_bytes(const std::uint8_t* bytes, std::size_t count);
   void append_values(const float* values, std::size_t count);
+
+  //! Bytes of one stored descriptor (layout().size() bytes, or floats of 4 bytes).
+  std::size_t descriptor_bytes() const;
+  //! Copies descriptors first, ..., first + count - 1 into `out` (count * descriptor_bytes(),
+  //! floats in host order) from the backend, which holds the only copy. Throws
+  //! std::out_of_range beyond size().
+  void read(std::size_t first, std::size_t count, std::uint8_t* out) const;
 
   //! out[i] = distance of `query` to stored descriptor i, for every i < size().
   void column(const FrameDescriptor& query, float* out);

@@ -1,5 +1,8 @@
 // The sequence view cells' part of a saved state (ViewCellsState::front_end): the front end's own
-// front_end bytes, then every stored frame's descriptor and the template active at it.
+// front_end bytes, the descriptor layout, and (map-store format version 3) every stored frame's
+// descriptor and the template active at it. From version 4 the frames travel in
+// ViewCellsState::frames (the store's `sequence_frames` rows) and this record holds F = 0, so it
+// no longer grows with the run; SequenceViewCells::restore reads either.
 //
 // Layout, little-endian as the map store's byte order says: u64 length of the front end's
 // bytes, those bytes; u8 descriptor kind (1 = 8-bit, 0 = float); u64 descriptor size (bytes or

@@ -105,10 +105,6 @@ ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order)
 
 void SequenceViewCells::append_frame(const FrameDescriptor& d, int template_id) {
   store_.append(d);
-  if (encoder_->layout().bytes)
-    bytes_.insert(bytes_.end(), d.bytes.begin(), d.bytes.end());
-  else
-    values_.insert(values_.end(), d.values.begin(), d.values.end());
   if (template_id >= 0) {
     if (static_cast<std::size_t>(template_id) >= last_active_.size())
       last_active_.resize(static_cast<std::size_t>(template_id) + 1, -1);
@@ -118,29 +114,54 @@ void SequenceViewCells::append_frame(const FrameDescriptor& d, int template_id) 
   template_of_frame_.push_back(template_id);
 }
 
-ViewCellsState SequenceViewCells::state(std::size_t first) const {
+ViewCellsState SequenceViewCells::state_since(std::size_t first, std::size_t first_frame) const {
+  const std::size_t n = template_of_frame_.size();
+  if (first_frame > n)
+    throw std::invalid_argument("SequenceViewCells::state_since: frame " +
+                                std::to_string(first_frame) + " of " + std::to_string(n));
   ViewCellsState s = inner_->state(first);
-  SequenceFrames frames;
-  frames.bytes = bytes_;
-  frames.values = values_;
-  frames.template_of_frame = template_of_frame_;
-  s.front_end = pack_sequence_state(s.front_end, frames, encoder_->layout());
+  s.front_end = pack_sequence_state(s.front_end, SequenceFrames{}, encoder_->layout());
+  ViewCellsFrames& frames = s.frames;
+  frames.first = first_frame;
+  frames.descriptor_bytes = store_.descriptor_bytes();
+  frames.descriptors.resize((n - first_frame) * frames.descriptor_bytes);
+  store_.read(first_frame, n - first_frame, frames.descriptors.data());
+  frames.templates.assign(template_of_frame_.begin() + static_cast<std::ptrdiff_t>(first_frame),
+                          template_of_frame_.end());
   return s;
 }
 
 void SequenceViewCells::restore(const ViewCellsState& state) {
-  SequenceFrames frames;
+  // A version-3 store packed every frame into front_end; from version 4 they come in `frames`.
+  SequenceFrames packed;
   ViewCellsState inner_state = state;
-  inner_state.front_end = unpack_sequence_state(state.front_end, encoder_->layout(), &frames);
+  inner_state.frames = {};
+  inner_state.front_end = unpack_sequence_state(state.front_end, encoder_->layout(), &packed);
+  const ViewCellsFrames& frames = state.frames;
+  const std::size_t per_bytes = store_.descriptor_bytes();
+  const std::size_t from_packed = packed.template_of_frame.size();
+  if (frames.size() > 0 && (frames.first != from_packed || frames.descriptor_bytes != per_bytes ||
+                            frames.descriptors.size() != frames.size() * per_bytes))
+    throw std::invalid_argument(
+        "sequence view cells state: frames from " + std::to_string(frames.first) + " of " +
+        std::to_string(frames.descriptor_bytes) + "-byte descriptors (" +
+        std::to_string(frames.descriptors.size()) + " bytes for " + std::to_string(frames.size()) +
+        " frames) after " + std::to_string(from_packed) +
+        " packed ones; this front end's descriptors have " + std::to_string(per_bytes) + " bytes");
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    if (frames.templates[i] < 0)
+      throw std::invalid_argument("sequence view cells state: frame " +
+                                  std::to_string(frames.first + i) + " has template " +
+                                  std::to_string(frames.templates[i]));
   inner_->restore(inner_state);
-  // A fresh store and search: the descriptors go back to the backend, and the newest L - 1
-  // columns are recomputed (a column of frame t holds its distances to frames 0 .. t-1, which do
-  // not depend on frames stored later).
+  // A fresh store and search: the descriptors go to the backend (their only copy), and the
+  // newest L - 1 columns are recomputed (a column of frame t holds its distances to frames
+  // 0 .. t-1, which do not depend on frames stored later).
   store_ = DistanceColumnStore(encoder_->layout(), backend_);
   search_ = make_search(*backend_, params_);
-  bytes_ = std::move(frames.bytes);
-  values_ = std::move(frames.values);
-  template_of_frame_ = std::move(frames.template_of_frame);
+  template_of_frame_ = std::move(packed.template_of_frame);
+  template_of_frame_.insert(template_of_frame_.end(), frames.templates.begin(),
+                            frames.templates.end());
   const std::size_t n = template_of_frame_.size();
   last_active_.clear();
   for (std::size_t t = 0; t < n; ++t) {
@@ -148,23 +169,32 @@ void SequenceViewCells::restore(const ViewCellsState& state) {
     if (id >= last_active_.size()) last_active_.resize(id + 1, -1);
     last_active_[id] = static_cast<long long>(t);
   }
+  last_ = SequenceDecision{};
+  localising_ = false;
   if (n == 0) return;
-  if (encoder_->layout().bytes)
-    store_.append_bytes(bytes_.data(), n);
-  else
-    store_.append_values(values_.data(), n);
-  const std::size_t per = encoder_->layout().size();
+  // Frame t's descriptor: from the packed record (t < from_packed) or from `frames`.
+  auto descriptor = [&](std::size_t t) -> const void* {
+    if (t < from_packed)
+      return encoder_->layout().bytes
+                 ? static_cast<const void*>(packed.bytes.data() + t * per_bytes)
+                 : packed.values.data() + t * encoder_->layout().size();
+    return frames.descriptors.data() + (t - from_packed) * per_bytes;
+  };
+  auto append = [&](std::size_t begin, std::size_t count) {
+    if (count == 0) return;
+    if (encoder_->layout().bytes)
+      store_.append_bytes(static_cast<const std::uint8_t*>(descriptor(begin)), count);
+    else
+      store_.append_values(static_cast<const float*>(descriptor(begin)), count);
+  };
+  append(0, from_packed);
+  append(from_packed, frames.size());
   const std::size_t keep = static_cast<std::size_t>(params_.length) - 1;
   std::vector<float> full(n);
   for (std::size_t t = std::max<std::size_t>(1, n > keep ? n - keep : 0); t < n; ++t) {
-    if (encoder_->layout().bytes)
-      store_.columns(bytes_.data() + t * per, 1, full.data());
-    else
-      store_.columns(values_.data() + t * per, 1, full.data());
+    store_.columns(descriptor(t), 1, full.data());
     search_->push_column(full.data(), t);
   }
-  last_ = SequenceDecision{};
-  localising_ = false;
 }
 
 }  // namespace ratslam::sequence_matching

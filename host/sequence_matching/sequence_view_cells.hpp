@@ -11,8 +11,9 @@
 // end's view cells do not see the frame. Otherwise (no decision yet, or not unique) the front
 // end's view cells decide as they do alone (match or novelty); with single_frame_loops = 0 a
 // match of theirs onto a template not active within the last exclude_recent frames is held
-// back, and the frame stays at the previous frame's template (ViewMatch::frame = t - 1). Frames before the L-th, or with
-// fewer than 2R+1 or no searchable stored frames, get no sequence decision.
+// back, and the frame stays at the previous frame's template (ViewMatch::frame = t - 1). Frames
+// before the L-th, or with fewer than 2R+1 or no searchable stored frames, get no sequence
+// decision.
 #pragma once
 
 #include <cstddef>
@@ -66,12 +67,17 @@ class SequenceViewCells final : public ViewCells {
   //! Localisation against the stored frames (none are added): the same search over every stored
   //! frame (no exclude_recent: the query is another session), else the front end's recognise().
   ViewMatch recognise(const cv::Mat& image, ChannelOrder order) override;
-  //! The front end's records; front_end carries the front end's own front_end bytes, then every
-  //! stored frame's descriptor and the template active at it (sequence_state.cpp says how).
-  ViewCellsState state(std::size_t first = 0) const override;
+  //! The front end's records, with every stored frame's descriptor and the template active at
+  //! it in `frames` (read back from the backend, which holds the only copy); front_end carries
+  //! the front end's own front_end bytes and the descriptor layout (sequence_state.hpp).
+  ViewCellsState state(std::size_t first = 0) const override { return state_since(first, 0); }
+  //! As state(first), with the frames from first_frame on only (<= frames(), else
+  //! std::invalid_argument).
+  ViewCellsState state_since(std::size_t first, std::size_t first_frame) const override;
   bool cells_change() const override { return inner_->cells_change(); }
-  //! Restores the front end and the stored frames, and recomputes the newest L - 1 columns from
-  //! them, so the next frame decides exactly as in the run that saved the state.
+  //! Restores the front end and the stored frames (those of `frames`, after any a version-3
+  //! front_end record holds: frames.first must be their count), and recomputes the newest L - 1
+  //! columns from them, so the next frame decides exactly as in the run that saved the state.
   void restore(const ViewCellsState& state) override;
   std::vector<MapObject> last_frame_objects() const override {
     return inner_->last_frame_objects();
@@ -94,10 +100,8 @@ class SequenceViewCells final : public ViewCells {
   std::unique_ptr<FrameDescriptorEncoder> encoder_;
   SequenceParams params_;
   std::shared_ptr<engine::ComputeBackend> backend_;
-  DistanceColumnStore store_;
+  DistanceColumnStore store_;  // every stored frame's descriptor: their only copy
   std::unique_ptr<engine::SequenceSearch> search_;
-  std::vector<std::uint8_t> bytes_;  // every stored frame's descriptor (8-bit layouts)
-  std::vector<float> values_;        // every stored frame's descriptor (float layouts)
   std::vector<int> template_of_frame_;
   std::vector<long long> last_active_;  // template id -> last frame it was active at
   std::vector<float> column_;

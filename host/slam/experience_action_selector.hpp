@@ -57,6 +57,11 @@ class ExperienceActionSelector {
   std::size_t size() const { return experiences_.size(); }
 
   ExperienceSelectorState state() const;
+  //! ExperienceSelectorState::experiences and previous_view without copying them.
+  const std::vector<ExperienceSelectorState::Experience>& experiences() const {
+    return experiences_;
+  }
+  int previous_view() const { return previous_view_; }
   //! Continues from a saved state. Throws std::invalid_argument (leaving the selector
   //! unchanged) for a negative view id, a non-finite pose or a current experience it lacks.
   void restore(const ExperienceSelectorState& state);

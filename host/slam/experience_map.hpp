@@ -114,6 +114,10 @@ class ExperienceMap {
   const std::vector<ExperienceLink>& links() const { return links_; }
 
   ExperienceMapState state() const;
+  //! state() without its experiences, links and objects (a store saves those as rows).
+  ExperienceMapState dead_reckoning() const {
+    return {{}, {}, {}, current_, accum_dx_, accum_dy_, accum_dt_, facing_, time_};
+  }
   //! Continues from a saved state: afterwards the map behaves exactly as the one that wrote it.
   //! Throws std::invalid_argument (leaving the map unchanged) for experience ids out of order,
   //! a link or object naming an unknown experience, a current experience it lacks, or a

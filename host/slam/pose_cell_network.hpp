@@ -91,6 +91,9 @@ class PoseCellNetwork {
   const PoseCellParams& params() const { return params_; }
 
   PoseCellState state() const;
+  //! PoseCellState::views and current_view without copying them (a store saves the changed ones).
+  const std::vector<PoseCellState::ViewCell>& views() const { return views_; }
+  int current_view() const { return current_view_; }
   //! Continues from a saved state: afterwards the network behaves exactly as the one that wrote
   //! it. Throws std::invalid_argument (leaving the network unchanged) for a grid of another size,
   //! a non-finite value, or a current view that is not a stored view cell.

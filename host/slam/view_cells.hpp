@@ -17,6 +17,17 @@
 
 namespace ratslam {
 
+//! The per-frame records of view cells that keep one for every frame they saw (sequence view
+//! cells: each frame's descriptor and the template active at it; sequence_state.hpp): frames
+//! first, first + 1, ..., a map store appends them as rows. Empty for the other front ends.
+struct ViewCellsFrames {
+  std::size_t first = 0;                  //!< frame number of the first record
+  std::size_t descriptor_bytes = 0;       //!< bytes of one descriptor (host order for floats)
+  std::vector<std::uint8_t> descriptors;  //!< size() * descriptor_bytes, frame by frame
+  std::vector<int> templates;             //!< the template active at each frame
+  std::size_t size() const { return templates.size(); }
+};
+
 //! The learned view cells as one byte record per cell, for the map store (host/store). Record i
 //! is cell first + i: TemplateViewCells writes the template's 8-bit pixels; GsomViewCells its
 //! neuron (gsom_view_cells.hpp says how); SemanticViewCells the template's pixels, with its
@@ -30,6 +41,8 @@ struct ViewCellsState {
   //! What the front end's decisions depend on beyond its cells, always whole whatever `first`
   //! is (semantic: label vocabulary, label totals, frames seen); empty for the others.
   std::vector<std::uint8_t> front_end;
+  //! Per-frame records (ViewCellsFrames); state() gives every frame's, state_since() fewer.
+  ViewCellsFrames frames;
 };
 
 class ViewCells {
@@ -50,6 +63,12 @@ class ViewCells {
   //! True when a cell's record can change after it was made (GSOM adapts its winner), so a store
   //! must rewrite every record rather than append the new ones.
   virtual bool cells_change() const { return false; }
+  //! state(first) with the per-frame records (ViewCellsState::frames) of frames first_frame on
+  //! only, for a store that appends them; front ends that keep none give state(first).
+  virtual ViewCellsState state_since(std::size_t first, std::size_t first_frame) const {
+    (void)first_frame;
+    return state(first);
+  }
   //! Replaces every cell with those of `state` (first must be 0): afterwards the view cells
   //! behave exactly as those that wrote it. Throws std::invalid_argument for another kind or a
   //! record of the wrong size, and then holds no cells.

@@ -2,6 +2,8 @@
 // are in map_store_save.cpp and map_store_load.cpp, the tables in store_tables.cpp.
 #include "store/map_store.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cstring>
 #include <ctime>
@@ -13,6 +15,7 @@
 #include <utility>
 
 #include "config/ini_config.hpp"
+#include "store/leftover_creations.hpp"
 #include "store/row_io.hpp"
 #include "store/store_tables.hpp"
 #include "store/view_cell_kind.hpp"
@@ -75,6 +78,12 @@ bool is_closed_wal_store(const std::string& path) {
   return header[18] == 2 && header[19] == 2 && !fs::exists(path + "-wal", ec);
 }
 
+// Removes what a killed creation of `path` left beside it, saying so.
+void clean_leftover_creations(const std::string& path) {
+  for (const std::string& name : remove_leftover_creations(path))
+    spdlog::info("removed {}, left by a creation of {} that was stopped", name, path);
+}
+
 }  // namespace
 
 std::string utc_timestamp_now() {
@@ -103,6 +112,7 @@ void MapStore::fail(const std::string& what) const { throw MapStoreError(path() 
 MapStore MapStore::create(const std::string& path, const SystemConfig& config,
                           const std::string& front_end, const std::string& front_end_settings) {
   check_new_store_path(path);
+  clean_leftover_creations(path);
   std::error_code ec;
   // Built under a temporary name, then renamed: a crash never leaves a half-made store at path.
   std::random_device rd;
@@ -172,6 +182,7 @@ MapStore MapStore::open(const std::string& path, bool writable) {
   if (!fs::exists(path, ec)) throw MapStoreError(path + ": no such map store");
   if (fs::is_directory(path, ec)) throw MapStoreError(path + ": is a folder, not a map store file");
   if (!fs::is_regular_file(path, ec)) throw MapStoreError(path + ": not a file");
+  if (writable) clean_leftover_creations(path);
   // Read-only, a store whose last writer closed it needs no locks: opened as immutable, SQLite
   // makes no -shm/-wal files. A store being written (or left by a killed run) has its -wal file,
   // which holds its latest saves, so it is read through SQLite's locks as usual.
@@ -267,6 +278,14 @@ void MapStore::read_header() {
   saved_view_cells_ = static_cast<std::size_t>(db_.query_int("SELECT COUNT(*) FROM view_cells"));
   saved_links_ = static_cast<std::size_t>(db_.query_int("SELECT COUNT(*) FROM links"));
   saved_objects_ = static_cast<std::size_t>(db_.query_int("SELECT COUNT(*) FROM objects"));
+  if (format_version_ >= 4) {
+    // The sequence view cells store every frame they see; a run without them stores none.
+    saved_sequence_frames_ =
+        static_cast<std::size_t>(db_.query_int("SELECT COUNT(*) FROM sequence_frames"));
+    if (saved_sequence_frames_ != 0 && saved_sequence_frames_ != frames_)
+      fail("table sequence_frames holds " + std::to_string(saved_sequence_frames_) +
+           " frames but table frames " + std::to_string(frames_));
+  }
   read_sessions();
 }
 

@@ -16,15 +16,18 @@
 #include "io/sqlite_database.hpp"
 #include "slam/system.hpp"
 #include "slam/visual_odometry.hpp"
+#include "store/row_fingerprints.hpp"
 
 namespace ratslam::store {
 
 //! The map-store format this program writes. Raise it with any change to the schema or to a
 //! blob's layout. Version 2 added a checksum to every row and the semantic front end; version 3
-//! the `sessions` table. Version-2 stores are read as one session and become version 3 with their
-//! first save (which only adds the table); version-1 stores are refused naming their version
+//! the `sessions` table; version 4 the `pose_cell_views` and `sequence_frames` tables (rows that
+//! a save appends or rewrites one by one, where version 3 rewrote two growing blobs). Version-2
+//! stores are read as one session; version-2 and -3 stores become version 4 with their first
+//! save (which adds the tables); version-1 stores are refused naming their version
 //! (docs/map-store.md).
-constexpr int kMapStoreFormatVersion = 3;
+constexpr int kMapStoreFormatVersion = 4;
 //! The oldest format this program reads.
 constexpr int kOldestReadableMapStoreFormatVersion = 2;
 //! SQLite's application_id of a ratslam map store ("RSMS"): tells one from any other database.
@@ -56,6 +59,13 @@ struct MapSession {
 
 //! Now as MapSession::started writes it (UTC, ISO 8601, whole seconds).
 std::string utc_timestamp_now();
+
+//! The rows one save wrote, per table (what it cost: docs/map-store.md, "Saving").
+struct SaveRows {
+  std::size_t frames = 0, view_cells = 0, sequence_frames = 0;
+  std::size_t experiences = 0, pose_cell_views = 0;  //!< those whose values changed
+  std::size_t links = 0;
+};
 
 //! Where the sequence runner stands, beyond the system's own state.
 struct SequenceProgress {
@@ -121,12 +131,16 @@ class MapStore {
 
   //! Saves the system after `frames.back()` in one transaction: the frames since the last save
   //! (which must continue it), new view cells (all of them for a front end whose cells change),
-  //! every experience (relaxation moves them), new links and objects, the sessions and the
-  //! remaining state. The first save switches the store to WAL mode and turns a version-2 store
-  //! into version 3 (adds the sessions table), so a store opened for writing but never saved
-  //! into is left as it was. Nothing is changed when it throws.
+  //! the sequence view cells' frames since the last save, the experiences and pose-cell views
+  //! whose values changed since the last save of this MapStore (all of them at its first save),
+  //! new links and objects, the sessions and the remaining state. The first save switches the
+  //! store to WAL mode and turns a version-2 or -3 store into version 4 (adds the tables), so a
+  //! store opened for writing but never saved into is left as it was. Nothing is changed when
+  //! it throws.
   void save(const RatSlamSystem& system, const std::vector<StoredFrame>& frames,
             const SequenceProgress& progress);
+  //! The rows the last save wrote.
+  const SaveRows& last_save_rows() const { return last_save_rows_; }
 
   //! The saved state, ready for RatSlamSystem::restore (nullopt: never saved into); throws
   //! MapStoreError for any malformed row or blob, or a row whose checksum does not match its
@@ -142,6 +156,7 @@ class MapStore {
   MapStore(SqliteDatabase db);
   void read_header();
   void read_sessions();
+  void upgrade_format();
   [[noreturn]] void fail(const std::string& what) const;
 
   SqliteDatabase db_;
@@ -152,6 +167,9 @@ class MapStore {
   std::string front_end_settings_;
   std::size_t frames_ = 0;
   std::size_t saved_view_cells_ = 0, saved_links_ = 0, saved_objects_ = 0;
+  std::size_t saved_sequence_frames_ = 0;
+  RowFingerprints experience_prints_, view_prints_;  // rows as this MapStore last saved them
+  SaveRows last_save_rows_;
   std::vector<MapSession> sessions_;
   bool saved_since_open_ = false;  //!< a save switched the store to WAL mode
 };

@@ -147,6 +147,33 @@ void read_map(const SqliteDatabase& db, ExperienceMapState& map,
   });
 }
 
+// Version 4 on: the pose_cell_views rows as the pose cells' view records.
+void read_pose_cell_views(const SqliteDatabase& db, std::vector<PoseCellState::ViewCell>& views) {
+  for_each_numbered_row(db, pose_cell_views_table(), "id", &PoseCellViewRow::id, "pose-cell view",
+                        [&](PoseCellViewRow&& row) {
+                          views.push_back({row.x, row.y, row.th, row.decay});
+                        });
+}
+
+// Version 4 on: the sequence_frames rows as the view cells' per-frame records, every descriptor
+// of one size.
+void read_sequence_frames(const SqliteDatabase& db, ViewCellsFrames& frames) {
+  for_each_numbered_row(
+      db, sequence_frames_table(), "frame", &SequenceFrameRow::frame, "sequence frame",
+      [&](SequenceFrameRow&& row) {
+        if (frames.size() == 0) frames.descriptor_bytes = row.descriptor.size();
+        if (row.descriptor.size() != frames.descriptor_bytes)
+          throw MapStoreError(db.path() + ": table sequence_frames: frame " +
+                              std::to_string(row.frame) + " holds a descriptor of " +
+                              std::to_string(row.descriptor.size()) + " bytes, frame 0 one of " +
+                              std::to_string(frames.descriptor_bytes));
+        frames.descriptors.insert(frames.descriptors.end(), row.descriptor.begin(),
+                                  row.descriptor.end());
+        frames.templates.push_back(
+            as_index(row.template_id, "sequence frame template_id", db.path()));
+      });
+}
+
 // The run_state row's part of the system state (everything but the rows of the other tables).
 void apply_run_state(const RunStateRow& state, const std::string& path, SystemState& s) {
   s.frames = as_count(state.frames);
@@ -189,6 +216,14 @@ std::optional<SystemState> MapStore::load_state() const {
       return std::nullopt;
     }
     apply_run_state(*state, path(), s);
+    if (format_version_ >= 4) {
+      if (!s.pose_cells.views.empty())
+        fail(
+            "run_state.pose_cell_views holds views, which table pose_cell_views holds from "
+            "format version 4");
+      read_pose_cell_views(db_, s.pose_cells.views);
+      read_sequence_frames(db_, s.view_cells.frames);
+    }
   } catch (const SqliteError& e) {
     fail(std::string("the map store is damaged: ") + e.what());
   }

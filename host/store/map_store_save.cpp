@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "store/map_store.hpp"
+#include "store/row_fingerprints.hpp"
 #include "store/store_tables.hpp"
 #include "store/view_cell_kind.hpp"
 
@@ -67,31 +68,30 @@ ObjectRow object_row(std::size_t id, const MapObject& o) {
           o.bearing_rad, o.has_range,     o.range_m, o.extent_m};
 }
 
-RunStateRow run_state_row(const RatSlamSystem& system, const ExperienceSelectorState& selector,
-                          const ExperienceMapState& map, const std::vector<std::uint8_t>& front_end,
+// The remaining state: everything but the rows of the other tables (the pose-cell views are rows
+// of their own from version 4, so the blob run_state.pose_cell_views stays empty).
+RunStateRow run_state_row(const RatSlamSystem& system, const std::vector<std::uint8_t>& front_end,
                           const SequenceProgress& progress) {
-  const PoseCellState pc = system.pose_cells().state();
-  std::vector<double> views;
-  for (const PoseCellState::ViewCell& v : pc.views)
-    views.insert(views.end(), {v.x, v.y, v.th, v.decay});
+  const PoseCellNetwork& pc = system.pose_cells();
+  const ExperienceMap& map = system.experience_map();
+  const ExperienceMapState dr = map.dead_reckoning();
   RunStateRow row;
   row.frames = as_int(system.frames());
   row.time = system.time();
-  row.pose_cells = to_blob(pc.activity);
-  row.pose_cell_views = to_blob(views);
-  row.current_view = pc.current_view;
-  row.view_delta_th_cells = pc.view_delta_th_cells;
-  row.best_x = pc.best.x;
-  row.best_y = pc.best.y;
-  row.best_th = pc.best.th;
-  row.selector_current = selector.current;
-  row.selector_previous_view = selector.previous_view;
-  row.map_current = map.current;
-  row.accum_dx = map.accum_dx;
-  row.accum_dy = map.accum_dy;
-  row.accum_dt = map.accum_dt;
-  row.facing = map.facing;
-  row.map_time = map.time;
+  row.pose_cells = to_blob(pc.activity());
+  row.current_view = pc.current_view();
+  row.view_delta_th_cells = pc.view_delta_th_cells();
+  row.best_x = pc.best().x;
+  row.best_y = pc.best().y;
+  row.best_th = pc.best().th;
+  row.selector_current = system.selector().current_experience();
+  row.selector_previous_view = system.selector().previous_view();
+  row.map_current = dr.current;
+  row.accum_dx = dr.accum_dx;
+  row.accum_dy = dr.accum_dy;
+  row.accum_dt = dr.accum_dt;
+  row.facing = dr.facing;
+  row.map_time = dr.time;
   row.image_width = progress.image_width;
   row.image_height = progress.image_height;
   row.segment = as_int(progress.segment);
@@ -128,6 +128,9 @@ void MapStore::save(const RatSlamSystem& system, const std::vector<StoredFrame>&
            std::to_string(sessions[k].first_frame) + " and would hold no frames");
     sessions[k].frames = end - sessions[k].first_frame;
   }
+  experience_prints_.discard();
+  view_prints_.discard();
+  std::size_t sequence_frames_after = saved_sequence_frames_;
   try {
     if (!saved_since_open_) {
       // Switched only now, so that opening a store that is then refused changes nothing.
@@ -136,13 +139,7 @@ void MapStore::save(const RatSlamSystem& system, const std::vector<StoredFrame>&
     }
     SqliteTransaction transaction(db_);
 
-    if (format_version_ < kMapStoreFormatVersion) {
-      // Version 2 to 3 only adds the sessions table: the rows there are kept, checksums and all.
-      db_.exec(sessions_table().create_sql());
-      db_.exec("PRAGMA user_version = " + std::to_string(kMapStoreFormatVersion));
-      SqliteStatement meta = db_.prepare(meta_table().insert_sql(true));
-      meta_table().insert(meta, {"format_version", std::to_string(kMapStoreFormatVersion)});
-    }
+    if (format_version_ < kMapStoreFormatVersion) upgrade_format();
     SqliteStatement session = db_.prepare(sessions_table().insert_sql(true));
     for (const MapSession& s : sessions)
       if (s.frames > 0)
@@ -153,9 +150,10 @@ void MapStore::save(const RatSlamSystem& system, const std::vector<StoredFrame>&
     for (const StoredFrame& f : frames) frames_table().insert(frame, frame_row(f));
 
     // Templates never change once made: append the new ones. GSOM neurons adapt: rewrite all.
+    // The sequence view cells' frames: append those since the last save.
     const ViewCells& cells = system.view_cells();
     const std::size_t first = cells.cells_change() ? 0 : saved_view_cells_;
-    const ViewCellsState view_state = cells.state(first);
+    const ViewCellsState view_state = cells.state_since(first, saved_sequence_frames_);
     if (!view_state.annotations.empty() &&
         view_state.annotations.size() != view_state.records.size())
       fail("cannot save: the view cells gave " + std::to_string(view_state.annotations.size()) +
@@ -167,34 +165,96 @@ void MapStore::save(const RatSlamSystem& system, const std::vector<StoredFrame>&
           cell, {as_int(first + i), record, record_mean(view_state.kind, record),
                  view_state.annotations.empty() ? Blob() : view_state.annotations[i]});
     }
+    const ViewCellsFrames& seq = view_state.frames;
+    if (seq.size() > 0) {
+      if (seq.first != saved_sequence_frames_)
+        fail("cannot save: the view cells gave frames from " + std::to_string(seq.first) +
+             ", not from " + std::to_string(saved_sequence_frames_));
+      SqliteStatement row = db_.prepare(sequence_frames_table().insert_sql());
+      SequenceFrameRow r;
+      for (std::size_t i = 0; i < seq.size(); ++i) {
+        const auto* d = seq.descriptors.data() + i * seq.descriptor_bytes;
+        r.frame = as_int(seq.first + i);
+        r.template_id = seq.templates[i];
+        r.descriptor.assign(d, d + seq.descriptor_bytes);
+        sequence_frames_table().insert(row, r);
+      }
+      sequence_frames_after = seq.first + seq.size();
+    }
 
-    const ExperienceMapState map = system.experience_map().state();
-    const ExperienceSelectorState selector = system.selector().state();
+    // Experiences and pose-cell views change in place (relaxation, decay): only the rows whose
+    // values changed since the last save are written (row_fingerprints.hpp).
+    const std::vector<Experience>& experiences = system.experience_map().experiences();
+    const auto& selector = system.selector().experiences();
+    if (selector.size() != experiences.size())
+      fail("cannot save: the selector holds " + std::to_string(selector.size()) +
+           " experiences, the map " + std::to_string(experiences.size()));
     SqliteStatement experience = db_.prepare(experiences_table().insert_sql(true));
-    for (std::size_t i = 0; i < map.experiences.size(); ++i)
-      experiences_table().insert(
-          experience, experience_row(map.experiences[i], selector.experiences.at(i).pose));
+    for (std::size_t i = 0; i < experiences.size(); ++i) {
+      const Experience& e = experiences[i];
+      const PoseCellPose& pc = selector[i].pose;
+      if (experience_prints_.changed(
+              i, RowFingerprints::of(
+                     {e.x, e.y, e.th, static_cast<double>(e.view_id), e.time, pc.x, pc.y, pc.th})))
+        experiences_table().insert(experience, experience_row(e, pc));
+    }
+    const std::vector<PoseCellState::ViewCell>& views = system.pose_cells().views();
+    SqliteStatement view = db_.prepare(pose_cell_views_table().insert_sql(true));
+    for (std::size_t i = 0; i < views.size(); ++i) {
+      const PoseCellState::ViewCell& v = views[i];
+      if (view_prints_.changed(i, RowFingerprints::of({v.x, v.y, v.th, v.decay})))
+        pose_cell_views_table().insert(view, {as_int(i), v.x, v.y, v.th, v.decay});
+    }
+    const std::vector<ExperienceLink>& map_links = system.experience_map().links();
     SqliteStatement link = db_.prepare(links_table().insert_sql());
-    for (std::size_t i = saved_links_; i < map.links.size(); ++i)
-      links_table().insert(link, link_row(i, map.links[i]));
+    for (std::size_t i = saved_links_; i < map_links.size(); ++i)
+      links_table().insert(link, link_row(i, map_links[i]));
+    const std::vector<MapObject>& map_objects = system.experience_map().objects();
     SqliteStatement object = db_.prepare(objects_table().insert_sql());
-    for (std::size_t i = saved_objects_; i < map.objects.size(); ++i)
-      objects_table().insert(object, object_row(i, map.objects[i]));
+    for (std::size_t i = saved_objects_; i < map_objects.size(); ++i)
+      objects_table().insert(object, object_row(i, map_objects[i]));
 
     SqliteStatement state = db_.prepare(run_state_table().insert_sql(true));
-    run_state_table().insert(state,
-                             run_state_row(system, selector, map, view_state.front_end, progress));
+    run_state_table().insert(state, run_state_row(system, view_state.front_end, progress));
 
     transaction.commit();
+    last_save_rows_ = {frames.size(),
+                       view_state.records.size(),
+                       seq.size(),
+                       experience_prints_.pending(),
+                       view_prints_.pending(),
+                       map_links.size() - saved_links_};
   } catch (const SqliteError& e) {
+    experience_prints_.discard();
+    view_prints_.discard();
     throw MapStoreError(path() + ": cannot save: " + e.what());
+  } catch (...) {
+    experience_prints_.discard();
+    view_prints_.discard();
+    throw;
   }
+  experience_prints_.commit();
+  view_prints_.commit();
   frames_ += frames.size();
   format_version_ = kMapStoreFormatVersion;
   sessions_ = std::move(sessions);
   saved_view_cells_ = system.view_cells().size();
+  saved_sequence_frames_ = sequence_frames_after;
   saved_links_ = system.experience_map().links().size();
   saved_objects_ = system.experience_map().objects().size();
+}
+
+void MapStore::upgrade_format() {
+  // Version 2 to 3 added the sessions table, 3 to 4 the pose_cell_views and sequence_frames
+  // tables: the rows already there are kept, checksums and all. The first save then writes every
+  // pose-cell view and sequence frame (none is saved in the new tables yet), and the blobs that
+  // held them in run_state are rewritten without them.
+  if (format_version_ < 3) db_.exec(sessions_table().create_sql());
+  db_.exec(pose_cell_views_table().create_sql());
+  db_.exec(sequence_frames_table().create_sql());
+  db_.exec("PRAGMA user_version = " + std::to_string(kMapStoreFormatVersion));
+  SqliteStatement meta = db_.prepare(meta_table().insert_sql(true));
+  meta_table().insert(meta, {"format_version", std::to_string(kMapStoreFormatVersion)});
 }
 
 }  // namespace ratslam::store

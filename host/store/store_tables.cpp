@@ -137,12 +137,31 @@ const Table<SessionRow>& sessions_table() {
   return table;
 }
 
+const Table<PoseCellViewRow>& pose_cell_views_table() {
+  using R = PoseCellViewRow;
+  static const Table<R> table("pose_cell_views", {{"id", &R::id, kPrimaryKey},
+                                                  {"x", &R::x},
+                                                  {"y", &R::y},
+                                                  {"th", &R::th},
+                                                  {"decay", &R::decay}});
+  return table;
+}
+
+const Table<SequenceFrameRow>& sequence_frames_table() {
+  using R = SequenceFrameRow;
+  static const Table<R> table("sequence_frames", {{"frame", &R::frame, kPrimaryKey},
+                                                  {"template_id", &R::template_id},
+                                                  {"descriptor", &R::descriptor}});
+  return table;
+}
+
 std::string map_store_schema() {
   std::string sql;
   for (const std::string& statement :
        {meta_table().create_sql(), config_table().create_sql(), view_cells_table().create_sql(),
         experiences_table().create_sql(), links_table().create_sql(), objects_table().create_sql(),
-        frames_table().create_sql(), run_state_table().create_sql(), sessions_table().create_sql()})
+        frames_table().create_sql(), run_state_table().create_sql(), sessions_table().create_sql(),
+        pose_cell_views_table().create_sql(), sequence_frames_table().create_sql()})
     sql += statement + ";\n";
   return sql;
 }

@@ -1,4 +1,4 @@
-// The map store's tables (format version 3, docs/map-store.md): one row struct per table, its
+// The map store's tables (format version 4, docs/map-store.md): one row struct per table, its
 // fields as SQLite holds them, and the table's one description (table.hpp), from which its
 // schema, inserts, selects and row reading all come. A column is added, removed or reordered
 // here and nowhere else (and kMapStoreFormatVersion raised: map_store.hpp).
@@ -70,6 +70,20 @@ struct SessionRow {
   std::string input;    //!< what the session ran on ("images route/images", "bag x.bag", ...)
   std::string started;  //!< when it started: UTC, ISO 8601 ("2026-12-17T14:19:20Z")
 };
+//! `pose_cell_views` (version 4 on): the pose cells' record of each view cell, id 0, 1, ...;
+//! version 3 kept them as one blob, run_state.pose_cell_views (empty from version 4).
+struct PoseCellViewRow {
+  std::int64_t id = 0;
+  double x = 0., y = 0., th = 0.;  //!< the pose-cell pose stored when the view cell was made
+  double decay = 0.;               //!< its injection decay
+};
+//! `sequence_frames` (version 4 on): one per frame the sequence view cells stored, its
+//! descriptor and the template active at it; version 3 packed them all into
+//! run_state.view_cells_front_end.
+struct SequenceFrameRow {
+  std::int64_t frame = 0, template_id = 0;
+  Blob descriptor;  //!< 8-bit pixels, or floats in the store's byte order
+};
 //! `run_state`: the one row (id 1) of everything else the run carries between frames.
 struct RunStateRow {
   std::int64_t id = 1;
@@ -93,7 +107,9 @@ const Table<LinkRow>& links_table();
 const Table<ObjectRow>& objects_table();
 const Table<FrameRow>& frames_table();
 const Table<RunStateRow>& run_state_table();
-const Table<SessionRow>& sessions_table();  //!< format version 3 on
+const Table<SessionRow>& sessions_table();               //!< format version 3 on
+const Table<PoseCellViewRow>& pose_cell_views_table();   //!< format version 4 on
+const Table<SequenceFrameRow>& sequence_frames_table();  //!< format version 4 on
 
 //! Every table's CREATE TABLE statement, in the order above, each ending in ";\n".
 std::string map_store_schema();

@@ -162,6 +162,104 @@ TEST_F(MapStoreCli, KilledRunsLeaveStoresThatOpenAndResumeToTheSameMap) {
         << file;
 }
 
+// What a kill left of store `path`: nothing, the store being created (its `.creating-` file),
+// a store with no frame saved yet, or saved frames.
+enum class KillPhase { kNoStore, kCreating, kNothingSaved, kSaved };
+
+KillPhase phase_of(const std::string& path) {
+  for (const fs::directory_entry& e : fs::directory_iterator(fs::path(path).parent_path()))
+    if (e.path().filename().string().rfind(fs::path(path).filename().string() + ".creating-", 0) ==
+        0)
+      return KillPhase::kCreating;
+  if (!fs::exists(path)) return KillPhase::kNoStore;
+  return saved_frames(path) == 0 ? KillPhase::kNothingSaved : KillPhase::kSaved;
+}
+
+// Kills spread over a run's first save, --sequence on: before the store exists, while it is
+// created, before its first save, during it and after it. Each store left resumes (a store with
+// nothing saved from frame 0) to the uninterrupted run's map, and the resume removes what a
+// killed creation left. A short route (60 frames, first save at frame 10) keeps it to seconds.
+TEST_F(MapStoreCli, KillsSpreadOverTheFirstSaveResumeToTheSameMap) {
+  ratslam::DemoRouteParams p;
+  p.laps = 2;
+  p.frames_per_lap = 30;
+  p.image_width = 96;
+  p.image_height = 36;
+  const ratslam::DemoRoute route = ratslam::generate_demo_route(p, dir_.str("short"));
+  auto args = [&route, this](const std::string& out) {
+    return std::vector<std::string>{"run",
+                                    "--preset",
+                                    "demo",
+                                    "--sequence",
+                                    "5",
+                                    "--images",
+                                    route.image_dir,
+                                    "--odometry",
+                                    route.odometry_csv,
+                                    "--out",
+                                    dir_.str(out),
+                                    "--no-progress",
+                                    "--no-plots",
+                                    "--backend",
+                                    "cpu",
+                                    "--map-save-interval",
+                                    "10"};
+  };
+  ASSERT_EQ(run_cli(args("reference"), dir_.str("reference.log")), 0)
+      << read_text(dir_.str("reference.log"));
+
+  // How long this machine, now, takes to the first save: the kills are spread over 0 to 1.6
+  // times that.
+  std::vector<std::string> probe = args("probe");
+  probe.insert(probe.end(), {"--map", dir_.str("probe.db")});
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t probe_pid = start_cli(probe, dir_.str("probe.log"));
+  int probe_status = 0;
+  bool probe_exited = false;
+  while (saved_frames(dir_.str("probe.db")) == 0 && !probe_exited) {
+    probe_exited = waitpid(probe_pid, &probe_status, WNOHANG) == probe_pid;
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+  const double first_save_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (!probe_exited) wait_for(probe_pid);
+  ASSERT_GT(saved_frames(dir_.str("probe.db")), 0u) << read_text(dir_.str("probe.log"));
+
+  constexpr int kKills = 9;
+  std::set<KillPhase> phases;
+  for (int k = 0; k < kKills; ++k) {
+    const double delay_ms = 1.6 * first_save_ms * k / (kKills - 1);
+    SCOPED_TRACE(testing::Message() << "kill " << k << " after " << delay_ms << " ms (first save "
+                                    << first_save_ms << " ms)");
+    const std::string store = dir_.str("kill" + std::to_string(k) + ".db");
+    std::vector<std::string> run = args("kill" + std::to_string(k));
+    run.insert(run.end(), {"--map", store, "--resume"});
+    const pid_t pid = start_cli(run, dir_.str("kill.log"));
+    std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(delay_ms));
+    ::kill(pid, SIGKILL);
+    const int status = wait_for(pid);
+    ASSERT_TRUE(status == -SIGKILL || status == 0) << status << read_text(dir_.str("kill.log"));
+    const KillPhase phase = phase_of(store);
+    phases.insert(phase);
+    if (phase == KillPhase::kNothingSaved || phase == KillPhase::kSaved)
+      EXPECT_EQ(integrity(store), "ok");
+
+    ASSERT_EQ(run_cli(run, dir_.str("resume.log")), 0) << read_text(dir_.str("resume.log"));
+    EXPECT_NE(phase_of(store), KillPhase::kCreating);  // the leftovers went with the resume
+    for (const char* file : {"experience_map.json", "experiences.csv", "links.csv", "frames.csv"})
+      EXPECT_EQ(read_text(dir_.path() / ("kill" + std::to_string(k)) / file),
+                read_text(dir_.path() / "reference" / file))
+          << file;
+    if (phase == KillPhase::kNothingSaved)
+      EXPECT_NE(read_text(dir_.str("resume.log")).find("resuming from frame 0"), std::string::npos)
+          << read_text(dir_.str("resume.log"));
+  }
+  // The kills landed both before the first save and after it.
+  EXPECT_TRUE(phases.count(KillPhase::kSaved));
+  EXPECT_TRUE(phases.count(KillPhase::kNoStore) || phases.count(KillPhase::kCreating) ||
+              phases.count(KillPhase::kNothingSaved));
+}
+
 TEST_F(MapStoreCli, LocaliseReportsEveryFrameAndStoreErrorsAreOneLine) {
   const std::string store = dir_.str("map.db");
   std::vector<std::string> args = run_args("mapped");

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <opencv2/core.hpp>
 #include <random>
 #include <vector>
@@ -167,6 +168,80 @@ TEST(SequenceViewCells, ResumedStateDecidesExactlyAsAnUninterruptedRun) {
     EXPECT_EQ(m.is_new, expected[f].is_new) << "frame " << f;
     EXPECT_EQ(m.frame, expected[f].frame) << "frame " << f;
   }
+}
+
+// The frames of a state are read back from the backend (the descriptors' only copy): they are
+// what the encoder made, state_since gives the tail from a frame on, and a version-3 state (every
+// frame packed into front_end) or one split between the packed record and `frames` restores to
+// the same decisions as the whole state.
+TEST(SequenceViewCells, StateFramesAreTheEncodedDescriptorsAndEveryFormRestoresAlike) {
+  const SystemConfig c = route_config(14);
+  const std::vector<cv::Mat> frames = two_laps();
+  auto whole = make_cells(c);
+  std::vector<ViewMatch> expected;
+  for (const cv::Mat& f : frames) expected.push_back(whole->process(f, ChannelOrder::kBGR));
+
+  auto first = make_cells(c);
+  const std::size_t stop = kPlaces + 20;
+  for (std::size_t f = 0; f < stop; ++f) first->process(frames[f], ChannelOrder::kBGR);
+  const ViewCellsState saved = first->state();
+  const auto encoder = make_frame_descriptor_encoder("raw", c);
+  const std::size_t bytes = encoder->layout().size();
+  ASSERT_EQ(saved.frames.first, 0u);
+  ASSERT_EQ(saved.frames.size(), stop);
+  ASSERT_EQ(saved.frames.descriptor_bytes, bytes);
+  for (std::size_t f = 0; f < stop; f += 17) {
+    const FrameDescriptor d = encoder->encode(frames[f], ChannelOrder::kBGR);
+    EXPECT_TRUE(
+        std::equal(d.bytes.begin(), d.bytes.end(), saved.frames.descriptors.begin() + f * bytes))
+        << "frame " << f;
+  }
+  SequenceFrames packed_none;
+  const std::vector<std::uint8_t> own =
+      unpack_sequence_state(saved.front_end, encoder->layout(), &packed_none);
+  EXPECT_EQ(packed_none.template_of_frame.size(), 0u);  // the frames are not in front_end
+
+  const ViewCellsState tail = first->state_since(saved.records.size(), stop - 10);
+  EXPECT_EQ(tail.frames.first, stop - 10);
+  ASSERT_EQ(tail.frames.size(), 10u);
+  EXPECT_TRUE(std::equal(tail.frames.descriptors.begin(), tail.frames.descriptors.end(),
+                         saved.frames.descriptors.begin() + (stop - 10) * bytes));
+  EXPECT_TRUE(std::equal(tail.frames.templates.begin(), tail.frames.templates.end(),
+                         saved.frames.templates.begin() + (stop - 10)));
+  EXPECT_EQ(first->state_since(0, stop).frames.size(), 0u);
+  EXPECT_THROW(first->state_since(0, stop + 1), std::invalid_argument);
+
+  // Version 3: all frames packed; split: the first 50 packed, the rest in `frames`.
+  auto packed_state = [&](std::size_t packed_frames) {
+    ViewCellsState s = saved;
+    SequenceFrames f;
+    f.bytes.assign(saved.frames.descriptors.begin(),
+                   saved.frames.descriptors.begin() + packed_frames * bytes);
+    f.template_of_frame.assign(saved.frames.templates.begin(),
+                               saved.frames.templates.begin() + packed_frames);
+    s.front_end = pack_sequence_state(own, f, encoder->layout());
+    s.frames.first = packed_frames;
+    s.frames.descriptors.erase(s.frames.descriptors.begin(),
+                               s.frames.descriptors.begin() + packed_frames * bytes);
+    s.frames.templates.erase(s.frames.templates.begin(),
+                             s.frames.templates.begin() + packed_frames);
+    return s;
+  };
+  for (std::size_t packed_frames : {stop, std::size_t{50}, std::size_t{0}}) {
+    SCOPED_TRACE(testing::Message() << packed_frames << " frames packed");
+    auto resumed = make_cells(c);
+    resumed->restore(packed_state(packed_frames));
+    EXPECT_EQ(resumed->frames(), stop);
+    for (std::size_t f = stop; f < frames.size(); ++f) {
+      const ViewMatch m = resumed->process(frames[f], ChannelOrder::kBGR);
+      ASSERT_EQ(m.id, expected[f].id) << "frame " << f;
+      ASSERT_EQ(m.frame, expected[f].frame) << "frame " << f;
+    }
+  }
+  // Frames that do not follow the packed ones are refused.
+  ViewCellsState gap = packed_state(50);
+  gap.frames.first = 51;
+  EXPECT_ERROR_MENTIONING(std::invalid_argument, make_cells(c)->restore(gap), {"from 51", "50"});
 }
 
 // The float-descriptor path (gist: GSOM view cells, L2 columns) through a save and a restore.

@@ -1,11 +1,13 @@
 // The map store's on-disk format, pinned: a store saved from a hand-made state holds exactly the
-// schema of format version 3 (sqlite_master: version 2's tables, then `sessions`) and exactly the
-// golden rows below, checksums included; a store built by hand with the schema text that version
-// 2 has always written, holding version 2's rows, loads back to the hand-made state as one
-// session; and its first save makes it version 3 without touching its rows. The version-2
-// checksums were recorded from the store code as it was before the table descriptions (8296460),
-// so both directions hold between that code and this; the sessions row's and the version-3
-// format_version row's were recorded when version 3 was made.
+// schema of format version 4 (sqlite_master: version 2's tables, then `sessions`, then
+// `pose_cell_views` and `sequence_frames`) and exactly the golden rows below, checksums
+// included; stores built by hand with the schema text that versions 2 and 3 have always
+// written, holding their rows, load back to the hand-made state (version 2 as one session); and
+// a first save makes them version 4 without touching their rows. The version-2 checksums were
+// recorded from the store code as it was before the table descriptions (8296460), so both
+// directions hold between that code and this; the sessions row's and the version-3
+// format_version row's were recorded when version 3 was made, the version-4 rows' (run_state
+// without its pose-cell views, the pose_cell_views rows, format_version 4) when version 4 was.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
@@ -87,11 +89,21 @@ const char* const kSessionsSchema =
     "frames INTEGER NOT NULL, input TEXT NOT NULL, started TEXT NOT NULL, "
     "checksum INTEGER NOT NULL)";
 
+// The tables version 4 added, as it writes them.
+const char* const kVersion4Schema =
+    "CREATE TABLE pose_cell_views(id INTEGER PRIMARY KEY, x REAL NOT NULL, y REAL NOT NULL, "
+    "th REAL NOT NULL, decay REAL NOT NULL, checksum INTEGER NOT NULL);"
+    "CREATE TABLE sequence_frames(frame INTEGER PRIMARY KEY, template_id INTEGER NOT NULL, "
+    "descriptor BLOB NOT NULL, checksum INTEGER NOT NULL);";
+
 const std::vector<std::string> kVersion2Tables = {"meta",  "config",  "view_cells", "experiences",
                                                   "links", "objects", "frames",     "run_state"};
 const std::vector<std::string> kVersion3Tables = {"meta",        "config",    "view_cells",
                                                   "experiences", "links",     "objects",
                                                   "frames",      "run_state", "sessions"};
+const std::vector<std::string> kVersion4Tables = {
+    "meta",   "config",    "view_cells", "experiences",     "links",          "objects",
+    "frames", "run_state", "sessions",   "pose_cell_views", "sequence_frames"};
 
 // One CREATE statement with its whitespace made canonical: runs of blanks become one space, with
 // none just inside parentheses and none before a comma or semicolon.
@@ -110,14 +122,18 @@ std::string canonical_sql(const std::string& sql) {
   return out;
 }
 
-// The CREATE statements of kVersion2Schema, then kSessionsSchema, canonical, in order.
-std::vector<std::string> version3_statements() {
+// The CREATE statements of kVersion2Schema, then kSessionsSchema, then kVersion4Schema's,
+// canonical, in order.
+std::vector<std::string> version4_statements() {
   std::vector<std::string> statements;
-  std::string text = kVersion2Schema;
-  std::size_t begin = 0;
-  for (std::size_t end; (end = text.find(';', begin)) != std::string::npos; begin = end + 1)
-    statements.push_back(canonical_sql(text.substr(begin, end - begin)));
+  auto add = [&statements](const std::string& text) {
+    std::size_t begin = 0;
+    for (std::size_t end; (end = text.find(';', begin)) != std::string::npos; begin = end + 1)
+      statements.push_back(canonical_sql(text.substr(begin, end - begin)));
+  };
+  add(kVersion2Schema);
   statements.push_back(canonical_sql(kSessionsSchema));
+  add(kVersion4Schema);
   return statements;
 }
 
@@ -334,20 +350,28 @@ const char* const kHandStarted = "2026-12-17T14:19:20Z";
 // Recorded when version 3 was made (RowChecksum over the table name and the row's values).
 constexpr std::int64_t kFormatVersion3Checksum = -3871867733196811581;
 constexpr std::int64_t kHandSessionChecksum = -2592431642398245244;
+// Recorded when version 4 was made.
+constexpr std::int64_t kFormatVersion4Checksum = -3871862235638670526;
+constexpr std::int64_t kVersion4RunStateChecksum = -4642765421482369919;
+constexpr std::int64_t kPoseCellView0Checksum = -8344239024919286991;
+constexpr std::int64_t kPoseCellView1Checksum = 2649687963133952415;
 
 // The rows the hand-made run gives, in table order, each ending in its checksum as recorded from
 // the store code before the table descriptions. meta's config row and the config table depend on
 // every configuration key; they are checked against io/ini_config instead (golden_config_rows).
-// Version 3 differs in meta's format_version row and the sessions table (one session).
+// Version 3 differs in meta's format_version row and the sessions table (one session); version
+// 4 in format_version again, run_state (its pose_cell_views blob empty) and the pose_cell_views
+// rows (sequence_frames stays empty: the raw front end keeps no frames).
 std::map<std::string, std::vector<Row>> golden_rows(int version) {
   const double inf = std::numeric_limits<double>::infinity();
   const Blob empty;
   std::map<std::string, std::vector<Row>> g;
   g["meta"] = {
       {std::string("byte_order"), std::string("little"), i(5846134909909436038)},
-      version == 2
-          ? Row{std::string("format_version"), std::string("2"), i(-3871868832708439792)}
-          : Row{std::string("format_version"), std::string("3"), i(kFormatVersion3Checksum)},
+      version == 2 ? Row{std::string("format_version"), std::string("2"), i(-3871868832708439792)}
+      : version == 3
+          ? Row{std::string("format_version"), std::string("3"), i(kFormatVersion3Checksum)}
+          : Row{std::string("format_version"), std::string("4"), i(kFormatVersion4Checksum)},
       {std::string("front_end"), std::string("raw"), i(-8108369598116750726)},
       {std::string("front_end_settings"), std::string(""), i(7968649458299969614)},
       {std::string("program"), std::string("ratslam 0.1.0"), i(5598374284255292872)},
@@ -376,7 +400,7 @@ std::map<std::string, std::vector<Row>> golden_rows(int version) {
                      i(3),
                      3.0,
                      doubles(activity()),
-                     doubles({1.0, 2.0, 3.0, 0.5, 4.0, 5.0, 6.0, 0.25}),
+                     version < 4 ? doubles({1.0, 2.0, 3.0, 0.5, 4.0, 5.0, 6.0, 0.25}) : empty,
                      i(1),
                      -1.5,
                      3.5,
@@ -399,10 +423,15 @@ std::map<std::string, std::vector<Row>> golden_rows(int version) {
                      doubles({0.5, 1.5}),
                      doubles({2.5}),
                      empty,
-                     i(3621142445411393432)}};
+                     version < 4 ? i(3621142445411393432) : i(kVersion4RunStateChecksum)}};
   if (version >= 3)
     g["sessions"] = {{i(1), i(0), i(3), std::string(kHandInput), std::string(kHandStarted),
                       i(kHandSessionChecksum)}};
+  if (version >= 4) {
+    g["pose_cell_views"] = {{i(0), 1.0, 2.0, 3.0, 0.5, i(kPoseCellView0Checksum)},
+                            {i(1), 4.0, 5.0, 6.0, 0.25, i(kPoseCellView1Checksum)}};
+    g["sequence_frames"] = {};
+  }
   return g;
 }
 
@@ -423,11 +452,11 @@ std::map<std::string, std::vector<Row>> stored_rows(const std::string& path,
   RawDatabase db(path, SQLITE_OPEN_READONLY);
   std::map<std::string, std::vector<Row>> rows;
   for (const std::string& t : tables) {
-    const std::string order = t == "meta"       ? "key"
-                              : t == "config"   ? "section, key"
-                              : t == "frames"   ? "frame"
-                              : t == "sessions" ? "session"
-                                                : "id";
+    const std::string order = t == "meta"                               ? "key"
+                              : t == "config"                           ? "section, key"
+                              : t == "frames" || t == "sequence_frames" ? "frame"
+                              : t == "sessions"                         ? "session"
+                                                                        : "id";
     rows[t] = db.rows("SELECT * FROM " + t + " ORDER BY " + order);
   }
   return rows;
@@ -461,7 +490,7 @@ std::map<std::string, std::vector<Row>> golden_with_config(const SystemConfig& c
   return g;
 }
 
-TEST(MapStoreFormat, ANewStoreHasTheVersion3SchemaAndTheGoldenRows) {
+TEST(MapStoreFormat, ANewStoreHasTheVersion4SchemaAndTheGoldenRows) {
   TempDir dir("ratslam_store_format");
   const std::string path = dir.str("run.db");
   const SystemConfig config = small_config();
@@ -474,22 +503,31 @@ TEST(MapStoreFormat, ANewStoreHasTheVersion3SchemaAndTheGoldenRows) {
   }
   RawDatabase db(path, SQLITE_OPEN_READONLY);
   EXPECT_TRUE(db.rows("PRAGMA application_id") == std::vector<Row>{{i(0x52534D53)}});
-  EXPECT_TRUE(db.rows("PRAGMA user_version") == std::vector<Row>{{i(3)}});
+  EXPECT_TRUE(db.rows("PRAGMA user_version") == std::vector<Row>{{i(4)}});
   const std::vector<Row> master =
       db.rows("SELECT type, name, tbl_name, sql FROM sqlite_master ORDER BY rowid");
-  const std::vector<std::string> expected = version3_statements();
+  const std::vector<std::string> expected = version4_statements();
   ASSERT_EQ(master.size(), expected.size());
   for (std::size_t t = 0; t < expected.size(); ++t) {
-    SCOPED_TRACE(kVersion3Tables[t]);
+    SCOPED_TRACE(kVersion4Tables[t]);
     EXPECT_EQ(std::get<std::string>(master[t][0]), "table");
-    EXPECT_EQ(std::get<std::string>(master[t][1]), kVersion3Tables[t]);
+    EXPECT_EQ(std::get<std::string>(master[t][1]), kVersion4Tables[t]);
     EXPECT_EQ(canonical_sql(std::get<std::string>(master[t][3])), expected[t]);
   }
-  expect_same_rows(stored_rows(path, kVersion3Tables), golden_with_config(config, 3),
-                   kVersion3Tables);
+  expect_same_rows(stored_rows(path, kVersion4Tables), golden_with_config(config, 4),
+                   kVersion4Tables);
   // The recorded checksums are the ones RowChecksum gives (so they were not recorded wrongly).
   EXPECT_EQ(kFormatVersion3Checksum,
             RowChecksum("meta").add(std::string("format_version")).add(std::string("3")).value());
+  EXPECT_EQ(kFormatVersion4Checksum,
+            RowChecksum("meta").add(std::string("format_version")).add(std::string("4")).value());
+  EXPECT_EQ(kPoseCellView1Checksum, RowChecksum("pose_cell_views")
+                                        .add(std::int64_t{1})
+                                        .add(4.0)
+                                        .add(5.0)
+                                        .add(6.0)
+                                        .add(0.25)
+                                        .value());
   EXPECT_EQ(kHandSessionChecksum, RowChecksum("sessions")
                                       .add(std::int64_t{1})
                                       .add(std::int64_t{0})
@@ -506,6 +544,49 @@ void write_version2_store(const std::string& path, const SystemConfig& config) {
   db.exec("PRAGMA application_id = 1381190995; PRAGMA user_version = 2");
   for (const auto& [table, rows] : golden_with_config(config, 2))
     for (const Row& row : rows) db.insert(table, row);
+}
+
+// A version-3 store made by hand: version 3's schema text and rows (the pose-cell views in
+// run_state's blob).
+void write_version3_store(const std::string& path, const SystemConfig& config) {
+  RawDatabase db(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  db.exec(kVersion2Schema);
+  db.exec(kSessionsSchema);
+  db.exec("PRAGMA application_id = 1381190995; PRAGMA user_version = 3");
+  for (const auto& [table, rows] : golden_with_config(config, 3))
+    for (const Row& row : rows) db.insert(table, row);
+}
+
+TEST(MapStoreFormat, AVersion3StoreLoadsAndBecomesVersion4WithItsFirstSave) {
+  TempDir dir("ratslam_store_format");
+  const std::string path = dir.str("run.db");
+  const SystemConfig config = small_config();
+  write_version3_store(path, config);
+  expect_same_rows(stored_rows(path, kVersion3Tables), golden_with_config(config, 3),
+                   kVersion3Tables);
+  {
+    const MapStore store = MapStore::open(path, false);
+    EXPECT_EQ(store.format_version(), 3);
+    ASSERT_EQ(store.sessions().size(), 1u);
+    EXPECT_EQ(store.sessions()[0].input, kHandInput);
+    const std::optional<SystemState> state = store.load_state();
+    ASSERT_TRUE(state.has_value());
+    test::expect_same_states(*state, hand_state());
+  }
+  {
+    // Saved again with the same state and no new frame: version 4, the views become rows.
+    MapStore store = MapStore::open(path, true);
+    RatSlamSystem system(config);
+    store.restore(system);
+    store.save(system, {}, hand_progress());
+  }
+  RawDatabase db(path, SQLITE_OPEN_READONLY);
+  EXPECT_TRUE(db.rows("PRAGMA user_version") == std::vector<Row>{{i(4)}});
+  expect_same_rows(stored_rows(path, kVersion4Tables), golden_with_config(config, 4),
+                   kVersion4Tables);
+  const MapStore store = MapStore::open(path, false);
+  EXPECT_EQ(store.format_version(), 4);
+  test::expect_same_states(*store.load_state(), hand_state());
 }
 
 TEST(MapStoreFormat, AStoreWithTheVersion2SchemaTextAndGoldenRowsLoads) {
@@ -550,7 +631,7 @@ TEST(MapStoreFormat, AStoreWithTheVersion2SchemaTextAndGoldenRowsLoads) {
   test::expect_same_states(system.state(), hand_state());
 }
 
-TEST(MapStoreFormat, AVersion2StoreBecomesVersion3WithItsFirstSaveKeepingItsRows) {
+TEST(MapStoreFormat, AVersion2StoreBecomesVersion4WithItsFirstSaveKeepingItsRows) {
   TempDir dir("ratslam_store_format");
   const std::string path = dir.str("run.db");
   const SystemConfig config = small_config();
@@ -578,12 +659,16 @@ TEST(MapStoreFormat, AVersion2StoreBecomesVersion3WithItsFirstSaveKeepingItsRows
     store.save(system, {frame}, hand_progress());
   }
   RawDatabase db(path, SQLITE_OPEN_READONLY);
-  EXPECT_TRUE(db.rows("PRAGMA user_version") == std::vector<Row>{{i(3)}});
-  std::map<std::string, std::vector<Row>> stored = stored_rows(path, kVersion3Tables);
+  EXPECT_TRUE(db.rows("PRAGMA user_version") == std::vector<Row>{{i(4)}});
+  std::map<std::string, std::vector<Row>> stored = stored_rows(path, kVersion4Tables);
   const std::map<std::string, std::vector<Row>> v2 = golden_with_config(config, 2),
-                                                v3 = golden_with_config(config, 3);
-  // meta as version 3 writes it; the old config, view cells and frames rows as they were.
-  expect_same_rows(stored, v3, {"meta", "config", "view_cells", "experiences", "links", "objects"});
+                                                v3 = golden_with_config(config, 3),
+                                                v4 = golden_with_config(config, 4);
+  // meta as version 4 writes it; the old config, view cells and frames rows as they were; the
+  // pose-cell views as rows.
+  expect_same_rows(stored, v4,
+                   {"meta", "config", "view_cells", "experiences", "links", "objects",
+                    "pose_cell_views", "sequence_frames"});
   ASSERT_EQ(stored["frames"].size(), 4u);
   stored["frames"].pop_back();
   expect_same_rows(stored, v2, {"frames"});
@@ -614,7 +699,7 @@ TEST(MapStoreFormat, AVersion2StoreBecomesVersion3WithItsFirstSaveKeepingItsRows
   EXPECT_TRUE(stored["sessions"][0] == old_session) << describe(stored["sessions"][0]);
   EXPECT_TRUE(stored["sessions"][1] == sessions[1]) << describe(stored["sessions"][1]);
   const MapStore store = MapStore::open(path, false);
-  EXPECT_EQ(store.format_version(), 3);
+  EXPECT_EQ(store.format_version(), 4);
   ASSERT_EQ(store.sessions().size(), 2u);
   EXPECT_EQ(store.sessions()[1].first_frame, 3u);
   const std::vector<StoredFrame> frames = store.load_frames();

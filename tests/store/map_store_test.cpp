@@ -4,8 +4,11 @@
 #include "store/map_store.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -16,7 +19,11 @@
 #include "frontends/gsom_view_cells.hpp"
 #include "pipeline/localise_runner.hpp"
 #include "pipeline/sequence_runner.hpp"
+#include "pipeline/view_cells_factory.hpp"
+#include "registry/frontend_registry.hpp"
+#include "sequence_matching/sequence_state.hpp"
 #include "store/row_checksum.hpp"
+#include "store/store_tables.hpp"
 #include "store/store_test_support.hpp"
 #include "support/expect_error.hpp"
 #include "support/temp_dir.hpp"
@@ -36,8 +43,7 @@ using test::TempDir;
 void insert_object(SqliteDatabase& db, std::int64_t id, std::int64_t experience,
                    const std::string& label, double score, std::int64_t frame, double bearing,
                    std::int64_t has_range, double range, double extent) {
-  SqliteStatement insert =
-      db.prepare("INSERT INTO objects VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  SqliteStatement insert = db.prepare("INSERT INTO objects VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   store::RowChecksum sum("objects");
   sum.add(id).add(experience).add(label).add(score).add(frame).add(bearing).add(has_range);
   sum.add(range).add(extent);
@@ -210,6 +216,251 @@ TEST_F(MapStoreTest, ResumeWithTheGistFrontEndEqualsAnUninterruptedRun) {
   expect_resume_equals_uninterrupted(config_, full, interrupted, o, tmp_, "gist");
 }
 
+// Sequence matching on the small route: short sequences and a short exclusion, so that the
+// second lap is recognised by its sequences.
+SystemConfig sequence_config() {
+  SystemConfig c = preset_config("demo");
+  c.sequence.length = 5;
+  c.sequence.enhancement_radius = 3;
+  c.sequence.uniqueness_radius = 3;
+  c.sequence.exclude_recent = 20;
+  return c;
+}
+
+void use_sequence_view_cells(RunOptions& o) {
+  o.make_view_cells = [](const SystemConfig& c) {
+    return make_view_cells("raw", c, engine::create_backend(engine::BackendKind::kCpu));
+  };
+}
+
+TEST_F(MapStoreTest, ResumeWithSequenceMatchingEqualsAnUninterruptedRun) {
+  const SystemConfig config = sequence_config();
+  RunOptions o = options("");
+  use_sequence_view_cells(o);
+  RunOptions plain = o;
+  plain.out_dir = tmp_.str("seq_reference");
+  const RunSummary reference = run_sequence(config, input(), plain);
+  std::size_t by_sequence = 0;  // frames recognised by their sequence (a frame in the past)
+  for (const FrameResult& r : reference.results)
+    by_sequence += r.view.frame >= 0 && r.view.frame + 20 < static_cast<long long>(r.frame);
+  EXPECT_GE(by_sequence, 10u);  // so the comparisons below cover sequence decisions
+  // Before anything is saved (0: nothing processed, 3: before the first save), at a save, after
+  // several, and in the recognised second lap.
+  for (std::size_t fail_at : {0u, 3u, 10u, 27u, 58u}) {
+    SCOPED_TRACE("interrupted at frame " + std::to_string(fail_at));
+    const std::string tag = "seq" + std::to_string(fail_at);
+    expect_resume_equals_uninterrupted(config, input(), failing_input(fail_at), o, tmp_, tag);
+    const MapStore store = MapStore::open(tmp_.str(tag + ".db"), false);
+    EXPECT_EQ(store.frames(), 80u);
+    const std::optional<SystemState> saved = store.load_state();
+    ASSERT_TRUE(saved);
+    EXPECT_EQ(saved->view_cells.frames.size(), 80u);  // every frame's descriptor, once
+  }
+}
+
+// A store made but killed before its first save (it holds its configuration and no frame):
+// --resume runs from frame 0, also with visual odometry (which such a store once refused).
+TEST_F(MapStoreTest, ResumeOfAStoreWithNothingSavedRunsFromFrameZero) {
+  SequenceInput full = input(), interrupted = failing_input(3);
+  full.odometry_csv.clear();
+  interrupted.odometry_csv.clear();
+  expect_resume_equals_uninterrupted(config_, full, interrupted, options(""), tmp_, "empty_vo");
+  // A store that was only created (the interrupted run above saved nothing either).
+  const std::string path = tmp_.str("created.db");
+  { MapStore::create(path, config_, "raw"); }
+  RunOptions o = options("created");
+  o.map_store = path;
+  o.resume = true;
+  EXPECT_EQ(run_sequence(config_, full, o).frames, 80u);
+  // A real difference is still refused, and named.
+  RunOptions other = options("created_other");
+  other.map_store = tmp_.str("created_other.db");
+  { MapStore::create(other.map_store, config_, "raw"); }
+  other.resume = true;
+  SystemConfig changed = config_;
+  changed.view.vt_match_threshold *= 2;
+  EXPECT_ERROR_MENTIONING(MapStoreError, run_sequence(changed, full, other),
+                          {"vt_match_threshold"});
+}
+
+// What each save writes: the frames and sequence frames since the last save, appended; the
+// experiences and pose-cell views whose values changed, and no others.
+TEST_F(MapStoreTest, ASaveWritesWhatChangedSinceTheLastSave) {
+  SystemConfig config = sequence_config();
+  config.experience_map.exp_bounded_loops =
+      5;  // relaxation only after a loop link: experiences stay put
+  const auto backend =
+      std::shared_ptr<engine::ComputeBackend>(engine::create_backend(engine::BackendKind::kCpu));
+  RatSlamSystem system(config, make_view_cells("raw", config, backend), backend);
+  const std::string path = tmp_.str("rows.db");
+  MapStore store = MapStore::create(path, config, "raw");
+  store::SequenceProgress progress;
+  progress.image_width = 160;
+  progress.image_height = 60;
+  std::vector<store::StoredFrame> pending;
+  std::size_t experiences_before = 0, quiet_saves = 0;
+  bool loop_since_save = false;
+  const std::vector<test::RouteFrame> route =
+      test::load_route(test::small_route_params(), tmp_.str("r"));
+  for (const test::RouteFrame& f : route) {
+    const FrameResult r = system.step(f.image, ChannelOrder::kBGR, f.motion);
+    loop_since_save = loop_since_save || r.action.type == ExperienceActionType::kCreateEdge;
+    pending.push_back({r, "f" + std::to_string(r.frame) + ".png"});
+    if (pending.size() < 10) continue;
+    store.save(system, pending, progress);
+    const store::SaveRows& rows = store.last_save_rows();
+    EXPECT_EQ(rows.frames, 10u);
+    EXPECT_EQ(rows.sequence_frames, 10u);
+    const std::size_t experiences = system.experience_map().experiences().size();
+    if (!loop_since_save) {
+      // Nothing moved an old experience: only the new ones are written.
+      EXPECT_EQ(rows.experiences, experiences - experiences_before) << "at " << r.frame;
+      ++quiet_saves;
+    }
+    EXPECT_LE(rows.pose_cell_views, system.pose_cells().views().size());
+    experiences_before = experiences;
+    loop_since_save = false;
+    pending.clear();
+  }
+  EXPECT_GE(quiet_saves, 3u);
+  // Saved again with nothing new: no row but run_state's.
+  store.save(system, {}, progress);
+  EXPECT_EQ(store.last_save_rows().frames, 0u);
+  EXPECT_EQ(store.last_save_rows().sequence_frames, 0u);
+  EXPECT_EQ(store.last_save_rows().experiences, 0u);
+  EXPECT_EQ(store.last_save_rows().pose_cell_views, 0u);
+  EXPECT_EQ(store.last_save_rows().view_cells, 0u);
+  const MapStore reopened = MapStore::open(path, false);
+  const std::optional<SystemState> saved = reopened.load_state();
+  ASSERT_TRUE(saved);
+  test::expect_same_states(*saved, system.state());
+}
+
+// A version-3 store with sequence matching (every frame packed into run_state's front-end blob,
+// the pose-cell views in run_state's pose_cell_views blob), made from a version-4 store by a
+// fixture: it resumes to the uninterrupted run's map, and its first save makes it version 4.
+void make_version3(const std::string& path) {
+  SqliteDatabase db(path, SqliteDatabase::Mode::kReadWrite);
+  SqliteTransaction transaction(db);
+  SqliteStatement select = db.prepare(store::run_state_table().select_sql("WHERE id = 1"));
+  ASSERT_TRUE(select.step());
+  store::RowReader reader(select, "run_state");
+  store::RunStateRow state = store::run_state_table().read(reader);
+  select.reset();
+  // The pose-cell views back into their blob.
+  std::vector<double> views;
+  SqliteStatement view_rows = db.prepare("SELECT x, y, th, decay FROM pose_cell_views ORDER BY id");
+  while (view_rows.step())
+    for (int c = 0; c < 4; ++c) views.push_back(view_rows.column_double(c));
+  state.pose_cell_views.resize(views.size() * sizeof(double));
+  std::memcpy(state.pose_cell_views.data(), views.data(), state.pose_cell_views.size());
+  // The frames into the sequence view cells' record, after the front end's own bytes.
+  const sequence_matching::DescriptorLayout layout =
+      sequence_matching::make_frame_descriptor_encoder("raw", sequence_config())->layout();
+  sequence_matching::SequenceFrames none, frames;
+  const std::vector<std::uint8_t> own =
+      sequence_matching::unpack_sequence_state(state.view_cells_front_end, layout, &none);
+  SqliteStatement frame_rows =
+      db.prepare("SELECT template_id, descriptor FROM sequence_frames ORDER BY frame");
+  while (frame_rows.step()) {
+    frames.template_of_frame.push_back(static_cast<int>(frame_rows.column_int(0)));
+    const std::vector<std::uint8_t> d = frame_rows.column_blob(1);
+    frames.bytes.insert(frames.bytes.end(), d.begin(), d.end());
+  }
+  ASSERT_GT(frames.template_of_frame.size(), 0u);
+  state.view_cells_front_end = sequence_matching::pack_sequence_state(own, frames, layout);
+  SqliteStatement replace = db.prepare(store::run_state_table().insert_sql(true));
+  store::run_state_table().insert(replace, state);
+  db.exec("DROP TABLE pose_cell_views; DROP TABLE sequence_frames; PRAGMA user_version = 3");
+  SqliteStatement meta = db.prepare(store::meta_table().insert_sql(true));
+  store::meta_table().insert(meta, {"format_version", "3"});
+  transaction.commit();
+}
+
+TEST_F(MapStoreTest, AVersion3SequenceStoreResumesToTheUninterruptedMap) {
+  const SystemConfig config = sequence_config();
+  RunOptions o = options("");
+  use_sequence_view_cells(o);
+  RunOptions plain = o;
+  plain.out_dir = tmp_.str("v3_plain");
+  run_sequence(config, input(), plain);
+
+  RunOptions first = o;
+  first.out_dir = tmp_.str("v3_first");
+  first.map_store = tmp_.str("v3.db");
+  first.map_save_interval = 5;
+  EXPECT_THROW(run_sequence(config, failing_input(47), first), std::runtime_error);
+  make_version3(first.map_store);
+  {
+    const MapStore v3 = MapStore::open(first.map_store, false);
+    ASSERT_EQ(v3.format_version(), 3);
+    EXPECT_EQ(v3.frames(), 45u);
+    EXPECT_EQ(v3.load_state()->view_cells.frames.size(), 0u);  // they are in the packed record
+  }
+  RunOptions resumed = first;
+  resumed.out_dir = tmp_.str("v3_resumed");
+  resumed.resume = true;
+  run_sequence(config, input(), resumed);
+  for (const char* file : {"experience_map.json", "experiences.csv", "links.csv", "frames.csv"})
+    EXPECT_EQ(read_text(fs::path(resumed.out_dir) / file),
+              read_text(fs::path(plain.out_dir) / file))
+        << file;
+  const MapStore v4 = MapStore::open(first.map_store, false);
+  EXPECT_EQ(v4.format_version(), 4);
+  EXPECT_EQ(v4.load_state()->view_cells.frames.size(), 80u);
+}
+
+// What a killed MapStore::create leaves (`<path>.creating-<digits>` and its journal) goes with
+// the next create or writable open of that path; nothing else does, nor a creation whose
+// process still holds SQLite's lock.
+TEST_F(MapStoreTest, LeftoversOfAKilledCreationAreRemovedOnTheNextOpen) {
+  const std::string path = tmp_.str("k.db");
+  auto touch = [](const std::string& name) { std::ofstream(name) << "x"; };
+  const std::vector<std::string> leftovers = {
+      path + ".creating-123", path + ".creating-123-journal", path + ".creating-4567-journal"};
+  const std::vector<std::string> others = {
+      path + ".creating-12a", path + ".creating-", path + ".creating-9-journal.bak",
+      tmp_.str("kk.db.creating-5"), path + "-journal.creating-1"};
+  for (const std::string& f : leftovers) touch(f);
+  for (const std::string& f : others) touch(f);
+  // A live creation: another process holds a write transaction on its file.
+  const std::string live = path + ".creating-777";
+  int ready[2], done[2];
+  ASSERT_EQ(pipe(ready), 0);
+  ASSERT_EQ(pipe(done), 0);
+  const pid_t child = fork();
+  if (child == 0) {
+    {
+      SqliteDatabase db(live, SqliteDatabase::Mode::kCreate);
+      db.exec("CREATE TABLE t(x); BEGIN EXCLUSIVE; INSERT INTO t VALUES(1)");
+      char c = 1;
+      if (write(ready[1], &c, 1) != 1) _exit(1);
+      if (read(done[0], &c, 1) != 1) _exit(1);
+    }
+    _exit(0);
+  }
+  char c = 0;
+  ASSERT_EQ(read(ready[0], &c, 1), 1);
+  { MapStore::create(path, config_, "raw"); }
+  for (const std::string& f : leftovers) EXPECT_FALSE(fs::exists(f)) << f;
+  for (const std::string& f : others) EXPECT_TRUE(fs::exists(f)) << f;
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(fs::exists(live + "-journal"));
+  ASSERT_EQ(write(done[1], &c, 1), 1);
+  int status = 0;
+  waitpid(child, &status, 0);
+  EXPECT_EQ(status, 0);
+  // Its process gone, the live one is a leftover too: a writable open removes it, a read-only
+  // open removes nothing.
+  touch(path + ".creating-88");
+  { const MapStore reader = MapStore::open(path, false); }
+  EXPECT_TRUE(fs::exists(path + ".creating-88"));
+  { MapStore writer = MapStore::open(path, true); }
+  EXPECT_FALSE(fs::exists(live));
+  EXPECT_FALSE(fs::exists(path + ".creating-88"));
+  for (const std::string& f : others) EXPECT_TRUE(fs::exists(f)) << f;
+}
+
 TEST_F(MapStoreTest, LocaliseRecognisesTheMappedRouteAndLearnsNothing) {
   const std::string path = mapped_store();
   const std::string before = read_text(path);
@@ -355,7 +606,7 @@ TEST_F(MapStoreTest, NewerFormatVersionIsRefused) {
     db.exec("PRAGMA user_version = " + std::to_string(store::kMapStoreFormatVersion + 1));
   }
   EXPECT_ERROR_MENTIONING(MapStoreError, MapStore::open(path, false),
-                          {path, "format version 4", "newer", "up to version 3"});
+                          {path, "format version 5", "newer", "up to version 4"});
 }
 
 // A damaged store: SQLite reports it on open (integrity check) or while reading it; either way

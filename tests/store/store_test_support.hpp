@@ -110,6 +110,10 @@ inline void expect_same_states(const SystemState& a, const SystemState& b) {
   EXPECT_EQ(a.view_cells.records, b.view_cells.records);
   EXPECT_EQ(a.view_cells.annotations, b.view_cells.annotations);
   EXPECT_EQ(a.view_cells.front_end, b.view_cells.front_end);
+  EXPECT_EQ(a.view_cells.frames.first, b.view_cells.frames.first);
+  EXPECT_EQ(a.view_cells.frames.descriptor_bytes, b.view_cells.frames.descriptor_bytes);
+  EXPECT_EQ(a.view_cells.frames.descriptors, b.view_cells.frames.descriptors);
+  EXPECT_EQ(a.view_cells.frames.templates, b.view_cells.frames.templates);
   EXPECT_EQ(a.pose_cells.activity, b.pose_cells.activity);
   ASSERT_EQ(a.pose_cells.views.size(), b.pose_cells.views.size());
   for (std::size_t i = 0; i < a.pose_cells.views.size(); ++i) {
