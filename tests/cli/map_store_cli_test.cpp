@@ -187,31 +187,23 @@ TEST_F(MapStoreCli, KillsSpreadOverTheFirstSaveResumeToTheSameMap) {
   p.image_height = 36;
   const ratslam::DemoRoute route = ratslam::generate_demo_route(p, dir_.str("short"));
   auto args = [&route, this](const std::string& out) {
-    return std::vector<std::string>{"run",
-                                    "--preset",
-                                    "demo",
-                                    "--sequence",
-                                    "5",
-                                    "--images",
-                                    route.image_dir,
-                                    "--odometry",
-                                    route.odometry_csv,
-                                    "--out",
-                                    dir_.str(out),
-                                    "--no-progress",
-                                    "--no-plots",
-                                    "--backend",
-                                    "cpu",
-                                    "--map-save-interval",
-                                    "10"};
+    return std::vector<std::string>{
+        "run",         "--preset",      "demo",       "--sequence",       "5",
+        "--images",    route.image_dir, "--odometry", route.odometry_csv, "--out",
+        dir_.str(out), "--no-progress", "--no-plots", "--backend",        "cpu"};
+  };
+  // With a store, saves every 10 frames.
+  auto map_args = [&args](const std::string& out, const std::string& store) {
+    std::vector<std::string> a = args(out);
+    a.insert(a.end(), {"--map", store, "--map-save-interval", "10"});
+    return a;
   };
   ASSERT_EQ(run_cli(args("reference"), dir_.str("reference.log")), 0)
       << read_text(dir_.str("reference.log"));
 
   // How long this machine, now, takes to the first save: the kills are spread over 0 to 1.6
   // times that.
-  std::vector<std::string> probe = args("probe");
-  probe.insert(probe.end(), {"--map", dir_.str("probe.db")});
+  const std::vector<std::string> probe = map_args("probe", dir_.str("probe.db"));
   const auto start = std::chrono::steady_clock::now();
   const pid_t probe_pid = start_cli(probe, dir_.str("probe.log"));
   int probe_status = 0;
@@ -225,24 +217,31 @@ TEST_F(MapStoreCli, KillsSpreadOverTheFirstSaveResumeToTheSameMap) {
   if (!probe_exited) wait_for(probe_pid);
   ASSERT_GT(saved_frames(dir_.str("probe.db")), 0u) << read_text(dir_.str("probe.log"));
 
-  constexpr int kKills = 9;
+  // Seven kills at 0, 1/6, ..., 6/6 of 1.6 times that; two more once the store holds its first
+  // save (polled, as the first test does), so that "after" happens whatever the load.
+  constexpr int kTimed = 7, kKills = 9;
   std::set<KillPhase> phases;
   for (int k = 0; k < kKills; ++k) {
-    const double delay_ms = 1.6 * first_save_ms * k / (kKills - 1);
-    SCOPED_TRACE(testing::Message() << "kill " << k << " after " << delay_ms << " ms (first save "
-                                    << first_save_ms << " ms)");
+    const double delay_ms =
+        k < kTimed ? 1.6 * first_save_ms * k / (kTimed - 1) : 2.0 * (k - kTimed);
+    SCOPED_TRACE(testing::Message()
+                 << "kill " << k << (k < kTimed ? " after " : " after the first save + ")
+                 << delay_ms << " ms (first save " << first_save_ms << " ms)");
     const std::string store = dir_.str("kill" + std::to_string(k) + ".db");
-    std::vector<std::string> run = args("kill" + std::to_string(k));
-    run.insert(run.end(), {"--map", store, "--resume"});
+    std::vector<std::string> run = map_args("kill" + std::to_string(k), store);
+    run.push_back("--resume");
     const pid_t pid = start_cli(run, dir_.str("kill.log"));
+    if (k >= kTimed)
+      while (saved_frames(store) == 0) std::this_thread::sleep_for(std::chrono::microseconds(500));
     std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(delay_ms));
     ::kill(pid, SIGKILL);
     const int status = wait_for(pid);
     ASSERT_TRUE(status == -SIGKILL || status == 0) << status << read_text(dir_.str("kill.log"));
     const KillPhase phase = phase_of(store);
     phases.insert(phase);
-    if (phase == KillPhase::kNothingSaved || phase == KillPhase::kSaved)
+    if (phase == KillPhase::kNothingSaved || phase == KillPhase::kSaved) {
       EXPECT_EQ(integrity(store), "ok");
+    }
 
     ASSERT_EQ(run_cli(run, dir_.str("resume.log")), 0) << read_text(dir_.str("resume.log"));
     EXPECT_NE(phase_of(store), KillPhase::kCreating);  // the leftovers went with the resume
@@ -250,9 +249,10 @@ TEST_F(MapStoreCli, KillsSpreadOverTheFirstSaveResumeToTheSameMap) {
       EXPECT_EQ(read_text(dir_.path() / ("kill" + std::to_string(k)) / file),
                 read_text(dir_.path() / "reference" / file))
           << file;
-    if (phase == KillPhase::kNothingSaved)
+    if (phase == KillPhase::kNothingSaved) {
       EXPECT_NE(read_text(dir_.str("resume.log")).find("resuming from frame 0"), std::string::npos)
           << read_text(dir_.str("resume.log"));
+    }
   }
   // The kills landed both before the first save and after it.
   EXPECT_TRUE(phases.count(KillPhase::kSaved));
