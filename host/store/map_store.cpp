@@ -25,6 +25,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The page size a new store is made with (bytes; SQLite's default is 4096).
+constexpr int kMapStorePageSize = 16384;
+
 // Blobs of doubles are the host's IEEE-754 bytes; the store records the byte order it used.
 const char* host_byte_order() {
   const std::uint16_t probe = 1;
@@ -120,6 +123,9 @@ MapStore MapStore::create(const std::string& path, const SystemConfig& config,
   try {
     {
       SqliteDatabase db(temp, SqliteDatabase::Mode::kCreate);
+      // 16 KiB pages: a table row lives on one leaf page, so rows of 2 KB descriptors
+      // (sequence_frames) fill 4 KiB pages only half (one row a page) but 16 KiB ones to 90 %.
+      db.exec("PRAGMA page_size = " + std::to_string(kMapStorePageSize));
       SqliteTransaction transaction(db);
       db.exec(map_store_schema());
       db.exec("PRAGMA application_id = " + std::to_string(kMapStoreApplicationId));

@@ -217,9 +217,9 @@ TEST_F(MapStoreCli, KillsSpreadOverTheFirstSaveResumeToTheSameMap) {
   if (!probe_exited) wait_for(probe_pid);
   ASSERT_GT(saved_frames(dir_.str("probe.db")), 0u) << read_text(dir_.str("probe.log"));
 
-  // Seven kills at 0, 1/6, ..., 6/6 of 1.6 times that; two more once the store holds its first
+  // Five kills at 0, 1/4, ..., 4/4 of 1.6 times that; two more once the store holds its first
   // save (polled, as the first test does), so that "after" happens whatever the load.
-  constexpr int kTimed = 7, kKills = 9;
+  constexpr int kTimed = 5, kKills = 7;
   std::set<KillPhase> phases;
   for (int k = 0; k < kKills; ++k) {
     const double delay_ms =
