@@ -134,8 +134,11 @@ ViewCellsState SequenceViewCells::state_since(std::size_t first, std::size_t fir
 void SequenceViewCells::restore(const ViewCellsState& state) {
   // A version-3 store packed every frame into front_end; from version 4 they come in `frames`.
   SequenceFrames packed;
-  ViewCellsState inner_state = state;
-  inner_state.frames = {};
+  ViewCellsState inner_state;  // field by field: not a copy of the frames
+  inner_state.kind = state.kind;
+  inner_state.first = state.first;
+  inner_state.records = state.records;
+  inner_state.annotations = state.annotations;
   inner_state.front_end = unpack_sequence_state(state.front_end, encoder_->layout(), &packed);
   const ViewCellsFrames& frames = state.frames;
   const std::size_t per_bytes = store_.descriptor_bytes();
