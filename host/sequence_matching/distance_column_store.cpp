@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -85,6 +86,36 @@ void DistanceColumnStore::append_frames(const std::uint8_t* bytes, const float* 
       }
     }
   }
+}
+
+std::size_t DistanceColumnStore::descriptor_bytes() const {
+  return layout_.byte_size() + layout_.value_size() * sizeof(float);
+}
+
+void DistanceColumnStore::read(std::size_t first, std::size_t count, std::uint8_t* out) const {
+  if (!parts_.empty()) {
+    // Each frame's row: the byte parts back to back, then the float parts (append_frames' order).
+    const std::size_t per = descriptor_bytes();
+    std::size_t byte_at = 0, value_at = layout_.byte_size();
+    std::vector<std::uint8_t> part_out;
+    for (const DistanceColumnStore& part : parts_) {
+      const std::size_t part_bytes = part.descriptor_bytes();
+      part_out.resize(count * part_bytes);
+      part.read(first, count, part_out.data());
+      std::size_t& at = part.layout().bytes ? byte_at : value_at;
+      for (std::size_t k = 0; k < count; ++k)
+        std::memcpy(out + k * per + at, part_out.data() + k * part_bytes, part_bytes);
+      at += part_bytes;
+    }
+    return;
+  }
+  if (sad_) {
+    sad_->read(first, count, out);
+    return;
+  }
+  std::vector<float> values(count * layout_.dimension);
+  gist_->read(first, count, values.data());
+  if (!values.empty()) std::memcpy(out, values.data(), values.size() * sizeof(float));
 }
 
 void DistanceColumnStore::append(const FrameDescriptor& d) {
