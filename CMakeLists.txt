@@ -99,6 +99,10 @@ if(NOT TARGET opencv_highgui)
 endif()
 find_package(X11 REQUIRED)  # live_view_window.cpp asks Xlib whether the display opens
 ratslam_add_layer(live_view LINKS ratslam_pipeline opencv_highgui X11::X11)
+# ROS 2 topics in and out (`--ros2`) over Fast DDS, ROS 2's default middleware, without a ROS
+# installation (docs/ros2.md). Only the program and the ROS 2 tests link it, like the live view.
+find_package(fastrtps REQUIRED)  # Debian: libfastrtps-dev
+ratslam_add_layer(ros2 LINKS ratslam_pipeline fastrtps fastcdr)
 # Every layer: what the programs, tests, benchmarks, fuzzers, the Python module and the installed
 # package (ratslam::ratslam) link.
 add_library(ratslam_host INTERFACE)
@@ -109,7 +113,7 @@ file(GLOB RATSLAM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/cli/*.c
 add_executable(ratslam ${RATSLAM_CLI_SOURCES})
 ratslam_layer_include_root(cli RATSLAM_CLI_INCLUDE_ROOT)
 target_include_directories(ratslam PRIVATE ${RATSLAM_CLI_INCLUDE_ROOT})
-target_link_libraries(ratslam PRIVATE ratslam_host ratslam_live_view CLI11::CLI11)
+target_link_libraries(ratslam PRIVATE ratslam_host ratslam_live_view ratslam_ros2 CLI11::CLI11)
 # One unity batch for the subcommands: each file otherwise compiles the header-only CLI11 again
 # (about 12 s of CPU per file); the program links the whole host anyway, so batching costs it
 # nothing (cmake/ratslam_build_speed.cmake says why the library itself is not batched).

@@ -19,3 +19,11 @@ file(GLOB RATSLAM_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_
 foreach(bench_source ${RATSLAM_BENCH_SOURCES})
   ratslam_add_benchmark(${bench_source})
 endforeach()
+
+# The ROS 2 live path (docs/ros2.md): the program itself as a child process, the publisher on
+# the ROS 2 layer, the tests' CDR writer and child-process helper.
+if(TARGET ros2_latency_bench)
+  target_link_libraries(ros2_latency_bench PRIVATE ratslam_ros2 fastcdr)
+  target_include_directories(ros2_latency_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+  add_dependencies(ros2_latency_bench ratslam)
+endif()

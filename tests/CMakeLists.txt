@@ -1,6 +1,19 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The ROS 2 tests (tests/ros2/) talk to `ratslam --ros2` through Cyclone DDS, the other ROS 2
+# middleware, with message types its idlc makes from ROS 2's layouts (tests/ros2/idl/).
+enable_language(C)  # idlc generates C
+find_package(CycloneDDS REQUIRED)  # Debian: cyclonedds-dev, cyclonedds-tools (idlc)
+idlc_generate(TARGET ratslam_ros2_idl
+              FILES ${CMAKE_CURRENT_SOURCE_DIR}/ros2/idl/ros2_test_messages.idl
+              DEFAULT_EXTENSIBILITY final WARNINGS no-implicit-extensibility)
+# A library of the generated C, so that the test programs (C++, one shared precompiled header)
+# compile no C source of their own.
+add_library(ratslam_ros2_test_types STATIC)
+target_link_libraries(ratslam_ros2_test_types PRIVATE ratslam_ros2_idl PUBLIC CycloneDDS::ddsc)
+target_include_directories(ratslam_ros2_test_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+
 # One executable per X_test.cpp, mirroring the source tree (tests/slam/view_cells_test.cpp, ...).
 file(GLOB_RECURSE RATSLAM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 # GoogleTest, OpenCV's core and the common standard headers, precompiled once and reused by every
@@ -32,6 +45,12 @@ foreach(test_source ${RATSLAM_TEST_SOURCES})
   endif()
   if(test_source MATCHES "/live_view/")
     target_link_libraries(${test_name} PRIVATE ratslam_live_view)  # not part of ratslam_host
+  endif()
+  if(test_source MATCHES "/ros2/")
+    # ratslam_ros2 is not part of ratslam_host; the tests run the program too.
+    target_link_libraries(${test_name} PRIVATE ratslam_ros2 ratslam_ros2_test_types
+                                               CycloneDDS::ddsc fastcdr)
+    add_dependencies(${test_name} ratslam)
   endif()
   if(test_source MATCHES "/cli/")
     add_dependencies(${test_name} ratslam)  # these tests run the program itself

@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libvulkan-dev glslc mesa-vulkan-drivers vulkan-validationlayers
   librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libroscpp-core-dev libfastcdr-dev
+  libfastrtps-dev cyclonedds-dev cyclonedds-tools
   pybind11-dev python3-dev python3-numpy python3-pytest
   chromium
   opencv-data

@@ -10,10 +10,12 @@
 #include "cli/frontend_option.hpp"
 #include "cli/live_view_option.hpp"
 #include "cli/output_option.hpp"
+#include "cli/ros2_option.hpp"
 #include "cli/semantic_run_options.hpp"
 #include "cli/sequence_input_options.hpp"
 #include "config/ini_config.hpp"
 #include "pipeline/localise_runner.hpp"
+#include "store/map_store.hpp"
 
 namespace ratslam::cli {
 namespace {
@@ -28,7 +30,11 @@ struct LocaliseArguments {
   bool no_progress = false;
   //! The front ends' own options (a semantic map's detector: kind the map's if empty).
   FrontEndOptions front_end_options;
-  bool view = false;  //!< --view: the live view window
+  bool view = false;       //!< --view: the live view window
+  Ros2Arguments ros2;      //!< --ros2: live topics in and out
+  std::string topic_root;  //!< --topic-root (else the map's configuration's)
+  bool topic_root_given = false;
+  bool visual_odometry = false;
 };
 
 void execute(const LocaliseArguments& args) {
@@ -55,7 +61,14 @@ void execute(const LocaliseArguments& args) {
                                   join_front_end_names(front_end_names(config_only)) + ")");
     return make_front_end_view_cells(*entry, config, fe_options, kind, backend_options, &settings);
   };
-  const LocaliseSummary s = localise_sequence(args.input, options);
+  SequenceInput input = args.input;
+  if (args.ros2.enabled) {
+    const std::string root = args.topic_root_given
+                                 ? args.topic_root
+                                 : store::MapStore::open(args.map_store, false).config().topic_root;
+    options.make_topic_publisher = use_ros2(args.ros2, root, args.visual_odometry, input);
+  }
+  const LocaliseSummary s = localise_sequence(input, options);
   spdlog::info(
       "{} frames: {} recognised a view cell of the map ({} view cells, {} experiences), {} of "
       "them an experience; outputs in {}",
@@ -74,9 +87,20 @@ void add_localise_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   add_config_options(cmd, args->config, ConfigCount::kOne,
                      "must equal the map's configuration; default: the map's own");
-  add_sequence_input_options(cmd, args->input);
+  const SequenceInputOptions inputs = add_sequence_input_options(cmd, args->input);
+  CLI::Option* ros2 = add_ros2_options(cmd, args->ros2);
+  inputs.exclude(ros2);
+  cmd->add_option("--topic-root", args->topic_root,
+                  "with --ros2: topic root of the live topics (default: the map's [general] "
+                  "topic_root)")
+      ->needs(ros2)
+      ->each([args](const std::string&) { args->topic_root_given = true; });
+  cmd->add_flag("--visual-odometry", args->visual_odometry,
+                "with --ros2: no odometry topic; visual odometry on the images")
+      ->needs(ros2);
   cmd->add_option("--odometry", args->input.odometry_csv,
-                  "odometry CSV (time,vtrans,vrot per frame); default: visual odometry");
+                  "odometry CSV (time,vtrans,vrot per frame); default: visual odometry")
+      ->excludes(ros2);
   add_output_options(cmd, args->out_dir, args->overwrite);
   cmd->add_flag("--no-progress", args->no_progress, "do not draw the progress line");
   add_live_view_option(cmd, args->view);

@@ -12,6 +12,7 @@
 #include "cli/frontend_option.hpp"
 #include "cli/live_view_option.hpp"
 #include "cli/output_option.hpp"
+#include "cli/ros2_option.hpp"
 #include "cli/semantic_run_options.hpp"
 #include "cli/sequence_input_options.hpp"
 #include "config/ini_config.hpp"
@@ -48,6 +49,7 @@ struct RunArguments {
   std::string trajectory_gt;
   std::string map_solver;  //!< --map-solver (empty: the config's map_solver)
   bool view = false;       //!< --view: the live view window
+  Ros2Arguments ros2;      //!< --ros2: live topics in and out
 };
 
 // --extend without --config/--preset or --frontend: the map's own (the store is only read here).
@@ -127,11 +129,18 @@ void execute(const RunArguments& args) {
   SequenceInput input = args.input;
   if (!args.tuc.empty() && !input.odometry_csv.empty())
     throw InputError("--tuc brings its own odometry: give no --odometry with it");
-  if (!input.bag.empty() && !args.topic_root_given) {
+  if (input.bag.empty() && !args.ros2.enabled &&
+      (args.topic_root_given || input.bag_visual_odometry))
+    throw std::invalid_argument("--topic-root and --visual-odometry need --bag or --ros2");
+  if ((!input.bag.empty() || args.ros2.enabled) && !args.topic_root_given) {
     input.bag_topic_root = config.topic_root;
-    spdlog::info("bag topics under the config's topic_root '{}'", config.topic_root);
+    spdlog::info("{} topics under the config's topic_root '{}'",
+                 args.ros2.enabled ? "ROS 2" : "bag", config.topic_root);
   }
   RunOptions options = run_options(args, front_end, config, frontend);
+  if (args.ros2.enabled)
+    options.make_topic_publisher =
+        use_ros2(args.ros2, input.bag_topic_root, input.bag_visual_odometry, input);
   if (!args.tuc.empty())
     use_tuc_dataset(load_tuc_dataset(args.tuc), args.tuc, args.loop_candidates, input, options);
   const RunSummary s = run_sequence(config, input, options);
@@ -163,18 +172,21 @@ void add_run_command(CLI::App& app) {
                               "<topic root>/camera/image[/compressed], odometry from "
                               "<topic root>/odom");
   run->add_option("--topic-root", args->input.bag_topic_root,
-                  "topic root of the bag's topics (default: the config's [general] topic_root)")
-      ->needs(bag)
+                  "topic root of the bag's or the live ROS 2 topics (default: the config's "
+                  "[general] topic_root)")
       ->each([args](const std::string&) { args->topic_root_given = true; });
   run->add_flag("--visual-odometry", args->input.bag_visual_odometry,
-                "with --bag: ignore the bag's odometry and run visual odometry on its images "
-                "(camera-only bags such as St Lucia)")
-      ->needs(bag);
+                "with --bag or --ros2: no odometry topic; visual odometry on the images "
+                "(camera-only bags such as St Lucia)");
   inputs.exclude(bag);
+  CLI::Option* ros2 = add_ros2_options(run, args->ros2);
+  inputs.exclude(ros2);
+  ros2->excludes(bag);
   run->add_option("--odometry", args->input.odometry_csv,
                   "odometry CSV (time,vtrans,vrot per frame); default: visual odometry (a bag "
                   "brings its own)")
-      ->excludes(bag);
+      ->excludes(bag)
+      ->excludes(ros2);
   add_output_options(run, args->out_dir, args->overwrite);
   run->add_option("--frontend", args->frontend, front_end_option_help())
       ->check(CLI::IsMember(

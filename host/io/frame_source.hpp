@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <map>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <stdexcept>
@@ -48,6 +49,13 @@ class FrameSource {
   //! A line for the log once the input has been read (what was read, what was skipped); empty:
   //! nothing to add.
   virtual std::string report() const { return {}; }
+  //! A live input (ROS 2 topics): frames arrive as they are made, so a resumed run cannot read
+  //! the frames it already holds again; it numbers the new ones on from the store's instead.
+  virtual bool live() const { return false; }
+  //! A live input's first frame gets this index (a resumed run's saved frame count).
+  virtual void number_from(std::size_t /*first_index*/) {}
+  //! A live input's counts for summary.json ("dropped_frames", ...); empty for recorded input.
+  virtual std::map<std::string, std::size_t> live_counts() const { return {}; }
 };
 
 //! Name order with digit runs compared as numbers ("2.jpg" < "10.jpg"; "Image009" < "Image010";

@@ -28,6 +28,9 @@ class FirstFrameCheck final : public FrameSource {
   long long size() const override { return inner_->size(); }
   const FrameOdometry* odometry() const override { return inner_->odometry(); }
   std::string report() const override { return inner_->report(); }
+  bool live() const override { return inner_->live(); }
+  void number_from(std::size_t first_index) override { inner_->number_from(first_index); }
+  std::map<std::string, std::size_t> live_counts() const override { return inner_->live_counts(); }
 
  private:
   std::unique_ptr<FrameSource> inner_;

@@ -15,7 +15,7 @@ std::string describe_input(const SequenceInput& input) {
   } else if (!input.bag.empty()) {
     text = "bag " + input.bag;
   } else {
-    text = "frames from the caller";
+    text = input.frame_source_name.empty() ? "frames from the caller" : input.frame_source_name;
   }
   if (!input.odometry_samples.empty())
     text += "; odometry " + input.odometry_samples_source;

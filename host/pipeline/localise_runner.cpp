@@ -75,25 +75,32 @@ LocaliseSummary localise_sequence(const SequenceInput& input, const LocaliseOpti
   LocaliseTally tally(summary, options.keep_results);
   const std::unique_ptr<FrameSink> live_view =
       options.make_live_view ? options.make_live_view() : nullptr;
+  const std::unique_ptr<FrameSink> topics =
+      options.make_topic_publisher ? options.make_topic_publisher() : nullptr;
   std::vector<FrameSink*> sinks = {&tally};
   if (live_view) sinks.push_back(live_view.get());
+  if (topics) sinks.push_back(topics.get());
   sinks.push_back(&csv);
   FrameLoopOptions loop;
   loop.mode = FrameLoopMode::kLocalise;
   loop.progress = options.progress;
   summary.seconds = run_frame_loop(*source, motion, system, config, sinks, loop).seconds;
+  summary.live_input = source->live_counts();
+  if (const std::string report = source->report(); !report.empty())
+    spdlog::info("{} frames; {}", summary.frames, report);
   if (summary.frames == 0) throw InputError("the input holds no frames");
   motion.check_consumed(summary.frames);
 
   for (FrameSink* sink : sinks) sink->finish(system, out);
-  const nlohmann::json json = {{"map_store", options.map_store},
-                               {"front_end", map.front_end()},
-                               {"map_view_cells", summary.map_view_cells},
-                               {"map_experiences", summary.map_experiences},
-                               {"frames", summary.frames},
-                               {"recognised_frames", summary.recognised_frames},
-                               {"localised_frames", summary.localised_frames},
-                               {"seconds", summary.seconds}};
+  nlohmann::json json = {{"map_store", options.map_store},
+                         {"front_end", map.front_end()},
+                         {"map_view_cells", summary.map_view_cells},
+                         {"map_experiences", summary.map_experiences},
+                         {"frames", summary.frames},
+                         {"recognised_frames", summary.recognised_frames},
+                         {"localised_frames", summary.localised_frames},
+                         {"seconds", summary.seconds}};
+  if (!summary.live_input.empty()) json["live_input"] = summary.live_input;
   write_file_atomically((out / "localisation_summary.json").string(), json.dump(1) + "\n");
   folder.commit();
   return summary;

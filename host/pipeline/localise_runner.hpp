@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -33,6 +34,8 @@ struct LocaliseOptions {
       make_view_cells;
   //! The live view (`--view`), as RunOptions::make_live_view. Empty: none.
   std::function<std::unique_ptr<FrameSink>()> make_live_view;
+  //! The ROS 2 topics (`--ros2`), as RunOptions::make_topic_publisher. Empty: none.
+  std::function<std::unique_ptr<FrameSink>()> make_topic_publisher;
 };
 
 struct LocaliseSummary {
@@ -42,6 +45,8 @@ struct LocaliseSummary {
   std::size_t map_view_cells = 0, map_experiences = 0;
   double seconds = 0.0;
   std::vector<LocalisationResult> results;  //!< per frame, when keep_results
+  //! A live input's counts (FrameSource::live_counts: received, dropped, refused messages).
+  std::map<std::string, std::size_t> live_input;
 };
 
 //! Loads the map, runs RatSlamSystem::localise on every frame and writes into out_dir

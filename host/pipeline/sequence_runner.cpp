@@ -53,6 +53,7 @@ nlohmann::json summary_json_with_accuracy(const RunSummary& s) {
     const eval::RigidAlignment& a = s.accuracy->final_map.alignment;
     j["ate_alignment"] = {{"rotation_rad", a.rotation_rad}, {"tx_m", a.tx}, {"ty_m", a.ty}};
   }
+  if (!s.live_input.empty()) j["live_input"] = s.live_input;
   return j;
 }
 
@@ -236,13 +237,19 @@ void open_run_store_sink(const SystemConfig& config, const SequenceInput& input,
 }
 
 // The loop's options; a resumed run skips the frames already in the store, checking only that
-// the input is the one they were made from.
-FrameLoopOptions loop_options(const RunOptions& options, const RunStore& run_store) {
+// the input is the one they were made from. A live input cannot give them again: its frames are
+// numbered on from the store's instead.
+FrameLoopOptions loop_options(const RunOptions& options, const RunStore& run_store,
+                              FrameSource& source) {
   FrameLoopOptions loop;
   loop.progress = options.progress;
-  loop.skip = run_store.saved_frames.size();
   loop.last_size = cv::Size(run_store.resumed.image_width, run_store.resumed.image_height);
   loop.last_segment = run_store.resumed.segment;
+  if (source.live()) {
+    source.number_from(run_store.saved_frames.size());
+    return loop;
+  }
+  loop.skip = run_store.saved_frames.size();
   const std::vector<store::StoredFrame>& saved = run_store.saved_frames;
   loop.check_skipped = [&saved](const Frame& frame) {
     const std::string file_name = std::filesystem::path(frame.name).filename().string();
@@ -294,6 +301,8 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
   MapPlotSink plots(trajectory ? &*trajectory : nullptr);
   const std::unique_ptr<FrameSink> live_view =
       options.make_live_view ? options.make_live_view() : nullptr;
+  const std::unique_ptr<FrameSink> topics =
+      options.make_topic_publisher ? options.make_topic_publisher() : nullptr;
   // Finishing order: the store first (as a save during the run), the ground truth before the
   // plot that draws it, frames.csv last (its presence marks a completed run).
   std::vector<FrameSink*> sinks;
@@ -304,17 +313,19 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
   if (options.plots) sinks.push_back(&plots);
   if (openratslam) sinks.push_back(&*openratslam);
   if (live_view) sinks.push_back(live_view.get());
+  if (topics) sinks.push_back(topics.get());
   sinks.push_back(&frames_csv);
   for (const store::StoredFrame& saved : saved_frames)
     for (FrameSink* sink : sinks) sink->replay(saved.result);
 
-  const FrameLoopResult ran =
-      run_frame_loop(*source, motion, system, config, sinks, loop_options(options, run_store));
-  if (ran.input_frames < saved_frames.size())
+  const FrameLoopResult ran = run_frame_loop(*source, motion, system, config, sinks,
+                                             loop_options(options, run_store, *source));
+  if (!source->live() && ran.input_frames < saved_frames.size())
     throw InputError("the input has " + std::to_string(ran.input_frames) +
                      " frames but the map store already holds " +
                      std::to_string(saved_frames.size()) + ": --resume needs the same input");
   summary.seconds = ran.seconds;
+  summary.live_input = source->live_counts();
   if (const std::string report = source->report(); !report.empty())
     spdlog::info("{} frames; {}", summary.frames, report);
   if (summary.frames == 0) throw InputError("the input holds no frames");

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -41,6 +42,9 @@ struct SequenceInput {
   //! frame_source; used instead of odometry_csv when not empty. Named odometry_samples_source.
   std::vector<OdometrySample> odometry_samples;
   std::string odometry_samples_source;
+  //! What frame_source reads, for the map store's session record (e.g. "ROS 2 topics under
+  //! /robot"); empty: "frames from the caller".
+  std::string frame_source_name;
 };
 
 struct RunOptions {
@@ -88,6 +92,9 @@ struct RunOptions {
   //! folder are checked and given every frame; it writes no file. Empty: none, and nothing of it
   //! runs. (A factory, so that this layer needs no window library.)
   std::function<std::unique_ptr<FrameSink>()> make_live_view;
+  //! The ROS 2 topics (`--ros2`: ros2/ros2_topic_sink.hpp), made like make_live_view and given
+  //! every frame; writes no file. Empty: none.
+  std::function<std::unique_ptr<FrameSink>()> make_topic_publisher;
 };
 
 struct RunSummary {
@@ -103,6 +110,8 @@ struct RunSummary {
   double frames_per_second = 0.0;
   std::vector<FrameResult> results;            //!< per frame, when RunOptions::keep_results
   std::optional<TrajectoryAccuracy> accuracy;  //!< with RunOptions::trajectory_gt
+  //! A live input's counts (FrameSource::live_counts: received, dropped, refused messages).
+  std::map<std::string, std::size_t> live_input;
 };
 
 //! The frame source of `input`; throws InputError unless exactly one input is given.

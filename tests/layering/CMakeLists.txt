@@ -14,7 +14,8 @@ set(RATSLAM_LAYERING_PROBES
     "sequence_matching_eval|sequence_matching|sequence_matching/sequence_params.hpp|eval/ground_truth.hpp"
     "eval_pipeline|eval|eval/ground_truth.hpp|pipeline/sequence_runner.hpp"
     "io_config|io|io/odometry_csv.hpp|config/system_config.hpp"
-    "pipeline_live_view|pipeline|pipeline/frame_sink.hpp|live_view/live_view_sink.hpp")
+    "pipeline_live_view|pipeline|pipeline/frame_sink.hpp|live_view/live_view_sink.hpp"
+    "pipeline_ros2|pipeline|pipeline/frame_sink.hpp|ros2/dds_node.hpp")
 
 function(ratslam_layering_probe name layer)
   set(target ratslam_layering_probe_${name})
