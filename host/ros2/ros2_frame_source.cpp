@@ -4,8 +4,8 @@
 
 #include <cstdio>
 
-#include "io/ros_image_decoding.hpp"
 #include "io/ros_topics.hpp"
+#include "ros2/live_messages.hpp"
 #include "ros2/ros2_messages.hpp"
 #include "ros2/stop_signal.hpp"
 
@@ -17,60 +17,25 @@ Ros2FrameSource::Ros2FrameSource(std::shared_ptr<DdsNode> node, const Ros2InputO
       queue_(options.queue, !options.visual_odometry, problems_) {
   const RosbagTopics topics = rosbag_topics(options.topic_root);
   node_->subscribe(topics.raw_image, kImageDdsType, options.best_effort,
-                   [this](const std::vector<std::uint8_t>& b) { receive_image(b, false); });
+                   [this](const std::vector<std::uint8_t>& b) {
+                     receive_image_message(b, false, queue_, problems_);
+                   });
   node_->subscribe(topics.compressed_image, kCompressedImageDdsType, options.best_effort,
-                   [this](const std::vector<std::uint8_t>& b) { receive_image(b, true); });
+                   [this](const std::vector<std::uint8_t>& b) {
+                     receive_image_message(b, true, queue_, problems_);
+                   });
   std::string listening = topics.raw_image + " or " + topics.compressed_image;
   if (!options.visual_odometry) {
     node_->subscribe(topics.odometry, kOdometryDdsType, options.best_effort,
-                     [this](const std::vector<std::uint8_t>& b) { receive_odometry(b); });
+                     [this](const std::vector<std::uint8_t>& b) {
+                       receive_odometry_message(b, queue_, problems_);
+                     });
     listening += ", odometry on " + topics.odometry;
   }
   spdlog::info("ROS 2: listening for images on {}{} (queue {}, {})", listening,
                options.visual_odometry ? " (visual odometry)" : "", options.queue,
                options.frames ? std::to_string(options.frames) + " frames"
                               : std::string("until SIGINT or SIGTERM"));
-}
-
-void Ros2FrameSource::receive_image(const std::vector<std::uint8_t>& bytes, bool compressed) {
-  LiveImage image;
-  try {
-    if (compressed) {
-      const RosCompressedImage msg =
-          decode_cdr_compressed_image(bytes.data(), bytes.size(), "compressed image message");
-      image.stamp = msg.header.stamp;
-      try {
-        image.image = decode_compressed_image(msg.data.data(), msg.data.size(), msg.format,
-                                              "compressed image message");
-      } catch (const InputError& e) {
-        problems_.report(InputProblem::kImageEncoding, e.what());
-        return;
-      }
-    } else {
-      const RosImage msg = decode_cdr_image(bytes.data(), bytes.size(), "image message");
-      image.stamp = msg.header.stamp;
-      try {
-        image.image = decode_raw_image({msg.height, msg.width, msg.encoding, msg.step},
-                                       msg.data.data(), msg.data.size(), "image message");
-      } catch (const InputError& e) {
-        problems_.report(InputProblem::kImageEncoding, e.what());
-        return;
-      }
-    }
-  } catch (const InputError& e) {
-    problems_.report(InputProblem::kUndecodable, e.what());
-    return;
-  }
-  queue_.push_image(std::move(image));
-}
-
-void Ros2FrameSource::receive_odometry(const std::vector<std::uint8_t>& bytes) {
-  try {
-    const RosOdometry msg = decode_cdr_odometry(bytes.data(), bytes.size(), "odometry message");
-    queue_.push_odometry(msg.header.stamp, msg.linear.x, msg.angular.z);
-  } catch (const InputError& e) {
-    problems_.report(InputProblem::kUndecodable, e.what());
-  }
 }
 
 bool Ros2FrameSource::next(Frame& frame) {

@@ -46,9 +46,6 @@ class Ros2FrameSource final : public FrameSource, public FrameOdometry {
   const RosTime& stamp() const { return stamp_; }
 
  private:
-  void receive_image(const std::vector<std::uint8_t>& bytes, bool compressed);
-  void receive_odometry(const std::vector<std::uint8_t>& bytes);
-
   std::shared_ptr<DdsNode> node_;
   Ros2InputOptions options_;
   InputProblems problems_;

@@ -21,7 +21,7 @@ foreach(fuzzer_source ${RATSLAM_FUZZER_SOURCES})
   target_include_directories(${fuzzer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   if(stem STREQUAL "cdr_messages")  # serialises again with tests/support/cdr_writer.hpp
     target_include_directories(${fuzzer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-    target_link_libraries(${fuzzer} PRIVATE fastcdr)
+    target_link_libraries(${fuzzer} PRIVATE fastcdr ratslam_ros2)  # and the live path
   endif()
   target_compile_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
   target_link_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
