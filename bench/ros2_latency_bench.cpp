@@ -82,6 +82,18 @@ int main(int argc, char** argv) {
   for (const std::string& f : files) images.push_back(read_image(f));
   const std::vector<OdometrySample> speeds = load_odometry_csv(route.odometry_csv);
 
+  // The frame's own processing time: the same route as a recorded run (summary.json's frames/s).
+  double recorded_ms = 0.0;
+  {
+    test::RatslamChild recorded(
+        {"run", "--preset", "demo", "--images", route.image_dir, "--odometry", route.odometry_csv,
+         "--out", dir.str("recorded"), "--no-plots", "--no-progress"},
+        dir.str("recorded_stderr.txt"));
+    if (recorded.wait(std::chrono::seconds(120)) != 0) return 1;
+    std::ifstream in(dir.str("recorded/summary.json"));
+    recorded_ms = 1000.0 / nlohmann::json::parse(in)["frames_per_second"].get<double>();
+  }
+
   ros2::DdsNodeOptions options;
   options.domain = domain;
   options.localhost_only = true;
@@ -111,7 +123,7 @@ int main(int argc, char** argv) {
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate));
   long rss_early = 0;
   auto next = Clock::now();
-  const double dt = 1.0 / rate;
+  const double dt = rate > 0 ? 1.0 / rate : 0.001;  // stamps 1 ms apart when unpaced
   for (int k = 0; k < frames; ++k) {
     const std::size_t i = static_cast<std::size_t>(k) % images.size();
     const double t = 100.0 + k * dt;
@@ -134,8 +146,10 @@ int main(int argc, char** argv) {
     }
     image_writer.write(bytes);
     if (k == frames / 10) rss_early = rss_kib(run.pid());
-    next += period;
-    std::this_thread::sleep_until(next);
+    if (rate > 0) {
+      next += period;
+      std::this_thread::sleep_until(next);
+    }
   }
   const long rss_end = rss_kib(run.pid());
   // One more odometry message so that the last image is covered, then let the run finish.
@@ -151,8 +165,7 @@ int main(int argc, char** argv) {
   }
   std::ifstream summary_file(dir.str("out/summary.json"));
   const nlohmann::json summary = nlohmann::json::parse(summary_file);
-  const double per_frame_ms =
-      1000.0 * summary["seconds"].get<double>() / summary["frames"].get<double>();
+  const double per_frame_ms = recorded_ms;
   std::vector<double> latencies;
   for (const auto& [stamp, when] : received)
     if (auto it = sent.find(stamp); it != sent.end())
@@ -164,11 +177,15 @@ int main(int argc, char** argv) {
   };
   std::printf(
       "rate %.1f Hz, %d frames sent, queue %s: %zu poses received, processed %d, dropped %d; "
-      "latency p50 %.2f ms p90 %.2f ms; processing %.2f ms/frame (p50 - processing %.2f ms); "
+      "latency p50 %.2f ms p90 %.2f ms; processing %.2f ms/frame (recorded run; p50 - "
+      "processing %.2f ms); received %d, processed + dropped %d; "
       "child VmRSS %ld KiB after %d frames, %ld KiB after %d\n",
       rate, frames, queue.c_str(), latencies.size(),
       summary["live_input"]["processed_frames"].get<int>(),
       summary["live_input"]["dropped_frames"].get<int>(), pct(0.5), pct(0.9), per_frame_ms,
-      pct(0.5) - per_frame_ms, rss_early, frames / 10, rss_end, frames);
+      pct(0.5) - per_frame_ms, summary["live_input"]["received_images"].get<int>(),
+      summary["live_input"]["processed_frames"].get<int>() +
+          summary["live_input"]["dropped_frames"].get<int>(),
+      rss_early, frames / 10, rss_end, frames);
   return 0;
 }

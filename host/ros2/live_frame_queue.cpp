@@ -79,8 +79,9 @@ void LiveFrameQueue::push_odometry(const RosTime& stamp, double vtrans, double v
 bool LiveFrameQueue::front_ready() {
   while (!images_.empty()) {
     if (!with_odometry_) return true;
-    if (odometry_.size() < 2 || odometry_.back().time < images_.front().stamp.seconds())
-      return false;
+    // Odometry from at or before the image to at or after it (one message exactly at the first
+    // image's stamp is enough: its motion has dt 0).
+    if (odometry_.empty() || odometry_.back().time < images_.front().stamp.seconds()) return false;
     if (images_.front().stamp.seconds() >= odometry_.front().time) return true;
     problems_.report(InputProblem::kBeforeOdometry,
                      "image stamped " + stamp_text(images_.front().stamp) +
@@ -95,6 +96,12 @@ Motion LiveFrameQueue::motion_to(double stamp) {
   if (!with_odometry_) {
     Motion m;
     m.dt = previous_frame_ ? stamp - *previous_frame_ : 0.0;
+    return m;
+  }
+  if (odometry_.size() == 1) {  // the first frame, stamped exactly at the first message
+    Motion m;
+    m.vtrans = odometry_.front().vtrans;
+    m.vrot = odometry_.front().vrot;
     return m;
   }
   // The messages from the last one at or before the previous frame to the first at or after

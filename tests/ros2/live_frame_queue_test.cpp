@@ -32,13 +32,30 @@ TEST(LiveFrameQueueTest, FrameWaitsForOdometryStampedAtOrAfterIt) {
   LiveFrame frame;
   queue.push_odometry(at(1.0), 1.0, 0.0);
   queue.push_image(image(1.5));
-  EXPECT_FALSE(queue.pop(frame, milliseconds(0)));  // one odometry message covers nothing
+  EXPECT_FALSE(queue.pop(frame, milliseconds(0)));  // no odometry at or after the image yet
   queue.push_odometry(at(1.4), 1.0, 0.0);
-  EXPECT_FALSE(queue.pop(frame, milliseconds(0)));  // odometry ends before the image
+  EXPECT_FALSE(queue.pop(frame, milliseconds(0)));  // odometry still ends before the image
   queue.push_odometry(at(2.0), 2.0, 0.5);
   ASSERT_TRUE(queue.pop(frame, milliseconds(0)));
   EXPECT_EQ(frame.image.stamp.seconds(), 1.5);
   EXPECT_EQ(frame.motion.dt, 0.0);  // the first frame
+}
+
+TEST(LiveFrameQueueTest, FirstImageAtTheFirstOdometryStampNeedsNoOther) {
+  InputProblems problems;
+  LiveFrameQueue queue(1, true, problems);
+  queue.push_odometry(at(3.0), 0.5, 0.25);
+  queue.push_image(image(3.0));
+  LiveFrame frame;
+  ASSERT_TRUE(queue.pop(frame, milliseconds(0)));
+  EXPECT_EQ(frame.motion.dt, 0.0);
+  queue.push_image(image(3.2));  // waits for odometry at or after 3.2
+  EXPECT_FALSE(queue.pop(frame, milliseconds(0)));
+  queue.push_odometry(at(3.2), 1.5, 0.0);
+  ASSERT_TRUE(queue.pop(frame, milliseconds(0)));
+  EXPECT_DOUBLE_EQ(frame.motion.dt, 3.2 - 3.0);
+  EXPECT_EQ(frame.motion.vtrans, 1.5);
+  EXPECT_EQ(queue.dropped_images(), 0u);
 }
 
 TEST(LiveFrameQueueTest, MotionIsTheOdometryTracksOverTheFrameInterval) {
