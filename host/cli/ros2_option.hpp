@@ -87,8 +87,9 @@ inline std::function<std::unique_ptr<FrameSink>()> use_ros2(const Ros2Arguments&
     run->source = source.get();
     return source;
   };
-  input.frame_source_name =
-      "ROS 2 topics under '" + topic_root + "' (domain " + std::to_string(node.domain) + ")";
+  input.frame_source_name = "ROS 2 topics under '" + topic_root + "' (domain " +
+                            std::to_string(node.domain) + "); " +
+                            (visual_odometry ? "visual odometry" : "odometry topic");
   return [run, topic_root]() -> std::unique_ptr<FrameSink> {
     return std::make_unique<ros2::Ros2TopicSink>(run->node, topic_root,
                                                  [run] { return run->source->stamp(); });

@@ -15,7 +15,8 @@ std::string describe_input(const SequenceInput& input) {
   } else if (!input.bag.empty()) {
     text = "bag " + input.bag;
   } else {
-    text = input.frame_source_name.empty() ? "frames from the caller" : input.frame_source_name;
+    if (!input.frame_source_name.empty()) return input.frame_source_name;  // motion included
+    text = "frames from the caller";
   }
   if (!input.odometry_samples.empty())
     text += "; odometry " + input.odometry_samples_source;

@@ -42,8 +42,8 @@ struct SequenceInput {
   //! frame_source; used instead of odometry_csv when not empty. Named odometry_samples_source.
   std::vector<OdometrySample> odometry_samples;
   std::string odometry_samples_source;
-  //! What frame_source reads, for the map store's session record (e.g. "ROS 2 topics under
-  //! /robot"); empty: "frames from the caller".
+  //! What frame_source reads, its motion included, for the map store's session record (e.g.
+  //! "ROS 2 topics under '/robot' (domain 0); odometry topic"); empty: "frames from the caller".
   std::string frame_source_name;
 };
 
