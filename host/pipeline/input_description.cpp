@@ -15,6 +15,7 @@ std::string describe_input(const SequenceInput& input) {
   } else if (!input.bag.empty()) {
     text = "bag " + input.bag;
   } else {
+    if (!input.frame_source_name.empty()) return input.frame_source_name;  // motion included
     text = "frames from the caller";
   }
   if (!input.odometry_samples.empty())

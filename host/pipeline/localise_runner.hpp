@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -42,6 +43,8 @@ struct LocaliseOptions {
   std::vector<std::string> map_image_folders;
   long long tolerance = -1;  //!< < 0: 3 for traversals, 0 for a single sequence
   std::size_t min_gap = 10;  //!< single sequence: see eval
+  //! The ROS 2 topics (`--ros2`), as RunOptions::make_topic_publisher. Empty: none.
+  std::function<std::unique_ptr<FrameSink>()> make_topic_publisher;
 };
 
 struct LocaliseSummary {
@@ -54,6 +57,8 @@ struct LocaliseSummary {
   //! With LocaliseOptions::ground_truth: the localised frames on the map (their true place's
   //! experience, a wrong one, or none: map_new) among those with a true place.
   std::size_t map_scored = 0, map_localised = 0, map_wrong = 0;
+  //! A live input's counts (FrameSource::live_counts: received, dropped, refused messages).
+  std::map<std::string, std::size_t> live_input;
 };
 
 //! Loads the map, runs RatSlamSystem::localise on every frame and writes into out_dir
