@@ -3,6 +3,7 @@
 //   BM_PushAndSearch/N/backend   push_column (enhancement) + search over every end
 //   BM_Push/N/backend            push_column alone
 //   BM_Search/N/backend          search alone (the resident columns unchanged)
+//   BM_Enhance/N/R/backend       push_column alone at enhancement radius R (cpu, vulkan)
 // and the whole online step on cpu, the distance column included:
 //   BM_OnlineFrame/N/width/height/shift   cpu SadTemplateStore::similarity(query, 1) of N 8-bit
 //                                         templates, conversion to float, push_column, search
@@ -126,6 +127,23 @@ void BM_Push(benchmark::State& state) {
   }
 }
 
+// push_column alone at enhancement radius R: BM_Enhance/N/R/backend. The cpu enhancement is
+// O(n) whatever R, reference and vulkan O(n * R) (sequence_search.hpp).
+void BM_Enhance(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  auto backend = backend_or_skip(state, static_cast<int>(state.range(2)));
+  if (!backend) return;
+  SequenceSearchParams params;
+  params.enhancement_radius = static_cast<int>(state.range(1));
+  auto search = backend->create_sequence_search(params);
+  std::size_t t = 0;
+  ProcessCpu cpu_time(state);
+  for (auto _ : state) {
+    search->push_column(columns(n)[t].data(), n);
+    t = (t + 1) % kColumns;
+  }
+}
+
 void BM_Search(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   auto backend = backend_or_skip(state, static_cast<int>(state.range(1)));
@@ -220,6 +238,10 @@ void shapes(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_PushAndSearch)->Apply(backends)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Push)->Apply(backends)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Enhance)
+    ->ArgsProduct({{100000}, {10, 100, 1000}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_Search)->Apply(backends)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SadColumn)->Apply(shapes)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_OnlineFrame)->Apply(shapes)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -73,8 +73,9 @@ void SequenceSearchParams::validate() const {
   for (double v : speeds)
     if (!std::isfinite(v) || v <= 0.0 || v > 16.0)
       fail("each speed must be in (0, 16] (got " + std::to_string(v) + ")");
-  if (enhancement_radius < 0)
-    fail("enhancement_radius must be >= 0 (got " + std::to_string(enhancement_radius) + ")");
+  if (enhancement_radius < 0 || enhancement_radius > kMaxEnhancementRadius)
+    fail("enhancement_radius must be in [0, " + std::to_string(kMaxEnhancementRadius) + "] (got " +
+         std::to_string(enhancement_radius) + ")");
   if (uniqueness_radius < 0)
     fail("uniqueness_radius must be >= 0 (got " + std::to_string(uniqueness_radius) + ")");
 }

@@ -1,6 +1,7 @@
 // Sequence search (sequence_search.hpp) over one chunk of candidate ends: one invocation per end,
 // looping over the speeds and the L resident columns in the reference's order (k = 0 .. L-1,
-// float sums). Which ends have a valid line for a speed is one interval, computed on the host,
+// float sums). `precise` holds the compiler to that order: GLSL otherwise lets it reassociate
+// or fuse the additions, and then a near-tie could go another way than on cpu. Which ends have a valid line for a speed is one interval, computed on the host,
 // so the column loop has no tests and no early exit. Writes every score of the chunk and, per workgroup, the lowest (score, end) with
 // ties to the lowest end; the host reduces over workgroups (engine/vulkan/sequence_search.cpp).
 #version 450
@@ -47,7 +48,7 @@ void main() {
     const uint valid = SPEEDS * LENGTH + LENGTH;
     for (uint s = 0u; s < SPEEDS; ++s) {
       if (end < lines[valid + 2u * s] || end >= lines[valid + 2u * s + 1u]) continue;
-      float sum = 0.0;
+      precise float sum = 0.0;
       for (uint k = 0u; k < LENGTH; ++k)
         sum += ring[uint(base[k] + int(end) - int(lines[s * LENGTH + k]))];
       if (sum < best) best = sum;

@@ -1,10 +1,12 @@
 // CPU contrast enhancement (sequence_search.hpp): window sums from prefix sums in double, O(n)
-// per column whatever the radius. The column is cut into segments of kSegment entries spread
-// over oneTBB tasks; each segment takes prefix sums afresh over its entries and the windows'
-// reach beyond them:
+// per column whatever the radius. The column is cut into segments of max(kSegment, 2R) entries
+// spread over oneTBB tasks; each segment takes prefix sums afresh over its entries and the
+// windows' reach beyond them (at most 2R more, so at most twice its own length: about 3 sums
+// per entry with the level's, for every R):
 //   - the sums are of d - c, c being the segment's first window mean, so the variance
 //     S2/count - (S1/count)^2 does not cancel away the digits of a large common level, and the
-//     prefix sums span at most kSegment + 2R entries, which bounds the rounding they carry;
+//     prefix sums span at most 2 * max(kSegment, 2R) entries, which bounds the rounding they
+//     carry;
 //   - a flat window (all values equal) is recognised exactly, by counting the neighbouring pairs
 //     inside the window that differ (integers, exact in double), not by a variance that rounding
 //     can leave a little above zero. Such a window gives 0, as the reference's two-pass sum does.
@@ -21,7 +23,7 @@
 namespace ratslam::engine::cpu {
 namespace {
 
-constexpr std::size_t kSegment = 256;  // entries between fresh windows
+constexpr std::size_t kSegment = 256;  // entries between fresh windows (at least; 2R when wider)
 constexpr std::size_t kSegmentsPerTask = 16;
 
 // Per task: prefix sums over one segment's entries and the windows' reach beyond them.
@@ -116,13 +118,15 @@ void enhance_segment(const float* d, std::size_t n, std::size_t r, std::size_t b
 
 void contrast_enhancement(const float* distances, std::size_t n, int radius, float* enhanced) {
   const std::size_t r = static_cast<std::size_t>(radius);
-  const std::size_t segments = (n + kSegment - 1) / kSegment;
+  // A segment no shorter than its windows' reach, so its prefix sums cost O(its length).
+  const std::size_t segment = std::max(kSegment, 2 * r);
+  const std::size_t segments = (n + segment - 1) / segment;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, segments, kSegmentsPerTask),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       Prefix prefix;
                       for (std::size_t s = range.begin(); s != range.end(); ++s)
-                        enhance_segment(distances, n, r, s * kSegment,
-                                        std::min(n, (s + 1) * kSegment), prefix, enhanced);
+                        enhance_segment(distances, n, r, s * segment,
+                                        std::min(n, (s + 1) * segment), prefix, enhanced);
                     });
 }
 

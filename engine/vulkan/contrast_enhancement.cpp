@@ -3,7 +3,8 @@
 // the halo before them and the ±R window around both) and enhances it into the newest ring slot
 // on the device. Halo entries are enhanced by two chunks, from the same distances by the same
 // code, so the copies agree. Float sums: e agrees with the reference within 1e-5 for windows of
-// up to a few hundred entries.
+// up to a few hundred entries. Cost: each entry sums its window twice, 2 (2R + 1) reads, so
+// O(n * R) per column (R <= SequenceSearchParams::kMaxEnhancementRadius).
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>

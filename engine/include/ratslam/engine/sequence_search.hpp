@@ -21,7 +21,8 @@
 // in float on vulkan, and stored as float; every backend's e agrees with the reference within
 // 1e-4 absolute (e is a z-score of order 1), the cpu backend's within 1e-6 (sliding double
 // sums; flat windows exactly 0 on every backend). Scores are float sums of L such values, in
-// the same order on every backend: they agree within L * 1e-4 (L * 1e-6 on cpu). So best ends
+// the same order on every backend (the shaders' sums are `precise`, so the GLSL compiler may not
+// reorder or fuse them): they agree within L * 1e-4 (L * 1e-6 on cpu). So best ends
 // agree wherever the best and the next-best score differ by more than 2 * L * 1e-4;
 // tests/engine/sequence_search_test.cpp checks those tolerances and that the decisions agree on
 // generated columns.
@@ -39,7 +40,15 @@ struct SequenceSearchParams {
   //! Entries advanced per column along a line (1 = one stored entry per frame); each > 0,
   //! finite, at most 16; at least one. Duplicates are allowed and change nothing.
   std::vector<double> speeds{0.8, 0.9, 1.0, 1.1, 1.2};
-  int enhancement_radius = 10;  //!< R: the enhancement window is ±R entries, >= 0
+  //! R: the enhancement window is ±R entries, 0 .. kMaxEnhancementRadius. What a column's
+  //! enhancement costs: O(n) on cpu (prefix sums over segments of max(256, 2R) entries, so at
+  //! most about 3 sums per entry whatever R), O(n * R) on reference and vulkan (each entry sums
+  //! its 2R + 1 window twice); docs/performance.md measures both against R.
+  int enhancement_radius = 10;
+  //! The largest R accepted: vulkan's O(n * R) enhancement at R = 1000 is ~100x its cost at the
+  //! usual R = 10 (measured in docs/performance.md, "Contrast enhancement against R"), and a
+  //! window of 2001 frames is already minutes of a run; beyond it the cost is not worth a claim.
+  static constexpr int kMaxEnhancementRadius = 1000;
   int uniqueness_radius = 10;   //!< the second score is taken outside ±this of the best, >= 0
 
   //! Throws std::invalid_argument naming the field and its value.
