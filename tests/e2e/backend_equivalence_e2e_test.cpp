@@ -18,7 +18,8 @@ namespace {
 const std::filesystem::path kImages =
     std::filesystem::path(RATSLAM_SHARED_DATA_DIR) / "rtabmap_loop_samples" / "images";
 
-RunSummary run_on(engine::BackendKind kind, const test::TempDir& dir, const std::string& name) {
+RunSummary run_on(engine::BackendKind kind, const test::TempDir& dir, const std::string& name,
+                  int sequence_length = 0) {
   SequenceInput input;
   input.image_folders = {kImages.string()};
   RunOptions options;
@@ -28,7 +29,14 @@ RunSummary run_on(engine::BackendKind kind, const test::TempDir& dir, const std:
   options.keep_results = true;
   options.backend = kind;
   options.backend_options.vulkan_validation = true;
-  return run_sequence(preset_config("gardens_point"), input, options);
+  SystemConfig config = preset_config("gardens_point");
+  if (sequence_length > 0) {  // `--sequence L`, with a window short enough for 84 frames
+    config.sequence.length = sequence_length;
+    config.sequence.exclude_recent = 20;
+    config.sequence.enhancement_radius = 5;
+    config.sequence.uniqueness_radius = 5;
+  }
+  return run_sequence(config, input, options);
 }
 
 void expect_same_run(const RunSummary& a, const RunSummary& b, double pose_tolerance) {
@@ -76,6 +84,30 @@ TEST_F(BackendEquivalence, VulkanRunEqualsCpuRun) {
   }
   const RunSummary cpu = run_on(engine::BackendKind::kCpu, dir_, "cpu");
   // Float pose cells on the GPU: decoded poses within 1e-4 cells / metres.
+  expect_same_run(cpu, vulkan, 1e-4);
+}
+
+// With `--sequence`: the distance columns are exact (integer SAD) everywhere; the enhancement is
+// double on cpu and float on vulkan, and the line sums are float sums in one order on both
+// (`precise` in the shaders), so scores agree within L * 1e-4 and the decisions agree unless two
+// ends' scores or a uniqueness and its threshold come that close. On this sequence they do not:
+// the same sequence decisions (ViewMatch::frame), templates and map.
+TEST_F(BackendEquivalence, VulkanSequenceRunEqualsCpuSequenceRun) {
+  RunSummary vulkan;
+  try {
+    vulkan = run_on(engine::BackendKind::kVulkan, dir_, "vulkan_seq", 5);
+  } catch (const engine::BackendUnavailable& e) {
+    const char* ci = std::getenv("CI");
+    if (ci != nullptr && std::string(ci) == "true") FAIL() << "CI must have lavapipe: " << e.what();
+    GTEST_SKIP() << e.what();
+  }
+  const RunSummary cpu = run_on(engine::BackendKind::kCpu, dir_, "cpu_seq", 5);
+  std::size_t sequence_decisions = 0;
+  for (std::size_t i = 0; i < cpu.results.size() && i < vulkan.results.size(); ++i) {
+    ASSERT_EQ(cpu.results[i].view.frame, vulkan.results[i].view.frame) << "frame " << i;
+    sequence_decisions += cpu.results[i].view.frame >= 0;
+  }
+  EXPECT_GT(sequence_decisions, 0u);  // the comparison covers sequence decisions
   expect_same_run(cpu, vulkan, 1e-4);
 }
 
