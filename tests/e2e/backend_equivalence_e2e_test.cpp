@@ -9,7 +9,11 @@
 
 #include "config/ini_config.hpp"
 #include "pipeline/sequence_runner.hpp"
+<<<<<<< ours
 #include "support/shared_data.hpp"
+=======
+#include "pipeline/view_cells_factory.hpp"
+>>>>>>> theirs
 #include "support/temp_dir.hpp"
 
 namespace ratslam {
@@ -35,6 +39,15 @@ RunSummary run_on(engine::BackendKind kind, const test::TempDir& dir, const std:
     config.sequence.exclude_recent = 20;
     config.sequence.enhancement_radius = 5;
     config.sequence.uniqueness_radius = 5;
+    config.sequence.uniqueness_threshold = 0.2;  // low enough that sequences decide here
+    // The raw front end's view cells wrapped in sequence view cells, as `run --sequence` makes.
+    options.make_view_cells = [kind](const SystemConfig& c) {
+      engine::BackendOptions backend_options;
+      backend_options.vulkan_validation = true;
+      std::shared_ptr<engine::ComputeBackend> backend =
+          engine::create_backend(kind, backend_options);
+      return make_view_cells("raw", c, backend);
+    };
   }
   return run_sequence(config, input, options);
 }
