@@ -9,11 +9,8 @@
 
 #include "config/ini_config.hpp"
 #include "pipeline/sequence_runner.hpp"
-<<<<<<< ours
-#include "support/shared_data.hpp"
-=======
 #include "pipeline/view_cells_factory.hpp"
->>>>>>> theirs
+#include "support/shared_data.hpp"
 #include "support/temp_dir.hpp"
 
 namespace ratslam {
