@@ -14,6 +14,7 @@
 #include "eval/sequence_eval_frontend.hpp"
 #include "frontends/gsom_view_cells.hpp"
 #include "registry/frontend_registry.hpp"
+#include "sequence_matching/block_look_frame.hpp"
 #include "sequence_matching/sequence_state.hpp"
 #include "slam/angle_constants.hpp"
 #include "support/expect_error.hpp"
@@ -36,18 +37,7 @@ std::vector<int> place_looks() {
 
 // Texture k: 64x32 grey blocks; a lap adds a little noise so laps are not pixel-identical.
 cv::Mat frame_of(int texture, int lap, int place) {
-  std::mt19937 look(100 + texture);
-  std::mt19937 noise(1000 * lap + place);
-  std::uniform_int_distribution<int> level(30, 220), jitter(-4, 4);
-  cv::Mat image(32, 64, CV_8UC1);
-  for (int by = 0; by < 4; ++by)
-    for (int bx = 0; bx < 8; ++bx) {
-      const int v = level(look);
-      for (int y = by * 8; y < by * 8 + 8; ++y)
-        for (int x = bx * 8; x < bx * 8 + 8; ++x)
-          image.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>(v + jitter(noise));
-    }
-  return image;
+  return test::block_look_frame(texture, lap, place);
 }
 
 SystemConfig route_config(int length) {
