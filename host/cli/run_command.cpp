@@ -200,9 +200,10 @@ void add_run_command(CLI::App& app) {
           [](std::string& name) -> std::string {
             const FrontEndEntry* e = find_front_end(name);
             if (e && e->make_view_cells) return "";
-            return "unknown front end '" + name + "' (valid: " +
-                   join_front_end_names(front_end_names(
-                       [](const FrontEndEntry& f) { return bool(f.make_view_cells); })) +
+            return "unknown front end '" + name +
+                   "' (valid: " + join_front_end_names(front_end_names([](const FrontEndEntry& f) {
+                     return bool(f.make_view_cells);
+                   })) +
                    ", or sequence front ends joined by '+')";
           },
           "FRONTEND"))

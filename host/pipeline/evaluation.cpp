@@ -324,10 +324,10 @@ EvalResult run_evaluation(const EvalOptions& options) {
                "ones closing onto the earlier"
              : ": nothing to evaluate"));
   if (options.recall_at.empty()) throw std::invalid_argument("no --recall-at value given");
-  OutputFolder folder(options.out_dir,
-                      {"summary.json", "pr_*.csv", "recall_at_n_*.csv", "frames_*.csv",
-                       "map_frames_*.csv", "runs"},
-                      options.overwrite);
+  OutputFolder folder(
+      options.out_dir,
+      {"summary.json", "pr_*.csv", "recall_at_n_*.csv", "frames_*.csv", "map_frames_*.csv", "runs"},
+      options.overwrite);
   const fs::path out = folder.path();
   result.image_quality = encode_frames(frames, perturbation, options, truth, entries);
   for (EvalEntry& e : entries) {

@@ -198,18 +198,19 @@ void SequenceViewCells::restore(const ViewCellsState& state) {
     bytes.insert(bytes.end(), row, row + byte_size);
     const std::size_t at = values.size();
     values.resize(at + value_size);
-    if (value_size > 0) std::memcpy(values.data() + at, row + byte_size, value_size * sizeof(float));
+    if (value_size > 0)
+      std::memcpy(values.data() + at, row + byte_size, value_size * sizeof(float));
   }
   if (bytes.size() != n * byte_size || values.size() != n * value_size)
-    throw std::invalid_argument("sequence view cells state: the packed frames' descriptors do not "
-                                "fit this front end's layout");
+    throw std::invalid_argument(
+        "sequence view cells state: the packed frames' descriptors do not "
+        "fit this front end's layout");
   store_.append_frames(bytes.data(), values.data(), n);
   const std::size_t keep = static_cast<std::size_t>(params_.length) - 1;
   std::vector<float> full(n);
   for (std::size_t t = std::max<std::size_t>(1, n > keep ? n - keep : 0); t < n; ++t) {
     // A column of frame t is its distances to frames 0 .. t-1 only (the store holds all n).
-    store_.columns(bytes.data() + t * byte_size, values.data() + t * value_size, 1, full.data(),
-                   t);
+    store_.columns(bytes.data() + t * byte_size, values.data() + t * value_size, 1, full.data(), t);
     search_->push_column(full.data(), t);
   }
 }

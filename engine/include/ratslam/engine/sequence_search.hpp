@@ -49,7 +49,7 @@ struct SequenceSearchParams {
   //! usual R = 10 (measured in docs/performance.md, "Contrast enhancement against R"), and a
   //! window of 2001 frames is already minutes of a run; beyond it the cost is not worth a claim.
   static constexpr int kMaxEnhancementRadius = 1000;
-  int uniqueness_radius = 10;   //!< the second score is taken outside ±this of the best, >= 0
+  int uniqueness_radius = 10;  //!< the second score is taken outside ±this of the best, >= 0
 
   //! Throws std::invalid_argument naming the field and its value.
   void validate() const;
