@@ -155,10 +155,6 @@ TrialResult run_trial(const CalibrationSet& set, const Trial& trial, const Syste
   return r;
 }
 
-}  // namespace ratslam::tune
-
-namespace ratslam::tune {
-
 std::vector<TrialResult> run_trials(const CalibrationSet& set, const std::vector<Trial>& trials,
                                     const SystemConfig& base, const std::string& default_frontend) {
   EncodingCache cache;

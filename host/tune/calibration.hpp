@@ -95,10 +95,6 @@ PartScores score_part(const EncodedSet& encoded, std::size_t first_query, std::s
                       const SystemConfig& config, const CalibrationSet& set,
                       const double* fixed_threshold = nullptr);
 
-}  // namespace ratslam::tune
-
-namespace ratslam::tune {
-
 //! Every trial, in parallel on all cores (TBB), sharing encodings; results in trial order.
 std::vector<TrialResult> run_trials(const CalibrationSet& set, const std::vector<Trial>& trials,
                                     const SystemConfig& base, const std::string& default_frontend);

@@ -130,12 +130,6 @@ TEST(ExperienceActionSelector, DetachedARecognisedViewSwitchesWithoutALink) {
   expect_action(s.select(pose(14, 10.5, 18), 1, 0.0), Type::kCreateEdge, 2, 1);
 }
 
-}  // namespace
-}  // namespace ratslam
-
-namespace ratslam {
-namespace {
-
 // exp_anchor: a sequence match names the experience; the pose-cell distance is not asked.
 TEST(ExperienceActionSelector, AnchorLinksToTheNamedExperienceWhereverThePacketIs) {
   ExperienceActionSelector s{PoseCellParams{}};

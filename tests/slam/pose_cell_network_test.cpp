@@ -557,12 +557,6 @@ TEST(PoseCellNetwork, InconsistentViewMessagesThrow) {
   EXPECT_NO_THROW(net.on_view(0, false, 0.0));
 }
 
-}  // namespace
-}  // namespace ratslam
-
-namespace ratslam {
-namespace {
-
 TEST(PoseCellNetwork, ReseatAnchorMovesThePacketToTheNamedPose) {
   PoseCellNetwork net(defaults());
   net.on_view(0, true, 0.0);
