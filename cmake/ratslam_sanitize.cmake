@@ -17,7 +17,10 @@ if(RATSLAM_SANITIZE)
   endif()
   # -O1: the speed ASan is documented for at a fraction of -O2's compile time; line tables only,
   # enough for symbolised reports and much smaller objects than full debug info.
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer -O1 -gline-tables-only)
+  # C++ only: the C compiler may be GCC (the ROS 2 tests' Cyclone DDS types are generated C),
+  # which has no -gline-tables-only; those few C objects are third-party type code.
+  add_compile_options(
+      "$<$<COMPILE_LANGUAGE:CXX>:-fsanitize=address,undefined;-fno-sanitize-recover=all>"
+      "$<$<COMPILE_LANGUAGE:CXX>:-fno-omit-frame-pointer;-O1;-gline-tables-only>")
   add_link_options(-fsanitize=address,undefined)
 endif()

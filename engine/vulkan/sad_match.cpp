@@ -127,7 +127,7 @@ void VulkanSadStore::append(const std::uint8_t* pixels, std::size_t count) {
 
 void VulkanSadStore::read(std::size_t first, std::size_t count, std::uint8_t* out) {
   check_read_range("SadTemplateStore", first, count, size_);
-  const VkDeviceSize stride_bytes = stride_words_ * 4u;
+  const VkDeviceSize stride_bytes = VkDeviceSize{stride_words_} * 4u;
   const std::size_t batch_limit = std::max<std::size_t>(1, kStagingBytes / stride_bytes);
   while (count > 0) {
     const SadChunk& chunk = chunks_[first / chunk_capacity_];  // every chunk but the last is full
