@@ -41,6 +41,7 @@
 #include <string>
 #include <vector>
 
+#include "count_list.hpp"
 #include "slam/experience_map.hpp"
 #include "slam/system.hpp"
 
@@ -157,14 +158,6 @@ void print_map_cost(const ratslam::ExperienceMap& map, const ratslam::Experience
   std::fflush(stdout);
 }
 
-std::vector<std::size_t> parse_list(const char* text) {
-  std::vector<std::size_t> values;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) values.push_back(std::stoul(item));
-  return values;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -183,7 +176,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "option %s needs a value\n", argv[i]);
       return 2;
     } else if (!std::strcmp(argv[i], "--checkpoints")) {
-      checkpoints = parse_list(argv[i + 1]);
+      checkpoints = ratslam::bench::parse_count_list(argv[i + 1]);
     } else if (!std::strcmp(argv[i], "--window")) {
       window = std::stoul(argv[i + 1]);
     } else if (!std::strcmp(argv[i], "--exp-loops")) {

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "count_list.hpp"
 #include "slam/experience_map.hpp"
 
 namespace {
@@ -140,14 +141,6 @@ void measure(const ratslam::ExperienceMap& map, const Options& o) {
   std::fflush(stdout);
 }
 
-std::vector<std::size_t> parse_list(const char* text) {
-  std::vector<std::size_t> values;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) values.push_back(std::stoul(item));
-  return values;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -159,7 +152,7 @@ int main(int argc, char** argv) {
     }
     const char* v = argv[i + 1];
     if (!std::strcmp(argv[i], "--checkpoints")) {
-      o.checkpoints = parse_list(v);
+      o.checkpoints = ratslam::bench::parse_count_list(v);
     } else if (!std::strcmp(argv[i], "--local-size")) {
       o.local_size = std::stoi(v);
     } else if (!std::strcmp(argv[i], "--loops")) {
