@@ -142,7 +142,8 @@ std::vector<std::uint8_t> unpack_sequence_state(const std::vector<std::uint8_t>&
     frames->bytes.assign(descriptors, descriptors + count * size);
   } else {
     frames->values.resize(count * size);
-    std::memcpy(frames->values.data(), descriptors, count * size * sizeof(float));
+    if (count * size > 0)  // no frames: data() may be null, which memcpy may not take
+      std::memcpy(frames->values.data(), descriptors, count * size * sizeof(float));
   }
   read_template_ids(in, count, frames);
   return front_end;

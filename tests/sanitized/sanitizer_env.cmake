@@ -6,8 +6,11 @@
 # -fno-sanitize-recover=all in the build, UBSan cannot continue either). detect_leaks: leaks
 # fail too; lsan_suppressions.txt names the only ones ignored, all inside third-party libraries.
 set(_suppressions "${CMAKE_CURRENT_LIST_DIR}/lsan_suppressions.txt")
+# new_delete_type_mismatch=0: Debian's Fast DDS 2.9.1 deletes its StatisticsReaderImpl through
+# RTPSReader's destructor with the base's size (inside libfastrtps, whenever a DataReader is
+# deleted: every `--ros2` run and test); the check stays on for everything else ASan checks.
 set(ENV{ASAN_OPTIONS}
-    "halt_on_error=1:detect_leaks=1:strict_string_checks=1:check_initialization_order=1:detect_stack_use_after_return=1")
+    "halt_on_error=1:detect_leaks=1:strict_string_checks=1:check_initialization_order=1:detect_stack_use_after_return=1:new_delete_type_mismatch=0")
 set(ENV{UBSAN_OPTIONS} "halt_on_error=1:print_stacktrace=1")
 set(ENV{LSAN_OPTIONS} "suppressions=${_suppressions}:print_suppressions=0")
 
