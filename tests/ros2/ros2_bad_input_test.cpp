@@ -106,7 +106,7 @@ TEST(Ros2BadInputTest, EachKindIsLoggedOnceCountedAndTheRunEndsCleanlyOnSigterm)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   EXPECT_EQ(poses, 8) << run.err();
   run.terminate();
-  ASSERT_EQ(run.wait(std::chrono::seconds(30)), 0) << run.err();
+  ASSERT_EQ(run.wait(std::chrono::seconds(120)), 0) << run.err();  // ASan: slow
 
   const std::string err = run.err();
   EXPECT_EQ(count_of(err, "yuv422"), 1u) << err;

@@ -37,7 +37,7 @@ void live_run(test::RawRos2Publisher& publisher, const std::vector<std::string>&
   test::RatslamChild run(args, dir.str("stderr.txt"));
   ASSERT_TRUE(publisher.wait_for_run()) << run.err();
   publisher.play(first, count, t0);
-  ASSERT_EQ(run.wait(std::chrono::seconds(30)), 0) << run.err();
+  ASSERT_EQ(run.wait(std::chrono::seconds(120)), 0) << run.err();  // ASan: slow
   if (args[0] == "run") EXPECT_EQ(publisher.poses() - poses, count);
 }
 
