@@ -24,6 +24,9 @@ class EvalFrontEnd {
   virtual std::string name() const = 0;
   //! Takes the next frame of the stream (8-bit BGR or grey, as the frame source gives it).
   virtual void add_frame(const cv::Mat& image) = 0;
+  //! The frames added from now on are another traversal (the next folder), as the full run's
+  //! frame loop tells the system (RatSlamSystem::begin_traversal); only sequence front ends act.
+  virtual void begin_traversal() {}
   //! One decision per frame added so far, made by fresh view cells at `threshold`.
   std::vector<ViewMatch> replay(double threshold) const { return replay(threshold, nullptr); }
   //! The same, but frames k with (*skip)[k] never reach the view cells (a sequence match decided

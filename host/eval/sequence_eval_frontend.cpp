@@ -42,6 +42,11 @@ class SequenceEvalFrontEnd final : public EvalFrontEnd {
     last_scores_.resize(decisions_.size() - 1, std::numeric_limits<float>::infinity());
   }
 
+  void begin_traversal() override {
+    inner_->begin_traversal();
+    probe_->begin_traversal();
+  }
+
   std::vector<ViewMatch> replay(double threshold, const std::vector<bool>* skip) const override {
     if (skip) throw std::logic_error("sequence evaluation cannot be nested");
     std::vector<bool> decided(decisions_.size());

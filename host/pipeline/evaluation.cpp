@@ -156,8 +156,12 @@ ImageQualitySummary encode_frames(const std::vector<EvalFrame>& frames,
   double cosine = 0.0;
   ProgressBar progress(options.progress ? static_cast<long long>(frames.size()) : 0, stderr);
   std::size_t encoded = 0;
+  std::size_t segment = 0;
   while (source->next(frame)) {
     ++encoded;
+    if (frame.segment != segment)  // as the full run's frame loop does
+      for (EvalEntry& e : entries) e.frontend->begin_traversal();
+    segment = frame.segment;
     if (options.progress) progress.update(static_cast<long long>(encoded));
     cv::Mat image = frame.image;
     if (!perturbation.empty() && frame.segment >= options.perturb_from_segment) {

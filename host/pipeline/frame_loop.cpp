@@ -38,6 +38,8 @@ FrameLoopResult run_frame_loop(FrameSource& source, MotionSource& motion, RatSla
       if (frame.segment == segment) throw_size_change(frame, size);
       motion.restart_visual_odometry(config);
     }
+    // A new folder is another traversal: no sequence of frames spans the boundary.
+    if (frame.segment != segment) system.begin_traversal();
     size = frame.image.size();
     segment = frame.segment;
     const Motion m = motion.next(frame.index, frame.image);

@@ -39,9 +39,9 @@ struct FrameLoopResult {
 };
 
 //! Reads `source` to its end. Within a traversal (Frame::segment) the image size must stay
-//! fixed (InputError naming the image otherwise); a new traversal may bring another size, and
-//! restarts visual odometry. Localisation times are the sum of the motions' dt. Does not finish
-//! the sinks.
+//! fixed (InputError naming the image otherwise); a new traversal may bring another size,
+//! restarts visual odometry and begins a traversal of the system (no sequence spans it).
+//! Localisation times are the sum of the motions' dt. Does not finish the sinks.
 FrameLoopResult run_frame_loop(FrameSource& source, MotionSource& motion, RatSlamSystem& system,
                                const SystemConfig& config, const std::vector<FrameSink*>& sinks,
                                const FrameLoopOptions& options);

@@ -48,6 +48,7 @@ void read_template_ids(Reader& in, std::uint64_t count, SequenceFrames* frames) 
                                   " has template " + std::to_string(id));
     frames->template_of_frame[i] = id;
   }
+  frames->traversal_start = in.done() ? 0 : in.get<std::uint64_t>();
   if (!in.done()) throw std::invalid_argument("sequence view cells state: trailing bytes");
 }
 
@@ -96,6 +97,7 @@ std::vector<std::uint8_t> pack_sequence_state(const std::vector<std::uint8_t>& f
     const auto* p = reinterpret_cast<const std::uint8_t*>(frames.values.data());
     out.insert(out.end(), p, p + frames.values.size() * sizeof(float));
     for (int id : frames.template_of_frame) put<std::int32_t>(out, id);
+    if (frames.traversal_start != 0) put<std::uint64_t>(out, frames.traversal_start);
     return out;
   }
   put<std::uint8_t>(out, layout.bytes ? 1 : 0);
@@ -108,6 +110,7 @@ std::vector<std::uint8_t> pack_sequence_state(const std::vector<std::uint8_t>& f
     out.insert(out.end(), p, p + frames.values.size() * sizeof(float));
   }
   for (int id : frames.template_of_frame) put<std::int32_t>(out, id);
+  if (frames.traversal_start != 0) put<std::uint64_t>(out, frames.traversal_start);
   return out;
 }
 

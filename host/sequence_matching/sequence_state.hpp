@@ -8,7 +8,8 @@
 // bytes, those bytes; u8 descriptor kind (1 = 8-bit, 0 = float); u64 descriptor size (bytes or
 // floats); u64 frame count F; F descriptors back to back; F int32 template ids. A fused
 // descriptor (kind 2): u64 bytes and u64 floats per descriptor, u64 F, F * bytes bytes, F *
-// floats floats, F int32 template ids.
+// floats floats, F int32 template ids. Either is followed by u64 the first frame of the current
+// traversal when that is not 0 (records written before it existed end at the template ids).
 #pragma once
 
 #include <cstdint>
@@ -22,6 +23,9 @@ struct SequenceFrames {
   std::vector<std::uint8_t> bytes;  //!< F * layout.byte_size() bytes
   std::vector<float> values;        //!< F * layout.value_size() floats
   std::vector<int> template_of_frame;
+  //! The first frame of the current traversal (SequenceViewCells::begin_traversal); 0 when the
+  //! record predates it.
+  std::uint64_t traversal_start = 0;
 };
 
 //! front_end (the front end's own bytes) followed by the frames.

@@ -130,7 +130,9 @@ ViewCellsState SequenceViewCells::state_since(std::size_t first, std::size_t fir
     throw std::invalid_argument("SequenceViewCells::state_since: frame " +
                                 std::to_string(first_frame) + " of " + std::to_string(n));
   ViewCellsState s = inner_->state(first);
-  s.front_end = pack_sequence_state(s.front_end, SequenceFrames{}, encoder_->layout());
+  SequenceFrames none;  // from format 4 the frames travel as rows (frames below)
+  none.traversal_start = traversal_start_;
+  s.front_end = pack_sequence_state(s.front_end, none, encoder_->layout());
   ViewCellsFrames& frames = s.frames;
   frames.first = first_frame;
   frames.descriptor_bytes = store_.descriptor_bytes();
@@ -184,6 +186,11 @@ void SequenceViewCells::restore(const ViewCellsState& state) {
   }
   last_ = SequenceDecision{};
   localising_ = false;
+  if (packed.traversal_start > n)
+    throw std::invalid_argument("sequence view cells state: traversal from frame " +
+                                std::to_string(packed.traversal_start) + " of " +
+                                std::to_string(n));
+  traversal_start_ = static_cast<std::size_t>(packed.traversal_start);
   if (n == 0) return;
   // Every frame's descriptor, bytes and floats apart (a fused layout has both): the packed
   // record's frames, then the rows', each row its bytes followed by its floats in host order.
@@ -208,11 +215,19 @@ void SequenceViewCells::restore(const ViewCellsState& state) {
   store_.append_frames(bytes.data(), values.data(), n);
   const std::size_t keep = static_cast<std::size_t>(params_.length) - 1;
   std::vector<float> full(n);
-  for (std::size_t t = std::max<std::size_t>(1, n > keep ? n - keep : 0); t < n; ++t) {
+  // The current traversal's only: no sequence spans a begin_traversal().
+  const std::size_t from = std::max({std::size_t{1}, n > keep ? n - keep : 0, traversal_start_});
+  for (std::size_t t = from; t < n; ++t) {
     // A column of frame t is its distances to frames 0 .. t-1 only (the store holds all n).
     store_.columns(bytes.data() + t * byte_size, values.data() + t * value_size, 1, full.data(), t);
     search_->push_column(full.data(), t);
   }
+}
+
+void SequenceViewCells::begin_traversal() {
+  search_->clear();
+  traversal_start_ = store_.size();
+  last_ = SequenceDecision{};
 }
 
 }  // namespace ratslam::sequence_matching

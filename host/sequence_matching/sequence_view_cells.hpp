@@ -83,6 +83,10 @@ class SequenceViewCells final : public ViewCells {
   //! front_end record holds: frames.first must be their count), and recomputes the newest L - 1
   //! columns from them, so the next frame decides exactly as in the run that saved the state.
   void restore(const ViewCellsState& state) override;
+  //! No sequence spans the boundary: the resident columns are dropped, and the next search comes
+  //! once L frames of the new traversal are in (the frames before it still decide as the front
+  //! end alone). Saved and restored with the state.
+  void begin_traversal() override;
   std::vector<MapObject> last_frame_objects() const override {
     return inner_->last_frame_objects();
   }
@@ -116,8 +120,9 @@ class SequenceViewCells final : public ViewCells {
   std::vector<float> column_;
   SequenceDecision last_;
   bool keep_scores_ = false;
-  std::vector<float> scores_;  // keep_scores: the last search's scores per end
-  bool localising_ = false;    // recognise() has cleared the mapping run's columns
+  std::vector<float> scores_;        // keep_scores: the last search's scores per end
+  bool localising_ = false;          // recognise() has cleared the mapping run's columns
+  std::size_t traversal_start_ = 0;  // first frame of the current traversal (begin_traversal)
 };
 
 }  // namespace ratslam::sequence_matching

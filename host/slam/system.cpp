@@ -158,7 +158,10 @@ void RatSlamSystem::inject_view(const ViewMatch& view, int anchor) {
 void RatSlamSystem::begin_session() {
   selector_.detach();
   map_.detach();
+  begin_traversal();
 }
+
+void RatSlamSystem::begin_traversal() { view_cells_->begin_traversal(); }
 
 SystemState RatSlamSystem::state() const {
   SystemState state;

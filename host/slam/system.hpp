@@ -84,8 +84,12 @@ class RatSlamSystem {
   //! experience (the map's dead reckoning starts afresh at the origin), so the session joins the
   //! map where it recognises a stored place, never by a link from where the last one ended. The
   //! view cells and the pose cells keep their state; a recognised view moves the pose-cell
-  //! packet as in any frame. Frame numbers and time go on.
+  //! packet as in any frame. Frame numbers and time go on. A session is a new traversal too.
   void begin_session();
+  //! The frames from now on are another traversal (the next folder of a multi-folder run, a
+  //! new session): not continuous with the frames before, so no sequence of the view cells
+  //! spans the boundary (ViewCells::begin_traversal). The map and the pose cells go on.
+  void begin_traversal();
 
   SystemState state() const;
   //! Continues from a saved state. Throws std::invalid_argument when a component rejects its

@@ -73,6 +73,10 @@ class ViewCells {
   //! behave exactly as those that wrote it. Throws std::invalid_argument for another kind or a
   //! record of the wrong size, and then holds no cells.
   virtual void restore(const ViewCellsState& state) = 0;
+  //! The frames that follow are not continuous with those before (another traversal or
+  //! session): view cells that match sequences of frames start a new sequence there, so that no
+  //! sequence spans the boundary. The others have nothing to do.
+  virtual void begin_traversal() {}
 
   //! Objects seen in the last processed frame, placed relative to the camera (experience_id is
   //! left unset): RatSlamSystem attaches them to the experience current after that frame.

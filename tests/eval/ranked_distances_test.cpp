@@ -88,7 +88,9 @@ TEST(RankedDistances, SequenceScoresRankWhereSingleFramesCannot) {
         sequence_ranks.add(rank);
         // Past the first L - 1 queries (whose true line would reach back before the query lap),
         // the true place ranks first.
-        if (f >= 60 + 7) EXPECT_EQ(rank, 0u) << "query " << f - 60;
+        if (f >= 60 + 7) {
+          EXPECT_EQ(rank, 0u) << "query " << f - 60;
+        }
       }
       ++f;
     }

@@ -219,6 +219,76 @@ TEST(SequenceViewCells, ResumedStateDecidesExactlyAsAnUninterruptedRun) {
   }
 }
 
+// Two laps given as two traversals (e.g. two folders): no sequence spans the boundary, so the
+// second lap's first L - 1 frames get no sequence decision (their sequences would reach back
+// into the first lap's last frames), and every later one is recognised at its own place.
+TEST(SequenceViewCells, NoSequenceSpansATraversalBoundary) {
+  const SystemConfig c = route_config(14);
+  const std::vector<cv::Mat> frames = two_laps();
+  auto cells = make_cells(c);
+  int correct = 0, wrong = 0;
+  for (int f = 0; f < static_cast<int>(frames.size()); ++f) {
+    if (f == kPlaces) cells->begin_traversal();
+    const ViewMatch m = cells->process(frames[f], ChannelOrder::kBGR);
+    if (f < kPlaces) continue;
+    const bool blind = f < kPlaces + c.sequence.length - 1;
+    EXPECT_EQ(cells->last_decision().searched, !blind) << "frame " << f;
+    if (m.frame >= 0 && m.sequence) (m.frame == f - kPlaces ? correct : wrong)++;
+  }
+  EXPECT_EQ(correct, kPlaces - (c.sequence.length - 1));
+  EXPECT_EQ(wrong, 0);
+}
+
+// A state saved inside the blind stretch after a traversal boundary resumes exactly: the
+// boundary travels with the state, so the restored search does not reach back across it.
+TEST(SequenceViewCells, ResumedStateKeepsTheTraversalBoundary) {
+  const SystemConfig c = route_config(14);
+  const std::vector<cv::Mat> frames = two_laps();
+  auto whole = make_cells(c);
+  std::vector<ViewMatch> expected;
+  std::vector<bool> searched;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    if (f == kPlaces) whole->begin_traversal();
+    expected.push_back(whole->process(frames[f], ChannelOrder::kBGR));
+    searched.push_back(whole->last_decision().searched);
+  }
+  auto first = make_cells(c);
+  const std::size_t stop = kPlaces + 5;  // 5 frames into the second traversal
+  for (std::size_t f = 0; f < stop; ++f) {
+    if (f == kPlaces) first->begin_traversal();
+    first->process(frames[f], ChannelOrder::kBGR);
+  }
+  auto resumed = make_cells(c);
+  resumed->restore(first->state());
+  for (std::size_t f = stop; f < frames.size(); ++f) {
+    const ViewMatch m = resumed->process(frames[f], ChannelOrder::kBGR);
+    EXPECT_EQ(resumed->last_decision().searched, searched[f]) << "frame " << f;
+    EXPECT_EQ(m.id, expected[f].id) << "frame " << f;
+    EXPECT_EQ(m.frame, expected[f].frame) << "frame " << f;
+  }
+}
+
+TEST(SequenceEvalFrontEnd, ReplayBeginsTraversalsAsTheOnlineViewCells) {
+  SystemConfig c = route_config(14);
+  const std::vector<cv::Mat> frames = two_laps();
+  auto eval_frontend = eval::make_sequence_eval_frontend("raw", c);
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    if (f == kPlaces) eval_frontend->begin_traversal();
+    eval_frontend->add_frame(frames[f]);
+  }
+  auto online = make_cells(c);
+  const std::vector<ViewMatch> replayed = eval_frontend->replay(c.sequence.uniqueness_threshold);
+  int blind_sequence_matches = 0;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    if (f == kPlaces) online->begin_traversal();
+    const ViewMatch m = online->process(frames[f], ChannelOrder::kBGR);
+    ASSERT_EQ(replayed[f].id, m.id) << "frame " << f;
+    ASSERT_EQ(replayed[f].frame, m.frame) << "frame " << f;
+    if (f >= kPlaces && f < kPlaces + 13 && m.sequence) ++blind_sequence_matches;
+  }
+  EXPECT_EQ(blind_sequence_matches, 0);
+}
+
 // The frames of a state are read back from the backend (the descriptors' only copy): they are
 // what the encoder made, state_since gives the tail from a frame on, and a version-3 state (every
 // frame packed into front_end) or one split between the packed record and `frames` restores to
@@ -439,6 +509,13 @@ TEST(SequenceState, RoundTripsAndRefusesDamage) {
   EXPECT_EQ(unpack_sequence_state(packed, layout, &back), own);
   EXPECT_EQ(back.bytes, frames.bytes);
   EXPECT_EQ(back.template_of_frame, frames.template_of_frame);
+
+  EXPECT_EQ(back.traversal_start, 0u);  // not written when 0, as records before it had none
+  frames.traversal_start = 2;
+  SequenceFrames with_start;
+  unpack_sequence_state(pack_sequence_state(own, frames, layout), layout, &with_start);
+  EXPECT_EQ(with_start.traversal_start, 2u);
+  frames.traversal_start = 0;
 
   std::vector<std::uint8_t> cut(packed.begin(), packed.end() - 1);
   test::expect_error_mentioning<std::invalid_argument>(
