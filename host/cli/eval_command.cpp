@@ -62,7 +62,7 @@ void execute(EvalArguments& args) {
     throw std::invalid_argument("eval needs --images and --ground-truth (or --tuc)");
   eval::EvalOptions& o = args.options;
   o.configs.clear();
-  for (LabelledConfig& c : args.config.resolve_all("stlucia"))
+  for (LabelledConfig& c : args.config.resolve_all("general"))
     o.configs.push_back({c.label, std::move(c.config)});
   if (!args.map_solver.empty())
     for (eval::EvalConfiguration& c : o.configs) {
@@ -163,7 +163,7 @@ void add_eval_command(CLI::App& app) {
              "none; with --sequence, A+B such as raw+gist fuses the sequence descriptors)")
       ->delimiter(',')
       ->capture_default_str();
-  add_config_options(cmd, args->config, ConfigCount::kMany, "default stlucia");
+  add_config_options(cmd, args->config, ConfigCount::kMany, "default general");
   add_backend_option(cmd, args->backend);
   cmd->add_flag("--no-progress", args->no_progress, "do not draw the progress line");
   cmd->add_option("--perturb", o.perturb,

@@ -56,7 +56,7 @@ using Clock = std::chrono::steady_clock;
 //! The sequence length when neither --sequence nor the config's [sequence] length sets one.
 constexpr int kDefaultSequenceLength = 10;
 //! The preset used without --config or --preset: it has no pixel crop, so any image size works.
-constexpr const char* kDefaultPreset = "gardens_point";
+constexpr const char* kDefaultPreset = "general";
 
 struct MatchArguments {
   std::string reference_dir, query_dir, out_dir, ground_truth;

@@ -75,7 +75,7 @@ SystemConfig resolve_run_config(const RunArguments& args, std::string& frontend)
     use_the_maps_own(args, config, frontend);
   } else {
     // Map-only TUC input has its own preset (metre-scale pose cells for indoor runs).
-    config = args.config.resolve_one(args.tuc.empty() ? "stlucia" : "tuc").config;
+    config = args.config.resolve_one(args.tuc.empty() ? "general" : "tuc").config;
   }
   if (args.sequence_length > 0) config.sequence.length = args.sequence_length;
   if (!args.map_solver.empty()) config.experience_map.map_solver = args.map_solver;
@@ -168,7 +168,7 @@ void add_run_command(CLI::App& app) {
   auto args = std::make_shared<RunArguments>();
   CLI::App* run = app.add_subcommand(
       "run", "Run RatSLAM on an image sequence, a video or a ROS 1 or ROS 2 bag");
-  add_config_options(run, args->config, ConfigCount::kOne, "default stlucia; tuc with --tuc");
+  add_config_options(run, args->config, ConfigCount::kOne, "default general; tuc with --tuc");
   const SequenceInputOptions inputs = add_sequence_input_options(run, args->input);
   auto* bag = run->add_option("--bag", args->input.bag,
                               "ROS 1 bag (.bag, OpenRatSLAM's datasets) or ROS 2 bag (rosbag2 "

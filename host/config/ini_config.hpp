@@ -48,8 +48,9 @@ std::vector<ConfigEntry> config_entries(const SystemConfig& config);
 //! INI text holding every key; parse_ini_config reads it back to an identical SystemConfig.
 std::string format_ini_config(const SystemConfig& config);
 
-//! Built-in presets: "stlucia", "irat", "oxford" (OpenRatSLAM's shipped configs) and "demo"
-//! (the generated route). Throws ConfigError naming the preset and listing the valid ones.
+//! Built-in presets: "stlucia", "irat", "oxford" (OpenRatSLAM's shipped configs), "demo"
+//! (the generated route), "gardens_point", "tuc" and "general" (the commands' default: any
+//! image size). Throws ConfigError naming the preset and listing the valid ones.
 SystemConfig preset_config(const std::string& name);
 std::vector<std::string> preset_names();
 

@@ -191,6 +191,11 @@ TEST(RatslamCli, SetAndDeviceErrorsNameTheValue) {
             std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("--no-crop"), std::string::npos) << r.err;
+  // With no --config or --preset, the default (general) takes images of any size.
+  r = run_cli(
+      "run --images " + dir.str("images") + " --out " + dir.str("default") + " --no-progress", dir);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir.path() / "default" / "frames.csv"));
   // --no-crop on run (it was eval's only) takes the whole image, and --set tunes the rest.
   r = run_cli(
       "run --preset stlucia --no-crop --set ratslam.template_x_size=20 --set "

@@ -206,10 +206,23 @@ TEST(IniConfig, DemoPresetIsValidAndMatchesTheRoute) {
 TEST(IniConfig, PresetNamesAndUnknownPreset) {
   const auto names = preset_names();
   ASSERT_EQ(names, (std::vector<std::string>{"stlucia", "irat", "oxford", "demo", "gardens_point",
-                                             "tuc"}));
+                                             "general", "tuc"}));
   for (const auto& n : names) EXPECT_NO_THROW(preset_config(n)) << n;
   // The message lists the valid names.
   EXPECT_ERROR_MENTIONING(ConfigError, preset_config("nowhere"), {"nowhere", "stlucia"});
+}
+
+// The default preset takes any image size: no crop, odometry over the whole image; a sequence
+// match re-seats the packet (issue 21's map settings).
+TEST(IniConfig, GeneralPresetHasNoPixelRegions) {
+  const SystemConfig c = preset_config("general");
+  EXPECT_EQ(c.view.image_crop_x_max, -1);
+  EXPECT_EQ(c.view.image_crop_y_max, -1);
+  EXPECT_EQ(c.visual_odometry.vtrans_image_x_max, -1);
+  EXPECT_EQ(c.visual_odometry.vrot_image_y_max, -1);
+  EXPECT_EQ(c.view.template_x_size, 32);
+  EXPECT_EQ(c.pose_cells.anchor_kind(), ExperienceAnchorKind::kReseat);
+  EXPECT_EQ(c.sequence.exclude_recent, 20);
 }
 
 TEST(IniConfig, CrlfWhitespaceAndCommentsAccepted) {
