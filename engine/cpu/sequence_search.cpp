@@ -96,6 +96,12 @@ class RingSearch final : public SequenceSearch {
     lengths_[slot] = n;
     newest_ = slot;
     columns_ = std::min(columns_ + 1, length_);
+    distances_.assign(distances, distances + n);  // reuses its capacity
+  }
+
+  void newest_distances(const std::size_t* entries, std::size_t count, float* out) const override {
+    check_distance_entries(entries, count, columns_, distances_.size());
+    for (std::size_t k = 0; k < count; ++k) out[k] = distances_[entries[k]];
   }
 
   std::size_t columns() const override { return columns_; }
@@ -118,6 +124,7 @@ class RingSearch final : public SequenceSearch {
   std::vector<std::int32_t> offsets_;  // speed-major, line_offsets()
   std::vector<std::vector<float>> ring_;
   std::vector<std::size_t> lengths_;  // entries of each ring slot's column
+  std::vector<float> distances_;      // the newest column as pushed
   std::size_t newest_ = 0;            // ring slot of column k = 0
   std::size_t columns_ = 0;
   // Per search (kept to avoid reallocating): valid end interval per speed, block minima, and

@@ -22,6 +22,12 @@ class Columns final : public SequenceSearch {
     contrast_enhancement(distances, n, params_.enhancement_radius, enhanced.data());
     columns_.push_front(std::move(enhanced));
     if (columns_.size() > static_cast<std::size_t>(params_.length)) columns_.pop_back();
+    distances_.assign(distances, distances + n);
+  }
+
+  void newest_distances(const std::size_t* entries, std::size_t count, float* out) const override {
+    check_distance_entries(entries, count, columns_.size(), distances_.size());
+    for (std::size_t k = 0; k < count; ++k) out[k] = distances_[entries[k]];
   }
 
   std::size_t columns() const override { return columns_.size(); }
@@ -42,7 +48,10 @@ class Columns final : public SequenceSearch {
   std::vector<float> enhanced_column() const override {
     return columns_.empty() ? std::vector<float>{} : columns_.front();
   }
-  void clear() override { columns_.clear(); }
+  void clear() override {
+    columns_.clear();
+    distances_.clear();
+  }
 
  private:
   float score(std::size_t j) const {
@@ -63,6 +72,7 @@ class Columns final : public SequenceSearch {
 
   std::vector<std::int32_t> offsets_;
   std::deque<std::vector<float>> columns_;  // newest first
+  std::vector<float> distances_;            // the newest column as pushed
 };
 
 }  // namespace

@@ -8,7 +8,7 @@
 namespace ratslam::engine::vulkan {
 
 Buffer::Buffer(Context& context, VkDeviceSize bytes, MemoryUse use, std::string name)
-    : context_(&context), size_(bytes), name_(std::move(name)) {
+    : context_(&context), size_(bytes), use_(use), name_(std::move(name)) {
   VkDevice device = context.device();
   VkBufferCreateInfo info{};
   info.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
@@ -47,6 +47,7 @@ Buffer& Buffer::operator=(Buffer&& other) noexcept {
     memory_ = std::exchange(other.memory_, VK_NULL_HANDLE);
     size_ = std::exchange(other.size_, 0);
     mapped_ = std::exchange(other.mapped_, nullptr);
+    use_ = other.use_;
     name_ = std::move(other.name_);
   }
   return *this;

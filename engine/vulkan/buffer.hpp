@@ -27,6 +27,8 @@ class Buffer {
   VkBuffer handle() const { return buffer_; }
   VkDeviceSize size() const { return size_; }
   const std::string& name() const { return name_; }
+  MemoryUse use() const { return use_; }
+  Context* context() const { return context_; }
   //! Host pointer to the whole buffer; nullptr unless host-visible.
   void* mapped() const { return mapped_; }
   explicit operator bool() const { return buffer_ != VK_NULL_HANDLE; }
@@ -39,6 +41,7 @@ class Buffer {
   VkDeviceMemory memory_ = VK_NULL_HANDLE;
   VkDeviceSize size_ = 0;
   void* mapped_ = nullptr;
+  MemoryUse use_ = MemoryUse::kDevice;
   std::string name_;
 };
 

@@ -51,6 +51,13 @@ void CommandStream::submit_and_wait() {
 void copy_buffer(VkCommandBuffer cmd, const Buffer& source, VkDeviceSize source_offset,
                  const Buffer& target, VkDeviceSize target_offset, VkDeviceSize bytes) {
   if (bytes == 0) return;
+  // What crosses the host-device boundary (host-visible staging in, read-back memory out).
+  if (Context* context = source.context()) {
+    if (source.use() == MemoryUse::kUpload && target.use() != MemoryUse::kUpload)
+      context->host_to_device_bytes += bytes;
+    if (target.use() == MemoryUse::kReadback && source.use() != MemoryUse::kReadback)
+      context->device_to_host_bytes += bytes;
+  }
   const VkBufferCopy region{source_offset, target_offset, bytes};
   vkCmdCopyBuffer(cmd, source.handle(), target.handle(), 1, &region);
 }

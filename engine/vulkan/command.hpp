@@ -34,6 +34,8 @@ class CommandStream {
   VkFence fence_ = VK_NULL_HANDLE;
 };
 
+//! Records a copy; counts it in the Context's host_to_device_bytes when `source` is an upload
+//! buffer, in device_to_host_bytes when `target` is a read-back buffer.
 void copy_buffer(VkCommandBuffer cmd, const Buffer& source, VkDeviceSize source_offset,
                  const Buffer& target, VkDeviceSize target_offset, VkDeviceSize bytes);
 

@@ -92,6 +92,12 @@ class Context {
   //! Statistics for tests: dispatches recorded, buffers grown by a device copy.
   std::atomic<std::uint64_t> dispatch_count{0};
   std::atomic<std::uint64_t> growth_copies{0};
+  //! Bytes across the host-device boundary (TransferCounters): copy_buffer counts copies out of
+  //! upload and into read-back buffers; a kernel whose shader writes a read-back buffer counts
+  //! the bytes it writes with count_shader_readback.
+  std::atomic<std::uint64_t> host_to_device_bytes{0};
+  std::atomic<std::uint64_t> device_to_host_bytes{0};
+  void count_shader_readback(std::uint64_t bytes) { device_to_host_bytes += bytes; }
 
  private:
   static VKAPI_ATTR VkBool32 VKAPI_CALL on_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity,

@@ -63,6 +63,11 @@ void VulkanGistStore::append(const float* vectors, std::size_t count) {
                                        chunk_buffer_name("gist_distance", "distances", k), false);
       chunk.group_best = GrowableBuffer(*context_, MemoryUse::kReadback,
                                         chunk_buffer_name("gist_distance", "group_best", k), false);
+      chunk.column = GrowableBuffer(*context_, MemoryUse::kDevice,
+                                    chunk_buffer_name("gist_distance", "column", k), false);
+      chunk.column_groups =
+          GrowableBuffer(*context_, MemoryUse::kDevice,
+                         chunk_buffer_name("gist_distance", "column_groups", k), false);
       chunks_.push_back(std::move(chunk));
     }
     Chunk& chunk = chunks_.back();
@@ -120,6 +125,36 @@ void VulkanGistStore::update(std::size_t index, const float* vector) {
   commands_.submit_and_wait();
 }
 
+std::vector<DeviceColumnPart> VulkanGistStore::record_column(VkCommandBuffer cmd,
+                                                             const float* query, std::size_t n) {
+  const std::uint32_t local = context_->limits().local_size;
+  ensure_staging(query_.size());
+  std::memcpy(staging_.mapped(), query, query_.size());
+  std::vector<DeviceColumnPart> parts;
+  for (Chunk& chunk : chunks_) {
+    if (chunk.first >= n) break;
+    // Outputs only (no contents kept): no submission, so this may run while `cmd` records.
+    chunk.column.reserve(chunk.count * 4, chunk_capacity_ * 4, commands_);
+    chunk.column_groups.reserve(ceil_div(chunk.count, local) * 8,
+                                ceil_div(chunk_capacity_, local) * 8, commands_);
+    parts.push_back({chunk.first, std::min(chunk.count, n - chunk.first), &chunk.column.buffer()});
+  }
+  pipeline_.reset_sets();
+  copy_buffer(cmd, staging_, 0, query_, 0, query_.size());
+  // The query copy above (and the vector uploads of earlier submissions) -> the shader's reads.
+  memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                 VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
+  for (std::size_t c = 0; c < parts.size(); ++c) {
+    VkDescriptorSet set =
+        pipeline_.make_set({&chunks_[c].vectors.buffer(), &query_, &chunks_[c].column.buffer(),
+                            &chunks_[c].column_groups.buffer()});
+    GistPush push{0, static_cast<std::uint32_t>(parts[c].count)};
+    pipeline_.bind(cmd, set, &push, sizeof(push));
+    dispatch_sliced(cmd, pipeline_, ceil_div(parts[c].count, local));
+  }
+  return parts;
+}
+
 GistMatch VulkanGistStore::match(const float* query, std::vector<float>* distances) {
   GistMatch best;
   if (distances) distances->assign(size_, 0.0f);
@@ -140,6 +175,7 @@ GistMatch VulkanGistStore::match(const float* query, std::vector<float>* distanc
     GistPush push{0, static_cast<std::uint32_t>(chunk.count)};
     pipeline_.bind(cmd, set, &push, sizeof(push));
     dispatch_sliced(cmd, pipeline_, ceil_div(chunk.count, local));
+    context_->count_shader_readback(chunk.count * 4 + ceil_div(chunk.count, local) * 8);
   }
   // The shader's distance writes -> the host's reads after the fence.
   memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,

@@ -87,6 +87,7 @@ void VulkanPosecellStep::run(double* grid, const PoseCellStepParams& params) {
   inhibit_->bind(cmd, inhibit_->make_set({&excited_, &inhibit_weights_, &result_}), &push,
                  sizeof(push));
   dispatch_sliced(cmd, *inhibit_, groups);
+  context_->count_shader_readback(cells * f);
   // The inhibit pass's writes of `result` -> the host's reads after the fence.
   memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                  VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);

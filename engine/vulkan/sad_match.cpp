@@ -91,6 +91,8 @@ void VulkanSadStore::append(const std::uint8_t* pixels, std::size_t count) {
                                         chunk_buffer_name("sad_match", "group_best", k), false);
       chunk.similarity = GrowableBuffer(*context_, MemoryUse::kReadback,
                                         chunk_buffer_name("sad_match", "similarity", k), false);
+      chunk.column = GrowableBuffer(*context_, MemoryUse::kDevice,
+                                    chunk_buffer_name("sad_match", "column", k), false);
       chunks_.push_back(std::move(chunk));
     }
     SadChunk& chunk = chunks_.back();
@@ -180,6 +182,7 @@ SadMatch VulkanSadStore::match(const std::uint8_t* query, const SadQuery& option
     push.count = static_cast<std::uint32_t>(chunk.count);
     match_pipeline_.bind(cmd, set, &push, sizeof(push));
     dispatch_sliced(cmd, match_pipeline_, ceil_div(chunk.count, local));
+    context_->count_shader_readback(chunk.count * 8 + ceil_div(chunk.count, local) * 16);
   }
   // The shader's result writes -> the host's reads after the fence.
   memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,

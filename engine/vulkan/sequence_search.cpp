@@ -1,10 +1,10 @@
 // VulkanSequenceSearch (shaders/sequence_search.comp): the line search over the resident ring,
 // one dispatch per chunk of candidate ends, and the best/second reduction. The device writes
-// each workgroup's lowest (score, end); the host reduces those in end order (ties: lowest end),
-// then takes the second score from the minima of the workgroups clear of ±uniqueness_radius of
-// the best and, for the few workgroups that overlap that window, from their scores (read from
-// the mapped readback buffer, only those entries). So a frame reads back N / local_size pairs
-// and about 2 * radius + 2 * local_size scores, not N, unless the caller asks for all scores.
+// every score and each workgroup's lowest (score, end) into device memory; sequence_reduce.comp
+// (sequence_reduce.cpp) reduces them to two pairs per chunk (the chunk's best, and its best
+// outside ±uniqueness_radius of the overall best), and the host reduces those few in end order
+// (ties: lowest end). So a frame reads back 16 bytes per chunk whatever N, and the scores only
+// when the caller asks for them.
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
@@ -51,6 +51,8 @@ VulkanSequenceSearch::VulkanSequenceSearch(std::shared_ptr<Context> context,
               {context_->limits().local_size, static_cast<std::uint32_t>(length_),
                static_cast<std::uint32_t>(params.speeds.size())},
               4, sizeof(SearchPush)),
+      reduce_(*context_, Kernel::kSequenceReduce, {context_->limits().local_size}, 3,
+              sizeof(std::uint32_t) * 10),
       lengths_(length_, 0) {
   const Limits& limits = context_->limits();
   const auto floats = static_cast<long long>(limits.max_buffer_bytes / sizeof(float));
@@ -111,18 +113,25 @@ SequenceResult VulkanSequenceSearch::search(std::size_t end_begin, std::size_t e
     valid[2 * s + 1] = static_cast<std::uint32_t>(std::max(first, last));
   }
 
-  struct Dispatch {  // one chunk's candidate ends
-    std::size_t chunk, first, end;
-  };
-  std::vector<Dispatch> dispatches;
+  std::vector<Searched> dispatches;
   for (std::size_t c = end_begin / chunk_entries_; c * chunk_entries_ < end_end; ++c) {
-    Dispatch d{c, std::max(end_begin, c * chunk_entries_),
+    Searched d{c, std::max(end_begin, c * chunk_entries_),
                std::min(end_end, (c + 1) * chunk_entries_)};
     chunks_[c].scores.reserve((d.end - c * chunk_entries_) * sizeof(float), max_bytes, commands_);
     chunks_[c].group_best.reserve(ceil_div(d.end - d.first, local) * 8,
                                   ceil_div(chunk_entries_, local) * 8, commands_);
     dispatches.push_back(d);
   }
+  const VkDeviceSize pair_bytes = 2 * dispatches.size() * 2 * sizeof(std::uint32_t);
+  if (!partials_ || partials_.size() < pair_bytes) {
+    partials_ = Buffer(*context_, std::max<VkDeviceSize>(pair_bytes, 256), MemoryUse::kDevice,
+                       "sequence_search.partials");
+    partials_readback_ = Buffer(*context_, partials_.size(), MemoryUse::kReadback,
+                                "sequence_search.partials_readback");
+  }
+  if (scores && (!scores_readback_ || scores_readback_.size() < n * sizeof(float)))
+    scores_readback_ = Buffer(*context_, std::max<VkDeviceSize>(2 * n * sizeof(float), 4096),
+                              MemoryUse::kReadback, "sequence_search.scores_readback");
 
   search_.reset_sets();
   VkCommandBuffer cmd = commands_.begin();
@@ -133,7 +142,7 @@ SequenceResult VulkanSequenceSearch::search(std::size_t end_begin, std::size_t e
   // The enhancement writes of earlier submissions -> the search's reads.
   memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                  VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
-  for (const Dispatch& d : dispatches) {
+  for (const Searched& d : dispatches) {
     Chunk& chunk = chunks_[d.chunk];
     VkDescriptorSet set = search_.make_set(
         {&chunk.ring, &lines_, &chunk.scores.buffer(), &chunk.group_best.buffer()});
@@ -146,63 +155,42 @@ SequenceResult VulkanSequenceSearch::search(std::size_t end_begin, std::size_t e
     search_.bind(cmd, set, &push, sizeof(push));
     dispatch_sliced(cmd, search_, ceil_div(d.end - d.first, local));
   }
-  // The shader's score writes -> the host's reads after the fence.
+  record_reduction(cmd, dispatches);
+  // The reduction's pairs and the search's scores -> the copies' reads.
   memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                 VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
+  copy_buffer(cmd, partials_, 0, partials_readback_, 0, pair_bytes);
+  if (scores)
+    for (const Searched& d : dispatches)
+      copy_buffer(cmd, chunks_[d.chunk].scores.buffer(),
+                  (d.first - d.chunk * chunk_entries_) * sizeof(float), scores_readback_,
+                  d.first * sizeof(float), (d.end - d.first) * sizeof(float));
+  // The copies -> the host's reads after the fence.
+  memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
                  VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
   commands_.submit_and_wait();
 
-  // Workgroups in end order with strict comparisons: ties go to the lowest end.
-  auto group_minimum = [&](const Dispatch& d, std::size_t g, float* score) {
-    const auto* groups =
-        static_cast<const std::uint32_t*>(chunks_[d.chunk].group_best.buffer().mapped());
-    std::memcpy(score, &groups[2 * g], sizeof(float));
-    return static_cast<std::int64_t>(groups[2 * g + 1]);
+  // The chunks' pairs in chunk (so end) order with strict comparisons: ties go to the lowest
+  // end; a score of +infinity is no end.
+  const auto* pairs = static_cast<const std::uint32_t*>(partials_readback_.mapped());
+  auto lowest = [&](std::size_t first_pair, float* score, std::int64_t* end) {
+    for (std::size_t i = 0; i < dispatches.size(); ++i) {
+      float s;
+      std::memcpy(&s, &pairs[2 * (first_pair + i)], sizeof(float));
+      if (s < *score) {
+        *score = s;
+        *end = static_cast<std::int64_t>(pairs[2 * (first_pair + i) + 1]);
+      }
+    }
   };
   SequenceResult result;
-  for (const Dispatch& d : dispatches)
-    for (std::size_t g = 0; g < ceil_div(d.end - d.first, local); ++g) {
-      float score;
-      const std::int64_t end = group_minimum(d, g, &score);
-      if (score < result.score) {
-        result.score = score;
-        result.end = end;
-      }
-    }
-  if (result.end >= 0) {
-    const long long window_lo = result.end - params_.uniqueness_radius;
-    const long long window_hi = result.end + params_.uniqueness_radius;
-    for (const Dispatch& d : dispatches) {
-      const auto* chunk_scores =
-          static_cast<const float*>(chunks_[d.chunk].scores.buffer().mapped());
-      for (std::size_t g = 0; g < ceil_div(d.end - d.first, local); ++g) {
-        const std::size_t lo = d.first + g * local, hi = std::min(d.end, lo + local);
-        if (static_cast<long long>(hi) - 1 < window_lo || static_cast<long long>(lo) > window_hi) {
-          float score;
-          const std::int64_t end = group_minimum(d, g, &score);
-          if (score < result.second_score) {
-            result.second_score = score;
-            result.second_end = end;
-          }
-          continue;
-        }
-        for (std::size_t j = lo; j < hi; ++j) {
-          const auto jj = static_cast<long long>(j);
-          const float score = chunk_scores[j - d.chunk * chunk_entries_];
-          if ((jj < window_lo || jj > window_hi) && score < result.second_score) {
-            result.second_score = score;
-            result.second_end = jj;
-          }
-        }
-      }
-    }
-  }
+  lowest(0, &result.score, &result.end);
+  if (result.end >= 0) lowest(dispatches.size(), &result.second_score, &result.second_end);
   if (scores)
-    for (const Dispatch& d : dispatches) {
-      const auto* chunk_scores =
-          static_cast<const float*>(chunks_[d.chunk].scores.buffer().mapped());
-      std::memcpy(scores->data() + d.first, chunk_scores + (d.first - d.chunk * chunk_entries_),
+    for (const Searched& d : dispatches)
+      std::memcpy(scores->data() + d.first,
+                  static_cast<const float*>(scores_readback_.mapped()) + d.first,
                   (d.end - d.first) * sizeof(float));
-    }
   return result;
 }
 

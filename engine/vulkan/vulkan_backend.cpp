@@ -16,6 +16,9 @@ class VulkanBackend final : public ComputeBackend {
 
   std::string name() const override { return "vulkan (" + context_->device_name() + ")"; }
   BackendKind kind() const override { return BackendKind::kVulkan; }
+  TransferCounters transfers() const override {
+    return {context_->host_to_device_bytes.load(), context_->device_to_host_bytes.load()};
+  }
   std::unique_ptr<SadTemplateStore> create_sad_store(const SadShape& shape) override {
     return std::make_unique<vulkan::VulkanSadStore>(context_, shape);
   }

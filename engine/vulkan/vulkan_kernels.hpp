@@ -1,7 +1,9 @@
 // Internal: the Vulkan backend's kernels. One .cpp per shader stem: sad_match.cpp (the SAD
 // store: append, match), similarity_matrix.cpp (its similarity()), gist_distance.cpp,
-// posecell_step.cpp, contrast_enhancement.cpp (VulkanSequenceSearch::push_column) and
-// sequence_search.cpp (the rest of VulkanSequenceSearch). Stores share the backend's Context
+// posecell_step.cpp, contrast_enhancement.cpp (VulkanSequenceSearch::push_column),
+// distance_column.cpp (its columns straight from a store: push_sad_column, push_gist_column,
+// newest_distances), sequence_search.cpp (the search) and sequence_reduce.cpp (its best and
+// second score, reduced on the device). Stores share the backend's Context
 // (shared_ptr: a store may outlive the backend object). Not thread-safe: one store is used from one
 // thread at a time.
 #pragma once
@@ -22,6 +24,15 @@
 
 namespace ratslam::engine::vulkan {
 
+//! A stretch of a distance column on the device, as a store's kernel wrote it: entries first ..
+//! first + count - 1, one uint each from index 0 of `values` (a SAD, or the bits of a float
+//! squared L2 distance). Valid until the store's next record_column or append.
+struct DeviceColumnPart {
+  std::size_t first = 0;
+  std::size_t count = 0;
+  const Buffer* values = nullptr;
+};
+
 //! Templates live in chunks: each chunk's buffers stay within limits().max_buffer_bytes, so a
 //! store can exceed maxStorageBufferRange; each chunk is one or more dispatches.
 struct SadChunk {
@@ -32,6 +43,7 @@ struct SadChunk {
   GrowableBuffer per_template;  //!< uvec2 (sad, offset) per template (readback)
   GrowableBuffer group_best;    //!< uvec4 (sad, chunk index, offset, read) per group (readback)
   GrowableBuffer similarity;    //!< uint per (query of a batch, template) (readback)
+  GrowableBuffer column;        //!< uint best SAD per template of one query (device)
 };
 
 class VulkanSadStore final : public SadTemplateStore {
@@ -45,8 +57,15 @@ class VulkanSadStore final : public SadTemplateStore {
   void similarity(const std::uint8_t* queries, std::size_t count, std::uint32_t* out) override;
   void read(std::size_t first, std::size_t count, std::uint8_t* out) override;
 
+  //! For VulkanSequenceSearch::push_sad_column: uploads `query` and records into `cmd` (of a
+  //! stream on the same Context, recording) its best SAD against templates [0, n), n <= size(),
+  //! into device buffers, one part per chunk. Nothing is submitted here.
+  std::vector<DeviceColumnPart> record_column(VkCommandBuffer cmd, const std::uint8_t* query,
+                                              std::size_t n);
+
  private:
   std::vector<std::uint32_t> spec_constants() const;
+  void make_similarity_pipeline();
   //! Packs `count` images into `words` (stride_words_ each) and returns nothing; zero padding.
   void pack(const std::uint8_t* pixels, std::size_t count, std::uint32_t* words) const;
   void ensure_staging(VkDeviceSize bytes);
@@ -76,13 +95,20 @@ class VulkanGistStore final : public GistStore {
   GistMatch match(const float* query, std::vector<float>* distances) override;
   void read(std::size_t first, std::size_t count, float* out) override;
 
+  //! For VulkanSequenceSearch::push_gist_column: as VulkanSadStore::record_column, the squared
+  //! distances of `query` to vectors [0, n).
+  std::vector<DeviceColumnPart> record_column(VkCommandBuffer cmd, const float* query,
+                                              std::size_t n);
+
  private:
   struct Chunk {
     std::size_t first = 0;
     std::size_t count = 0;
-    GrowableBuffer vectors;     // dimension floats per vector (device)
-    GrowableBuffer distances;   // float per vector (readback)
-    GrowableBuffer group_best;  // uvec2 (distance bits, chunk index) per group (readback)
+    GrowableBuffer vectors;        // dimension floats per vector (device)
+    GrowableBuffer distances;      // float per vector (readback)
+    GrowableBuffer group_best;     // uvec2 (distance bits, chunk index) per group (readback)
+    GrowableBuffer column;         // record_column's distances (device)
+    GrowableBuffer column_groups;  // and its group minima, unused (device)
   };
   void ensure_staging(VkDeviceSize bytes);
 
@@ -126,6 +152,12 @@ class VulkanSequenceSearch final : public SequenceSearch {
   VulkanSequenceSearch(std::shared_ptr<Context> context, const SequenceSearchParams& params);
 
   void push_column(const float* distances, std::size_t n) override;
+  //! A VulkanSadStore's or VulkanGistStore's column stays on the device; any other store's goes
+  //! the host way (SequenceSearch's).
+  void push_sad_column(SadTemplateStore& store, const std::uint8_t* query, std::size_t n,
+                       double scale) override;
+  void push_gist_column(GistStore& store, const float* query, std::size_t n) override;
+  void newest_distances(const std::size_t* entries, std::size_t count, float* out) const override;
   std::size_t columns() const override { return columns_; }
   SequenceResult search(std::size_t end_begin, std::size_t end_end,
                         std::vector<float>* scores) override;
@@ -137,9 +169,27 @@ class VulkanSequenceSearch final : public SequenceSearch {
     Buffer ring;                //!< L slots of `stride` floats: the enhanced columns (device)
     std::size_t stride = 0;     //!< floats per slot
     GrowableBuffer raw;         //!< the distances this chunk's enhancement reads (device)
-    GrowableBuffer scores;      //!< float per candidate end of the chunk (readback)
-    GrowableBuffer group_best;  //!< uvec2 (score bits, end) per workgroup (readback)
+    GrowableBuffer scores;      //!< float per candidate end of the chunk (device)
+    GrowableBuffer group_best;  //!< uvec2 (score bits, end) per workgroup (device)
   };
+  struct Span {  //!< one chunk's share of the newest column, in column entries
+    std::size_t raw_first = 0, raw_end = 0, out_first = 0, out_end = 0;
+  };
+  //! A push's first half: chunks made, rings grown and raw buffers reserved for n entries (these
+  //! submit copies of their own); returns each reached chunk's span.
+  std::vector<Span> prepare_push(std::size_t n);
+  //! Records, after the raw buffers are written, the enhancement of the column into the next
+  //! ring slot; then submits, waits and makes it the newest column.
+  void enhance_and_submit(VkCommandBuffer cmd, std::size_t n, std::vector<Span> spans);
+  //! Records the conversion of a store's parts into the chunks' raw buffers.
+  void record_conversion(VkCommandBuffer cmd, const std::vector<DeviceColumnPart>& parts,
+                         const std::vector<Span>& spans, bool squared_l2, float scale);
+  struct Searched {  //!< one chunk's candidate ends [first, end) in a search
+    std::size_t chunk = 0, first = 0, end = 0;
+  };
+  //! Records sequence_reduce.comp over the searched chunks (see there) into partials_, after
+  //! the search's dispatches.
+  void record_reduction(VkCommandBuffer cmd, const std::vector<Searched>& searched);
   //! Column entry held at index 0 of chunk c's slots (negative for chunk 0).
   long long chunk_base(std::size_t c) const;
   //! Chunks whose entries a column of n entries reaches, halo included.
@@ -156,14 +206,20 @@ class VulkanSequenceSearch final : public SequenceSearch {
   mutable CommandStream commands_;
   ComputePipeline enhance_;
   ComputePipeline search_;
+  std::unique_ptr<ComputePipeline> convert_;  //!< distance_column.comp, made on first use
+  ComputePipeline reduce_;
   std::vector<Chunk> chunks_;
   std::vector<std::size_t> lengths_;  //!< entries of each ring slot's column
   std::size_t newest_ = 0;            //!< ring slot of column k = 0
   std::size_t columns_ = 0;
-  Buffer staging_;           //!< the pushed distances (upload)
-  Buffer lines_staging_;     //!< offsets, slots and valid ends, written per search (upload)
-  Buffer lines_;             //!< their copy the search reads (device)
-  mutable Buffer readback_;  //!< enhanced_column()'s copy
+  Buffer staging_;            //!< the pushed distances (upload)
+  Buffer lines_staging_;      //!< offsets, slots and valid ends, written per search (upload)
+  Buffer lines_;              //!< their copy the search reads (device)
+  mutable Buffer readback_;   //!< enhanced_column()'s copy
+  std::vector<Span> spans_;   //!< the newest column's spans (its distances in the raw buffers)
+  Buffer partials_;           //!< sequence_reduce.comp's pairs, 2 per searched chunk (device)
+  Buffer partials_readback_;  //!< their copy for the host (readback)
+  Buffer scores_readback_;    //!< search()'s scores when the caller asks for them (readback)
 };
 
 }  // namespace ratslam::engine::vulkan

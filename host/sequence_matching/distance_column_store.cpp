@@ -160,6 +160,27 @@ void DistanceColumnStore::column(const FrameDescriptor& query, float* out) {
           out);
 }
 
+void DistanceColumnStore::push_column(const FrameDescriptor& query, engine::SequenceSearch& search,
+                                      std::size_t n) {
+  n = std::min(n, size());
+  if (!parts_.empty()) {
+    check_fused_sizes(layout_, query, "query");
+    std::vector<float> column(size());
+    columns(query.bytes.data(), query.values.data(), 1, column.data(), n);
+    search.push_column(column.data(), n);
+    return;
+  }
+  const std::size_t have = layout_.bytes ? query.bytes.size() : query.values.size();
+  if (have != layout_.size())
+    throw std::invalid_argument("DistanceColumnStore: a query of " + std::to_string(have) +
+                                " values, expected " + std::to_string(layout_.size()));
+  if (sad_)  // the units of columns(): mean |difference| per compared pixel
+    search.push_sad_column(*sad_, query.bytes.data(), n,
+                           1.0 / (255.0 * layout_.sad_shape.compared_pixels()));
+  else
+    search.push_gist_column(*gist_, query.values.data(), n);
+}
+
 void DistanceColumnStore::columns(const std::uint8_t* bytes, const float* values, std::size_t count,
                                   float* out, std::size_t against) {
   if (parts_.empty()) {
@@ -227,10 +248,16 @@ double DistanceColumnStore::relative_rad(const FrameDescriptor& query, std::size
     throw std::invalid_argument("DistanceColumnStore::relative_rad: frame " +
                                 std::to_string(index) + " of " + std::to_string(size()) +
                                 ", or a query of the wrong size");
-  // The column kept only each frame's best SAD; its offset comes from the per-template scan.
-  engine::SadPerTemplate per;
-  sad_->match(query.bytes.data(), engine::SadQuery{}, &per);
-  double rad = 2.0 * kPi * per.offset[index] / layout_.sad_shape.width;
+  // The column kept only each frame's best SAD; its offset comes from a scan of that one frame,
+  // read back from the backend (a frame's bytes, not a result per stored frame), on a reference
+  // store (offsets are exact, and the same, on every backend).
+  std::vector<std::uint8_t> stored(layout_.size());
+  sad_->read(index, 1, stored.data());
+  auto one =
+      engine::create_backend(engine::BackendKind::kReference)->create_sad_store(layout_.sad_shape);
+  one->append(stored.data(), 1);
+  const engine::SadMatch best = one->match(query.bytes.data(), engine::SadQuery{});
+  double rad = 2.0 * kPi * best.offset / layout_.sad_shape.width;
   if (rad > kPi) rad -= 2.0 * kPi;
   return rad;
 }

@@ -49,6 +49,13 @@ class DistanceColumnStore {
 
   //! out[i] = distance of `query` to stored descriptor i, for every i < size().
   void column(const FrameDescriptor& query, float* out);
+  //! Pushes the column of `query` against stored descriptors [0, n) (n <= size(); default all)
+  //! into `search`, as column() then search.push_column() would (a fused column normalised over
+  //! those n, as columns(..., against = n)). Not fused, the backend computes it where the
+  //! descriptors are (SequenceSearch::push_sad_column, push_gist_column): on vulkan it never
+  //! leaves the device. Fused layouts go through the host (the per-part z-scores).
+  void push_column(const FrameDescriptor& query, engine::SequenceSearch& search,
+                   std::size_t n = static_cast<std::size_t>(-1));
   //! A block of the difference matrix: out[q * size() + i] for `count` queries given back to
   //! back (bytes or floats, layout().size() each). The 8-bit kernel takes them as one batch.
   void columns(const void* queries, std::size_t count, float* out);

@@ -42,10 +42,8 @@ SequenceDecision SequenceViewCells::search(const FrameDescriptor& d, std::size_t
   SequenceDecision decision;
   scores_.clear();
   const std::size_t n = store_.size();
-  if (n == 0) return decision;  // the first frame has nothing to compare with
-  column_.resize(n);
-  store_.column(d, column_.data());
-  search_->push_column(column_.data(), n);
+  if (n == 0) return decision;      // the first frame has nothing to compare with
+  store_.push_column(d, *search_);  // on the backend: the column stays where the frames are
   const std::size_t window = 2 * static_cast<std::size_t>(params_.enhancement_radius) + 1;
   if (search_->columns() < static_cast<std::size_t>(params_.length) || n < window || end_limit == 0)
     return decision;
@@ -71,7 +69,7 @@ ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {
   if (last_.recognised) {
     const auto j = static_cast<std::size_t>(last_.end);
     match.id = template_of_frame_[j];
-    match.error = column_[j];
+    match.error = newest_distance(j);
     match.relative_rad = store_.relative_rad(d, j);
     match.frame = last_.end;
     match.sequence = true;
@@ -105,12 +103,18 @@ ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order)
   const auto j = static_cast<std::size_t>(last_.end);
   ViewMatch match;
   match.id = template_of_frame_[j];
-  match.error = column_[j];
+  match.error = newest_distance(j);
   match.relative_rad = store_.relative_rad(d, j);
   match.frame = last_.end;
   match.sequence = true;
   match.sequence_uniqueness = last_.uniqueness;
   return match;
+}
+
+float SequenceViewCells::newest_distance(std::size_t j) const {
+  float distance = 0.0f;
+  search_->newest_distances(&j, 1, &distance);  // one entry back, not the column
+  return distance;
 }
 
 void SequenceViewCells::append_frame(const FrameDescriptor& d, int template_id) {
@@ -214,13 +218,16 @@ void SequenceViewCells::restore(const ViewCellsState& state) {
         "fit this front end's layout");
   store_.append_frames(bytes.data(), values.data(), n);
   const std::size_t keep = static_cast<std::size_t>(params_.length) - 1;
-  std::vector<float> full(n);
+  FrameDescriptor frame;
   // The current traversal's only: no sequence spans a begin_traversal().
   const std::size_t from = std::max({std::size_t{1}, n > keep ? n - keep : 0, traversal_start_});
   for (std::size_t t = from; t < n; ++t) {
     // A column of frame t is its distances to frames 0 .. t-1 only (the store holds all n).
-    store_.columns(bytes.data() + t * byte_size, values.data() + t * value_size, 1, full.data(), t);
-    search_->push_column(full.data(), t);
+    frame.bytes.assign(bytes.begin() + static_cast<std::ptrdiff_t>(t * byte_size),
+                       bytes.begin() + static_cast<std::ptrdiff_t>((t + 1) * byte_size));
+    frame.values.assign(values.begin() + static_cast<std::ptrdiff_t>(t * value_size),
+                        values.begin() + static_cast<std::ptrdiff_t>((t + 1) * value_size));
+    store_.push_column(frame, *search_, t);
   }
 }
 

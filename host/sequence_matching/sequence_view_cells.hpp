@@ -105,6 +105,8 @@ class SequenceViewCells final : public ViewCells {
   //! Pushes the column of `d` against the stored frames, and searches [0, end_limit).
   SequenceDecision search(const FrameDescriptor& d, std::size_t end_limit);
   void append_frame(const FrameDescriptor& d, int template_id);
+  //! The newest column's distance to stored frame j (the match error), read from the search.
+  float newest_distance(std::size_t j) const;
   //! single_frame_loops = 0: the front end's match of frame t, held back if it closes a loop.
   ViewMatch hold_back_single_frame_loop(const ViewMatch& match, std::size_t t) const;
   void clear_frames();
@@ -117,7 +119,6 @@ class SequenceViewCells final : public ViewCells {
   std::unique_ptr<engine::SequenceSearch> search_;
   std::vector<int> template_of_frame_;
   std::vector<long long> last_active_;  // template id -> last frame it was active at
-  std::vector<float> column_;
   SequenceDecision last_;
   bool keep_scores_ = false;
   std::vector<float> scores_;        // keep_scores: the last search's scores per end

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <opencv2/core.hpp>
 #include <random>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "sequence_matching/sequence_state.hpp"
 #include "slam/angle_constants.hpp"
 #include "support/expect_error.hpp"
+#include "support/running_in_ci.hpp"
 
 namespace ratslam::sequence_matching {
 namespace {
@@ -177,6 +179,69 @@ TEST(SequenceViewCells, PanoramicRecognitionCarriesTheRotation) {
     EXPECT_NEAR(m.relative_rad, want, 1e-12) << "frame " << f;
   }
   EXPECT_GE(localised, kPlacesHere - (c.sequence.length - 1));
+}
+
+// On vulkan the columns stay on the device (DistanceColumnStore::push_column, the match error
+// from one entry read back, the heading from one stored frame read back): the decisions must be
+// the cpu backend's, which takes each column through the host. Straight and panoramic (the second
+// lap turned), mapping and then localising a second session.
+TEST(SequenceViewCells, VulkanDecidesAsCpuWithTheColumnsOnTheDevice) {
+  std::shared_ptr<engine::ComputeBackend> vulkan;
+  try {
+    vulkan = engine::create_backend(engine::BackendKind::kVulkan);
+  } catch (const engine::BackendUnavailable& e) {
+    if (test::running_in_ci()) FAIL() << "CI=true: " << e.what();
+    GTEST_SKIP() << "no Vulkan device: " << e.what();
+  }
+  for (bool panoramic : {false, true}) {
+    SCOPED_TRACE(panoramic ? "panoramic" : "straight");
+    SystemConfig c = route_config(14);
+    c.view.vt_panoramic = panoramic;
+    auto cells_on = [&](std::shared_ptr<engine::ComputeBackend> backend) {
+      return std::make_unique<SequenceViewCells>(
+          std::make_unique<TemplateViewCells>(c.view, backend),
+          make_frame_descriptor_encoder("raw", c), c.sequence, backend);
+    };
+    constexpr int kPlacesHere = 60;
+    const std::vector<int> looks = place_looks();
+    std::vector<cv::Mat> frames;
+    for (int lap = 0; lap < 2; ++lap)
+      for (int p = 0; p < kPlacesHere; ++p) {
+        const cv::Mat f = frame_of(looks[p], lap, p);
+        frames.push_back(lap == 1 && panoramic ? turned(f, 16) : f);
+      }
+    auto want = cells_on(cpu());
+    auto got = cells_on(vulkan);
+    int recognised = 0;
+    auto expect_same = [&](const ViewMatch& w, const ViewMatch& g, int f) {
+      const SequenceDecision &dw = want->last_decision(), &dg = got->last_decision();
+      EXPECT_EQ(dg.searched, dw.searched) << "frame " << f;
+      EXPECT_EQ(dg.end, dw.end) << "frame " << f;
+      EXPECT_EQ(dg.recognised, dw.recognised) << "frame " << f;
+      EXPECT_NEAR(dg.score, dw.score, c.sequence.length * 1e-4) << "frame " << f;
+      EXPECT_NEAR(dg.uniqueness, dw.uniqueness, 2e-4) << "frame " << f;
+      EXPECT_EQ(g.id, w.id) << "frame " << f;
+      EXPECT_EQ(g.frame, w.frame) << "frame " << f;
+      EXPECT_EQ(g.sequence, w.sequence) << "frame " << f;
+      EXPECT_EQ(g.relative_rad, w.relative_rad) << "frame " << f;
+      if (std::isinf(w.error))  // the first frame: nothing to match
+        EXPECT_EQ(g.error, w.error) << "frame " << f;
+      else
+        EXPECT_NEAR(g.error, w.error, 1e-6 * w.error) << "frame " << f;
+      recognised += g.sequence ? 1 : 0;
+    };
+    for (int f = 0; f < static_cast<int>(frames.size()); ++f) {
+      const ViewMatch w = want->process(frames[f], ChannelOrder::kBGR);
+      const ViewMatch g = got->process(frames[f], ChannelOrder::kBGR);
+      expect_same(w, g, f);
+    }
+    EXPECT_GE(recognised, kPlacesHere - (c.sequence.length - 1));
+    for (int f = kPlacesHere; f < 2 * kPlacesHere; ++f) {  // the second lap again, localising
+      const ViewMatch w = want->recognise(frames[f], ChannelOrder::kBGR);
+      const ViewMatch g = got->recognise(frames[f], ChannelOrder::kBGR);
+      expect_same(w, g, f);
+    }
+  }
 }
 
 TEST(SequenceViewCells, NoDecisionBeforeLColumns) {

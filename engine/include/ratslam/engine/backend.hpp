@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -42,12 +43,23 @@ class BackendUnavailable : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+//! Bytes moved between host and device memory since the backend was created. Vulkan counts what
+//! crosses: bytes the device copies out of host-visible staging (host -> device), and bytes it
+//! copies or its shaders write into host-visible read-back memory (device -> host). Reference and
+//! cpu keep everything in host memory: zeros.
+struct TransferCounters {
+  std::uint64_t host_to_device_bytes = 0;
+  std::uint64_t device_to_host_bytes = 0;
+};
+
 class ComputeBackend {
  public:
   virtual ~ComputeBackend() = default;
   //! e.g. "reference", "cpu (2 threads)", "vulkan (llvmpipe (LLVM 15.0.6, 256 bits))".
   virtual std::string name() const = 0;
   virtual BackendKind kind() const = 0;
+  //! What has crossed between host and device so far (TransferCounters); zeros by default.
+  virtual TransferCounters transfers() const { return {}; }
 
   virtual std::unique_ptr<SadTemplateStore> create_sad_store(const SadShape& shape) = 0;
   virtual std::unique_ptr<GistStore> create_gist_store(std::size_t dimension) = 0;

@@ -33,6 +33,9 @@
 #include <limits>
 #include <vector>
 
+#include "ratslam/engine/gist_distance.hpp"
+#include "ratslam/engine/sad_match.hpp"
+
 namespace ratslam::engine {
 
 struct SequenceSearchParams {
@@ -75,6 +78,20 @@ class SequenceSearch {
   //! entry per frame). Throws std::invalid_argument for n = 0 or a non-finite value (naming its
   //! index); the resident columns are then unchanged.
   virtual void push_column(const float* distances, std::size_t n) = 0;
+  //! The distance column of `query` against templates [0, n) of `store`, d[i] = scale * the
+  //! best SAD of template i over all offsets (SadTemplateStore::similarity), pushed as
+  //! push_column(d, n) would. A store of the same backend keeps the column there: on vulkan it
+  //! is computed, converted and enhanced on the device and only the query goes up. Requires
+  //! 1 <= n <= store.size() (std::invalid_argument otherwise).
+  virtual void push_sad_column(SadTemplateStore& store, const std::uint8_t* query, std::size_t n,
+                               double scale);
+  //! The same for float vectors: d[i] = sqrt(max(0, squared L2 distance to vector i)).
+  virtual void push_gist_column(GistStore& store, const float* query, std::size_t n);
+  //! The newest column's distances as pushed (before enhancement) at `count` entries: out[k] =
+  //! d[entries[k]], each entry below the column's length (std::out_of_range otherwise; and
+  //! std::logic_error when no column is resident). Vulkan reads back those entries only.
+  virtual void newest_distances(const std::size_t* entries, std::size_t count,
+                                float* out) const = 0;
   //! Columns resident now: min(pushed so far, L).
   virtual std::size_t columns() const = 0;
   //! Searches candidate ends [end_begin, end_end) of the newest column (clamped to its length).
