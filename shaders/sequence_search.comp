@@ -3,7 +3,8 @@
 // float sums). `precise` holds the compiler to that order: GLSL otherwise lets it reassociate
 // or fuse the additions, and then a near-tie could go another way than on cpu. Which ends have a valid line for a speed is one interval, computed on the host,
 // so the column loop has no tests and no early exit. Writes every score of the chunk and, per workgroup, the lowest (score, end) with
-// ties to the lowest end; the host reduces over workgroups (engine/vulkan/sequence_search.cpp).
+// ties to the lowest end, into device memory; sequence_reduce.comp reduces those over workgroups
+// (engine/vulkan/sequence_search.cpp).
 #version 450
 layout(local_size_x_id = 0) in;
 layout(constant_id = 0) const uint LOCAL_SIZE = 64;  // a power of two
