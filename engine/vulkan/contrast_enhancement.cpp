@@ -69,6 +69,8 @@ std::vector<VulkanSequenceSearch::Span> VulkanSequenceSearch::prepare_push(std::
     Chunk chunk;
     chunk.raw = GrowableBuffer(*context_, MemoryUse::kDevice,
                                chunk_buffer_name("sequence_search", "raw", c), false);
+    chunk.kept = GrowableBuffer(*context_, MemoryUse::kDevice,
+                                chunk_buffer_name("sequence_search", "kept", c), false);
     chunk.scores = GrowableBuffer(*context_, MemoryUse::kDevice,
                                   chunk_buffer_name("sequence_search", "scores", c), false);
     chunk.group_best = GrowableBuffer(*context_, MemoryUse::kDevice,
@@ -105,6 +107,7 @@ void VulkanSequenceSearch::push_column(const float* distances, std::size_t n) {
   memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
                  VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
   enhance_and_submit(cmd, n, std::move(spans));
+  newest_source_ = Source::kHost;
 }
 
 void VulkanSequenceSearch::enhance_and_submit(VkCommandBuffer cmd, std::size_t n,

@@ -169,6 +169,7 @@ class VulkanSequenceSearch final : public SequenceSearch {
     Buffer ring;                //!< L slots of `stride` floats: the enhanced columns (device)
     std::size_t stride = 0;     //!< floats per slot
     GrowableBuffer raw;         //!< the distances this chunk's enhancement reads (device)
+    GrowableBuffer kept;        //!< a store's values behind `raw` (push from a store; device)
     GrowableBuffer scores;      //!< float per candidate end of the chunk (device)
     GrowableBuffer group_best;  //!< uvec2 (score bits, end) per workgroup (device)
   };
@@ -181,7 +182,9 @@ class VulkanSequenceSearch final : public SequenceSearch {
   //! Records, after the raw buffers are written, the enhancement of the column into the next
   //! ring slot; then submits, waits and makes it the newest column.
   void enhance_and_submit(VkCommandBuffer cmd, std::size_t n, std::vector<Span> spans);
-  //! Records the conversion of a store's parts into the chunks' raw buffers.
+  //! Makes the chunks' kept buffers hold their spans' values (no contents kept: no submission).
+  void reserve_kept(const std::vector<Span>& spans);
+  //! Records the conversion of a store's parts into the chunks' raw and kept buffers.
   void record_conversion(VkCommandBuffer cmd, const std::vector<DeviceColumnPart>& parts,
                          const std::vector<Span>& spans, bool squared_l2, float scale);
   struct Searched {  //!< one chunk's candidate ends [first, end) in a search
@@ -212,14 +215,19 @@ class VulkanSequenceSearch final : public SequenceSearch {
   std::vector<std::size_t> lengths_;  //!< entries of each ring slot's column
   std::size_t newest_ = 0;            //!< ring slot of column k = 0
   std::size_t columns_ = 0;
-  Buffer staging_;            //!< the pushed distances (upload)
-  Buffer lines_staging_;      //!< offsets, slots and valid ends, written per search (upload)
-  Buffer lines_;              //!< their copy the search reads (device)
-  mutable Buffer readback_;   //!< enhanced_column()'s copy
-  std::vector<Span> spans_;   //!< the newest column's spans (its distances in the raw buffers)
-  Buffer partials_;           //!< sequence_reduce.comp's pairs, 2 per searched chunk (device)
-  Buffer partials_readback_;  //!< their copy for the host (readback)
-  Buffer scores_readback_;    //!< search()'s scores when the caller asks for them (readback)
+  Buffer staging_;           //!< the pushed distances (upload)
+  Buffer lines_staging_;     //!< offsets, slots and valid ends, written per search (upload)
+  Buffer lines_;             //!< their copy the search reads (device)
+  mutable Buffer readback_;  //!< enhanced_column()'s copy
+  std::vector<Span> spans_;  //!< the newest column's spans (its distances in the raw buffers)
+  //! Where the newest column came from: the host (raw holds it), or a store (kept holds the
+  //! store's values, converted on the host as the host path converts them).
+  enum class Source { kHost, kSad, kSquaredL2 };
+  Source newest_source_ = Source::kHost;
+  double newest_scale_ = 1.0;  //!< kSad: distance = SAD * this
+  Buffer partials_;            //!< sequence_reduce.comp's pairs, 2 per searched chunk (device)
+  Buffer partials_readback_;   //!< their copy for the host (readback)
+  Buffer scores_readback_;     //!< search()'s scores when the caller asks for them (readback)
 };
 
 }  // namespace ratslam::engine::vulkan

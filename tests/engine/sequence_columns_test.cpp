@@ -77,12 +77,13 @@ void expect_sad_paths_agree(ComputeBackend& backend, ComputeBackend& reference, 
     ASSERT_EQ(e_got.size(), n);
     for (std::size_t i = 0; i < n; ++i)
       ASSERT_NEAR(e_got[i], e_want[i], tolerance) << "entry " << i;
-    // Distances: the same SAD times the scale, rounded once (host) or twice (device float).
+    // Distances: the store's SAD converted as the host path converts it, exactly (the device's
+    // own float conversion, which the enhancement reads, stays on the device).
     const std::vector<std::size_t> entries = {0, n / 3, n - 1};
     std::vector<float> distances(entries.size());
     got->newest_distances(entries.data(), entries.size(), distances.data());
     for (std::size_t k = 0; k < entries.size(); ++k)
-      EXPECT_NEAR(distances[k], column[entries[k]], 1e-6f * column[entries[k]]);
+      EXPECT_EQ(distances[k], column[entries[k]]) << "entry " << entries[k];
     if (got->columns() < static_cast<std::size_t>(params.length)) continue;
     const SequenceResult a = want->search(0, n), b = got->search(0, n);
     EXPECT_EQ(b.end, a.end) << "push " << t;  // the planted route wins by far
