@@ -128,13 +128,16 @@ TEST(VulkanContextTest, ReportsDeviceLimits) {
   // ...and, without the RATSLAM_VULKAN_* overrides, the effective ones are exactly the rule of
   // context.cpp: one buffer within both the range and one allocation, groups within x and y,
   // the kernels' workgroup of 64 (every device allows 128 invocations).
-  if (!std::getenv("RATSLAM_VULKAN_MAX_BUFFER_BYTES"))
+  if (!std::getenv("RATSLAM_VULKAN_MAX_BUFFER_BYTES")) {
     EXPECT_EQ(d->max_buffer_bytes, std::min(d->device_storage_range, d->device_max_allocation));
+  }
   if (!std::getenv("RATSLAM_VULKAN_MAX_GROUPS")) {
     EXPECT_LE(d->max_groups, d->device_max_group_count_x);
     EXPECT_GE(d->max_groups, 65535u);
   }
-  if (!std::getenv("RATSLAM_VULKAN_LOCAL_SIZE")) EXPECT_EQ(d->local_size, 64u);
+  if (!std::getenv("RATSLAM_VULKAN_LOCAL_SIZE")) {
+    EXPECT_EQ(d->local_size, 64u);
+  }
   // Overrides lower the effective limits and only those.
   {
     ScopedEnv bytes("RATSLAM_VULKAN_MAX_BUFFER_BYTES", "4096");
