@@ -52,6 +52,12 @@ find_package(SQLite3 REQUIRED)
 find_package(fastcdr REQUIRED)
 # The experience map's pose-graph back end (--map-solver ceres; host/slam/pose_graph_solver.hpp).
 find_package(Ceres REQUIRED)
+# Indexed sequence search's candidate index (host/sequence_matching/sequence_index.hpp): hnswlib,
+# header-only (Debian: libhnswlib-dev).
+find_path(HNSWLIB_INCLUDE_DIR hnswlib/hnswlib.h)
+if(NOT HNSWLIB_INCLUDE_DIR)
+  message(FATAL_ERROR "hnswlib not found (Debian: libhnswlib-dev); indexed sequence search needs it")
+endif()
 
 add_compile_options(-Wall -Wextra)
 include(cmake/ratslam_build_speed.cmake)  # unity batches, lld
@@ -85,6 +91,7 @@ if(FFTW3F_FOUND)
   target_compile_definitions(ratslam_frontends PRIVATE RATSLAM_HAVE_FFTW)
 endif()
 ratslam_add_layer(sequence_matching LINKS ratslam_frontends)
+target_include_directories(ratslam_sequence_matching SYSTEM PRIVATE ${HNSWLIB_INCLUDE_DIR})
 # A whole run's configuration (core + front-end + sequence parameters) and its INI form.
 ratslam_add_layer(config LINKS ratslam_sequence_matching ratslam_frontends ratslam_io)
 ratslam_add_layer(eval LINKS ratslam_config ratslam_sequence_matching ratslam_frontends)

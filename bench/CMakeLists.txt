@@ -27,3 +27,9 @@ if(TARGET ros2_latency_bench)
   target_include_directories(ros2_latency_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests)
   add_dependencies(ros2_latency_bench ratslam)
 endif()
+
+# Not a benchmark: the retrieval recall of index designs on two real traversals
+# (docs/results.md, "Indexed against exhaustive search").
+add_executable(sequence_index_recall sequence_index_recall.cpp)
+target_link_libraries(sequence_index_recall PRIVATE ratslam_host)
+target_compile_options(sequence_index_recall PRIVATE -O3)

@@ -7,7 +7,7 @@ set -euo pipefail
 packages=(
   cmake ninja-build g++ pkg-config
   libopencv-dev libtbb-dev libeigen3-dev
-  libcli11-dev nlohmann-json3-dev libspdlog-dev libfftw3-dev libsqlite3-dev libceres-dev
+  libcli11-dev nlohmann-json3-dev libspdlog-dev libfftw3-dev libsqlite3-dev libceres-dev libhnswlib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libvulkan-dev glslc mesa-vulkan-drivers vulkan-validationlayers
   librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libroscpp-core-dev libfastcdr-dev

@@ -124,6 +124,12 @@ const KeyEntry kKeys[] = {
     RATSLAM_INI_KEY("sequence", sequence, uniqueness_threshold),
     RATSLAM_INI_KEY("sequence", sequence, exclude_recent),
     RATSLAM_INI_KEY("sequence", sequence, single_frame_loops),
+    RATSLAM_INI_KEY("sequence", sequence, search),
+    RATSLAM_INI_KEY("sequence", sequence, index_candidates),
+    RATSLAM_INI_KEY("sequence", sequence, index_window),
+    RATSLAM_INI_KEY("sequence", sequence, index_frames),
+    RATSLAM_INI_KEY("sequence", sequence, index_cell),
+    RATSLAM_INI_KEY("sequence", sequence, index_zscore_frames),
 };
 
 #undef RATSLAM_INI_KEY

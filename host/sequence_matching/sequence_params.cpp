@@ -23,6 +23,17 @@ void SequenceParams::validate() const {
              "sequence.uniqueness_threshold",
              "must be >= 0 (got " + std::to_string(uniqueness_threshold) + ")");
   check_range("sequence.exclude_recent", exclude_recent, 0, 100000000);
+  check_rule(search == "exhaustive" || search == "indexed", "sequence.search",
+             "must be exhaustive or indexed (got '" + search + "')");
+  check_range("sequence.index_candidates", index_candidates, 1, 10000);
+  check_range("sequence.index_window", index_window, 0, 10000);
+  check_range("sequence.index_frames", index_frames, 0, 1000);
+  check_range("sequence.index_cell", index_cell, 1, 64);
+  check_range("sequence.index_zscore_frames", index_zscore_frames, 0, 100000);
+  if (length > 0)
+    check_rule(index_frames <= length, "sequence.index_frames",
+               "must be <= sequence.length (" + std::to_string(length) + "), got " +
+                   std::to_string(index_frames));
   if (length > 0)
     check_rule(exclude_recent >= length, "sequence.exclude_recent",
                "must be >= sequence.length (" + std::to_string(length) + "), got " +

@@ -3,6 +3,8 @@
 // (`ratslam match`). Units are frames (entries of the descriptor store) unless said otherwise.
 #pragma once
 
+#include <string>
+
 #include "ratslam/engine/sequence_search.hpp"
 
 namespace ratslam::sequence_matching {
@@ -35,6 +37,31 @@ struct SequenceParams {
   //! and that the front end matched to a template not active within the last exclude_recent
   //! frames stays at the previous frame's template (no loop closure by one frame alone).
   bool single_frame_loops = true;
+  //! `search` (online only): "exhaustive" (the default) computes every stored frame's distance
+  //! and searches every end, O(stored frames) per frame; "indexed" retrieves `index_candidates`
+  //! ends from an approximate nearest-neighbour index of short sequences (hnswlib;
+  //! sequence_index.hpp, sequence_index_vector.hpp say what it holds) and searches only the
+  //! ends within ±`index_window` of each, with those windows' distances alone
+  //! (indexed_sequence_search.hpp, which also gives its uniqueness rule). Not for fused front
+  //! ends (raw+gist). `ratslam match` always searches exhaustively.
+  std::string search = "exhaustive";
+  //! `index_candidates`: K, the ends the index returns per frame, 1 .. 10000.
+  int index_candidates = 50;
+  //! `index_window`: ±W ends searched around each candidate, 0 .. 10000.
+  int index_window = 20;
+  //! `index_frames`: F, the frames whose index vectors one index item joins (the end and the
+  //! F - 1 before it), 0 .. length; 0 (the default) = length, 1 = single frames.
+  int index_frames = 0;
+  //! `index_cell`: 8-bit templates are averaged over cell x cell pixels for the index vector
+  //! (float descriptors are kept whole), 1 .. 64.
+  int index_cell = 4;
+  //! `index_zscore_frames`: M, the newest frames whose running mean and standard deviation
+  //! z-score each index vector value (0: none), 0 .. 100000.
+  int index_zscore_frames = 50;
+
+  bool indexed() const { return search == "indexed"; }
+  //! index_frames with 0 resolved to length.
+  int frames_per_index_vector() const { return index_frames == 0 ? length : index_frames; }
 
   bool enabled() const { return length > 0; }
   //! Throws ParameterError naming the INI key and its value.

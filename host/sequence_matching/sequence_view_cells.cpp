@@ -36,9 +36,39 @@ SequenceViewCells::SequenceViewCells(std::unique_ptr<ViewCells> inner,
       store_(encoder_->layout(), backend_),
       search_(make_search(*backend_, params_)) {
   if (!inner_) throw std::invalid_argument("SequenceViewCells: no front-end view cells");
+  if (params_.indexed())
+    indexed_ = std::make_unique<IndexedSequenceSearch>(encoder_->layout(), params_);
+}
+
+SequenceDecision SequenceViewCells::indexed_search(const FrameDescriptor& d,
+                                                   std::size_t end_limit) {
+  SequenceDecision decision;
+  scores_.clear();
+  const std::size_t n = store_.size();
+  const IndexedSequenceSearch::Outcome found = indexed_->search(
+      d, n, end_limit,
+      [this](std::size_t first, std::size_t count, std::uint8_t* out) {
+        store_.read(first, count, out);
+      },
+      keep_scores_ ? &scores_ : nullptr);
+  if (!found.searched) return decision;
+  decision.searched = true;
+  const engine::SequenceResult& r = found.result;
+  if (r.end < 0) return decision;
+  // Only the windows' distances are computed: column_ holds the best end's alone.
+  column_.resize(n);
+  column_[static_cast<std::size_t>(r.end)] = found.distance_at_end;
+  decision.end = r.end;
+  decision.score = r.score;
+  const SequenceUniqueness u = sequence_uniqueness(r, params_.length);  // the shared rule
+  decision.has_second = u.has_second;
+  decision.uniqueness = u.value;
+  decision.recognised = decision.recognised_at(params_.uniqueness_threshold);
+  return decision;
 }
 
 SequenceDecision SequenceViewCells::search(const FrameDescriptor& d, std::size_t end_limit) {
+  if (indexed_) return indexed_search(d, end_limit);
   SequenceDecision decision;
   scores_.clear();
   const std::size_t n = store_.size();
@@ -64,7 +94,7 @@ SequenceDecision SequenceViewCells::search(const FrameDescriptor& d, std::size_t
 ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {
   const FrameDescriptor d = encoder_->encode(image, order);
   const std::size_t t = store_.size();
-  check_resident_ring(params_.length, t);  // this frame's column has t entries
+  if (!indexed_) check_resident_ring(params_.length, t);  // this frame's column has t entries
   const std::size_t exclude = static_cast<std::size_t>(params_.exclude_recent);
   last_ = search(d, t > exclude ? t - exclude : 0);
   ViewMatch match;
@@ -95,9 +125,10 @@ ViewMatch SequenceViewCells::hold_back_single_frame_loop(const ViewMatch& match,
 
 ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order) {
   const FrameDescriptor d = encoder_->encode(image, order);
-  check_resident_ring(params_.length, store_.size());
+  if (!indexed_) check_resident_ring(params_.length, store_.size());
   if (!localising_) {  // the resident columns were the mapping run's: a new session starts
     search_->clear();
+    if (indexed_) indexed_->start_session();
     localising_ = true;
   }
   last_ = search(d, store_.size());
@@ -115,6 +146,7 @@ ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order)
 
 void SequenceViewCells::append_frame(const FrameDescriptor& d, int template_id) {
   store_.append(d);
+  if (indexed_) indexed_->store_last_query();
   if (template_id >= 0) {
     if (static_cast<std::size_t>(template_id) >= last_active_.size())
       last_active_.resize(static_cast<std::size_t>(template_id) + 1, -1);
@@ -122,6 +154,21 @@ void SequenceViewCells::append_frame(const FrameDescriptor& d, int template_id) 
         static_cast<long long>(template_of_frame_.size());
   }
   template_of_frame_.push_back(template_id);
+}
+
+void SequenceViewCells::restore_index(const std::vector<std::uint8_t>& bytes,
+                                      const std::vector<float>& values) {
+  // The index vectors replayed from frame 0 (their running statistics only look back), then the
+  // newest L - 1 frames as the queries they were: the graph and the windows come out as the
+  // uninterrupted run had them.
+  const std::size_t n = template_of_frame_.size();
+  const std::size_t byte_size = encoder_->layout().byte_size();
+  const std::size_t value_size = encoder_->layout().value_size();
+  const std::size_t keep = static_cast<std::size_t>(params_.length) - 1;
+  for (std::size_t t = 0; t < n; ++t)
+    indexed_->replay_stored(bytes.data() + t * byte_size, values.data() + t * value_size);
+  for (std::size_t t = std::max<std::size_t>(1, n > keep ? n - keep : 0); t < n; ++t)
+    indexed_->replay_query(bytes.data() + t * byte_size, values.data() + t * value_size, t);
 }
 
 ViewCellsState SequenceViewCells::state_since(std::size_t first, std::size_t first_frame) const {
@@ -172,6 +219,7 @@ void SequenceViewCells::restore(const ViewCellsState& state) {
   // 0 .. t-1, which do not depend on frames stored later).
   store_ = DistanceColumnStore(encoder_->layout(), backend_);
   search_ = make_search(*backend_, params_);
+  if (indexed_) indexed_ = std::make_unique<IndexedSequenceSearch>(encoder_->layout(), params_);
   template_of_frame_ = std::move(packed.template_of_frame);
   template_of_frame_.insert(template_of_frame_.end(), frames.templates.begin(),
                             frames.templates.end());
@@ -206,6 +254,10 @@ void SequenceViewCells::restore(const ViewCellsState& state) {
         "sequence view cells state: the packed frames' descriptors do not "
         "fit this front end's layout");
   store_.append_frames(bytes.data(), values.data(), n);
+  if (indexed_) {
+    restore_index(bytes, values);
+    return;
+  }
   const std::size_t keep = static_cast<std::size_t>(params_.length) - 1;
   std::vector<float> full(n);
   for (std::size_t t = std::max<std::size_t>(1, n > keep ? n - keep : 0); t < n; ++t) {

@@ -13,7 +13,8 @@
 // do alone (match or novelty); with single_frame_loops = 0 a match of theirs onto a template not
 // active within the last exclude_recent frames is held back, and the frame stays at the previous
 // frame's template (ViewMatch::frame = t - 1). Frames before the L-th, or with fewer than 2R+1
-// or no searchable stored frames, get no sequence decision.
+// or no searchable stored frames, get no sequence decision. With `[sequence] search = indexed`
+// the search looks only at windows around an index's candidates (indexed_sequence_search.hpp).
 #pragma once
 
 #include <cstddef>
@@ -24,6 +25,7 @@
 #include "ratslam/engine/backend.hpp"
 #include "sequence_matching/distance_column_store.hpp"
 #include "sequence_matching/frame_descriptor_encoder.hpp"
+#include "sequence_matching/indexed_sequence_search.hpp"
 #include "sequence_matching/sequence_params.hpp"
 #include "sequence_matching/sequence_uniqueness.hpp"
 #include "slam/view_cells.hpp"
@@ -100,10 +102,13 @@ class SequenceViewCells final : public ViewCells {
  private:
   //! Pushes the column of `d` against the stored frames, and searches [0, end_limit).
   SequenceDecision search(const FrameDescriptor& d, std::size_t end_limit);
+  SequenceDecision indexed_search(const FrameDescriptor& d, std::size_t end_limit);
   void append_frame(const FrameDescriptor& d, int template_id);
   //! single_frame_loops = 0: the front end's match of frame t, held back if it closes a loop.
   ViewMatch hold_back_single_frame_loop(const ViewMatch& match, std::size_t t) const;
   void clear_frames();
+  //! restore(), indexed: rebuilds the index from every stored frame's bytes and floats.
+  void restore_index(const std::vector<std::uint8_t>& bytes, const std::vector<float>& values);
 
   std::unique_ptr<ViewCells> inner_;
   std::unique_ptr<FrameDescriptorEncoder> encoder_;
@@ -118,6 +123,8 @@ class SequenceViewCells final : public ViewCells {
   bool keep_scores_ = false;
   std::vector<float> scores_;  // keep_scores: the last search's scores per end
   bool localising_ = false;    // recognise() has cleared the mapping run's columns
+  // [sequence] search = indexed: the index and its windowed search (search_ then unused).
+  std::unique_ptr<IndexedSequenceSearch> indexed_;
 };
 
 }  // namespace ratslam::sequence_matching

@@ -1,0 +1,23 @@
+// The distance of one descriptor to one other, in DistanceColumnStore's units (the same value
+// its column holds for that pair): for 8-bit templates the best SAD over the template shifts
+// (sad_match.hpp's geometry, an exact integer) / (255 * compared pixels); for float vectors the
+// L2 distance. The indexed search computes only the pairs its windows need, on the host.
+#pragma once
+
+#include <cstdint>
+
+#include "sequence_matching/frame_descriptor.hpp"
+
+namespace ratslam::sequence_matching {
+
+//! Best SAD of `query` against `stored` over every offset of `shape` (as SadTemplateStore's
+//! similarity() gives it).
+std::uint32_t best_sad(const engine::SadShape& shape, const std::uint8_t* query,
+                       const std::uint8_t* stored);
+
+//! layout.bytes: best_sad / (255 * compared pixels); else the L2 distance of two
+//! layout.dimension-float vectors (summed in double; the column's float sum may differ in the
+//! last digits).
+float descriptor_distance(const DescriptorLayout& layout, const void* query, const void* stored);
+
+}  // namespace ratslam::sequence_matching

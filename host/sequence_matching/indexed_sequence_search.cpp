@@ -1,0 +1,244 @@
+// Indexed sequence search (indexed_sequence_search.hpp): retrieval, windows, their distances,
+// the reference's enhancement over each window's reach, the line scores, best and second.
+#include "sequence_matching/indexed_sequence_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+
+#include "sequence_matching/descriptor_distance.hpp"
+
+namespace ratslam::sequence_matching {
+namespace {
+
+IndexVectorParams vector_params(const SequenceParams& params) {
+  IndexVectorParams v;
+  v.cell = params.index_cell;
+  v.zscore_frames = params.index_zscore_frames;
+  v.unit = true;  // compared by cosine distance (sequence_index.hpp)
+  return v;
+}
+
+const DescriptorLayout& not_fused(const DescriptorLayout& layout) {
+  if (layout.fused())
+    throw std::invalid_argument(
+        "sequence.search = indexed: not for a fused front end (raw+gist: its column is z-scored "
+        "over every stored frame, which a windowed search does not see)");
+  return layout;
+}
+
+}  // namespace
+
+engine::SequenceResult best_and_second(const std::vector<std::pair<std::size_t, float>>& scores,
+                                       int radius) {
+  engine::SequenceResult r;
+  for (const auto& [j, score] : scores)  // ends ascending: ties go to the lowest end
+    if (score < r.score) {
+      r.score = score;
+      r.end = static_cast<std::int64_t>(j);
+    }
+  if (r.end < 0) return r;
+  for (const auto& [j, score] : scores) {
+    const long long gap = static_cast<long long>(j) - r.end;
+    if (std::abs(gap) > radius && score < r.second_score) {
+      r.second_score = score;
+      r.second_end = static_cast<std::int64_t>(j);
+    }
+  }
+  return r;
+}
+
+IndexedSequenceSearch::IndexedSequenceSearch(const DescriptorLayout& layout,
+                                             const SequenceParams& params)
+    : layout_(not_fused(layout)),
+      params_(params),
+      descriptor_bytes_(layout.size() * (layout.bytes ? 1 : sizeof(float))),
+      offsets_(params.search_params().line_offsets()),
+      stored_maker_(layout, vector_params(params)),
+      session_maker_(layout, vector_params(params)),
+      index_(stored_maker_.dimension(), params.frames_per_index_vector()),
+      enhanced_(static_cast<std::size_t>(params.length)),
+      enhanced_first_(static_cast<std::size_t>(params.length)) {
+  min_offset_ = *std::min_element(offsets_.begin(), offsets_.end());
+  max_offset_ = *std::max_element(offsets_.begin(), offsets_.end());
+}
+
+void IndexedSequenceSearch::replay_stored(const std::uint8_t* bytes, const float* values) {
+  index_.add_frame(stored_maker_.next(bytes, values));
+}
+
+void IndexedSequenceSearch::push_query(const std::uint8_t* bytes, const float* values,
+                                       std::size_t n) {
+  QueryFrame frame;
+  frame.descriptor.resize(descriptor_bytes_);
+  std::memcpy(frame.descriptor.data(),
+              layout_.bytes ? static_cast<const void*>(bytes) : static_cast<const void*>(values),
+              descriptor_bytes_);
+  frame.length = n;
+  queries_.push_front(std::move(frame));
+  if (queries_.size() > static_cast<std::size_t>(params_.length)) queries_.pop_back();
+  index_.push_query(last_vector_);
+}
+
+void IndexedSequenceSearch::replay_query(const std::uint8_t* bytes, const float* values,
+                                         std::size_t t) {
+  last_vector_ = index_.vector(t);
+  push_query(bytes, values, t);
+}
+
+void IndexedSequenceSearch::store_last_query() { index_.add_frame(last_vector_); }
+
+void IndexedSequenceSearch::start_session() {
+  queries_.clear();
+  index_.clear_queries();
+  session_maker_.reset();
+  in_session_ = true;
+}
+
+std::vector<std::pair<std::size_t, std::size_t>> IndexedSequenceSearch::windows(
+    std::size_t end_limit, std::size_t* candidates) {
+  index_.make_retrievable(end_limit);
+  const auto k = static_cast<std::size_t>(params_.index_candidates);
+  std::vector<std::size_t> found = index_.nearest(k, std::max<std::size_t>(2 * k, 64));
+  *candidates = found.size();
+  std::sort(found.begin(), found.end());
+  const auto w = static_cast<std::size_t>(params_.index_window);
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  for (std::size_t c : found) {
+    const std::size_t a = c > w ? c - w : 0, b = std::min(end_limit, c + w + 1);
+    if (a >= b) continue;
+    if (!out.empty() && a <= out.back().second)
+      out.back().second = std::max(out.back().second, b);
+    else
+      out.emplace_back(a, b);
+  }
+  return out;
+}
+
+// long: one window's three steps read in order: each column's reach and its missing distances
+// (read back once for the window), the enhancement (the reference's two-pass double sums,
+// contrast_enhancement in sequence_search.hpp), the lines.
+void IndexedSequenceSearch::score_window(std::size_t a, std::size_t b, const ReadStored& read,
+                                         std::vector<std::pair<std::size_t, float>>& out) {
+  const std::size_t length = queries_.size();
+  const std::size_t speeds = offsets_.size() / length;
+  const auto radius = static_cast<long long>(params_.enhancement_radius);
+  // Column k's entries on the lines through ends [a, b) are [lo_k, hi_k]; its enhancement reads
+  // [raw_lo_k, raw_hi_k] (±R, truncated at the column's ends).
+  std::vector<long long> lo(length), hi(length), raw_lo(length), raw_hi(length);
+  long long missing_lo = std::numeric_limits<long long>::max(), missing_hi = -1;
+  for (std::size_t k = 0; k < length; ++k) {
+    const auto n = static_cast<long long>(queries_[k].length);
+    long long min_offset = offsets_[k], max_offset = offsets_[k];
+    for (std::size_t s = 0; s < speeds; ++s) {
+      min_offset = std::min<long long>(min_offset, offsets_[s * length + k]);
+      max_offset = std::max<long long>(max_offset, offsets_[s * length + k]);
+    }
+    lo[k] = std::max(0LL, static_cast<long long>(a) - max_offset);
+    hi[k] = std::min(n - 1, static_cast<long long>(b) - 1 - min_offset);
+    raw_lo[k] = std::max(0LL, lo[k] - radius);
+    raw_hi[k] = std::min(n - 1, hi[k] + radius);
+    for (long long i = raw_lo[k]; lo[k] <= hi[k] && i <= raw_hi[k]; ++i)
+      if (!queries_[k].distance.count(static_cast<std::size_t>(i))) {
+        missing_lo = std::min(missing_lo, i);
+        missing_hi = std::max(missing_hi, i);
+      }
+  }
+  if (missing_hi >= 0) {
+    const auto first = static_cast<std::size_t>(missing_lo);
+    const auto count = static_cast<std::size_t>(missing_hi - missing_lo + 1);
+    read_.resize(count * descriptor_bytes_);
+    read(first, count, read_.data());
+    for (std::size_t k = 0; k < length; ++k) {
+      QueryFrame& q = queries_[k];
+      if (lo[k] > hi[k]) continue;
+      for (long long i = std::max(raw_lo[k], missing_lo); i <= std::min(raw_hi[k], missing_hi); ++i)
+        if (!q.distance.count(static_cast<std::size_t>(i)))
+          q.distance.emplace(
+              static_cast<std::size_t>(i),
+              descriptor_distance(
+                  layout_, q.descriptor.data(),
+                  read_.data() + static_cast<std::size_t>(i - missing_lo) * descriptor_bytes_));
+    }
+  }
+  for (std::size_t k = 0; k < length; ++k) {
+    const QueryFrame& q = queries_[k];
+    const auto n = static_cast<long long>(q.length);
+    enhanced_[k].clear();
+    enhanced_first_[k] = lo[k];
+    if (lo[k] > hi[k]) continue;
+    raw_.resize(static_cast<std::size_t>(raw_hi[k] - raw_lo[k] + 1));
+    for (long long i = raw_lo[k]; i <= raw_hi[k]; ++i)
+      raw_[static_cast<std::size_t>(i - raw_lo[k])] = q.distance.at(static_cast<std::size_t>(i));
+    enhanced_[k].resize(static_cast<std::size_t>(hi[k] - lo[k] + 1));
+    for (long long i = lo[k]; i <= hi[k]; ++i) {
+      const long long w_lo = std::max(0LL, i - radius), w_hi = std::min(n - 1, i + radius);
+      double sum = 0.0;
+      for (long long w = w_lo; w <= w_hi; ++w) sum += raw_[static_cast<std::size_t>(w - raw_lo[k])];
+      const double count = static_cast<double>(w_hi - w_lo + 1);
+      const double mean = sum / count;
+      double squares = 0.0;
+      for (long long w = w_lo; w <= w_hi; ++w) {
+        const double d = raw_[static_cast<std::size_t>(w - raw_lo[k])] - mean;
+        squares += d * d;
+      }
+      const double spread = std::sqrt(squares / count);
+      const double d = raw_[static_cast<std::size_t>(i - raw_lo[k])];
+      enhanced_[k][static_cast<std::size_t>(i - lo[k])] =
+          spread <= 1e-12 * std::max(1.0, std::abs(mean)) ? 0.0f
+                                                          : static_cast<float>((d - mean) / spread);
+    }
+  }
+  for (std::size_t j = a; j < b; ++j) {
+    float best = engine::SequenceResult::kNoScore;
+    for (std::size_t s = 0; s < speeds; ++s) {
+      float sum = 0.0f;
+      bool valid = true;
+      for (std::size_t k = 0; k < length && valid; ++k) {
+        const long long entry = static_cast<long long>(j) - offsets_[s * length + k];
+        valid = entry >= 0 && entry < static_cast<long long>(queries_[k].length);
+        if (valid) sum += enhanced_[k][static_cast<std::size_t>(entry - enhanced_first_[k])];
+      }
+      if (valid && sum < best) best = sum;
+    }
+    out.emplace_back(j, best);
+  }
+}
+
+IndexedSequenceSearch::Outcome IndexedSequenceSearch::search(const FrameDescriptor& query,
+                                                             std::size_t n, std::size_t end_limit,
+                                                             const ReadStored& read,
+                                                             std::vector<float>* scores) {
+  Outcome outcome;
+  const std::uint8_t* bytes = query.bytes.data();
+  const float* values = query.values.data();
+  // The query's index vector, with its own session's running statistics (while mapping, those
+  // of the stored frames: the query is the frame about to be stored).
+  last_vector_ =
+      in_session_ ? session_maker_.next(bytes, values) : stored_maker_.next(bytes, values);
+  if (n == 0) return outcome;  // as the exhaustive search: the first frame has no column
+  push_query(bytes, values, n);
+  const std::size_t window = 2 * static_cast<std::size_t>(params_.enhancement_radius) + 1;
+  end_limit = std::min(end_limit, n);
+  if (queries_.size() < static_cast<std::size_t>(params_.length) || n < window || end_limit == 0)
+    return outcome;
+  outcome.searched = true;
+
+  std::vector<std::pair<std::size_t, float>> scored;
+  for (const auto& [a, b] : windows(end_limit, &outcome.candidates))
+    score_window(a, b, read, scored);
+  outcome.scored = scored.size();
+  if (scores) {
+    scores->assign(n, engine::SequenceResult::kNoScore);
+    for (const auto& [j, score] : scored) (*scores)[j] = score;
+  }
+  outcome.result = best_and_second(scored, params_.uniqueness_radius);
+  if (outcome.result.end >= 0)
+    outcome.distance_at_end =
+        queries_.front().distance.at(static_cast<std::size_t>(outcome.result.end));
+  return outcome;
+}
+
+}  // namespace ratslam::sequence_matching

@@ -1,0 +1,118 @@
+// IndexedSequenceSearch: `[sequence] search = indexed`. The same search as the engine's
+// SequenceSearch (sequence_search.hpp's definitions: enhancement, lines, best and second end),
+// but over the candidate ends of a SequenceIndex only: each frame retrieves K ends, and the ends
+// within ±W of each are scored. Only the distances those windows read are computed (the
+// windows' lines, widened by the enhancement's ±R), on the host from descriptors read back from
+// where they live (DistanceColumnStore::read), and kept for the L frames that read them again,
+// so a frame costs O(K * (W + R) * L) distances plus one index query and one insertion, whatever
+// the number of stored frames.
+//
+// Within its windows the result is the exhaustive search's: the enhanced values are the
+// reference's (the window truncated at the column's ends as there, summed in double in the same
+// order), the scores the same float sums. What differs is where it looks. The best end is the
+// exhaustive one when that end lies within a window. The second score (the uniqueness rule,
+// sequence_uniqueness.hpp) is the lowest score outside ±uniqueness_radius of the best among the
+// ends of every window, all K candidates' (best_and_second() below): never lower than the
+// exhaustive second, equal to it when the exhaustive second lies in a window. The index ranks
+// ends by what the sequence score rewards, so with K well above the handful of places a query
+// resembles, the runner-up place is among the candidates; docs/results.md measures how often
+// the decisions then agree.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "ratslam/engine/sequence_search.hpp"
+#include "sequence_matching/frame_descriptor.hpp"
+#include "sequence_matching/sequence_index.hpp"
+#include "sequence_matching/sequence_index_vector.hpp"
+#include "sequence_matching/sequence_params.hpp"
+
+namespace ratslam::sequence_matching {
+
+//! The best end (lowest score; ties: the first in `scores`) and the second score, the lowest
+//! among ends more than `radius` from the best (sequence_search.hpp's rule), over the scored
+//! ends given as (end, score), ends ascending. Ends with an infinite score count as unscored.
+engine::SequenceResult best_and_second(const std::vector<std::pair<std::size_t, float>>& scores,
+                                       int radius);
+
+class IndexedSequenceSearch {
+ public:
+  //! Copies stored descriptors first .. first + count - 1 into out (descriptor_bytes each, as
+  //! DistanceColumnStore::read gives them).
+  using ReadStored = std::function<void(std::size_t first, std::size_t count, std::uint8_t* out)>;
+
+  //! layout: not fused (std::invalid_argument). params: validated, enabled (length > 0).
+  IndexedSequenceSearch(const DescriptorLayout& layout, const SequenceParams& params);
+
+  //! A stored frame given back in order (SequenceViewCells::restore replays every stored frame
+  //! through this): its index vector is made with the stored frames' running statistics and
+  //! added to the index. Not while queries are pushed.
+  void replay_stored(const std::uint8_t* bytes, const float* values);
+
+  //! Stored frame t (< the replayed frames) as the query it was when it arrived, compared with
+  //! frames [0, t) (restore: the newest L - 1 frames, oldest first). Its index vector is the
+  //! stored one.
+  void replay_query(const std::uint8_t* bytes, const float* values, std::size_t t);
+
+  struct Outcome {
+    bool searched = false;  //!< L query frames, >= 2R + 1 stored frames and end_limit > 0
+    engine::SequenceResult result;
+    float distance_at_end = 0.0f;  //!< the query's distance to result.end (when >= 0)
+    std::size_t candidates = 0;    //!< ends the index returned
+    std::size_t scored = 0;        //!< ends scored (the windows' total)
+  };
+  //! The query frame `query`, compared with stored frames [0, n); candidate ends
+  //! [0, end_limit). As SequenceSearch: n = 0 pushes nothing. `scores`, if set, gets every
+  //! stored frame's score as an end (+infinity outside the windows).
+  Outcome search(const FrameDescriptor& query, std::size_t n, std::size_t end_limit,
+                 const ReadStored& read, std::vector<float>* scores = nullptr);
+  //! The last searched query becomes stored frame n (process(): the frame is appended).
+  void store_last_query();
+  //! A new session (localisation): the query frames and their running statistics are dropped;
+  //! the stored frames and their index stay.
+  void start_session();
+
+  std::size_t query_frames() const { return queries_.size(); }
+  const SequenceIndex& index() const { return index_; }
+
+ private:
+  struct QueryFrame {
+    std::vector<std::uint8_t> descriptor;             // its bytes (floats as bytes)
+    std::size_t length = 0;                           // stored frames it is compared with
+    std::unordered_map<std::size_t, float> distance;  // stored frame -> distance, as computed
+  };
+  //! Computes (and caches) the distances of every query frame to stored frames [lo, hi].
+  void fill_distances(std::size_t lo, std::size_t hi, const ReadStored& read);
+  //! Merged, sorted windows [begin, end) of ends around the retrieved candidates.
+  //! Pushes a query frame compared with n stored frames, and its index vector.
+  void push_query(const std::uint8_t* bytes, const float* values, std::size_t n);
+  std::vector<std::pair<std::size_t, std::size_t>> windows(std::size_t end_limit,
+                                                           std::size_t* candidates);
+  //! scores of ends [a, b) appended to `out` as (end, score).
+  void score_window(std::size_t a, std::size_t b, const ReadStored& read,
+                    std::vector<std::pair<std::size_t, float>>& out);
+
+  DescriptorLayout layout_;
+  SequenceParams params_;
+  std::size_t descriptor_bytes_;
+  std::vector<std::int32_t> offsets_;  // line_offsets(): speeds x L
+  std::int32_t min_offset_ = 0, max_offset_ = 0;
+  IndexVectorMaker stored_maker_;   // the stored frames' running statistics
+  IndexVectorMaker session_maker_;  // a localisation session's own
+  bool in_session_ = false;
+  SequenceIndex index_;
+  std::vector<float> last_vector_;  // the last query's index vector
+  std::deque<QueryFrame> queries_;  // newest first, at most L
+  std::vector<std::uint8_t> read_;  // scratch: stored descriptors read back
+  std::vector<float> raw_;          // scratch: one column's distances over a window's reach
+  std::vector<std::vector<float>> enhanced_;
+  std::vector<long long> enhanced_first_;
+};
+
+}  // namespace ratslam::sequence_matching

@@ -1,0 +1,69 @@
+// SequenceIndex: approximate nearest-neighbour retrieval of candidate sequence ends (hnswlib's
+// HNSW graph; docs/dependencies.md says why hnswlib). What it holds is a short sequence, not a
+// single frame: end j stands for the index vectors (sequence_index_vector.hpp: cell averages,
+// z-scored against the stream's recent frames, unit norm) of frames j, j-1, ..., j-F+1, and two
+// ends are compared by the sum of their frames' cosine distances, sum over f of (1 - a_f . b_f),
+// so one frame that looks unlike itself (night, a season, a passing truck) weighs 1/F. The
+// joined vectors are never stored: the index's items are frame numbers, and the distance reads
+// each frame's vector from one array, so the index costs one vector per frame plus the graph.
+//
+// Deterministic: a fixed seed and single-threaded insertion in frame order give the same graph
+// for the same frames (a restored run rebuilds the index it had).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <vector>
+
+namespace hnswlib {
+template <typename T>
+class HierarchicalNSW;
+}
+
+namespace ratslam::sequence_matching {
+
+class SequenceIndex {
+ public:
+  //! dimension: values per frame vector (>= 1); frames: F >= 1.
+  SequenceIndex(std::size_t dimension, int frames);
+  ~SequenceIndex();
+  SequenceIndex(const SequenceIndex&) = delete;
+  SequenceIndex& operator=(const SequenceIndex&) = delete;
+
+  //! Stores frame `frames_stored()`'s vector (dimension values; not yet retrievable).
+  void add_frame(const std::vector<float>& vector);
+  std::size_t frames_stored() const { return vectors_.size() / dimension_; }
+  //! Stored frame t's vector (< frames_stored()).
+  std::vector<float> vector(std::size_t t) const {
+    return {vectors_.begin() + static_cast<std::ptrdiff_t>(t * dimension_),
+            vectors_.begin() + static_cast<std::ptrdiff_t>((t + 1) * dimension_)};
+  }
+  //! Makes every end j < n retrievable, in frame order (an end j < F - 1 repeats frame 0 for the
+  //! frames before the first).
+  void make_retrievable(std::size_t n);
+  std::size_t retrievable() const { return inserted_; }
+
+  //! A query frame's vector (the newest of the current session); a query uses the newest F.
+  void push_query(const std::vector<float>& vector);
+  void clear_queries() { queries_.clear(); }
+  //! Up to k retrievable ends nearest the query's newest F frames, nearest first; empty before
+  //! F query frames. ef: hnswlib's search breadth (at least k is used).
+  std::vector<std::size_t> nearest(std::size_t k, std::size_t ef);
+
+  //! Bytes held (the frame vectors, the graph's arrays as hnswlib allocates them).
+  std::size_t bytes() const;
+
+ private:
+  struct Space;
+  std::size_t dimension_, frames_;
+  std::vector<float> vectors_;              // frame-major
+  std::deque<std::vector<float>> queries_;  // newest first, at most F
+  std::unique_ptr<Space> space_;
+  std::unique_ptr<hnswlib::HierarchicalNSW<float>> graph_;
+  std::size_t inserted_ = 0;  // ends j < inserted_ were offered to the graph
+  std::size_t capacity_ = 0;
+};
+
+}  // namespace ratslam::sequence_matching

@@ -1,0 +1,335 @@
+// Indexed sequence search (`[sequence] search = indexed`): the planted route of
+// sequence_view_cells_test found through the index, the same decisions as the exhaustive search
+// when the windows cover every end, an exact resume, localisation, the uniqueness rule on a
+// hand-made case, the index vectors' z-scores by hand, retrieval, one pair's distance equal to
+// the column store's, and the keys' validation.
+#include "sequence_matching/indexed_sequence_search.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/core.hpp>
+#include <random>
+#include <vector>
+
+#include "common/parameter_check.hpp"
+#include "config/ini_config.hpp"
+#include "registry/frontend_registry.hpp"
+#include "sequence_matching/block_look_frame.hpp"
+#include "sequence_matching/descriptor_distance.hpp"
+#include "sequence_matching/distance_column_store.hpp"
+#include "sequence_matching/sequence_view_cells.hpp"
+#include "support/expect_error.hpp"
+
+namespace ratslam::sequence_matching {
+namespace {
+
+constexpr int kPlaces = 120;   // places per lap
+constexpr int kTextures = 16;  // distinct looks: every place has ~7 exact twins
+
+// The route of sequence_view_cells_test.cpp: single frames repeat all along it, runs of several
+// places are unique; a lap adds a little noise.
+std::vector<cv::Mat> two_laps() {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> pick(0, kTextures - 1);
+  std::vector<int> looks(kPlaces);
+  for (int& l : looks) l = pick(rng);
+  std::vector<cv::Mat> frames;
+  for (int lap = 0; lap < 2; ++lap)
+    for (int p = 0; p < kPlaces; ++p) frames.push_back(test::block_look_frame(looks[p], lap, p));
+  return frames;
+}
+
+SystemConfig route_config(const std::string& search) {
+  SystemConfig c;
+  c.view.template_x_size = 16;
+  c.view.template_y_size = 8;
+  c.view.vt_shift_match = 0;
+  c.view.vt_step_match = 1;
+  c.view.vt_match_threshold = 0.05;
+  c.sequence.length = 14;
+  c.sequence.enhancement_radius = 5;
+  c.sequence.uniqueness_radius = 5;
+  c.sequence.exclude_recent = 30;
+  c.sequence.uniqueness_threshold = 1.05;
+  c.sequence.search = search;
+  c.sequence.index_candidates = 10;
+  c.sequence.index_window = 6;
+  c.sequence.index_cell = 2;  // 8 x 4 cells of the 16 x 8 templates
+  return c;
+}
+
+std::unique_ptr<SequenceViewCells> make_cells(const SystemConfig& c) {
+  std::shared_ptr<engine::ComputeBackend> backend =
+      engine::create_backend(engine::BackendKind::kCpu);
+  return std::make_unique<SequenceViewCells>(std::make_unique<TemplateViewCells>(c.view, backend),
+                                             make_frame_descriptor_encoder("raw", c), c.sequence,
+                                             backend);
+}
+
+TEST(IndexedSequenceSearch, FindsThePlantedRouteWithTenCandidates) {
+  const SystemConfig c = route_config("indexed");
+  const std::vector<cv::Mat> frames = two_laps();
+  auto cells = make_cells(c);
+  int correct = 0, wrong = 0;
+  for (int f = 0; f < static_cast<int>(frames.size()); ++f) {
+    const ViewMatch m = cells->process(frames[f], ChannelOrder::kBGR);
+    if (f < kPlaces) {
+      EXPECT_EQ(m.frame, -1) << "frame " << f;
+      continue;
+    }
+    if (m.frame >= 0) (m.frame == f - kPlaces ? correct : wrong)++;
+  }
+  // As the exhaustive search: every second-lap frame whose sequence lies in the second lap.
+  EXPECT_GE(correct, kPlaces - (c.sequence.length - 1));
+  EXPECT_EQ(wrong, 0);
+}
+
+TEST(IndexedSequenceSearch, WindowsCoveringEveryEndDecideAsTheExhaustiveSearch) {
+  SystemConfig indexed = route_config("indexed");
+  indexed.sequence.index_candidates = 10000;  // every end retrieved ...
+  indexed.sequence.index_window = 0;          // ... each its own window
+  const std::vector<cv::Mat> frames = two_laps();
+  auto a = make_cells(route_config("exhaustive"));
+  auto b = make_cells(indexed);
+  int searched = 0, recognised = 0;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const ViewMatch ma = a->process(frames[f], ChannelOrder::kBGR);
+    const ViewMatch mb = b->process(frames[f], ChannelOrder::kBGR);
+    const SequenceDecision& da = a->last_decision();
+    const SequenceDecision& db = b->last_decision();
+    ASSERT_EQ(da.searched, db.searched) << "frame " << f;
+    ASSERT_EQ(da.end, db.end) << "frame " << f;
+    // cpu enhancement within 1e-6 of the reference's, which the indexed search computes.
+    EXPECT_NEAR(da.score, db.score, 14 * 1e-6) << "frame " << f;
+    EXPECT_EQ(da.has_second, db.has_second) << "frame " << f;
+    EXPECT_NEAR(da.uniqueness, db.uniqueness, 2e-6) << "frame " << f;
+    EXPECT_EQ(ma.frame, mb.frame) << "frame " << f;
+    EXPECT_EQ(ma.id, mb.id) << "frame " << f;
+    EXPECT_FLOAT_EQ(ma.error, mb.error) << "frame " << f;
+    searched += da.searched;
+    recognised += ma.frame >= 0;
+  }
+  EXPECT_GT(searched, 200);
+  EXPECT_GT(recognised, 100);
+}
+
+TEST(IndexedSequenceSearch, ResumedStateDecidesExactlyAsAnUninterruptedRun) {
+  const SystemConfig c = route_config("indexed");
+  const std::vector<cv::Mat> frames = two_laps();
+  auto whole = make_cells(c);
+  std::vector<ViewMatch> expected;
+  std::vector<SequenceDecision> decisions;
+  for (const cv::Mat& f : frames) {
+    expected.push_back(whole->process(f, ChannelOrder::kBGR));
+    decisions.push_back(whole->last_decision());
+  }
+  for (const std::size_t stop : {std::size_t{kPlaces + 20}, std::size_t{40}}) {
+    auto first = make_cells(c);
+    for (std::size_t f = 0; f < stop; ++f) first->process(frames[f], ChannelOrder::kBGR);
+    auto resumed = make_cells(c);
+    resumed->restore(first->state());  // the index is rebuilt from the stored descriptors
+    int recognised = 0;
+    for (std::size_t f = stop; f < frames.size(); ++f) {
+      const ViewMatch m = resumed->process(frames[f], ChannelOrder::kBGR);
+      ASSERT_EQ(m.id, expected[f].id) << "frame " << f;
+      ASSERT_EQ(m.frame, expected[f].frame) << "frame " << f;
+      ASSERT_EQ(m.error, expected[f].error) << "frame " << f;
+      // The same search, not only the same outcome: the same best end, score and uniqueness.
+      ASSERT_EQ(resumed->last_decision().end, decisions[f].end) << "frame " << f;
+      ASSERT_EQ(resumed->last_decision().score, decisions[f].score) << "frame " << f;
+      ASSERT_EQ(resumed->last_decision().uniqueness, decisions[f].uniqueness) << "frame " << f;
+      recognised += m.frame >= 0;
+    }
+    EXPECT_GT(recognised, 80) << "stopped at " << stop;
+  }
+}
+
+TEST(IndexedSequenceSearch, LocalisesASecondSessionWithoutLearning) {
+  const SystemConfig c = route_config("indexed");
+  const std::vector<cv::Mat> frames = two_laps();
+  auto cells = make_cells(c);
+  for (int f = 0; f < kPlaces; ++f) cells->process(frames[f], ChannelOrder::kBGR);
+  int correct = 0, wrong = 0;
+  for (int f = kPlaces; f < 2 * kPlaces; ++f) {
+    const ViewMatch m = cells->recognise(frames[f], ChannelOrder::kBGR);
+    if (m.frame >= 0) (m.frame == f - kPlaces ? correct : wrong)++;
+  }
+  EXPECT_EQ(cells->frames(), static_cast<std::size_t>(kPlaces));
+  EXPECT_GE(correct, kPlaces - 13);  // the first L - 1 queries have no sequence yet
+  EXPECT_EQ(wrong, 0);
+}
+
+TEST(IndexedSequenceSearch, FusedFrontEndIsRefused) {
+  SystemConfig c = route_config("indexed");
+  std::shared_ptr<engine::ComputeBackend> backend =
+      engine::create_backend(engine::BackendKind::kCpu);
+  EXPECT_THROW(SequenceViewCells(std::make_unique<TemplateViewCells>(c.view, backend),
+                                 make_frame_descriptor_encoder("raw+gist", c), c.sequence, backend),
+               std::invalid_argument);
+}
+
+// The uniqueness rule: the second score is the lowest among every scored end (all candidates'
+// windows) farther than the radius from the best, wherever in the list it is.
+TEST(IndexedSequenceSearch, SecondScoreIsTheBestOutsideTheRadiusOverEveryWindow) {
+  // Window one: ends 10..14, best at 12; window two: ends 40..42, its best 41 (-3); ends 14 and
+  // 16 lie within radius 4 of 12 and do not count, however low.
+  const std::vector<std::pair<std::size_t, float>> scores = {
+      {10, -1.0f}, {11, -4.0f}, {12, -6.0f}, {13, -5.5f}, {14, -5.0f},
+      {16, -5.9f}, {40, -2.0f}, {41, -3.0f}, {42, -2.5f}, {50, engine::SequenceResult::kNoScore}};
+  const engine::SequenceResult r = best_and_second(scores, 4);
+  EXPECT_EQ(r.end, 12);
+  EXPECT_FLOAT_EQ(r.score, -6.0f);
+  EXPECT_EQ(r.second_end, 41);
+  EXPECT_FLOAT_EQ(r.second_score, -3.0f);
+  // Radius 3: end 16 (-5.9) is now outside and the runner-up.
+  EXPECT_EQ(best_and_second(scores, 3).second_end, 16);
+  // Every end within the radius: no second candidate (sequence_uniqueness.hpp: no match).
+  const engine::SequenceResult alone = best_and_second({{5, -2.0f}, {6, -1.0f}}, 4);
+  EXPECT_EQ(alone.end, 5);
+  EXPECT_EQ(alone.second_end, -1);
+  EXPECT_EQ(best_and_second({}, 4).end, -1);
+}
+
+// Cell averages z-scored against the newest M frames (the frame itself included), by hand.
+TEST(IndexVectorMaker, ZScoresEachCellAgainstTheNewestFrames) {
+  DescriptorLayout layout;
+  layout.sad_shape = {4, 2, 0, 1, false};  // 4 x 2 pixels, cell 2: two cells
+  IndexVectorParams p;
+  p.cell = 2;
+  p.zscore_frames = 2;
+  IndexVectorMaker maker(layout, p);
+  ASSERT_EQ(maker.dimension(), 2u);
+  auto frame = [](int left, int right) {
+    FrameDescriptor d;
+    d.bytes = {static_cast<std::uint8_t>(left),  static_cast<std::uint8_t>(left),
+               static_cast<std::uint8_t>(right), static_cast<std::uint8_t>(right),
+               static_cast<std::uint8_t>(left),  static_cast<std::uint8_t>(left),
+               static_cast<std::uint8_t>(right), static_cast<std::uint8_t>(right)};
+    return d;
+  };
+  // First frame: its own mean, no spread: 0.
+  std::vector<float> v = maker.next(frame(51, 102));
+  EXPECT_FLOAT_EQ(v[0], 0.0f);
+  EXPECT_FLOAT_EQ(v[1], 0.0f);
+  // Second: cells 0.2 and 0.4 -> 0.6 and 0.4 (/255): means 0.4, 0.4, spreads 0.2, 0: z = 1 and
+  // 0 (the spread floored at kMinStd, the difference 0).
+  v = maker.next(frame(153, 102));
+  EXPECT_NEAR(v[0], 1.0f, 1e-5);
+  EXPECT_NEAR(v[1], 0.0f, 1e-5);
+  // Third: only the newest two count (0.6, 0.2): mean 0.4, spread 0.2: z = -1; the second cell
+  // (0.4, 0.8): mean 0.6, spread 0.2: z = 1.
+  v = maker.next(frame(51, 204));
+  EXPECT_NEAR(v[0], -1.0f, 1e-5);
+  EXPECT_NEAR(v[1], 1.0f, 1e-5);
+  // Unit norm: (-1, 1) / sqrt 2 on the same frames.
+  p.unit = true;
+  IndexVectorMaker unit(layout, p);
+  unit.next(frame(51, 102));
+  unit.next(frame(153, 102));
+  v = unit.next(frame(51, 204));
+  EXPECT_NEAR(v[0], -1.0f / std::sqrt(2.0f), 1e-5);
+  EXPECT_NEAR(v[1], 1.0f / std::sqrt(2.0f), 1e-5);
+  EXPECT_NEAR(index_vector_cosine_distance(v.data(), v.data(), 2), 0.0f, 1e-6);
+  const float zero[2] = {0.0f, 0.0f};
+  EXPECT_FLOAT_EQ(index_vector_cosine_distance(v.data(), zero, 2), 1.0f);
+}
+
+TEST(SequenceIndex, RetrievesTheEndWhoseLastFramesAreNearest) {
+  SequenceIndex index(2, 3);  // 2 values per frame, 3 frames per item
+  const float s = 1.0f / std::sqrt(2.0f);
+  // Unit vectors at angles 0, 45, 90, 135, 180, 225 degrees; end 4 is frames (4, 3, 2).
+  const std::vector<std::vector<float>> frames = {{1, 0},  {s, s},  {0, 1},
+                                                  {-s, s}, {-1, 0}, {-s, -s}};
+  for (const auto& f : frames) index.add_frame(f);
+  index.make_retrievable(6);
+  EXPECT_EQ(index.retrievable(), 6u);
+  EXPECT_TRUE(index.nearest(1, 8).empty());  // no query frames yet
+  for (const int q : {2, 3, 4}) index.push_query(frames[static_cast<std::size_t>(q)]);
+  const std::vector<std::size_t> found = index.nearest(3, 8);
+  ASSERT_EQ(found.size(), 3u);
+  // Distances sum 1 - cos over the three frames: end 4: 0; ends 3 and 5: 3 (1 - cos 45) each.
+  EXPECT_EQ(found[0], 4u);
+  EXPECT_EQ(index.nearest(10, 16).size(), 6u);  // every end
+}
+
+TEST(DescriptorDistance, EqualsTheColumnStoresDistance) {
+  std::shared_ptr<engine::ComputeBackend> backend =
+      engine::create_backend(engine::BackendKind::kCpu);
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> pixel(0, 255);
+  for (const bool panoramic : {false, true}) {
+    DescriptorLayout layout;
+    layout.sad_shape = {12, 5, 3, 2, panoramic};
+    DistanceColumnStore store(layout, backend);
+    std::vector<FrameDescriptor> stored(7);
+    for (FrameDescriptor& d : stored) {
+      d.bytes.resize(layout.size());
+      for (auto& b : d.bytes) b = static_cast<std::uint8_t>(pixel(rng));
+      store.append(d);
+    }
+    FrameDescriptor query = stored[2];
+    query.bytes[0] = static_cast<std::uint8_t>(255 - query.bytes[0]);
+    std::vector<float> column(stored.size());
+    store.column(query, column.data());
+    for (std::size_t i = 0; i < stored.size(); ++i)
+      EXPECT_EQ(descriptor_distance(layout, query.bytes.data(), stored[i].bytes.data()), column[i])
+          << "panoramic " << panoramic << " entry " << i;
+  }
+  // Float vectors: the L2 distance (3-4-5).
+  DescriptorLayout floats;
+  floats.bytes = false;
+  floats.dimension = 2;
+  const float a[2] = {1.0f, 2.0f}, b[2] = {4.0f, 6.0f};
+  EXPECT_FLOAT_EQ(descriptor_distance(floats, a, b), 5.0f);
+}
+
+TEST(SequenceParams, IndexedKeysAreValidated) {
+  SequenceParams p;
+  p.length = 10;
+  p.exclude_recent = 10;
+  EXPECT_FALSE(p.indexed());  // exhaustive is the default
+  p.search = "fast";
+  test::expect_error_mentioning<ParameterError>([&] { p.validate(); }, {"sequence.search", "fast"});
+  p.search = "indexed";
+  p.index_candidates = 0;
+  test::expect_error_mentioning<ParameterError>([&] { p.validate(); },
+                                                {"sequence.index_candidates", "0"});
+  p.index_candidates = 5;
+  p.index_frames = 11;
+  test::expect_error_mentioning<ParameterError>([&] { p.validate(); },
+                                                {"sequence.index_frames", "11"});
+  p.index_frames = 0;
+  p.index_cell = 0;
+  test::expect_error_mentioning<ParameterError>([&] { p.validate(); },
+                                                {"sequence.index_cell", "0"});
+  p.index_cell = 4;
+  p.index_window = -1;
+  test::expect_error_mentioning<ParameterError>([&] { p.validate(); },
+                                                {"sequence.index_window", "-1"});
+  p.index_window = 3;
+  p.index_zscore_frames = -2;
+  test::expect_error_mentioning<ParameterError>([&] { p.validate(); },
+                                                {"sequence.index_zscore_frames", "-2"});
+  p.index_zscore_frames = 50;
+  EXPECT_NO_THROW(p.validate());
+  EXPECT_TRUE(p.indexed());
+  EXPECT_EQ(p.frames_per_index_vector(), 10);
+  // From an INI file: the keys are read, and a bad value names its key.
+  const SystemConfig c = parse_ini_config(
+      "[sequence]\nsearch=indexed\nindex_candidates=7\nindex_window=3\nindex_zscore_frames=9\n",
+      "test.ini", preset_config("gardens_point"));
+  EXPECT_TRUE(c.sequence.indexed());
+  EXPECT_EQ(c.sequence.index_candidates, 7);
+  EXPECT_EQ(c.sequence.index_window, 3);
+  EXPECT_EQ(c.sequence.index_zscore_frames, 9);
+  test::expect_error_mentioning<ConfigError>(
+      [] {
+        parse_ini_config("[sequence]\nsearch=sometimes\n", "test.ini",
+                         preset_config("gardens_point"));
+      },
+      {"sequence.search", "sometimes"});
+}
+
+}  // namespace
+}  // namespace ratslam::sequence_matching
