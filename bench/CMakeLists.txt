@@ -30,6 +30,8 @@ endif()
 
 # Not a benchmark: the retrieval recall of index designs on two real traversals
 # (docs/results.md, "Indexed against exhaustive search").
-add_executable(sequence_index_recall sequence_index_recall.cpp)
-target_link_libraries(sequence_index_recall PRIVATE ratslam_host)
-target_compile_options(sequence_index_recall PRIVATE -O3)
+if(TARGET ratslam_host)
+  add_executable(sequence_index_recall sequence_index_recall.cpp)
+  target_link_libraries(sequence_index_recall PRIVATE ratslam_host)
+  target_compile_options(sequence_index_recall PRIVATE -O3)
+endif()

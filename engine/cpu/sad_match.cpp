@@ -226,7 +226,8 @@ void SadStore::read(std::size_t first, std::size_t count, std::uint8_t* out) {
   for (std::size_t n = 0; n < count; ++n) {
     const std::uint8_t* src = templ(first + n);
     std::uint8_t* dst = out + n * pixels_;
-    for (std::size_t i = 0; i < pixels_; ++i) dst[(i % height_) * width + i / height_] = src[i];
+    for (std::size_t x = 0; x < width; ++x)  // column x is src[x * height_ ...]
+      for (std::size_t y = 0; y < height_; ++y) dst[y * width + x] = src[x * height_ + y];
   }
 }
 

@@ -141,7 +141,7 @@ void IndexedSequenceSearch::score_window(std::size_t a, std::size_t b, const Rea
     raw_lo[k] = std::max(0LL, lo[k] - radius);
     raw_hi[k] = std::min(n - 1, hi[k] + radius);
     for (long long i = raw_lo[k]; lo[k] <= hi[k] && i <= raw_hi[k]; ++i)
-      if (!queries_[k].distance.count(static_cast<std::size_t>(i))) {
+      if (!queries_[k].distance.has(static_cast<std::size_t>(i))) {
         missing_lo = std::min(missing_lo, i);
         missing_hi = std::max(missing_hi, i);
       }
@@ -155,8 +155,8 @@ void IndexedSequenceSearch::score_window(std::size_t a, std::size_t b, const Rea
       QueryFrame& q = queries_[k];
       if (lo[k] > hi[k]) continue;
       for (long long i = std::max(raw_lo[k], missing_lo); i <= std::min(raw_hi[k], missing_hi); ++i)
-        if (!q.distance.count(static_cast<std::size_t>(i)))
-          q.distance.emplace(
+        if (!q.distance.has(static_cast<std::size_t>(i)))
+          q.distance.set(
               static_cast<std::size_t>(i),
               descriptor_distance(
                   layout_, q.descriptor.data(),
@@ -164,14 +164,14 @@ void IndexedSequenceSearch::score_window(std::size_t a, std::size_t b, const Rea
     }
   }
   for (std::size_t k = 0; k < length; ++k) {
-    const QueryFrame& q = queries_[k];
+    QueryFrame& q = queries_[k];
     const auto n = static_cast<long long>(q.length);
     enhanced_[k].clear();
     enhanced_first_[k] = lo[k];
     if (lo[k] > hi[k]) continue;
     raw_.resize(static_cast<std::size_t>(raw_hi[k] - raw_lo[k] + 1));
     for (long long i = raw_lo[k]; i <= raw_hi[k]; ++i)
-      raw_[static_cast<std::size_t>(i - raw_lo[k])] = q.distance.at(static_cast<std::size_t>(i));
+      raw_[static_cast<std::size_t>(i - raw_lo[k])] = q.distance.get(static_cast<std::size_t>(i));
     enhanced_[k].resize(static_cast<std::size_t>(hi[k] - lo[k] + 1));
     for (long long i = lo[k]; i <= hi[k]; ++i) {
       const long long w_lo = std::max(0LL, i - radius), w_hi = std::min(n - 1, i + radius);
@@ -237,7 +237,7 @@ IndexedSequenceSearch::Outcome IndexedSequenceSearch::search(const FrameDescript
   outcome.result = best_and_second(scored, params_.uniqueness_radius);
   if (outcome.result.end >= 0)
     outcome.distance_at_end =
-        queries_.front().distance.at(static_cast<std::size_t>(outcome.result.end));
+        queries_.front().distance.get(static_cast<std::size_t>(outcome.result.end));
   return outcome;
 }
 

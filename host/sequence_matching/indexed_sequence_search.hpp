@@ -23,7 +23,6 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -32,6 +31,7 @@
 #include "sequence_matching/sequence_index.hpp"
 #include "sequence_matching/sequence_index_vector.hpp"
 #include "sequence_matching/sequence_params.hpp"
+#include "sequence_matching/sparse_distance_cache.hpp"
 
 namespace ratslam::sequence_matching {
 
@@ -83,9 +83,9 @@ class IndexedSequenceSearch {
 
  private:
   struct QueryFrame {
-    std::vector<std::uint8_t> descriptor;             // its bytes (floats as bytes)
-    std::size_t length = 0;                           // stored frames it is compared with
-    std::unordered_map<std::size_t, float> distance;  // stored frame -> distance, as computed
+    std::vector<std::uint8_t> descriptor;  // its bytes (floats as bytes)
+    std::size_t length = 0;                // stored frames it is compared with
+    SparseDistanceCache distance;          // stored frame -> distance, as computed
   };
   //! Computes (and caches) the distances of every query frame to stored frames [lo, hi].
   void fill_distances(std::size_t lo, std::size_t hi, const ReadStored& read);

@@ -54,10 +54,10 @@ class SequenceRunCli : public testing::Test {
             << fs::path(images[i - kFramesPerLap]).filename().string() << '\n';
   }
 
-  std::string run_args(const std::string& list, const std::string& odometry,
-                       const std::string& out) const {
+  std::string run_args(const std::string& list, const std::string& odometry, const std::string& out,
+                       const std::string& extra = "") const {
     return "run --preset demo --sequence 10 --image-list " + dir_.str(list) + " --odometry " +
-           odometry + " --no-progress --no-plots --backend cpu --out " + dir_.str(out);
+           odometry + " --no-progress --no-plots --backend cpu --out " + dir_.str(out) + extra;
   }
 
   TempDir dir_{"ratslam_sequence_cli"};
@@ -108,6 +108,34 @@ TEST_F(SequenceRunCli, AResumedRunEqualsAnUninterruptedOneAndLocaliseRecognisesI
   for (std::size_t i = 1; i < rows.size(); ++i)
     if (rows[i].find(",-1,") == std::string::npos) ++recognised;
   EXPECT_GE(recognised, static_cast<std::size_t>(kFrames) - 20);
+}
+
+// `[sequence] search = indexed`: the index is not stored; the resumed run rebuilds it from the
+// stored descriptors and must decide as the uninterrupted run did, byte for byte.
+TEST_F(SequenceRunCli, AnIndexedRunResumesFromItsStoreAsAnUninterruptedOne) {
+  const std::string indexed = " --set sequence.search=indexed";
+  const CommandResult reference =
+      run_cli(run_args("all.txt", odometry_, "reference", indexed), dir_);
+  ASSERT_EQ(reference.status, 0) << reference.err;
+  const std::string map_args = " --map " + dir_.str("indexed.db") + " --map-save-interval 9";
+  const CommandResult stopped =
+      run_cli(run_args("first.txt", dir_.str("first.csv"), "partial", indexed) + map_args, dir_);
+  ASSERT_EQ(stopped.status, 0) << stopped.err;
+  // The search setting is part of the stored configuration.
+  const CommandResult exhaustive =
+      run_cli(run_args("all.txt", odometry_, "other") + map_args + " --resume", dir_);
+  EXPECT_EQ(exhaustive.status, 1);
+  EXPECT_NE(exhaustive.err.find("search"), std::string::npos) << exhaustive.err;
+  const CommandResult resumed =
+      run_cli(run_args("all.txt", odometry_, "resumed", indexed) + map_args + " --resume", dir_);
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  for (const char* file : {"experience_map.json", "experiences.csv", "links.csv", "frames.csv"})
+    EXPECT_EQ(read_text(dir_.path() / "resumed" / file),
+              read_text(dir_.path() / "reference" / file))
+        << file;
+  const nlohmann::json summary =
+      nlohmann::json::parse(read_text(dir_.path() / "reference" / "summary.json"));
+  EXPECT_GE(summary.at("recognised_frames").get<int>(), kFramesPerLap - 10);
 }
 
 TEST_F(SequenceRunCli, EvalSweepsTheUniquenessThreshold) {
