@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "sequence_matching/descriptor_distance.hpp"
 
@@ -66,7 +67,9 @@ IndexedSequenceSearch::IndexedSequenceSearch(const DescriptorLayout& layout,
 }
 
 void IndexedSequenceSearch::replay_stored(const std::uint8_t* bytes, const float* values) {
-  index_.add_frame(stored_maker_.next(bytes, values));
+  replayed_.push_back(stored_maker_.next(bytes, values));
+  if (replayed_.size() > static_cast<std::size_t>(params_.length)) replayed_.pop_front();
+  index_.add_frame(replayed_.back());
 }
 
 void IndexedSequenceSearch::push_query(const std::uint8_t* bytes, const float* values,
@@ -84,7 +87,11 @@ void IndexedSequenceSearch::push_query(const std::uint8_t* bytes, const float* v
 
 void IndexedSequenceSearch::replay_query(const std::uint8_t* bytes, const float* values,
                                          std::size_t t) {
-  last_vector_ = index_.vector(t);
+  const std::size_t stored = index_.frames_stored();
+  if (t >= stored || stored - t > replayed_.size())
+    throw std::invalid_argument("IndexedSequenceSearch::replay_query: frame " + std::to_string(t) +
+                                " is not among the newest replayed frames");
+  last_vector_ = replayed_[replayed_.size() - (stored - t)];
   push_query(bytes, values, t);
 }
 
@@ -101,6 +108,8 @@ std::vector<std::pair<std::size_t, std::size_t>> IndexedSequenceSearch::windows(
     std::size_t end_limit, std::size_t* candidates) {
   index_.make_retrievable(end_limit);
   const auto k = static_cast<std::size_t>(params_.index_candidates);
+  // Search breadth 2K (at least 64): at breadth K, Nordland's best F1 fell from 0.932 to 0.898
+  // (docs/results.md), the graph then missing true neighbours.
   std::vector<std::size_t> found = index_.nearest(k, std::max<std::size_t>(2 * k, 64));
   *candidates = found.size();
   std::sort(found.begin(), found.end());

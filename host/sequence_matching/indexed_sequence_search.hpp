@@ -55,9 +55,9 @@ class IndexedSequenceSearch {
   //! added to the index. Not while queries are pushed.
   void replay_stored(const std::uint8_t* bytes, const float* values);
 
-  //! Stored frame t (< the replayed frames) as the query it was when it arrived, compared with
-  //! frames [0, t) (restore: the newest L - 1 frames, oldest first). Its index vector is the
-  //! stored one.
+  //! Stored frame t (one of the newest L replayed frames) as the query it was when it arrived,
+  //! compared with frames [0, t) (restore: the newest L - 1 frames, oldest first). Its index
+  //! vector is the replayed one. std::invalid_argument for another frame.
   void replay_query(const std::uint8_t* bytes, const float* values, std::size_t t);
 
   struct Outcome {
@@ -107,10 +107,11 @@ class IndexedSequenceSearch {
   IndexVectorMaker session_maker_;  // a localisation session's own
   bool in_session_ = false;
   SequenceIndex index_;
-  std::vector<float> last_vector_;  // the last query's index vector
-  std::deque<QueryFrame> queries_;  // newest first, at most L
-  std::vector<std::uint8_t> read_;  // scratch: stored descriptors read back
-  std::vector<float> raw_;          // scratch: one column's distances over a window's reach
+  std::vector<float> last_vector_;           // the last query's index vector
+  std::deque<std::vector<float>> replayed_;  // the newest L replayed frames' vectors
+  std::deque<QueryFrame> queries_;           // newest first, at most L
+  std::vector<std::uint8_t> read_;           // scratch: stored descriptors read back
+  std::vector<float> raw_;  // scratch: one column's distances over a window's reach
   std::vector<std::vector<float>> enhanced_;
   std::vector<long long> enhanced_first_;
 };

@@ -4,6 +4,7 @@
 #include <hnswlib/hnswlib.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <mutex>
@@ -18,16 +19,21 @@ constexpr std::size_t kBuildCandidates = 64;  // ef_construction
 constexpr std::size_t kSeed = 100;            // fixed: the same frames give the same graph
 constexpr std::size_t kFirstCapacity = 1024;  // graph slots before the first growth
 
-// a . b with eight independent partial sums (so the compiler may vectorise without reordering).
-float dot(const float* a, const float* b, std::size_t n) {
-  float lanes[8] = {};
-  std::size_t i = 0;
-  for (; i + 8 <= n; i += 8)
-    for (std::size_t l = 0; l < 8; ++l) lanes[l] += a[i + l] * b[i + l];
-  float sum = 0.0f;
-  for (; i < n; ++i) sum += a[i] * b[i];
-  for (float l : lanes) sum += l;
+// The quantised vectors' scale: a unit vector's values times 127, rounded (int8).
+constexpr float kScale = 127.0f;
+
+// a . b of two quantised vectors, exact in int32 (at most 127^2 * n; n <= 65536 would fit).
+std::int32_t dot(const std::int8_t* a, const std::int8_t* b, std::size_t n) {
+  std::int32_t sum = 0;
+  for (std::size_t i = 0; i < n; ++i) sum += static_cast<std::int32_t>(a[i]) * b[i];
   return sum;
+}
+
+std::vector<std::int8_t> quantise(const std::vector<float>& v) {
+  std::vector<std::int8_t> out(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    out[i] = static_cast<std::int8_t>(std::lround(std::clamp(v[i], -1.0f, 1.0f) * kScale));
+  return out;
 }
 
 }  // namespace
@@ -40,7 +46,7 @@ struct SequenceIndex::Space final : hnswlib::SpaceInterface<float> {
   hnswlib::DISTFUNC<float> get_dist_func() override { return &distance; }
   void* get_dist_func_param() override { return this; }
 
-  const float* frame(std::uint64_t end, std::size_t back) const {
+  const std::int8_t* frame(std::uint64_t end, std::size_t back) const {
     if (end == kQuery) return index->queries_[back].data();
     // An end with fewer than F frames before it repeats frame 0 (every end is retrievable).
     return index->vectors_.data() + (end > back ? end - back : 0) * index->dimension_;
@@ -50,10 +56,10 @@ struct SequenceIndex::Space final : hnswlib::SpaceInterface<float> {
     std::uint64_t ea, eb;
     std::memcpy(&ea, a, sizeof(ea));
     std::memcpy(&eb, b, sizeof(eb));
-    float sum = 0.0f;
+    std::int32_t sum = 0;
     for (std::size_t f = 0; f < self->index->frames_; ++f)
-      sum += 1.0f - dot(self->frame(ea, f), self->frame(eb, f), self->index->dimension_);
-    return sum;
+      sum += dot(self->frame(ea, f), self->frame(eb, f), self->index->dimension_);
+    return static_cast<float>(self->index->frames_) - static_cast<float>(sum) / (kScale * kScale);
   }
 };
 
@@ -71,7 +77,8 @@ SequenceIndex::~SequenceIndex() = default;
 void SequenceIndex::add_frame(const std::vector<float>& vector) {
   if (vector.size() != dimension_)
     throw std::invalid_argument("SequenceIndex: a frame vector of the wrong size");
-  vectors_.insert(vectors_.end(), vector.begin(), vector.end());
+  const std::vector<std::int8_t> q = quantise(vector);
+  vectors_.insert(vectors_.end(), q.begin(), q.end());
 }
 
 void SequenceIndex::make_retrievable(std::size_t n) {
@@ -94,7 +101,7 @@ void SequenceIndex::make_retrievable(std::size_t n) {
 void SequenceIndex::push_query(const std::vector<float>& vector) {
   if (vector.size() != dimension_)
     throw std::invalid_argument("SequenceIndex: a query vector of the wrong size");
-  queries_.push_front(vector);
+  queries_.push_front(quantise(vector));
   if (queries_.size() > frames_) queries_.pop_back();
 }
 
@@ -117,7 +124,7 @@ std::size_t SequenceIndex::bytes() const {
     graph = capacity_ *
             (graph_->size_data_per_element_ + sizeof(std::mutex) + sizeof(int) + sizeof(void*));
   }
-  return vectors_.capacity() * sizeof(float) + graph;
+  return vectors_.capacity() + graph;
 }
 
 }  // namespace ratslam::sequence_matching

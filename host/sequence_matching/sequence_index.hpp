@@ -6,6 +6,9 @@
 // so one frame that looks unlike itself (night, a season, a passing truck) weighs 1/F. The
 // joined vectors are never stored: the index's items are frame numbers, and the distance reads
 // each frame's vector from one array, so the index costs one vector per frame plus the graph.
+// The vectors are kept quantised to int8 (each value times 127, rounded; the dot product exact
+// in int32, then divided by 127^2): a quarter of the bytes that every distance reads, which is
+// what the cost of a query is made of once the vectors no longer fit in cache.
 //
 // Deterministic: a fixed seed and single-threaded insertion in frame order give the same graph
 // for the same frames (a restored run rebuilds the index it had).
@@ -35,11 +38,7 @@ class SequenceIndex {
   //! Stores frame `frames_stored()`'s vector (dimension values; not yet retrievable).
   void add_frame(const std::vector<float>& vector);
   std::size_t frames_stored() const { return vectors_.size() / dimension_; }
-  //! Stored frame t's vector (< frames_stored()).
-  std::vector<float> vector(std::size_t t) const {
-    return {vectors_.begin() + static_cast<std::ptrdiff_t>(t * dimension_),
-            vectors_.begin() + static_cast<std::ptrdiff_t>((t + 1) * dimension_)};
-  }
+
   //! Makes every end j < n retrievable, in frame order (an end j < F - 1 repeats frame 0 for the
   //! frames before the first).
   void make_retrievable(std::size_t n);
@@ -58,8 +57,8 @@ class SequenceIndex {
  private:
   struct Space;
   std::size_t dimension_, frames_;
-  std::vector<float> vectors_;              // frame-major
-  std::deque<std::vector<float>> queries_;  // newest first, at most F
+  std::vector<std::int8_t> vectors_;              // frame-major, quantised
+  std::deque<std::vector<std::int8_t>> queries_;  // newest first, at most F, quantised
   std::unique_ptr<Space> space_;
   std::unique_ptr<hnswlib::HierarchicalNSW<float>> graph_;
   std::size_t inserted_ = 0;  // ends j < inserted_ were offered to the graph
