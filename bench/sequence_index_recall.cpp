@@ -4,10 +4,12 @@
 //   sequence_index_recall <reference folder> <query folder> <frontend> <config.ini | preset>
 // It encodes both with the front end's sequence descriptor, makes every frame's index vector
 // under each design (sequence_index_vector.hpp: cells, running z-scores over the stream's last M
-// frames, reference then query as one online run), and ranks every reference end by the exact
-// distance of the joined last F frames (no approximation: the index can only do worse). For each
-// design, F and K it prints the share of queries (from the 20th on) with a candidate within
-// +-W = 20 of the true place (the search then scores the true end) and the top candidate within 2.
+// frames, reference then query as one online run; squared L2, or cosine distance of unit
+// vectors), and ranks every stored end (the reference's, and the query traversal's own older than
+// 50 frames, as online) by the exact distance of the last F frames summed (no approximation: the
+// index can only do worse). For each design, F and K it prints the share of queries (from the
+// 20th on) with a candidate within +-W = 20 of the true place (the search then scores the true
+// end) and the top candidate within 2.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -119,7 +121,7 @@ int main(int argc, char** argv) {
       d.name = "cell" + std::to_string(cell) + " M" + std::to_string(m);
       designs.push_back(d);
       d.params.unit = true;
-      d.name += " unit";
+      d.name += " cosine";  // unit vectors, 1 - a.b
       designs.push_back(d);
     }
   }
