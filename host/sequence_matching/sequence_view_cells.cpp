@@ -36,9 +36,38 @@ SequenceViewCells::SequenceViewCells(std::unique_ptr<ViewCells> inner,
       store_(encoder_->layout(), backend_),
       search_(make_search(*backend_, params_)) {
   if (!inner_) throw std::invalid_argument("SequenceViewCells: no front-end view cells");
+  if (params_.indexed())
+    indexed_ = std::make_unique<IndexedSequenceSearch>(encoder_->layout(), params_);
+}
+
+SequenceDecision SequenceViewCells::indexed_search(const FrameDescriptor& d,
+                                                   std::size_t end_limit) {
+  SequenceDecision decision;
+  scores_.clear();
+  const std::size_t n = store_.size();
+  const IndexedSequenceSearch::Outcome found = indexed_->search(
+      d, n, end_limit,
+      [this](std::size_t first, std::size_t count, std::uint8_t* out) {
+        store_.read(first, count, out);
+      },
+      keep_scores_ ? &scores_ : nullptr);
+  if (!found.searched) return decision;
+  decision.searched = true;
+  const engine::SequenceResult& r = found.result;
+  if (r.end < 0) return decision;
+  // Only the windows' distances are computed: the best end's is kept for the match error.
+  indexed_distance_ = found.distance_at_end;
+  decision.end = r.end;
+  decision.score = r.score;
+  const SequenceUniqueness u = sequence_uniqueness(r, params_.length);  // the shared rule
+  decision.has_second = u.has_second;
+  decision.uniqueness = u.value;
+  decision.recognised = decision.recognised_at(params_.uniqueness_threshold);
+  return decision;
 }
 
 SequenceDecision SequenceViewCells::search(const FrameDescriptor& d, std::size_t end_limit) {
+  if (indexed_) return indexed_search(d, end_limit);
   SequenceDecision decision;
   scores_.clear();
   const std::size_t n = store_.size();
@@ -62,7 +91,7 @@ SequenceDecision SequenceViewCells::search(const FrameDescriptor& d, std::size_t
 ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {
   const FrameDescriptor d = encoder_->encode(image, order);
   const std::size_t t = store_.size();
-  check_resident_ring(params_.length, t);  // this frame's column has t entries
+  if (!indexed_) check_resident_ring(params_.length, t);  // this frame's column has t entries
   const std::size_t exclude = static_cast<std::size_t>(params_.exclude_recent);
   last_ = search(d, t > exclude ? t - exclude : 0);
   ViewMatch match;
@@ -93,9 +122,10 @@ ViewMatch SequenceViewCells::hold_back_single_frame_loop(const ViewMatch& match,
 
 ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order) {
   const FrameDescriptor d = encoder_->encode(image, order);
-  check_resident_ring(params_.length, store_.size());
+  if (!indexed_) check_resident_ring(params_.length, store_.size());
   if (!localising_) {  // the resident columns were the mapping run's: a new session starts
     search_->clear();
+    if (indexed_) indexed_->start_session();
     localising_ = true;
   }
   last_ = search(d, store_.size());
@@ -112,6 +142,7 @@ ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order)
 }
 
 float SequenceViewCells::newest_distance(std::size_t j) const {
+  if (indexed_) return indexed_distance_;  // j is the last search's best end
   float distance = 0.0f;
   search_->newest_distances(&j, 1, &distance);  // one entry back, not the column
   return distance;
@@ -119,6 +150,7 @@ float SequenceViewCells::newest_distance(std::size_t j) const {
 
 void SequenceViewCells::append_frame(const FrameDescriptor& d, int template_id) {
   store_.append(d);
+  if (indexed_) indexed_->store_last_query();
   if (template_id >= 0) {
     if (static_cast<std::size_t>(template_id) >= last_active_.size())
       last_active_.resize(static_cast<std::size_t>(template_id) + 1, -1);
@@ -126,6 +158,23 @@ void SequenceViewCells::append_frame(const FrameDescriptor& d, int template_id) 
         static_cast<long long>(template_of_frame_.size());
   }
   template_of_frame_.push_back(template_id);
+}
+
+void SequenceViewCells::restore_index(const std::vector<std::uint8_t>& bytes,
+                                      const std::vector<float>& values) {
+  // The index vectors replayed from frame 0 (their running statistics only look back), then the
+  // newest L - 1 frames as the queries they were: the graph and the windows come out as the
+  // uninterrupted run had them.
+  const std::size_t n = template_of_frame_.size();
+  const std::size_t byte_size = encoder_->layout().byte_size();
+  const std::size_t value_size = encoder_->layout().value_size();
+  const std::size_t keep = static_cast<std::size_t>(params_.length) - 1;
+  for (std::size_t t = 0; t < n; ++t)
+    indexed_->replay_stored(bytes.data() + t * byte_size, values.data() + t * value_size);
+  // The current traversal's only: no sequence spans a begin_traversal().
+  const std::size_t from = std::max({std::size_t{1}, n > keep ? n - keep : 0, traversal_start_});
+  for (std::size_t t = from; t < n; ++t)
+    indexed_->replay_query(bytes.data() + t * byte_size, values.data() + t * value_size, t);
 }
 
 ViewCellsState SequenceViewCells::state_since(std::size_t first, std::size_t first_frame) const {
@@ -178,6 +227,7 @@ void SequenceViewCells::restore(const ViewCellsState& state) {
   // 0 .. t-1, which do not depend on frames stored later).
   store_ = DistanceColumnStore(encoder_->layout(), backend_);
   search_ = make_search(*backend_, params_);
+  if (indexed_) indexed_ = std::make_unique<IndexedSequenceSearch>(encoder_->layout(), params_);
   template_of_frame_ = std::move(packed.template_of_frame);
   template_of_frame_.insert(template_of_frame_.end(), frames.templates.begin(),
                             frames.templates.end());
@@ -217,6 +267,10 @@ void SequenceViewCells::restore(const ViewCellsState& state) {
         "sequence view cells state: the packed frames' descriptors do not "
         "fit this front end's layout");
   store_.append_frames(bytes.data(), values.data(), n);
+  if (indexed_) {
+    restore_index(bytes, values);
+    return;
+  }
   const std::size_t keep = static_cast<std::size_t>(params_.length) - 1;
   FrameDescriptor frame;
   // The current traversal's only: no sequence spans a begin_traversal().
@@ -233,6 +287,7 @@ void SequenceViewCells::restore(const ViewCellsState& state) {
 
 void SequenceViewCells::begin_traversal() {
   search_->clear();
+  if (indexed_) indexed_->begin_traversal();
   traversal_start_ = store_.size();
   last_ = SequenceDecision{};
 }

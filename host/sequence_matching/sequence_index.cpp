@@ -1,0 +1,130 @@
+// The candidate index of indexed sequence search (sequence_index.hpp) on hnswlib.
+#include "sequence_matching/sequence_index.hpp"
+
+#include <hnswlib/hnswlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
+
+namespace ratslam::sequence_matching {
+namespace {
+
+constexpr std::uint64_t kQuery = std::numeric_limits<std::uint64_t>::max();
+constexpr std::size_t kLinks = 16;            // hnswlib's M: links per node and layer
+constexpr std::size_t kBuildCandidates = 64;  // ef_construction
+constexpr std::size_t kSeed = 100;            // fixed: the same frames give the same graph
+constexpr std::size_t kFirstCapacity = 1024;  // graph slots before the first growth
+
+// The quantised vectors' scale: a unit vector's values times 127, rounded (int8).
+constexpr float kScale = 127.0f;
+
+// a . b of two quantised vectors, exact in int32 (at most 127^2 * n; n <= 65536 would fit).
+std::int32_t dot(const std::int8_t* a, const std::int8_t* b, std::size_t n) {
+  std::int32_t sum = 0;
+  for (std::size_t i = 0; i < n; ++i) sum += static_cast<std::int32_t>(a[i]) * b[i];
+  return sum;
+}
+
+std::vector<std::int8_t> quantise(const std::vector<float>& v) {
+  std::vector<std::int8_t> out(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    out[i] = static_cast<std::int8_t>(std::lround(std::clamp(v[i], -1.0f, 1.0f) * kScale));
+  return out;
+}
+
+}  // namespace
+
+// hnswlib's space: items are frame numbers (8 bytes), the query is kQuery; the distance of two
+// ends is the sum of their F frames' cosine distances, frame by frame backwards.
+struct SequenceIndex::Space final : hnswlib::SpaceInterface<float> {
+  const SequenceIndex* index = nullptr;
+  std::size_t get_data_size() override { return sizeof(std::uint64_t); }
+  hnswlib::DISTFUNC<float> get_dist_func() override { return &distance; }
+  void* get_dist_func_param() override { return this; }
+
+  const std::int8_t* frame(std::uint64_t end, std::size_t back) const {
+    if (end == kQuery) return index->queries_[back].data();
+    // An end with fewer than F frames before it repeats frame 0 (every end is retrievable).
+    return index->vectors_.data() + (end > back ? end - back : 0) * index->dimension_;
+  }
+  static float distance(const void* a, const void* b, const void* param) {
+    const auto* self = static_cast<const Space*>(param);
+    std::uint64_t ea, eb;
+    std::memcpy(&ea, a, sizeof(ea));
+    std::memcpy(&eb, b, sizeof(eb));
+    std::int32_t sum = 0;
+    for (std::size_t f = 0; f < self->index->frames_; ++f)
+      sum += dot(self->frame(ea, f), self->frame(eb, f), self->index->dimension_);
+    return static_cast<float>(self->index->frames_) - static_cast<float>(sum) / (kScale * kScale);
+  }
+};
+
+SequenceIndex::SequenceIndex(std::size_t dimension, int frames)
+    : dimension_(dimension),
+      frames_(static_cast<std::size_t>(frames)),
+      space_(std::make_unique<Space>()) {
+  if (dimension < 1 || frames < 1)
+    throw std::invalid_argument("SequenceIndex: dimension and frames must be >= 1");
+  space_->index = this;
+}
+
+SequenceIndex::~SequenceIndex() = default;
+
+void SequenceIndex::add_frame(const std::vector<float>& vector) {
+  if (vector.size() != dimension_)
+    throw std::invalid_argument("SequenceIndex: a frame vector of the wrong size");
+  const std::vector<std::int8_t> q = quantise(vector);
+  vectors_.insert(vectors_.end(), q.begin(), q.end());
+}
+
+void SequenceIndex::make_retrievable(std::size_t n) {
+  n = std::min(n, frames_stored());
+  for (; inserted_ < n; ++inserted_) {
+    if (!graph_) {
+      capacity_ = kFirstCapacity;
+      graph_ = std::make_unique<hnswlib::HierarchicalNSW<float>>(space_.get(), capacity_, kLinks,
+                                                                 kBuildCandidates, kSeed);
+    }
+    if (graph_->cur_element_count == capacity_) {
+      capacity_ *= 2;
+      graph_->resizeIndex(capacity_);
+    }
+    const std::uint64_t end = inserted_;
+    graph_->addPoint(&end, end);
+  }
+}
+
+void SequenceIndex::push_query(const std::vector<float>& vector) {
+  if (vector.size() != dimension_)
+    throw std::invalid_argument("SequenceIndex: a query vector of the wrong size");
+  queries_.push_front(quantise(vector));
+  if (queries_.size() > frames_) queries_.pop_back();
+}
+
+std::vector<std::size_t> SequenceIndex::nearest(std::size_t k, std::size_t ef) {
+  std::vector<std::size_t> out;
+  if (!graph_ || graph_->cur_element_count == 0 || queries_.size() < frames_ || k == 0) return out;
+  graph_->setEf(std::max(ef, k));
+  auto found = graph_->searchKnn(&kQuery, k);
+  out.resize(found.size());
+  // The queue gives the farthest first.
+  for (std::size_t i = found.size(); !found.empty(); found.pop())
+    out[--i] = static_cast<std::size_t>(found.top().second);
+  return out;
+}
+
+std::size_t SequenceIndex::bytes() const {
+  std::size_t graph = 0;
+  if (graph_) {
+    // Level 0 (links, item, label), the per-node lock and level, the upper layers' pointers.
+    graph = capacity_ *
+            (graph_->size_data_per_element_ + sizeof(std::mutex) + sizeof(int) + sizeof(void*));
+  }
+  return vectors_.capacity() + graph;
+}
+
+}  // namespace ratslam::sequence_matching
