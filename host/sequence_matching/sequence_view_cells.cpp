@@ -52,11 +52,15 @@ SequenceDecision SequenceViewCells::indexed_search(const FrameDescriptor& d,
       },
       keep_scores_ ? &scores_ : nullptr);
   if (!found.searched) return decision;
-  decision.searched = true;
-  const engine::SequenceResult& r = found.result;
-  if (r.end < 0) return decision;
   // Only the windows' distances are computed: the best end's is kept for the match error.
-  indexed_distance_ = found.distance_at_end;
+  if (found.result.end >= 0) indexed_distance_ = found.distance_at_end;
+  return decide(found.result);
+}
+
+SequenceDecision SequenceViewCells::decide(const engine::SequenceResult& r) const {
+  SequenceDecision decision;
+  decision.searched = true;
+  if (r.end < 0) return decision;
   decision.end = r.end;
   decision.score = r.score;
   const SequenceUniqueness u = sequence_uniqueness(r, params_.length);  // the shared rule
@@ -76,16 +80,7 @@ SequenceDecision SequenceViewCells::search(const FrameDescriptor& d, std::size_t
   const std::size_t window = 2 * static_cast<std::size_t>(params_.enhancement_radius) + 1;
   if (search_->columns() < static_cast<std::size_t>(params_.length) || n < window || end_limit == 0)
     return decision;
-  const engine::SequenceResult r = search_->search(0, end_limit, keep_scores_ ? &scores_ : nullptr);
-  decision.searched = true;
-  if (r.end < 0) return decision;
-  decision.end = r.end;
-  decision.score = r.score;
-  const SequenceUniqueness u = sequence_uniqueness(r, params_.length);  // the shared rule
-  decision.has_second = u.has_second;
-  decision.uniqueness = u.value;
-  decision.recognised = decision.recognised_at(params_.uniqueness_threshold);
-  return decision;
+  return decide(search_->search(0, end_limit, keep_scores_ ? &scores_ : nullptr));
 }
 
 ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {

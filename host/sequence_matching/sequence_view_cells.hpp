@@ -107,6 +107,8 @@ class SequenceViewCells final : public ViewCells {
   //! Pushes the column of `d` against the stored frames, and searches [0, end_limit).
   SequenceDecision search(const FrameDescriptor& d, std::size_t end_limit);
   SequenceDecision indexed_search(const FrameDescriptor& d, std::size_t end_limit);
+  //! A searched frame's decision from the search's best and second end (the shared rule).
+  SequenceDecision decide(const engine::SequenceResult& r) const;
   void append_frame(const FrameDescriptor& d, int template_id);
   //! The newest column's distance to stored frame j (the match error), read from the search.
   float newest_distance(std::size_t j) const;

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <random>
+#include <vector>
 
 namespace ratslam::test {
 
@@ -23,6 +24,28 @@ inline cv::Mat block_look_frame(int look, int lap, int place) {
           image.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>(v + jitter(noise));
     }
   return image;
+}
+
+//! Places per lap of the two-lap route of the sequence view cells' tests.
+inline constexpr int kTwoLapPlaces = 120;
+
+//! The look of each of its places: a random walk over 16 looks, so every place has ~7 exact
+//! twins along the route while runs of several places are unique.
+inline std::vector<int> two_lap_place_looks() {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> pick(0, 15);
+  std::vector<int> looks(kTwoLapPlaces);
+  for (int& l : looks) l = pick(rng);
+  return looks;
+}
+
+//! Two laps of the route (or of its first `places` places), lap 1 after lap 0.
+inline std::vector<cv::Mat> two_lap_frames(int places = kTwoLapPlaces) {
+  const std::vector<int> looks = two_lap_place_looks();
+  std::vector<cv::Mat> frames;
+  for (int lap = 0; lap < 2; ++lap)
+    for (int p = 0; p < places; ++p) frames.push_back(block_look_frame(looks[p], lap, p));
+  return frames;
 }
 
 }  // namespace ratslam::test

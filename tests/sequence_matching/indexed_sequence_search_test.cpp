@@ -24,21 +24,11 @@
 namespace ratslam::sequence_matching {
 namespace {
 
-constexpr int kPlaces = 120;   // places per lap
-constexpr int kTextures = 16;  // distinct looks: every place has ~7 exact twins
+constexpr int kPlaces = test::kTwoLapPlaces;
 
 // The route of sequence_view_cells_test.cpp: single frames repeat all along it, runs of several
 // places are unique; a lap adds a little noise.
-std::vector<cv::Mat> two_laps() {
-  std::mt19937 rng(7);
-  std::uniform_int_distribution<int> pick(0, kTextures - 1);
-  std::vector<int> looks(kPlaces);
-  for (int& l : looks) l = pick(rng);
-  std::vector<cv::Mat> frames;
-  for (int lap = 0; lap < 2; ++lap)
-    for (int p = 0; p < kPlaces; ++p) frames.push_back(test::block_look_frame(looks[p], lap, p));
-  return frames;
-}
+std::vector<cv::Mat> two_laps() { return test::two_lap_frames(); }
 
 SystemConfig route_config(const std::string& search) {
   SystemConfig c;

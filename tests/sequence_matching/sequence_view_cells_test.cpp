@@ -24,18 +24,9 @@
 namespace ratslam::sequence_matching {
 namespace {
 
-constexpr int kPlaces = 120;   // places per lap
-constexpr int kTextures = 16;  // distinct looks: every place has ~7 exact twins
+constexpr int kPlaces = test::kTwoLapPlaces;
 
-// The look of each place: a random walk over kTextures, so single frames repeat all along the
-// route while runs of several places are unique.
-std::vector<int> place_looks() {
-  std::mt19937 rng(7);
-  std::uniform_int_distribution<int> pick(0, kTextures - 1);
-  std::vector<int> looks(kPlaces);
-  for (int& l : looks) l = pick(rng);
-  return looks;
-}
+std::vector<int> place_looks() { return test::two_lap_place_looks(); }
 
 // Texture k: 64x32 grey blocks; a lap adds a little noise so laps are not pixel-identical.
 cv::Mat frame_of(int texture, int lap, int place) {
@@ -69,13 +60,7 @@ std::unique_ptr<SequenceViewCells> make_cells(const SystemConfig& c) {
 }
 
 // Two laps of the route (or of its first `places` places).
-std::vector<cv::Mat> two_laps(int places = kPlaces) {
-  const std::vector<int> looks = place_looks();
-  std::vector<cv::Mat> frames;
-  for (int lap = 0; lap < 2; ++lap)
-    for (int p = 0; p < places; ++p) frames.push_back(frame_of(looks[p], lap, p));
-  return frames;
-}
+std::vector<cv::Mat> two_laps(int places = kPlaces) { return test::two_lap_frames(places); }
 
 TEST(SequenceViewCells, FindsEveryRevisitWherePlainSadCannot) {
   const SystemConfig c = route_config(14);
