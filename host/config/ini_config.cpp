@@ -348,6 +348,7 @@ namespace {
 struct Preset {
   const char* name;
   const char* ini;
+  const char* base = nullptr;  //!< a preset whose keys `ini` starts from (null: the defaults)
 };
 
 const Preset kPresets[] = {
@@ -397,22 +398,17 @@ const Preset kPresets[] = {
      "vt_min_patch_normalisation_std=0.002\npc_dim_xy=30\npc_cell_x_size=1\n"
      "pc_vt_restore=0.04\nexp_delta_pc_threshold=1.0\nexp_loops=20\n"
      "[visual_odometry]\ncamera_fov_deg=60\n"},
-    // The default when no --config/--preset is given: for images of any size (no crop, visual
-    // odometry over the whole image), so a new user's folder runs as it is. Gardens Point's
-    // template settings (chosen on day_left -> day_right), the map settings issue 21 chose on
-    // that pair (a sequence match re-seats the packet on the experience made at the matched
-    // frame; finer experiences), and sequences that may close a loop 20 frames back, so a
-    // single sequence revisiting itself soon (RTAB-Map's samples: 40 frames) is searchable
-    // (docs/results.md, "The default preset").
+    // The default when no --config/--preset is given: gardens_point (any image size: no crop,
+    // odometry over the whole image) with the map settings issue 21 chose on its tuning pair
+    // (a sequence match re-seats the packet on the experience made at the matched frame; finer
+    // experiences) and sequences that may close a loop 20 frames back, so a single sequence
+    // revisiting itself soon (RTAB-Map's samples: 40 frames) is searchable (docs/results.md,
+    // "The default preset").
     {"general",
      "[general]\ntopic_root=general\n"
-     "[ratslam]\ntemplate_x_size=32\ntemplate_y_size=16\nvt_match_threshold=0.105\n"
-     "vt_shift_match=5\nvt_step_match=1\nvt_patch_normalise=2\n"
-     "vt_min_patch_normalisation_std=0.002\npc_dim_xy=30\npc_cell_x_size=1\n"
-     "pc_vt_restore=0.04\nexp_delta_pc_threshold=0.5\nexp_loops=20\nexp_anchor=reseat\n"
-     "exp_anchor_uniqueness=0.25\n"
-     "[visual_odometry]\ncamera_fov_deg=60\n"
-     "[sequence]\nexclude_recent=20\n"},
+     "[ratslam]\nexp_delta_pc_threshold=0.5\nexp_anchor=reseat\nexp_anchor_uniqueness=0.25\n"
+     "[sequence]\nexclude_recent=20\n",
+     "gardens_point"},
     // The TUC SLAM runs (map-only: wheel odometry at 10 Hz, external loop candidates; about
     // 0.4 m/s indoors). Wrap extent 30 * 0.5 m = 15 m, shorter than the corridor: the
     // experience map tells the aliased places apart. Chosen on Lecture Hall (docs/results.md).
@@ -468,7 +464,9 @@ std::vector<std::string> preset_names() {
 
 SystemConfig preset_config(const std::string& name) {
   for (const Preset& p : kPresets)
-    if (name == p.name) return parse_ini_config(p.ini, "preset '" + name + "'");
+    if (name == p.name)
+      return parse_ini_config(p.ini, "preset '" + name + "'",
+                              p.base ? preset_config(p.base) : SystemConfig{});
   std::string valid;
   for (const auto& n : preset_names()) valid += (valid.empty() ? "" : ", ") + n;
   throw ConfigError("unknown preset '" + name + "' (valid presets: " + valid + ")");

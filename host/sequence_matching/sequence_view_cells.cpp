@@ -163,12 +163,9 @@ void SequenceViewCells::restore_index(const std::vector<std::uint8_t>& bytes,
   const std::size_t n = template_of_frame_.size();
   const std::size_t byte_size = encoder_->layout().byte_size();
   const std::size_t value_size = encoder_->layout().value_size();
-  const std::size_t keep = static_cast<std::size_t>(params_.length) - 1;
   for (std::size_t t = 0; t < n; ++t)
     indexed_->replay_stored(bytes.data() + t * byte_size, values.data() + t * value_size);
-  // The current traversal's only: no sequence spans a begin_traversal().
-  const std::size_t from = std::max({std::size_t{1}, n > keep ? n - keep : 0, traversal_start_});
-  for (std::size_t t = from; t < n; ++t)
+  for (std::size_t t = first_resident_frame(n); t < n; ++t)
     indexed_->replay_query(bytes.data() + t * byte_size, values.data() + t * value_size, t);
 }
 
@@ -266,11 +263,8 @@ void SequenceViewCells::restore(const ViewCellsState& state) {
     restore_index(bytes, values);
     return;
   }
-  const std::size_t keep = static_cast<std::size_t>(params_.length) - 1;
   FrameDescriptor frame;
-  // The current traversal's only: no sequence spans a begin_traversal().
-  const std::size_t from = std::max({std::size_t{1}, n > keep ? n - keep : 0, traversal_start_});
-  for (std::size_t t = from; t < n; ++t) {
+  for (std::size_t t = first_resident_frame(n); t < n; ++t) {
     // A column of frame t is its distances to frames 0 .. t-1 only (the store holds all n).
     frame.bytes.assign(bytes.begin() + static_cast<std::ptrdiff_t>(t * byte_size),
                        bytes.begin() + static_cast<std::ptrdiff_t>((t + 1) * byte_size));
@@ -278,6 +272,13 @@ void SequenceViewCells::restore(const ViewCellsState& state) {
                         values.begin() + static_cast<std::ptrdiff_t>((t + 1) * value_size));
     store_.push_column(frame, *search_, t);
   }
+}
+
+std::size_t SequenceViewCells::first_resident_frame(std::size_t n) const {
+  // The newest L - 1 frames (frame 0 brings no column), of the current traversal only: no
+  // sequence spans a begin_traversal().
+  const std::size_t keep = static_cast<std::size_t>(params_.length) - 1;
+  return std::max({std::size_t{1}, n > keep ? n - keep : 0, traversal_start_});
 }
 
 void SequenceViewCells::begin_traversal() {

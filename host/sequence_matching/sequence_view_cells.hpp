@@ -107,6 +107,8 @@ class SequenceViewCells final : public ViewCells {
   //! Pushes the column of `d` against the stored frames, and searches [0, end_limit).
   SequenceDecision search(const FrameDescriptor& d, std::size_t end_limit);
   SequenceDecision indexed_search(const FrameDescriptor& d, std::size_t end_limit);
+  //! Of n stored frames, the first whose column a restore recomputes (the resident ones).
+  std::size_t first_resident_frame(std::size_t n) const;
   //! A searched frame's decision from the search's best and second end (the shared rule).
   SequenceDecision decide(const engine::SequenceResult& r) const;
   void append_frame(const FrameDescriptor& d, int template_id);
