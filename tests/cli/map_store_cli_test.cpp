@@ -109,9 +109,11 @@ TEST_F(MapStoreCli, KilledRunsLeaveStoresThatOpenAndResumeToTheSameMap) {
   std::vector<std::string> args = run_args("resumed");
   args.insert(args.end(), {"--map", store, "--resume", "--map-save-interval", "7"});
   // 20 kill frames drawn with a fixed seed; each run is killed once its store holds that many
-  // frames, plus 0-40 ms, so kills land both just after a commit and inside the next one.
+  // frames, plus 0-40 ms, so kills land both just after a commit and inside the next one. The
+  // last target leaves 40 frames to run: on an idle machine 10 frames took under 40 ms, and a
+  // run that ends before its kill is not a kill mid-run.
   std::mt19937 rng(20261215);
-  std::uniform_int_distribution<std::size_t> frame(1, kFrames - 10);
+  std::uniform_int_distribution<std::size_t> frame(1, kFrames - 40);
   std::uniform_int_distribution<int> extra_ms(0, 40);
   std::vector<std::size_t> targets;
   for (int i = 0; i < 20; ++i) targets.push_back(frame(rng));
