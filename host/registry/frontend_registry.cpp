@@ -146,7 +146,8 @@ std::unique_ptr<FrontEndEntry> make_fused_entry(const std::string& name) {
     std::vector<std::unique_ptr<FrameDescriptorEncoder>> encoders;
     for (const std::string& p : parts)
       encoders.push_back(find_registered(p)->make_frame_descriptor_encoder(c));
-    return sequence_matching::make_fused_descriptor_encoder(std::move(encoders));
+    return sequence_matching::make_fused_descriptor_encoder(std::move(encoders),
+                                                            c.sequence.fusion_weights_of(parts));
   };
   return e;
 }

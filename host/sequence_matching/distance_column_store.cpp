@@ -195,7 +195,12 @@ void DistanceColumnStore::columns(const std::uint8_t* bytes, const float* values
   const std::size_t value_stride = layout_.value_size();
   std::size_t byte_at = 0;
   std::size_t value_at = 0;
-  for (DistanceColumnStore& part : parts_) {
+  double weight_sum = 0.0;
+  for (std::size_t k = 0; k < parts_.size(); ++k) {
+    DistanceColumnStore& part = parts_[k];
+    const float weight =
+        layout_.part_weights.empty() ? 1.0f : static_cast<float>(layout_.part_weights[k]);
+    weight_sum += weight;
     // This part's queries back to back, as its own store takes them.
     const std::size_t size = part.layout().size();
     const void* packed = nullptr;
@@ -215,10 +220,10 @@ void DistanceColumnStore::columns(const std::uint8_t* bytes, const float* values
     part.columns(packed, count, part_column_.data());
     for (std::size_t q = 0; q < count; ++q)
       z_score_column(part_column_.data() + q * n, std::min(n, against));
-    for (std::size_t i = 0; i < count * n; ++i) out[i] += part_column_[i];
+    for (std::size_t i = 0; i < count * n; ++i) out[i] += weight * part_column_[i];
   }
-  const auto parts = static_cast<float>(parts_.size());
-  for (std::size_t i = 0; i < count * n; ++i) out[i] /= parts;
+  const auto total = static_cast<float>(weight_sum);
+  for (std::size_t i = 0; i < count * n; ++i) out[i] /= total;
 }
 
 void DistanceColumnStore::columns(const void* queries, std::size_t count, float* out) {

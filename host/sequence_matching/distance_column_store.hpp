@@ -7,8 +7,10 @@
 // A fused layout (--frontend raw+gist) keeps one store per part. Its column is the mean of the
 // parts' columns, each first z-scored over the column itself ((d - mean) / standard deviation
 // over the query's distances to every stored frame; a column with no spread counts 0), so every
-// part weighs the same whatever its units; the result is in z units (mean 0 over the column),
-// which the sequence search's local contrast enhancement takes as it takes any distance.
+// part weighs the same whatever its units, then weighted by DescriptorLayout::part_weights
+// ([sequence] fusion_weights; a weighted mean, all 1 by default); the result is in z units (mean
+// 0 over the column), which the sequence search's local contrast enhancement takes as it takes
+// any distance.
 #pragma once
 
 #include <cstddef>

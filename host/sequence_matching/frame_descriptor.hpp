@@ -21,6 +21,9 @@ struct DescriptorLayout {
   //! A fused descriptor's parts (none of them fused); empty: not fused (bytes, sad_shape and
   //! dimension then say what it is, else they are unused).
   std::vector<DescriptorLayout> parts;
+  //! A fused descriptor's weight of each part in its distance ([sequence] fusion_weights;
+  //! DistanceColumnStore says how they combine): empty (every part 1) or one per part.
+  std::vector<double> part_weights;
 
   bool fused() const { return !parts.empty(); }
   //! Bytes or floats per descriptor (not fused).

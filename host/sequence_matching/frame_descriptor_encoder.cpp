@@ -1,8 +1,10 @@
 // The descriptor encoders of the front ends that sequence matching runs over.
 #include "sequence_matching/frame_descriptor_encoder.hpp"
 
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "frontends/gist_descriptor.hpp"
@@ -71,7 +73,8 @@ class GistDescriptorEncoder final : public FrameDescriptorEncoder {
 // raw+gist, ...: every part's descriptor, bytes and floats each back to back in part order.
 class FusedDescriptorEncoder final : public FrameDescriptorEncoder {
  public:
-  explicit FusedDescriptorEncoder(std::vector<std::unique_ptr<FrameDescriptorEncoder>> parts)
+  FusedDescriptorEncoder(std::vector<std::unique_ptr<FrameDescriptorEncoder>> parts,
+                         std::vector<double> weights)
       : parts_(std::move(parts)) {
     if (parts_.size() < 2)
       throw std::invalid_argument("a fused descriptor needs at least two front ends");
@@ -79,6 +82,21 @@ class FusedDescriptorEncoder final : public FrameDescriptorEncoder {
       if (p->layout().fused())
         throw std::invalid_argument("a fused descriptor's part is itself fused");
       layout_.parts.push_back(p->layout());
+    }
+    if (!weights.empty()) {
+      if (weights.size() != parts_.size())
+        throw std::invalid_argument("a fused descriptor of " + std::to_string(parts_.size()) +
+                                    " parts was given " + std::to_string(weights.size()) +
+                                    " weights");
+      double sum = 0.0;
+      for (double w : weights) {
+        if (!std::isfinite(w) || w < 0.0)
+          throw std::invalid_argument("a fused descriptor's weight " + std::to_string(w) +
+                                      " is not a finite number >= 0");
+        sum += w;
+      }
+      if (sum <= 0.0) throw std::invalid_argument("a fused descriptor's weights are all 0");
+      layout_.part_weights = std::move(weights);
     }
   }
   const DescriptorLayout& layout() const override { return layout_; }
@@ -102,8 +120,8 @@ class FusedDescriptorEncoder final : public FrameDescriptorEncoder {
 }  // namespace
 
 std::unique_ptr<FrameDescriptorEncoder> make_fused_descriptor_encoder(
-    std::vector<std::unique_ptr<FrameDescriptorEncoder>> parts) {
-  return std::make_unique<FusedDescriptorEncoder>(std::move(parts));
+    std::vector<std::unique_ptr<FrameDescriptorEncoder>> parts, std::vector<double> weights) {
+  return std::make_unique<FusedDescriptorEncoder>(std::move(parts), std::move(weights));
 }
 
 std::unique_ptr<FrameDescriptorEncoder> make_template_descriptor_encoder(

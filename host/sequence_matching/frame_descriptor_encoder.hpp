@@ -33,10 +33,11 @@ std::unique_ptr<FrameDescriptorEncoder> make_template_descriptor_encoder(
 std::unique_ptr<FrameDescriptorEncoder> make_gist_descriptor_encoder(
     const frontends::GistParams& params);
 //! A fused descriptor (--frontend raw+gist): every part's, in order (DescriptorLayout::parts;
-//! DistanceColumnStore says how their distances combine). Throws std::invalid_argument for
-//! fewer than two parts or a fused part.
+//! DistanceColumnStore says how their distances combine), each part's distance weighted by
+//! `weights` (empty: all 1; else one per part, finite, >= 0, not all 0). Throws
+//! std::invalid_argument for fewer than two parts, a fused part or such weights.
 std::unique_ptr<FrameDescriptorEncoder> make_fused_descriptor_encoder(
-    std::vector<std::unique_ptr<FrameDescriptorEncoder>> parts);
+    std::vector<std::unique_ptr<FrameDescriptorEncoder>> parts, std::vector<double> weights = {});
 //! (Which front end has which: registry/frontend_registry.hpp.)
 
 }  // namespace ratslam::sequence_matching

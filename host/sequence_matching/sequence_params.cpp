@@ -2,11 +2,64 @@
 #include "sequence_matching/sequence_params.hpp"
 
 #include <cmath>
+#include <exception>
 #include <string>
 
 #include "common/parameter_check.hpp"
 
 namespace ratslam::sequence_matching {
+
+namespace {
+
+// fusion_weights as (name, weight) pairs; throws ParameterError naming the bad entry.
+std::vector<std::pair<std::string, double>> parse_fusion_weights(const std::string& text) {
+  std::vector<std::pair<std::string, double>> out;
+  if (text.empty()) return out;
+  std::size_t at = 0;
+  while (at <= text.size()) {
+    std::size_t end = text.find(',', at);
+    if (end == std::string::npos) end = text.size();
+    const std::string entry = text.substr(at, end - at);
+    const std::size_t colon = entry.find(':');
+    const std::string name = colon == std::string::npos ? "" : entry.substr(0, colon);
+    const std::string value = colon == std::string::npos ? "" : entry.substr(colon + 1);
+    double weight = -1.0;
+    std::size_t used = 0;
+    try {
+      weight = std::stod(value, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    check_rule(!name.empty() && !value.empty() && used == value.size() && std::isfinite(weight) &&
+                   weight >= 0.0,
+               "sequence.fusion_weights",
+               "entries are name:weight with a finite weight >= 0 (got '" + entry + "')");
+    for (const auto& [seen, w] : out)
+      check_rule(seen != name, "sequence.fusion_weights", "names '" + name + "' twice");
+    out.emplace_back(name, weight);
+    at = end + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<double> SequenceParams::fusion_weights_of(const std::vector<std::string>& parts) const {
+  const auto named = parse_fusion_weights(fusion_weights);
+  if (named.empty()) return {};
+  std::vector<double> out;
+  double sum = 0.0;
+  for (const std::string& part : parts) {
+    double w = 1.0;
+    for (const auto& [name, weight] : named)
+      if (name == part) w = weight;
+    out.push_back(w);
+    sum += w;
+  }
+  check_rule(sum > 0.0, "sequence.fusion_weights",
+             "weighs every part of the fused front end 0 (got '" + fusion_weights + "')");
+  return out;
+}
 
 void SequenceParams::validate() const {
   check_range("sequence.length", length, 0, 1000);
@@ -30,6 +83,7 @@ void SequenceParams::validate() const {
   check_range("sequence.index_frames", index_frames, 0, 1000);
   check_range("sequence.index_cell", index_cell, 1, 64);
   check_range("sequence.index_zscore_frames", index_zscore_frames, 0, 100000);
+  parse_fusion_weights(fusion_weights);
   if (length > 0)
     check_rule(index_frames <= length, "sequence.index_frames",
                "must be <= sequence.length (" + std::to_string(length) + "), got " +

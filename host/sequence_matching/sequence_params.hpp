@@ -4,6 +4,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "ratslam/engine/sequence_search.hpp"
 
@@ -58,8 +60,17 @@ struct SequenceParams {
   //! `index_zscore_frames`: M, the newest frames whose running mean and standard deviation
   //! z-score each index vector value (0: none), 0 .. 100000.
   int index_zscore_frames = 50;
+  //! `fusion_weights` (fused front ends, --frontend A+B): each part's weight in the fused
+  //! distance, as `name:weight` pairs joined by commas, e.g. `raw:1,gist:2`; a part not named
+  //! weighs 1, a name that is not a part is unused. Weights are finite and >= 0. Empty (the
+  //! default): every part weighs the same (distance_column_store.hpp says how they combine).
+  std::string fusion_weights;
 
   bool indexed() const { return search == "indexed"; }
+  //! fusion_weights for a fused front end of these parts (in order): one weight per part, or
+  //! empty when fusion_weights is. Throws ParameterError when fusion_weights is malformed, or
+  //! weighs every one of these parts 0.
+  std::vector<double> fusion_weights_of(const std::vector<std::string>& parts) const;
   //! index_frames with 0 resolved to length.
   int frames_per_index_vector() const { return index_frames == 0 ? length : index_frames; }
 

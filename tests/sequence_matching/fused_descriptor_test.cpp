@@ -1,5 +1,6 @@
-// Fused sequence descriptors (--frontend raw+gist): the column is the mean of the parts' z-scored
-// columns; the fused front end's registry entry; the state round trip of mixed bytes and floats.
+// Fused sequence descriptors (--frontend raw+gist): the column is the (weighted) mean of the
+// parts' z-scored columns; the fused front end's registry entry; the state round trip of mixed
+// bytes and floats.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "common/parameter_check.hpp"
 #include "registry/frontend_registry.hpp"
 #include "sequence_matching/distance_column_store.hpp"
 #include "sequence_matching/sequence_state.hpp"
@@ -106,6 +108,61 @@ TEST(FusedDescriptor, ColumnIsTheMeanOfThePartsZScores) {
   std::vector<float> batch(kFrames);
   fused_store.columns(q.bytes.data(), q.values.data(), 1, batch.data());
   EXPECT_EQ(batch, got);
+}
+
+// [sequence] fusion_weights: the column is the weighted mean of the parts' z-scores, the
+// weights found by part name (a part not named weighs 1, a name that is no part is unused).
+TEST(FusedDescriptor, FusionWeightsGiveTheWeightedMean) {
+  SystemConfig c = small_config(3);
+  c.sequence.fusion_weights = "gist:3,hsi:7";  // raw not named: 1; hsi is no part here
+  ASSERT_NO_THROW(c.validate());
+  const auto fused = make_frame_descriptor_encoder("raw+gist", c);
+  EXPECT_EQ(fused->layout().part_weights, (std::vector<double>{1.0, 3.0}));
+  const auto raw = make_frame_descriptor_encoder("raw", c);
+  const auto gist = make_frame_descriptor_encoder("gist", c);
+  DistanceColumnStore fused_store(fused->layout(), cpu());
+  DistanceColumnStore raw_store(raw->layout(), cpu());
+  DistanceColumnStore gist_store(gist->layout(), cpu());
+  constexpr int kFrames = 5;
+  for (int f = 0; f < kFrames; ++f) {
+    const cv::Mat image = blocks(f + 10, f);
+    fused_store.append(fused->encode(image, ChannelOrder::kBGR));
+    raw_store.append(raw->encode(image, ChannelOrder::kBGR));
+    gist_store.append(gist->encode(image, ChannelOrder::kBGR));
+  }
+  const cv::Mat query = blocks(13, 50);
+  std::vector<float> got(kFrames), r(kFrames), g(kFrames);
+  fused_store.column(fused->encode(query, ChannelOrder::kBGR), got.data());
+  raw_store.column(raw->encode(query, ChannelOrder::kBGR), r.data());
+  gist_store.column(gist->encode(query, ChannelOrder::kBGR), g.data());
+  z_score_column(r.data(), kFrames);
+  z_score_column(g.data(), kFrames);
+  for (int i = 0; i < kFrames; ++i) EXPECT_NEAR(got[i], (r[i] + 3.0f * g[i]) / 4.0f, 1e-5) << i;
+
+  // A part weighed 0 drops out: the column is the other part's z-scores alone.
+  c.sequence.fusion_weights = "raw:0";
+  const auto gist_only = make_frame_descriptor_encoder("raw+gist", c);
+  DistanceColumnStore gist_only_store(gist_only->layout(), cpu());
+  for (int f = 0; f < kFrames; ++f)
+    gist_only_store.append(gist_only->encode(blocks(f + 10, f), ChannelOrder::kBGR));
+  gist_only_store.column(gist_only->encode(query, ChannelOrder::kBGR), got.data());
+  for (int i = 0; i < kFrames; ++i) EXPECT_NEAR(got[i], g[i], 1e-5) << i;
+}
+
+TEST(FusedDescriptor, FusionWeightsErrorsNameTheEntry) {
+  SystemConfig c = small_config(3);
+  for (const char* bad :
+       {"raw", "raw:", ":2", "raw:-1", "raw:nan", "raw:2x", "raw:1,raw:2", "raw:1,,gist:1"}) {
+    c.sequence.fusion_weights = bad;
+    test::expect_error_mentioning<ParameterError>([&] { c.validate(); },
+                                                  {"sequence.fusion_weights"});
+  }
+  c.sequence.fusion_weights = "raw:0,gist:0";  // valid syntax, but nothing left of raw+gist
+  ASSERT_NO_THROW(c.validate());
+  test::expect_error_mentioning<ParameterError>(
+      [&] { make_frame_descriptor_encoder("raw+gist", c); }, {"sequence.fusion_weights", "0"});
+  // Not fused: the weights are not used.
+  EXPECT_FALSE(make_frame_descriptor_encoder("gist", c)->layout().fused());
 }
 
 TEST(FusedDescriptor, RegistryNamesAndErrors) {
