@@ -122,6 +122,7 @@ const KeyEntry kKeys[] = {
     RATSLAM_INI_KEY("sequence", sequence, enhancement_radius),
     RATSLAM_INI_KEY("sequence", sequence, uniqueness_radius),
     RATSLAM_INI_KEY("sequence", sequence, uniqueness_threshold),
+    RATSLAM_INI_KEY("sequence", sequence, map_uniqueness_threshold),
     RATSLAM_INI_KEY("sequence", sequence, exclude_recent),
     RATSLAM_INI_KEY("sequence", sequence, single_frame_loops),
     RATSLAM_INI_KEY("sequence", sequence, search),

@@ -75,6 +75,9 @@ void SequenceParams::validate() const {
   check_rule(std::isfinite(uniqueness_threshold) && uniqueness_threshold >= 0.0,
              "sequence.uniqueness_threshold",
              "must be >= 0 (got " + std::to_string(uniqueness_threshold) + ")");
+  check_rule(std::isfinite(map_uniqueness_threshold) && map_uniqueness_threshold >= 0.0,
+             "sequence.map_uniqueness_threshold",
+             "must be >= 0 (got " + std::to_string(map_uniqueness_threshold) + ")");
   check_range("sequence.exclude_recent", exclude_recent, 0, 100000000);
   check_rule(search == "exhaustive" || search == "indexed", "sequence.search",
              "must be exhaustive or indexed (got '" + search + "')");

@@ -30,6 +30,13 @@ struct SequenceParams {
   //! (second score - best score) / L reaches this (enhanced units: z-scores per frame), and
   //! never without a second candidate (sequence_uniqueness.hpp).
   double uniqueness_threshold = 0.5;
+  //! `map_uniqueness_threshold` (online only; ours): a recognised match (uniqueness_threshold)
+  //! is the frame's view, handed to the pose cells and the experience map, only when its
+  //! uniqueness also reaches this; a less unique one still counts as the view cells'
+  //! recognition (SequenceViewCells::last_decision, eval's view-level scores) but the front end
+  //! decides the frame, as when the sequence does not decide. So a map can ask more of a match
+  //! than a recognition report does. 0 (the default): every recognised match is handed on.
+  double map_uniqueness_threshold = 0.0;
   //! `exclude_recent` (online only): the newest frames of the store that a query may not match,
   //! so a route is not recognised as itself a moment ago (at least L frames).
   int exclude_recent = 50;

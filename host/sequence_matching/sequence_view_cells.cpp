@@ -90,7 +90,7 @@ ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {
   const std::size_t exclude = static_cast<std::size_t>(params_.exclude_recent);
   last_ = search(d, t > exclude ? t - exclude : 0);
   ViewMatch match;
-  if (last_.recognised) {
+  if (hands_over(last_)) {
     const auto j = static_cast<std::size_t>(last_.end);
     match.id = template_of_frame_[j];
     match.error = newest_distance(j);
@@ -103,6 +103,10 @@ ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {
   }
   append_frame(d, match.id);
   return match;
+}
+
+bool SequenceViewCells::hands_over(const SequenceDecision& decision) const {
+  return decision.recognised && decision.uniqueness >= params_.map_uniqueness_threshold;
 }
 
 ViewMatch SequenceViewCells::hold_back_single_frame_loop(const ViewMatch& match,
@@ -124,7 +128,7 @@ ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order)
     localising_ = true;
   }
   last_ = search(d, store_.size());
-  if (!last_.recognised) return inner_->recognise(image, order);
+  if (!hands_over(last_)) return inner_->recognise(image, order);
   const auto j = static_cast<std::size_t>(last_.end);
   ViewMatch match;
   match.id = template_of_frame_[j];

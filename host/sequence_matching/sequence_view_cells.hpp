@@ -6,7 +6,8 @@
 // route (docs/architecture.md, "Sequence view cells", says what that choice measured). A frame
 // t > 0 brings one distance column against frames 0 .. t-1 to the backend's SequenceSearch; once
 // L columns are resident, the ends j < t - exclude_recent are searched. When the best end is
-// unique enough (sequence_uniqueness.hpp's rule), the frame recognises frame j's place: the
+// unique enough (sequence_uniqueness.hpp's rule), the frame recognises frame j's place (and, when
+// also as unique as map_uniqueness_threshold asks, hands it on): the
 // ViewMatch is the template active at frame j (ViewMatch::frame = j, and, panoramic, the
 // heading of the frame's best shift against frame j) and the front end's view cells do not see
 // the frame. Otherwise (no decision yet, or not unique) the front end's view cells decide as they
@@ -109,6 +110,9 @@ class SequenceViewCells final : public ViewCells {
   SequenceDecision indexed_search(const FrameDescriptor& d, std::size_t end_limit);
   //! Of n stored frames, the first whose column a restore recomputes (the resident ones).
   std::size_t first_resident_frame(std::size_t n) const;
+  //! True when a recognised match is unique enough (map_uniqueness_threshold) to be the frame's
+  //! view; otherwise the front end decides the frame.
+  bool hands_over(const SequenceDecision& decision) const;
   //! A searched frame's decision from the search's best and second end (the shared rule).
   SequenceDecision decide(const engine::SequenceResult& r) const;
   void append_frame(const FrameDescriptor& d, int template_id);

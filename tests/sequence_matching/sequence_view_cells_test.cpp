@@ -524,6 +524,59 @@ TEST(SequenceViewCells, SingleFrameLoopsCanBeHeldBack) {
   EXPECT_GT(loops_alone, held_back);
 }
 
+// map_uniqueness_threshold: a recognised match below it is still the view cells' recognition
+// (last_decision) but not the frame's view: the front end decides, exactly as when the sequence
+// decides nothing; a match that reaches it is handed on as without the threshold.
+TEST(SequenceViewCells, MapUniquenessThresholdLeavesWeakMatchesToTheFrontEnd) {
+  SystemConfig c = route_config(14);
+  const std::vector<cv::Mat> frames = two_laps();
+  auto every = make_cells(c);  // threshold 0: every recognised match is handed on
+  std::vector<double> uniqueness;
+  for (const cv::Mat& f : frames) {
+    every->process(f, ChannelOrder::kBGR);
+    if (every->last_decision().recognised) uniqueness.push_back(every->last_decision().uniqueness);
+  }
+  ASSERT_GT(uniqueness.size(), 20u);
+  std::sort(uniqueness.begin(), uniqueness.end());
+  const double middle = uniqueness[uniqueness.size() / 2];  // hands on about half of them
+  c.sequence.map_uniqueness_threshold = middle;
+  auto gated = make_cells(c);
+  SystemConfig never = c;
+  never.sequence.map_uniqueness_threshold = 1e9;  // nothing is unique enough to hand on
+  auto none = make_cells(never);
+  SystemConfig silent = route_config(14);
+  silent.sequence.uniqueness_threshold = 1e9;  // the sequence never decides: the front end alone
+  auto alone = make_cells(silent);
+  every = make_cells(route_config(14));  // again, frame by frame beside the others
+  int handed = 0, kept = 0;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    every->process(frames[f], ChannelOrder::kBGR);
+    const ViewMatch g = gated->process(frames[f], ChannelOrder::kBGR);
+    const ViewMatch n = none->process(frames[f], ChannelOrder::kBGR);
+    const ViewMatch a = alone->process(frames[f], ChannelOrder::kBGR);
+    // Never handing on is the front end alone, frame by frame, while recognising as before.
+    EXPECT_EQ(n.id, a.id) << f;
+    EXPECT_EQ(n.is_new, a.is_new) << f;
+    EXPECT_FALSE(n.sequence) << f;
+    EXPECT_EQ(none->last_decision().recognised, every->last_decision().recognised) << f;
+    const SequenceDecision& d = gated->last_decision();
+    EXPECT_EQ(d.recognised, every->last_decision().recognised) << f;
+    EXPECT_EQ(g.sequence, d.recognised && d.uniqueness >= middle) << f;
+    if (g.sequence) {
+      EXPECT_EQ(g.frame, d.end) << f;
+      ++handed;
+    } else if (d.recognised) {
+      ++kept;
+    }
+  }
+  EXPECT_GT(handed, 5);
+  EXPECT_GT(kept, 5);
+  SequenceParams bad;
+  bad.map_uniqueness_threshold = -0.5;
+  test::expect_error_mentioning<ParameterError>([&] { bad.validate(); },
+                                                {"sequence.map_uniqueness_threshold", "-0.5"});
+}
+
 TEST(SequenceParams, ErrorsNameTheKeyAndValue) {
   SequenceParams p;
   p.length = 10;
