@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -256,10 +257,16 @@ void run_full_map(EvalEntry& e, const std::vector<ViewMatch>& best,
   run.backend_options = options.backend_options;
   const EvalFrontEnd& fe = *e.frontend;
   run.make_view_cells = [&fe, t](const SystemConfig& c) { return fe.make_view_cells(c, t); };
+  // A recognised match less unique than [sequence] map_uniqueness_threshold is left to the front
+  // end, so the run's views are the replay's at the higher of the two thresholds.
+  const double handed_on = std::max(t, config.sequence.map_uniqueness_threshold);
+  const std::vector<ViewMatch> expected =
+      options.sequence_length > 0 && handed_on > t ? e.frontend->replay(handed_on) : best;
   try {
     const RunSummary rs = run_sequence(config, input, run);
     for (std::size_t f = 0; f < rs.results.size(); ++f)
-      if (rs.results[f].view.id != best[f].id || rs.results[f].view.is_new != best[f].is_new)
+      if (rs.results[f].view.id != expected[f].id ||
+          rs.results[f].view.is_new != expected[f].is_new)
         throw std::logic_error("the full run's view cells differ from the replay at frame " +
                                std::to_string(f));
     e.result.run_dir = "runs/" + e.result.name;

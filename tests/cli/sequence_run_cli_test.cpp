@@ -157,6 +157,29 @@ TEST_F(SequenceRunCli, EvalSweepsTheUniquenessThreshold) {
   EXPECT_TRUE(fs::exists(dir_.path() / "eval" / "runs" / "raw_seq10_demo" / "frames.csv"));
 }
 
+// [sequence] map_uniqueness_threshold above every match's uniqueness: the view-level sweep is the
+// same (it scores recognitions), and the full run, whose views the front end alone decides,
+// still passes eval's check against the replay (at the higher threshold) and writes its map.
+TEST_F(SequenceRunCli, EvalFullRunHonoursTheMapUniquenessThreshold) {
+  const std::string args = "eval --images " + image_dir_ + " --ground-truth " +
+                           dir_.str("pairs.csv") +
+                           " --tolerance 3 --preset demo --sequence 10 --thresholds 0:2:11 --out ";
+  const CommandResult plain = run_cli(args + dir_.str("plain"), dir_);
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  const CommandResult gated =
+      run_cli(args + dir_.str("gated") + " --set sequence.map_uniqueness_threshold=1000", dir_);
+  ASSERT_EQ(gated.status, 0) << gated.err;
+  const nlohmann::json a =
+      nlohmann::json::parse(read_text(dir_.path() / "plain" / "summary.json")).at("configs").at(0);
+  const nlohmann::json b =
+      nlohmann::json::parse(read_text(dir_.path() / "gated" / "summary.json")).at("configs").at(0);
+  EXPECT_EQ(a.at("curve"), b.at("curve"));
+  EXPECT_EQ(b.at("run_dir").get<std::string>(), "runs/raw_seq10_demo");
+  // Nothing was handed on, so the gated run's frames differ from the plain run's.
+  EXPECT_NE(read_text(dir_.path() / "plain" / "runs" / "raw_seq10_demo" / "frames.csv"),
+            read_text(dir_.path() / "gated" / "runs" / "raw_seq10_demo" / "frames.csv"));
+}
+
 TEST_F(SequenceRunCli, BadSequenceSettingsAreOneLineErrors) {
   std::ofstream(dir_.str("bad.ini"))
       << "[ratslam]\ntemplate_x_size=60\ntemplate_y_size=10\nvt_shift_match=5\n"
