@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "cpu/cpu_kernels.hpp"
+#include "index_list_check.hpp"
 #include "read_range_check.hpp"
 
 namespace ratslam::engine::cpu {
@@ -143,6 +144,8 @@ class SadStore final : public SadTemplateStore {
   std::size_t size() const override { return totals_.size(); }
   SadMatch match(const std::uint8_t* query, const SadQuery& options,
                  SadPerTemplate* per_template) override;
+  SadMatch match_among(const std::uint8_t* query, const SadQuery& options,
+                       const std::uint32_t* indices, std::size_t count) override;
   void similarity(const std::uint8_t* queries, std::size_t count, std::uint32_t* out) override;
   void read(std::size_t first, std::size_t count, std::uint8_t* out) override;
 
@@ -282,6 +285,49 @@ SadMatch SadStore::match(const std::uint8_t* query, const SadQuery& options,
           }
           c.read = 1;
           best.take_best(c);
+        }
+        return best;
+      },
+      [](Candidate a, const Candidate& b) {
+        a.take_best(b);
+        return a;
+      });
+  return best.result();
+}
+
+// The listed templates in tasks of kGrain; within a task they come in ascending order, so a
+// template reaching only the task's best SAD (its bound or its partial sum) loses on its higher
+// index and its offsets can be skipped as soon as they pass that SAD: exact, as scan_block.
+SadMatch SadStore::match_among(const std::uint8_t* query, const SadQuery& options,
+                               const std::uint32_t* indices, std::size_t count) {
+  check_index_list("SadTemplateStore", indices, count, size());
+  const Query q = prepare(query, options.max_sum_difference);
+  const std::uint8_t* qrun = query_run(q);
+  const Candidate best = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, count, kGrain), Candidate{},
+      [&](const tbb::blocked_range<std::size_t>& range, Candidate best) {
+        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+          const std::size_t t = indices[i];
+          if (prefiltered(q, t)) continue;
+          if (prune_) {  // no offset's bound below the best: its pixels need not be read
+            std::uint32_t lowest = SadMatch::kNoMatch;
+            for (int k = 0; k < sums_per_template_; ++k)
+              lowest = std::min(lowest, offset_bound(q, t, k));
+            if (lowest >= best.sad) continue;
+          }
+          ++best.read;
+          for (int k = 0; k < offsets_; ++k) {
+            if (prune_ && offset_bound(q, t, k) >= best.sad) continue;
+            const std::size_t o = static_cast<std::size_t>(k) * shape_.step;
+            const std::uint8_t* trun = templ(t) + o * height_;
+            const std::uint32_t sad =
+                prune_ ? run_sad_bounded(qrun, trun, run_, best.sad) : run_sad(qrun, trun, run_);
+            if (sad < best.sad) {
+              best.sad = sad;
+              best.index = static_cast<std::int64_t>(t);
+              best.offset = static_cast<int>(o);
+            }
+          }
         }
         return best;
       },

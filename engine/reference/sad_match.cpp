@@ -8,6 +8,7 @@
 #include <limits>
 #include <vector>
 
+#include "index_list_check.hpp"
 #include "read_range_check.hpp"
 #include "reference/reference_kernels.hpp"
 
@@ -66,6 +67,27 @@ class SadStore final : public SadTemplateStore {
         best.offset = own_offset;
         best.sad = static_cast<std::uint32_t>(own_sad);
       }
+    }
+    return best;
+  }
+
+  // match()'s loop over the listed templates (ascending, so strict < keeps the lowest index).
+  SadMatch match_among(const std::uint8_t* query, const SadQuery& options,
+                       const std::uint32_t* indices, std::size_t count) override {
+    check_index_list("SadTemplateStore", indices, count, size());
+    const std::uint64_t query_sum = pixel_sum(query, template_bytes());
+    SadMatch best;
+    double best_sad = kInfinity;
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::size_t t = indices[i];
+      const std::uint64_t diff = query_sum > sums_[t] ? query_sum - sums_[t] : sums_[t] - query_sum;
+      if (diff > options.max_sum_difference) continue;
+      ++best.templates_read;
+      int offset = 0;
+      if (!scan_offsets(query, templ(t), best_sad, offset)) continue;
+      best.template_index = static_cast<std::int64_t>(t);
+      best.offset = offset;
+      best.sad = static_cast<std::uint32_t>(best_sad);
     }
     return best;
   }

@@ -2,11 +2,13 @@
 // chunks, and one query against all of it. Integer arithmetic throughout, so the results equal
 // the reference backend's exactly.
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
+#include "index_list_check.hpp"
 #include "read_range_check.hpp"
 #include "vulkan/chunk_naming.hpp"
 #include "vulkan/vulkan_kernels.hpp"
@@ -208,6 +210,60 @@ SadMatch VulkanSadStore::match(const std::uint8_t* query, const SadQuery& option
         per_template->offset[chunk.first + t] = static_cast<std::int32_t>(results[2 * t + 1]);
       }
     }
+  }
+  return best;
+}
+
+// The listed templates are read back (runs of consecutive indices in one copy each) and scanned
+// on the host, in integers as the shader does. Why not a shader with an index buffer: the list
+// is a few thousand templates at most (K windows of an index), a frame's worth of work that one
+// dispatch per chunk plus its read-back would not beat, and the bytes moved are bounded by the
+// list, not by size(); count * stride bytes per call show in device_to_host_bytes.
+SadMatch VulkanSadStore::match_among(const std::uint8_t* query, const SadQuery& options,
+                                     const std::uint32_t* indices, std::size_t count) {
+  check_index_list("SadTemplateStore", indices, count, size_);
+  SadMatch best;
+  std::uint64_t query_sum = 0;
+  for (std::size_t i = 0; i < pixels_; ++i) query_sum += query[i];
+  const std::size_t width = static_cast<std::size_t>(shape_.width);
+  const std::size_t height = static_cast<std::size_t>(shape_.height);
+  const std::size_t shift = static_cast<std::size_t>(shape_.shift);
+  const std::size_t last = shape_.panoramic ? width - 1 : 2 * shift;
+  std::vector<std::uint8_t> pixels;
+  for (std::size_t i = 0; i < count;) {
+    std::size_t run = 1;  // indices[i], indices[i] + 1, ...
+    while (i + run < count && indices[i + run] == indices[i] + run) ++run;
+    pixels.resize(run * pixels_);
+    read(indices[i], run, pixels.data());
+    for (std::size_t r = 0; r < run; ++r) {
+      const std::uint8_t* t = pixels.data() + r * pixels_;
+      std::uint64_t sum = 0;
+      for (std::size_t p = 0; p < pixels_; ++p) sum += t[p];
+      if ((query_sum > sum ? query_sum - sum : sum - query_sum) > options.max_sum_difference)
+        continue;
+      ++best.templates_read;
+      for (std::size_t o = 0; o <= last; o += static_cast<std::size_t>(shape_.step)) {
+        std::uint32_t sad = 0;
+        for (std::size_t y = 0; y < height; ++y) {
+          const std::uint8_t* qrow = query + y * width;
+          const std::uint8_t* trow = t + y * width;
+          if (shape_.panoramic) {
+            for (std::size_t c = 0; c < width; ++c)
+              sad +=
+                  static_cast<std::uint32_t>(std::abs(int{qrow[c]} - int{trow[(c + o) % width]}));
+          } else {
+            for (std::size_t c = 0; c + 2 * shift < width; ++c)
+              sad += static_cast<std::uint32_t>(std::abs(int{qrow[shift + c]} - int{trow[o + c]}));
+          }
+        }
+        if (sad < best.sad) {  // ascending indices and offsets: ties keep the lowest
+          best.sad = sad;
+          best.template_index = static_cast<std::int64_t>(indices[i] + r);
+          best.offset = static_cast<int>(o);
+        }
+      }
+    }
+    i += run;
   }
   return best;
 }

@@ -54,6 +54,9 @@ class VulkanSadStore final : public SadTemplateStore {
   std::size_t size() const override { return size_; }
   SadMatch match(const std::uint8_t* query, const SadQuery& options,
                  SadPerTemplate* per_template) override;
+  //! Host scan of the listed templates, read back (sad_match.cpp says why).
+  SadMatch match_among(const std::uint8_t* query, const SadQuery& options,
+                       const std::uint32_t* indices, std::size_t count) override;
   void similarity(const std::uint8_t* queries, std::size_t count, std::uint32_t* out) override;
   void read(std::size_t first, std::size_t count, std::uint8_t* out) override;
 

@@ -76,6 +76,18 @@ class SadTemplateStore {
   virtual SadMatch match(const std::uint8_t* query, const SadQuery& options,
                          SadPerTemplate* per_template = nullptr) = 0;
 
+  //! As match(), over the listed templates only: `indices` holds `count` template indices,
+  //! strictly ascending, each < size() (std::invalid_argument otherwise). The result is what
+  //! match()'s per-template results restricted to them give (the same prefilter, the lowest SAD,
+  //! ties to the lowest index, then offset); templates_read counts the listed templates whose
+  //! pixels were read: those that passed the prefilter (reference, vulkan), fewer where the cpu
+  //! backend's pruning bound shows that a template cannot win. Exact: identical on every backend.
+  //! An index has already chosen the candidates (sequence view cells, `search = indexed`), so a
+  //! frame costs O(count), not O(size()). Vulkan reads the listed templates back and scans them on
+  //! the host (vulkan/sad_match.cpp says why).
+  virtual SadMatch match_among(const std::uint8_t* query, const SadQuery& options,
+                               const std::uint32_t* indices, std::size_t count) = 0;
+
   //! Dense similarity matrix: out[i * size() + t] = best SAD of query i against template t
   //! over all offsets (no prefilter). queries: count * width*height bytes.
   virtual void similarity(const std::uint8_t* queries, std::size_t count, std::uint32_t* out) = 0;
