@@ -35,6 +35,11 @@ ViewMatch PreprocessedViewCells::process(const cv::Mat& image, ChannelOrder orde
   return cells_.process(preprocessed(image, order), ChannelOrder::kBGR);
 }
 
+ViewMatch PreprocessedViewCells::process_among(const cv::Mat& image, ChannelOrder order,
+                                               const std::vector<int>& candidates) {
+  return cells_.process_among(preprocessed(image, order), ChannelOrder::kBGR, candidates);
+}
+
 ViewMatch PreprocessedViewCells::recognise(const cv::Mat& image, ChannelOrder order) {
   return cells_.recognise(preprocessed(image, order), ChannelOrder::kBGR);
 }

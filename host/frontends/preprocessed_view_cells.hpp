@@ -28,6 +28,10 @@ class PreprocessedViewCells final : public ViewCells {
                         std::shared_ptr<engine::ComputeBackend> backend = nullptr);
   //! RGB input is swapped to BGR before the preprocessor sees it.
   ViewMatch process(const cv::Mat& image, ChannelOrder order) override;
+  //! The preprocessed frame against the candidate templates only (TemplateViewCells').
+  ViewMatch process_among(const cv::Mat& image, ChannelOrder order,
+                          const std::vector<int>& candidates) override;
+  bool restricts_to_candidates() const override { return true; }
   std::size_t size() const override { return cells_.size(); }
   ViewScanStatistics scan_statistics() const override { return cells_.scan_statistics(); }
   ViewMatch recognise(const cv::Mat& image, ChannelOrder order) override;

@@ -226,6 +226,7 @@ IndexedSequenceSearch::Outcome IndexedSequenceSearch::search(const FrameDescript
                                                              const ReadStored& read,
                                                              std::vector<float>* scores) {
   Outcome outcome;
+  windows_.clear();
   const std::uint8_t* bytes = query.bytes.data();
   const float* values = query.values.data();
   // The query's index vector, with its own session's running statistics (while mapping, those
@@ -241,8 +242,8 @@ IndexedSequenceSearch::Outcome IndexedSequenceSearch::search(const FrameDescript
   outcome.searched = true;
 
   std::vector<std::pair<std::size_t, float>> scored;
-  for (const auto& [a, b] : windows(end_limit, &outcome.candidates))
-    score_window(a, b, read, scored);
+  windows_ = windows(end_limit, &outcome.candidates);
+  for (const auto& [a, b] : windows_) score_window(a, b, read, scored);
   outcome.scored = scored.size();
   if (scores) {
     scores->assign(n, engine::SequenceResult::kNoScore);

@@ -82,6 +82,9 @@ class IndexedSequenceSearch {
   //! restore replays them over every stored frame alike).
   void begin_traversal();
 
+  //! The last search's windows of ends, [begin, end) merged and ascending; empty when it was
+  //! not searched. SequenceViewCells gives the front end the templates active at these frames.
+  const std::vector<std::pair<std::size_t, std::size_t>>& last_windows() const { return windows_; }
   std::size_t query_frames() const { return queries_.size(); }
   const SequenceIndex& index() const { return index_; }
 
@@ -118,6 +121,7 @@ class IndexedSequenceSearch {
   std::vector<float> raw_;  // scratch: one column's distances over a window's reach
   std::vector<std::vector<float>> enhanced_;
   std::vector<long long> enhanced_first_;
+  std::vector<std::pair<std::size_t, std::size_t>> windows_;  // the last search's
 };
 
 }  // namespace ratslam::sequence_matching

@@ -89,6 +89,7 @@ ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {
   if (!indexed_) check_resident_ring(params_.length, t);  // this frame's column has t entries
   const std::size_t exclude = static_cast<std::size_t>(params_.exclude_recent);
   last_ = search(d, t > exclude ? t - exclude : 0);
+  candidates_.clear();
   ViewMatch match;
   if (hands_over(last_)) {
     const auto j = static_cast<std::size_t>(last_.end);
@@ -98,6 +99,9 @@ ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {
     match.frame = last_.end;
     match.sequence = true;
     match.sequence_uniqueness = last_.uniqueness;
+  } else if (indexed_ && last_.searched && inner_->restricts_to_candidates()) {
+    front_end_candidates(t);  // O(K * W + exclude_recent) templates, not every one
+    match = hold_back_single_frame_loop(inner_->process_among(image, order, candidates_), t);
   } else {
     match = hold_back_single_frame_loop(inner_->process(image, order), t);
   }
@@ -107,6 +111,24 @@ ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {
 
 bool SequenceViewCells::hands_over(const SequenceDecision& decision) const {
   return decision.recognised && decision.uniqueness >= params_.map_uniqueness_threshold;
+}
+
+void SequenceViewCells::front_end_candidates(std::size_t t) {
+  candidates_.clear();
+  for (const auto& [a, b] : indexed_->last_windows())
+    candidates_.insert(candidates_.end(),
+                       template_of_frame_.begin() + static_cast<std::ptrdiff_t>(a),
+                       template_of_frame_.begin() + static_cast<std::ptrdiff_t>(b));
+  const auto recent = static_cast<std::size_t>(params_.exclude_recent);
+  candidates_.insert(
+      candidates_.end(),
+      template_of_frame_.begin() + static_cast<std::ptrdiff_t>(t > recent ? t - recent : 0),
+      template_of_frame_.begin() + static_cast<std::ptrdiff_t>(t));
+  const std::size_t cells = inner_->size();
+  for (std::size_t id = cells > recent ? cells - recent : 0; id < cells; ++id)
+    candidates_.push_back(static_cast<int>(id));
+  std::sort(candidates_.begin(), candidates_.end());
+  candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());
 }
 
 ViewMatch SequenceViewCells::hold_back_single_frame_loop(const ViewMatch& match,

@@ -15,7 +15,9 @@
 // active within the last exclude_recent frames is held back, and the frame stays at the previous
 // frame's template (ViewMatch::frame = t - 1). Frames before the L-th, or with fewer than 2R+1
 // or no searchable stored frames, get no sequence decision. With `[sequence] search = indexed`
-// the search looks only at windows around an index's candidates (indexed_sequence_search.hpp).
+// the search looks only at windows around an index's candidates (indexed_sequence_search.hpp),
+// and a frame the sequence does not decide goes to the front end's process_among() with the
+// candidates front_end_candidates() gives (a front end that cannot restrict scans every cell).
 #pragma once
 
 #include <cstddef>
@@ -103,6 +105,10 @@ class SequenceViewCells final : public ViewCells {
   const std::vector<float>& last_scores() const { return scores_; }
   const SequenceParams& params() const { return params_; }
   std::size_t frames() const { return template_of_frame_.size(); }
+  //! Indexed: the templates the front end compared the last frame with (ascending), empty when
+  //! the sequence decided or the front end scanned every template (not indexed, a front end
+  //! that cannot restrict, or no search yet: the first L frames of a traversal).
+  const std::vector<int>& last_front_end_candidates() const { return candidates_; }
 
  private:
   //! Pushes the column of `d` against the stored frames, and searches [0, end_limit).
@@ -121,6 +127,10 @@ class SequenceViewCells final : public ViewCells {
   //! single_frame_loops = 0: the front end's match of frame t, held back if it closes a loop.
   ViewMatch hold_back_single_frame_loop(const ViewMatch& match, std::size_t t) const;
   void clear_frames();
+  //! Indexed, frame t searched: the templates active at the frames of the search's windows and
+  //! at the last exclude_recent frames, and the newest exclude_recent templates (the local
+  //! continuity a route relies on between sequence matches), ascending, into candidates_.
+  void front_end_candidates(std::size_t t);
   //! restore(), indexed: rebuilds the index from every stored frame's bytes and floats.
   void restore_index(const std::vector<std::uint8_t>& bytes, const std::vector<float>& values);
 
@@ -140,6 +150,7 @@ class SequenceViewCells final : public ViewCells {
   // [sequence] search = indexed: the index and its windowed search (search_ then unused).
   std::unique_ptr<IndexedSequenceSearch> indexed_;
   float indexed_distance_ = 0.0f;  // indexed: the last search's distance to its best end
+  std::vector<int> candidates_;    // indexed: the last frame's front-end candidates
 };
 
 }  // namespace ratslam::sequence_matching

@@ -69,8 +69,19 @@ cv::Mat TemplateViewCells::frame_template_image(const cv::Mat& image, ChannelOrd
       .clone();
 }
 
+ViewMatch TemplateViewCells::process_among(const cv::Mat& image, ChannelOrder order,
+                                           const std::vector<int>& candidates) {
+  ViewTemplate templ = encoder_.encode(image, order);
+  const TemplateMatch found = matcher_.match_among(templ, candidates);
+  return decide(found, std::move(templ));
+}
+
 ViewMatch TemplateViewCells::process_template(ViewTemplate templ) {
   const TemplateMatch found = matcher_.match(templ);
+  return decide(found, std::move(templ));
+}
+
+ViewMatch TemplateViewCells::decide(const TemplateMatch& found, ViewTemplate templ) {
   ViewMatch result;
   result.error = found.error;
   if (found.template_id >= 0 && found.error <= encoder_.params().vt_match_threshold) {

@@ -50,6 +50,20 @@ class ViewCells {
   virtual ~ViewCells() = default;
   //! Processes one camera frame (8-bit grey or colour in `order`).
   virtual ViewMatch process(const cv::Mat& image, ChannelOrder order) = 0;
+  //! As process(), where an index has already chosen the view cells worth comparing (sequence
+  //! view cells with `search = indexed`): `candidates` are cell ids, strictly ascending, each <
+  //! size(). A front end that restricts_to_candidates() compares the frame with those cells
+  //! only, by the same rule as process() (so it decides as process() whenever process()'s best
+  //! cell is a candidate); the others ignore them and process() the frame.
+  virtual ViewMatch process_among(const cv::Mat& image, ChannelOrder order,
+                                  const std::vector<int>& candidates) {
+    (void)candidates;
+    return process(image, order);
+  }
+  //! True when process_among() compares with the candidates only (the raw SAD templates, HSI and
+  //! FT); false for front ends whose match needs every cell (GSOM adapts its winner over all
+  //! neurons, semantic scores every cell's labels, loop candidates look at no image).
+  virtual bool restricts_to_candidates() const { return false; }
   //! Number of view cells created so far.
   virtual std::size_t size() const = 0;
   //! How much of the store the scans read so far (front ends without a scan report zeros).
@@ -102,6 +116,11 @@ class TemplateViewCells final : public ViewCells {
   explicit TemplateViewCells(const ViewTemplateParams& params,
                              std::shared_ptr<engine::ComputeBackend> backend = nullptr);
   ViewMatch process(const cv::Mat& image, ChannelOrder order) override;
+  //! The SAD scan over the candidates only (ViewTemplateMatcher::match_among), then process()'s
+  //! threshold and novelty rule.
+  ViewMatch process_among(const cv::Mat& image, ChannelOrder order,
+                          const std::vector<int>& candidates) override;
+  bool restricts_to_candidates() const override { return true; }
   std::size_t size() const override { return matcher_.size(); }
   ViewScanStatistics scan_statistics() const override { return matcher_.scan_statistics(); }
 
@@ -119,6 +138,9 @@ class TemplateViewCells final : public ViewCells {
   const ViewTemplateMatcher& matcher() const { return matcher_; }
 
  private:
+  //! process()'s rule on the scan's best: recognise it within vt_match_threshold, else learn.
+  ViewMatch decide(const TemplateMatch& found, ViewTemplate templ);
+
   ViewTemplateEncoder encoder_;
   ViewTemplateMatcher matcher_;
 };

@@ -66,6 +66,28 @@ TemplateMatch ViewTemplateMatcher::match(const ViewTemplate& query) const {
   const engine::SadMatch found = store_->match(bytes.data(), query_options_);
   statistics_.templates_scanned += store_->size();
   statistics_.templates_read += found.templates_read;
+  return to_template_match(found);
+}
+
+TemplateMatch ViewTemplateMatcher::match_among(const ViewTemplate& query,
+                                               const std::vector<int>& ids) const {
+  check_size(query, "match_among");
+  ids_.resize(ids.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    if (ids[i] < 0)
+      throw std::invalid_argument("ViewTemplateMatcher::match_among: template id " +
+                                  std::to_string(ids[i]));
+    ids_[i] = static_cast<std::uint32_t>(ids[i]);
+  }
+  const std::vector<std::uint8_t> bytes = quantise(query.pixels);
+  const engine::SadMatch found =
+      store_->match_among(bytes.data(), query_options_, ids_.data(), ids_.size());
+  statistics_.templates_scanned += store_->size();
+  statistics_.templates_read += found.templates_read;
+  return to_template_match(found);
+}
+
+TemplateMatch ViewTemplateMatcher::to_template_match(const engine::SadMatch& found) const {
   TemplateMatch best;
   if (found.template_index < 0) return best;
   best.template_id = static_cast<int>(found.template_index);

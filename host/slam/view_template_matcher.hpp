@@ -44,6 +44,12 @@ class ViewTemplateMatcher {
   //! std::invalid_argument if the query has the wrong size.
   TemplateMatch match(const ViewTemplate& query) const;
 
+  //! As match(), against the templates `ids` only (strictly ascending, each < size(); else
+  //! std::invalid_argument): the same SAD, prefilter and tie rule, so the result is match()'s
+  //! whenever match()'s best template is among them. The scan statistics count size() templates
+  //! scanned and only the listed ones read.
+  TemplateMatch match_among(const ViewTemplate& query, const std::vector<int>& ids) const;
+
   //! Stores a template; returns its id (= previous size()).
   int add(const ViewTemplate& templ);
   //! Stores a template given as its 8-bit pixels (X*Y bytes, as pixels() returns them): the map
@@ -68,6 +74,8 @@ class ViewTemplateMatcher {
 
  private:
   void check_size(const ViewTemplate& templ, const char* what) const;
+  //! The store's answer as a TemplateMatch (error per compared pixel, panoramic heading).
+  TemplateMatch to_template_match(const engine::SadMatch& found) const;
 
   ViewTemplateParams params_;
   std::shared_ptr<engine::ComputeBackend> backend_;
@@ -75,6 +83,7 @@ class ViewTemplateMatcher {
   std::vector<std::uint8_t> pixels_;  // every template's bytes, contiguous
   engine::SadQuery query_options_;
   mutable ViewScanStatistics statistics_;
+  mutable std::vector<std::uint32_t> ids_;  // match_among's list as the store takes it
 };
 
 }  // namespace ratslam

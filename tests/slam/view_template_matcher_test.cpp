@@ -12,6 +12,7 @@
 #include <limits>
 #include <numeric>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 namespace ratslam {
@@ -188,6 +189,28 @@ TEST(ViewTemplateMatcher, LaterBetterTemplateWins) {
   matcher.add(make_template(std::vector<double>(12, 0.5)));
   matcher.add(from_levels(kStored));
   EXPECT_EQ(matcher.match(from_levels(kQuery)).template_id, 1);
+}
+
+TEST(ViewTemplateMatcher, MatchAmongSeesTheListedTemplatesOnly) {
+  ViewTemplateMatcher matcher(normal_params(6, 2, 1, 1));
+  matcher.add(make_template(std::vector<double>(12, 0.5)));  // 0: a poor match
+  matcher.add(from_levels(kStored));                         // 1: the best (SAD 25)
+  matcher.add(make_template(std::vector<double>(12, 0.4)));  // 2
+  const TemplateMatch all = matcher.match(from_levels(kQuery));
+  const ViewScanStatistics before = matcher.scan_statistics();
+  const TemplateMatch listed = matcher.match_among(from_levels(kQuery), {1, 2});
+  EXPECT_EQ(listed.template_id, 1);  // the full scan's best, listed: the full scan's answer
+  EXPECT_EQ(listed.offset, all.offset);
+  EXPECT_EQ(listed.error, all.error);
+  const TemplateMatch without = matcher.match_among(from_levels(kQuery), {0, 2});
+  EXPECT_NE(without.template_id, 1);
+  EXPECT_EQ(matcher.match_among(from_levels(kQuery), {}).template_id, -1);
+  // Statistics: three more scans of the 3-template store, reading 2 + 2 + 0 templates.
+  EXPECT_EQ(matcher.scan_statistics().templates_scanned, before.templates_scanned + 3u * 3u);
+  EXPECT_EQ(matcher.scan_statistics().templates_read, before.templates_read + 4u);
+  EXPECT_THROW(matcher.match_among(from_levels(kQuery), {2, 1}), std::invalid_argument);
+  EXPECT_THROW(matcher.match_among(from_levels(kQuery), {-1, 1}), std::invalid_argument);
+  EXPECT_THROW(matcher.match_among(from_levels(kQuery), {3}), std::invalid_argument);
 }
 
 // The test's own 8-bit quantisation: nearest level, clamped to [0, 255].
