@@ -214,11 +214,12 @@ SadMatch VulkanSadStore::match(const std::uint8_t* query, const SadQuery& option
   return best;
 }
 
-// The listed templates are read back (runs of consecutive indices in one copy each) and scanned
-// on the host, in integers as the shader does. Why not a shader with an index buffer: the list
-// is a few thousand templates at most (K windows of an index), a frame's worth of work that one
-// dispatch per chunk plus its read-back would not beat, and the bytes moved are bounded by the
-// list, not by size(); count * stride bytes per call show in device_to_host_bytes.
+// The listed templates are copied back, one copy per run of consecutive indices and one
+// submission per frame (per 16 MB batch), and scanned on the host in integers, as the shader
+// computes. Why not a shader with an index buffer: the list is a few thousand templates at most
+// (K windows of an index), less work than a dispatch per chunk and its read-back, and the bytes
+// moved are bounded by the list, not by size(); count * stride bytes a call show in
+// device_to_host_bytes.
 SadMatch VulkanSadStore::match_among(const std::uint8_t* query, const SadQuery& options,
                                      const std::uint32_t* indices, std::size_t count) {
   check_index_list("SadTemplateStore", indices, count, size_);
@@ -229,16 +230,34 @@ SadMatch VulkanSadStore::match_among(const std::uint8_t* query, const SadQuery& 
   const std::size_t height = static_cast<std::size_t>(shape_.height);
   const std::size_t shift = static_cast<std::size_t>(shape_.shift);
   const std::size_t last = shape_.panoramic ? width - 1 : 2 * shift;
-  std::vector<std::uint8_t> pixels;
+  const VkDeviceSize stride_bytes = VkDeviceSize{stride_words_} * 4u;
+  const std::size_t batch_limit = std::max<std::size_t>(1, kStagingBytes / stride_bytes);
+  std::vector<std::uint8_t> t(pixels_);
   for (std::size_t i = 0; i < count;) {
-    std::size_t run = 1;  // indices[i], indices[i] + 1, ...
-    while (i + run < count && indices[i + run] == indices[i] + run) ++run;
-    pixels.resize(run * pixels_);
-    read(indices[i], run, pixels.data());
-    for (std::size_t r = 0; r < run; ++r) {
-      const std::uint8_t* t = pixels.data() + r * pixels_;
+    const std::size_t n = std::min(batch_limit, count - i);
+    if (!read_back_ || read_back_.size() < n * stride_bytes)
+      read_back_ = Buffer(*context_, std::max<VkDeviceSize>(n * stride_bytes, 4096),
+                          MemoryUse::kReadback, "sad_match.read_back");
+    VkCommandBuffer cmd = commands_.begin();
+    for (std::size_t k = 0; k < n;) {
+      const std::size_t first = indices[i + k];
+      const SadChunk& chunk = chunks_[first / chunk_capacity_];  // all but the last are full
+      std::size_t run = 1;  // first, first + 1, ... within the chunk
+      while (k + run < n && indices[i + k + run] == first + run &&
+             first + run < chunk.first + chunk.count)
+        ++run;
+      copy_buffer(cmd, chunk.templates.buffer(), (first - chunk.first) * stride_bytes, read_back_,
+                  k * stride_bytes, run * stride_bytes);
+      k += run;
+    }
+    commands_.submit_and_wait();
+    const auto* words = static_cast<const std::uint32_t*>(read_back_.mapped());
+    for (std::size_t k = 0; k < n; ++k) {
       std::uint64_t sum = 0;
-      for (std::size_t p = 0; p < pixels_; ++p) sum += t[p];
+      for (std::size_t p = 0; p < pixels_; ++p) {  // as pack() made them
+        t[p] = static_cast<std::uint8_t>(words[k * stride_words_ + (p >> 2)] >> ((p & 3u) * 8u));
+        sum += t[p];
+      }
       if ((query_sum > sum ? query_sum - sum : sum - query_sum) > options.max_sum_difference)
         continue;
       ++best.templates_read;
@@ -246,7 +265,7 @@ SadMatch VulkanSadStore::match_among(const std::uint8_t* query, const SadQuery& 
         std::uint32_t sad = 0;
         for (std::size_t y = 0; y < height; ++y) {
           const std::uint8_t* qrow = query + y * width;
-          const std::uint8_t* trow = t + y * width;
+          const std::uint8_t* trow = t.data() + y * width;
           if (shape_.panoramic) {
             for (std::size_t c = 0; c < width; ++c)
               sad +=
@@ -258,12 +277,12 @@ SadMatch VulkanSadStore::match_among(const std::uint8_t* query, const SadQuery& 
         }
         if (sad < best.sad) {  // ascending indices and offsets: ties keep the lowest
           best.sad = sad;
-          best.template_index = static_cast<std::int64_t>(indices[i] + r);
+          best.template_index = static_cast<std::int64_t>(indices[i + k]);
           best.offset = static_cast<int>(o);
         }
       }
     }
-    i += run;
+    i += n;
   }
   return best;
 }

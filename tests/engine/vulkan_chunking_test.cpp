@@ -70,6 +70,18 @@ TEST_F(ForcedLimitsTest, SadMatchAndSimilarityEqualTheReferenceAcrossChunks) {
     std::vector<std::uint8_t> back((n - 3) * bytes);
     got->read(3, n - 3, back.data());
     EXPECT_TRUE(std::equal(back.begin(), back.end(), pixels.begin() + 3 * bytes));
+
+    // A list of runs across chunk ends (match_among copies each run chunk by chunk).
+    std::vector<std::uint32_t> ids;
+    for (std::uint32_t t = 0; t < n; ++t)
+      if (t % 7 < 4 || t == 77) ids.push_back(t);
+    const auto query = test::planted_query(shape, &pixels[77 * bytes], o, 3, rng);
+    const SadMatch a = want->match_among(query.data(), {}, ids.data(), ids.size());
+    const SadMatch b = got->match_among(query.data(), {}, ids.data(), ids.size());
+    EXPECT_EQ(b.template_index, a.template_index);
+    EXPECT_EQ(b.offset, a.offset);
+    EXPECT_EQ(b.sad, a.sad);
+    EXPECT_EQ(b.templates_read, a.templates_read);
   }
   test::expect_validation_clean(*backend);
 }
