@@ -263,7 +263,8 @@ SadMatch VulkanSadStore::match_among(const std::uint8_t* query, const SadQuery& 
       ++best.templates_read;
       for (std::size_t o = 0; o <= last; o += static_cast<std::size_t>(shape_.step)) {
         std::uint32_t sad = 0;
-        for (std::size_t y = 0; y < height; ++y) {
+        // Rows stop once the sum passes the best: it can then only lose (strict < below).
+        for (std::size_t y = 0; y < height && sad <= best.sad; ++y) {
           const std::uint8_t* qrow = query + y * width;
           const std::uint8_t* trow = t.data() + y * width;
           if (shape_.panoramic) {
