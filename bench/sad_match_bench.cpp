@@ -2,6 +2,7 @@
 // (11 offsets x 500 pixels = 5,500 absolute differences per template), per backend:
 //   BM_SadMatch/N/backend   backend 0 = reference, 1 = cpu (no pruning), 2 = cpu (pruning),
 //                           3 = vulkan (skipped when no device)
+//   BM_FrontEndScan/N/mode  the whole store against the candidates only (see below)
 //   BM_ReadTemplates/N/threads   the memory-bandwidth floor: one pass summing the store's bytes
 // Counters: per_template = seconds per template per query (so "45n" = 45 ns); read_fraction =
 // templates whose pixels the pruned scan read. Templates are a drifting sequence of scenes
@@ -117,6 +118,71 @@ void BM_SadMatch(benchmark::State& state) {
       static_cast<double>(read) / (static_cast<double>(n) * state.iterations());
 }
 
+// The front end's scan per frame under `[sequence] search = indexed` (issue 22 item 2): the
+// whole store (match(), cpu with pruning, what the front end does alone) against the candidate
+// templates only (match_among()): kCandidateRuns runs of kRunLength consecutive templates, as
+// the index's windows of frames give them, one run around the full scan's answer, so both give
+// the same answer (checked for every query before timing).
+//   BM_FrontEndScan/N/mode   mode 0 = cpu match() over all N, 1 = cpu match_among(),
+//                            2 = vulkan match_among() (host scan of the read-back candidates;
+//                            not at N = 1M, whose 600 MB upload to lavapipe is not the point)
+constexpr std::size_t kCandidateRuns = 50, kRunLength = 40;  // K = 50 windows of +-20
+
+void BM_FrontEndScan(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const int mode = static_cast<int>(state.range(1));
+  const Data& d = data(n);
+  std::unique_ptr<ComputeBackend> backend;
+  try {
+    backend = create_backend(mode == 2 ? BackendKind::kVulkan : BackendKind::kCpu);
+  } catch (const BackendUnavailable& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  state.SetLabel(backend->name());
+  auto store = backend->create_sad_store(bench_shape());
+  store->append(d.templates.data(), n);
+  auto full =
+      mode == 2 ? create_backend(BackendKind::kCpu)->create_sad_store(bench_shape()) : nullptr;
+  if (full) full->append(d.templates.data(), n);
+  std::mt19937 rng(99);
+  std::uniform_int_distribution<std::size_t> start(0, n - kRunLength);
+  std::vector<std::vector<std::uint32_t>> lists;
+  for (const std::vector<std::uint8_t>& query : d.queries) {
+    const SadMatch answer = (full ? *full : *store).match(query.data(), {});
+    std::vector<std::uint32_t> ids;
+    for (std::size_t r = 0; r < kCandidateRuns; ++r) {
+      const auto best = static_cast<std::size_t>(answer.template_index);
+      const std::size_t a =
+          r == 0 ? std::min(best - std::min<std::size_t>(best, kRunLength / 2), n - kRunLength)
+                 : start(rng);
+      for (std::size_t t = a; t < a + kRunLength; ++t) ids.push_back(static_cast<std::uint32_t>(t));
+    }
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    const SadMatch among = store->match_among(query.data(), {}, ids.data(), ids.size());
+    if (among.template_index != answer.template_index || among.offset != answer.offset ||
+        among.sad != answer.sad) {
+      state.SkipWithError("the candidates' answer differs from the full scan's");
+      return;
+    }
+    lists.push_back(std::move(ids));
+  }
+  std::uint64_t read = 0;
+  std::size_t q = 0;
+  for (auto _ : state) {
+    const std::vector<std::uint8_t>& query = d.queries[q];
+    const SadMatch m = mode == 0
+                           ? store->match(query.data(), {})
+                           : store->match_among(query.data(), {}, lists[q].data(), lists[q].size());
+    benchmark::DoNotOptimize(m);
+    read += m.templates_read;
+    q = (q + 1) % kQueries;
+  }
+  state.counters["templates_read"] =
+      static_cast<double>(read) / static_cast<double>(state.iterations());
+}
+
 // Sum of every stored byte, on 1 thread or on all (oneTBB): the cost of just reading them.
 void BM_ReadTemplates(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
@@ -160,6 +226,11 @@ void sizes(benchmark::internal::Benchmark* b, int last_arg) {
 BENCHMARK(BM_SadMatch)
     ->Apply([](auto* b) { sizes(b, 3); }) -> Unit(benchmark::kMicrosecond)
         -> UseRealTime();  // oneTBB and GPU work is not in the calling thread's CPU time
+BENCHMARK(BM_FrontEndScan)
+    ->Apply([](auto* b) {
+      for (int n : {10000, 100000, 1000000})
+        for (int mode = 0; mode <= (n < 1000000 ? 2 : 1); ++mode) b->Args({n, mode});
+    }) -> Unit(benchmark::kMicrosecond) -> UseRealTime();
 BENCHMARK(BM_ReadTemplates)
     ->Apply([](auto* b) {
       for (int n : {1000, 10000, 100000}) b->Args({n, 1})->Args({n, 2});
