@@ -150,6 +150,7 @@ ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order)
     localising_ = true;
   }
   last_ = search(d, store_.size());
+  candidates_.clear();  // localisation scans every template (recognise())
   if (!hands_over(last_)) return inner_->recognise(image, order);
   const auto j = static_cast<std::size_t>(last_.end);
   ViewMatch match;

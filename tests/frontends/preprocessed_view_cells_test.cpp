@@ -51,6 +51,27 @@ TEST(PreprocessedViewCells, AppliesThePreprocessorThenMatches) {
   EXPECT_EQ(cells.size(), 2u);
 }
 
+// The candidates reach the template scan after the preprocessor: a listed template is found, an
+// unlisted one is not (the frame is then new).
+TEST(PreprocessedViewCells, MatchesAmongTheCandidatesOnly) {
+  int calls = 0;
+  Preprocessor count = [&calls](const cv::Mat& bgr) {
+    ++calls;
+    return bgr;
+  };
+  PreprocessedViewCells cells(count, small_params());
+  EXPECT_TRUE(cells.restricts_to_candidates());
+  cells.process(scene(1), ChannelOrder::kBGR);  // template 0
+  cells.process(scene(2), ChannelOrder::kBGR);  // template 1
+  const ViewMatch listed = cells.process_among(scene(2), ChannelOrder::kBGR, {0, 1});
+  EXPECT_FALSE(listed.is_new);
+  EXPECT_EQ(listed.id, 1);
+  const ViewMatch unlisted = cells.process_among(scene(2), ChannelOrder::kBGR, {0});
+  EXPECT_TRUE(unlisted.is_new);
+  EXPECT_EQ(unlisted.id, 2);
+  EXPECT_EQ(calls, 4);
+}
+
 TEST(PreprocessedEvalFrontEnd, ReplayMatchesAFullRunForHsiAndFt) {
   for (const std::string name : {"hsi", "ft"}) {
     SystemConfig config;

@@ -205,9 +205,11 @@ TEST(ViewTemplateMatcher, MatchAmongSeesTheListedTemplatesOnly) {
   const TemplateMatch without = matcher.match_among(from_levels(kQuery), {0, 2});
   EXPECT_NE(without.template_id, 1);
   EXPECT_EQ(matcher.match_among(from_levels(kQuery), {}).template_id, -1);
-  // Statistics: three more scans of the 3-template store, reading 2 + 2 + 0 templates.
+  // Statistics: three more scans of the 3-template store, reading at most the 2 + 2 + 0 listed
+  // templates (the cpu backend's bound may skip a listed one) and at least each list's first.
   EXPECT_EQ(matcher.scan_statistics().templates_scanned, before.templates_scanned + 3u * 3u);
-  EXPECT_EQ(matcher.scan_statistics().templates_read, before.templates_read + 4u);
+  EXPECT_LE(matcher.scan_statistics().templates_read, before.templates_read + 4u);
+  EXPECT_GE(matcher.scan_statistics().templates_read, before.templates_read + 2u);
   EXPECT_THROW(matcher.match_among(from_levels(kQuery), {2, 1}), std::invalid_argument);
   EXPECT_THROW(matcher.match_among(from_levels(kQuery), {-1, 1}), std::invalid_argument);
   EXPECT_THROW(matcher.match_among(from_levels(kQuery), {3}), std::invalid_argument);
