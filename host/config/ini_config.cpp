@@ -404,12 +404,13 @@ const Preset kPresets[] = {
     // odometry over the whole image) with the map settings issue 21 chose on its tuning pair
     // (a sequence match re-seats the packet on the experience made at the matched frame; finer
     // experiences) and sequences that may close a loop 20 frames back, so a single sequence
-    // revisiting itself soon (RTAB-Map's samples: 40 frames) is searchable (docs/results.md,
-    // "The default preset").
+    // revisiting itself soon (RTAB-Map's samples: 40 frames) is searchable, and that reach the
+    // map only as unique as a jump must be (exp_anchor_uniqueness; docs/results.md, "The default
+    // preset", "A threshold for the map").
     {"general",
      "[general]\ntopic_root=general\n"
      "[ratslam]\nexp_delta_pc_threshold=0.5\nexp_anchor=reseat\nexp_anchor_uniqueness=0.25\n"
-     "[sequence]\nexclude_recent=20\n",
+     "[sequence]\nexclude_recent=20\nmap_uniqueness_threshold=0.25\n",
      "gardens_point"},
     // The TUC SLAM runs (map-only: wheel odometry at 10 Hz, external loop candidates; about
     // 0.4 m/s indoors). Wrap extent 30 * 0.5 m = 15 m, shorter than the corridor: the

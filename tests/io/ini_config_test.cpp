@@ -223,6 +223,7 @@ TEST(IniConfig, GeneralPresetHasNoPixelRegions) {
   EXPECT_EQ(c.view.template_x_size, 32);
   EXPECT_EQ(c.pose_cells.anchor_kind(), ExperienceAnchorKind::kReseat);
   EXPECT_EQ(c.sequence.exclude_recent, 20);
+  EXPECT_EQ(c.sequence.map_uniqueness_threshold, 0.25);  // as exp_anchor_uniqueness
 }
 
 TEST(IniConfig, CrlfWhitespaceAndCommentsAccepted) {
