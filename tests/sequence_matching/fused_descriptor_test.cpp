@@ -66,35 +66,54 @@ TEST(ZScoreColumn, HandComputedAndFlat) {
   EXPECT_EQ(one[0], 0.0f);
 }
 
-TEST(FusedDescriptor, ColumnIsTheMeanOfThePartsZScores) {
-  const SystemConfig c = small_config(3);
-  const auto fused = make_frame_descriptor_encoder("raw+gist", c);
-  const auto raw = make_frame_descriptor_encoder("raw", c);
-  const auto gist = make_frame_descriptor_encoder("gist", c);
-  ASSERT_TRUE(fused->layout().fused());
-  EXPECT_EQ(fused->layout().byte_size(), raw->layout().size());
-  EXPECT_EQ(fused->layout().value_size(), gist->layout().size());
-
-  DistanceColumnStore fused_store(fused->layout(), cpu());
-  DistanceColumnStore raw_store(raw->layout(), cpu());
-  DistanceColumnStore gist_store(gist->layout(), cpu());
-  constexpr int kFrames = 6;
-  for (int f = 0; f < kFrames; ++f) {
-    const cv::Mat image = blocks(f, f);
-    const FrameDescriptor d = fused->encode(image, ChannelOrder::kBGR);
-    EXPECT_EQ(d.bytes, raw->encode(image, ChannelOrder::kBGR).bytes);
-    EXPECT_EQ(d.values, gist->encode(image, ChannelOrder::kBGR).values);
-    fused_store.append(d);
+// A fused store beside one store per part, fed the same frames.
+struct FusedAndParts {
+  explicit FusedAndParts(const SystemConfig& c)
+      : fused(make_frame_descriptor_encoder("raw+gist", c)),
+        raw(make_frame_descriptor_encoder("raw", c)),
+        gist(make_frame_descriptor_encoder("gist", c)),
+        fused_store(fused->layout(), cpu()),
+        raw_store(raw->layout(), cpu()),
+        gist_store(gist->layout(), cpu()) {}
+  void append(const cv::Mat& image) {
+    fused_store.append(fused->encode(image, ChannelOrder::kBGR));
     raw_store.append(raw->encode(image, ChannelOrder::kBGR));
     gist_store.append(gist->encode(image, ChannelOrder::kBGR));
   }
+  //! The fused column of `query`, and each part's z-scored column.
+  void columns(const cv::Mat& query, std::vector<float>& got, std::vector<float>& r,
+               std::vector<float>& g) {
+    const std::size_t n = fused_store.size();
+    got.assign(n, 0.0f);
+    r.assign(n, 0.0f);
+    g.assign(n, 0.0f);
+    fused_store.column(fused->encode(query, ChannelOrder::kBGR), got.data());
+    raw_store.column(raw->encode(query, ChannelOrder::kBGR), r.data());
+    gist_store.column(gist->encode(query, ChannelOrder::kBGR), g.data());
+    z_score_column(r.data(), n);
+    z_score_column(g.data(), n);
+  }
+  std::unique_ptr<FrameDescriptorEncoder> fused, raw, gist;
+  DistanceColumnStore fused_store, raw_store, gist_store;
+};
+
+TEST(FusedDescriptor, ColumnIsTheMeanOfThePartsZScores) {
+  const SystemConfig c = small_config(3);
+  FusedAndParts stores(c);
+  ASSERT_TRUE(stores.fused->layout().fused());
+  EXPECT_EQ(stores.fused->layout().byte_size(), stores.raw->layout().size());
+  EXPECT_EQ(stores.fused->layout().value_size(), stores.gist->layout().size());
+  constexpr int kFrames = 6;
+  for (int f = 0; f < kFrames; ++f) {
+    const cv::Mat image = blocks(f, f);
+    const FrameDescriptor d = stores.fused->encode(image, ChannelOrder::kBGR);
+    EXPECT_EQ(d.bytes, stores.raw->encode(image, ChannelOrder::kBGR).bytes);
+    EXPECT_EQ(d.values, stores.gist->encode(image, ChannelOrder::kBGR).values);
+    stores.append(image);
+  }
   const cv::Mat query = blocks(2, 99);  // place 2 again, other noise
-  std::vector<float> got(kFrames), r(kFrames), g(kFrames);
-  fused_store.column(fused->encode(query, ChannelOrder::kBGR), got.data());
-  raw_store.column(raw->encode(query, ChannelOrder::kBGR), r.data());
-  gist_store.column(gist->encode(query, ChannelOrder::kBGR), g.data());
-  z_score_column(r.data(), kFrames);
-  z_score_column(g.data(), kFrames);
+  std::vector<float> got, r, g;
+  stores.columns(query, got, r, g);
   for (int i = 0; i < kFrames; ++i) EXPECT_NEAR(got[i], 0.5f * (r[i] + g[i]), 1e-5) << i;
   // Both parts agree on the place, so the fused column does too, well below every other.
   for (int i = 0; i < kFrames; ++i) {
@@ -104,9 +123,9 @@ TEST(FusedDescriptor, ColumnIsTheMeanOfThePartsZScores) {
   }
 
   // The batch form (what `ratslam match` packs) gives the same column.
-  const FrameDescriptor q = fused->encode(query, ChannelOrder::kBGR);
+  const FrameDescriptor q = stores.fused->encode(query, ChannelOrder::kBGR);
   std::vector<float> batch(kFrames);
-  fused_store.columns(q.bytes.data(), q.values.data(), 1, batch.data());
+  stores.fused_store.columns(q.bytes.data(), q.values.data(), 1, batch.data());
   EXPECT_EQ(batch, got);
 }
 
@@ -116,36 +135,21 @@ TEST(FusedDescriptor, FusionWeightsGiveTheWeightedMean) {
   SystemConfig c = small_config(3);
   c.sequence.fusion_weights = "gist:3,hsi:7";  // raw not named: 1; hsi is no part here
   ASSERT_NO_THROW(c.validate());
-  const auto fused = make_frame_descriptor_encoder("raw+gist", c);
-  EXPECT_EQ(fused->layout().part_weights, (std::vector<double>{1.0, 3.0}));
-  const auto raw = make_frame_descriptor_encoder("raw", c);
-  const auto gist = make_frame_descriptor_encoder("gist", c);
-  DistanceColumnStore fused_store(fused->layout(), cpu());
-  DistanceColumnStore raw_store(raw->layout(), cpu());
-  DistanceColumnStore gist_store(gist->layout(), cpu());
+  FusedAndParts weighted(c);
+  EXPECT_EQ(weighted.fused->layout().part_weights, (std::vector<double>{1.0, 3.0}));
+  c.sequence.fusion_weights = "raw:0";
+  FusedAndParts gist_only(c);
   constexpr int kFrames = 5;
   for (int f = 0; f < kFrames; ++f) {
-    const cv::Mat image = blocks(f + 10, f);
-    fused_store.append(fused->encode(image, ChannelOrder::kBGR));
-    raw_store.append(raw->encode(image, ChannelOrder::kBGR));
-    gist_store.append(gist->encode(image, ChannelOrder::kBGR));
+    weighted.append(blocks(f + 10, f));
+    gist_only.append(blocks(f + 10, f));
   }
   const cv::Mat query = blocks(13, 50);
-  std::vector<float> got(kFrames), r(kFrames), g(kFrames);
-  fused_store.column(fused->encode(query, ChannelOrder::kBGR), got.data());
-  raw_store.column(raw->encode(query, ChannelOrder::kBGR), r.data());
-  gist_store.column(gist->encode(query, ChannelOrder::kBGR), g.data());
-  z_score_column(r.data(), kFrames);
-  z_score_column(g.data(), kFrames);
+  std::vector<float> got, r, g;
+  weighted.columns(query, got, r, g);
   for (int i = 0; i < kFrames; ++i) EXPECT_NEAR(got[i], (r[i] + 3.0f * g[i]) / 4.0f, 1e-5) << i;
-
   // A part weighed 0 drops out: the column is the other part's z-scores alone.
-  c.sequence.fusion_weights = "raw:0";
-  const auto gist_only = make_frame_descriptor_encoder("raw+gist", c);
-  DistanceColumnStore gist_only_store(gist_only->layout(), cpu());
-  for (int f = 0; f < kFrames; ++f)
-    gist_only_store.append(gist_only->encode(blocks(f + 10, f), ChannelOrder::kBGR));
-  gist_only_store.column(gist_only->encode(query, ChannelOrder::kBGR), got.data());
+  gist_only.columns(query, got, r, g);
   for (int i = 0; i < kFrames; ++i) EXPECT_NEAR(got[i], g[i], 1e-5) << i;
 }
 
