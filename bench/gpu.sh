@@ -14,8 +14,8 @@
 #
 #   bench/gpu.sh [--device NAME|INDEX] [--validation] [--max-n N]   (arguments go to the kernels'
 #                bench; the lifelong run takes its Vulkan device from RATSLAM_VULKAN_DEVICE)
-#   RATSLAM_GPU_BUILD_DIR=...   build folder (default: build-gpu in the repository root; step 2
-#                               builds in its sibling ...-host)
+#   RATSLAM_GPU_BUILD_DIR=...   build folder (default: build-gpu in the repository root)
+#   RATSLAM_GPU_HOST_BUILD_DIR=...  step 2's build folder (default: that folder's name + "-host")
 #   RATSLAM_GPU_LIFELONG=0      skip step 2
 set -euo pipefail
 
@@ -49,7 +49,7 @@ echo "machine: $(hostname) ($(uname -srm)), $(date -u +%Y-%m-%dT%H:%MZ)"
 # system"), short checkpoints; the same run on cpu beside it, since only ratios of one machine
 # compare.
 [[ "${RATSLAM_GPU_LIFELONG:-1}" == 0 ]] && exit 0
-host_build="$build-host"
+host_build="${RATSLAM_GPU_HOST_BUILD_DIR:-$build-host}"
 if ! cmake -S "$root" -B "$host_build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release \
   -DRATSLAM_BUILD_BENCHMARKS=ON -DRATSLAM_BUILD_TESTS=OFF -DRATSLAM_BUILD_PYTHON=OFF \
   >"$host_build.configure.log" 2>&1; then

@@ -387,10 +387,10 @@ int run(const Options& o) {
       backend->name().c_str(), o.store.c_str(), o.save_every, o.window);
   std::printf(
       "%9s %7s | %-20s | %-20s | %-20s | %-20s | %-13s | %7s %6s %7s | %8s | %-13s | %9s | "
-      "%6s %6s %6s %6s\n",
+      "%6s %6s %6s %6s %6s\n",
       "frames", "wall s", "frame ms p50/p99/max", "front end", "sequence", "map", "save ms p50/max",
       "RSS MB", "B/fr", "data MB", "store MB", "loop ms p50/max", "xfer B/fr", "revis%", "right%",
-      "wrong%", "seq%");
+      "wrong%", "seq%", "sbest%");
   std::fflush(stdout);
 
   City city(o.width, o.height, o.seed);
@@ -398,7 +398,9 @@ int run(const Options& o) {
   std::vector<std::size_t> template_frame;  // template id -> the frame that made it
   std::vector<store::StoredFrame> unsaved;
   Window w;
-  std::size_t revisits = 0, right = 0, wrong = 0, by_sequence = 0;
+  // Revisit frames: matched at the right place, at a wrong one, decided by the sequence, and
+  // whose sequence search's best end (decided or not) is at the right place.
+  std::size_t revisits = 0, right = 0, wrong = 0, by_sequence = 0, best_end_right = 0;
   double amortised_save_ms = 0;  // the last save's time over the frames it saved
   const auto wall_start = std::chrono::steady_clock::now();
   cv::Mat image;
@@ -442,21 +444,23 @@ int run(const Options& o) {
         template_frame.resize(static_cast<std::size_t>(r.view.id) + 1, f);
       template_frame[static_cast<std::size_t>(r.view.id)] = f;
     }
+    auto same_place = [&places, &place](long long frame) {
+      const Place& there = places[static_cast<std::size_t>(frame)];
+      return there.street == place.street && std::abs(there.position - place.position) <= 2;
+    };
     if (place.revisit) {
       ++revisits;
       if (r.view.sequence) ++by_sequence;
+      const sequence_matching::SequenceDecision& searched = sequence_cells->last_decision();
+      if (searched.searched && searched.end >= 0 && same_place(searched.end)) ++best_end_right;
       long long matched = -1;
       if (r.view.frame >= 0)
         matched = r.view.frame;
       else if (!r.view.is_new && r.view.id >= 0 &&
                static_cast<std::size_t>(r.view.id) < template_frame.size())
         matched = static_cast<long long>(template_frame[static_cast<std::size_t>(r.view.id)]);
-      if (matched >= 0 && static_cast<std::size_t>(matched) + 1 < f) {
-        const Place& there = places[static_cast<std::size_t>(matched)];
-        const bool same =
-            there.street == place.street && std::abs(there.position - place.position) <= 2;
-        (same ? right : wrong)++;
-      }
+      if (matched >= 0 && static_cast<std::size_t>(matched) + 1 < f)
+        (same_place(matched) ? right : wrong)++;
     }
     keep_last(w.total, o.window), keep_last(w.front, o.window), keep_last(w.sequence, o.window);
     keep_last(w.map, o.window), keep_last(w.transfer, o.window);
@@ -495,13 +499,13 @@ int run(const Options& o) {
     std::printf(
         "%9zu %7.0f | %6.2f %6.2f %6.1f | %6.2f %6.2f %6.1f | %6.2f %6.2f %6.1f | "
         "%6.2f %6.2f %6.1f | %6.1f %6.1f | %7.1f %6.0f %7.1f | %8.1f | %6.2f %6.1f | %9.0f | "
-        "%6.1f %6.1f %6.2f %6.1f\n",
+        "%6.1f %6.1f %6.2f %6.1f %6.1f\n",
         frames, wall, total.p50, total.p99, total.max, front.p50, front.p99, front.max, seq.p50,
         seq.p99, seq.max, map.p50, map.p99, map.max, save.p50, save.max,
         static_cast<double>(rss) / 1e6, static_cast<double>(rss) / static_cast<double>(frames),
         data_bytes / 1e6, store_mb, loop.p50, loop.max, moved_per_frame,
         100.0 * static_cast<double>(revisits) / static_cast<double>(frames), share(right),
-        share(wrong), share(by_sequence));
+        share(wrong), share(by_sequence), share(best_end_right));
     const MapSolveCounts& solves = em.solve_counts();
     std::printf(
         "          (templates %zu, sequence frames %zu, experiences %zu, links %zu, loop-closure "
