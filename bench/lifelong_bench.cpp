@@ -5,12 +5,14 @@
 //
 // The city: an unbounded street grid; a street between two intersections is kStreet frames long
 // and looks, driven in one direction, like a facade strip sliding past (frame p of a street
-// shows the strip's columns [2p, 2p + width)), so consecutive frames are alike and two streets
-// are not. A visit adds its own brightness offset and pixel noise, so a revisit is near but not
-// equal. At an intersection the robot drives straight, left or right: with probability
-// kRevisitChance a street it has driven before (in that direction) when there is one, else one
-// it has not, else any. Images are made straight at the template size (32x16 or 64x32), a few
-// microseconds each.
+// shows the strip's columns [2ps, 2ps + width), s = width / 32 pixels per strip unit), so
+// consecutive frames are alike and two streets are not. 64x32 draws the same scene as 32x16 at
+// twice the resolution (cells, motion and the front end's shift range all scale with s), so a
+// template matches frames as far along its street at either size. A visit adds its own brightness
+// offset and pixel noise, so a revisit is near but not equal. At an intersection the robot drives
+// straight, left or right: with probability kRevisitChance a street it has driven before (in that
+// direction) when there is one, else one it has not, else any. Images are made straight at the
+// template size (32x16 or 64x32), a few microseconds each.
 //
 // At each checkpoint it prints, over the last `--window` frames: CPU ms per frame (the
 // process's CPU clock, all threads) p50 / p99 / max of the whole frame and of its parts (front
@@ -119,7 +121,8 @@ struct Place {
 
 class City {
  public:
-  City(int width, int height, std::uint64_t seed) : width_(width), height_(height), rng_(seed) {}
+  City(int width, int height, std::uint64_t seed)
+      : width_(width), height_(height), scale_(std::max(1, width / 32)), rng_(seed) {}
 
   // The next frame's image and place, and its motion.
   void next(cv::Mat& image, Place& place, Motion& motion, bool first) {
@@ -156,8 +159,8 @@ class City {
         mix(street_.key() * 31 + static_cast<std::uint64_t>(visit_) + mix(visit_count_++));
   }
 
-  // The facade strip in 4x4-pixel cells (levels from the street's hash), plus the visit's
-  // brightness offset and per-pixel noise.
+  // The facade strip in cells of 4s x 4s pixels (levels from the street's hash), plus the
+  // visit's brightness offset and per-pixel noise.
   void draw(cv::Mat& image) {
     image.create(height_, width_, CV_8UC1);
     const std::uint64_t street = mix(street_.key());
@@ -166,9 +169,10 @@ class City {
     for (int y = 0; y < height_; ++y) {
       auto* row = image.ptr<std::uint8_t>(y);
       for (int x = 0; x < width_; ++x) {
-        const int column = 2 * position_ + x;
-        const std::uint64_t cell = mix(street ^ (static_cast<std::uint64_t>(column / 4) << 20) ^
-                                       static_cast<std::uint64_t>(y / 4));
+        const int column = 2 * scale_ * position_ + x;
+        const std::uint64_t cell =
+            mix(street ^ (static_cast<std::uint64_t>(column / (4 * scale_)) << 20) ^
+                static_cast<std::uint64_t>(y / (4 * scale_)));
         noise ^= noise << 13, noise ^= noise >> 7, noise ^= noise << 17;  // xorshift64
         const int level =
             30 + static_cast<int>(cell % 191) + brightness + static_cast<int>(noise % 13) - 6;
@@ -178,6 +182,7 @@ class City {
   }
 
   int width_, height_;
+  int scale_;  // pixels per strip unit: 1 at 32x16, 2 at 64x32
   std::mt19937_64 rng_;
   Street street_{0, 0, 0};
   std::map<std::uint64_t, int> visits_{{Street{0, 0, 0}.key(), 1}};
