@@ -50,11 +50,12 @@ echo "machine: $(hostname) ($(uname -srm)), $(date -u +%Y-%m-%dT%H:%MZ)"
 # compare.
 [[ "${RATSLAM_GPU_LIFELONG:-1}" == 0 ]] && exit 0
 host_build="${RATSLAM_GPU_HOST_BUILD_DIR:-$build-host}"
+mkdir -p "$host_build"
 if ! cmake -S "$root" -B "$host_build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release \
   -DRATSLAM_BUILD_BENCHMARKS=ON -DRATSLAM_BUILD_TESTS=OFF -DRATSLAM_BUILD_PYTHON=OFF \
-  >"$host_build.configure.log" 2>&1; then
+  >"$host_build/configure.log" 2>&1; then
   echo "bench/gpu.sh: lifelong run skipped: the host does not configure here (its" \
-    "dependencies: tools/install_deps.sh); see $host_build.configure.log" >&2
+    "dependencies: tools/install_deps.sh); see $host_build/configure.log" >&2
   exit 0
 fi
 cmake --build "$host_build" --target lifelong_bench -j "$jobs" >/dev/null
