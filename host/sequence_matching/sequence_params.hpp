@@ -4,6 +4,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "ratslam/engine/sequence_search.hpp"
 
@@ -28,6 +30,13 @@ struct SequenceParams {
   //! (second score - best score) / L reaches this (enhanced units: z-scores per frame), and
   //! never without a second candidate (sequence_uniqueness.hpp).
   double uniqueness_threshold = 0.5;
+  //! `map_uniqueness_threshold` (online only; ours): a recognised match (uniqueness_threshold)
+  //! is the frame's view, handed to the pose cells and the experience map, only when its
+  //! uniqueness also reaches this; a less unique one still counts as the view cells'
+  //! recognition (SequenceViewCells::last_decision, eval's view-level scores) but the front end
+  //! decides the frame, as when the sequence does not decide. So a map can ask more of a match
+  //! than a recognition report does. 0 (the default): every recognised match is handed on.
+  double map_uniqueness_threshold = 0.0;
   //! `exclude_recent` (online only): the newest frames of the store that a query may not match,
   //! so a route is not recognised as itself a moment ago (at least L frames).
   int exclude_recent = 50;
@@ -58,8 +67,17 @@ struct SequenceParams {
   //! `index_zscore_frames`: M, the newest frames whose running mean and standard deviation
   //! z-score each index vector value (0: none), 0 .. 100000.
   int index_zscore_frames = 50;
+  //! `fusion_weights` (fused front ends, --frontend A+B): each part's weight in the fused
+  //! distance, as `name:weight` pairs joined by commas, e.g. `raw:1,gist:2`; a part not named
+  //! weighs 1, a name that is not a part is unused. Weights are finite and >= 0. Empty (the
+  //! default): every part weighs the same (distance_column_store.hpp says how they combine).
+  std::string fusion_weights;
 
   bool indexed() const { return search == "indexed"; }
+  //! fusion_weights for a fused front end of these parts (in order): one weight per part, or
+  //! empty when fusion_weights is. Throws ParameterError when fusion_weights is malformed, or
+  //! weighs every one of these parts 0.
+  std::vector<double> fusion_weights_of(const std::vector<std::string>& parts) const;
   //! index_frames with 0 resolved to length.
   int frames_per_index_vector() const { return index_frames == 0 ? length : index_frames; }
 

@@ -6,7 +6,8 @@
 // route (docs/architecture.md, "Sequence view cells", says what that choice measured). A frame
 // t > 0 brings one distance column against frames 0 .. t-1 to the backend's SequenceSearch; once
 // L columns are resident, the ends j < t - exclude_recent are searched. When the best end is
-// unique enough (sequence_uniqueness.hpp's rule), the frame recognises frame j's place: the
+// unique enough (sequence_uniqueness.hpp's rule), the frame recognises frame j's place (and, when
+// also as unique as map_uniqueness_threshold asks, hands it on): the
 // ViewMatch is the template active at frame j (ViewMatch::frame = j, and, panoramic, the
 // heading of the frame's best shift against frame j) and the front end's view cells do not see
 // the frame. Otherwise (no decision yet, or not unique) the front end's view cells decide as they
@@ -14,7 +15,9 @@
 // active within the last exclude_recent frames is held back, and the frame stays at the previous
 // frame's template (ViewMatch::frame = t - 1). Frames before the L-th, or with fewer than 2R+1
 // or no searchable stored frames, get no sequence decision. With `[sequence] search = indexed`
-// the search looks only at windows around an index's candidates (indexed_sequence_search.hpp).
+// the search looks only at windows around an index's candidates (indexed_sequence_search.hpp),
+// and a frame the sequence does not decide goes to the front end's process_among() with the
+// candidates front_end_candidates() gives (a front end that cannot restrict scans every cell).
 #pragma once
 
 #include <cstddef>
@@ -102,6 +105,10 @@ class SequenceViewCells final : public ViewCells {
   const std::vector<float>& last_scores() const { return scores_; }
   const SequenceParams& params() const { return params_; }
   std::size_t frames() const { return template_of_frame_.size(); }
+  //! Indexed: the templates the front end compared the last frame with (ascending), empty when
+  //! the sequence decided or the front end scanned every template (not indexed, a front end
+  //! that cannot restrict, or no search yet: the first L frames of a traversal).
+  const std::vector<int>& last_front_end_candidates() const { return candidates_; }
 
  private:
   //! Pushes the column of `d` against the stored frames, and searches [0, end_limit).
@@ -109,6 +116,9 @@ class SequenceViewCells final : public ViewCells {
   SequenceDecision indexed_search(const FrameDescriptor& d, std::size_t end_limit);
   //! Of n stored frames, the first whose column a restore recomputes (the resident ones).
   std::size_t first_resident_frame(std::size_t n) const;
+  //! True when a recognised match is unique enough (map_uniqueness_threshold) to be the frame's
+  //! view; otherwise the front end decides the frame.
+  bool hands_over(const SequenceDecision& decision) const;
   //! A searched frame's decision from the search's best and second end (the shared rule).
   SequenceDecision decide(const engine::SequenceResult& r) const;
   void append_frame(const FrameDescriptor& d, int template_id);
@@ -117,6 +127,10 @@ class SequenceViewCells final : public ViewCells {
   //! single_frame_loops = 0: the front end's match of frame t, held back if it closes a loop.
   ViewMatch hold_back_single_frame_loop(const ViewMatch& match, std::size_t t) const;
   void clear_frames();
+  //! Indexed, frame t searched: the templates active at the frames of the search's windows and
+  //! at the last exclude_recent frames, and the newest exclude_recent templates (the local
+  //! continuity a route relies on between sequence matches), ascending, into candidates_.
+  void front_end_candidates(std::size_t t);
   //! restore(), indexed: rebuilds the index from every stored frame's bytes and floats.
   void restore_index(const std::vector<std::uint8_t>& bytes, const std::vector<float>& values);
 
@@ -136,6 +150,7 @@ class SequenceViewCells final : public ViewCells {
   // [sequence] search = indexed: the index and its windowed search (search_ then unused).
   std::unique_ptr<IndexedSequenceSearch> indexed_;
   float indexed_distance_ = 0.0f;  // indexed: the last search's distance to its best end
+  std::vector<int> candidates_;    // indexed: the last frame's front-end candidates
 };
 
 }  // namespace ratslam::sequence_matching
