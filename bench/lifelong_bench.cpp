@@ -201,8 +201,8 @@ struct Spent {
   std::uint64_t bytes = 0;
 };
 
-// Adds the CPU time and the host<->device bytes of process() to `*spent` (recognise() and the
-// rest forward as they are).
+// Adds the CPU time and the host<->device bytes of process() and process_among() to `*spent`
+// (recognise() and the rest forward as they are).
 class TimedViewCells final : public ViewCells {
  public:
   TimedViewCells(std::unique_ptr<ViewCells> inner, const engine::ComputeBackend& backend,
@@ -216,6 +216,17 @@ class TimedViewCells final : public ViewCells {
     spent_->bytes += moved_bytes(backend_) - moved;
     return m;
   }
+  // Sequence view cells with search = indexed hand the front end the index's candidates.
+  ViewMatch process_among(const cv::Mat& image, ChannelOrder order,
+                          const std::vector<int>& candidates) override {
+    const std::uint64_t moved = moved_bytes(backend_);
+    const double start = cpu_ms();
+    ViewMatch m = inner_->process_among(image, order, candidates);
+    spent_->ms += cpu_ms() - start;
+    spent_->bytes += moved_bytes(backend_) - moved;
+    return m;
+  }
+  bool restricts_to_candidates() const override { return inner_->restricts_to_candidates(); }
   std::size_t size() const override { return inner_->size(); }
   ViewScanStatistics scan_statistics() const override { return inner_->scan_statistics(); }
   ViewMatch recognise(const cv::Mat& image, ChannelOrder order) override {
