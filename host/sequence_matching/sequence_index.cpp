@@ -1,6 +1,10 @@
 // The candidate index of indexed sequence search (sequence_index.hpp) on hnswlib.
 #include "sequence_matching/sequence_index.hpp"
 
+// Without hnswlib's SSE path: its prefetches read one link past the end of a full link list
+// (4 bytes beyond the list's allocation, which AddressSanitizer reports); our distance is our own
+// (Space below), so only those prefetches go.
+#define NO_MANUAL_VECTORIZATION
 #include <hnswlib/hnswlib.h>
 
 #include <algorithm>
