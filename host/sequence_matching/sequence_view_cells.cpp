@@ -92,13 +92,7 @@ ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {
   candidates_.clear();
   ViewMatch match;
   if (hands_over(last_)) {
-    const auto j = static_cast<std::size_t>(last_.end);
-    match.id = template_of_frame_[j];
-    match.error = newest_distance(j);
-    match.relative_rad = store_.relative_rad(d, j);
-    match.frame = last_.end;
-    match.sequence = true;
-    match.sequence_uniqueness = last_.uniqueness;
+    match = sequence_match(d);
   } else if (indexed_ && last_.searched && inner_->restricts_to_candidates()) {
     front_end_candidates(t);  // O(K * W + exclude_recent) templates, not every one
     match = hold_back_single_frame_loop(inner_->process_among(image, order, candidates_), t);
@@ -152,6 +146,10 @@ ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order)
   last_ = search(d, store_.size());
   candidates_.clear();  // localisation scans every template (recognise())
   if (!hands_over(last_)) return inner_->recognise(image, order);
+  return sequence_match(d);
+}
+
+ViewMatch SequenceViewCells::sequence_match(const FrameDescriptor& d) {
   const auto j = static_cast<std::size_t>(last_.end);
   ViewMatch match;
   match.id = template_of_frame_[j];

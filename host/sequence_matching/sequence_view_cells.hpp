@@ -119,6 +119,8 @@ class SequenceViewCells final : public ViewCells {
   //! True when a recognised match is unique enough (map_uniqueness_threshold) to be the frame's
   //! view; otherwise the front end decides the frame.
   bool hands_over(const SequenceDecision& decision) const;
+  //! The view of query `d` recognising the last search's best end (the template active there).
+  ViewMatch sequence_match(const FrameDescriptor& d);
   //! A searched frame's decision from the search's best and second end (the shared rule).
   SequenceDecision decide(const engine::SequenceResult& r) const;
   void append_frame(const FrameDescriptor& d, int template_id);
