@@ -2,10 +2,10 @@
 #include "sequence_matching/sequence_params.hpp"
 
 #include <cmath>
-#include <exception>
 #include <string>
 
 #include "common/parameter_check.hpp"
+#include "common/text_fields.hpp"
 
 namespace ratslam::sequence_matching {
 
@@ -15,29 +15,19 @@ namespace {
 std::vector<std::pair<std::string, double>> parse_fusion_weights(const std::string& text) {
   std::vector<std::pair<std::string, double>> out;
   if (text.empty()) return out;
-  std::size_t at = 0;
-  while (at <= text.size()) {
-    std::size_t end = text.find(',', at);
-    if (end == std::string::npos) end = text.size();
-    const std::string entry = text.substr(at, end - at);
+  for (const std::string& entry : split_trimmed(text, ',')) {
     const std::size_t colon = entry.find(':');
-    const std::string name = colon == std::string::npos ? "" : entry.substr(0, colon);
-    const std::string value = colon == std::string::npos ? "" : entry.substr(colon + 1);
+    const std::string name =
+        colon == std::string::npos ? "" : trim_whitespace(entry.substr(0, colon));
     double weight = -1.0;
-    std::size_t used = 0;
-    try {
-      weight = std::stod(value, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    check_rule(!name.empty() && !value.empty() && used == value.size() && std::isfinite(weight) &&
-                   weight >= 0.0,
+    const bool number = colon != std::string::npos &&
+                        parse_whole_double(trim_whitespace(entry.substr(colon + 1)), weight);
+    check_rule(!name.empty() && number && std::isfinite(weight) && weight >= 0.0,
                "sequence.fusion_weights",
                "entries are name:weight with a finite weight >= 0 (got '" + entry + "')");
     for (const auto& [seen, w] : out)
       check_rule(seen != name, "sequence.fusion_weights", "names '" + name + "' twice");
     out.emplace_back(name, weight);
-    at = end + 1;
   }
   return out;
 }
