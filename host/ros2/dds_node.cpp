@@ -3,6 +3,8 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <chrono>
+#include <cstdint>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -37,6 +39,17 @@ void ros2_default_qos(Qos& qos, bool best_effort) {
   qos.history().depth = 10;
   qos.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
 }
+
+// A reliable writer repairs a lost sample only after its next heartbeat; Fast DDS's default of
+// 3 s is longer than a keep-last-10 history lasts at camera rates (1 s at 10 Hz), so a sample
+// lost on the wire would be overwritten before it is resent. 100 ms repairs it in time.
+void repair_in_time(dds::DataWriterQos& qos) {
+  qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000u);
+}
+
+// How long a closing node waits for its subscribers to acknowledge what it published last, so
+// that a run that ends does not take its final pose, view template and map with it.
+constexpr std::chrono::seconds kFinalAcknowledgmentWait(2);
 
 class ReaderListener final : public dds::DataReaderListener {
  public:
@@ -122,6 +135,16 @@ DdsNode::DdsNode(const DdsNodeOptions& options) : impl_(std::make_unique<Impl>()
 
 DdsNode::~DdsNode() {
   unsubscribe_all();  // first, so that no listener runs while the rest goes
+  // One deadline for all writers, so that a subscriber that vanished costs the wait once.
+  const auto deadline = std::chrono::steady_clock::now() + kFinalAcknowledgmentWait;
+  for (auto& [name, writer] : impl_->writers) {
+    const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(
+        deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) break;
+    writer->writer()->wait_for_acknowledgments(
+        eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(left.count() / 1000000000),
+                                       static_cast<std::uint32_t>(left.count() % 1000000000)));
+  }
   for (auto& [name, writer] : impl_->writers) impl_->publisher->delete_datawriter(writer->writer());
   impl_->participant->delete_contained_entities();
   dds::DomainParticipantFactory::get_instance()->delete_participant(impl_->participant);
@@ -153,6 +176,7 @@ DdsNode::Writer& DdsNode::advertise(const std::string& topic, const std::string&
   dds::Topic* t = impl_->topic(topic, type, typical_size);
   dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
   ros2_default_qos(qos, false);
+  repair_in_time(qos);
   dds::DataWriter* writer = impl_->publisher->create_datawriter(t, qos);
   if (!writer) throw DdsError("DDS: cannot publish " + topic + " (" + type + ")");
   auto& slot = impl_->writers[dds_topic_name(topic)];

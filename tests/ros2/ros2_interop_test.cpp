@@ -14,6 +14,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cyclone_peer.hpp"
@@ -133,6 +134,9 @@ TEST_F(Ros2InteropTest, CycloneNodePlaysTheRouteAndReceivesPoseViewTemplatesAndM
     if (a.current_count > 0 && b.current_count > 0 && c.current_count > 0) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  // Discovery is two-sided: the run's writers learn of our readers in the same exchange but not
+  // at the same instant, and a volatile writer sends nothing to a reader it has not matched yet.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
 
   std::vector<geometry_msgs_msg_dds__PoseStamped_> poses;
   std::vector<ratslam_msgs_msg_dds__ViewTemplate_> templates;
@@ -225,8 +229,19 @@ TEST_F(Ros2InteropTest, CycloneNodePlaysTheRouteAndReceivesPoseViewTemplatesAndM
   // Every frame's pose and view template, stamped with its image's stamp, with frames.csv's
   // values (columns: frame,time,template_id,template_new,...,map_x,map_y,map_th,action).
   const auto rows = csv_rows(dir_.str("ref/frames.csv"));
-  ASSERT_EQ(poses.size(), 40u);
-  ASSERT_EQ(templates.size(), 40u);
+  auto missing = [&](const auto& received) {
+    std::string list;
+    for (std::size_t k = 0; k < stamps_.size(); ++k) {
+      bool found = false;
+      for (const auto& m : received)
+        found = found || (m.header.stamp.sec == stamps_[k].sec &&
+                          m.header.stamp.nanosec == stamps_[k].nanosec);
+      if (!found) list += " " + std::to_string(k);
+    }
+    return "frames not received:" + list;
+  };
+  ASSERT_EQ(poses.size(), 40u) << missing(poses);
+  ASSERT_EQ(templates.size(), 40u) << missing(templates);
   for (std::size_t k = 0; k < 40; ++k) {
     const auto& row = rows[k];
     const std::size_t n = row.size();
