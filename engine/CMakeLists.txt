@@ -14,6 +14,7 @@ file(GLOB RATSLAM_ENGINE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/cpu/*.cpp)
 list(REMOVE_ITEM RATSLAM_ENGINE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/kernel_params.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/sad_pair.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/sequence_search_columns.cpp)
 add_library(ratslam_engine STATIC ${RATSLAM_ENGINE_SOURCES})
 target_include_directories(ratslam_engine

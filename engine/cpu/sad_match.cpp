@@ -147,6 +147,8 @@ class SadStore final : public SadTemplateStore {
   SadMatch match_among(const std::uint8_t* query, const SadQuery& options,
                        const std::uint32_t* indices, std::size_t count) override;
   void similarity(const std::uint8_t* queries, std::size_t count, std::uint32_t* out) override;
+  void min_sads(const std::uint8_t* query, std::size_t first, std::size_t count,
+                std::uint32_t* out) override;
   void read(std::size_t first, std::size_t count, std::uint8_t* out) override;
 
  private:
@@ -415,10 +417,20 @@ void SadStore::similarity(const std::uint8_t* queries, std::size_t count, std::u
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, size(), kSimilarityGrain),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t i = 0; i < count; ++i)
-                        min_sads(query_run(prepared[i]), templ(range.begin()), stride_,
-                                 range.size(), run_, offsets_, offset_bytes,
-                                 out + i * size() + range.begin());
+                        cpu::min_sads(query_run(prepared[i]), templ(range.begin()), stride_,
+                                      range.size(), run_, offsets_, offset_bytes,
+                                      out + i * size() + range.begin());
                     });
+}
+
+// One thread: the stretches asked for are a few dozen templates, less than a task's overhead.
+void SadStore::min_sads(const std::uint8_t* query, std::size_t first, std::size_t count,
+                        std::uint32_t* out) {
+  check_read_range("SadTemplateStore", first, count, size(), "min_sads");
+  if (count == 0) return;
+  const Query prepared = prepare(query, 0);
+  cpu::min_sads(query_run(prepared), templ(first), stride_, count, run_, offsets_,
+                static_cast<std::size_t>(shape_.step) * height_, out);
 }
 
 }  // namespace

@@ -92,6 +92,17 @@ class SadStore final : public SadTemplateStore {
     return best;
   }
 
+  void min_sads(const std::uint8_t* query, std::size_t first, std::size_t count,
+                std::uint32_t* out) override {
+    check_read_range("SadTemplateStore", first, count, size(), "min_sads");
+    for (std::size_t i = 0; i < count; ++i) {
+      double sad = kInfinity;
+      int offset = 0;
+      scan_offsets(query, templ(first + i), sad, offset);
+      out[i] = static_cast<std::uint32_t>(sad);
+    }
+  }
+
   void similarity(const std::uint8_t* queries, std::size_t count, std::uint32_t* out) override {
     for (std::size_t i = 0; i < count; ++i) {
       const std::uint8_t* query = queries + i * template_bytes();

@@ -4,7 +4,7 @@
 # committed (they live in the build tree only).
 #
 # ratslam_engine_vulkan holds this folder, the generated code and the shared parameter checks
-# (../kernel_params.cpp) and SequenceSearch's host-side column defaults
+# (../kernel_params.cpp), the one-pair SAD of its host fallbacks (../sad_pair.cpp) and SequenceSearch's host-side column defaults
 # (../sequence_search_columns.cpp), so that it links on its own: an engine-only build (bench/gpu.sh) needs
 # nothing but a C++17 compiler, CMake, the Vulkan headers and loader, and glslc.
 find_package(Vulkan REQUIRED)
@@ -101,6 +101,7 @@ const KernelCode& kernel_code(Kernel kernel) {
 file(GLOB RATSLAM_VULKAN_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_library(ratslam_engine_vulkan STATIC
     ${RATSLAM_VULKAN_SOURCES} "${PROJECT_SOURCE_DIR}/engine/kernel_params.cpp"
+    "${PROJECT_SOURCE_DIR}/engine/sad_pair.cpp"
     "${PROJECT_SOURCE_DIR}/engine/sequence_search_columns.cpp"
     ${embedded_sources} "${gen_dir}/kernels.cpp")
 target_include_directories(ratslam_engine_vulkan

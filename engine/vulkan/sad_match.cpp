@@ -288,4 +288,17 @@ SadMatch VulkanSadStore::match_among(const std::uint8_t* query, const SadQuery& 
   return best;
 }
 
+// The indexed sequence search asks for a few stretches of a few dozen templates per query frame,
+// hundreds of calls a frame: a dispatch and a fence each would cost more than the comparison, so
+// the stretch is read back and compared on the host (one query against `count` templates; the
+// transfer counters show the bytes).
+void VulkanSadStore::min_sads(const std::uint8_t* query, std::size_t first, std::size_t count,
+                              std::uint32_t* out) {
+  check_read_range("SadTemplateStore", first, count, size_, "min_sads");
+  std::vector<std::uint8_t> stretch(count * pixels_);
+  read(first, count, stretch.data());
+  for (std::size_t t = 0; t < count; ++t)
+    out[t] = best_sad(shape_, query, stretch.data() + t * pixels_);
+}
+
 }  // namespace ratslam::engine::vulkan

@@ -58,6 +58,9 @@ class VulkanSadStore final : public SadTemplateStore {
   SadMatch match_among(const std::uint8_t* query, const SadQuery& options,
                        const std::uint32_t* indices, std::size_t count) override;
   void similarity(const std::uint8_t* queries, std::size_t count, std::uint32_t* out) override;
+  //! Host comparison of the range, read back (sad_match.cpp says why).
+  void min_sads(const std::uint8_t* query, std::size_t first, std::size_t count,
+                std::uint32_t* out) override;
   void read(std::size_t first, std::size_t count, std::uint8_t* out) override;
 
   //! For VulkanSequenceSearch::push_sad_column: uploads `query` and records into `cmd` (of a

@@ -1,7 +1,7 @@
 // The distance of one descriptor to one other, in DistanceColumnStore's units (the same value
 // its column holds for that pair): for 8-bit templates the best SAD over the template shifts
 // (sad_match.hpp's geometry, an exact integer) / (255 * compared pixels); for float vectors the
-// L2 distance. The indexed search computes only the pairs its windows need, on the host.
+// L2 distance. The indexed search computes only the pairs its windows need.
 #pragma once
 
 #include <cstdint>
@@ -10,10 +10,9 @@
 
 namespace ratslam::sequence_matching {
 
-//! Best SAD of `query` against `stored` over every offset of `shape` (as SadTemplateStore's
-//! similarity() gives it).
-std::uint32_t best_sad(const engine::SadShape& shape, const std::uint8_t* query,
-                       const std::uint8_t* stored);
+//! An 8-bit layout's best SAD (engine::best_sad, SadTemplateStore::min_sads) in the column's
+//! units: sad / (255 * compared pixels), rounded to float as the column rounds it.
+float sad_distance(const DescriptorLayout& layout, std::uint32_t sad);
 
 //! layout.bytes: best_sad / (255 * compared pixels); else the L2 distance of two
 //! layout.dimension-float vectors (summed in double; the column's float sum may differ in the

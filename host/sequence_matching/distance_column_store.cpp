@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "sequence_matching/descriptor_distance.hpp"
 #include "slam/angle_constants.hpp"
 
 namespace ratslam::sequence_matching {
@@ -90,6 +91,22 @@ void DistanceColumnStore::append_frames(const std::uint8_t* bytes, const float* 
 
 std::size_t DistanceColumnStore::descriptor_bytes() const {
   return layout_.byte_size() + layout_.value_size() * sizeof(float);
+}
+
+void DistanceColumnStore::distances(const std::uint8_t* query, std::size_t first, std::size_t count,
+                                    float* out) {
+  if (!parts_.empty())
+    throw std::invalid_argument("DistanceColumnStore::distances: not for a fused layout");
+  if (sad_) {
+    sad_scratch_.resize(count);
+    sad_->min_sads(query, first, count, sad_scratch_.data());
+    for (std::size_t i = 0; i < count; ++i) out[i] = sad_distance(layout_, sad_scratch_[i]);
+    return;
+  }
+  std::vector<std::uint8_t> stored(count * descriptor_bytes());
+  read(first, count, stored.data());
+  for (std::size_t i = 0; i < count; ++i)
+    out[i] = descriptor_distance(layout_, query, stored.data() + i * descriptor_bytes());
 }
 
 void DistanceColumnStore::read(std::size_t first, std::size_t count, std::uint8_t* out) const {

@@ -9,8 +9,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "sequence_matching/descriptor_distance.hpp"
-
 namespace ratslam::sequence_matching {
 namespace {
 
@@ -132,9 +130,10 @@ std::vector<std::pair<std::size_t, std::size_t>> IndexedSequenceSearch::windows(
 }
 
 // long: one window's three steps read in order: each column's reach and its missing distances
-// (read back once for the window), the enhancement (the reference's two-pass double sums,
+// (asked for stretch by stretch), the enhancement (the reference's two-pass double sums,
 // contrast_enhancement in sequence_search.hpp), the lines.
-void IndexedSequenceSearch::score_window(std::size_t a, std::size_t b, const ReadStored& read,
+void IndexedSequenceSearch::score_window(std::size_t a, std::size_t b,
+                                         const StoredDistances& distances,
                                          std::vector<std::pair<std::size_t, float>>& out) {
   const std::size_t length = queries_.size();
   const std::size_t speeds = offsets_.size() / length;
@@ -142,7 +141,6 @@ void IndexedSequenceSearch::score_window(std::size_t a, std::size_t b, const Rea
   // Column k's entries on the lines through ends [a, b) are [lo_k, hi_k]; its enhancement reads
   // [raw_lo_k, raw_hi_k] (±R, truncated at the column's ends).
   std::vector<long long> lo(length), hi(length), raw_lo(length), raw_hi(length);
-  long long missing_lo = std::numeric_limits<long long>::max(), missing_hi = -1;
   for (std::size_t k = 0; k < length; ++k) {
     const auto n = static_cast<long long>(queries_[k].length);
     long long min_offset = offsets_[k], max_offset = offsets_[k];
@@ -154,27 +152,21 @@ void IndexedSequenceSearch::score_window(std::size_t a, std::size_t b, const Rea
     hi[k] = std::min(n - 1, static_cast<long long>(b) - 1 - min_offset);
     raw_lo[k] = std::max(0LL, lo[k] - radius);
     raw_hi[k] = std::min(n - 1, hi[k] + radius);
-    for (long long i = raw_lo[k]; lo[k] <= hi[k] && i <= raw_hi[k]; ++i)
-      if (!queries_[k].distance.has(static_cast<std::size_t>(i))) {
-        missing_lo = std::min(missing_lo, i);
-        missing_hi = std::max(missing_hi, i);
+    if (lo[k] > hi[k]) continue;
+    // The missing distances of the column's reach, a stretch of consecutive frames at a time.
+    QueryFrame& q = queries_[k];
+    for (long long i = raw_lo[k]; i <= raw_hi[k];) {
+      if (q.distance.has(static_cast<std::size_t>(i))) {
+        ++i;
+        continue;
       }
-  }
-  if (missing_hi >= 0) {
-    const auto first = static_cast<std::size_t>(missing_lo);
-    const auto count = static_cast<std::size_t>(missing_hi - missing_lo + 1);
-    read_.resize(count * descriptor_bytes_);
-    read(first, count, read_.data());
-    for (std::size_t k = 0; k < length; ++k) {
-      QueryFrame& q = queries_[k];
-      if (lo[k] > hi[k]) continue;
-      for (long long i = std::max(raw_lo[k], missing_lo); i <= std::min(raw_hi[k], missing_hi); ++i)
-        if (!q.distance.has(static_cast<std::size_t>(i)))
-          q.distance.set(
-              static_cast<std::size_t>(i),
-              descriptor_distance(
-                  layout_, q.descriptor.data(),
-                  read_.data() + static_cast<std::size_t>(i - missing_lo) * descriptor_bytes_));
+      long long end = i + 1;
+      while (end <= raw_hi[k] && !q.distance.has(static_cast<std::size_t>(end))) ++end;
+      const auto first = static_cast<std::size_t>(i), count = static_cast<std::size_t>(end - i);
+      stretch_.resize(count);
+      distances(q.descriptor.data(), first, count, stretch_.data());
+      for (std::size_t e = 0; e < count; ++e) q.distance.set(first + e, stretch_[e]);
+      i = end;
     }
   }
   for (std::size_t k = 0; k < length; ++k) {
@@ -223,7 +215,7 @@ void IndexedSequenceSearch::score_window(std::size_t a, std::size_t b, const Rea
 
 IndexedSequenceSearch::Outcome IndexedSequenceSearch::search(const FrameDescriptor& query,
                                                              std::size_t n, std::size_t end_limit,
-                                                             const ReadStored& read,
+                                                             const StoredDistances& distances,
                                                              std::vector<float>* scores) {
   Outcome outcome;
   windows_.clear();
@@ -243,7 +235,7 @@ IndexedSequenceSearch::Outcome IndexedSequenceSearch::search(const FrameDescript
 
   std::vector<std::pair<std::size_t, float>> scored;
   windows_ = windows(end_limit, &outcome.candidates);
-  for (const auto& [a, b] : windows_) score_window(a, b, read, scored);
+  for (const auto& [a, b] : windows_) score_window(a, b, distances, scored);
   outcome.scored = scored.size();
   if (scores) {
     scores->assign(n, engine::SequenceResult::kNoScore);

@@ -2,10 +2,10 @@
 // SequenceSearch (sequence_search.hpp's definitions: enhancement, lines, best and second end),
 // but over the candidate ends of a SequenceIndex only: each frame retrieves K ends, and the ends
 // within ±W of each are scored. Only the distances those windows read are computed (the
-// windows' lines, widened by the enhancement's ±R), on the host from descriptors read back from
-// where they live (DistanceColumnStore::read), and kept for the L frames that read them again,
-// so a frame costs O(K * (W + R) * L) distances plus one index query and one insertion, whatever
-// the number of stored frames.
+// windows' lines, widened by the enhancement's ±R), where the descriptors live
+// (DistanceColumnStore::distances, stretch by stretch), and kept for the L frames that read them
+// again, so a frame costs O(K * (W + R) * L) distances plus one index query and one insertion,
+// whatever the number of stored frames.
 //
 // Within its windows the result is the exhaustive search's: the enhanced values are the
 // reference's (the window truncated at the column's ends as there, summed in double in the same
@@ -43,9 +43,10 @@ engine::SequenceResult best_and_second(const std::vector<std::pair<std::size_t, 
 
 class IndexedSequenceSearch {
  public:
-  //! Copies stored descriptors first .. first + count - 1 into out (descriptor_bytes each, as
-  //! DistanceColumnStore::read gives them).
-  using ReadStored = std::function<void(std::size_t first, std::size_t count, std::uint8_t* out)>;
+  //! out[i] = distance of `query` (a descriptor's bytes, as DistanceColumnStore::read gives it)
+  //! to stored frame first + i, i < count (DistanceColumnStore::distances).
+  using StoredDistances = std::function<void(const std::uint8_t* query, std::size_t first,
+                                             std::size_t count, float* out)>;
 
   //! layout: not fused (std::invalid_argument). params: validated, enabled (length > 0).
   IndexedSequenceSearch(const DescriptorLayout& layout, const SequenceParams& params);
@@ -71,7 +72,7 @@ class IndexedSequenceSearch {
   //! [0, end_limit). As SequenceSearch: n = 0 pushes nothing. `scores`, if set, gets every
   //! stored frame's score as an end (+infinity outside the windows).
   Outcome search(const FrameDescriptor& query, std::size_t n, std::size_t end_limit,
-                 const ReadStored& read, std::vector<float>* scores = nullptr);
+                 const StoredDistances& distances, std::vector<float>* scores = nullptr);
   //! The last searched query becomes stored frame n (process(): the frame is appended).
   void store_last_query();
   //! A new session (localisation): the query frames and their running statistics are dropped;
@@ -94,15 +95,13 @@ class IndexedSequenceSearch {
     std::size_t length = 0;                // stored frames it is compared with
     SparseDistanceCache distance;          // stored frame -> distance, as computed
   };
-  //! Computes (and caches) the distances of every query frame to stored frames [lo, hi].
-  void fill_distances(std::size_t lo, std::size_t hi, const ReadStored& read);
   //! Merged, sorted windows [begin, end) of ends around the retrieved candidates.
   //! Pushes a query frame compared with n stored frames, and its index vector.
   void push_query(const std::uint8_t* bytes, const float* values, std::size_t n);
   std::vector<std::pair<std::size_t, std::size_t>> windows(std::size_t end_limit,
                                                            std::size_t* candidates);
   //! scores of ends [a, b) appended to `out` as (end, score).
-  void score_window(std::size_t a, std::size_t b, const ReadStored& read,
+  void score_window(std::size_t a, std::size_t b, const StoredDistances& distances,
                     std::vector<std::pair<std::size_t, float>>& out);
 
   DescriptorLayout layout_;
@@ -117,7 +116,7 @@ class IndexedSequenceSearch {
   std::vector<float> last_vector_;           // the last query's index vector
   std::deque<std::vector<float>> replayed_;  // the newest L replayed frames' vectors
   std::deque<QueryFrame> queries_;           // newest first, at most L
-  std::vector<std::uint8_t> read_;           // scratch: stored descriptors read back
+  std::vector<float> stretch_;               // scratch: one stretch's distances
   std::vector<float> raw_;  // scratch: one column's distances over a window's reach
   std::vector<std::vector<float>> enhanced_;
   std::vector<long long> enhanced_first_;

@@ -47,8 +47,8 @@ SequenceDecision SequenceViewCells::indexed_search(const FrameDescriptor& d,
   const std::size_t n = store_.size();
   const IndexedSequenceSearch::Outcome found = indexed_->search(
       d, n, end_limit,
-      [this](std::size_t first, std::size_t count, std::uint8_t* out) {
-        store_.read(first, count, out);
+      [this](const std::uint8_t* query, std::size_t first, std::size_t count, float* out) {
+        store_.distances(query, first, count, out);
       },
       keep_scores_ ? &scores_ : nullptr);
   if (!found.searched) return decision;

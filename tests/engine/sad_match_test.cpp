@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <random>
+#include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "ratslam/engine/backend.hpp"
@@ -222,6 +224,45 @@ TEST_P(SadMatchTest, ReadGivesBackTheAppendedTemplates) {
     actual_->read(40, 0, part.data());  // nothing, at the end
     EXPECT_THROW(actual_->read(38, 3, part.data()), std::out_of_range);
   }
+}
+
+// min_sads over a stretch is the similarity row's stretch (computed by the reference, each
+// template alone), and best_sad of the pair is the same number; the hand-computed case above
+// gives 9 at its middle offset.
+TEST_P(SadMatchTest, MinSadsOverAStretchAreTheSimilarityRowsStretch) {
+  std::mt19937 rng(12);
+  for (const SadShape& shape : shapes()) {
+    SCOPED_TRACE(testing::Message()
+                 << shape.width << "x" << shape.height << (shape.panoramic ? " panoramic" : ""));
+    const std::size_t bytes = template_bytes(shape);
+    const std::vector<std::uint8_t> pixels = test::drifting_templates(shape, 40, rng);
+    fill(shape, pixels);
+    const std::vector<std::uint8_t> query(pixels.begin() + 17 * bytes, pixels.begin() + 18 * bytes);
+    std::vector<std::uint32_t> row(40);
+    expected_->similarity(query.data(), 1, row.data());
+    for (const auto& [first, count] :
+         {std::pair<std::size_t, std::size_t>{0, 40}, {11, 13}, {39, 1}, {40, 0}}) {
+      std::vector<std::uint32_t> got(count + 1, 7u);  // one past the stretch: left alone
+      actual_->min_sads(query.data(), first, count, got.data());
+      for (std::size_t i = 0; i < count; ++i) {
+        EXPECT_EQ(got[i], row[first + i]) << "template " << first + i;
+        EXPECT_EQ(best_sad(shape, query.data(), pixels.data() + (first + i) * bytes),
+                  row[first + i]);
+      }
+      EXPECT_EQ(got[count], 7u);
+    }
+    EXPECT_EQ(row[17], 0u);  // the query is template 17
+    std::vector<std::uint32_t> out(3);
+    EXPECT_THROW(actual_->min_sads(query.data(), 38, 3, out.data()), std::out_of_range);
+  }
+  const SadShape shape = test::sad_shape(4, 2, 1, 1, false);
+  const std::vector<std::uint8_t> templ = {10, 20, 30, 40, 50, 60, 70, 80};
+  const std::vector<std::uint8_t> query = {0, 21, 33, 0, 0, 64, 69, 0};
+  fill(shape, templ);
+  std::uint32_t sad = 0;
+  actual_->min_sads(query.data(), 0, 1, &sad);
+  EXPECT_EQ(sad, 9u);
+  EXPECT_EQ(best_sad(shape, query.data(), templ.data()), 9u);
 }
 
 RATSLAM_INSTANTIATE_BACKEND_SUITE(SadMatchTest);

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <opencv2/core.hpp>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "common/parameter_check.hpp"
@@ -303,6 +304,29 @@ TEST(DescriptorDistance, EqualsTheColumnStoresDistance) {
     for (std::size_t i = 0; i < stored.size(); ++i)
       EXPECT_EQ(descriptor_distance(layout, query.bytes.data(), stored[i].bytes.data()), column[i])
           << "panoramic " << panoramic << " entry " << i;
+    // A stretch, as the indexed search asks for it: the column's values.
+    std::vector<float> stretch(4);
+    store.distances(query.bytes.data(), 2, 4, stretch.data());
+    for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(stretch[i], column[2 + i]) << i;
+    EXPECT_THROW(store.distances(query.bytes.data(), 5, 4, stretch.data()), std::out_of_range);
+  }
+  {  // floats: read back and compared on the host, the same values as the column's
+    DescriptorLayout floats;
+    floats.bytes = false;
+    floats.dimension = 3;
+    DistanceColumnStore store(floats, backend);
+    std::vector<FrameDescriptor> stored(5);
+    for (std::size_t k = 0; k < stored.size(); ++k) {
+      stored[k].values = {static_cast<float>(k), 1.0f, -2.0f * static_cast<float>(k)};
+      store.append(stored[k]);
+    }
+    const FrameDescriptor& query = stored[1];
+    std::vector<float> column(stored.size()), stretch(3);
+    store.column(query, column.data());
+    store.distances(reinterpret_cast<const std::uint8_t*>(query.values.data()), 1, 3,
+                    stretch.data());
+    EXPECT_EQ(stretch[0], 0.0f);
+    for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(stretch[i], column[1 + i], 1e-5f) << i;
   }
   // Float vectors: the L2 distance (3-4-5).
   DescriptorLayout floats;

@@ -92,6 +92,14 @@ class SadTemplateStore {
   //! over all offsets (no prefilter). queries: count * width*height bytes.
   virtual void similarity(const std::uint8_t* queries, std::size_t count, std::uint32_t* out) = 0;
 
+  //! similarity()'s row for one query over a range of templates: out[i] = best SAD of `query`
+  //! against template first + i over all offsets (no prefilter), i < count. Throws
+  //! std::out_of_range beyond size(). The indexed sequence search asks for the stretches its
+  //! windows read, so a frame costs O(count), not O(size()). Vulkan reads the range back and
+  //! compares on the host (vulkan/sad_match.cpp says why).
+  virtual void min_sads(const std::uint8_t* query, std::size_t first, std::size_t count,
+                        std::uint32_t* out) = 0;
+
   //! Copies templates first, ..., first + count - 1 into `out` as append() took them (count *
   //! width*height bytes), so a caller that saves them needs no copy of its own. Throws
   //! std::out_of_range beyond size(). Vulkan reads them back from the device.
@@ -101,5 +109,10 @@ class SadTemplateStore {
   explicit SadTemplateStore(const SadShape& shape) : shape_(shape) {}
   SadShape shape_;
 };
+
+//! The best SAD of one pair of templates (each width*height bytes, row-major) over every offset
+//! of `shape`: what similarity() gives for that pair. The host fallbacks' comparison.
+std::uint32_t best_sad(const SadShape& shape, const std::uint8_t* query,
+                       const std::uint8_t* stored);
 
 }  // namespace ratslam::engine
