@@ -147,7 +147,7 @@ class SadStore final : public SadTemplateStore {
   SadMatch match_among(const std::uint8_t* query, const SadQuery& options,
                        const std::uint32_t* indices, std::size_t count) override;
   void similarity(const std::uint8_t* queries, std::size_t count, std::uint32_t* out) override;
-  void min_sads(const std::uint8_t* query, std::size_t first, std::size_t count,
+  void min_sads(const std::uint8_t* query, const StoreRange* ranges, std::size_t count,
                 std::uint32_t* out) override;
   void read(std::size_t first, std::size_t count, std::uint8_t* out) override;
 
@@ -424,13 +424,18 @@ void SadStore::similarity(const std::uint8_t* queries, std::size_t count, std::u
 }
 
 // One thread: the stretches asked for are a few dozen templates, less than a task's overhead.
-void SadStore::min_sads(const std::uint8_t* query, std::size_t first, std::size_t count,
+void SadStore::min_sads(const std::uint8_t* query, const StoreRange* ranges, std::size_t count,
                         std::uint32_t* out) {
-  check_read_range("SadTemplateStore", first, count, size(), "min_sads");
+  for (std::size_t r = 0; r < count; ++r)
+    check_read_range("SadTemplateStore", ranges[r].first, ranges[r].count, size(), "min_sads");
   if (count == 0) return;
   const Query prepared = prepare(query, 0);
-  cpu::min_sads(query_run(prepared), templ(first), stride_, count, run_, offsets_,
-                static_cast<std::size_t>(shape_.step) * height_, out);
+  for (std::size_t r = 0; r < count; ++r) {
+    if (ranges[r].count > 0)
+      cpu::min_sads(query_run(prepared), templ(ranges[r].first), stride_, ranges[r].count, run_,
+                    offsets_, static_cast<std::size_t>(shape_.step) * height_, out);
+    out += ranges[r].count;
+  }
 }
 
 }  // namespace

@@ -92,15 +92,17 @@ class SadStore final : public SadTemplateStore {
     return best;
   }
 
-  void min_sads(const std::uint8_t* query, std::size_t first, std::size_t count,
+  void min_sads(const std::uint8_t* query, const StoreRange* ranges, std::size_t count,
                 std::uint32_t* out) override {
-    check_read_range("SadTemplateStore", first, count, size(), "min_sads");
-    for (std::size_t i = 0; i < count; ++i) {
-      double sad = kInfinity;
-      int offset = 0;
-      scan_offsets(query, templ(first + i), sad, offset);
-      out[i] = static_cast<std::uint32_t>(sad);
-    }
+    for (std::size_t r = 0; r < count; ++r)
+      check_read_range("SadTemplateStore", ranges[r].first, ranges[r].count, size(), "min_sads");
+    for (std::size_t r = 0; r < count; ++r)
+      for (std::size_t i = 0; i < ranges[r].count; ++i) {
+        double sad = kInfinity;
+        int offset = 0;
+        scan_offsets(query, templ(ranges[r].first + i), sad, offset);
+        *out++ = static_cast<std::uint32_t>(sad);
+      }
   }
 
   void similarity(const std::uint8_t* queries, std::size_t count, std::uint32_t* out) override {

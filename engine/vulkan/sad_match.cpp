@@ -288,17 +288,21 @@ SadMatch VulkanSadStore::match_among(const std::uint8_t* query, const SadQuery& 
   return best;
 }
 
-// The indexed sequence search asks for a few stretches of a few dozen templates per query frame,
-// hundreds of calls a frame: a dispatch and a fence each would cost more than the comparison, so
-// the stretch is read back and compared on the host (one query against `count` templates; the
-// transfer counters show the bytes).
-void VulkanSadStore::min_sads(const std::uint8_t* query, std::size_t first, std::size_t count,
-                              std::uint32_t* out) {
-  check_read_range("SadTemplateStore", first, count, size_, "min_sads");
-  std::vector<std::uint8_t> stretch(count * pixels_);
-  read(first, count, stretch.data());
-  for (std::size_t t = 0; t < count; ++t)
-    out[t] = best_sad(shape_, query, stretch.data() + t * pixels_);
+// Host fallback: the stretches are read back and compared on the host, so the bytes moved grow
+// with what the indexed sequence search's windows read (the transfer counters show them), not
+// with the store. A shader over the ranges (one dispatch per query frame) would return only the
+// SADs; it is not written yet (docs/performance.md, "Lifelong run").
+void VulkanSadStore::min_sads(const std::uint8_t* query, const StoreRange* ranges,
+                              std::size_t count, std::uint32_t* out) {
+  for (std::size_t r = 0; r < count; ++r)
+    check_read_range("SadTemplateStore", ranges[r].first, ranges[r].count, size_, "min_sads");
+  std::vector<std::uint8_t> stretch;
+  for (std::size_t r = 0; r < count; ++r) {
+    stretch.resize(ranges[r].count * pixels_);
+    read(ranges[r].first, ranges[r].count, stretch.data());
+    for (std::size_t t = 0; t < ranges[r].count; ++t)
+      *out++ = best_sad(shape_, query, stretch.data() + t * pixels_);
+  }
 }
 
 }  // namespace ratslam::engine::vulkan

@@ -59,7 +59,7 @@ class VulkanSadStore final : public SadTemplateStore {
                        const std::uint32_t* indices, std::size_t count) override;
   void similarity(const std::uint8_t* queries, std::size_t count, std::uint32_t* out) override;
   //! Host comparison of the range, read back (sad_match.cpp says why).
-  void min_sads(const std::uint8_t* query, std::size_t first, std::size_t count,
+  void min_sads(const std::uint8_t* query, const StoreRange* ranges, std::size_t count,
                 std::uint32_t* out) override;
   void read(std::size_t first, std::size_t count, std::uint8_t* out) override;
 

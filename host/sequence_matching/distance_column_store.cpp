@@ -93,20 +93,25 @@ std::size_t DistanceColumnStore::descriptor_bytes() const {
   return layout_.byte_size() + layout_.value_size() * sizeof(float);
 }
 
-void DistanceColumnStore::distances(const std::uint8_t* query, std::size_t first, std::size_t count,
-                                    float* out) {
+void DistanceColumnStore::distances(const std::uint8_t* query, const engine::StoreRange* ranges,
+                                    std::size_t count, float* out) {
   if (!parts_.empty())
     throw std::invalid_argument("DistanceColumnStore::distances: not for a fused layout");
+  std::size_t total = 0;
+  for (std::size_t r = 0; r < count; ++r) total += ranges[r].count;
   if (sad_) {
-    sad_scratch_.resize(count);
-    sad_->min_sads(query, first, count, sad_scratch_.data());
-    for (std::size_t i = 0; i < count; ++i) out[i] = sad_distance(layout_, sad_scratch_[i]);
+    sad_scratch_.resize(total);
+    sad_->min_sads(query, ranges, count, sad_scratch_.data());
+    for (std::size_t i = 0; i < total; ++i) out[i] = sad_distance(layout_, sad_scratch_[i]);
     return;
   }
-  std::vector<std::uint8_t> stored(count * descriptor_bytes());
-  read(first, count, stored.data());
-  for (std::size_t i = 0; i < count; ++i)
-    out[i] = descriptor_distance(layout_, query, stored.data() + i * descriptor_bytes());
+  std::vector<std::uint8_t> stored;
+  for (std::size_t r = 0; r < count; ++r) {
+    stored.resize(ranges[r].count * descriptor_bytes());
+    read(ranges[r].first, ranges[r].count, stored.data());
+    for (std::size_t i = 0; i < ranges[r].count; ++i)
+      *out++ = descriptor_distance(layout_, query, stored.data() + i * descriptor_bytes());
+  }
 }
 
 void DistanceColumnStore::read(std::size_t first, std::size_t count, std::uint8_t* out) const {

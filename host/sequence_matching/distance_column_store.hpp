@@ -51,12 +51,14 @@ class DistanceColumnStore {
 
   //! out[i] = distance of `query` to stored descriptor i, for every i < size().
   void column(const FrameDescriptor& query, float* out);
-  //! out[i] = distance of `query` (descriptor_bytes() bytes, as read() gives a descriptor) to
-  //! stored descriptor first + i, i < count: column()'s values over a stretch, at O(count).
-  //! 8-bit: the backend's SadTemplateStore::min_sads where the descriptors are; floats: read
-  //! back and compared on the host (descriptor_distance). Not fused (std::invalid_argument);
-  //! std::out_of_range beyond size().
-  void distances(const std::uint8_t* query, std::size_t first, std::size_t count, float* out);
+  //! The distances of `query` (descriptor_bytes() bytes, as read() gives a descriptor) to the
+  //! stored descriptors of each of the `count` ranges in turn, one after another into out:
+  //! column()'s values over stretches, at O(what they hold). 8-bit: the backend's
+  //! SadTemplateStore::min_sads where the descriptors are; floats: read back and compared on the
+  //! host (descriptor_distance). Not fused (std::invalid_argument); std::out_of_range beyond
+  //! size().
+  void distances(const std::uint8_t* query, const engine::StoreRange* ranges, std::size_t count,
+                 float* out);
   //! Pushes the column of `query` against stored descriptors [0, n) (n <= size(); default all)
   //! into `search`, as column() then search.push_column() would (a fused column normalised over
   //! those n, as columns(..., against = n)). Not fused, the backend computes it where the

@@ -62,6 +62,15 @@ IndexedSequenceSearch::IndexedSequenceSearch(const DescriptorLayout& layout,
       enhanced_first_(static_cast<std::size_t>(params.length)) {
   min_offset_ = *std::min_element(offsets_.begin(), offsets_.end());
   max_offset_ = *std::max_element(offsets_.begin(), offsets_.end());
+  const auto length = static_cast<std::size_t>(params.length);
+  const std::size_t speeds = offsets_.size() / length;
+  column_min_offset_.assign(length, std::numeric_limits<long long>::max());
+  column_max_offset_.assign(length, std::numeric_limits<long long>::min());
+  for (std::size_t k = 0; k < length; ++k)
+    for (std::size_t s = 0; s < speeds; ++s) {
+      column_min_offset_[k] = std::min<long long>(column_min_offset_[k], offsets_[s * length + k]);
+      column_max_offset_[k] = std::max<long long>(column_max_offset_[k], offsets_[s * length + k]);
+    }
 }
 
 void IndexedSequenceSearch::replay_stored(const std::uint8_t* bytes, const float* values) {
@@ -129,72 +138,94 @@ std::vector<std::pair<std::size_t, std::size_t>> IndexedSequenceSearch::windows(
   return out;
 }
 
-// long: one window's three steps read in order: each column's reach and its missing distances
-// (asked for stretch by stretch), the enhancement (the reference's two-pass double sums,
-// contrast_enhancement in sequence_search.hpp), the lines.
+IndexedSequenceSearch::ColumnReach IndexedSequenceSearch::reach(std::size_t a, std::size_t b,
+                                                                std::size_t k) const {
+  const auto n = static_cast<long long>(queries_[k].length);
+  const auto radius = static_cast<long long>(params_.enhancement_radius);
+  ColumnReach r;
+  r.lo = std::max(0LL, static_cast<long long>(a) - column_max_offset_[k]);
+  r.hi = std::min(n - 1, static_cast<long long>(b) - 1 - column_min_offset_[k]);
+  r.raw_lo = std::max(0LL, r.lo - radius);
+  r.raw_hi = std::min(n - 1, r.hi + radius);
+  return r;
+}
+
+void IndexedSequenceSearch::fill_distances(
+    const std::vector<std::pair<std::size_t, std::size_t>>& windows,
+    const StoredDistances& distances) {
+  for (std::size_t k = 0; k < queries_.size(); ++k) {
+    QueryFrame& q = queries_[k];
+    missing_.clear();
+    long long scanned = -1;  // the windows ascend, so their reaches do: each entry looked at once
+    for (const auto& [a, b] : windows) {
+      const ColumnReach r = reach(a, b, k);
+      if (r.lo > r.hi) continue;
+      for (long long i = std::max(r.raw_lo, scanned + 1); i <= r.raw_hi; ++i) {
+        if (q.distance.has(static_cast<std::size_t>(i))) continue;
+        const auto at = static_cast<std::size_t>(i);
+        if (!missing_.empty() && missing_.back().first + missing_.back().count == at)
+          ++missing_.back().count;
+        else
+          missing_.push_back({at, 1});
+      }
+      scanned = std::max(scanned, r.raw_hi);
+    }
+    if (missing_.empty()) continue;
+    std::size_t total = 0;
+    for (const engine::StoreRange& m : missing_) total += m.count;
+    stretch_.resize(total);
+    distances(q.descriptor.data(), missing_.data(), missing_.size(), stretch_.data());
+    std::size_t e = 0;
+    for (const engine::StoreRange& m : missing_)
+      for (std::size_t i = 0; i < m.count; ++i) q.distance.set(m.first + i, stretch_[e++]);
+  }
+}
+
+// long: one window's two steps read in order: each column's enhancement over the window's
+// reach (the reference's two-pass double sums, contrast_enhancement in sequence_search.hpp;
+// each entry computed once per query frame and kept), then the lines.
 void IndexedSequenceSearch::score_window(std::size_t a, std::size_t b,
-                                         const StoredDistances& distances,
                                          std::vector<std::pair<std::size_t, float>>& out) {
   const std::size_t length = queries_.size();
   const std::size_t speeds = offsets_.size() / length;
   const auto radius = static_cast<long long>(params_.enhancement_radius);
-  // Column k's entries on the lines through ends [a, b) are [lo_k, hi_k]; its enhancement reads
-  // [raw_lo_k, raw_hi_k] (±R, truncated at the column's ends).
-  std::vector<long long> lo(length), hi(length), raw_lo(length), raw_hi(length);
-  for (std::size_t k = 0; k < length; ++k) {
-    const auto n = static_cast<long long>(queries_[k].length);
-    long long min_offset = offsets_[k], max_offset = offsets_[k];
-    for (std::size_t s = 0; s < speeds; ++s) {
-      min_offset = std::min<long long>(min_offset, offsets_[s * length + k]);
-      max_offset = std::max<long long>(max_offset, offsets_[s * length + k]);
-    }
-    lo[k] = std::max(0LL, static_cast<long long>(a) - max_offset);
-    hi[k] = std::min(n - 1, static_cast<long long>(b) - 1 - min_offset);
-    raw_lo[k] = std::max(0LL, lo[k] - radius);
-    raw_hi[k] = std::min(n - 1, hi[k] + radius);
-    if (lo[k] > hi[k]) continue;
-    // The missing distances of the column's reach, a stretch of consecutive frames at a time.
-    QueryFrame& q = queries_[k];
-    for (long long i = raw_lo[k]; i <= raw_hi[k];) {
-      if (q.distance.has(static_cast<std::size_t>(i))) {
-        ++i;
-        continue;
-      }
-      long long end = i + 1;
-      while (end <= raw_hi[k] && !q.distance.has(static_cast<std::size_t>(end))) ++end;
-      const auto first = static_cast<std::size_t>(i), count = static_cast<std::size_t>(end - i);
-      stretch_.resize(count);
-      distances(q.descriptor.data(), first, count, stretch_.data());
-      for (std::size_t e = 0; e < count; ++e) q.distance.set(first + e, stretch_[e]);
-      i = end;
-    }
-  }
   for (std::size_t k = 0; k < length; ++k) {
     QueryFrame& q = queries_[k];
     const auto n = static_cast<long long>(q.length);
+    const ColumnReach r = reach(a, b, k);
     enhanced_[k].clear();
-    enhanced_first_[k] = lo[k];
-    if (lo[k] > hi[k]) continue;
-    raw_.resize(static_cast<std::size_t>(raw_hi[k] - raw_lo[k] + 1));
-    for (long long i = raw_lo[k]; i <= raw_hi[k]; ++i)
-      raw_[static_cast<std::size_t>(i - raw_lo[k])] = q.distance.get(static_cast<std::size_t>(i));
-    enhanced_[k].resize(static_cast<std::size_t>(hi[k] - lo[k] + 1));
-    for (long long i = lo[k]; i <= hi[k]; ++i) {
+    enhanced_first_[k] = r.lo;
+    if (r.lo > r.hi) continue;
+    enhanced_[k].resize(static_cast<std::size_t>(r.hi - r.lo + 1));
+    bool copied = false;  // raw_ holds the reach's distances
+    for (long long i = r.lo; i <= r.hi; ++i) {
+      float& e = enhanced_[k][static_cast<std::size_t>(i - r.lo)];
+      if (q.enhanced.has(static_cast<std::size_t>(i))) {
+        e = q.enhanced.get(static_cast<std::size_t>(i));
+        continue;
+      }
+      if (!copied) {
+        raw_.resize(static_cast<std::size_t>(r.raw_hi - r.raw_lo + 1));
+        for (long long w = r.raw_lo; w <= r.raw_hi; ++w)
+          raw_[static_cast<std::size_t>(w - r.raw_lo)] =
+              q.distance.get(static_cast<std::size_t>(w));
+        copied = true;
+      }
       const long long w_lo = std::max(0LL, i - radius), w_hi = std::min(n - 1, i + radius);
       double sum = 0.0;
-      for (long long w = w_lo; w <= w_hi; ++w) sum += raw_[static_cast<std::size_t>(w - raw_lo[k])];
+      for (long long w = w_lo; w <= w_hi; ++w) sum += raw_[static_cast<std::size_t>(w - r.raw_lo)];
       const double count = static_cast<double>(w_hi - w_lo + 1);
       const double mean = sum / count;
       double squares = 0.0;
       for (long long w = w_lo; w <= w_hi; ++w) {
-        const double d = raw_[static_cast<std::size_t>(w - raw_lo[k])] - mean;
+        const double d = raw_[static_cast<std::size_t>(w - r.raw_lo)] - mean;
         squares += d * d;
       }
       const double spread = std::sqrt(squares / count);
-      const double d = raw_[static_cast<std::size_t>(i - raw_lo[k])];
-      enhanced_[k][static_cast<std::size_t>(i - lo[k])] =
-          spread <= 1e-12 * std::max(1.0, std::abs(mean)) ? 0.0f
+      const double d = raw_[static_cast<std::size_t>(i - r.raw_lo)];
+      e = spread <= 1e-12 * std::max(1.0, std::abs(mean)) ? 0.0f
                                                           : static_cast<float>((d - mean) / spread);
+      q.enhanced.set(static_cast<std::size_t>(i), e);
     }
   }
   for (std::size_t j = a; j < b; ++j) {
@@ -235,7 +266,8 @@ IndexedSequenceSearch::Outcome IndexedSequenceSearch::search(const FrameDescript
 
   std::vector<std::pair<std::size_t, float>> scored;
   windows_ = windows(end_limit, &outcome.candidates);
-  for (const auto& [a, b] : windows_) score_window(a, b, distances, scored);
+  fill_distances(windows_, distances);
+  for (const auto& [a, b] : windows_) score_window(a, b, scored);
   outcome.scored = scored.size();
   if (scores) {
     scores->assign(n, engine::SequenceResult::kNoScore);

@@ -43,10 +43,11 @@ engine::SequenceResult best_and_second(const std::vector<std::pair<std::size_t, 
 
 class IndexedSequenceSearch {
  public:
-  //! out[i] = distance of `query` (a descriptor's bytes, as DistanceColumnStore::read gives it)
-  //! to stored frame first + i, i < count (DistanceColumnStore::distances).
-  using StoredDistances = std::function<void(const std::uint8_t* query, std::size_t first,
-                                             std::size_t count, float* out)>;
+  //! The distances of `query` (a descriptor's bytes, as DistanceColumnStore::read gives it) to
+  //! the stored frames of each of `count` ranges in turn, one after another into out
+  //! (DistanceColumnStore::distances).
+  using StoredDistances = std::function<void(
+      const std::uint8_t* query, const engine::StoreRange* ranges, std::size_t count, float* out)>;
 
   //! layout: not fused (std::invalid_argument). params: validated, enabled (length > 0).
   IndexedSequenceSearch(const DescriptorLayout& layout, const SequenceParams& params);
@@ -94,21 +95,32 @@ class IndexedSequenceSearch {
     std::vector<std::uint8_t> descriptor;  // its bytes (floats as bytes)
     std::size_t length = 0;                // stored frames it is compared with
     SparseDistanceCache distance;          // stored frame -> distance, as computed
+    SparseDistanceCache enhanced;          // stored frame -> enhanced distance, as computed
   };
+  //! Column k's entries on the lines through ends [a, b) are [lo, hi]; its enhancement reads
+  //! [raw_lo, raw_hi] (±R, truncated at the column's ends). Empty when lo > hi.
+  struct ColumnReach {
+    long long lo = 0, hi = -1, raw_lo = 0, raw_hi = -1;
+  };
+  ColumnReach reach(std::size_t a, std::size_t b, std::size_t k) const;
+  //! Computes (and caches) every query frame's missing distances that the windows read: one
+  //! call of `distances` per query frame, over the stretches it lacks.
+  void fill_distances(const std::vector<std::pair<std::size_t, std::size_t>>& windows,
+                      const StoredDistances& distances);
   //! Merged, sorted windows [begin, end) of ends around the retrieved candidates.
   //! Pushes a query frame compared with n stored frames, and its index vector.
   void push_query(const std::uint8_t* bytes, const float* values, std::size_t n);
   std::vector<std::pair<std::size_t, std::size_t>> windows(std::size_t end_limit,
                                                            std::size_t* candidates);
   //! scores of ends [a, b) appended to `out` as (end, score).
-  void score_window(std::size_t a, std::size_t b, const StoredDistances& distances,
-                    std::vector<std::pair<std::size_t, float>>& out);
+  void score_window(std::size_t a, std::size_t b, std::vector<std::pair<std::size_t, float>>& out);
 
   DescriptorLayout layout_;
   SequenceParams params_;
   std::size_t descriptor_bytes_;
   std::vector<std::int32_t> offsets_;  // line_offsets(): speeds x L
   std::int32_t min_offset_ = 0, max_offset_ = 0;
+  std::vector<long long> column_min_offset_, column_max_offset_;  // over the speeds, per column
   IndexVectorMaker stored_maker_;   // the stored frames' running statistics
   IndexVectorMaker session_maker_;  // a localisation session's own
   bool in_session_ = false;
@@ -116,7 +128,8 @@ class IndexedSequenceSearch {
   std::vector<float> last_vector_;           // the last query's index vector
   std::deque<std::vector<float>> replayed_;  // the newest L replayed frames' vectors
   std::deque<QueryFrame> queries_;           // newest first, at most L
-  std::vector<float> stretch_;               // scratch: one stretch's distances
+  std::vector<engine::StoreRange> missing_;  // scratch: one query frame's missing stretches
+  std::vector<float> stretch_;               // scratch: their distances
   std::vector<float> raw_;  // scratch: one column's distances over a window's reach
   std::vector<std::vector<float>> enhanced_;
   std::vector<long long> enhanced_first_;

@@ -47,9 +47,8 @@ SequenceDecision SequenceViewCells::indexed_search(const FrameDescriptor& d,
   const std::size_t n = store_.size();
   const IndexedSequenceSearch::Outcome found = indexed_->search(
       d, n, end_limit,
-      [this](const std::uint8_t* query, std::size_t first, std::size_t count, float* out) {
-        store_.distances(query, first, count, out);
-      },
+      [this](const std::uint8_t* query, const engine::StoreRange* ranges, std::size_t count,
+             float* out) { store_.distances(query, ranges, count, out); },
       keep_scores_ ? &scores_ : nullptr);
   if (!found.searched) return decision;
   // Only the windows' distances are computed: the best end's is kept for the match error.

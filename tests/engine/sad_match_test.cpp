@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <random>
 #include <stdexcept>
-#include <utility>
 #include <vector>
 
 #include "ratslam/engine/backend.hpp"
@@ -240,27 +239,30 @@ TEST_P(SadMatchTest, MinSadsOverAStretchAreTheSimilarityRowsStretch) {
     const std::vector<std::uint8_t> query(pixels.begin() + 17 * bytes, pixels.begin() + 18 * bytes);
     std::vector<std::uint32_t> row(40);
     expected_->similarity(query.data(), 1, row.data());
-    for (const auto& [first, count] :
-         {std::pair<std::size_t, std::size_t>{0, 40}, {11, 13}, {39, 1}, {40, 0}}) {
-      std::vector<std::uint32_t> got(count + 1, 7u);  // one past the stretch: left alone
-      actual_->min_sads(query.data(), first, count, got.data());
-      for (std::size_t i = 0; i < count; ++i) {
-        EXPECT_EQ(got[i], row[first + i]) << "template " << first + i;
-        EXPECT_EQ(best_sad(shape, query.data(), pixels.data() + (first + i) * bytes),
-                  row[first + i]);
+    // Several stretches in one call, one after another; an empty one, and the store's end.
+    const std::vector<StoreRange> ranges = {{0, 40}, {11, 13}, {30, 0}, {39, 1}, {40, 0}};
+    std::vector<std::uint32_t> got(54 + 1, 7u);  // one past the stretches: left alone
+    actual_->min_sads(query.data(), ranges.data(), ranges.size(), got.data());
+    std::size_t at = 0;
+    for (const StoreRange& r : ranges)
+      for (std::size_t i = 0; i < r.count; ++i, ++at) {
+        EXPECT_EQ(got[at], row[r.first + i]) << "template " << r.first + i;
+        EXPECT_EQ(best_sad(shape, query.data(), pixels.data() + (r.first + i) * bytes),
+                  row[r.first + i]);
       }
-      EXPECT_EQ(got[count], 7u);
-    }
+    EXPECT_EQ(at, 54u);
+    EXPECT_EQ(got[54], 7u);
     EXPECT_EQ(row[17], 0u);  // the query is template 17
-    std::vector<std::uint32_t> out(3);
-    EXPECT_THROW(actual_->min_sads(query.data(), 38, 3, out.data()), std::out_of_range);
+    const StoreRange beyond[2] = {{0, 2}, {38, 3}};
+    EXPECT_THROW(actual_->min_sads(query.data(), beyond, 2, got.data()), std::out_of_range);
   }
   const SadShape shape = test::sad_shape(4, 2, 1, 1, false);
   const std::vector<std::uint8_t> templ = {10, 20, 30, 40, 50, 60, 70, 80};
   const std::vector<std::uint8_t> query = {0, 21, 33, 0, 0, 64, 69, 0};
   fill(shape, templ);
   std::uint32_t sad = 0;
-  actual_->min_sads(query.data(), 0, 1, &sad);
+  const StoreRange only{0, 1};
+  actual_->min_sads(query.data(), &only, 1, &sad);
   EXPECT_EQ(sad, 9u);
   EXPECT_EQ(best_sad(shape, query.data(), templ.data()), 9u);
 }

@@ -305,10 +305,14 @@ TEST(DescriptorDistance, EqualsTheColumnStoresDistance) {
       EXPECT_EQ(descriptor_distance(layout, query.bytes.data(), stored[i].bytes.data()), column[i])
           << "panoramic " << panoramic << " entry " << i;
     // A stretch, as the indexed search asks for it: the column's values.
+    const engine::StoreRange ranges[2] = {{2, 3}, {6, 1}};
     std::vector<float> stretch(4);
-    store.distances(query.bytes.data(), 2, 4, stretch.data());
-    for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(stretch[i], column[2 + i]) << i;
-    EXPECT_THROW(store.distances(query.bytes.data(), 5, 4, stretch.data()), std::out_of_range);
+    store.distances(query.bytes.data(), ranges, 2, stretch.data());
+    for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(stretch[i], column[2 + i]) << i;
+    EXPECT_EQ(stretch[3], column[6]);
+    const engine::StoreRange beyond{5, 4};
+    EXPECT_THROW(store.distances(query.bytes.data(), &beyond, 1, stretch.data()),
+                 std::out_of_range);
   }
   {  // floats: read back and compared on the host, the same values as the column's
     DescriptorLayout floats;
@@ -323,7 +327,8 @@ TEST(DescriptorDistance, EqualsTheColumnStoresDistance) {
     const FrameDescriptor& query = stored[1];
     std::vector<float> column(stored.size()), stretch(3);
     store.column(query, column.data());
-    store.distances(reinterpret_cast<const std::uint8_t*>(query.values.data()), 1, 3,
+    const engine::StoreRange range{1, 3};
+    store.distances(reinterpret_cast<const std::uint8_t*>(query.values.data()), &range, 1,
                     stretch.data());
     EXPECT_EQ(stretch[0], 0.0f);
     for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(stretch[i], column[1 + i], 1e-5f) << i;

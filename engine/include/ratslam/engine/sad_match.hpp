@@ -61,6 +61,12 @@ struct SadPerTemplate {
   std::vector<std::int32_t> offset;
 };
 
+//! Stored entries first, ..., first + count - 1.
+struct StoreRange {
+  std::size_t first = 0;
+  std::size_t count = 0;
+};
+
 class SadTemplateStore {
  public:
   virtual ~SadTemplateStore() = default;
@@ -92,12 +98,13 @@ class SadTemplateStore {
   //! over all offsets (no prefilter). queries: count * width*height bytes.
   virtual void similarity(const std::uint8_t* queries, std::size_t count, std::uint32_t* out) = 0;
 
-  //! similarity()'s row for one query over a range of templates: out[i] = best SAD of `query`
-  //! against template first + i over all offsets (no prefilter), i < count. Throws
-  //! std::out_of_range beyond size(). The indexed sequence search asks for the stretches its
-  //! windows read, so a frame costs O(count), not O(size()). Vulkan reads the range back and
-  //! compares on the host (vulkan/sad_match.cpp says why).
-  virtual void min_sads(const std::uint8_t* query, std::size_t first, std::size_t count,
+  //! similarity()'s row for one query over stretches of templates: for each of the `count`
+  //! ranges in turn, the best SAD of `query` against each of its templates over all offsets (no
+  //! prefilter), written one after another into out (sum of the ranges' counts). Throws
+  //! std::out_of_range for a range beyond size(). The indexed sequence search asks for the
+  //! stretches its windows read, so a frame costs O(what they hold), not O(size()). Vulkan reads
+  //! the stretches back and compares on the host (vulkan/sad_match.cpp says why).
+  virtual void min_sads(const std::uint8_t* query, const StoreRange* ranges, std::size_t count,
                         std::uint32_t* out) = 0;
 
   //! Copies templates first, ..., first + count - 1 into `out` as append() took them (count *
