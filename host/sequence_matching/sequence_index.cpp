@@ -26,8 +26,15 @@ constexpr std::size_t kFirstCapacity = 1024;  // graph slots before the first gr
 // The quantised vectors' scale: a unit vector's values times 127, rounded (int8).
 constexpr float kScale = 127.0f;
 
+// Built for AVX2 and for baseline x86-64, picked at load time (as engine/cpu/sad_match.cpp).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define RATSLAM_DOT_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define RATSLAM_DOT_CLONES
+#endif
+
 // a . b of two quantised vectors, exact in int32 (at most 127^2 * n; n <= 65536 would fit).
-std::int32_t dot(const std::int8_t* a, const std::int8_t* b, std::size_t n) {
+RATSLAM_DOT_CLONES std::int32_t dot(const std::int8_t* a, const std::int8_t* b, std::size_t n) {
   std::int32_t sum = 0;
   for (std::size_t i = 0; i < n; ++i) sum += static_cast<std::int32_t>(a[i]) * b[i];
   return sum;
@@ -55,14 +62,27 @@ struct SequenceIndex::Space final : hnswlib::SpaceInterface<float> {
     // An end with fewer than F frames before it repeats frame 0 (every end is retrievable).
     return index->vectors_.data() + (end > back ? end - back : 0) * index->dimension_;
   }
+  // An end's F frames as one contiguous run, oldest first; null for an end with fewer than F
+  // frames before it (those repeat frame 0).
+  const std::int8_t* run(std::uint64_t end) const {
+    if (end == kQuery) return index->query_run_.empty() ? nullptr : index->query_run_.data();
+    if (end + 1 < index->frames_) return nullptr;
+    return index->vectors_.data() + (end + 1 - index->frames_) * index->dimension_;
+  }
   static float distance(const void* a, const void* b, const void* param) {
     const auto* self = static_cast<const Space*>(param);
     std::uint64_t ea, eb;
     std::memcpy(&ea, a, sizeof(ea));
     std::memcpy(&eb, b, sizeof(eb));
+    // One dot product over the runs where both are contiguous (the same exact integer sum).
+    const std::int8_t* ra = self->run(ea);
+    const std::int8_t* rb = self->run(eb);
     std::int32_t sum = 0;
-    for (std::size_t f = 0; f < self->index->frames_; ++f)
-      sum += dot(self->frame(ea, f), self->frame(eb, f), self->index->dimension_);
+    if (ra && rb)
+      sum = dot(ra, rb, self->index->frames_ * self->index->dimension_);
+    else
+      for (std::size_t f = 0; f < self->index->frames_; ++f)
+        sum += dot(self->frame(ea, f), self->frame(eb, f), self->index->dimension_);
     return static_cast<float>(self->index->frames_) - static_cast<float>(sum) / (kScale * kScale);
   }
 };
@@ -107,6 +127,15 @@ void SequenceIndex::push_query(const std::vector<float>& vector) {
     throw std::invalid_argument("SequenceIndex: a query vector of the wrong size");
   queries_.push_front(quantise(vector));
   if (queries_.size() > frames_) queries_.pop_back();
+  query_run_.clear();
+  if (queries_.size() == frames_)
+    for (std::size_t f = frames_; f-- > 0;)
+      query_run_.insert(query_run_.end(), queries_[f].begin(), queries_[f].end());
+}
+
+void SequenceIndex::clear_queries() {
+  queries_.clear();
+  query_run_.clear();
 }
 
 std::vector<std::size_t> SequenceIndex::nearest(std::size_t k, std::size_t ef) {

@@ -46,7 +46,7 @@ class SequenceIndex {
 
   //! A query frame's vector (the newest of the current session); a query uses the newest F.
   void push_query(const std::vector<float>& vector);
-  void clear_queries() { queries_.clear(); }
+  void clear_queries();
   //! Up to k retrievable ends nearest the query's newest F frames, nearest first; empty before
   //! F query frames. ef: hnswlib's search breadth (at least k is used).
   std::vector<std::size_t> nearest(std::size_t k, std::size_t ef);
@@ -59,6 +59,7 @@ class SequenceIndex {
   std::size_t dimension_, frames_;
   std::vector<std::int8_t> vectors_;              // frame-major, quantised
   std::deque<std::vector<std::int8_t>> queries_;  // newest first, at most F, quantised
+  std::vector<std::int8_t> query_run_;            // the F queries oldest first (when F are there)
   std::unique_ptr<Space> space_;
   std::unique_ptr<hnswlib::HierarchicalNSW<float>> graph_;
   std::size_t inserted_ = 0;  // ends j < inserted_ were offered to the graph
