@@ -1,6 +1,6 @@
-// Shared by sad_match.comp and similarity_matrix.comp: the template geometry (specialisation
-// constants) and the SAD of one query against one template at every offset, exactly as SadShape
-// (engine/include/ratslam/engine/sad_match.hpp) documents it.
+// Shared by sad_match.comp, sad_listed.comp and similarity_matrix.comp: the template geometry
+// (specialisation constants) and the SAD of one query against one template at every offset,
+// exactly as SadShape (engine/include/ratslam/engine/sad_match.hpp) documents it.
 //
 // Pixels are 8-bit, packed four to a uint, little-endian (pixel i of an image is byte i & 3 of
 // word i >> 2); each image starts on a word boundary (STRIDE_WORDS words per image).

@@ -8,7 +8,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "index_list_check.hpp"
 #include "read_range_check.hpp"
 #include "vulkan/chunk_naming.hpp"
 #include "vulkan/vulkan_kernels.hpp"
@@ -33,7 +32,9 @@ VulkanSadStore::VulkanSadStore(std::shared_ptr<Context> context, const SadShape&
       commands_(*context_),
       match_pipeline_(*context_, Kernel::kSadMatch, spec_constants(), 5, sizeof(SadMatchPush)),
       query_(*context_, VkDeviceSize{stride_words_} * 4u, MemoryUse::kDevice, "sad_match.query"),
-      queries_(*context_, MemoryUse::kDevice, "similarity_matrix.queries", false) {
+      queries_(*context_, MemoryUse::kDevice, "similarity_matrix.queries", false),
+      listed_(*context_, MemoryUse::kDevice, "sad_listed.indices", false),
+      listed_out_(*context_, MemoryUse::kReadback, "sad_listed.best", false) {
   const Limits& limits = context_->limits();
   const VkDeviceSize stride_bytes = VkDeviceSize{stride_words_} * 4u;
   // Every per-chunk buffer within max_buffer_bytes: pixels, 8-byte results, 16-byte group bests.
@@ -212,97 +213,6 @@ SadMatch VulkanSadStore::match(const std::uint8_t* query, const SadQuery& option
     }
   }
   return best;
-}
-
-// The listed templates are copied back, one copy per run of consecutive indices and one
-// submission per frame (per 16 MB batch), and scanned on the host in integers, as the shader
-// computes. Why not a shader with an index buffer: the list is a few thousand templates at most
-// (K windows of an index), less work than a dispatch per chunk and its read-back, and the bytes
-// moved are bounded by the list, not by size(); count * stride bytes a call show in
-// device_to_host_bytes.
-SadMatch VulkanSadStore::match_among(const std::uint8_t* query, const SadQuery& options,
-                                     const std::uint32_t* indices, std::size_t count) {
-  check_index_list("SadTemplateStore", indices, count, size_);
-  SadMatch best;
-  std::uint64_t query_sum = 0;
-  for (std::size_t i = 0; i < pixels_; ++i) query_sum += query[i];
-  const std::size_t width = static_cast<std::size_t>(shape_.width);
-  const std::size_t height = static_cast<std::size_t>(shape_.height);
-  const std::size_t shift = static_cast<std::size_t>(shape_.shift);
-  const std::size_t last = shape_.panoramic ? width - 1 : 2 * shift;
-  const VkDeviceSize stride_bytes = VkDeviceSize{stride_words_} * 4u;
-  const std::size_t batch_limit = std::max<std::size_t>(1, kStagingBytes / stride_bytes);
-  std::vector<std::uint8_t> t(pixels_);
-  for (std::size_t i = 0; i < count;) {
-    const std::size_t n = std::min(batch_limit, count - i);
-    if (!read_back_ || read_back_.size() < n * stride_bytes)
-      read_back_ = Buffer(*context_, std::max<VkDeviceSize>(n * stride_bytes, 4096),
-                          MemoryUse::kReadback, "sad_match.read_back");
-    VkCommandBuffer cmd = commands_.begin();
-    for (std::size_t k = 0; k < n;) {
-      const std::size_t first = indices[i + k];
-      const SadChunk& chunk = chunks_[first / chunk_capacity_];  // all but the last are full
-      std::size_t run = 1;  // first, first + 1, ... within the chunk
-      while (k + run < n && indices[i + k + run] == first + run &&
-             first + run < chunk.first + chunk.count)
-        ++run;
-      copy_buffer(cmd, chunk.templates.buffer(), (first - chunk.first) * stride_bytes, read_back_,
-                  k * stride_bytes, run * stride_bytes);
-      k += run;
-    }
-    commands_.submit_and_wait();
-    const auto* words = static_cast<const std::uint32_t*>(read_back_.mapped());
-    for (std::size_t k = 0; k < n; ++k) {
-      std::uint64_t sum = 0;
-      for (std::size_t p = 0; p < pixels_; ++p) {  // as pack() made them
-        t[p] = static_cast<std::uint8_t>(words[k * stride_words_ + (p >> 2)] >> ((p & 3u) * 8u));
-        sum += t[p];
-      }
-      if ((query_sum > sum ? query_sum - sum : sum - query_sum) > options.max_sum_difference)
-        continue;
-      ++best.templates_read;
-      for (std::size_t o = 0; o <= last; o += static_cast<std::size_t>(shape_.step)) {
-        std::uint32_t sad = 0;
-        // Rows stop once the sum passes the best: it can then only lose (strict < below).
-        for (std::size_t y = 0; y < height && sad <= best.sad; ++y) {
-          const std::uint8_t* qrow = query + y * width;
-          const std::uint8_t* trow = t.data() + y * width;
-          if (shape_.panoramic) {
-            for (std::size_t c = 0; c < width; ++c)
-              sad +=
-                  static_cast<std::uint32_t>(std::abs(int{qrow[c]} - int{trow[(c + o) % width]}));
-          } else {
-            for (std::size_t c = 0; c + 2 * shift < width; ++c)
-              sad += static_cast<std::uint32_t>(std::abs(int{qrow[shift + c]} - int{trow[o + c]}));
-          }
-        }
-        if (sad < best.sad) {  // ascending indices and offsets: ties keep the lowest
-          best.sad = sad;
-          best.template_index = static_cast<std::int64_t>(indices[i + k]);
-          best.offset = static_cast<int>(o);
-        }
-      }
-    }
-    i += n;
-  }
-  return best;
-}
-
-// Host fallback: the stretches are read back and compared on the host, so the bytes moved grow
-// with what the indexed sequence search's windows read (the transfer counters show them), not
-// with the store. A shader over the ranges (one dispatch per query frame) would return only the
-// SADs; it is not written yet (docs/performance.md, "Lifelong run").
-void VulkanSadStore::min_sads(const std::uint8_t* query, const StoreRange* ranges,
-                              std::size_t count, std::uint32_t* out) {
-  for (std::size_t r = 0; r < count; ++r)
-    check_read_range("SadTemplateStore", ranges[r].first, ranges[r].count, size_, "min_sads");
-  std::vector<std::uint8_t> stretch;
-  for (std::size_t r = 0; r < count; ++r) {
-    stretch.resize(ranges[r].count * pixels_);
-    read(ranges[r].first, ranges[r].count, stretch.data());
-    for (std::size_t t = 0; t < ranges[r].count; ++t)
-      *out++ = best_sad(shape_, query, stretch.data() + t * pixels_);
-  }
 }
 
 }  // namespace ratslam::engine::vulkan

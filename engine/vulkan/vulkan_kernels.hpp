@@ -1,5 +1,6 @@
 // Internal: the Vulkan backend's kernels. One .cpp per shader stem: sad_match.cpp (the SAD
-// store: append, match), similarity_matrix.cpp (its similarity()), gist_distance.cpp,
+// store: append, match), sad_listed.cpp (its min_sads, match_among), similarity_matrix.cpp (its
+// similarity()), gist_distance.cpp,
 // posecell_step.cpp, contrast_enhancement.cpp (VulkanSequenceSearch::push_column),
 // distance_column.cpp (its columns straight from a store: push_sad_column, push_gist_column,
 // newest_distances), sequence_search.cpp (the search) and sequence_reduce.cpp (its best and
@@ -54,11 +55,11 @@ class VulkanSadStore final : public SadTemplateStore {
   std::size_t size() const override { return size_; }
   SadMatch match(const std::uint8_t* query, const SadQuery& options,
                  SadPerTemplate* per_template) override;
-  //! Host scan of the listed templates, read back (sad_match.cpp says why).
+  //! sad_listed.cpp: the listed templates on the device, one (SAD, offset) each back.
   SadMatch match_among(const std::uint8_t* query, const SadQuery& options,
                        const std::uint32_t* indices, std::size_t count) override;
   void similarity(const std::uint8_t* queries, std::size_t count, std::uint32_t* out) override;
-  //! Host comparison of the range, read back (sad_match.cpp says why).
+  //! sad_listed.cpp, as match_among.
   void min_sads(const std::uint8_t* query, const StoreRange* ranges, std::size_t count,
                 std::uint32_t* out) override;
   void read(std::size_t first, std::size_t count, std::uint8_t* out) override;
@@ -72,6 +73,10 @@ class VulkanSadStore final : public SadTemplateStore {
  private:
   std::vector<std::uint32_t> spec_constants() const;
   void make_similarity_pipeline();
+  //! best[2i], best[2i + 1] = (best SAD, lowest offset) of `query` against template indices[i]
+  //! (any order, each < size()), or (kNoMatch, 0) where the sum prefilter skips it.
+  void listed_best(const std::uint8_t* query, std::uint64_t max_sum_difference,
+                   const std::uint32_t* indices, std::size_t count, std::uint32_t* best);
   //! Packs `count` images into `words` (stride_words_ each) and returns nothing; zero padding.
   void pack(const std::uint8_t* pixels, std::size_t count, std::uint32_t* words) const;
   void ensure_staging(VkDeviceSize bytes);
@@ -89,6 +94,9 @@ class VulkanSadStore final : public SadTemplateStore {
   Buffer query_;                                          // one packed query (device)
   GrowableBuffer queries_;  // a batch of packed queries for similarity() (device)
   Buffer read_back_;        // templates copied back for read(), made on first use
+  std::unique_ptr<ComputePipeline> listed_pipeline_;  // sad_listed.comp, created on first use
+  GrowableBuffer listed_;                             // the listed templates' indices (device)
+  GrowableBuffer listed_out_;                         // their (SAD, offset) pairs (readback)
 };
 
 class VulkanGistStore final : public GistStore {

@@ -71,7 +71,17 @@ TEST_F(ForcedLimitsTest, SadMatchAndSimilarityEqualTheReferenceAcrossChunks) {
     got->read(3, n - 3, back.data());
     EXPECT_TRUE(std::equal(back.begin(), back.end(), pixels.begin() + 3 * bytes));
 
-    // A list of runs across chunk ends (match_among copies each run chunk by chunk).
+    // Stretches across chunk ends, 177 entries: more than one 125-entry batch of the list
+    // (1000-byte buffers / 8 bytes a result), each batch one dispatch per chunk it touches.
+    const StoreRange ranges[3] = {{0, n}, {3, 47}, {120, 3}};
+    std::vector<std::uint32_t> stretches(n + 50);
+    got->min_sads(queries.data(), ranges, 3, stretches.data());
+    std::size_t at = 0;
+    for (const StoreRange& r : ranges)
+      for (std::size_t i = 0; i < r.count; ++i, ++at)
+        ASSERT_EQ(stretches[at], want_matrix[r.first + i]) << "template " << r.first + i;
+
+    // A list across chunk ends (match_among: one dispatch per chunk).
     std::vector<std::uint32_t> ids;
     for (std::uint32_t t = 0; t < n; ++t)
       if (t % 7 < 4 || t == 77) ids.push_back(t);

@@ -89,8 +89,8 @@ class SadTemplateStore {
   //! pixels were read: those that passed the prefilter (reference, vulkan), fewer where the cpu
   //! backend's pruning bound shows that a template cannot win. Exact: identical on every backend.
   //! An index has already chosen the candidates (sequence view cells, `search = indexed`), so a
-  //! frame costs O(count), not O(size()). Vulkan reads the listed templates back and scans them on
-  //! the host (vulkan/sad_match.cpp says why).
+  //! frame costs O(count), not O(size()). Vulkan compares the listed templates on the device and
+  //! returns one (SAD, offset) pair each (vulkan/sad_listed.cpp).
   virtual SadMatch match_among(const std::uint8_t* query, const SadQuery& options,
                                const std::uint32_t* indices, std::size_t count) = 0;
 
@@ -102,8 +102,8 @@ class SadTemplateStore {
   //! ranges in turn, the best SAD of `query` against each of its templates over all offsets (no
   //! prefilter), written one after another into out (sum of the ranges' counts). Throws
   //! std::out_of_range for a range beyond size(). The indexed sequence search asks for the
-  //! stretches its windows read, so a frame costs O(what they hold), not O(size()). Vulkan reads
-  //! the stretches back and compares on the host (vulkan/sad_match.cpp says why).
+  //! stretches its windows read, so a frame costs O(what they hold), not O(size()). Vulkan
+  //! compares them on the device and returns only the SADs (vulkan/sad_listed.cpp).
   virtual void min_sads(const std::uint8_t* query, const StoreRange* ranges, std::size_t count,
                         std::uint32_t* out) = 0;
 

@@ -1,0 +1,135 @@
+// Vulkan SAD against listed templates (shaders/sad_listed.comp): SadTemplateStore::min_sads (the
+// indexed sequence search's stretches) and match_among (the front end's index candidates). The
+// templates stay on the device; per call the query and the list go up (4 bytes an entry) and
+// one (SAD, offset) pair an entry comes back, so the bytes moved follow the list, never the
+// store. One submission per call (per batch of kListBatch entries); chunks are one dispatch each.
+#include <algorithm>
+#include <limits>
+
+#include "index_list_check.hpp"
+#include "read_range_check.hpp"
+#include "vulkan/chunk_naming.hpp"
+#include "vulkan/vulkan_kernels.hpp"
+
+namespace ratslam::engine::vulkan {
+namespace {
+
+struct SadListedPush {  // shaders/sad_listed.comp `Push`
+  std::uint32_t group_base;
+  std::uint32_t first;
+  std::uint32_t count;
+  std::uint32_t query_sum;
+  std::uint32_t max_sum_difference;
+};
+
+constexpr std::size_t kListBatch = 1u << 20;  // entries per submission: 4 MB up, 8 MB back
+
+}  // namespace
+
+void VulkanSadStore::listed_best(const std::uint8_t* query, std::uint64_t max_sum_difference,
+                                 const std::uint32_t* indices, std::size_t count,
+                                 std::uint32_t* best) {
+  if (count == 0) return;
+  if (!listed_pipeline_)
+    listed_pipeline_ = std::make_unique<ComputePipeline>(
+        *context_, Kernel::kSadListed, spec_constants(), 5, sizeof(SadListedPush));
+  const VkDeviceSize stride_bytes = VkDeviceSize{stride_words_} * 4u;
+  const std::uint32_t local = context_->limits().local_size;
+  SadListedPush push{};
+  for (std::size_t i = 0; i < pixels_; ++i) push.query_sum += query[i];
+  push.max_sum_difference = static_cast<std::uint32_t>(
+      std::min<std::uint64_t>(max_sum_difference, std::numeric_limits<std::uint32_t>::max()));
+  const std::size_t batch_limit =
+      std::min<std::size_t>(kListBatch, context_->limits().max_buffer_bytes / 8);
+
+  std::vector<std::size_t> order;   // entries of the batch, grouped by chunk
+  std::vector<std::size_t> bucket;  // each chunk's first position in `order`
+  for (std::size_t start = 0; start < count; start += batch_limit) {
+    const std::size_t n = std::min(batch_limit, count - start);
+    // Group the batch's entries by chunk (a counting sort, stable): each chunk is one dispatch
+    // over a contiguous part of the list.
+    bucket.assign(chunks_.size() + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) ++bucket[indices[start + i] / chunk_capacity_ + 1];
+    for (std::size_t c = 0; c < chunks_.size(); ++c) bucket[c + 1] += bucket[c];
+    order.resize(n);
+    std::vector<std::size_t> fill(bucket.begin(), bucket.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) order[fill[indices[start + i] / chunk_capacity_]++] = i;
+
+    ensure_staging(stride_bytes + n * 4);
+    auto* words = static_cast<std::uint32_t*>(staging_.mapped());
+    pack(query, 1, words);
+    std::uint32_t* list = words + stride_words_;
+    for (std::size_t p = 0; p < n; ++p) {
+      const std::uint32_t t = indices[start + order[p]];
+      list[p] = static_cast<std::uint32_t>(t - chunks_[t / chunk_capacity_].first);
+    }
+    listed_.reserve(n * 4, batch_limit * 4, commands_);
+    listed_out_.reserve(n * 8, batch_limit * 8, commands_);
+
+    listed_pipeline_->reset_sets();
+    VkCommandBuffer cmd = commands_.begin();
+    copy_buffer(cmd, staging_, 0, query_, 0, stride_bytes);
+    copy_buffer(cmd, staging_, stride_bytes, listed_.buffer(), 0, n * 4);
+    // The query and list copies (and earlier template uploads) -> the shader's reads.
+    memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
+    for (std::size_t c = 0; c < chunks_.size(); ++c) {
+      const std::size_t entries = bucket[c + 1] - bucket[c];
+      if (entries == 0) continue;
+      VkDescriptorSet set =
+          listed_pipeline_->make_set({&chunks_[c].templates.buffer(), &chunks_[c].sums.buffer(),
+                                      &query_, &listed_.buffer(), &listed_out_.buffer()});
+      push.first = static_cast<std::uint32_t>(bucket[c]);
+      push.count = static_cast<std::uint32_t>(entries);
+      listed_pipeline_->bind(cmd, set, &push, sizeof(push));
+      dispatch_sliced(cmd, *listed_pipeline_, ceil_div(entries, local));
+      context_->count_shader_readback(entries * 8);
+    }
+    // The shader's result writes -> the host's reads after the fence.
+    memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
+    commands_.submit_and_wait();
+    const auto* results = static_cast<const std::uint32_t*>(listed_out_.buffer().mapped());
+    for (std::size_t p = 0; p < n; ++p) {
+      best[2 * (start + order[p])] = results[2 * p];
+      best[2 * (start + order[p]) + 1] = results[2 * p + 1];
+    }
+  }
+}
+
+void VulkanSadStore::min_sads(const std::uint8_t* query, const StoreRange* ranges,
+                              std::size_t count, std::uint32_t* out) {
+  std::size_t total = 0;
+  for (std::size_t r = 0; r < count; ++r) {
+    check_read_range("SadTemplateStore", ranges[r].first, ranges[r].count, size_, "min_sads");
+    total += ranges[r].count;
+  }
+  std::vector<std::uint32_t> indices;
+  indices.reserve(total);
+  for (std::size_t r = 0; r < count; ++r)
+    for (std::size_t i = 0; i < ranges[r].count; ++i)
+      indices.push_back(static_cast<std::uint32_t>(ranges[r].first + i));
+  std::vector<std::uint32_t> best(2 * total);
+  listed_best(query, std::numeric_limits<std::uint64_t>::max(), indices.data(), total, best.data());
+  for (std::size_t i = 0; i < total; ++i) out[i] = best[2 * i];
+}
+
+SadMatch VulkanSadStore::match_among(const std::uint8_t* query, const SadQuery& options,
+                                     const std::uint32_t* indices, std::size_t count) {
+  check_index_list("SadTemplateStore", indices, count, size_);
+  std::vector<std::uint32_t> found(2 * count);
+  listed_best(query, options.max_sum_difference, indices, count, found.data());
+  SadMatch best;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (found[2 * i] == SadMatch::kNoMatch) continue;  // skipped by the prefilter
+    ++best.templates_read;
+    if (found[2 * i] < best.sad) {  // ascending indices: ties keep the lowest
+      best.sad = found[2 * i];
+      best.template_index = static_cast<std::int64_t>(indices[i]);
+      best.offset = static_cast<int>(found[2 * i + 1]);
+    }
+  }
+  return best;
+}
+
+}  // namespace ratslam::engine::vulkan
