@@ -30,10 +30,11 @@ ViewCellsState TemplateViewCells::state(std::size_t first) const {
   state.first = first;
   const std::size_t bytes = static_cast<std::size_t>(encoder_.params().template_x_size) *
                             encoder_.params().template_y_size;
-  for (std::size_t id = first; id < matcher_.size(); ++id) {
-    const std::uint8_t* pixels = matcher_.pixels(static_cast<int>(id));
-    state.records.emplace_back(pixels, pixels + bytes);
-  }
+  if (first >= matcher_.size()) return state;
+  std::vector<std::uint8_t> pixels((matcher_.size() - first) * bytes);
+  matcher_.read_pixels(first, matcher_.size() - first, pixels.data());
+  for (std::size_t k = 0; k < matcher_.size() - first; ++k)
+    state.records.emplace_back(pixels.begin() + k * bytes, pixels.begin() + (k + 1) * bytes);
   return state;
 }
 
@@ -54,10 +55,8 @@ void TemplateViewCells::restore(const ViewCellsState& state) {
 cv::Mat TemplateViewCells::template_image(int id) const {
   if (id < 0 || static_cast<std::size_t>(id) >= matcher_.size()) return {};
   const ViewTemplateParams& p = encoder_.params();
-  // The matcher owns the bytes; clone so the image outlives later additions.
-  return cv::Mat(p.template_y_size, p.template_x_size, CV_8UC1,
-                 const_cast<std::uint8_t*>(matcher_.pixels(id)))
-      .clone();
+  std::vector<std::uint8_t> pixels = matcher_.pixels(id);
+  return cv::Mat(p.template_y_size, p.template_x_size, CV_8UC1, pixels.data()).clone();
 }
 
 cv::Mat TemplateViewCells::frame_template_image(const cv::Mat& image, ChannelOrder order) const {

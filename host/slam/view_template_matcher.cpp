@@ -105,7 +105,6 @@ int ViewTemplateMatcher::add(const ViewTemplate& templ) {
   const std::vector<std::uint8_t> bytes = quantise(templ.pixels);
   const int id = static_cast<int>(store_->size());
   store_->append(bytes.data(), 1);
-  pixels_.insert(pixels_.end(), bytes.begin(), bytes.end());
   return id;
 }
 
@@ -118,25 +117,30 @@ int ViewTemplateMatcher::add_pixels(const std::vector<std::uint8_t>& bytes) {
                                 std::to_string(expected));
   const int id = static_cast<int>(store_->size());
   store_->append(bytes.data(), 1);
-  pixels_.insert(pixels_.end(), bytes.begin(), bytes.end());
   return id;
 }
 
 void ViewTemplateMatcher::clear() {
   store_ = backend_->create_sad_store(sad_shape_of(params_));
-  pixels_.clear();
   statistics_ = {};
 }
 
-const std::uint8_t* ViewTemplateMatcher::pixels(int id) const {
+std::vector<std::uint8_t> ViewTemplateMatcher::pixels(int id) const {
   if (id < 0 || static_cast<std::size_t>(id) >= size())
     throw std::out_of_range("view template " + std::to_string(id) + " does not exist");
-  return pixels_.data() +
-         static_cast<std::size_t>(id) * params_.template_x_size * params_.template_y_size;
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(params_.template_x_size) *
+                                params_.template_y_size);
+  store_->read(static_cast<std::size_t>(id), 1, out.data());
+  return out;
+}
+
+void ViewTemplateMatcher::read_pixels(std::size_t first, std::size_t count,
+                                      std::uint8_t* out) const {
+  store_->read(first, count, out);
 }
 
 ViewTemplate ViewTemplateMatcher::at(int id) const {
-  const std::uint8_t* bytes = pixels(id);
+  const std::vector<std::uint8_t> bytes = pixels(id);
   const std::size_t count =
       static_cast<std::size_t>(params_.template_x_size) * params_.template_y_size;
   ViewTemplate templ;

@@ -61,8 +61,12 @@ class ViewTemplateMatcher {
   std::size_t size() const { return store_->size(); }
   //! Template `id` as stored: values k/255. Throws std::out_of_range.
   ViewTemplate at(int id) const;
-  //! The 8-bit pixels of template `id` (X*Y bytes, row-major).
-  const std::uint8_t* pixels(int id) const;
+  //! The 8-bit pixels of template `id` (X*Y bytes, row-major), read from the backend's store
+  //! (the only copy). Throws std::out_of_range.
+  std::vector<std::uint8_t> pixels(int id) const;
+  //! Templates first .. first + count - 1 into out (count * X*Y bytes), one read of the store.
+  //! Throws std::out_of_range beyond size().
+  void read_pixels(std::size_t first, std::size_t count, std::uint8_t* out) const;
 
   //! round(p*255) of each value, clamped to [0,255].
   static std::vector<std::uint8_t> quantise(const std::vector<double>& values);
@@ -80,7 +84,6 @@ class ViewTemplateMatcher {
   ViewTemplateParams params_;
   std::shared_ptr<engine::ComputeBackend> backend_;
   std::unique_ptr<engine::SadTemplateStore> store_;
-  std::vector<std::uint8_t> pixels_;  // every template's bytes, contiguous
   engine::SadQuery query_options_;
   mutable ViewScanStatistics statistics_;
   mutable std::vector<std::uint32_t> ids_;  // match_among's list as the store takes it

@@ -315,8 +315,7 @@ TEST(ViewTemplateMatcher, StoresTemplatesById) {
   const ViewTemplate query = from_levels(kQuery);
   EXPECT_EQ(matcher.at(1).pixels, query.pixels);
   EXPECT_DOUBLE_EQ(matcher.at(1).mean, query.mean);
-  EXPECT_EQ(std::vector<std::uint8_t>(matcher.pixels(1), matcher.pixels(1) + 12),
-            std::vector<std::uint8_t>(kQuery.begin(), kQuery.end()));
+  EXPECT_EQ(matcher.pixels(1), std::vector<std::uint8_t>(kQuery.begin(), kQuery.end()));
   EXPECT_EQ(matcher.at(0).pixels, from_levels(kStored).pixels);
 
   const ViewTemplate rounded = matcher.at(2);
