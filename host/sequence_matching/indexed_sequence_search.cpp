@@ -228,20 +228,35 @@ void IndexedSequenceSearch::score_window(std::size_t a, std::size_t b,
       q.enhanced.set(static_cast<std::size_t>(i), e);
     }
   }
-  for (std::size_t j = a; j < b; ++j) {
-    float best = engine::SequenceResult::kNoScore;
-    for (std::size_t s = 0; s < speeds; ++s) {
-      float sum = 0.0f;
-      bool valid = true;
-      for (std::size_t k = 0; k < length && valid; ++k) {
-        const long long entry = static_cast<long long>(j) - offsets_[s * length + k];
-        valid = entry >= 0 && entry < static_cast<long long>(queries_[k].length);
-        if (valid) sum += enhanced_[k][static_cast<std::size_t>(entry - enhanced_first_[k])];
-      }
-      if (valid && sum < best) best = sum;
+  // The lines, one speed at a time and over the window's ends together: each end's sum adds the
+  // columns in the same order (k = 0, 1, ...) as a line at a time would, so the floats are the
+  // same; a line leaving a column's entries is invalid.
+  const std::size_t ends = b - a;
+  best_.assign(ends, engine::SequenceResult::kNoScore);
+  for (std::size_t s = 0; s < speeds; ++s) {
+    line_sum_.assign(ends, 0.0f);
+    line_valid_.assign(ends, 1);
+    for (std::size_t k = 0; k < length; ++k) {
+      const long long offset = offsets_[s * length + k];
+      const auto n = static_cast<long long>(queries_[k].length);
+      // Ends j with entry j - offset in [0, n): j in [offset, n + offset).
+      const long long from =
+          std::clamp(offset - static_cast<long long>(a), 0LL, static_cast<long long>(ends));
+      const long long to =
+          std::clamp(n + offset - static_cast<long long>(a), from, static_cast<long long>(ends));
+      for (long long e = 0; e < from; ++e) line_valid_[static_cast<std::size_t>(e)] = 0;
+      for (long long e = to; e < static_cast<long long>(ends); ++e)
+        line_valid_[static_cast<std::size_t>(e)] = 0;
+      // End a + e's entry a + e - offset sits at enhanced_[k][base + e] (within [lo, hi]).
+      const long long base = static_cast<long long>(a) - offset - enhanced_first_[k];
+      const float* column = enhanced_[k].data();
+      for (long long e = from; e < to; ++e)
+        line_sum_[static_cast<std::size_t>(e)] += column[static_cast<std::size_t>(base + e)];
     }
-    out.emplace_back(j, best);
+    for (std::size_t e = 0; e < ends; ++e)
+      if (line_valid_[e] && line_sum_[e] < best_[e]) best_[e] = line_sum_[e];
   }
+  for (std::size_t e = 0; e < ends; ++e) out.emplace_back(a + e, best_[e]);
 }
 
 IndexedSequenceSearch::Outcome IndexedSequenceSearch::search(const FrameDescriptor& query,

@@ -132,6 +132,8 @@ class IndexedSequenceSearch {
   std::vector<float> stretch_;               // scratch: their distances
   std::vector<float> raw_;  // scratch: one column's distances over a window's reach
   std::vector<std::vector<float>> enhanced_;
+  std::vector<float> line_sum_, best_;  // scratch: one window's line sums, best per end
+  std::vector<std::uint8_t> line_valid_;
   std::vector<long long> enhanced_first_;
   std::vector<std::pair<std::size_t, std::size_t>> windows_;  // the last search's
 };
