@@ -124,8 +124,9 @@ void BM_SadMatch(benchmark::State& state) {
 // the index's windows of frames give them, one run around the full scan's answer, so both give
 // the same answer (checked for every query before timing).
 //   BM_FrontEndScan/N/mode   mode 0 = cpu match() over all N, 1 = cpu match_among(),
-//                            2 = vulkan match_among() (host scan of the read-back candidates;
-//                            not at N = 1M, whose 600 MB upload to lavapipe is not the point)
+//                            2 = vulkan match_among() (shaders/sad_listed.comp over the listed
+//                            candidates; not at N = 1M, whose 600 MB upload to lavapipe is not
+//                            the point)
 constexpr std::size_t kCandidateRuns = 50, kRunLength = 40;  // K = 50 windows of +-20
 
 void BM_FrontEndScan(benchmark::State& state) {
