@@ -1,5 +1,5 @@
-// SparseDistanceCache: one query frame's distances to the stored frames the indexed search has
-// needed so far (indexed_sequence_search.hpp), in chunks of 64 consecutive frames: the windows
+// SparseDistanceCache: one query frame's distances (or enhanced distances) to the stored frames
+// the indexed search has needed so far (indexed_sequence_search.hpp), in chunks of 64 consecutive frames: the windows
 // read runs of consecutive frames, so a run costs one hash lookup per chunk, not one per frame.
 #pragma once
 
