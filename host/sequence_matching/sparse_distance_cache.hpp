@@ -1,6 +1,7 @@
 // SparseDistanceCache: one query frame's distances (or enhanced distances) to the stored frames
-// the indexed search has needed so far (indexed_sequence_search.hpp), in chunks of 64 consecutive frames: the windows
-// read runs of consecutive frames, so a run costs one hash lookup per chunk, not one per frame.
+// the indexed search has needed so far (indexed_sequence_search.hpp), in chunks of 64
+// consecutive frames: the windows read runs of consecutive frames, so a run costs one hash
+// lookup per chunk, not one per frame.
 #pragma once
 
 #include <array>
