@@ -78,23 +78,31 @@ const Data& data(std::size_t n) {
   return d;
 }
 
+// The backend of `kind`, labelling the benchmark with its name; null (the benchmark skipped,
+// saying why) where it is unavailable, e.g. no Vulkan device.
+std::unique_ptr<ComputeBackend> backend_or_skip(benchmark::State& state, BackendKind kind,
+                                                const BackendOptions& options) {
+  try {
+    std::unique_ptr<ComputeBackend> backend = create_backend(kind, options);
+    state.SetLabel(backend->name());
+    return backend;
+  } catch (const BackendUnavailable& e) {
+    state.SkipWithError(e.what());
+    return nullptr;
+  }
+}
+
 void BM_SadMatch(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const int which = static_cast<int>(state.range(1));
   const Data& d = data(n);
   BackendOptions options;
   options.prune = which == 2;
-  std::unique_ptr<ComputeBackend> backend;
-  try {
-    const BackendKind kind = which == 0   ? BackendKind::kReference
-                             : which == 3 ? BackendKind::kVulkan
-                                          : BackendKind::kCpu;
-    backend = create_backend(kind, options);
-  } catch (const BackendUnavailable& e) {
-    state.SkipWithError(e.what());
-    return;
-  }
-  state.SetLabel(backend->name());
+  const BackendKind kind = which == 0   ? BackendKind::kReference
+                           : which == 3 ? BackendKind::kVulkan
+                                        : BackendKind::kCpu;
+  const std::unique_ptr<ComputeBackend> backend = backend_or_skip(state, kind, options);
+  if (!backend) return;
   auto store = backend->create_sad_store(bench_shape());
   store->append(d.templates.data(), n);
   const SadMatch check = store->match(d.queries[0].data(), {});
@@ -133,14 +141,9 @@ void BM_FrontEndScan(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const int mode = static_cast<int>(state.range(1));
   const Data& d = data(n);
-  std::unique_ptr<ComputeBackend> backend;
-  try {
-    backend = create_backend(mode == 2 ? BackendKind::kVulkan : BackendKind::kCpu);
-  } catch (const BackendUnavailable& e) {
-    state.SkipWithError(e.what());
-    return;
-  }
-  state.SetLabel(backend->name());
+  const std::unique_ptr<ComputeBackend> backend =
+      backend_or_skip(state, mode == 2 ? BackendKind::kVulkan : BackendKind::kCpu, {});
+  if (!backend) return;
   auto store = backend->create_sad_store(bench_shape());
   store->append(d.templates.data(), n);
   auto full =

@@ -60,8 +60,6 @@ IndexedSequenceSearch::IndexedSequenceSearch(const DescriptorLayout& layout,
       index_(stored_maker_.dimension(), params.frames_per_index_vector()),
       enhanced_(static_cast<std::size_t>(params.length)),
       enhanced_first_(static_cast<std::size_t>(params.length)) {
-  min_offset_ = *std::min_element(offsets_.begin(), offsets_.end());
-  max_offset_ = *std::max_element(offsets_.begin(), offsets_.end());
   const auto length = static_cast<std::size_t>(params.length);
   const std::size_t speeds = offsets_.size() / length;
   column_min_offset_.assign(length, std::numeric_limits<long long>::max());

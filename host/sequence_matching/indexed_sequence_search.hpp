@@ -118,8 +118,7 @@ class IndexedSequenceSearch {
   DescriptorLayout layout_;
   SequenceParams params_;
   std::size_t descriptor_bytes_;
-  std::vector<std::int32_t> offsets_;  // line_offsets(): speeds x L
-  std::int32_t min_offset_ = 0, max_offset_ = 0;
+  std::vector<std::int32_t> offsets_;                             // line_offsets(): speeds x L
   std::vector<long long> column_min_offset_, column_max_offset_;  // over the speeds, per column
   IndexVectorMaker stored_maker_;   // the stored frames' running statistics
   IndexVectorMaker session_maker_;  // a localisation session's own

@@ -55,8 +55,9 @@ void TemplateViewCells::restore(const ViewCellsState& state) {
 cv::Mat TemplateViewCells::template_image(int id) const {
   if (id < 0 || static_cast<std::size_t>(id) >= matcher_.size()) return {};
   const ViewTemplateParams& p = encoder_.params();
-  std::vector<std::uint8_t> pixels = matcher_.pixels(id);
-  return cv::Mat(p.template_y_size, p.template_x_size, CV_8UC1, pixels.data()).clone();
+  cv::Mat image(p.template_y_size, p.template_x_size, CV_8UC1);  // continuous: X*Y bytes
+  matcher_.read_pixels(static_cast<std::size_t>(id), 1, image.data);
+  return image;
 }
 
 cv::Mat TemplateViewCells::frame_template_image(const cv::Mat& image, ChannelOrder order) const {
