@@ -69,19 +69,42 @@ RATSLAM_SAD_CLONES std::uint32_t run_sad_bounded(const std::uint8_t* a, const st
   return sum + run_sad(a + i, b + i, n - i);
 }
 
-// The lowest SAD over `offsets` offsets (each `offset_bytes` further into the template) of
-// `run` query bytes against each of `count` templates `stride` bytes apart, into out[0, count):
-// what scan_template(...).sad gives for each (offsets whose partial sum passes the best so far
-// are abandoned, which cannot change the minimum). One call per task: the template loop is
-// inside the AVX2 or baseline clone, so the per-template cost is the SAD, not a dispatched call.
+// What min_sads needs to know of the offsets: the order to try them in and the region sums that
+// bound each one's SAD.
+struct OffsetScan {
+  int offsets = 0;
+  std::size_t offset_bytes = 0;  // template bytes between neighbouring offsets
+  const int* order = nullptr;    // the offsets, the likeliest best first
+  // Region sums, `sums_per_template` per template (1: every offset compares the same region),
+  // and the query's: |query region - template region| <= SAD, so an offset whose bound
+  // reaches the best so far cannot lower it.
+  const std::uint32_t* regions = nullptr;
+  int sums_per_template = 1;
+  std::uint32_t query_region = 0;
+};
+
+// The lowest SAD over the offsets of `run` query bytes against each of `count` templates `stride`
+// bytes apart (the first being template `first` of `regions`), into out[0, count): what
+// scan_template(...).sad gives for each. The centre offset is tried first, as the best offset is
+// usually near it (a revisit seen from nearly the same heading); then an offset is skipped when
+// its region bound reaches the best so far, and abandoned when its partial sum passes it. Neither
+// can change the minimum. One call per task: the template loop is inside the AVX2 or baseline
+// clone, so the per-template cost is the SAD, not a dispatched call.
 RATSLAM_SAD_CLONES void min_sads(const std::uint8_t* query, const std::uint8_t* templates,
-                                 std::size_t stride, std::size_t count, std::size_t run,
-                                 int offsets, std::size_t offset_bytes, std::uint32_t* out) {
+                                 std::size_t stride, std::size_t first, std::size_t count,
+                                 std::size_t run, const OffsetScan& scan, std::uint32_t* out) {
   for (std::size_t t = 0; t < count; ++t) {
     const std::uint8_t* templ = templates + t * stride;
+    const std::uint32_t* regions =
+        scan.regions + (first + t) * static_cast<std::size_t>(scan.sums_per_template);
     std::uint32_t best = SadMatch::kNoMatch;
-    for (int k = 0; k < offsets; ++k) {
-      const std::uint8_t* trun = templ + static_cast<std::size_t>(k) * offset_bytes;
+    for (int n = 0; n < scan.offsets; ++n) {
+      const int k = scan.order[n];
+      const std::uint32_t region = regions[scan.sums_per_template == 1 ? 0 : k];
+      const std::uint32_t bound =
+          region > scan.query_region ? region - scan.query_region : scan.query_region - region;
+      if (bound >= best) continue;
+      const std::uint8_t* trun = templ + static_cast<std::size_t>(k) * scan.offset_bytes;
       std::uint32_t sum = 0;
       std::size_t i = 0;
       for (; i + kChunk <= run && sum <= best; i += kChunk)
@@ -138,6 +161,16 @@ class SadStore final : public SadTemplateStore {
     offsets_ = shape.offset_count();
     // Panoramic: every offset compares the whole template, so one region sum serves them all.
     sums_per_template_ = shape.panoramic ? 1 : offsets_;
+    // No shift is offset S / step in normal mode (the middle one), offset 0 in panoramic mode
+    // (then the offsets wrap); from there outwards, the lower first.
+    const int centre = shape.panoramic ? 0 : shape.shift / shape.step;
+    for (int d = 0; static_cast<int>(centre_first_.size()) < offsets_; ++d)
+      for (int k : {centre - d, centre + d}) {
+        const int wrapped = shape.panoramic ? ((k % offsets_) + offsets_) % offsets_ : k;
+        if (wrapped >= 0 && wrapped < offsets_ &&
+            std::find(centre_first_.begin(), centre_first_.end(), wrapped) == centre_first_.end())
+          centre_first_.push_back(wrapped);
+      }
   }
 
   void append(const std::uint8_t* pixels, std::size_t count) override;
@@ -175,10 +208,12 @@ class SadStore final : public SadTemplateStore {
   void scan_block(const Query& q, std::size_t block, std::atomic<std::uint64_t>& shared,
                   Candidate& best, std::mutex& best_mutex) const;
   SadMatch match_pruned(const Query& q) const;
+  OffsetScan offset_scan(const Query& q) const;
 
   bool prune_;
   std::size_t height_ = 0, pixels_ = 0, stride_ = 0, run_ = 0, query_start_ = 0;
   int offsets_ = 0, sums_per_template_ = 0;
+  std::vector<int> centre_first_;        // the offsets by distance from no shift (min_sads)
   std::vector<std::uint8_t> columns_;    // stride_ bytes per template
   std::vector<std::uint64_t> totals_;    // pixel sum per template (prefilter)
   std::vector<std::uint32_t> region_;    // region sum per template and offset (pruning)
@@ -408,17 +443,27 @@ SadMatch SadStore::match_pruned(const Query& q) const {
   return best.result();
 }
 
+OffsetScan SadStore::offset_scan(const Query& q) const {
+  OffsetScan scan;
+  scan.offsets = offsets_;
+  scan.offset_bytes = static_cast<std::size_t>(shape_.step) * height_;
+  scan.order = centre_first_.data();
+  scan.regions = region_.data();
+  scan.sums_per_template = sums_per_template_;
+  scan.query_region = q.region;
+  return scan;
+}
+
 void SadStore::similarity(const std::uint8_t* queries, std::size_t count, std::uint32_t* out) {
   std::vector<Query> prepared;
   prepared.reserve(count);
   for (std::size_t i = 0; i < count; ++i) prepared.push_back(prepare(queries + i * pixels_, 0));
   // Blocks of templates outside, queries inside: a block's bytes stay in cache for every query.
-  const std::size_t offset_bytes = static_cast<std::size_t>(shape_.step) * height_;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, size(), kSimilarityGrain),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t i = 0; i < count; ++i)
                         cpu::min_sads(query_run(prepared[i]), templ(range.begin()), stride_,
-                                      range.size(), run_, offsets_, offset_bytes,
+                                      range.begin(), range.size(), run_, offset_scan(prepared[i]),
                                       out + i * size() + range.begin());
                     });
 }
@@ -430,10 +475,11 @@ void SadStore::min_sads(const std::uint8_t* query, const StoreRange* ranges, std
     check_read_range("SadTemplateStore", ranges[r].first, ranges[r].count, size(), "min_sads");
   if (count == 0) return;
   const Query prepared = prepare(query, 0);
+  const OffsetScan scan = offset_scan(prepared);
   for (std::size_t r = 0; r < count; ++r) {
     if (ranges[r].count > 0)
-      cpu::min_sads(query_run(prepared), templ(ranges[r].first), stride_, ranges[r].count, run_,
-                    offsets_, static_cast<std::size_t>(shape_.step) * height_, out);
+      cpu::min_sads(query_run(prepared), templ(ranges[r].first), stride_, ranges[r].first,
+                    ranges[r].count, run_, scan, out);
     out += ranges[r].count;
   }
 }
