@@ -30,10 +30,19 @@
 //                       [--template 32x16|64x32] [--search indexed|exhaustive]
 //                       [--local-solve 500] [--store PATH] [--save-every 100] [--seed 1]
 //                       [--backend cpu|vulkan|auto] [--device NAME]
+//                       [--resume-check N]
 //   --local-solve N  N >= 2: map_solver ceres with map_local_size N (a loop closure solves the N
 //                    experiences around it; no closing whole solve, the run does not end);
 //                    0: bounded relaxation (exp_bounded_loops 200 passes after a loop link,
 //                    O(links) per loop closure).
+//   --resume-check N After the last checkpoint (a save lands on it): keeps a copy of the store as
+//                    saved there, drives N more frames, then opens the copy into a new system
+//                    (the time and resident set of the load, the index rebuild included), drives
+//                    the same N frames and counts the frames whose outcome (view cell, matched
+//                    frame, experience action, experience, map and pose-cell pose) differs from
+//                    the uninterrupted run's (it must be none), then localises N more frames
+//                    against the resumed map (RatSlamSystem::localise) and scores the revisits:
+//                    the experience found made on the same street within +-2 frames, or not.
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -269,6 +278,7 @@ struct Options {
   int local_solve = 500;  // map_local_size (ceres); 0: bounded relaxation
   std::string search = "indexed", store = "/tmp/lifelong_bench.db", backend = "cpu", device;
   std::uint64_t seed = 1;
+  std::size_t resume_check = 0;  // frames driven after the resume (0: no check)
 };
 
 Options parse(int argc, char** argv) {
@@ -307,6 +317,8 @@ Options parse(int argc, char** argv) {
       o.backend = value();
     else if (a == "--device")
       o.device = value();
+    else if (a == "--resume-check")
+      o.resume_check = std::stoull(value());
     else {
       std::fprintf(stderr, "lifelong_bench: unknown argument %s (see the file's header)\n",
                    a.c_str());
@@ -365,6 +377,160 @@ void check_options(const Options& o) {
   if (o.save_every == 0) fail("--save-every must be > 0");
   if (o.local_solve == 1 || o.local_solve < 0) fail("--local-solve is 0 (relaxation) or >= 2");
   if (o.search != "indexed" && o.search != "exhaustive") fail("--search is indexed or exhaustive");
+  if (o.resume_check > 0 && o.checkpoints.back() % o.save_every != 0)
+    fail("--resume-check needs the last checkpoint to be a multiple of --save-every");
+}
+
+// The system as the bench drives it: raw view cells inside sequence view cells, each timed.
+struct Stack {
+  std::unique_ptr<RatSlamSystem> system;
+  const sequence_matching::SequenceViewCells* sequence = nullptr;
+  std::size_t descriptor_bytes = 0;
+};
+
+Stack make_stack(const SystemConfig& config, const std::shared_ptr<engine::ComputeBackend>& backend,
+                 Spent* front, Spent* views) {
+  Stack stack;
+  auto raw = std::make_unique<TimedViewCells>(
+      std::make_unique<TemplateViewCells>(config.view, backend), *backend, front);
+  auto encoder = sequence_matching::make_frame_descriptor_encoder("raw", config);
+  stack.descriptor_bytes = encoder->layout().byte_size();
+  auto sequence = std::make_unique<sequence_matching::SequenceViewCells>(
+      std::move(raw), std::move(encoder), config.sequence, backend);
+  stack.sequence = sequence.get();
+  stack.system = std::make_unique<RatSlamSystem>(
+      config, std::make_unique<TimedViewCells>(std::move(sequence), *backend, views), backend);
+  return stack;
+}
+
+// One frame's outcome, as the resume check compares it (exactly: the same arithmetic on the
+// same state gives the same bits).
+struct FrameRecord {
+  int view_id = -1;
+  bool is_new = false;
+  long long matched_frame = -1;
+  int action = 0, experience = -1;
+  double x = 0, y = 0, th = 0, pc_x = 0, pc_y = 0, pc_th = 0;
+  bool operator==(const FrameRecord& o) const {
+    return view_id == o.view_id && is_new == o.is_new && matched_frame == o.matched_frame &&
+           action == o.action && experience == o.experience && x == o.x && y == o.y && th == o.th &&
+           pc_x == o.pc_x && pc_y == o.pc_y && pc_th == o.pc_th;
+  }
+};
+
+FrameRecord record_of(const FrameResult& r) {
+  return {r.view.id,       r.view.is_new,  r.view.frame,   static_cast<int>(r.action.type),
+          r.experience_id, r.map_x,        r.map_y,        r.map_th,
+          r.pose_cells.x,  r.pose_cells.y, r.pose_cells.th};
+}
+
+double wall_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// What the resume check needs of the main run at its last frame.
+struct ResumePoint {
+  const City& city;                            // the generator as it stands after the last frame
+  std::vector<Place>& places;                  // every frame's place so far
+  std::vector<std::size_t>& experience_frame;  // experience id -> the frame that made it
+  std::size_t frames = 0;
+};
+
+// --resume-check: see the file's header. Returns the number of frames that differ.
+std::size_t resume_check(const Options& o, const SystemConfig& config,
+                         const std::shared_ptr<engine::ComputeBackend>& backend,
+                         RatSlamSystem& system, ResumePoint at) {
+  const std::string copy = o.store + ".at" + std::to_string(at.frames);
+  // The store is idle (its last save committed): the database file and its WAL are a
+  // consistent snapshot of that save.
+  for (const char* suffix : {"", "-wal"}) {
+    std::filesystem::remove(copy + suffix);
+    if (std::filesystem::exists(o.store + suffix))
+      std::filesystem::copy_file(o.store + suffix, copy + suffix);
+  }
+  std::filesystem::remove(copy + "-shm");
+
+  City uninterrupted = at.city, resumed_city = at.city;
+  cv::Mat image;
+  Place place;
+  Motion motion;
+  std::vector<FrameRecord> expected;
+  for (std::size_t n = 0; n < o.resume_check; ++n) {
+    uninterrupted.next(image, place, motion, false);
+    expected.push_back(record_of(system.step(image, ChannelOrder::kBGR, motion)));
+  }
+
+  const double wall0 = wall_s(), cpu0 = cpu_ms();
+  const long long rss0 = resident_bytes();
+  Spent front, views;
+  Stack resumed = make_stack(config, backend, &front, &views);
+  {
+    const store::MapStore saved = store::MapStore::open(copy, false);
+    saved.restore(*resumed.system);
+  }
+  const double load_wall = wall_s() - wall0, load_cpu_s = (cpu_ms() - cpu0) / 1000.0;
+  const long long rss_added = resident_bytes() - rss0;
+
+  std::size_t differ = 0;
+  long long first_differ = -1;
+  std::vector<double> ms;
+  for (std::size_t n = 0; n < o.resume_check; ++n) {
+    resumed_city.next(image, place, motion, false);
+    at.places.push_back(place);
+    const double start = cpu_ms();
+    const FrameResult r = resumed.system->step(image, ChannelOrder::kBGR, motion);
+    ms.push_back(cpu_ms() - start);
+    if (r.experience_id >= 0 &&
+        static_cast<std::size_t>(r.experience_id) >= at.experience_frame.size())
+      at.experience_frame.resize(static_cast<std::size_t>(r.experience_id) + 1, r.frame);
+    if (!(record_of(r) == expected[n])) {
+      ++differ;
+      if (first_differ < 0) first_differ = static_cast<long long>(at.frames + n);
+    }
+  }
+  const double first_ms = ms.empty() ? 0.0 : ms.front();
+  const Percentiles resumed_ms = percentiles(ms);
+
+  // Localisation against the resumed map: the frames after, which no map has seen.
+  std::size_t revisits = 0, right = 0, wrong = 0;
+  ms.clear();
+  for (std::size_t n = 0; n < o.resume_check; ++n) {
+    resumed_city.next(image, place, motion, false);
+    const double start = cpu_ms();
+    const LocalisationResult l =
+        resumed.system->localise(image, ChannelOrder::kBGR, motion, at.frames + o.resume_check + n);
+    ms.push_back(cpu_ms() - start);
+    if (!place.revisit) continue;
+    ++revisits;
+    if (l.experience_id < 0 ||
+        static_cast<std::size_t>(l.experience_id) >= at.experience_frame.size())
+      continue;
+    const Place& made = at.places[at.experience_frame[static_cast<std::size_t>(l.experience_id)]];
+    (made.street == place.street && std::abs(made.position - place.position) <= 2 ? right
+                                                                                  : wrong)++;
+  }
+  const Percentiles localise_ms = percentiles(ms);
+  auto share = [revisits](std::size_t k) {
+    return revisits ? 100.0 * static_cast<double>(k) / static_cast<double>(revisits) : 0.0;
+  };
+  std::printf(
+      "resume check at frame %zu: store copy %s (%.1f MB); load into a new system %.1f s wall, "
+      "%.1f s CPU, +%.1f MB resident; %zu frames driven on: %zu differ from the uninterrupted "
+      "run%s%s (frame ms p50/p99/max %.2f %.2f %.1f; the first, which rebuilds the sequence "
+      "index, %.1f)\n",
+      at.frames, copy.c_str(),
+      static_cast<double>(file_bytes(copy) + file_bytes(copy + "-wal")) / 1e6, load_wall,
+      load_cpu_s, static_cast<double>(rss_added) / 1e6, o.resume_check, differ,
+      first_differ >= 0 ? ", the first at frame " : "",
+      first_differ >= 0 ? std::to_string(first_differ).c_str() : "", resumed_ms.p50, resumed_ms.p99,
+      resumed_ms.max, first_ms);
+  std::printf(
+      "localise against the resumed map: %zu frames (ms p50/p99/max %.2f %.2f %.1f), %zu on "
+      "revisited streets: %.1f %% at the right place, %.1f %% at a wrong one, %.1f %% none\n",
+      o.resume_check, localise_ms.p50, localise_ms.p99, localise_ms.max, revisits, share(right),
+      share(wrong), 100.0 - share(right) - share(wrong));
+  std::fflush(stdout);
+  return differ;
 }
 
 int run(const Options& o) {
@@ -375,15 +541,10 @@ int run(const Options& o) {
       engine::create_backend(engine::parse_backend_kind(o.backend), backend_options);
 
   Spent front, views;  // the raw view cells; the sequence view cells (the raw ones inside)
-  auto raw = std::make_unique<TimedViewCells>(
-      std::make_unique<TemplateViewCells>(config.view, backend), *backend, &front);
-  auto encoder = sequence_matching::make_frame_descriptor_encoder("raw", config);
-  const std::size_t descriptor_bytes = encoder->layout().byte_size();
-  auto sequence = std::make_unique<sequence_matching::SequenceViewCells>(
-      std::move(raw), std::move(encoder), config.sequence, backend);
-  const sequence_matching::SequenceViewCells* sequence_cells = sequence.get();
-  RatSlamSystem system(
-      config, std::make_unique<TimedViewCells>(std::move(sequence), *backend, &views), backend);
+  Stack stack = make_stack(config, backend, &front, &views);
+  RatSlamSystem& system = *stack.system;
+  const sequence_matching::SequenceViewCells* sequence_cells = stack.sequence;
+  const std::size_t descriptor_bytes = stack.descriptor_bytes;
 
   std::filesystem::remove(o.store);
   std::filesystem::remove(o.store + "-wal");
@@ -411,7 +572,8 @@ int run(const Options& o) {
 
   City city(o.width, o.height, o.seed);
   std::vector<Place> places;
-  std::vector<std::size_t> template_frame;  // template id -> the frame that made it
+  std::vector<std::size_t> template_frame;    // template id -> the frame that made it
+  std::vector<std::size_t> experience_frame;  // experience id -> the frame that made it
   std::vector<store::StoredFrame> unsaved;
   Window w;
   // Revisit frames: matched at the right place, at a wrong one, decided by the sequence, and
@@ -454,6 +616,9 @@ int run(const Options& o) {
     w.map.push_back(frame_ms - views.ms);
     if (r.action.type == ExperienceActionType::kCreateEdge) w.loop.push_back(frame_ms);
 
+    if (r.experience_id >= 0 &&
+        static_cast<std::size_t>(r.experience_id) >= experience_frame.size())
+      experience_frame.resize(static_cast<std::size_t>(r.experience_id) + 1, f);
     // Recognition: the frame (sequence) or the template's first frame (front end) matched.
     if (r.view.is_new) {
       if (static_cast<std::size_t>(r.view.id) >= template_frame.size())
@@ -535,7 +700,10 @@ int run(const Options& o) {
     std::fflush(stdout);
     ++next_checkpoint;
   }
-  return 0;
+  if (o.resume_check == 0) return 0;
+  const std::size_t differ =
+      resume_check(o, config, backend, system, {city, places, experience_frame, last});
+  return differ == 0 ? 0 : 1;
 }
 
 }  // namespace
