@@ -91,9 +91,10 @@ void BM_IndexedSequenceFrame(benchmark::State& state) {
       nordland_params(static_cast<int>(state.range(1)), static_cast<int>(state.range(2)),
                       static_cast<int>(state.range(3)));
   sm::IndexedSequenceSearch search(layout, params);
-  const auto read = [&](std::size_t first, std::size_t count, std::uint8_t* out) {
-    store.read(first, count, out);
-  };
+  // The windows' distances straight from the store (SequenceViewCells does the same).
+  const auto read = [&](const std::uint8_t* query, const ratslam::engine::StoreRange* ranges,
+                        std::size_t count,
+                        float* out) { store.distances(query, ranges, count, out); };
   const auto build_start = std::chrono::steady_clock::now();
   for (std::size_t p = 0; p < n; ++p) {
     const sm::FrameDescriptor d = place(p, 1);

@@ -32,6 +32,12 @@ class EvalFrontEnd {
   //! The same, but frames k with (*skip)[k] never reach the view cells (a sequence match decided
   //! them: SequenceEvalFrontEnd) and get a default ViewMatch; skip null or of size frames.
   virtual std::vector<ViewMatch> replay(double threshold, const std::vector<bool>* skip) const = 0;
+  //! What the full run's view cells at `threshold` hand to the pose cells and the map: replay's
+  //! decisions, except that sequence view cells hand on only the matches as unique as the map's
+  //! thresholds ask ([sequence] map_uniqueness_threshold*) and leave the others to the front end.
+  virtual std::vector<ViewMatch> replay_handed_over(double threshold) const {
+    return replay(threshold);
+  }
   //! View cells for a full RatSLAM run at `threshold` (same decisions as replay).
   virtual std::unique_ptr<ViewCells> make_view_cells(const SystemConfig& config,
                                                      double threshold) const = 0;

@@ -1,6 +1,7 @@
 // Sequence view cells under evaluation: one search per frame, replays per uniqueness threshold.
 #include "eval/sequence_eval_frontend.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -45,6 +46,7 @@ class SequenceEvalFrontEnd final : public EvalFrontEnd {
   void begin_traversal() override {
     inner_->begin_traversal();
     probe_->begin_traversal();
+    traversal_starts_.push_back(decisions_.size());
   }
 
   std::vector<ViewMatch> replay(double threshold, const std::vector<bool>* skip) const override {
@@ -52,6 +54,26 @@ class SequenceEvalFrontEnd final : public EvalFrontEnd {
     std::vector<bool> decided(decisions_.size());
     for (std::size_t k = 0; k < decisions_.size(); ++k)
       decided[k] = decisions_[k].recognised_at(threshold);
+    return replay_decided(decided);
+  }
+
+  // The full run's view cells hand a recognised match on only as unique as the map's threshold
+  // for it (SequenceViewCells::hands_over: another for a frame of an earlier traversal).
+  std::vector<ViewMatch> replay_handed_over(double threshold) const override {
+    const sequence_matching::SequenceParams& p = config_.sequence;
+    std::vector<bool> handed(decisions_.size());
+    std::size_t start = 0, next = 0;  // the current traversal's first frame
+    for (std::size_t k = 0; k < decisions_.size(); ++k) {
+      for (; next < traversal_starts_.size() && traversal_starts_[next] <= k; ++next)
+        start = traversal_starts_[next];
+      const SequenceDecision& d = decisions_[k];
+      const bool other = d.end >= 0 && static_cast<std::size_t>(d.end) < start;
+      handed[k] = d.recognised_at(std::max(threshold, p.map_threshold(other)));
+    }
+    return replay_decided(handed);
+  }
+
+  std::vector<ViewMatch> replay_decided(const std::vector<bool>& decided) const {
     std::vector<ViewMatch> matches = inner_->replay(inner_->configured_threshold(), &decided);
     const sequence_matching::SequenceParams& p = config_.sequence;
     std::vector<long long> last_active;  // as SequenceViewCells keeps it
@@ -122,7 +144,8 @@ class SequenceEvalFrontEnd final : public EvalFrontEnd {
   std::shared_ptr<engine::ComputeBackend> backend_;
   std::unique_ptr<sequence_matching::SequenceViewCells> probe_;
   std::vector<SequenceDecision> decisions_;
-  std::vector<float> last_scores_;  // the newest frame's score per end
+  std::vector<std::size_t> traversal_starts_;  // the frames that began a traversal
+  std::vector<float> last_scores_;             // the newest frame's score per end
 };
 
 }  // namespace

@@ -257,11 +257,10 @@ void run_full_map(EvalEntry& e, const std::vector<ViewMatch>& best,
   run.backend_options = options.backend_options;
   const EvalFrontEnd& fe = *e.frontend;
   run.make_view_cells = [&fe, t](const SystemConfig& c) { return fe.make_view_cells(c, t); };
-  // A recognised match less unique than [sequence] map_uniqueness_threshold is left to the front
-  // end, so the run's views are the replay's at the higher of the two thresholds.
-  const double handed_on = std::max(t, config.sequence.map_uniqueness_threshold);
+  // A recognised match less unique than the map's threshold for it ([sequence]
+  // map_uniqueness_threshold*) is left to the front end: the run's views are those handed on.
   const std::vector<ViewMatch> expected =
-      options.sequence_length > 0 && handed_on > t ? e.frontend->replay(handed_on) : best;
+      options.sequence_length > 0 ? e.frontend->replay_handed_over(t) : best;
   try {
     const RunSummary rs = run_sequence(config, input, run);
     for (std::size_t f = 0; f < rs.results.size(); ++f)

@@ -68,6 +68,12 @@ void SequenceParams::validate() const {
   check_rule(std::isfinite(map_uniqueness_threshold) && map_uniqueness_threshold >= 0.0,
              "sequence.map_uniqueness_threshold",
              "must be >= 0 (got " + std::to_string(map_uniqueness_threshold) + ")");
+  check_rule(std::isfinite(map_uniqueness_threshold_other_traversal) &&
+                 (map_uniqueness_threshold_other_traversal >= 0.0 ||
+                  map_uniqueness_threshold_other_traversal == -1.0),
+             "sequence.map_uniqueness_threshold_other_traversal",
+             "must be >= 0, or -1 for map_uniqueness_threshold (got " +
+                 std::to_string(map_uniqueness_threshold_other_traversal) + ")");
   check_range("sequence.exclude_recent", exclude_recent, 0, 100000000);
   check_rule(search == "exhaustive" || search == "indexed", "sequence.search",
              "must be exhaustive or indexed (got '" + search + "')");

@@ -37,6 +37,17 @@ struct SequenceParams {
   //! decides the frame, as when the sequence does not decide. So a map can ask more of a match
   //! than a recognition report does. 0 (the default): every recognised match is handed on.
   double map_uniqueness_threshold = 0.0;
+  //! `map_uniqueness_threshold_other_traversal` (online only; ours): the same for a match of a
+  //! frame of an earlier traversal (the previous folder of a run, an earlier session of an
+  //! extended map): such a match is what a multi-traversal map is for, while a match within the
+  //! traversal claims the route revisited itself. -1 (the default): map_uniqueness_threshold.
+  double map_uniqueness_threshold_other_traversal = -1.0;
+  //! The map's threshold for a match of a frame before / from `traversal_start`.
+  double map_threshold(bool other_traversal) const {
+    return other_traversal && map_uniqueness_threshold_other_traversal >= 0.0
+               ? map_uniqueness_threshold_other_traversal
+               : map_uniqueness_threshold;
+  }
   //! `exclude_recent` (online only): the newest frames of the store that a query may not match,
   //! so a route is not recognised as itself a moment ago (at least L frames).
   int exclude_recent = 50;

@@ -116,9 +116,10 @@ class SequenceViewCells final : public ViewCells {
   SequenceDecision indexed_search(const FrameDescriptor& d, std::size_t end_limit);
   //! Of n stored frames, the first whose column a restore recomputes (the resident ones).
   std::size_t first_resident_frame(std::size_t n) const;
-  //! True when a recognised match is unique enough (map_uniqueness_threshold) to be the frame's
-  //! view; otherwise the front end decides the frame.
-  bool hands_over(const SequenceDecision& decision) const;
+  //! True when a recognised match is unique enough (map_uniqueness_threshold, or
+  //! map_uniqueness_threshold_other_traversal for a frame before traversal_start_) to be the
+  //! frame's view; otherwise the front end decides the frame.
+  bool hands_over(const SequenceDecision& decision, bool localising) const;
   //! The view of query `d` recognising the last search's best end (the template active there).
   ViewMatch sequence_match(const FrameDescriptor& d);
   //! A searched frame's decision from the search's best and second end (the shared rule).

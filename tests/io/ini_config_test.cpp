@@ -224,6 +224,9 @@ TEST(IniConfig, GeneralPresetHasNoPixelRegions) {
   EXPECT_EQ(c.pose_cells.anchor_kind(), ExperienceAnchorKind::kReseat);
   EXPECT_EQ(c.sequence.exclude_recent, 20);
   EXPECT_EQ(c.sequence.map_uniqueness_threshold, 0.25);  // as exp_anchor_uniqueness
+  EXPECT_EQ(c.sequence.map_uniqueness_threshold_other_traversal, 0.0);
+  EXPECT_EQ(c.sequence.map_threshold(true), 0.0);
+  EXPECT_EQ(c.sequence.map_threshold(false), 0.25);
 }
 
 TEST(IniConfig, CrlfWhitespaceAndCommentsAccepted) {

@@ -577,6 +577,61 @@ TEST(SequenceViewCells, MapUniquenessThresholdLeavesWeakMatchesToTheFrontEnd) {
                                                 {"sequence.map_uniqueness_threshold", "-0.5"});
 }
 
+// map_uniqueness_threshold_other_traversal: a match of a frame of an earlier traversal is handed
+// on at its own threshold, one within the traversal at map_uniqueness_threshold. The route: lap 1
+// as one traversal, then a second traversal that drives lap 2 twice, so its second pass can match
+// lap 1 (another traversal) or its own first pass (the same one). Eval's replay of what the full
+// run hands on decides the same frames.
+TEST(SequenceViewCells, MatchesOfAnEarlierTraversalHaveTheirOwnMapThreshold) {
+  SystemConfig c = route_config(14);
+  c.sequence.map_uniqueness_threshold = 1e9;  // nothing within a traversal is handed on
+  c.sequence.map_uniqueness_threshold_other_traversal = 0.0;
+  const std::vector<cv::Mat> laps = two_laps();
+  std::vector<cv::Mat> frames(laps.begin(), laps.end());
+  frames.insert(frames.end(), laps.begin() + kPlaces, laps.end());  // lap 2 again
+  auto cells = make_cells(c);
+  auto eval_frontend = eval::make_sequence_eval_frontend("raw", c);
+  std::vector<ViewMatch> online;
+  int across = 0, within = 0;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    if (f == static_cast<std::size_t>(kPlaces)) {
+      cells->begin_traversal();
+      eval_frontend->begin_traversal();
+    }
+    eval_frontend->add_frame(frames[f]);
+    online.push_back(cells->process(frames[f], ChannelOrder::kBGR));
+    const SequenceDecision& d = cells->last_decision();
+    if (!d.recognised) {
+      EXPECT_FALSE(online.back().sequence) << f;
+      continue;
+    }
+    const bool other = d.end < kPlaces;
+    EXPECT_EQ(online.back().sequence, other) << f;
+    (other ? across : within)++;
+  }
+  EXPECT_GT(across, 20);
+  EXPECT_GT(within, 5);
+  const std::vector<ViewMatch> replayed =
+      eval_frontend->replay_handed_over(c.sequence.uniqueness_threshold);
+  ASSERT_EQ(replayed.size(), online.size());
+  for (std::size_t f = 0; f < online.size(); ++f) {
+    EXPECT_EQ(replayed[f].id, online[f].id) << f;
+    EXPECT_EQ(replayed[f].is_new, online[f].is_new) << f;
+    EXPECT_EQ(replayed[f].frame, online[f].frame) << f;
+  }
+  // -1 is "as map_uniqueness_threshold": then nothing is handed on at all.
+  c.sequence.map_uniqueness_threshold_other_traversal = -1.0;
+  auto same = make_cells(c);
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    if (f == static_cast<std::size_t>(kPlaces)) same->begin_traversal();
+    EXPECT_FALSE(same->process(frames[f], ChannelOrder::kBGR).sequence) << f;
+  }
+  SequenceParams bad;
+  bad.map_uniqueness_threshold_other_traversal = -0.5;
+  test::expect_error_mentioning<ParameterError>(
+      [&] { bad.validate(); }, {"sequence.map_uniqueness_threshold_other_traversal", "-0.5"});
+}
+
 TEST(SequenceParams, ErrorsNameTheKeyAndValue) {
   SequenceParams p;
   p.length = 10;
