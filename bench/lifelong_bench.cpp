@@ -128,6 +128,17 @@ struct Place {
   bool revisit = false;  // the street had been driven in this direction before
 };
 
+// The rule every share of the bench scores by: the same street, within +-2 frames.
+bool same_place(const Place& a, const Place& b) {
+  return a.street == b.street && std::abs(a.position - b.position) <= 2;
+}
+
+// Keeps experience id -> the frame that made it (ids come in creation order).
+void note_experience(std::vector<std::size_t>& made_by, int experience_id, std::size_t frame) {
+  if (experience_id >= 0 && static_cast<std::size_t>(experience_id) >= made_by.size())
+    made_by.resize(static_cast<std::size_t>(experience_id) + 1, frame);
+}
+
 class City {
  public:
   City(int width, int height, std::uint64_t seed)
@@ -480,9 +491,7 @@ std::size_t resume_check(const Options& o, const SystemConfig& config,
     const double start = cpu_ms();
     const FrameResult r = resumed.system->step(image, ChannelOrder::kBGR, motion);
     ms.push_back(cpu_ms() - start);
-    if (r.experience_id >= 0 &&
-        static_cast<std::size_t>(r.experience_id) >= at.experience_frame.size())
-      at.experience_frame.resize(static_cast<std::size_t>(r.experience_id) + 1, r.frame);
+    note_experience(at.experience_frame, r.experience_id, r.frame);
     if (!(record_of(r) == expected[n])) {
       ++differ;
       if (first_differ < 0) first_differ = static_cast<long long>(at.frames + n);
@@ -506,8 +515,7 @@ std::size_t resume_check(const Options& o, const SystemConfig& config,
         static_cast<std::size_t>(l.experience_id) >= at.experience_frame.size())
       continue;
     const Place& made = at.places[at.experience_frame[static_cast<std::size_t>(l.experience_id)]];
-    (made.street == place.street && std::abs(made.position - place.position) <= 2 ? right
-                                                                                  : wrong)++;
+    (same_place(made, place) ? right : wrong)++;
   }
   const Percentiles localise_ms = percentiles(ms);
   auto share = [revisits](std::size_t k) {
@@ -616,24 +624,21 @@ int run(const Options& o) {
     w.map.push_back(frame_ms - views.ms);
     if (r.action.type == ExperienceActionType::kCreateEdge) w.loop.push_back(frame_ms);
 
-    if (r.experience_id >= 0 &&
-        static_cast<std::size_t>(r.experience_id) >= experience_frame.size())
-      experience_frame.resize(static_cast<std::size_t>(r.experience_id) + 1, f);
+    note_experience(experience_frame, r.experience_id, f);
     // Recognition: the frame (sequence) or the template's first frame (front end) matched.
     if (r.view.is_new) {
       if (static_cast<std::size_t>(r.view.id) >= template_frame.size())
         template_frame.resize(static_cast<std::size_t>(r.view.id) + 1, f);
       template_frame[static_cast<std::size_t>(r.view.id)] = f;
     }
-    auto same_place = [&places, &place](long long frame) {
-      const Place& there = places[static_cast<std::size_t>(frame)];
-      return there.street == place.street && std::abs(there.position - place.position) <= 2;
+    auto at_place = [&places, &place](long long frame) {
+      return same_place(places[static_cast<std::size_t>(frame)], place);
     };
     if (place.revisit) {
       ++revisits;
       if (r.view.sequence) ++by_sequence;
       const sequence_matching::SequenceDecision& searched = sequence_cells->last_decision();
-      if (searched.searched && searched.end >= 0 && same_place(searched.end)) ++best_end_right;
+      if (searched.searched && searched.end >= 0 && at_place(searched.end)) ++best_end_right;
       long long matched = -1;
       if (r.view.frame >= 0)
         matched = r.view.frame;
@@ -641,7 +646,7 @@ int run(const Options& o) {
                static_cast<std::size_t>(r.view.id) < template_frame.size())
         matched = static_cast<long long>(template_frame[static_cast<std::size_t>(r.view.id)]);
       if (matched >= 0 && static_cast<std::size_t>(matched) + 1 < f)
-        (same_place(matched) ? right : wrong)++;
+        (at_place(matched) ? right : wrong)++;
     }
     keep_last(w.total, o.window), keep_last(w.front, o.window), keep_last(w.sequence, o.window);
     keep_last(w.map, o.window), keep_last(w.transfer, o.window);

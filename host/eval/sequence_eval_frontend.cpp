@@ -60,19 +60,36 @@ class SequenceEvalFrontEnd final : public EvalFrontEnd {
   // The full run's view cells hand a recognised match on only as unique as the map's threshold
   // for it (SequenceViewCells::hands_over: another for a frame of an earlier traversal).
   std::vector<ViewMatch> replay_handed_over(double threshold) const override {
-    const sequence_matching::SequenceParams& p = config_.sequence;
     std::vector<bool> handed(decisions_.size());
     std::size_t start = 0, next = 0;  // the current traversal's first frame
     for (std::size_t k = 0; k < decisions_.size(); ++k) {
       for (; next < traversal_starts_.size() && traversal_starts_[next] <= k; ++next)
         start = traversal_starts_[next];
-      const SequenceDecision& d = decisions_[k];
-      const bool other = d.end >= 0 && static_cast<std::size_t>(d.end) < start;
-      handed[k] = d.recognised_at(std::max(threshold, p.map_threshold(other)));
+      handed[k] = decisions_[k].handed_over_at(threshold, start, config_.sequence);
     }
     return replay_decided(handed);
   }
 
+  std::unique_ptr<ViewCells> make_view_cells(const SystemConfig& config,
+                                             double threshold) const override {
+    SystemConfig c = config;
+    c.sequence.uniqueness_threshold = threshold;
+    return std::make_unique<sequence_matching::SequenceViewCells>(
+        inner_->make_view_cells(config, inner_->configured_threshold()), make_encoder_(c),
+        c.sequence, backend_);
+  }
+
+  double configured_threshold() const override { return config_.sequence.uniqueness_threshold; }
+
+  // The sequence score of every end (the sum of the L enhanced differences along its best line,
+  // lower is better) over the ends the search looks at (older than exclude_recent); frames before
+  // the L-th, or with too few stored frames for the enhancement window, rank nothing.
+  bool ranks() const override { return true; }
+  std::vector<float> last_frame_distances() const override { return last_scores_; }
+
+ private:
+  // The matches of a replay whose sequence decided the frames k with decided[k]: those name the
+  // matched frame's template, the others are the inner front end's replay.
   std::vector<ViewMatch> replay_decided(const std::vector<bool>& decided) const {
     std::vector<ViewMatch> matches = inner_->replay(inner_->configured_threshold(), &decided);
     const sequence_matching::SequenceParams& p = config_.sequence;
@@ -99,24 +116,6 @@ class SequenceEvalFrontEnd final : public EvalFrontEnd {
     return matches;
   }
 
-  std::unique_ptr<ViewCells> make_view_cells(const SystemConfig& config,
-                                             double threshold) const override {
-    SystemConfig c = config;
-    c.sequence.uniqueness_threshold = threshold;
-    return std::make_unique<sequence_matching::SequenceViewCells>(
-        inner_->make_view_cells(config, inner_->configured_threshold()), make_encoder_(c),
-        c.sequence, backend_);
-  }
-
-  double configured_threshold() const override { return config_.sequence.uniqueness_threshold; }
-
-  // The sequence score of every end (the sum of the L enhanced differences along its best line,
-  // lower is better) over the ends the search looks at (older than exclude_recent); frames before
-  // the L-th, or with too few stored frames for the enhancement window, rank nothing.
-  bool ranks() const override { return true; }
-  std::vector<float> last_frame_distances() const override { return last_scores_; }
-
- private:
   // The probe's stand-in for the front end: every frame the sequence does not decide is "new".
   class NeverRecognises final : public ViewCells {
    public:

@@ -258,9 +258,12 @@ void run_full_map(EvalEntry& e, const std::vector<ViewMatch>& best,
   const EvalFrontEnd& fe = *e.frontend;
   run.make_view_cells = [&fe, t](const SystemConfig& c) { return fe.make_view_cells(c, t); };
   // A recognised match less unique than the map's threshold for it ([sequence]
-  // map_uniqueness_threshold*) is left to the front end: the run's views are those handed on.
+  // map_uniqueness_threshold*) is left to the front end: the run's views are those handed on,
+  // the replay at t itself when neither map threshold lies above t.
+  const sequence_matching::SequenceParams& sp = config.sequence;
+  const bool map_asks_more = std::max(sp.map_threshold(false), sp.map_threshold(true)) > t;
   const std::vector<ViewMatch> expected =
-      options.sequence_length > 0 ? e.frontend->replay_handed_over(t) : best;
+      options.sequence_length > 0 && map_asks_more ? e.frontend->replay_handed_over(t) : best;
   try {
     const RunSummary rs = run_sequence(config, input, run);
     for (std::size_t f = 0; f < rs.results.size(); ++f)

@@ -90,7 +90,7 @@ ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {
   last_ = search(d, t > exclude ? t - exclude : 0);
   candidates_.clear();
   ViewMatch match;
-  if (hands_over(last_, false)) {
+  if (hands_over(last_, traversal_start_)) {
     match = sequence_match(d);
   } else if (indexed_ && last_.searched && inner_->restricts_to_candidates()) {
     front_end_candidates(t);  // O(K * W + exclude_recent) templates, not every one
@@ -100,13 +100,6 @@ ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {
   }
   append_frame(d, match.id);
   return match;
-}
-
-bool SequenceViewCells::hands_over(const SequenceDecision& decision, bool localising) const {
-  // Localising, every stored frame is the map's: another traversal than the query's.
-  const bool other = localising || (decision.end >= 0 &&
-                                    static_cast<std::size_t>(decision.end) < traversal_start_);
-  return decision.recognised && decision.uniqueness >= params_.map_threshold(other);
 }
 
 void SequenceViewCells::front_end_candidates(std::size_t t) {
@@ -147,7 +140,8 @@ ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order)
   }
   last_ = search(d, store_.size());
   candidates_.clear();  // localisation scans every template (recognise())
-  if (!hands_over(last_, true)) return inner_->recognise(image, order);
+  // Localising, every stored frame is the map's: another traversal than the query's.
+  if (!hands_over(last_, store_.size())) return inner_->recognise(image, order);
   return sequence_match(d);
 }
 

@@ -20,6 +20,7 @@
 // candidates front_end_candidates() gives (a front end that cannot restrict scans every cell).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -48,6 +49,15 @@ struct SequenceDecision {
   //! sequence_uniqueness.hpp's, the one `ratslam match` uses.
   bool recognised_at(double u) const {
     return SequenceUniqueness{has_second, uniqueness}.unique_at(u);
+  }
+  //! The map's rule (SequenceViewCells and eval's replay of its full run): recognised at u and as
+  //! unique as the map's threshold asks, map_uniqueness_threshold_other_traversal when the
+  //! matched frame lies before `traversal_start` (the first frame of the query's traversal; every
+  //! stored frame when localising), map_uniqueness_threshold otherwise. Else the front end
+  //! decides the frame.
+  bool handed_over_at(double u, std::size_t traversal_start, const SequenceParams& p) const {
+    const bool other = end >= 0 && static_cast<std::size_t>(end) < traversal_start;
+    return recognised_at(std::max(u, p.map_threshold(other)));
   }
 };
 
@@ -116,10 +126,10 @@ class SequenceViewCells final : public ViewCells {
   SequenceDecision indexed_search(const FrameDescriptor& d, std::size_t end_limit);
   //! Of n stored frames, the first whose column a restore recomputes (the resident ones).
   std::size_t first_resident_frame(std::size_t n) const;
-  //! True when a recognised match is unique enough (map_uniqueness_threshold, or
-  //! map_uniqueness_threshold_other_traversal for a frame before traversal_start_) to be the
-  //! frame's view; otherwise the front end decides the frame.
-  bool hands_over(const SequenceDecision& decision, bool localising) const;
+  //! SequenceDecision::handed_over_at at the view cells' threshold: the match is the frame's view.
+  bool hands_over(const SequenceDecision& decision, std::size_t traversal_start) const {
+    return decision.handed_over_at(params_.uniqueness_threshold, traversal_start, params_);
+  }
   //! The view of query `d` recognising the last search's best end (the template active there).
   ViewMatch sequence_match(const FrameDescriptor& d);
   //! A searched frame's decision from the search's best and second end (the shared rule).
