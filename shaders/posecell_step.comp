@@ -4,8 +4,11 @@
 //
 // The reference scatters: every cell c adds W[d] * A[c] into cell c + (d - r). As a gather that
 // is  conv[c] = sum_d W[d] * A[c - (d - r)], which is what this shader computes.
-//   PASS 0 (excite):  out[c] = conv[c]
-//   PASS 1 (inhibit): out[c] = max(A[c] - conv[c] - global_inhibition, 0)
+//   PASS 0 (excite):  out_words[c] = bits of conv[c]   (the dense excited grid, device memory)
+//   PASS 1 (inhibit): v = max(A[c] - conv[c] - global_inhibition, 0); a cell with v > 0 takes a
+//                     slot from `nonzero` and writes (c, bits of v) there: the packet is a few
+//                     hundred of the grid's cells, so the host reads back only those (in any
+//                     order: it scatters them into a zeroed grid before it sums them).
 // The sum and the normalisation run on the host after readback.
 #version 450
 layout(local_size_x_id = 0) in;
@@ -17,7 +20,8 @@ layout(constant_id = 4) const uint PASS = 0;
 
 layout(std430, binding = 0) readonly buffer In { float activity[]; };
 layout(std430, binding = 1) readonly buffer Weights { float weights[]; };
-layout(std430, binding = 2) writeonly buffer Out { float result[]; };
+layout(std430, binding = 2) writeonly buffer Out { uint out_words[]; };
+layout(std430, binding = 3) buffer Counter { uint nonzero; };
 
 layout(push_constant) uniform Push {
   uint group_base;  // workgroups dispatched before this one (dispatch chunking)
@@ -46,5 +50,14 @@ void main() {
       }
     }
   }
-  result[cell] = PASS == 0u ? conv : max(activity[cell] - conv - pc.global_inhibition, 0.0);
+  if (PASS == 0u) {
+    out_words[cell] = floatBitsToUint(conv);
+    return;
+  }
+  const float v = max(activity[cell] - conv - pc.global_inhibition, 0.0);
+  if (v > 0.0) {
+    const uint slot = atomicAdd(nonzero, 1u);
+    out_words[2u * slot] = cell;
+    out_words[2u * slot + 1u] = floatBitsToUint(v);
+  }
 }

@@ -62,6 +62,12 @@ void copy_buffer(VkCommandBuffer cmd, const Buffer& source, VkDeviceSize source_
   vkCmdCopyBuffer(cmd, source.handle(), target.handle(), 1, &region);
 }
 
+void fill_buffer(VkCommandBuffer cmd, const Buffer& target, VkDeviceSize offset, VkDeviceSize bytes,
+                 std::uint32_t value) {
+  if (bytes == 0) return;
+  vkCmdFillBuffer(cmd, target.handle(), offset, bytes, value);
+}
+
 void memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags src_stage, VkAccessFlags src_access,
                     VkPipelineStageFlags dst_stage, VkAccessFlags dst_access) {
   VkMemoryBarrier barrier{};

@@ -39,6 +39,11 @@ class CommandStream {
 void copy_buffer(VkCommandBuffer cmd, const Buffer& source, VkDeviceSize source_offset,
                  const Buffer& target, VkDeviceSize target_offset, VkDeviceSize bytes);
 
+//! Records a fill of `bytes` bytes at `offset` with the 32-bit `value` (vkCmdFillBuffer): a
+//! device-side write, so nothing crosses the host-device boundary.
+void fill_buffer(VkCommandBuffer cmd, const Buffer& target, VkDeviceSize offset, VkDeviceSize bytes,
+                 std::uint32_t value);
+
 //! A global memory barrier: writes by (src_stage, src_access) become visible to
 //! (dst_stage, dst_access).
 void memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags src_stage, VkAccessFlags src_access,

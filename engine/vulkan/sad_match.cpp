@@ -22,6 +22,11 @@ struct SadMatchPush {  // shaders/sad_match.comp `Push`
   std::uint32_t max_sum_difference;
 };
 
+struct SadReducePush {  // shaders/sad_reduce.comp `Push`
+  std::uint32_t group_base;
+  std::uint32_t groups;
+};
+
 }  // namespace
 
 VulkanSadStore::VulkanSadStore(std::shared_ptr<Context> context, const SadShape& shape)
@@ -31,6 +36,11 @@ VulkanSadStore::VulkanSadStore(std::shared_ptr<Context> context, const SadShape&
       stride_words_(static_cast<std::uint32_t>(ceil_div(pixels_, 4))),
       commands_(*context_),
       match_pipeline_(*context_, Kernel::kSadMatch, spec_constants(), 5, sizeof(SadMatchPush)),
+      // At least 64 wide: lavapipe stops a shader loop after 65,535 iterations, and one
+      // invocation would loop over every workgroup of a chunk.
+      reduce_pipeline_(*context_, Kernel::kSadReduce,
+                       {std::max<std::uint32_t>(context_->limits().local_size, 64u)}, 2,
+                       sizeof(SadReducePush)),
       query_(*context_, VkDeviceSize{stride_words_} * 4u, MemoryUse::kDevice, "sad_match.query"),
       queries_(*context_, MemoryUse::kDevice, "similarity_matrix.queries", false),
       listed_(*context_, MemoryUse::kDevice, "sad_listed.indices", false),
@@ -88,10 +98,15 @@ void VulkanSadStore::append(const std::uint8_t* pixels, std::size_t count) {
                                        chunk_buffer_name("sad_match", "templates", k), true);
       chunk.sums = GrowableBuffer(*context_, MemoryUse::kDevice,
                                   chunk_buffer_name("sad_match", "template_sums", k), true);
-      chunk.per_template = GrowableBuffer(*context_, MemoryUse::kReadback,
+      chunk.per_template = GrowableBuffer(*context_, MemoryUse::kDevice,
                                           chunk_buffer_name("sad_match", "per_template", k), false);
-      chunk.group_best = GrowableBuffer(*context_, MemoryUse::kReadback,
+      chunk.per_template_read =
+          GrowableBuffer(*context_, MemoryUse::kReadback,
+                         chunk_buffer_name("sad_match", "per_template_read", k), false);
+      chunk.group_best = GrowableBuffer(*context_, MemoryUse::kDevice,
                                         chunk_buffer_name("sad_match", "group_best", k), false);
+      chunk.best =
+          Buffer(*context_, 16, MemoryUse::kReadback, chunk_buffer_name("sad_match", "best", k));
       chunk.similarity = GrowableBuffer(*context_, MemoryUse::kReadback,
                                         chunk_buffer_name("sad_match", "similarity", k), false);
       chunk.column = GrowableBuffer(*context_, MemoryUse::kDevice,
@@ -172,7 +187,13 @@ SadMatch VulkanSadStore::match(const std::uint8_t* query, const SadQuery& option
   push.max_sum_difference = static_cast<std::uint32_t>(std::min<std::uint64_t>(
       options.max_sum_difference, std::numeric_limits<std::uint32_t>::max()));
 
+  const std::size_t chunks = chunks_.size();
+  if (per_template)
+    for (SadChunk& chunk : chunks_)
+      chunk.per_template_read.reserve(chunk.count * 8, chunk_capacity_ * 8, commands_);
+
   match_pipeline_.reset_sets();
+  reduce_pipeline_.reset_sets();
   VkCommandBuffer cmd = commands_.begin();
   copy_buffer(cmd, staging_, 0, query_, 0, query_.size());
   // The query copy above (and the template uploads of earlier submissions) -> the shader's reads.
@@ -185,27 +206,40 @@ SadMatch VulkanSadStore::match(const std::uint8_t* query, const SadQuery& option
     push.count = static_cast<std::uint32_t>(chunk.count);
     match_pipeline_.bind(cmd, set, &push, sizeof(push));
     dispatch_sliced(cmd, match_pipeline_, ceil_div(chunk.count, local));
-    context_->count_shader_readback(chunk.count * 8 + ceil_div(chunk.count, local) * 16);
   }
-  // The shader's result writes -> the host's reads after the fence.
+  // The per-workgroup bests (and per-template results) -> the reduction's (and copies') reads.
   memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                 VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                 VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT);
+  for (std::size_t c = 0; c < chunks; ++c) {
+    SadChunk& chunk = chunks_[c];
+    const SadReducePush reduce{0, static_cast<std::uint32_t>(ceil_div(chunk.count, local))};
+    reduce_pipeline_.bind(cmd, reduce_pipeline_.make_set({&chunk.group_best.buffer(), &chunk.best}),
+                          &reduce, sizeof(reduce));
+    dispatch_sliced(cmd, reduce_pipeline_, 1);
+    context_->count_shader_readback(16);
+    if (per_template)
+      copy_buffer(cmd, chunk.per_template.buffer(), 0, chunk.per_template_read.buffer(), 0,
+                  chunk.count * 8);
+  }
+  // The reduction's writes and the copies -> the host's reads after the fence.
+  memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                 VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT,
                  VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
   commands_.submit_and_wait();
 
-  // Workgroups and chunks in index order with a strict <: ties keep the lowest index.
+  // Chunks in index order with a strict <: ties keep the lowest index.
   for (const SadChunk& chunk : chunks_) {
-    const auto* groups = static_cast<const std::uint32_t*>(chunk.group_best.buffer().mapped());
-    for (std::uint64_t g = 0; g < ceil_div(chunk.count, local); ++g) {
-      const std::uint32_t* entry = groups + 4 * g;
-      best.templates_read += entry[3];
-      if (entry[0] < best.sad) {
-        best.sad = entry[0];
-        best.template_index = static_cast<std::int64_t>(chunk.first + entry[1]);
-        best.offset = static_cast<int>(entry[2]);
-      }
+    const auto* entry = static_cast<const std::uint32_t*>(chunk.best.mapped());
+    best.templates_read += entry[3];
+    if (entry[0] < best.sad) {
+      best.sad = entry[0];
+      best.template_index = static_cast<std::int64_t>(chunk.first + entry[1]);
+      best.offset = static_cast<int>(entry[2]);
     }
     if (per_template) {
-      const auto* results = static_cast<const std::uint32_t*>(chunk.per_template.buffer().mapped());
+      const auto* results =
+          static_cast<const std::uint32_t*>(chunk.per_template_read.buffer().mapped());
       for (std::size_t t = 0; t < chunk.count; ++t) {
         per_template->sad[chunk.first + t] = results[2 * t];
         per_template->offset[chunk.first + t] = static_cast<std::int32_t>(results[2 * t + 1]);

@@ -37,14 +37,16 @@ struct DeviceColumnPart {
 //! Templates live in chunks: each chunk's buffers stay within limits().max_buffer_bytes, so a
 //! store can exceed maxStorageBufferRange; each chunk is one or more dispatches.
 struct SadChunk {
-  std::size_t first = 0;        //!< store index of its first template
-  std::size_t count = 0;        //!< templates held
-  GrowableBuffer templates;     //!< packed pixels, stride_words uints per template (device)
-  GrowableBuffer sums;          //!< uint pixel sum per template (device)
-  GrowableBuffer per_template;  //!< uvec2 (sad, offset) per template (readback)
-  GrowableBuffer group_best;    //!< uvec4 (sad, chunk index, offset, read) per group (readback)
-  GrowableBuffer similarity;    //!< uint per (query of a batch, template) (readback)
-  GrowableBuffer column;        //!< uint best SAD per template of one query (device)
+  std::size_t first = 0;             //!< store index of its first template
+  std::size_t count = 0;             //!< templates held
+  GrowableBuffer templates;          //!< packed pixels, stride_words uints per template (device)
+  GrowableBuffer sums;               //!< uint pixel sum per template (device)
+  GrowableBuffer per_template;       //!< uvec2 (sad, offset) per template (device)
+  GrowableBuffer per_template_read;  //!< its copy, when a caller asks for it (readback)
+  GrowableBuffer group_best;         //!< uvec4 (sad, chunk index, offset, read) per group (device)
+  Buffer best;                       //!< the chunk's uvec4, reduced on the device (readback)
+  GrowableBuffer similarity;         //!< uint per (query of a batch, template) (readback)
+  GrowableBuffer column;             //!< uint best SAD per template of one query (device)
 };
 
 class VulkanSadStore final : public SadTemplateStore {
@@ -89,6 +91,7 @@ class VulkanSadStore final : public SadTemplateStore {
   std::vector<SadChunk> chunks_;
   CommandStream commands_;
   ComputePipeline match_pipeline_;
+  ComputePipeline reduce_pipeline_;  // sad_reduce.comp: each chunk's best on the device
   std::unique_ptr<ComputePipeline> similarity_pipeline_;  // created on first use
   Buffer staging_;                                        // uploads (templates, sums, queries)
   Buffer query_;                                          // one packed query (device)
@@ -149,10 +152,17 @@ class VulkanPosecellStep {
   std::shared_ptr<Context> context_;
   CommandStream commands_;
   std::vector<int> geometry_;  // dim_xy, dim_th, excite_dim, inhibit_dim of the pipelines
+  std::unique_ptr<ComputePipeline> scatter_;
   std::unique_ptr<ComputePipeline> excite_;
   std::unique_ptr<ComputePipeline> inhibit_;
-  Buffer staging_;  // grid, excite weights, inhibit weights (floats, back to back)
-  Buffer activity_, excite_weights_, inhibit_weights_, excited_, result_;
+  // Only the grid's nonzero cells cross: (cell, float bits) pairs up (staging_ -> entries_,
+  // scattered into the zeroed activity_) and down (result_, written by the inhibit pass at the
+  // slots it counts in nonzero_). The weights go up only when they change.
+  Buffer staging_, entries_, weight_staging_;
+  Buffer activity_, excite_weights_, inhibit_weights_, excited_;
+  Buffer nonzero_, nonzero_read_, result_;
+  std::vector<double> uploaded_excite_, uploaded_inhibit_;  // what the weight buffers hold
+  std::vector<float> dense_;                                // the result, scattered
 };
 
 //! Sequence matching: the L enhanced columns stay resident on the device. Entries are cut into

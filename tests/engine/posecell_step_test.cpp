@@ -12,6 +12,7 @@
 
 #include "ratslam/engine/backend.hpp"
 #include "support/backend_fixture.hpp"
+#include "vulkan_test_support.hpp"
 
 namespace ratslam::engine {
 namespace {
@@ -172,6 +173,52 @@ TEST_P(PosecellStepTest, RejectsBadParameters) {
 }
 
 RATSLAM_INSTANTIATE_BACKEND_SUITE(PosecellStepTest);
+
+// Vulkan moves only the grid's nonzero cells, as 8-byte (cell, value) pairs: up, the input's;
+// down, a 4-byte count and the result's; the weights go up once, and again only when they change.
+// Small workgroups and a 3-workgroup dispatch limit split the scatter and both passes.
+TEST(PosecellStepVulkanTest, OnlyTheNonzeroCellsCrossTheBus) {
+  test::ScopedEnv groups("RATSLAM_VULKAN_MAX_GROUPS", "3");
+  test::ScopedEnv local("RATSLAM_VULKAN_LOCAL_SIZE", "4");
+  BackendOptions options;
+  RATSLAM_VULKAN_OR_SKIP(backend, options);
+  auto reference = create_backend(BackendKind::kReference);
+  const PoseCellStepParams p =
+      make_params(12, 9, gaussian_kernel_3d(5, 1.0), 5, gaussian_kernel_3d(3, 1.0), 3, 0.0002);
+  std::vector<double> grid(static_cast<std::size_t>(12) * 12 * 9, 0.0);
+  grid[cell(p, 11, 0, 4)] = 0.5;  // a packet across the x and y wrap
+  grid[cell(p, 0, 0, 4)] = 0.3;
+  grid[cell(p, 0, 1, 5)] = 0.2;
+  const auto nonzero = [](const std::vector<double>& g) {
+    return static_cast<std::uint64_t>(
+        std::count_if(g.begin(), g.end(), [](double v) { return v != 0.0; }));
+  };
+  const std::uint64_t weights = (125 + 27) * sizeof(float);
+  for (int step = 0; step < 3; ++step) {
+    SCOPED_TRACE(step);
+    std::vector<double> want = grid;
+    reference->posecell_step(want.data(), p);
+    const TransferCounters before = backend->transfers();
+    const std::uint64_t in = nonzero(grid);
+    backend->posecell_step(grid.data(), p);
+    const TransferCounters after = backend->transfers();
+    EXPECT_EQ(after.host_to_device_bytes - before.host_to_device_bytes,
+              (step == 0 ? weights : 0) + 8 * in);
+    EXPECT_EQ(after.device_to_host_bytes - before.device_to_host_bytes, 4 + 8 * nonzero(grid));
+    const double peak = *std::max_element(want.begin(), want.end());
+    for (std::size_t i = 0; i < grid.size(); ++i) ASSERT_NEAR(grid[i], want[i], 1e-5 * peak) << i;
+    EXPECT_GT(nonzero(grid), in);               // the packet spreads ...
+    EXPECT_LT(nonzero(grid), grid.size() / 4);  // ... and global inhibition bounds it
+  }
+  PoseCellStepParams wider = p;
+  wider.excite_weights = gaussian_kernel_3d(5, 1.5);
+  const TransferCounters before = backend->transfers();
+  const std::uint64_t in = nonzero(grid);
+  backend->posecell_step(grid.data(), wider);
+  EXPECT_EQ(backend->transfers().host_to_device_bytes - before.host_to_device_bytes,
+            weights + 8 * in);
+  test::expect_validation_clean(*backend);
+}
 
 }  // namespace
 }  // namespace ratslam::engine

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "ratslam/engine/backend.hpp"
 #include "support/backend_fixture.hpp"
 #include "support/template_data.hpp"
+#include "vulkan_test_support.hpp"
 
 namespace ratslam::engine {
 namespace {
@@ -268,6 +270,51 @@ TEST_P(SadMatchTest, MinSadsOverAStretchAreTheSimilarityRowsStretch) {
 }
 
 RATSLAM_INSTANTIATE_BACKEND_SUITE(SadMatchTest);
+
+// What one front-end match moves on vulkan: up, the packed query; down, each chunk's best
+// (16 bytes), reduced on the device; the per-template results (8 bytes each) only when asked
+// for. So a frame's bytes do not grow with the templates, only with the chunks (each up to the
+// storage-buffer limit: 16 KiB here, 32 templates of 512 bytes).
+TEST(SadMatchVulkanTest, AMatchMovesTheQueryAndEachChunksBest) {
+  for (const char* limit : {"", "16384"}) {
+    SCOPED_TRACE(testing::Message() << "max buffer bytes " << limit);
+    std::optional<test::ScopedEnv> bytes;
+    if (*limit) bytes.emplace("RATSLAM_VULKAN_MAX_BUFFER_BYTES", limit);
+    BackendOptions options;
+    RATSLAM_VULKAN_OR_SKIP(backend, options);
+    auto reference = create_backend(BackendKind::kReference);
+    const SadShape shape = test::sad_shape(32, 16, 5, 1, false);
+    std::mt19937 rng(22);
+    for (std::size_t n : {200, 2000}) {
+      SCOPED_TRACE(n);
+      const auto pixels = test::drifting_templates(shape, n, rng);
+      auto want = reference->create_sad_store(shape);
+      auto got = backend->create_sad_store(shape);
+      want->append(pixels.data(), n);
+      got->append(pixels.data(), n);
+      const std::uint64_t chunks = *limit ? (n + 31) / 32 : 1;
+      const auto query = test::planted_query(shape, &pixels[(n / 2) * 512], 2, 3, rng);
+      for (bool per_template : {false, true}) {
+        SadPerTemplate per;
+        const TransferCounters before = backend->transfers();
+        const SadMatch m = got->match(query.data(), {}, per_template ? &per : nullptr);
+        const TransferCounters after = backend->transfers();
+        EXPECT_EQ(after.host_to_device_bytes - before.host_to_device_bytes, 512u);
+        EXPECT_EQ(after.device_to_host_bytes - before.device_to_host_bytes,
+                  16 * chunks + (per_template ? 8 * n : 0));
+        SadPerTemplate want_per;
+        const SadMatch w = want->match(query.data(), {}, &want_per);
+        EXPECT_TRUE(same_match(m, w))
+            << testing::PrintToString(m) << " vs " << testing::PrintToString(w);
+        EXPECT_EQ(m.templates_read, w.templates_read);
+        if (per_template) {
+          EXPECT_EQ(per.sad, want_per.sad);
+        }
+      }
+    }
+    test::expect_validation_clean(*backend);
+  }
+}
 
 // Exact pruning: the pruned cpu scan returns what its full scan returns, on every query.
 class CpuPruningTest : public testing::Test {
