@@ -30,7 +30,7 @@
 //                       [--template 32x16|64x32] [--search indexed|exhaustive]
 //                       [--local-solve 500] [--store PATH] [--save-every 100] [--seed 1]
 //                       [--backend cpu|vulkan|auto] [--device NAME]
-//                       [--resume-check N]
+//                       [--resume-check N] [--rebuild-index]
 //   --local-solve N  N >= 2: map_solver ceres with map_local_size N (a loop closure solves the N
 //                    experiences around it; no closing whole solve, the run does not end);
 //                    0: bounded relaxation (exp_bounded_loops 200 passes after a loop link,
@@ -43,6 +43,9 @@
 //                    the uninterrupted run's (it must be none), then localises N more frames
 //                    against the resumed map (RatSlamSystem::localise) and scores the revisits:
 //                    the experience found made on the same street within +-2 frames, or not.
+//                    The sequence index is written beside the copy first, as a run's end writes
+//                    it (store/retrieval_index_file.hpp), so the restore loads it;
+//   --rebuild-index  ... unless this is given: the first frame then rebuilds it.
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -70,6 +73,7 @@
 #include "slam/system.hpp"
 #include "slam/view_cells.hpp"
 #include "store/map_store.hpp"
+#include "store/retrieval_index_file.hpp"
 
 namespace {
 
@@ -252,6 +256,13 @@ class TimedViewCells final : public ViewCells {
   ViewMatch recognise(const cv::Mat& image, ChannelOrder order) override {
     return inner_->recognise(image, order);
   }
+  ViewMatch recognise_among(const cv::Mat& image, ChannelOrder order,
+                            const std::vector<int>& candidates) override {
+    return inner_->recognise_among(image, order, candidates);
+  }
+  sequence_matching::SequenceIndex* retrieval_index() const override {
+    return inner_->retrieval_index();
+  }
   ViewCellsState state(std::size_t first) const override { return inner_->state(first); }
   ViewCellsState state_since(std::size_t first, std::size_t first_frame) const override {
     return inner_->state_since(first, first_frame);
@@ -290,6 +301,7 @@ struct Options {
   std::string search = "indexed", store = "/tmp/lifelong_bench.db", backend = "cpu", device;
   std::uint64_t seed = 1;
   std::size_t resume_check = 0;  // frames driven after the resume (0: no check)
+  bool rebuild_index = false;    // --rebuild-index: no sequence index beside the copy
 };
 
 Options parse(int argc, char** argv) {
@@ -330,6 +342,8 @@ Options parse(int argc, char** argv) {
       o.device = value();
     else if (a == "--resume-check")
       o.resume_check = std::stoull(value());
+    else if (a == "--rebuild-index")
+      o.rebuild_index = true;
     else {
       std::fprintf(stderr, "lifelong_bench: unknown argument %s (see the file's header)\n",
                    a.c_str());
@@ -460,6 +474,17 @@ std::size_t resume_check(const Options& o, const SystemConfig& config,
       std::filesystem::copy_file(o.store + suffix, copy + suffix);
   }
   std::filesystem::remove(copy + "-shm");
+  // The sequence index beside the copy, as a run's end writes it (unless --rebuild-index): the
+  // restore below loads it instead of rebuilding it at the first frame.
+  for (const std::string& file :
+       {store::retrieval_index_header_path(copy), store::retrieval_index_graph_path(copy)})
+    std::filesystem::remove(file);
+  double index_write_s = 0.0;
+  if (!o.rebuild_index) {
+    const double start = wall_s();
+    store::save_retrieval_index(copy, system);
+    index_write_s = wall_s() - start;
+  }
 
   City uninterrupted = at.city, resumed_city = at.city;
   cv::Mat image;
@@ -479,6 +504,8 @@ std::size_t resume_check(const Options& o, const SystemConfig& config,
     const store::MapStore saved = store::MapStore::open(copy, false);
     saved.restore(*resumed.system);
   }
+  const sequence_matching::SequenceIndex* index = resumed.system->view_cells().retrieval_index();
+  const std::size_t loaded_ends = index ? index->retrievable() : 0;
   const double load_wall = wall_s() - wall0, load_cpu_s = (cpu_ms() - cpu0) / 1000.0;
   const long long rss_added = resident_bytes() - rss0;
 
@@ -522,14 +549,17 @@ std::size_t resume_check(const Options& o, const SystemConfig& config,
     return revisits ? 100.0 * static_cast<double>(k) / static_cast<double>(revisits) : 0.0;
   };
   std::printf(
-      "resume check at frame %zu: store copy %s (%.1f MB); load into a new system %.1f s wall, "
-      "%.1f s CPU, +%.1f MB resident; %zu frames driven on: %zu differ from the uninterrupted "
-      "run%s%s (frame ms p50/p99/max %.2f %.2f %.1f; the first, which rebuilds the sequence "
-      "index, %.1f)\n",
+      "resume check at frame %zu: store copy %s (%.1f MB); sequence index beside it %s (%.1f MB, "
+      "written in %.1f s); load into a new system %.1f s wall, "
+      "%.1f s CPU, +%.1f MB resident, %zu ends of the index loaded; %zu frames driven on: %zu "
+      "differ from the uninterrupted run%s%s (frame ms p50/p99/max %.2f %.2f %.1f; the first, "
+      "which inserts the index's missing ends, %.1f)\n",
       at.frames, copy.c_str(),
-      static_cast<double>(file_bytes(copy) + file_bytes(copy + "-wal")) / 1e6, load_wall,
-      load_cpu_s, static_cast<double>(rss_added) / 1e6, o.resume_check, differ,
-      first_differ >= 0 ? ", the first at frame " : "",
+      static_cast<double>(file_bytes(copy) + file_bytes(copy + "-wal")) / 1e6,
+      o.rebuild_index ? "not written (--rebuild-index)" : "written",
+      static_cast<double>(file_bytes(store::retrieval_index_graph_path(copy))) / 1e6, index_write_s,
+      load_wall, load_cpu_s, static_cast<double>(rss_added) / 1e6, loaded_ends, o.resume_check,
+      differ, first_differ >= 0 ? ", the first at frame " : "",
       first_differ >= 0 ? std::to_string(first_differ).c_str() : "", resumed_ms.p50, resumed_ms.p99,
       resumed_ms.max, first_ms);
   std::printf(

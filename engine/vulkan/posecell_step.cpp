@@ -94,7 +94,7 @@ void VulkanPosecellStep::run(double* grid, const PoseCellStepParams& params) {
 
   // The nonzero cells as float: a cell whose float is 0 is what the zeroed grid holds anyway.
   auto* pairs = static_cast<std::uint32_t*>(staging_.mapped());
-  std::uint32_t count = 0;
+  std::size_t count = 0;
   for (std::size_t i = 0; i < cells; ++i) {
     const float v = static_cast<float>(grid[i]);
     if (v == 0.0f) continue;
@@ -114,7 +114,7 @@ void VulkanPosecellStep::run(double* grid, const PoseCellStepParams& params) {
 
   const std::uint64_t groups = (cells + local - 1) / local;
   const PosecellPush push{0, static_cast<float>(params.global_inhibition)};
-  const ScatterPush scatter{0, count};
+  const ScatterPush scatter{0, static_cast<std::uint32_t>(count)};  // count <= cells < 2^32
   scatter_->reset_sets();
   excite_->reset_sets();
   inhibit_->reset_sets();
@@ -125,7 +125,7 @@ void VulkanPosecellStep::run(double* grid, const PoseCellStepParams& params) {
   }
   fill_buffer(cmd, activity_, 0, cells * f, 0u);  // 0u is +0.0f
   fill_buffer(cmd, nonzero_, 0, 4, 0u);
-  copy_buffer(cmd, staging_, 0, entries_, 0, VkDeviceSize{count} * kPairBytes);
+  copy_buffer(cmd, staging_, 0, entries_, 0, count * kPairBytes);
   // The fills and copies above -> the scatter's and the passes' reads and writes.
   memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
                  VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
@@ -170,7 +170,7 @@ void VulkanPosecellStep::run(double* grid, const PoseCellStepParams& params) {
   // (as in the reference).
   std::fill(dense_.begin(), dense_.end(), 0.0f);
   const auto* result = static_cast<const std::uint32_t*>(result_.mapped());
-  for (std::uint32_t k = 0; k < nonzero; ++k) dense_[result[2 * k]] = bits_float(result[2 * k + 1]);
+  for (std::size_t k = 0; k < nonzero; ++k) dense_[result[2 * k]] = bits_float(result[2 * k + 1]);
   double total = 0.0;
   for (std::size_t i = 0; i < cells; ++i) total += dense_[i];
   const double scale = total > 0.0 ? 1.0 / total : 1.0;

@@ -44,4 +44,9 @@ ViewMatch PreprocessedViewCells::recognise(const cv::Mat& image, ChannelOrder or
   return cells_.recognise(preprocessed(image, order), ChannelOrder::kBGR);
 }
 
+ViewMatch PreprocessedViewCells::recognise_among(const cv::Mat& image, ChannelOrder order,
+                                                 const std::vector<int>& candidates) {
+  return cells_.recognise_among(preprocessed(image, order), ChannelOrder::kBGR, candidates);
+}
+
 }  // namespace ratslam::frontends

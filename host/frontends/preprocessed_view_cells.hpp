@@ -35,6 +35,8 @@ class PreprocessedViewCells final : public ViewCells {
   std::size_t size() const override { return cells_.size(); }
   ViewScanStatistics scan_statistics() const override { return cells_.scan_statistics(); }
   ViewMatch recognise(const cv::Mat& image, ChannelOrder order) override;
+  ViewMatch recognise_among(const cv::Mat& image, ChannelOrder order,
+                            const std::vector<int>& candidates) override;
   ViewCellsState state(std::size_t first = 0) const override { return cells_.state(first); }
   void restore(const ViewCellsState& state) override { cells_.restore(state); }
   //! The stored template; the current frame's is left empty (the preprocessor may keep state,

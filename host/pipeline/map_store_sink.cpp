@@ -1,5 +1,9 @@
 #include "pipeline/map_store_sink.hpp"
 
+#include <spdlog/spdlog.h>
+
+#include "store/retrieval_index_file.hpp"
+
 namespace ratslam {
 
 MapStoreSink::MapStoreSink(store::MapStore& store, const MotionSource& motion,
@@ -27,6 +31,14 @@ void MapStoreSink::add(const FrameEvent& event) {
 
 void MapStoreSink::finish(const RatSlamSystem& system, const std::filesystem::path&) {
   if (!unsaved_.empty()) save(system);
+  // Beside the complete store: the sequence index, so that a restore need not rebuild it. The
+  // store does not depend on it, so a failure here loses nothing saved.
+  try {
+    store::save_retrieval_index(store_.path(), system);
+  } catch (const std::exception& e) {
+    spdlog::warn("{}; a restore of {} rebuilds the sequence index instead", e.what(),
+                 store_.path());
+  }
 }
 
 void MapStoreSink::save(const RatSlamSystem& system) {

@@ -89,6 +89,7 @@ class IndexedSequenceSearch {
   const std::vector<std::pair<std::size_t, std::size_t>>& last_windows() const { return windows_; }
   std::size_t query_frames() const { return queries_.size(); }
   const SequenceIndex& index() const { return index_; }
+  SequenceIndex& index() { return index_; }
 
  private:
   struct QueryFrame {

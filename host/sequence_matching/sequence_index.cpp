@@ -12,6 +12,7 @@
 #include <cstring>
 #include <limits>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 
 namespace ratslam::sequence_matching {
@@ -158,6 +159,51 @@ std::size_t SequenceIndex::bytes() const {
             (graph_->size_data_per_element_ + sizeof(std::mutex) + sizeof(int) + sizeof(void*));
   }
   return vectors_.capacity() + graph;
+}
+
+SequenceIndex::GraphState SequenceIndex::save_graph(const std::string& path) const {
+  if (!graph_ || inserted_ == 0)
+    throw std::logic_error("SequenceIndex::save_graph: no end is retrievable yet");
+  graph_->saveIndex(path);
+  GraphState state;
+  state.retrievable = inserted_;
+  state.capacity = capacity_;
+  std::ostringstream generator;
+  generator << graph_->level_generator_;
+  state.level_generator = generator.str();
+  return state;
+}
+
+void SequenceIndex::load_graph(const std::string& path, const GraphState& state) {
+  if (inserted_ != 0)
+    throw std::invalid_argument("SequenceIndex::load_graph: ends are retrievable already");
+  if (state.retrievable == 0 || state.retrievable > frames_stored() ||
+      state.capacity < state.retrievable)
+    throw std::invalid_argument("SequenceIndex::load_graph: a graph of " +
+                                std::to_string(state.retrievable) + " ends (" +
+                                std::to_string(state.capacity) + " slots) for " +
+                                std::to_string(frames_stored()) + " stored frames");
+  std::default_random_engine generator;
+  std::istringstream text(state.level_generator);
+  text >> generator;
+  if (!text) throw std::invalid_argument("SequenceIndex::load_graph: a bad level-generator state");
+  auto graph =
+      std::make_unique<hnswlib::HierarchicalNSW<float>>(space_.get(), path, false, state.capacity);
+  if (graph->M_ != kLinks || graph->ef_construction_ != kBuildCandidates)
+    throw std::runtime_error("SequenceIndex::load_graph: " + path +
+                             " was built with other graph parameters");
+  if (graph->cur_element_count != state.retrievable || graph->max_elements_ != state.capacity)
+    throw std::runtime_error("SequenceIndex::load_graph: " + path + " holds " +
+                             std::to_string(graph->cur_element_count) + " ends, not " +
+                             std::to_string(state.retrievable));
+  for (std::size_t i = 0; i < state.retrievable; ++i)
+    if (graph->getExternalLabel(static_cast<hnswlib::tableint>(i)) != i)
+      throw std::runtime_error("SequenceIndex::load_graph: " + path +
+                               " does not hold the ends in frame order");
+  graph->level_generator_ = generator;
+  graph_ = std::move(graph);
+  inserted_ = state.retrievable;
+  capacity_ = state.capacity;
 }
 
 }  // namespace ratslam::sequence_matching

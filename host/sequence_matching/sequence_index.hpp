@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace hnswlib {
@@ -53,6 +54,30 @@ class SequenceIndex {
 
   //! Bytes held (the frame vectors, the graph's arrays as hnswlib allocates them).
   std::size_t bytes() const;
+
+  //! The stored frames' quantised vectors, frame-major (frames_stored() * dimension() values):
+  //! what the graph's distances read, so what a saved graph must be checked against.
+  const std::int8_t* frame_vectors() const { return vectors_.data(); }
+  std::size_t dimension() const { return dimension_; }
+  int frames() const { return static_cast<int>(frames_); }
+
+  //! What a saved graph needs beside hnswlib's file: the ends it holds, its slots, and the state
+  //! of hnswlib's level generator, so that the ends inserted after a load get the levels (and
+  //! so the graph) an uninterrupted run gives them.
+  struct GraphState {
+    std::size_t retrievable = 0;
+    std::size_t capacity = 0;
+    std::string level_generator;  //!< the engine's state as its operator<< writes it
+  };
+  //! Writes the graph to `path` (hnswlib's format) and returns the rest of its state. Throws
+  //! std::logic_error when no end is retrievable yet.
+  GraphState save_graph(const std::string& path) const;
+  //! Loads a graph that save_graph() wrote for the first state.retrievable of the frames stored
+  //! now (the caller checks that they are the same frames: frame_vectors()), so a restored run
+  //! need not insert them again. Only into an index with nothing retrievable yet. Throws
+  //! std::invalid_argument for a state that cannot belong to this index, std::runtime_error
+  //! for a file hnswlib cannot read; the index is then as before.
+  void load_graph(const std::string& path, const GraphState& state);
 
  private:
   struct Space;

@@ -93,7 +93,7 @@ ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {
   if (hands_over(last_, traversal_start_)) {
     match = sequence_match(d);
   } else if (indexed_ && last_.searched && inner_->restricts_to_candidates()) {
-    front_end_candidates(t);  // O(K * W + exclude_recent) templates, not every one
+    front_end_candidates(t, true);  // O(K * W + exclude_recent) templates, not every one
     match = hold_back_single_frame_loop(inner_->process_among(image, order, candidates_), t);
   } else {
     match = hold_back_single_frame_loop(inner_->process(image, order), t);
@@ -102,22 +102,27 @@ ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {
   return match;
 }
 
-void SequenceViewCells::front_end_candidates(std::size_t t) {
+void SequenceViewCells::front_end_candidates(std::size_t t, bool recent_too) {
   candidates_.clear();
   for (const auto& [a, b] : indexed_->last_windows())
     candidates_.insert(candidates_.end(),
                        template_of_frame_.begin() + static_cast<std::ptrdiff_t>(a),
                        template_of_frame_.begin() + static_cast<std::ptrdiff_t>(b));
-  const auto recent = static_cast<std::size_t>(params_.exclude_recent);
-  candidates_.insert(
-      candidates_.end(),
-      template_of_frame_.begin() + static_cast<std::ptrdiff_t>(t > recent ? t - recent : 0),
-      template_of_frame_.begin() + static_cast<std::ptrdiff_t>(t));
-  const std::size_t cells = inner_->size();
-  for (std::size_t id = cells > recent ? cells - recent : 0; id < cells; ++id)
-    candidates_.push_back(static_cast<int>(id));
+  if (recent_too) {
+    const auto recent = static_cast<std::size_t>(params_.exclude_recent);
+    candidates_.insert(
+        candidates_.end(),
+        template_of_frame_.begin() + static_cast<std::ptrdiff_t>(t > recent ? t - recent : 0),
+        template_of_frame_.begin() + static_cast<std::ptrdiff_t>(t));
+    const std::size_t cells = inner_->size();
+    for (std::size_t id = cells > recent ? cells - recent : 0; id < cells; ++id)
+      candidates_.push_back(static_cast<int>(id));
+  }
   std::sort(candidates_.begin(), candidates_.end());
   candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());
+  // A frame that made no template (id -1) names no candidate.
+  candidates_.erase(candidates_.begin(),
+                    std::lower_bound(candidates_.begin(), candidates_.end(), 0));
 }
 
 ViewMatch SequenceViewCells::hold_back_single_frame_loop(const ViewMatch& match,
@@ -134,15 +139,39 @@ ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order)
   const FrameDescriptor d = encoder_->encode(image, order);
   if (!indexed_) check_resident_ring(params_.length, store_.size());
   if (!localising_) {  // the resident columns were the mapping run's: a new session starts
+    last_recognised_ = -1;
     search_->clear();
     if (indexed_) indexed_->start_session();
     localising_ = true;
   }
   last_ = search(d, store_.size());
-  candidates_.clear();  // localisation scans every template (recognise())
+  candidates_.clear();
   // Localising, every stored frame is the map's: another traversal than the query's.
-  if (!hands_over(last_, store_.size())) return inner_->recognise(image, order);
-  return sequence_match(d);
+  if (hands_over(last_, store_.size())) {
+    const ViewMatch match = sequence_match(d);
+    if (match.id >= 0) last_recognised_ = match.id;
+    return match;
+  }
+  if (indexed_ && last_.searched && inner_->restricts_to_candidates()) {
+    // The windows' templates, and the ±W templates around the last one recognised: no frame of
+    // this session is stored, so that is the continuity mapping's recent frames give.
+    front_end_candidates(store_.size(), false);
+    if (last_recognised_ >= 0) {
+      const int w = params_.index_window;
+      const int cells = static_cast<int>(inner_->size());
+      for (int id = std::max(0, last_recognised_ - w);
+           id <= std::min(cells - 1, last_recognised_ + w); ++id)
+        candidates_.push_back(id);
+      std::sort(candidates_.begin(), candidates_.end());
+      candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());
+    }
+    const ViewMatch match = inner_->recognise_among(image, order, candidates_);
+    if (match.id >= 0) last_recognised_ = match.id;
+    return match;
+  }
+  const ViewMatch match = inner_->recognise(image, order);
+  if (match.id >= 0) last_recognised_ = match.id;
+  return match;
 }
 
 ViewMatch SequenceViewCells::sequence_match(const FrameDescriptor& d) {
@@ -307,6 +336,7 @@ void SequenceViewCells::begin_traversal() {
   if (indexed_) indexed_->begin_traversal();
   traversal_start_ = store_.size();
   last_ = SequenceDecision{};
+  last_recognised_ = -1;  // a localised frame before the seam says nothing of the next
 }
 
 }  // namespace ratslam::sequence_matching

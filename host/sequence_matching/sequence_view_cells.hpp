@@ -16,8 +16,9 @@
 // frame's template (ViewMatch::frame = t - 1). Frames before the L-th, or with fewer than 2R+1
 // or no searchable stored frames, get no sequence decision. With `[sequence] search = indexed`
 // the search looks only at windows around an index's candidates (indexed_sequence_search.hpp),
-// and a frame the sequence does not decide goes to the front end's process_among() with the
-// candidates front_end_candidates() gives (a front end that cannot restrict scans every cell).
+// and a frame the sequence does not decide goes to the front end's process_among() (localising:
+// recognise_among()) with the candidates front_end_candidates() gives (a front end that cannot
+// restrict scans every cell).
 #pragma once
 
 #include <algorithm>
@@ -84,8 +85,13 @@ class SequenceViewCells final : public ViewCells {
   ViewScanStatistics scan_statistics() const override { return inner_->scan_statistics(); }
 
   //! Localisation against the stored frames (none are added): the same search over every stored
-  //! frame (no exclude_recent: the query is another session), else the front end's recognise().
+  //! frame (no exclude_recent: the query is another session), else the front end's recognise()
+  //! (indexed, with a front end that restricts_to_candidates(): its recognise_among() over the
+  //! windows' templates and the ±index_window cells around the last one recognised).
   ViewMatch recognise(const cv::Mat& image, ChannelOrder order) override;
+  SequenceIndex* retrieval_index() const override {
+    return indexed_ ? &indexed_->index() : nullptr;
+  }
   //! The front end's records, with every stored frame's descriptor and the template active at
   //! it in `frames` (read back from the backend, which holds the only copy); front_end carries
   //! the front end's own front_end bytes and the descriptor layout (sequence_state.hpp).
@@ -140,10 +146,11 @@ class SequenceViewCells final : public ViewCells {
   //! single_frame_loops = 0: the front end's match of frame t, held back if it closes a loop.
   ViewMatch hold_back_single_frame_loop(const ViewMatch& match, std::size_t t) const;
   void clear_frames();
-  //! Indexed, frame t searched: the templates active at the frames of the search's windows and
-  //! at the last exclude_recent frames, and the newest exclude_recent templates (the local
-  //! continuity a route relies on between sequence matches), ascending, into candidates_.
-  void front_end_candidates(std::size_t t);
+  //! Indexed, frame t searched: the templates active at the frames of the search's windows and,
+  //! with recent_too (mapping), at the last exclude_recent frames, and the newest exclude_recent
+  //! templates (the local continuity a route relies on between sequence matches), ascending,
+  //! into candidates_. Localising passes recent_too false: no frame of its session is stored.
+  void front_end_candidates(std::size_t t, bool recent_too);
   //! restore(), indexed: rebuilds the index from every stored frame's bytes and floats.
   void restore_index(const std::vector<std::uint8_t>& bytes, const std::vector<float>& values);
 
@@ -159,6 +166,7 @@ class SequenceViewCells final : public ViewCells {
   bool keep_scores_ = false;
   std::vector<float> scores_;        // keep_scores: the last search's scores per end
   bool localising_ = false;          // recognise() has cleared the mapping run's columns
+  int last_recognised_ = -1;         // localising: the last view cell a frame recognised
   std::size_t traversal_start_ = 0;  // first frame of the current traversal (begin_traversal)
   // [sequence] search = indexed: the index and its windowed search (search_ then unused).
   std::unique_ptr<IndexedSequenceSearch> indexed_;

@@ -14,7 +14,15 @@ ViewMatch TemplateViewCells::process(const cv::Mat& image, ChannelOrder order) {
 }
 
 ViewMatch TemplateViewCells::recognise(const cv::Mat& image, ChannelOrder order) {
-  const TemplateMatch found = matcher_.match(encoder_.encode(image, order));
+  return recognised(matcher_.match(encoder_.encode(image, order)));
+}
+
+ViewMatch TemplateViewCells::recognise_among(const cv::Mat& image, ChannelOrder order,
+                                             const std::vector<int>& candidates) {
+  return recognised(matcher_.match_among(encoder_.encode(image, order), candidates));
+}
+
+ViewMatch TemplateViewCells::recognised(const TemplateMatch& found) const {
   ViewMatch result;
   result.error = found.error;
   if (found.template_id >= 0 && found.error <= encoder_.params().vt_match_threshold) {

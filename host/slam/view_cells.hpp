@@ -15,6 +15,10 @@
 #include "slam/view_template_encoder.hpp"
 #include "slam/view_template_matcher.hpp"
 
+namespace ratslam::sequence_matching {
+class SequenceIndex;
+}
+
 namespace ratslam {
 
 //! The per-frame records of view cells that keep one for every frame they saw (sequence view
@@ -72,6 +76,19 @@ class ViewCells {
   //! Matching without learning (`ratslam localise`): the best stored cell, or id -1 when none is
   //! close enough; nothing is created or adapted, and is_new is always false.
   virtual ViewMatch recognise(const cv::Mat& image, ChannelOrder order) = 0;
+  //! recognise() where an index has already chosen the cells worth comparing (localising with
+  //! `search = indexed`), as process_among() is to process(): a front end that
+  //! restricts_to_candidates() compares with those cells only, so a frame costs O(candidates),
+  //! not O(size()); the others recognise() the frame.
+  virtual ViewMatch recognise_among(const cv::Mat& image, ChannelOrder order,
+                                    const std::vector<int>& candidates) {
+    (void)candidates;
+    return recognise(image, order);
+  }
+  //! The sequence view cells' retrieval index (`[sequence] search = indexed`), for the map store
+  //! to write beside a store and load at a restore (store/retrieval_index_file.hpp): not part
+  //! of the state, which rebuilds it. Null for every other view cells.
+  virtual sequence_matching::SequenceIndex* retrieval_index() const { return nullptr; }
   //! The records of cells first, ..., size() - 1.
   virtual ViewCellsState state(std::size_t first = 0) const = 0;
   //! True when a cell's record can change after it was made (GSOM adapts its winner), so a store
@@ -125,6 +142,9 @@ class TemplateViewCells final : public ViewCells {
   ViewScanStatistics scan_statistics() const override { return matcher_.scan_statistics(); }
 
   ViewMatch recognise(const cv::Mat& image, ChannelOrder order) override;
+  //! The SAD scan over the candidates only, then recognise()'s threshold.
+  ViewMatch recognise_among(const cv::Mat& image, ChannelOrder order,
+                            const std::vector<int>& candidates) override;
   ViewCellsState state(std::size_t first = 0) const override;
   void restore(const ViewCellsState& state) override;
   //! The template's X x Y 8-bit pixels as a grey image (a copy).
@@ -140,6 +160,8 @@ class TemplateViewCells final : public ViewCells {
  private:
   //! process()'s rule on the scan's best: recognise it within vt_match_threshold, else learn.
   ViewMatch decide(const TemplateMatch& found, ViewTemplate templ);
+  //! recognise()'s rule: the match when close enough, else id -1.
+  ViewMatch recognised(const TemplateMatch& found) const;
 
   ViewTemplateEncoder encoder_;
   ViewTemplateMatcher matcher_;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "store/map_store.hpp"
+#include "store/retrieval_index_file.hpp"
 #include "store/row_io.hpp"
 #include "store/store_tables.hpp"
 #include "store/view_cell_kind.hpp"
@@ -243,6 +244,10 @@ void MapStore::restore(RatSlamSystem& system) const {
   } catch (const std::invalid_argument& e) {
     fail(std::string("the saved state does not fit this configuration or front end: ") + e.what());
   }
+  // The sequence index as the last run left it, when it belongs to these frames (else the
+  // first search rebuilds it, as without the files).
+  load_retrieval_index(path(), system,
+                       static_cast<std::size_t>(std::max(0, config_.sequence.exclude_recent)));
 }
 
 SequenceProgress MapStore::load_progress() const {

@@ -123,5 +123,52 @@ TEST(IndexedFrontEnd, CandidateScanDecidesAsTheFullScanWhereTheTrueTemplateIsACa
   EXPECT_LT(r.templates_read * 2, s.templates_read);    // ... reading under half the templates
 }
 
+// Localising (recognise()) after mapping lap 1: a frame the sequence does not decide goes to
+// the front end's recognise_among() over the windows' templates, so it recognises what the full
+// scan recognises wherever that template is a candidate, and reads far fewer templates.
+TEST(IndexedFrontEnd, LocalisingRecognisesAmongTheCandidatesOnly) {
+  const SystemConfig c = route_config();
+  const std::vector<cv::Mat> frames = distinct_two_laps();
+  auto restricted = make_cells(c, true);
+  auto full = make_cells(c, false);
+  for (int f = 0; f < kPlaces; ++f) {
+    restricted->process(frames[f], ChannelOrder::kBGR);
+    full->process(frames[f], ChannelOrder::kBGR);
+  }
+  const ViewScanStatistics mapped_r = restricted->scan_statistics();
+  const ViewScanStatistics mapped_s = full->scan_statistics();
+  int among = 0, recognised = 0;
+  for (int f = kPlaces; f < 2 * kPlaces; ++f) {
+    const ViewMatch a = restricted->recognise(frames[f], ChannelOrder::kBGR);
+    const ViewMatch b = full->recognise(frames[f], ChannelOrder::kBGR);
+    ASSERT_FALSE(a.sequence) << "frame " << f;
+    ASSERT_FALSE(a.is_new) << "frame " << f;
+    const std::vector<int>& candidates = restricted->last_front_end_candidates();
+    EXPECT_TRUE(full->last_front_end_candidates().empty());
+    if (candidates.empty()) {  // not searched yet (the first L frames): the full scan
+      ASSERT_EQ(a.id, b.id) << "frame " << f;
+      continue;
+    }
+    ++among;
+    EXPECT_TRUE(std::is_sorted(candidates.begin(), candidates.end()));
+    EXPECT_GE(candidates.front(), 0);
+    EXPECT_LT(candidates.size(), restricted->size() / 4) << "frame " << f;  // 21 of 120 at most
+    if (b.id >= 0 && std::binary_search(candidates.begin(), candidates.end(), b.id)) {
+      ASSERT_EQ(a.id, b.id) << "frame " << f;
+      ASSERT_EQ(a.error, b.error) << "frame " << f;
+    } else {
+      // Not a candidate: the restricted scan cannot name it, and names no better template.
+      ASSERT_TRUE(a.id < 0 || std::binary_search(candidates.begin(), candidates.end(), a.id));
+    }
+    recognised += a.id == f - kPlaces;
+  }
+  EXPECT_GE(among, kPlaces - 12);    // every frame from the L-th on
+  EXPECT_GE(recognised, among - 1);  // the index finds the place: the revisit is recognised
+  EXPECT_EQ(restricted->size(), static_cast<std::size_t>(kPlaces));  // nothing was learned
+  const ViewScanStatistics r = restricted->scan_statistics(), s = full->scan_statistics();
+  EXPECT_LT((r.templates_read - mapped_r.templates_read) * 3,
+            s.templates_read - mapped_s.templates_read);
+}
+
 }  // namespace
 }  // namespace ratslam::sequence_matching

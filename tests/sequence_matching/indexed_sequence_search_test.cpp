@@ -8,8 +8,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <opencv2/core.hpp>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -21,6 +24,7 @@
 #include "sequence_matching/distance_column_store.hpp"
 #include "sequence_matching/sequence_view_cells.hpp"
 #include "support/expect_error.hpp"
+#include "support/temp_dir.hpp"
 
 namespace ratslam::sequence_matching {
 namespace {
@@ -280,6 +284,91 @@ TEST(SequenceIndex, RetrievesTheEndWhoseLastFramesAreNearest) {
   // Distances sum 1 - cos over the three frames: end 4: 0; ends 3 and 5: 3 (1 - cos 45) each.
   EXPECT_EQ(found[0], 4u);
   EXPECT_EQ(index.nearest(10, 16).size(), 6u);  // every end
+}
+
+// A graph saved after 2,000 ends and loaded into an index holding the same frames grows, over
+// 1,000 more, into exactly the graph an uninterrupted index has (hnswlib's files equal byte for
+// byte), because the level generator's state comes with it; loaded without that state, the new
+// ends get other levels and the graph differs. A load that cannot fit leaves the index empty.
+TEST(SequenceIndex, ASavedGraphLoadsAndGrowsAsTheUninterruptedOne) {
+  test::TempDir dir("ratslam_sequence_index");
+  std::mt19937 rng(31);
+  std::normal_distribution<float> value(0.0f, 1.0f);
+  std::vector<std::vector<float>> frames(3000, std::vector<float>(8));
+  for (auto& f : frames) {
+    float norm = 0.0f;
+    for (float& v : f) {
+      v = value(rng);
+      norm += v * v;
+    }
+    for (float& v : f) v /= std::sqrt(norm);
+  }
+  const auto fill = [&](SequenceIndex& index, std::size_t from, std::size_t to) {
+    for (std::size_t i = from; i < to; ++i) index.add_frame(frames[i]);
+  };
+  const auto file_bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  SequenceIndex uninterrupted(8, 3);
+  fill(uninterrupted, 0, 2000);
+  uninterrupted.make_retrievable(2000);
+  const SequenceIndex::GraphState state = uninterrupted.save_graph(dir.str("at2000"));
+  EXPECT_EQ(state.retrievable, 2000u);
+  EXPECT_GE(state.capacity, 2000u);
+
+  SequenceIndex loaded(8, 3), no_generator(8, 3);
+  fill(loaded, 0, 2000);
+  fill(no_generator, 0, 2000);
+  loaded.load_graph(dir.str("at2000"), state);
+  EXPECT_EQ(loaded.retrievable(), 2000u);
+  SequenceIndex::GraphState fresh = state;
+  {
+    std::ostringstream seeded;  // the generator as a new graph has it (hnswlib's seed 100)
+    seeded << std::default_random_engine(100);
+    fresh.level_generator = seeded.str();
+  }
+  no_generator.load_graph(dir.str("at2000"), fresh);
+
+  for (SequenceIndex* index : {&uninterrupted, &loaded, &no_generator}) {
+    fill(*index, 2000, 3000);
+    index->make_retrievable(3000);
+  }
+  uninterrupted.save_graph(dir.str("a"));
+  loaded.save_graph(dir.str("b"));
+  no_generator.save_graph(dir.str("c"));
+  EXPECT_EQ(file_bytes(dir.str("a")), file_bytes(dir.str("b")));
+  EXPECT_NE(file_bytes(dir.str("a")), file_bytes(dir.str("c")));
+  for (std::size_t q = 0; q < 40; ++q) {
+    for (SequenceIndex* index : {&uninterrupted, &loaded}) {
+      index->clear_queries();
+      for (std::size_t f = 0; f < 3; ++f) index->push_query(frames[(q * 71 + f) % 3000]);
+    }
+    EXPECT_EQ(uninterrupted.nearest(20, 64), loaded.nearest(20, 64)) << "query " << q;
+  }
+
+  // Loads that cannot fit: the index is left with nothing retrievable, and builds as before.
+  SequenceIndex few(8, 3);
+  fill(few, 0, 1000);
+  EXPECT_THROW(few.load_graph(dir.str("at2000"), state), std::invalid_argument);  // 2,000 ends
+  SequenceIndex bad(8, 3);
+  fill(bad, 0, 2000);
+  {
+    std::string bytes = file_bytes(dir.str("at2000"));
+    bytes.resize(bytes.size() / 2);
+    std::ofstream(dir.str("cut"), std::ios::binary) << bytes;
+  }
+  EXPECT_THROW(bad.load_graph(dir.str("cut"), state), std::runtime_error);
+  EXPECT_THROW(bad.load_graph(dir.str("missing"), state), std::runtime_error);
+  SequenceIndex::GraphState garbled = state;
+  garbled.level_generator = "not a state";
+  EXPECT_THROW(bad.load_graph(dir.str("at2000"), garbled), std::invalid_argument);
+  EXPECT_EQ(bad.retrievable(), 0u);
+  bad.make_retrievable(2000);
+  bad.save_graph(dir.str("d"));
+  EXPECT_EQ(file_bytes(dir.str("d")), file_bytes(dir.str("at2000")));
+  EXPECT_THROW(loaded.load_graph(dir.str("at2000"), state), std::invalid_argument);  // not empty
+  EXPECT_THROW(SequenceIndex(8, 3).save_graph(dir.str("e")), std::logic_error);
 }
 
 TEST(DescriptorDistance, EqualsTheColumnStoresDistance) {

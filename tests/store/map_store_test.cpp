@@ -21,7 +21,9 @@
 #include "pipeline/sequence_runner.hpp"
 #include "pipeline/view_cells_factory.hpp"
 #include "registry/frontend_registry.hpp"
+#include "sequence_matching/sequence_index.hpp"
 #include "sequence_matching/sequence_state.hpp"
+#include "store/retrieval_index_file.hpp"
 #include "store/row_checksum.hpp"
 #include "store/store_tables.hpp"
 #include "store/store_test_support.hpp"
@@ -256,6 +258,101 @@ TEST_F(MapStoreTest, ResumeWithSequenceMatchingEqualsAnUninterruptedRun) {
     ASSERT_TRUE(saved);
     EXPECT_EQ(saved->view_cells.frames.size(), 80u);  // every frame's descriptor, once
   }
+}
+
+// The first `count` frames of `inner`, then the end of the input (a run that stops there).
+class FirstFrames final : public FrameSource {
+ public:
+  FirstFrames(std::unique_ptr<FrameSource> inner, std::size_t count)
+      : inner_(std::move(inner)), count_(count) {}
+  bool next(Frame& frame) override { return given_++ < count_ && inner_->next(frame); }
+  long long size() const override { return static_cast<long long>(count_); }
+
+ private:
+  std::unique_ptr<FrameSource> inner_;
+  std::size_t count_, given_ = 0;
+};
+
+// With `search = indexed` a finished run leaves its sequence index beside the store
+// (store/retrieval_index_file.hpp); a restore loads it when it is the graph of the stored frames,
+// and a resume that goes on from it gives the uninterrupted run's frames. A damaged graph file,
+// or a graph of more frames than the store holds, is not loaded: the index is rebuilt.
+TEST_F(MapStoreTest, TheSequenceIndexBesideTheStoreIsLoadedWhenItFits) {
+  SystemConfig config = sequence_config();
+  config.sequence.search = "indexed";
+  RunOptions o = options("");
+  use_sequence_view_cells(o);
+  // Visual odometry: the odometry CSV would not let a run stop at frame 60.
+  SequenceInput full = input();
+  full.odometry_csv.clear();
+  RunOptions plain = o;
+  plain.out_dir = tmp_.str("index_plain");
+  const RunSummary expected = run_sequence(config, full, plain);
+  EXPECT_FALSE(fs::exists(store::retrieval_index_header_path(tmp_.str("none.db"))));
+
+  const std::string folder = route_->image_dir;
+  SequenceInput first60 = full;
+  first60.image_folders.clear();
+  first60.frame_source = [folder]() -> std::unique_ptr<FrameSource> {
+    return std::make_unique<FirstFrames>(open_image_folders({folder}), 60);
+  };
+  const auto backend =
+      std::shared_ptr<engine::ComputeBackend>(engine::create_backend(engine::BackendKind::kCpu));
+  // What a restore of `path` loads: the ends retrievable before the first search.
+  const auto restored_ends = [&](const std::string& path) {
+    const MapStore store = MapStore::open(path, false);
+    RatSlamSystem system(config, make_view_cells("raw", config, backend), backend);
+    store.restore(system);
+    return system.view_cells().retrieval_index()->retrievable();
+  };
+  const auto resume_equals_uninterrupted = [&](const std::string& path, const std::string& tag) {
+    RunOptions resumed = o;
+    resumed.out_dir = tmp_.str(tag);
+    resumed.map_store = path;
+    resumed.resume = true;
+    const RunSummary got = run_sequence(config, full, resumed);
+    ASSERT_EQ(got.results.size(), expected.results.size());
+    for (std::size_t i = 0; i < got.results.size(); ++i)
+      test::expect_same_frames(got.results[i], expected.results[i]);
+  };
+  const auto first_run = [&](const std::string& tag) {
+    RunOptions first = o;
+    first.out_dir = tmp_.str(tag + "_first");
+    first.map_store = tmp_.str(tag + ".db");
+    first.map_save_interval = 7;
+    EXPECT_EQ(run_sequence(config, first60, first).frames, 60u);
+    return first.map_store;
+  };
+
+  const std::string path = first_run("index");
+  ASSERT_TRUE(fs::exists(store::retrieval_index_header_path(path)));
+  ASSERT_TRUE(fs::exists(store::retrieval_index_graph_path(path)));
+  const std::size_t saved = restored_ends(path);
+  EXPECT_GT(saved, 20u);  // the ends of the first 60 frames outside exclude_recent
+  EXPECT_LE(saved, 60u - 20u);
+  resume_equals_uninterrupted(path, "index_resumed");
+  // The resumed run ended too: its index, of all 80 frames, replaced the one of 60.
+  EXPECT_GT(restored_ends(path), saved);
+
+  // A damaged graph: rebuilt on the first search, the same frames.
+  const std::string damaged = first_run("damaged");
+  {
+    std::fstream graph(store::retrieval_index_graph_path(damaged),
+                       std::ios::in | std::ios::out | std::ios::binary);
+    graph.seekp(200);
+    graph.put('\x5a');
+  }
+  EXPECT_EQ(restored_ends(damaged), 0u);
+  resume_equals_uninterrupted(damaged, "damaged_resumed");
+  // The header and graph of the 80-frame run on a store of these 60 frames: the same frames,
+  // but 59 ends where the next search of 60 frames has 40 (exclude_recent 20), so the graph
+  // would offer ends the uninterrupted run had not indexed yet: not loaded.
+  const std::string other = first_run("other");
+  fs::copy_file(store::retrieval_index_header_path(path), store::retrieval_index_header_path(other),
+                fs::copy_options::overwrite_existing);
+  fs::copy_file(store::retrieval_index_graph_path(path), store::retrieval_index_graph_path(other),
+                fs::copy_options::overwrite_existing);
+  EXPECT_EQ(restored_ends(other), 0u);
 }
 
 // A store made but killed before its first save (it holds its configuration and no frame):
