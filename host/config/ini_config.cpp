@@ -132,6 +132,7 @@ const KeyEntry kKeys[] = {
     RATSLAM_INI_KEY("sequence", sequence, index_frames),
     RATSLAM_INI_KEY("sequence", sequence, index_cell),
     RATSLAM_INI_KEY("sequence", sequence, index_zscore_frames),
+    RATSLAM_INI_KEY("sequence", sequence, index_localise_scan),
     RATSLAM_INI_KEY("sequence", sequence, fusion_weights),
 };
 

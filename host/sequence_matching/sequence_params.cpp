@@ -82,6 +82,9 @@ void SequenceParams::validate() const {
   check_range("sequence.index_frames", index_frames, 0, 1000);
   check_range("sequence.index_cell", index_cell, 1, 64);
   check_range("sequence.index_zscore_frames", index_zscore_frames, 0, 100000);
+  check_rule(index_localise_scan == "candidates" || index_localise_scan == "every",
+             "sequence.index_localise_scan",
+             "must be candidates or every (got '" + index_localise_scan + "')");
   parse_fusion_weights(fusion_weights);
   if (length > 0)
     check_rule(index_frames <= length, "sequence.index_frames",

@@ -78,6 +78,13 @@ struct SequenceParams {
   //! `index_zscore_frames`: M, the newest frames whose running mean and standard deviation
   //! z-score each index vector value (0: none), 0 .. 100000.
   int index_zscore_frames = 50;
+  //! `index_localise_scan` (search = indexed, localising): what a frame the sequence does not
+  //! decide is compared with in the front end: "candidates" (the default) the templates of the
+  //! search's windows and the ±index_window around the last one recognised, O(K * W) a frame;
+  //! "every" every template, O(templates) a frame (at 1M frames 18 ms against 2.5 ms, with about
+  //! 9 points more revisits recognised: docs/performance.md, "Localisation against the index's
+  //! candidates"). Mapping always compares with the candidates when indexed.
+  std::string index_localise_scan = "candidates";
   //! `fusion_weights` (fused front ends, --frontend A+B): each part's weight in the fused
   //! distance, as `name:weight` pairs joined by commas, e.g. `raw:1,gist:2`; a part not named
   //! weighs 1, a name that is not a part is unused. Weights are finite and >= 0. Empty (the

@@ -152,7 +152,8 @@ ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order)
     if (match.id >= 0) last_recognised_ = match.id;
     return match;
   }
-  if (indexed_ && last_.searched && inner_->restricts_to_candidates()) {
+  if (indexed_ && last_.searched && inner_->restricts_to_candidates() &&
+      params_.index_localise_scan == "candidates") {
     // The windows' templates, and the ±W templates around the last one recognised: no frame of
     // this session is stored, so that is the continuity mapping's recent frames give.
     front_end_candidates(store_.size(), false);

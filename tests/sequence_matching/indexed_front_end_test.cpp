@@ -168,6 +168,19 @@ TEST(IndexedFrontEnd, LocalisingRecognisesAmongTheCandidatesOnly) {
   const ViewScanStatistics r = restricted->scan_statistics(), s = full->scan_statistics();
   EXPECT_LT((r.templates_read - mapped_r.templates_read) * 3,
             s.templates_read - mapped_s.templates_read);
+
+  // index_localise_scan = every: the full scan again, whatever the candidates.
+  SystemConfig every = c;
+  every.sequence.index_localise_scan = "every";
+  auto scanning = make_cells(every, true);
+  for (int f = 0; f < kPlaces; ++f) scanning->process(frames[f], ChannelOrder::kBGR);
+  for (int f = kPlaces; f < 2 * kPlaces; ++f) {
+    const ViewMatch a = scanning->recognise(frames[f], ChannelOrder::kBGR);
+    const ViewMatch b = full->recognise(frames[f], ChannelOrder::kBGR);
+    ASSERT_TRUE(scanning->last_front_end_candidates().empty()) << "frame " << f;
+    ASSERT_EQ(a.id, b.id) << "frame " << f;
+    ASSERT_EQ(a.error, b.error) << "frame " << f;
+  }
 }
 
 }  // namespace

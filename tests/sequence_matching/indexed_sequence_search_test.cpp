@@ -458,13 +458,20 @@ TEST(SequenceParams, IndexedKeysAreValidated) {
   test::expect_error_mentioning<ParameterError>([&] { p.validate(); },
                                                 {"sequence.index_zscore_frames", "-2"});
   p.index_zscore_frames = 50;
+  p.index_localise_scan = "all";
+  test::expect_error_mentioning<ParameterError>([&] { p.validate(); },
+                                                {"sequence.index_localise_scan", "all"});
+  p.index_localise_scan = "every";
   EXPECT_NO_THROW(p.validate());
   EXPECT_TRUE(p.indexed());
   EXPECT_EQ(p.frames_per_index_vector(), 10);
   // From an INI file: the keys are read, and a bad value names its key.
   const SystemConfig c = parse_ini_config(
-      "[sequence]\nsearch=indexed\nindex_candidates=7\nindex_window=3\nindex_zscore_frames=9\n",
+      "[sequence]\nsearch=indexed\nindex_candidates=7\nindex_window=3\nindex_zscore_frames=9\n"
+      "index_localise_scan=every\n",
       "test.ini", preset_config("gardens_point"));
+  EXPECT_EQ(c.sequence.index_localise_scan, "every");
+  EXPECT_EQ(preset_config("gardens_point").sequence.index_localise_scan, "candidates");
   EXPECT_TRUE(c.sequence.indexed());
   EXPECT_EQ(c.sequence.index_candidates, 7);
   EXPECT_EQ(c.sequence.index_window, 3);
