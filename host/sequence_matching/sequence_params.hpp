@@ -92,6 +92,7 @@ struct SequenceParams {
   std::string fusion_weights;
 
   bool indexed() const { return search == "indexed"; }
+  bool localises_among_candidates() const { return index_localise_scan == "candidates"; }
   //! fusion_weights for a fused front end of these parts (in order): one weight per part, or
   //! empty when fusion_weights is. Throws ParameterError when fusion_weights is malformed, or
   //! weighs every one of these parts 0.

@@ -102,21 +102,28 @@ ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {
   return match;
 }
 
-void SequenceViewCells::front_end_candidates(std::size_t t, bool recent_too) {
+void SequenceViewCells::front_end_candidates(std::size_t t, bool mapping) {
   candidates_.clear();
   for (const auto& [a, b] : indexed_->last_windows())
     candidates_.insert(candidates_.end(),
                        template_of_frame_.begin() + static_cast<std::ptrdiff_t>(a),
                        template_of_frame_.begin() + static_cast<std::ptrdiff_t>(b));
-  if (recent_too) {
+  const int cells = static_cast<int>(inner_->size());
+  if (mapping) {
     const auto recent = static_cast<std::size_t>(params_.exclude_recent);
     candidates_.insert(
         candidates_.end(),
         template_of_frame_.begin() + static_cast<std::ptrdiff_t>(t > recent ? t - recent : 0),
         template_of_frame_.begin() + static_cast<std::ptrdiff_t>(t));
-    const std::size_t cells = inner_->size();
-    for (std::size_t id = cells > recent ? cells - recent : 0; id < cells; ++id)
-      candidates_.push_back(static_cast<int>(id));
+    for (int id = std::max(0, cells - params_.exclude_recent); id < cells; ++id)
+      candidates_.push_back(id);
+  } else if (last_recognised_ >= 0) {
+    // No frame of a localising session is stored: the continuity is the cells around the last
+    // one recognised.
+    const int w = params_.index_window;
+    for (int id = std::max(0, last_recognised_ - w);
+         id <= std::min(cells - 1, last_recognised_ + w); ++id)
+      candidates_.push_back(id);
   }
   std::sort(candidates_.begin(), candidates_.end());
   candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());
@@ -146,31 +153,17 @@ ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order)
   }
   last_ = search(d, store_.size());
   candidates_.clear();
+  ViewMatch match;
   // Localising, every stored frame is the map's: another traversal than the query's.
   if (hands_over(last_, store_.size())) {
-    const ViewMatch match = sequence_match(d);
-    if (match.id >= 0) last_recognised_ = match.id;
-    return match;
-  }
-  if (indexed_ && last_.searched && inner_->restricts_to_candidates() &&
-      params_.index_localise_scan == "candidates") {
-    // The windows' templates, and the ±W templates around the last one recognised: no frame of
-    // this session is stored, so that is the continuity mapping's recent frames give.
+    match = sequence_match(d);
+  } else if (indexed_ && last_.searched && inner_->restricts_to_candidates() &&
+             params_.localises_among_candidates()) {
     front_end_candidates(store_.size(), false);
-    if (last_recognised_ >= 0) {
-      const int w = params_.index_window;
-      const int cells = static_cast<int>(inner_->size());
-      for (int id = std::max(0, last_recognised_ - w);
-           id <= std::min(cells - 1, last_recognised_ + w); ++id)
-        candidates_.push_back(id);
-      std::sort(candidates_.begin(), candidates_.end());
-      candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());
-    }
-    const ViewMatch match = inner_->recognise_among(image, order, candidates_);
-    if (match.id >= 0) last_recognised_ = match.id;
-    return match;
+    match = inner_->recognise_among(image, order, candidates_);
+  } else {
+    match = inner_->recognise(image, order);
   }
-  const ViewMatch match = inner_->recognise(image, order);
   if (match.id >= 0) last_recognised_ = match.id;
   return match;
 }

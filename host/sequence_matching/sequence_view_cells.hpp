@@ -146,11 +146,12 @@ class SequenceViewCells final : public ViewCells {
   //! single_frame_loops = 0: the front end's match of frame t, held back if it closes a loop.
   ViewMatch hold_back_single_frame_loop(const ViewMatch& match, std::size_t t) const;
   void clear_frames();
-  //! Indexed, frame t searched: the templates active at the frames of the search's windows and,
-  //! with recent_too (mapping), at the last exclude_recent frames, and the newest exclude_recent
-  //! templates (the local continuity a route relies on between sequence matches), ascending,
-  //! into candidates_. Localising passes recent_too false: no frame of its session is stored.
-  void front_end_candidates(std::size_t t, bool recent_too);
+  //! Indexed, frame t searched: the templates active at the frames of the search's windows, and
+  //! the local continuity a route relies on between sequence matches: mapping, the templates
+  //! active at the last exclude_recent frames and the newest exclude_recent templates;
+  //! localising (no frame of its session is stored), the ±index_window cells around the last
+  //! one recognised. Ascending, into candidates_.
+  void front_end_candidates(std::size_t t, bool mapping);
   //! restore(), indexed: rebuilds the index from every stored frame's bytes and floats.
   void restore_index(const std::vector<std::uint8_t>& bytes, const std::vector<float>& values);
 
