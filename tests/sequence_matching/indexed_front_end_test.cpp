@@ -137,7 +137,7 @@ TEST(IndexedFrontEnd, LocalisingRecognisesAmongTheCandidatesOnly) {
   }
   const ViewScanStatistics mapped_r = restricted->scan_statistics();
   const ViewScanStatistics mapped_s = full->scan_statistics();
-  int among = 0, recognised = 0;
+  int among = 0, recognised = 0, last = -1;
   for (int f = kPlaces; f < 2 * kPlaces; ++f) {
     const ViewMatch a = restricted->recognise(frames[f], ChannelOrder::kBGR);
     const ViewMatch b = full->recognise(frames[f], ChannelOrder::kBGR);
@@ -147,11 +147,17 @@ TEST(IndexedFrontEnd, LocalisingRecognisesAmongTheCandidatesOnly) {
     EXPECT_TRUE(full->last_front_end_candidates().empty());
     if (candidates.empty()) {  // not searched yet (the first L frames): the full scan
       ASSERT_EQ(a.id, b.id) << "frame " << f;
+      if (a.id >= 0) last = a.id;
       continue;
     }
     ++among;
     EXPECT_TRUE(std::is_sorted(candidates.begin(), candidates.end()));
     EXPECT_GE(candidates.front(), 0);
+    // The continuity: the cells within ±index_window of the last one recognised are candidates.
+    for (int id = std::max(0, last - c.sequence.index_window);
+         last >= 0 && id <= std::min(kPlaces - 1, last + c.sequence.index_window); ++id)
+      EXPECT_TRUE(std::binary_search(candidates.begin(), candidates.end(), id))
+          << "frame " << f << ", cell " << id;
     EXPECT_LT(candidates.size(), restricted->size() / 4) << "frame " << f;  // 21 of 120 at most
     if (b.id >= 0 && std::binary_search(candidates.begin(), candidates.end(), b.id)) {
       ASSERT_EQ(a.id, b.id) << "frame " << f;
@@ -161,6 +167,7 @@ TEST(IndexedFrontEnd, LocalisingRecognisesAmongTheCandidatesOnly) {
       ASSERT_TRUE(a.id < 0 || std::binary_search(candidates.begin(), candidates.end(), a.id));
     }
     recognised += a.id == f - kPlaces;
+    if (a.id >= 0) last = a.id;
   }
   EXPECT_GE(among, kPlaces - 12);    // every frame from the L-th on
   EXPECT_GE(recognised, among - 1);  // the index finds the place: the revisit is recognised
