@@ -362,9 +362,13 @@ void MapStore::check_same_run(const SystemConfig& config, const std::string& fro
   if (front_end != front_end_)
     fail("made with front end '" + front_end_ + "', not '" + front_end + "'");
   const std::vector<ConfigEntry> stored = config_entries(config_), given = config_entries(config);
+  // Keys that cannot change the map: topic_root only names ROS topics, index_localise_scan only
+  // chooses what localisation compares with.
+  const auto compared = [](const ConfigEntry& e) {
+    return e.key != "topic_root" && e.key != "index_localise_scan";
+  };
   for (std::size_t i = 0; i < stored.size(); ++i)
-    // topic_root only names ROS topics; it cannot change the map.
-    if (stored[i].key != "topic_root" && stored[i].value != given[i].value)
+    if (compared(stored[i]) && stored[i].value != given[i].value)
       fail("made with a different configuration: [" + stored[i].section + "] " + stored[i].key +
            " is " + stored[i].value + " in the store but " + given[i].value + " now");
 }

@@ -120,7 +120,8 @@ class MapStore {
                      std::optional<std::size_t> first_frame = std::nullopt);
 
   //! Throws MapStoreError naming the first key whose value differs (or the front end);
-  //! `[general] topic_root` (a ROS topic prefix) is not compared.
+  //! `[general] topic_root` (a ROS topic prefix) and `[sequence] index_localise_scan` (what
+  //! localisation compares with) are not compared.
   void check_same_run(const SystemConfig& config, const std::string& front_end) const;
   //! Throws MapStoreError naming the first front-end setting whose value differs.
   void check_same_front_end_settings(const std::string& front_end_settings) const;

@@ -643,6 +643,13 @@ TEST_F(MapStoreTest, ResumeWithAnotherConfigurationNamesTheKey) {
   renamed.topic_root = "/elsewhere/";
   o.front_end = "raw";
   EXPECT_EQ(run_sequence(renamed, input(), o).frames, 80u);
+  // Nor what localisation compares with; an index key that shapes the map is.
+  const MapStore store = MapStore::open(path, false);
+  SystemConfig scanning = config_;
+  scanning.sequence.index_localise_scan = "every";
+  EXPECT_NO_THROW(store.check_same_run(scanning, "raw"));
+  scanning.sequence.index_window = 7;
+  EXPECT_ERROR_MENTIONING(MapStoreError, store.check_same_run(scanning, "raw"), {"index_window"});
 }
 
 TEST_F(MapStoreTest, ResumeWithAnotherInputIsAnError) {
