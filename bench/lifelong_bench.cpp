@@ -30,7 +30,7 @@
 //                       [--template 32x16|64x32] [--search indexed|exhaustive]
 //                       [--local-solve 500] [--store PATH] [--save-every 100] [--seed 1]
 //                       [--backend cpu|vulkan|auto] [--device NAME]
-//                       [--resume-check N] [--rebuild-index]
+//                       [--resume-check N] [--rebuild-index] [--from STORE]
 //   --local-solve N  N >= 2: map_solver ceres with map_local_size N (a loop closure solves the N
 //                    experiences around it; no closing whole solve, the run does not end);
 //                    0: bounded relaxation (exp_bounded_loops 200 passes after a loop link,
@@ -46,6 +46,18 @@
 //                    The sequence index is written beside the copy first, as a run's end writes
 //                    it (store/retrieval_index_file.hpp), so the restore loads it;
 //   --rebuild-index  ... unless this is given: the first frame then rebuilds it.
+//   --from STORE     Starts from a store this bench wrote (same --template and --seed) instead
+//                    of frame 0, so that a large N is measured without driving up to it: copies
+//                    STORE (and the sequence index beside it) to --store, restores it on
+//                    --backend, replays the city generator over its frames (no system step), and
+//                    drives on from there to the checkpoints (each beyond STORE's frames). The
+//                    shares count the frames driven after the start. Without an index beside
+//                    STORE the bench builds it (every stored end, as the first frame would) and
+//                    writes it beside STORE for the next start. --search may differ from
+//                    STORE's (the bench says so): the state is the same, only the search
+//                    differs. Prints a digest of every driven frame's decisions (view cell,
+//                    matched frame, experience action and experience), so that two backends or
+//                    two builds started from one store can be compared.
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -302,6 +314,7 @@ struct Options {
   std::uint64_t seed = 1;
   std::size_t resume_check = 0;  // frames driven after the resume (0: no check)
   bool rebuild_index = false;    // --rebuild-index: no sequence index beside the copy
+  std::string from;              // --from: the store to start from ("": frame 0)
 };
 
 Options parse(int argc, char** argv) {
@@ -344,6 +357,8 @@ Options parse(int argc, char** argv) {
       o.resume_check = std::stoull(value());
     else if (a == "--rebuild-index")
       o.rebuild_index = true;
+    else if (a == "--from")
+      o.from = value();
     else {
       std::fprintf(stderr, "lifelong_bench: unknown argument %s (see the file's header)\n",
                    a.c_str());
@@ -404,6 +419,8 @@ void check_options(const Options& o) {
   if (o.search != "indexed" && o.search != "exhaustive") fail("--search is indexed or exhaustive");
   if (o.resume_check > 0 && o.checkpoints.back() % o.save_every != 0)
     fail("--resume-check needs the last checkpoint to be a multiple of --save-every");
+  if (!o.from.empty() && std::filesystem::absolute(o.from) == std::filesystem::absolute(o.store))
+    fail("--from and --store name the same file (the bench copies --from to --store)");
 }
 
 // The system as the bench drives it: raw view cells inside sequence view cells, each timed.
@@ -571,6 +588,96 @@ std::size_t resume_check(const Options& o, const SystemConfig& config,
   return differ;
 }
 
+// The copied store of --from: STORE (and its WAL and the sequence index beside it) copied to
+// --store, opened for writing, so that STORE itself is never written to.
+store::MapStore copied_store(const Options& o) {
+  auto copy = [](const std::string& from, const std::string& to) {
+    std::filesystem::remove(to);
+    if (std::filesystem::exists(from)) std::filesystem::copy_file(from, to);
+  };
+  if (!std::filesystem::exists(o.from)) throw std::runtime_error("--from " + o.from + ": no such file");
+  copy(o.from, o.store);
+  copy(o.from + "-wal", o.store + "-wal");
+  std::filesystem::remove(o.store + "-shm");
+  copy(store::retrieval_index_header_path(o.from), store::retrieval_index_header_path(o.store));
+  copy(store::retrieval_index_graph_path(o.from), store::retrieval_index_graph_path(o.store));
+  return store::MapStore::open(o.store, true);
+}
+
+// What the main loop keeps of the frames before its first.
+struct History {
+  City& city;
+  std::vector<Place>& places;
+  std::vector<std::size_t>& template_frame;
+  std::vector<std::size_t>& experience_frame;
+  store::SequenceProgress& progress;
+};
+
+// --from: restores the copied store into `system`, builds the sequence index when none was
+// beside it (and writes it beside --from), and replays the city over the stored frames. Returns
+// the number of stored frames, the first frame the bench drives.
+std::size_t start_from(const Options& o, const SystemConfig& config, store::MapStore& map_store,
+                       RatSlamSystem& system, History h) {
+  try {
+    map_store.check_same_run(config, "raw");
+  } catch (const store::MapStoreError& e) {
+    std::printf("--from: %s; restoring it all the same (the bench measures from its state)\n",
+                e.what());
+  }
+  const double wall0 = wall_s(), cpu0 = cpu_ms();
+  map_store.restore(system);
+  const std::size_t stored = map_store.frames();
+  std::printf("--from %s: %zu frames restored on %s in %.1f s wall, %.1f s CPU\n", o.from.c_str(),
+              stored, o.backend.c_str(), wall_s() - wall0, (cpu_ms() - cpu0) / 1000.0);
+  sequence_matching::SequenceIndex* index = system.view_cells().retrieval_index();
+  const auto exclude = static_cast<std::size_t>(std::max(0, config.sequence.exclude_recent));
+  if (index && index->retrievable() == 0 && stored > exclude) {
+    const double start = wall_s();
+    index->make_retrievable(stored - exclude);  // what the first frame's search would insert
+    const double built = wall_s();
+    store::save_retrieval_index(o.from, system);
+    std::printf("--from: the sequence index built in %.1f s (%zu ends), written beside %s in "
+                "%.1f s\n",
+                built - start, index->retrievable(), o.from.c_str(), wall_s() - built);
+  }
+  h.progress = map_store.load_progress();
+  const std::vector<store::StoredFrame> frames = map_store.load_frames();
+  if (frames.size() != stored)
+    throw std::runtime_error("--from: the store lists " + std::to_string(frames.size()) +
+                             " frames, not " + std::to_string(stored));
+  cv::Mat image;
+  Motion motion;
+  for (std::size_t f = 0; f < stored; ++f) {
+    Place place;
+    h.city.next(image, place, motion, f == 0);
+    h.places.push_back(place);
+    const FrameResult& r = frames[f].result;
+    note_experience(h.experience_frame, r.experience_id, f);
+    if (r.view.is_new && r.view.id >= 0) {
+      if (static_cast<std::size_t>(r.view.id) >= h.template_frame.size())
+        h.template_frame.resize(static_cast<std::size_t>(r.view.id) + 1, f);
+      h.template_frame[static_cast<std::size_t>(r.view.id)] = f;
+    }
+  }
+  if (o.checkpoints.front() <= stored)
+    throw std::runtime_error("--from: the checkpoints must lie beyond the store's " +
+                             std::to_string(stored) + " frames");
+  std::fflush(stdout);
+  return stored;
+}
+
+// FNV-1a over the decisions of a frame (view cell, new or not, matched frame, action,
+// experience): equal digests, equal decisions.
+void digest_decisions(std::uint64_t& digest, const FrameResult& r) {
+  const long long values[] = {r.view.id, r.view.is_new ? 1 : 0, r.view.frame,
+                              static_cast<long long>(r.action.type), r.experience_id};
+  for (long long v : values)
+    for (int i = 0; i < 8; ++i) {
+      digest ^= static_cast<std::uint64_t>(v >> (8 * i)) & 0xFF;
+      digest *= 0x100000001B3ULL;
+    }
+}
+
 int run(const Options& o) {
   const SystemConfig config = city_config(o);
   engine::BackendOptions backend_options;
@@ -584,11 +691,15 @@ int run(const Options& o) {
   const sequence_matching::SequenceViewCells* sequence_cells = stack.sequence;
   const std::size_t descriptor_bytes = stack.descriptor_bytes;
 
-  std::filesystem::remove(o.store);
-  std::filesystem::remove(o.store + "-wal");
-  std::filesystem::remove(o.store + "-shm");
-  store::MapStore map_store = store::MapStore::create(o.store, config, "raw");
-  map_store.begin_session("generated city", store::utc_timestamp_now());
+  auto new_store = [&]() {
+    std::filesystem::remove(o.store);
+    std::filesystem::remove(o.store + "-wal");
+    std::filesystem::remove(o.store + "-shm");
+    store::MapStore created = store::MapStore::create(o.store, config, "raw");
+    created.begin_session("generated city", store::utc_timestamp_now());
+    return created;
+  };
+  store::MapStore map_store = o.from.empty() ? new_store() : copied_store(o);
   store::SequenceProgress progress;
   progress.image_width = o.width;
   progress.image_height = o.height;
@@ -612,6 +723,11 @@ int run(const Options& o) {
   std::vector<Place> places;
   std::vector<std::size_t> template_frame;    // template id -> the frame that made it
   std::vector<std::size_t> experience_frame;  // experience id -> the frame that made it
+  const std::size_t first =
+      o.from.empty() ? 0
+                     : start_from(o, config, map_store, system,
+                                  {city, places, template_frame, experience_frame, progress});
+  std::uint64_t digest = 0xCBF29CE484222325ULL;
   std::vector<store::StoredFrame> unsaved;
   Window w;
   // Revisit frames: matched at the right place, at a wrong one, decided by the sequence, and
@@ -623,7 +739,7 @@ int run(const Options& o) {
   std::size_t next_checkpoint = 0;
   const std::size_t last = o.checkpoints.back();
   places.reserve(last);
-  for (std::size_t f = 0; f < last; ++f) {
+  for (std::size_t f = first; f < last; ++f) {
     Place place;
     Motion motion;
     city.next(image, place, motion, f == 0);
@@ -634,6 +750,7 @@ int run(const Options& o) {
     const double start = cpu_ms();
     const FrameResult r = system.step(image, ChannelOrder::kBGR, motion);
     const double stepped = cpu_ms();
+    digest_decisions(digest, r);
     double save_ms = 0;
     unsaved.push_back({r, "city_" + std::to_string(f), 0});
     if (unsaved.size() == o.save_every) {
@@ -720,7 +837,7 @@ int run(const Options& o) {
         seq.p99, seq.max, map.p50, map.p99, map.max, save.p50, save.max,
         static_cast<double>(rss) / 1e6, static_cast<double>(rss) / static_cast<double>(frames),
         data_bytes / 1e6, store_mb, loop.p50, loop.max, moved_per_frame,
-        100.0 * static_cast<double>(revisits) / static_cast<double>(frames), share(right),
+        100.0 * static_cast<double>(revisits) / static_cast<double>(frames - first), share(right),
         share(wrong), share(by_sequence), share(best_end_right));
     const MapSolveCounts& solves = em.solve_counts();
     std::printf(
@@ -732,6 +849,8 @@ int run(const Options& o) {
         solves.not_converged, solves.failed, mean_bytes(w.transfer_front),
         mean_bytes(w.transfer_sequence),
         moved_per_frame - mean_bytes(w.transfer_front) - mean_bytes(w.transfer_sequence));
+    std::printf("          (decisions of frames %zu .. %zu: digest %016llx)\n", first, f,
+                static_cast<unsigned long long>(digest));
     std::fflush(stdout);
     ++next_checkpoint;
   }

@@ -1,10 +1,18 @@
 // The candidate index of indexed sequence search (sequence_index.hpp) on hnswlib.
 #include "sequence_matching/sequence_index.hpp"
 
-// Without hnswlib's SSE path: its prefetches read one link past the end of a full link list
-// (4 bytes beyond the list's allocation, which AddressSanitizer reports); our distance is our own
-// (Space below), so only those prefetches go.
+// hnswlib's SSE path only adds prefetches here (our distance is our own, Space below): of the
+// next neighbour's item and visited mark while the current one is compared, which at a million
+// frames hides part of the graph's cache misses. Without it under AddressSanitizer: to find the
+// next neighbour it reads one link past the end of a full link list (4 bytes beyond an upper
+// layer's allocation, only ever used as a prefetch address), which ASan reports.
+#if defined(__SANITIZE_ADDRESS__)
 #define NO_MANUAL_VECTORIZATION
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define NO_MANUAL_VECTORIZATION
+#endif
+#endif
 #include <hnswlib/hnswlib.h>
 
 #include <algorithm>
