@@ -1,5 +1,5 @@
-// Vulkan SAD against listed templates (shaders/sad_listed.comp): SadTemplateStore::min_sads (the
-// indexed sequence search's stretches) and match_among (the front end's index candidates). The
+// Vulkan SAD against listed templates (shaders/sad_listed.comp): SadTemplateStore::match_among
+// (the front end's index candidates; min_sads, the stretches, is sad_stretches.cpp). The
 // templates stay on the device; per call the query and the list go up (4 bytes an entry) and
 // one (SAD, offset) pair an entry comes back, so the bytes moved follow the list, never the
 // store. One submission per call (per batch of kListBatch entries); chunks are one dispatch each.
@@ -7,7 +7,6 @@
 #include <limits>
 
 #include "index_list_check.hpp"
-#include "read_range_check.hpp"
 #include "vulkan/chunk_naming.hpp"
 #include "vulkan/vulkan_kernels.hpp"
 
@@ -95,23 +94,6 @@ void VulkanSadStore::listed_best(const std::uint8_t* query, std::uint64_t max_su
       best[2 * (start + order[p]) + 1] = results[2 * p + 1];
     }
   }
-}
-
-void VulkanSadStore::min_sads(const std::uint8_t* query, const StoreRange* ranges,
-                              std::size_t count, std::uint32_t* out) {
-  std::size_t total = 0;
-  for (std::size_t r = 0; r < count; ++r) {
-    check_read_range("SadTemplateStore", ranges[r].first, ranges[r].count, size_, "min_sads");
-    total += ranges[r].count;
-  }
-  std::vector<std::uint32_t> indices;
-  indices.reserve(total);
-  for (std::size_t r = 0; r < count; ++r)
-    for (std::size_t i = 0; i < ranges[r].count; ++i)
-      indices.push_back(static_cast<std::uint32_t>(ranges[r].first + i));
-  std::vector<std::uint32_t> best(2 * total);
-  listed_best(query, std::numeric_limits<std::uint64_t>::max(), indices.data(), total, best.data());
-  for (std::size_t i = 0; i < total; ++i) out[i] = best[2 * i];
 }
 
 SadMatch VulkanSadStore::match_among(const std::uint8_t* query, const SadQuery& options,

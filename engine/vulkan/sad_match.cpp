@@ -44,7 +44,9 @@ VulkanSadStore::VulkanSadStore(std::shared_ptr<Context> context, const SadShape&
       query_(*context_, VkDeviceSize{stride_words_} * 4u, MemoryUse::kDevice, "sad_match.query"),
       queries_(*context_, MemoryUse::kDevice, "similarity_matrix.queries", false),
       listed_(*context_, MemoryUse::kDevice, "sad_listed.indices", false),
-      listed_out_(*context_, MemoryUse::kReadback, "sad_listed.best", false) {
+      listed_out_(*context_, MemoryUse::kReadback, "sad_listed.best", false),
+      stretches_(*context_, MemoryUse::kDevice, "sad_stretches.stretches", false),
+      stretches_out_(*context_, MemoryUse::kReadback, "sad_stretches.best", false) {
   const Limits& limits = context_->limits();
   const VkDeviceSize stride_bytes = VkDeviceSize{stride_words_} * 4u;
   // Every per-chunk buffer within max_buffer_bytes: pixels, 8-byte results, 16-byte group bests.

@@ -1,7 +1,7 @@
 // Internal: the Vulkan backend's kernels. One .cpp per shader stem: sad_match.cpp (the SAD
-// store: append, match), sad_listed.cpp (its min_sads, match_among), similarity_matrix.cpp (its
-// similarity()), gist_distance.cpp,
-// posecell_step.cpp, contrast_enhancement.cpp (VulkanSequenceSearch::push_column),
+// store: append, match), sad_listed.cpp (its match_among), sad_stretches.cpp (its min_sads),
+// similarity_matrix.cpp (its similarity()), gist_distance.cpp, posecell_step.cpp,
+// contrast_enhancement.cpp (VulkanSequenceSearch::push_column),
 // distance_column.cpp (its columns straight from a store: push_sad_column, push_gist_column,
 // newest_distances), sequence_search.cpp (the search) and sequence_reduce.cpp (its best and
 // second score, reduced on the device). Stores share the backend's Context
@@ -61,7 +61,7 @@ class VulkanSadStore final : public SadTemplateStore {
   SadMatch match_among(const std::uint8_t* query, const SadQuery& options,
                        const std::uint32_t* indices, std::size_t count) override;
   void similarity(const std::uint8_t* queries, std::size_t count, std::uint32_t* out) override;
-  //! sad_listed.cpp, as match_among.
+  //! sad_stretches.cpp: the stretches on the device, 8 bytes a stretch up, one SAD each back.
   void min_sads(const std::uint8_t* query, const StoreRange* ranges, std::size_t count,
                 std::uint32_t* out) override;
   void read(std::size_t first, std::size_t count, std::uint8_t* out) override;
@@ -97,9 +97,12 @@ class VulkanSadStore final : public SadTemplateStore {
   Buffer query_;                                          // one packed query (device)
   GrowableBuffer queries_;  // a batch of packed queries for similarity() (device)
   Buffer read_back_;        // templates copied back for read(), made on first use
-  std::unique_ptr<ComputePipeline> listed_pipeline_;  // sad_listed.comp, created on first use
-  GrowableBuffer listed_;                             // the listed templates' indices (device)
-  GrowableBuffer listed_out_;                         // their (SAD, offset) pairs (readback)
+  std::unique_ptr<ComputePipeline> listed_pipeline_;     // sad_listed.comp, created on first use
+  GrowableBuffer listed_;                                // the listed templates' indices (device)
+  GrowableBuffer listed_out_;                            // their (SAD, offset) pairs (readback)
+  std::unique_ptr<ComputePipeline> stretches_pipeline_;  // sad_stretches.comp, on first use
+  GrowableBuffer stretches_;      // min_sads' stretches: (first in chunk, first entry) (device)
+  GrowableBuffer stretches_out_;  // their entries' best SADs (readback)
 };
 
 class VulkanGistStore final : public GistStore {

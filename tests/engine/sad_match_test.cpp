@@ -316,6 +316,43 @@ TEST(SadMatchVulkanTest, AMatchMovesTheQueryAndEachChunksBest) {
   }
 }
 
+// What min_sads moves on vulkan: up, the packed query and 8 bytes a stretch (a stretch cut
+// where a chunk ends counts twice); down, 4 bytes an entry (its best SAD). Not 4 bytes an entry
+// up and 8 back, as a list of templates costs; and never more with a larger store.
+TEST(SadMatchVulkanTest, MinSadsMovesTheQueryEachStretchAndEachSad) {
+  for (const char* limit : {"", "16384"}) {
+    SCOPED_TRACE(testing::Message() << "max buffer bytes " << limit);
+    std::optional<test::ScopedEnv> bytes;
+    if (*limit) bytes.emplace("RATSLAM_VULKAN_MAX_BUFFER_BYTES", limit);
+    BackendOptions options;
+    RATSLAM_VULKAN_OR_SKIP(backend, options);
+    auto reference = create_backend(BackendKind::kReference);
+    const SadShape shape = test::sad_shape(32, 16, 4, 1, false);
+    std::mt19937 rng(23);
+    for (std::size_t n : {200, 2000}) {
+      SCOPED_TRACE(n);
+      const auto pixels = test::drifting_templates(shape, n, rng);
+      auto want = reference->create_sad_store(shape);
+      auto got = backend->create_sad_store(shape);
+      want->append(pixels.data(), n);
+      got->append(pixels.data(), n);
+      // Three stretches; with the limit (32-template chunks) the first and last cross a chunk end.
+      const std::vector<StoreRange> ranges = {{20, 30}, {100, 7}, {150, 41}};
+      const std::uint64_t pieces = *limit ? 5 : 3;
+      const auto query = test::planted_query(shape, &pixels[105 * 512], 1, 3, rng);
+      std::vector<std::uint32_t> sads(78), want_sads(78);
+      const TransferCounters before = backend->transfers();
+      got->min_sads(query.data(), ranges.data(), ranges.size(), sads.data());
+      const TransferCounters after = backend->transfers();
+      EXPECT_EQ(after.host_to_device_bytes - before.host_to_device_bytes, 512u + 8 * pieces);
+      EXPECT_EQ(after.device_to_host_bytes - before.device_to_host_bytes, 4u * 78);
+      want->min_sads(query.data(), ranges.data(), ranges.size(), want_sads.data());
+      EXPECT_EQ(sads, want_sads);
+    }
+    test::expect_validation_clean(*backend);
+  }
+}
+
 // Exact pruning: the pruned cpu scan returns what its full scan returns, on every query.
 class CpuPruningTest : public testing::Test {
  protected:
