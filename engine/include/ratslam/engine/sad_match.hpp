@@ -103,7 +103,7 @@ class SadTemplateStore {
   //! prefilter), written one after another into out (sum of the ranges' counts). Throws
   //! std::out_of_range for a range beyond size(). The indexed sequence search asks for the
   //! stretches its windows read, so a frame costs O(what they hold), not O(size()). Vulkan
-  //! compares them on the device and returns only the SADs (vulkan/sad_listed.cpp).
+  //! compares them on the device and returns only the SADs (vulkan/sad_stretches.cpp).
   virtual void min_sads(const std::uint8_t* query, const StoreRange* ranges, std::size_t count,
                         std::uint32_t* out) = 0;
 
