@@ -595,7 +595,8 @@ store::MapStore copied_store(const Options& o) {
     std::filesystem::remove(to);
     if (std::filesystem::exists(from)) std::filesystem::copy_file(from, to);
   };
-  if (!std::filesystem::exists(o.from)) throw std::runtime_error("--from " + o.from + ": no such file");
+  if (!std::filesystem::exists(o.from))
+    throw std::runtime_error("--from " + o.from + ": no such file");
   copy(o.from, o.store);
   copy(o.from + "-wal", o.store + "-wal");
   std::filesystem::remove(o.store + "-shm");
@@ -636,9 +637,10 @@ std::size_t start_from(const Options& o, const SystemConfig& config, store::MapS
     index->make_retrievable(stored - exclude);  // what the first frame's search would insert
     const double built = wall_s();
     store::save_retrieval_index(o.from, system);
-    std::printf("--from: the sequence index built in %.1f s (%zu ends), written beside %s in "
-                "%.1f s\n",
-                built - start, index->retrievable(), o.from.c_str(), wall_s() - built);
+    std::printf(
+        "--from: the sequence index built in %.1f s (%zu ends), written beside %s in "
+        "%.1f s\n",
+        built - start, index->retrievable(), o.from.c_str(), wall_s() - built);
   }
   h.progress = map_store.load_progress();
   const std::vector<store::StoredFrame> frames = map_store.load_frames();
