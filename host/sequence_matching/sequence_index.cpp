@@ -78,11 +78,25 @@ struct SequenceIndex::Space final : hnswlib::SpaceInterface<float> {
     if (end + 1 < index->frames_) return nullptr;
     return index->vectors_.data() + (end + 1 - index->frames_) * index->dimension_;
   }
+  // The end an item pointer names. An item of the graph is its end: internal ids are given in
+  // insertion order, which is frame order, so its place in hnswlib's level-0 block says which
+  // end it is without reading it (a cache miss per distance at a million frames); a pointer
+  // from elsewhere (the query, the end being inserted) holds its end.
+  std::uint64_t end_at(const void* item) const {
+    if (const hnswlib::HierarchicalNSW<float>* graph = index->graph_.get()) {
+      const auto at = reinterpret_cast<std::uintptr_t>(item);
+      const auto block = reinterpret_cast<std::uintptr_t>(graph->data_level0_memory_);
+      const std::size_t size = graph->size_data_per_element_;
+      if (at >= block + graph->offsetData_ && at < block + graph->max_elements_ * size)
+        return (at - block - graph->offsetData_) / size;
+    }
+    std::uint64_t end = 0;
+    std::memcpy(&end, item, sizeof(end));
+    return end;
+  }
   static float distance(const void* a, const void* b, const void* param) {
     const auto* self = static_cast<const Space*>(param);
-    std::uint64_t ea, eb;
-    std::memcpy(&ea, a, sizeof(ea));
-    std::memcpy(&eb, b, sizeof(eb));
+    const std::uint64_t ea = self->end_at(a), eb = self->end_at(b);
     // One dot product over the runs where both are contiguous (the same exact integer sum).
     const std::int8_t* ra = self->run(ea);
     const std::int8_t* rb = self->run(eb);
