@@ -1,8 +1,9 @@
 // Vulkan SAD against listed templates (shaders/sad_listed.comp): SadTemplateStore::match_among
 // (the front end's index candidates; min_sads, the stretches, is sad_stretches.cpp). The
-// templates stay on the device; per call the query and the list go up (4 bytes an entry) and
-// one (SAD, offset) pair an entry comes back, so the bytes moved follow the list, never the
-// store. One submission per call (per batch of kListBatch entries); chunks are one dispatch each.
+// templates stay on the device; per call the query and the list go up (4 bytes an entry), each
+// entry's (SAD, position, offset, read) stays on the device, where sad_reduce.comp reduces them,
+// and 16 bytes come back: the bytes moved follow the list, never the store. One submission per
+// call (per batch of kListBatch entries); chunks are one dispatch each.
 #include <algorithm>
 #include <limits>
 
@@ -21,14 +22,15 @@ struct SadListedPush {  // shaders/sad_listed.comp `Push`
   std::uint32_t max_sum_difference;
 };
 
-constexpr std::size_t kListBatch = 1u << 20;  // entries per submission: 4 MB up, 8 MB back
+constexpr std::size_t kListBatch = 1u << 20;  // entries per submission: 4 MB up, 16 B back
 
 }  // namespace
 
-void VulkanSadStore::listed_best(const std::uint8_t* query, std::uint64_t max_sum_difference,
-                                 const std::uint32_t* indices, std::size_t count,
-                                 std::uint32_t* best) {
-  if (count == 0) return;
+SadMatch VulkanSadStore::match_among(const std::uint8_t* query, const SadQuery& options,
+                                     const std::uint32_t* indices, std::size_t count) {
+  check_index_list("SadTemplateStore", indices, count, size_);
+  SadMatch best;
+  if (count == 0) return best;
   if (!listed_pipeline_)
     listed_pipeline_ = std::make_unique<ComputePipeline>(
         *context_, Kernel::kSadListed, spec_constants(), 5, sizeof(SadListedPush));
@@ -36,17 +38,18 @@ void VulkanSadStore::listed_best(const std::uint8_t* query, std::uint64_t max_su
   const std::uint32_t local = context_->limits().local_size;
   SadListedPush push{};
   for (std::size_t i = 0; i < pixels_; ++i) push.query_sum += query[i];
-  push.max_sum_difference = static_cast<std::uint32_t>(
-      std::min<std::uint64_t>(max_sum_difference, std::numeric_limits<std::uint32_t>::max()));
+  push.max_sum_difference = static_cast<std::uint32_t>(std::min<std::uint64_t>(
+      options.max_sum_difference, std::numeric_limits<std::uint32_t>::max()));
   const std::size_t batch_limit =
-      std::min<std::size_t>(kListBatch, context_->limits().max_buffer_bytes / 8);
+      std::min<std::size_t>(kListBatch, context_->limits().max_buffer_bytes / 16);
 
   std::vector<std::size_t> order;   // entries of the batch, grouped by chunk
   std::vector<std::size_t> bucket;  // each chunk's first position in `order`
   for (std::size_t start = 0; start < count; start += batch_limit) {
     const std::size_t n = std::min(batch_limit, count - start);
     // Group the batch's entries by chunk (a counting sort, stable): each chunk is one dispatch
-    // over a contiguous part of the list.
+    // over a contiguous part of the list. The indices ascend, so positions ascend with them and
+    // the reduction's tie rule (lowest position) is the lowest index.
     bucket.assign(chunks_.size() + 1, 0);
     for (std::size_t i = 0; i < n; ++i) ++bucket[indices[start + i] / chunk_capacity_ + 1];
     for (std::size_t c = 0; c < chunks_.size(); ++c) bucket[c + 1] += bucket[c];
@@ -63,9 +66,10 @@ void VulkanSadStore::listed_best(const std::uint8_t* query, std::uint64_t max_su
       list[p] = static_cast<std::uint32_t>(t - chunks_[t / chunk_capacity_].first);
     }
     listed_.reserve(n * 4, batch_limit * 4, commands_);
-    listed_out_.reserve(n * 8, batch_limit * 8, commands_);
+    listed_out_.reserve(n * 16, batch_limit * 16, commands_);
 
     listed_pipeline_->reset_sets();
+    reduce_pipeline_.reset_sets();
     VkCommandBuffer cmd = commands_.begin();
     copy_buffer(cmd, staging_, 0, query_, 0, stride_bytes);
     copy_buffer(cmd, staging_, stride_bytes, listed_.buffer(), 0, n * 4);
@@ -82,33 +86,26 @@ void VulkanSadStore::listed_best(const std::uint8_t* query, std::uint64_t max_su
       push.count = static_cast<std::uint32_t>(entries);
       listed_pipeline_->bind(cmd, set, &push, sizeof(push));
       dispatch_sliced(cmd, *listed_pipeline_, ceil_div(entries, local));
-      context_->count_shader_readback(entries * 8);
     }
-    // The shader's result writes -> the host's reads after the fence.
+    // The entries' results -> the reduction's reads.
+    memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
+    const SadReducePush reduce{0, static_cast<std::uint32_t>(n)};
+    reduce_pipeline_.bind(cmd, reduce_pipeline_.make_set({&listed_out_.buffer(), &listed_best_}),
+                          &reduce, sizeof(reduce));
+    dispatch_sliced(cmd, reduce_pipeline_, 1);
+    context_->count_shader_readback(16);
+    // The reduction's write -> the host's read after the fence.
     memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                    VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
     commands_.submit_and_wait();
-    const auto* results = static_cast<const std::uint32_t*>(listed_out_.buffer().mapped());
-    for (std::size_t p = 0; p < n; ++p) {
-      best[2 * (start + order[p])] = results[2 * p];
-      best[2 * (start + order[p]) + 1] = results[2 * p + 1];
-    }
-  }
-}
-
-SadMatch VulkanSadStore::match_among(const std::uint8_t* query, const SadQuery& options,
-                                     const std::uint32_t* indices, std::size_t count) {
-  check_index_list("SadTemplateStore", indices, count, size_);
-  std::vector<std::uint32_t> found(2 * count);
-  listed_best(query, options.max_sum_difference, indices, count, found.data());
-  SadMatch best;
-  for (std::size_t i = 0; i < count; ++i) {
-    if (found[2 * i] == SadMatch::kNoMatch) continue;  // skipped by the prefilter
-    ++best.templates_read;
-    if (found[2 * i] < best.sad) {  // ascending indices: ties keep the lowest
-      best.sad = found[2 * i];
-      best.template_index = static_cast<std::int64_t>(indices[i]);
-      best.offset = static_cast<int>(found[2 * i + 1]);
+    // Batches in index order with a strict <: ties keep the lowest index.
+    const auto* entry = static_cast<const std::uint32_t*>(listed_best_.mapped());
+    best.templates_read += entry[3];
+    if (entry[0] < best.sad) {
+      best.sad = entry[0];
+      best.template_index = static_cast<std::int64_t>(indices[start + order[entry[1]]]);
+      best.offset = static_cast<int>(entry[2]);
     }
   }
   return best;

@@ -22,11 +22,6 @@ struct SadMatchPush {  // shaders/sad_match.comp `Push`
   std::uint32_t max_sum_difference;
 };
 
-struct SadReducePush {  // shaders/sad_reduce.comp `Push`
-  std::uint32_t group_base;
-  std::uint32_t groups;
-};
-
 }  // namespace
 
 VulkanSadStore::VulkanSadStore(std::shared_ptr<Context> context, const SadShape& shape)
@@ -44,7 +39,8 @@ VulkanSadStore::VulkanSadStore(std::shared_ptr<Context> context, const SadShape&
       query_(*context_, VkDeviceSize{stride_words_} * 4u, MemoryUse::kDevice, "sad_match.query"),
       queries_(*context_, MemoryUse::kDevice, "similarity_matrix.queries", false),
       listed_(*context_, MemoryUse::kDevice, "sad_listed.indices", false),
-      listed_out_(*context_, MemoryUse::kReadback, "sad_listed.best", false),
+      listed_out_(*context_, MemoryUse::kDevice, "sad_listed.entries", false),
+      listed_best_(*context_, 16, MemoryUse::kReadback, "sad_listed.best"),
       stretches_(*context_, MemoryUse::kDevice, "sad_stretches.stretches", false),
       stretches_out_(*context_, MemoryUse::kReadback, "sad_stretches.best", false) {
   const Limits& limits = context_->limits();

@@ -49,6 +49,11 @@ struct SadChunk {
   GrowableBuffer column;             //!< uint best SAD per template of one query (device)
 };
 
+struct SadReducePush {  // shaders/sad_reduce.comp `Push` (sad_match.cpp, sad_listed.cpp)
+  std::uint32_t group_base;
+  std::uint32_t groups;
+};
+
 class VulkanSadStore final : public SadTemplateStore {
  public:
   VulkanSadStore(std::shared_ptr<Context> context, const SadShape& shape);
@@ -57,7 +62,7 @@ class VulkanSadStore final : public SadTemplateStore {
   std::size_t size() const override { return size_; }
   SadMatch match(const std::uint8_t* query, const SadQuery& options,
                  SadPerTemplate* per_template) override;
-  //! sad_listed.cpp: the listed templates on the device, one (SAD, offset) each back.
+  //! sad_listed.cpp: the listed templates on the device, their best reduced there (16 B back).
   SadMatch match_among(const std::uint8_t* query, const SadQuery& options,
                        const std::uint32_t* indices, std::size_t count) override;
   void similarity(const std::uint8_t* queries, std::size_t count, std::uint32_t* out) override;
@@ -75,10 +80,6 @@ class VulkanSadStore final : public SadTemplateStore {
  private:
   std::vector<std::uint32_t> spec_constants() const;
   void make_similarity_pipeline();
-  //! best[2i], best[2i + 1] = (best SAD, lowest offset) of `query` against template indices[i]
-  //! (any order, each < size()), or (kNoMatch, 0) where the sum prefilter skips it.
-  void listed_best(const std::uint8_t* query, std::uint64_t max_sum_difference,
-                   const std::uint32_t* indices, std::size_t count, std::uint32_t* best);
   //! Packs `count` images into `words` (stride_words_ each) and returns nothing; zero padding.
   void pack(const std::uint8_t* pixels, std::size_t count, std::uint32_t* words) const;
   void ensure_staging(VkDeviceSize bytes);
@@ -97,9 +98,10 @@ class VulkanSadStore final : public SadTemplateStore {
   Buffer query_;                                          // one packed query (device)
   GrowableBuffer queries_;  // a batch of packed queries for similarity() (device)
   Buffer read_back_;        // templates copied back for read(), made on first use
-  std::unique_ptr<ComputePipeline> listed_pipeline_;     // sad_listed.comp, created on first use
-  GrowableBuffer listed_;                                // the listed templates' indices (device)
-  GrowableBuffer listed_out_;                            // their (SAD, offset) pairs (readback)
+  std::unique_ptr<ComputePipeline> listed_pipeline_;  // sad_listed.comp, created on first use
+  GrowableBuffer listed_;                             // the listed templates' indices (device)
+  GrowableBuffer listed_out_;  // their (SAD, position, offset, read) for the reduction (device)
+  Buffer listed_best_;         // the list's best, reduced on the device (readback)
   std::unique_ptr<ComputePipeline> stretches_pipeline_;  // sad_stretches.comp, on first use
   GrowableBuffer stretches_;      // min_sads' stretches: (first in chunk, first entry) (device)
   GrowableBuffer stretches_out_;  // their entries' best SADs (readback)

@@ -318,8 +318,9 @@ TEST(SadMatchVulkanTest, AMatchMovesTheQueryAndEachChunksBest) {
 
 // What min_sads moves on vulkan: up, the packed query and 8 bytes a stretch (a stretch cut
 // where a chunk ends counts twice); down, 4 bytes an entry (its best SAD). Not 4 bytes an entry
-// up and 8 back, as a list of templates costs; and never more with a larger store.
-TEST(SadMatchVulkanTest, MinSadsMovesTheQueryEachStretchAndEachSad) {
+// up and 8 back, as it was; and never more with a larger store. match_among: the list up, 16
+// bytes down.
+TEST(SadMatchVulkanTest, ListedMatchesMoveTheQueryTheirListAndTheirResults) {
   for (const char* limit : {"", "16384"}) {
     SCOPED_TRACE(testing::Message() << "max buffer bytes " << limit);
     std::optional<test::ScopedEnv> bytes;
@@ -348,6 +349,20 @@ TEST(SadMatchVulkanTest, MinSadsMovesTheQueryEachStretchAndEachSad) {
       EXPECT_EQ(after.device_to_host_bytes - before.device_to_host_bytes, 4u * 78);
       want->min_sads(query.data(), ranges.data(), ranges.size(), want_sads.data());
       EXPECT_EQ(sads, want_sads);
+      // match_among: the query and 4 bytes an index up; the list's best, reduced on the device,
+      // 16 bytes down (one batch), across chunk ends when limited.
+      std::vector<std::uint32_t> ids;
+      for (std::uint32_t t = 0; t < 190; t += 3) ids.push_back(t);
+      const TransferCounters listed_before = backend->transfers();
+      const SadMatch m = got->match_among(query.data(), {}, ids.data(), ids.size());
+      const TransferCounters listed_after = backend->transfers();
+      EXPECT_EQ(listed_after.host_to_device_bytes - listed_before.host_to_device_bytes,
+                512u + 4 * ids.size());
+      EXPECT_EQ(listed_after.device_to_host_bytes - listed_before.device_to_host_bytes, 16u);
+      const SadMatch w = want->match_among(query.data(), {}, ids.data(), ids.size());
+      EXPECT_TRUE(same_match(m, w))
+          << testing::PrintToString(m) << " vs " << testing::PrintToString(w);
+      EXPECT_EQ(m.templates_read, w.templates_read);
     }
     test::expect_validation_clean(*backend);
   }
