@@ -271,11 +271,12 @@ TEST_P(SadMatchTest, MinSadsOverAStretchAreTheSimilarityRowsStretch) {
 
 RATSLAM_INSTANTIATE_BACKEND_SUITE(SadMatchTest);
 
-// What one front-end match moves on vulkan: up, the packed query; down, each chunk's best
-// (16 bytes), reduced on the device; the per-template results (8 bytes each) only when asked
-// for. So a frame's bytes do not grow with the templates, only with the chunks (each up to the
-// storage-buffer limit: 16 KiB here, 32 templates of 512 bytes).
-TEST(SadMatchVulkanTest, AMatchMovesTheQueryAndEachChunksBest) {
+// Runs body(backend, want, got, pixels, n, limited) for stores of n = 200 and 2,000 drifting
+// 32x16 templates (shift `shift`) on vulkan (`got`) and the reference (`want`), with the
+// device's storage-buffer limit and with 16 KiB (`limited`: chunks of 32 templates of 512 B);
+// then checks that the backend stayed validation-clean.
+template <typename Body>
+void for_each_vulkan_store(int shift, std::uint32_t seed, Body body) {
   for (const char* limit : {"", "16384"}) {
     SCOPED_TRACE(testing::Message() << "max buffer bytes " << limit);
     std::optional<test::ScopedEnv> bytes;
@@ -283,8 +284,8 @@ TEST(SadMatchVulkanTest, AMatchMovesTheQueryAndEachChunksBest) {
     BackendOptions options;
     RATSLAM_VULKAN_OR_SKIP(backend, options);
     auto reference = create_backend(BackendKind::kReference);
-    const SadShape shape = test::sad_shape(32, 16, 5, 1, false);
-    std::mt19937 rng(22);
+    const SadShape shape = test::sad_shape(32, 16, shift, 1, false);
+    std::mt19937 rng(seed);
     for (std::size_t n : {200, 2000}) {
       SCOPED_TRACE(n);
       const auto pixels = test::drifting_templates(shape, n, rng);
@@ -292,28 +293,47 @@ TEST(SadMatchVulkanTest, AMatchMovesTheQueryAndEachChunksBest) {
       auto got = backend->create_sad_store(shape);
       want->append(pixels.data(), n);
       got->append(pixels.data(), n);
-      const std::uint64_t chunks = *limit ? (n + 31) / 32 : 1;
-      const auto query = test::planted_query(shape, &pixels[(n / 2) * 512], 2, 3, rng);
-      for (bool per_template : {false, true}) {
-        SadPerTemplate per;
-        const TransferCounters before = backend->transfers();
-        const SadMatch m = got->match(query.data(), {}, per_template ? &per : nullptr);
-        const TransferCounters after = backend->transfers();
-        EXPECT_EQ(after.host_to_device_bytes - before.host_to_device_bytes, 512u);
-        EXPECT_EQ(after.device_to_host_bytes - before.device_to_host_bytes,
-                  16 * chunks + (per_template ? 8 * n : 0));
-        SadPerTemplate want_per;
-        const SadMatch w = want->match(query.data(), {}, &want_per);
-        EXPECT_TRUE(same_match(m, w))
-            << testing::PrintToString(m) << " vs " << testing::PrintToString(w);
-        EXPECT_EQ(m.templates_read, w.templates_read);
-        if (per_template) {
-          EXPECT_EQ(per.sad, want_per.sad);
-        }
-      }
+      body(*backend, *want, *got, pixels, n, *limit != 0, rng);
     }
     test::expect_validation_clean(*backend);
   }
+}
+
+std::uint64_t up(const TransferCounters& before, const TransferCounters& after) {
+  return after.host_to_device_bytes - before.host_to_device_bytes;
+}
+std::uint64_t down(const TransferCounters& before, const TransferCounters& after) {
+  return after.device_to_host_bytes - before.device_to_host_bytes;
+}
+
+// What one front-end match moves on vulkan: up, the packed query; down, each chunk's best
+// (16 bytes), reduced on the device; the per-template results (8 bytes each) only when asked
+// for. So a frame's bytes do not grow with the templates, only with the chunks (each up to the
+// storage-buffer limit: 16 KiB here, 32 templates of 512 bytes).
+TEST(SadMatchVulkanTest, AMatchMovesTheQueryAndEachChunksBest) {
+  for_each_vulkan_store(
+      5, 22,
+      [](ComputeBackend& backend, SadTemplateStore& want, SadTemplateStore& got,
+         const std::vector<std::uint8_t>& pixels, std::size_t n, bool limited, std::mt19937& rng) {
+        const std::uint64_t chunks = limited ? (n + 31) / 32 : 1;
+        const auto query = test::planted_query(got.shape(), &pixels[(n / 2) * 512], 2, 3, rng);
+        for (bool per_template : {false, true}) {
+          SadPerTemplate per;
+          const TransferCounters before = backend.transfers();
+          const SadMatch m = got.match(query.data(), {}, per_template ? &per : nullptr);
+          const TransferCounters after = backend.transfers();
+          EXPECT_EQ(up(before, after), 512u);
+          EXPECT_EQ(down(before, after), 16 * chunks + (per_template ? 8 * n : 0));
+          SadPerTemplate want_per;
+          const SadMatch w = want.match(query.data(), {}, &want_per);
+          EXPECT_TRUE(same_match(m, w))
+              << testing::PrintToString(m) << " vs " << testing::PrintToString(w);
+          EXPECT_EQ(m.templates_read, w.templates_read);
+          if (per_template) {
+            EXPECT_EQ(per.sad, want_per.sad);
+          }
+        }
+      });
 }
 
 // What min_sads moves on vulkan: up, the packed query and 8 bytes a stretch (a stretch cut
@@ -321,51 +341,37 @@ TEST(SadMatchVulkanTest, AMatchMovesTheQueryAndEachChunksBest) {
 // up and 8 back, as it was; and never more with a larger store. match_among: the list up, 16
 // bytes down.
 TEST(SadMatchVulkanTest, ListedMatchesMoveTheQueryTheirListAndTheirResults) {
-  for (const char* limit : {"", "16384"}) {
-    SCOPED_TRACE(testing::Message() << "max buffer bytes " << limit);
-    std::optional<test::ScopedEnv> bytes;
-    if (*limit) bytes.emplace("RATSLAM_VULKAN_MAX_BUFFER_BYTES", limit);
-    BackendOptions options;
-    RATSLAM_VULKAN_OR_SKIP(backend, options);
-    auto reference = create_backend(BackendKind::kReference);
-    const SadShape shape = test::sad_shape(32, 16, 4, 1, false);
-    std::mt19937 rng(23);
-    for (std::size_t n : {200, 2000}) {
-      SCOPED_TRACE(n);
-      const auto pixels = test::drifting_templates(shape, n, rng);
-      auto want = reference->create_sad_store(shape);
-      auto got = backend->create_sad_store(shape);
-      want->append(pixels.data(), n);
-      got->append(pixels.data(), n);
-      // Three stretches; with the limit (32-template chunks) the first and last cross a chunk end.
-      const std::vector<StoreRange> ranges = {{20, 30}, {100, 7}, {150, 41}};
-      const std::uint64_t pieces = *limit ? 5 : 3;
-      const auto query = test::planted_query(shape, &pixels[105 * 512], 1, 3, rng);
-      std::vector<std::uint32_t> sads(78), want_sads(78);
-      const TransferCounters before = backend->transfers();
-      got->min_sads(query.data(), ranges.data(), ranges.size(), sads.data());
-      const TransferCounters after = backend->transfers();
-      EXPECT_EQ(after.host_to_device_bytes - before.host_to_device_bytes, 512u + 8 * pieces);
-      EXPECT_EQ(after.device_to_host_bytes - before.device_to_host_bytes, 4u * 78);
-      want->min_sads(query.data(), ranges.data(), ranges.size(), want_sads.data());
-      EXPECT_EQ(sads, want_sads);
-      // match_among: the query and 4 bytes an index up; the list's best, reduced on the device,
-      // 16 bytes down (one batch), across chunk ends when limited.
-      std::vector<std::uint32_t> ids;
-      for (std::uint32_t t = 0; t < 190; t += 3) ids.push_back(t);
-      const TransferCounters listed_before = backend->transfers();
-      const SadMatch m = got->match_among(query.data(), {}, ids.data(), ids.size());
-      const TransferCounters listed_after = backend->transfers();
-      EXPECT_EQ(listed_after.host_to_device_bytes - listed_before.host_to_device_bytes,
-                512u + 4 * ids.size());
-      EXPECT_EQ(listed_after.device_to_host_bytes - listed_before.device_to_host_bytes, 16u);
-      const SadMatch w = want->match_among(query.data(), {}, ids.data(), ids.size());
-      EXPECT_TRUE(same_match(m, w))
-          << testing::PrintToString(m) << " vs " << testing::PrintToString(w);
-      EXPECT_EQ(m.templates_read, w.templates_read);
-    }
-    test::expect_validation_clean(*backend);
-  }
+  for_each_vulkan_store(
+      4, 23,
+      [](ComputeBackend& backend, SadTemplateStore& want, SadTemplateStore& got,
+         const std::vector<std::uint8_t>& pixels, std::size_t, bool limited, std::mt19937& rng) {
+        // Three stretches; with the limit (32-template chunks) the first and last cross a chunk
+        // end.
+        const std::vector<StoreRange> ranges = {{20, 30}, {100, 7}, {150, 41}};
+        const std::uint64_t pieces = limited ? 5 : 3;
+        const auto query = test::planted_query(got.shape(), &pixels[105 * 512], 1, 3, rng);
+        std::vector<std::uint32_t> sads(78), want_sads(78);
+        TransferCounters before = backend.transfers();
+        got.min_sads(query.data(), ranges.data(), ranges.size(), sads.data());
+        TransferCounters after = backend.transfers();
+        EXPECT_EQ(up(before, after), 512u + 8 * pieces);
+        EXPECT_EQ(down(before, after), 4u * 78);
+        want.min_sads(query.data(), ranges.data(), ranges.size(), want_sads.data());
+        EXPECT_EQ(sads, want_sads);
+        // match_among: the query and 4 bytes an index up; the list's best, reduced on the device,
+        // 16 bytes down (one batch), across chunk ends when limited.
+        std::vector<std::uint32_t> ids;
+        for (std::uint32_t t = 0; t < 190; t += 3) ids.push_back(t);
+        before = backend.transfers();
+        const SadMatch m = got.match_among(query.data(), {}, ids.data(), ids.size());
+        after = backend.transfers();
+        EXPECT_EQ(up(before, after), 512u + 4 * ids.size());
+        EXPECT_EQ(down(before, after), 16u);
+        const SadMatch w = want.match_among(query.data(), {}, ids.data(), ids.size());
+        EXPECT_TRUE(same_match(m, w))
+            << testing::PrintToString(m) << " vs " << testing::PrintToString(w);
+        EXPECT_EQ(m.templates_read, w.templates_read);
+      });
 }
 
 // Exact pruning: the pruned cpu scan returns what its full scan returns, on every query.
