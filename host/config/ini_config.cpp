@@ -77,6 +77,8 @@ const KeyEntry kKeys[] = {
     RATSLAM_INI_KEY("ratslam", experience_map, exp_bounded_loops),
     RATSLAM_INI_KEY("ratslam", experience_map, exp_loop_gate_m),
     RATSLAM_INI_KEY("ratslam", experience_map, exp_loop_gate_fraction),
+    RATSLAM_INI_KEY("ratslam", experience_map, exp_loop_gate_rad),
+    RATSLAM_INI_KEY("ratslam", experience_map, exp_loop_gate_rad_per_m),
     RATSLAM_INI_KEY("ratslam", experience_map, map_solver),
     RATSLAM_INI_KEY("ratslam", experience_map, map_robust),
     RATSLAM_INI_KEY("ratslam", experience_map, map_robust_scale),

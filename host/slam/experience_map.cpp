@@ -298,6 +298,10 @@ double ExperienceMap::travelled_since(int id) const {
 
 bool ExperienceMap::loop_link_consistent(int dest) const {
   const Experience& e = experiences_.at(static_cast<std::size_t>(dest));
+  if (params_.exp_loop_gate_rad > 0.0 &&
+      std::abs(angle_difference(e.th, robot_th())) >
+          params_.exp_loop_gate_rad + params_.exp_loop_gate_rad_per_m * travelled_since(dest))
+    return false;
   if (params_.exp_loop_gate_m <= 0.0) return true;
   const double bound =
       params_.exp_loop_gate_m + params_.exp_loop_gate_fraction * travelled_since(dest);

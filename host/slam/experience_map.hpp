@@ -105,9 +105,11 @@ class ExperienceMap {
   //! the one that created it, plus the dead reckoning since the current experience. Throws
   //! std::out_of_range for an unknown id.
   double travelled_since(int id) const;
-  //! The loop-link gate (exp_loop_gate_m, exp_loop_gate_fraction): true when the gate is off,
-  //! or when the robot's map position lies within exp_loop_gate_m + exp_loop_gate_fraction *
-  //! travelled_since(dest) of experience `dest`. Throws std::out_of_range for an unknown id.
+  //! The loop-link gate: true when the robot's map position lies within exp_loop_gate_m +
+  //! exp_loop_gate_fraction * travelled_since(dest) of experience `dest` (exp_loop_gate_m > 0)
+  //! and its map heading within exp_loop_gate_rad + exp_loop_gate_rad_per_m *
+  //! travelled_since(dest) of the experience's (exp_loop_gate_rad > 0); each part off at 0.
+  //! Throws std::out_of_range for an unknown id.
   bool loop_link_consistent(int dest) const;
 
   //! One relaxation pass over all links (Gauss-Seidel, exp_correction).

@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "common/parameter_check.hpp"
+#include "slam/angle_constants.hpp"
 
 namespace ratslam {
 
@@ -17,6 +18,9 @@ void ExperienceMapParams::validate() const {
   // 0 is off; a gate tighter than a millimetre would reject every loop.
   if (exp_loop_gate_m != 0.0) check_range("exp_loop_gate_m", exp_loop_gate_m, 1e-3, 1e9);
   check_range("exp_loop_gate_fraction", exp_loop_gate_fraction, 0.0, 1e3);
+  // 0 is off; a heading difference never exceeds pi.
+  if (exp_loop_gate_rad != 0.0) check_range("exp_loop_gate_rad", exp_loop_gate_rad, 1e-6, kPi);
+  check_range("exp_loop_gate_rad_per_m", exp_loop_gate_rad_per_m, 0.0, 1e3);
   solver_kind();
   robust_kind();
   check_range("map_robust_scale", map_robust_scale, 1e-6, 1e6);

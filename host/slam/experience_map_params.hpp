@@ -41,6 +41,17 @@ struct ExperienceMapParams {
   //! odometry driven since the linked experience was made (its possible drift). Used only when
   //! exp_loop_gate_m > 0.
   double exp_loop_gate_fraction = 0.1;
+  //! `exp_loop_gate_rad` (ours), rad: 0 (default) off. > 0 rejects a loop link when the robot's
+  //! map heading and the heading of the experience it would link to differ by more than this:
+  //! the link would join the two poses as one, so a place seen again from the other direction
+  //! (an external front end's match of the same spot passed the other way) would turn the map
+  //! half round there. The bound grows by exp_loop_gate_rad_per_m with the distance travelled
+  //! since that experience was made (the odometry's heading drift). Independent of
+  //! exp_loop_gate_m (either or both may be on).
+  double exp_loop_gate_rad = 0.0;
+  //! `exp_loop_gate_rad_per_m` (ours), rad per m travelled: how fast that heading bound grows.
+  //! Used only when exp_loop_gate_rad > 0.
+  double exp_loop_gate_rad_per_m = 0.0;
 
   //! `map_solver` (ours): "relax" (OpenRatSLAM's relaxation) or "ceres" (pose graph).
   std::string map_solver = "relax";

@@ -1,6 +1,7 @@
-// The experience map's loop-link gate (exp_loop_gate_m, exp_loop_gate_fraction) and the
-// selector's use of it. Hand-made route: 10 experiences 1 m apart going east from the origin,
-// a half turn on the spot, then 9.5 m back west, so the robot ends 0.5 m from experience 0.
+// The experience map's loop-link gate (exp_loop_gate_m, exp_loop_gate_fraction; the heading
+// part exp_loop_gate_rad, exp_loop_gate_rad_per_m) and the selector's use of it. Hand-made route:
+// 10 experiences 1 m apart going east from the origin, a half turn on the spot, then 9.5 m back
+// west, so the robot ends 0.5 m from experience 0.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -125,6 +126,45 @@ TEST(ExperienceMapLoopGate, RestoreKeepsTheDistancesOfExperiencesMadeDetached) {
     EXPECT_DOUBLE_EQ(restored.travelled_since(id), map.travelled_since(id)) << id;
 }
 
+ExperienceMapParams heading_gated(double gate_rad, double per_m) {
+  ExperienceMapParams p = gated(0.0, 0.1);
+  p.exp_loop_gate_rad = gate_rad;
+  p.exp_loop_gate_rad_per_m = per_m;
+  return p;
+}
+
+// On the way back the robot faces west (pi), every experience east (0): a link to experience 0,
+// 0.5 m away, would join two poses half a turn apart. The bound 1 rad + per_m * 19.5 m.
+TEST(ExperienceMapLoopGate, TheHeadingGateRejectsAPlaceSeenFromTheOtherDirection) {
+  EXPECT_TRUE(out_and_back(gated(1.0, 0.1)).loop_link_consistent(0));  // position alone: kept
+  EXPECT_FALSE(out_and_back(heading_gated(1.0, 0.0)).loop_link_consistent(0));
+  // pi against 1 + 0.1 * 19.5 = 2.95 rad: rejected; against 1 + 0.11 * 19.5 = 3.145: kept.
+  EXPECT_FALSE(out_and_back(heading_gated(1.0, 0.1)).loop_link_consistent(0));
+  EXPECT_TRUE(out_and_back(heading_gated(1.0, 0.11)).loop_link_consistent(0));
+  // Both parts on: each must pass (0.5 m passes 1 m, pi fails 1 rad).
+  ExperienceMapParams both = heading_gated(1.0, 0.0);
+  both.exp_loop_gate_m = 1.0;
+  EXPECT_FALSE(out_and_back(both).loop_link_consistent(0));
+}
+
+TEST(ExperienceMapLoopGate, TheHeadingGateKeepsAPlaceSeenFacingTheSameWay) {
+  ExperienceMap map(heading_gated(1.0, 0.0));
+  map.apply({ExperienceActionType::kCreateNode, -1, 0, 0.0}, 0);
+  for (int i = 1; i <= 3; ++i) {
+    map.on_odometry(1.0, 0.0, 1.0);
+    map.apply({ExperienceActionType::kCreateNode, i - 1, i, 0.0}, i);
+  }
+  EXPECT_TRUE(map.loop_link_consistent(1));  // heading 0 against 0
+  map.on_odometry(0.0, 0.9, 1.0);            // 0.9 rad: within 1
+  EXPECT_TRUE(map.loop_link_consistent(1));
+  map.on_odometry(0.0, 0.2, 1.0);  // 1.1 rad: beyond
+  EXPECT_FALSE(map.loop_link_consistent(1));
+  map.on_odometry(0.0, -2.2, 1.0);  // -1.1 rad: beyond, the other way
+  EXPECT_FALSE(map.loop_link_consistent(1));
+  map.on_odometry(0.0, 2.0 * kPi + 1.1, 1.0);  // a full turn more and back to 0: kept
+  EXPECT_TRUE(map.loop_link_consistent(1));
+}
+
 TEST(ExperienceMapLoopGate, BadValuesAreErrorsNamingTheKey) {
   EXPECT_ERROR_MENTIONING(ParameterError, gated(-1.0, 0.1).validate(), "exp_loop_gate_m");
   EXPECT_ERROR_MENTIONING(ParameterError,
@@ -136,6 +176,14 @@ TEST(ExperienceMapLoopGate, BadValuesAreErrorsNamingTheKey) {
                           "exp_loop_gate_fraction");
   EXPECT_NO_THROW(gated(0.0, 0.1).validate());
   EXPECT_NO_THROW(gated(5.0, 0.0).validate());
+  EXPECT_ERROR_MENTIONING(ParameterError, heading_gated(-1.0, 0.0).validate(), "exp_loop_gate_rad");
+  EXPECT_ERROR_MENTIONING(ParameterError, heading_gated(3.2, 0.0).validate(), "exp_loop_gate_rad");
+  EXPECT_ERROR_MENTIONING(ParameterError,
+                          heading_gated(std::numeric_limits<double>::quiet_NaN(), 0.0).validate(),
+                          "exp_loop_gate_rad");
+  EXPECT_ERROR_MENTIONING(ParameterError, heading_gated(1.0, -0.01).validate(),
+                          "exp_loop_gate_rad_per_m");
+  EXPECT_NO_THROW(heading_gated(kPi, 0.0).validate());
 }
 
 TEST(ExperienceMapLoopGate, IniKeysAreReadAndCheckedByName) {
@@ -145,6 +193,16 @@ TEST(ExperienceMapLoopGate, IniKeysAreReadAndCheckedByName) {
   EXPECT_EQ(c.experience_map.exp_loop_gate_m, 5.0);
   EXPECT_EQ(c.experience_map.exp_loop_gate_fraction, 0.2);
   EXPECT_EQ(SystemConfig{}.experience_map.exp_loop_gate_m, 0.0);  // off unless asked for
+  EXPECT_EQ(SystemConfig{}.experience_map.exp_loop_gate_rad, 0.0);
+  const SystemConfig h =
+      parse_ini_config("[ratslam]\nexp_loop_gate_rad = 1\nexp_loop_gate_rad_per_m = 0.01\n",
+                       "t.ini", preset_config("tuc"));
+  EXPECT_EQ(h.experience_map.exp_loop_gate_rad, 1.0);
+  EXPECT_EQ(h.experience_map.exp_loop_gate_rad_per_m, 0.01);
+  EXPECT_ERROR_MENTIONING(
+      ConfigError,
+      parse_ini_config("[ratslam]\nexp_loop_gate_rad = 4\n", "t.ini", preset_config("tuc")),
+      "exp_loop_gate_rad");
   EXPECT_ERROR_MENTIONING(
       ConfigError,
       parse_ini_config("[ratslam]\nexp_loop_gate_m = -5\n", "t.ini", preset_config("tuc")),
