@@ -155,6 +155,25 @@ void note_experience(std::vector<std::size_t>& made_by, int experience_id, std::
     made_by.resize(static_cast<std::size_t>(experience_id) + 1, frame);
 }
 
+// Keeps template id -> the frame that made it, from a frame's view match.
+void note_template(std::vector<std::size_t>& made_by, const ViewMatch& view, std::size_t frame) {
+  if (!view.is_new || view.id < 0) return;
+  const auto id = static_cast<std::size_t>(view.id);
+  if (id >= made_by.size()) made_by.resize(id + 1, frame);
+  made_by[id] = frame;
+}
+
+// Copies a store as saved (idle, its last save committed: the database file and its WAL are a
+// consistent snapshot) from `from` to `to`, replacing what was there.
+void copy_store_files(const std::string& from, const std::string& to) {
+  for (const char* suffix : {"", "-wal"}) {
+    std::filesystem::remove(to + suffix);
+    if (std::filesystem::exists(from + suffix))
+      std::filesystem::copy_file(from + suffix, to + suffix);
+  }
+  std::filesystem::remove(to + "-shm");
+}
+
 class City {
  public:
   City(int width, int height, std::uint64_t seed)
@@ -483,14 +502,7 @@ std::size_t resume_check(const Options& o, const SystemConfig& config,
                          const std::shared_ptr<engine::ComputeBackend>& backend,
                          RatSlamSystem& system, ResumePoint at) {
   const std::string copy = o.store + ".at" + std::to_string(at.frames);
-  // The store is idle (its last save committed): the database file and its WAL are a
-  // consistent snapshot of that save.
-  for (const char* suffix : {"", "-wal"}) {
-    std::filesystem::remove(copy + suffix);
-    if (std::filesystem::exists(o.store + suffix))
-      std::filesystem::copy_file(o.store + suffix, copy + suffix);
-  }
-  std::filesystem::remove(copy + "-shm");
+  copy_store_files(o.store, copy);
   // The sequence index beside the copy, as a run's end writes it (unless --rebuild-index): the
   // restore below loads it instead of rebuilding it at the first frame.
   for (const std::string& file :
@@ -591,17 +603,14 @@ std::size_t resume_check(const Options& o, const SystemConfig& config,
 // The copied store of --from: STORE (and its WAL and the sequence index beside it) copied to
 // --store, opened for writing, so that STORE itself is never written to.
 store::MapStore copied_store(const Options& o) {
-  auto copy = [](const std::string& from, const std::string& to) {
-    std::filesystem::remove(to);
-    if (std::filesystem::exists(from)) std::filesystem::copy_file(from, to);
-  };
   if (!std::filesystem::exists(o.from))
     throw std::runtime_error("--from " + o.from + ": no such file");
-  copy(o.from, o.store);
-  copy(o.from + "-wal", o.store + "-wal");
-  std::filesystem::remove(o.store + "-shm");
-  copy(store::retrieval_index_header_path(o.from), store::retrieval_index_header_path(o.store));
-  copy(store::retrieval_index_graph_path(o.from), store::retrieval_index_graph_path(o.store));
+  copy_store_files(o.from, o.store);
+  for (auto path : {store::retrieval_index_header_path, store::retrieval_index_graph_path}) {
+    std::filesystem::remove(path(o.store));
+    if (std::filesystem::exists(path(o.from)))
+      std::filesystem::copy_file(path(o.from), path(o.store));
+  }
   return store::MapStore::open(o.store, true);
 }
 
@@ -655,11 +664,7 @@ std::size_t start_from(const Options& o, const SystemConfig& config, store::MapS
     h.places.push_back(place);
     const FrameResult& r = frames[f].result;
     note_experience(h.experience_frame, r.experience_id, f);
-    if (r.view.is_new && r.view.id >= 0) {
-      if (static_cast<std::size_t>(r.view.id) >= h.template_frame.size())
-        h.template_frame.resize(static_cast<std::size_t>(r.view.id) + 1, f);
-      h.template_frame[static_cast<std::size_t>(r.view.id)] = f;
-    }
+    note_template(h.template_frame, r.view, f);
   }
   if (o.checkpoints.front() <= stored)
     throw std::runtime_error("--from: the checkpoints must lie beyond the store's " +
@@ -775,11 +780,7 @@ int run(const Options& o) {
 
     note_experience(experience_frame, r.experience_id, f);
     // Recognition: the frame (sequence) or the template's first frame (front end) matched.
-    if (r.view.is_new) {
-      if (static_cast<std::size_t>(r.view.id) >= template_frame.size())
-        template_frame.resize(static_cast<std::size_t>(r.view.id) + 1, f);
-      template_frame[static_cast<std::size_t>(r.view.id)] = f;
-    }
+    note_template(template_frame, r.view, f);
     auto at_place = [&places, &place](long long frame) {
       return same_place(places[static_cast<std::size_t>(frame)], place);
     };

@@ -1,5 +1,5 @@
-// Best SAD of one query against listed templates of one chunk (SadTemplateStore::min_sads and
-// match_among on vulkan): one invocation per listed template. The list holds indices within the
+// Best SAD of one query against listed templates of one chunk (SadTemplateStore::match_among on
+// vulkan): one invocation per listed template. The list holds indices within the
 // chunk; entries [first, first + count) of it are this dispatch's. Writes, for sad_reduce.comp,
 // (best SAD, the entry's position in the list, lowest offset reaching it, 1 template read), or
 // (NO_MATCH, position, 0, 0) where the sum prefilter skips the template (a SAD never reaches

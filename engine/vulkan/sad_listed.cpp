@@ -43,28 +43,18 @@ SadMatch VulkanSadStore::match_among(const std::uint8_t* query, const SadQuery& 
   const std::size_t batch_limit =
       std::min<std::size_t>(kListBatch, context_->limits().max_buffer_bytes / 16);
 
-  std::vector<std::size_t> order;   // entries of the batch, grouped by chunk
-  std::vector<std::size_t> bucket;  // each chunk's first position in `order`
   for (std::size_t start = 0; start < count; start += batch_limit) {
     const std::size_t n = std::min(batch_limit, count - start);
-    // Group the batch's entries by chunk (a counting sort, stable): each chunk is one dispatch
-    // over a contiguous part of the list. The indices ascend, so positions ascend with them and
-    // the reduction's tie rule (lowest position) is the lowest index.
-    bucket.assign(chunks_.size() + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) ++bucket[indices[start + i] / chunk_capacity_ + 1];
-    for (std::size_t c = 0; c < chunks_.size(); ++c) bucket[c + 1] += bucket[c];
-    order.resize(n);
-    std::vector<std::size_t> fill(bucket.begin(), bucket.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) order[fill[indices[start + i] / chunk_capacity_]++] = i;
-
+    const std::uint32_t* batch = indices + start;
+    // The indices ascend, so the batch is already grouped by chunk (each chunk one dispatch over
+    // a contiguous part of the list), and the reduction's tie rule (lowest position in the
+    // list) is the lowest index.
     ensure_staging(stride_bytes + n * 4);
     auto* words = static_cast<std::uint32_t*>(staging_.mapped());
     pack(query, 1, words);
     std::uint32_t* list = words + stride_words_;
-    for (std::size_t p = 0; p < n; ++p) {
-      const std::uint32_t t = indices[start + order[p]];
-      list[p] = static_cast<std::uint32_t>(t - chunks_[t / chunk_capacity_].first);
-    }
+    for (std::size_t p = 0; p < n; ++p)
+      list[p] = static_cast<std::uint32_t>(batch[p] - chunks_[batch[p] / chunk_capacity_].first);
     listed_.reserve(n * 4, batch_limit * 4, commands_);
     listed_out_.reserve(n * 16, batch_limit * 16, commands_);
 
@@ -76,16 +66,18 @@ SadMatch VulkanSadStore::match_among(const std::uint8_t* query, const SadQuery& 
     // The query and list copies (and earlier template uploads) -> the shader's reads.
     memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
                    VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
-    for (std::size_t c = 0; c < chunks_.size(); ++c) {
-      const std::size_t entries = bucket[c + 1] - bucket[c];
-      if (entries == 0) continue;
+    for (std::size_t first = 0; first < n;) {
+      const std::size_t c = batch[first] / chunk_capacity_;
+      std::size_t end = first + 1;
+      while (end < n && batch[end] / chunk_capacity_ == c) ++end;
       VkDescriptorSet set =
           listed_pipeline_->make_set({&chunks_[c].templates.buffer(), &chunks_[c].sums.buffer(),
                                       &query_, &listed_.buffer(), &listed_out_.buffer()});
-      push.first = static_cast<std::uint32_t>(bucket[c]);
-      push.count = static_cast<std::uint32_t>(entries);
+      push.first = static_cast<std::uint32_t>(first);
+      push.count = static_cast<std::uint32_t>(end - first);
       listed_pipeline_->bind(cmd, set, &push, sizeof(push));
-      dispatch_sliced(cmd, *listed_pipeline_, ceil_div(entries, local));
+      dispatch_sliced(cmd, *listed_pipeline_, ceil_div(end - first, local));
+      first = end;
     }
     // The entries' results -> the reduction's reads.
     memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
@@ -104,7 +96,7 @@ SadMatch VulkanSadStore::match_among(const std::uint8_t* query, const SadQuery& 
     best.templates_read += entry[3];
     if (entry[0] < best.sad) {
       best.sad = entry[0];
-      best.template_index = static_cast<std::int64_t>(indices[start + order[entry[1]]]);
+      best.template_index = static_cast<std::int64_t>(batch[entry[1]]);
       best.offset = static_cast<int>(entry[2]);
     }
   }

@@ -298,14 +298,14 @@ double ExperienceMap::travelled_since(int id) const {
 
 bool ExperienceMap::loop_link_consistent(int dest) const {
   const Experience& e = experiences_.at(static_cast<std::size_t>(dest));
+  const double travelled = travelled_since(dest);
   if (params_.exp_loop_gate_rad > 0.0 &&
       std::abs(angle_difference(e.th, robot_th())) >
-          params_.exp_loop_gate_rad + params_.exp_loop_gate_rad_per_m * travelled_since(dest))
+          params_.exp_loop_gate_rad + params_.exp_loop_gate_rad_per_m * travelled)
     return false;
-  if (params_.exp_loop_gate_m <= 0.0) return true;
-  const double bound =
-      params_.exp_loop_gate_m + params_.exp_loop_gate_fraction * travelled_since(dest);
-  return std::hypot(robot_x() - e.x, robot_y() - e.y) <= bound;
+  return params_.exp_loop_gate_m <= 0.0 ||
+         std::hypot(robot_x() - e.x, robot_y() - e.y) <=
+             params_.exp_loop_gate_m + params_.exp_loop_gate_fraction * travelled;
 }
 
 void ExperienceMap::add_object(const MapObject& object) {

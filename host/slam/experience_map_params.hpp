@@ -52,6 +52,8 @@ struct ExperienceMapParams {
   //! `exp_loop_gate_rad_per_m` (ours), rad per m travelled: how fast that heading bound grows.
   //! Used only when exp_loop_gate_rad > 0.
   double exp_loop_gate_rad_per_m = 0.0;
+  //! Either part of the loop-link gate is on.
+  bool loop_gate_on() const { return exp_loop_gate_m > 0.0 || exp_loop_gate_rad > 0.0; }
 
   //! `map_solver` (ours): "relax" (OpenRatSLAM's relaxation) or "ceres" (pose graph).
   std::string map_solver = "relax";

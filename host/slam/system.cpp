@@ -59,8 +59,7 @@ FrameResult RatSlamSystem::step(const cv::Mat& image, ChannelOrder order, const 
 
   // The map vetoes a loop link it finds inconsistent (exp_loop_gate_m, _rad; off by default).
   LoopLinkGate gate;
-  if (config_.experience_map.exp_loop_gate_m > 0.0 ||
-      config_.experience_map.exp_loop_gate_rad > 0.0)
+  if (config_.experience_map.loop_gate_on())
     gate = [this](int id) { return map_.loop_link_consistent(id); };
   // Only a re-seated packet is placed by the anchor alone; an injection is evidence the
   // pose-cell rule weighs (the anchored experience is one of the view's).
