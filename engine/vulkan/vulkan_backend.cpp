@@ -29,6 +29,15 @@ class VulkanBackend final : public ComputeBackend {
       const SequenceSearchParams& params) override {
     return std::make_unique<vulkan::VulkanSequenceSearch>(context_, params);
   }
+  std::unique_ptr<WindowSequenceSearch> create_window_sequence_search(
+      SadTemplateStore& store, const SequenceSearchParams& params) override {
+    auto* own = dynamic_cast<vulkan::VulkanSadStore*>(&store);
+    if (!own) {
+      params.validate();
+      return nullptr;
+    }
+    return std::make_unique<vulkan::VulkanWindowSequenceSearch>(context_, *own, params);
+  }
   void posecell_step(double* grid, const PoseCellStepParams& params) override {
     posecell_.run(grid, params);
   }

@@ -4,9 +4,10 @@
 // contrast_enhancement.cpp (VulkanSequenceSearch::push_column),
 // distance_column.cpp (its columns straight from a store: push_sad_column, push_gist_column,
 // newest_distances), sequence_search.cpp (the search) and sequence_reduce.cpp (its best and
-// second score, reduced on the device). Stores share the backend's Context
-// (shared_ptr: a store may outlive the backend object). Not thread-safe: one store is used from one
-// thread at a time.
+// second score, reduced on the device); window_sequence_search.cpp runs the windowed search's
+// three kernels (window_enhancement, window_lines, window_reduce) over sad_stretches' SADs. Stores
+// share the backend's Context (shared_ptr: a store may outlive the backend object). Not
+// thread-safe: one store is used from one thread at a time.
 #pragma once
 
 #include <cstddef>
@@ -18,6 +19,7 @@
 #include "ratslam/engine/posecell_step.hpp"
 #include "ratslam/engine/sad_match.hpp"
 #include "ratslam/engine/sequence_search.hpp"
+#include "ratslam/engine/window_sequence_search.hpp"
 #include "vulkan/buffer.hpp"
 #include "vulkan/command.hpp"
 #include "vulkan/context.hpp"
@@ -77,6 +79,24 @@ class VulkanSadStore final : public SadTemplateStore {
   std::vector<DeviceColumnPart> record_column(VkCommandBuffer cmd, const std::uint8_t* query,
                                               std::size_t n);
 
+  //! sad_stretches.cpp, for VulkanWindowSequenceSearch: records into `cmd` (a stream on the same
+  //! Context, recording) the best SAD of each of `queries` packed images of `ring` (query q in
+  //! slot (newest + slots - q) % slots, stride_words() words each) against the templates of the
+  //! `count` ranges (each within size()), one range after another: query q's from entry q *
+  //! out_stride of `out` (a device buffer of queries * out_stride uints). At most
+  //! max_stretch_entries() entries in all (std::invalid_argument otherwise). The stretch table
+  //! goes up through this store's own upload buffer: the caller submits and waits before it
+  //! calls the store again. Nothing is submitted here.
+  void record_stretches(VkCommandBuffer cmd, const Buffer& ring, std::uint32_t slots,
+                        std::uint32_t newest, std::uint32_t queries, const StoreRange* ranges,
+                        std::size_t count, const Buffer& out, std::size_t out_stride);
+  std::size_t max_stretch_entries() const;
+  std::uint32_t stride_words() const { return stride_words_; }
+  //! One image packed as the shaders read it (stride_words() words, zero padding).
+  void pack_query(const std::uint8_t* pixels, std::uint32_t* words) const {
+    pack(pixels, 1, words);
+  }
+
  private:
   std::vector<std::uint32_t> spec_constants() const;
   void make_similarity_pipeline();
@@ -103,8 +123,9 @@ class VulkanSadStore final : public SadTemplateStore {
   GrowableBuffer listed_out_;  // their (SAD, position, offset, read) for the reduction (device)
   Buffer listed_best_;         // the list's best, reduced on the device (readback)
   std::unique_ptr<ComputePipeline> stretches_pipeline_;  // sad_stretches.comp, on first use
-  GrowableBuffer stretches_;      // min_sads' stretches: (first in chunk, first entry) (device)
-  GrowableBuffer stretches_out_;  // their entries' best SADs (readback)
+  GrowableBuffer stretches_;      // the stretches: (first in chunk, first entry) (device)
+  Buffer stretch_staging_;        // their upload
+  GrowableBuffer stretches_out_;  // min_sads' entries' best SADs (readback)
 };
 
 class VulkanGistStore final : public GistStore {
@@ -257,6 +278,48 @@ class VulkanSequenceSearch final : public SequenceSearch {
   Buffer partials_;            //!< sequence_reduce.comp's pairs, 2 per searched chunk (device)
   Buffer partials_readback_;   //!< their copy for the host (readback)
   Buffer scores_readback_;     //!< search()'s scores when the caller asks for them (readback)
+};
+
+//! The windowed sequence search (window_sequence_search.hpp) over a VulkanSadStore: the L query
+//! frames in a device ring, their SADs over the windows' raw segments (sad_stretches.comp), the
+//! enhancement (window_enhancement.comp), the lines (window_lines.comp) and the best and second
+//! end (window_reduce.comp) on the device; up go the newest query and the tables (the columns'
+//! lengths, the segments and the windows: 12 bytes each) and the store's stretch table, back 20
+//! bytes (window_sequence_search.cpp).
+class VulkanWindowSequenceSearch final : public WindowSequenceSearch {
+ public:
+  //! Throws std::invalid_argument on bad params.
+  VulkanWindowSequenceSearch(std::shared_ptr<Context> context, VulkanSadStore& store,
+                             const SequenceSearchParams& params);
+
+  void push_query(const std::uint8_t* query, std::size_t n) override;
+  std::size_t queries() const override { return queries_; }
+  void clear() override { queries_ = 0; }
+  WindowSearchResult search(const SequenceWindow* windows, std::size_t count, double scale,
+                            std::vector<float>* scores) override;
+
+ private:
+  std::shared_ptr<Context> context_;
+  VulkanSadStore* store_;
+  std::size_t length_;
+  std::vector<std::int32_t> offsets_;  //!< line_offsets(): speeds x L
+  std::int32_t max_offset_ = 0;        //!< the longest line offset
+  CommandStream commands_;
+  ComputePipeline enhance_, lines_, reduce_;
+  Buffer ring_;                        //!< L packed queries (device)
+  Buffer ring_staging_;                //!< the queries pushed since the last search (upload)
+  std::vector<std::uint8_t> pending_;  //!< ring slots whose query waits in ring_staging_
+  std::vector<std::size_t> lengths_;   //!< n of each ring slot's query
+  std::size_t newest_ = 0;             //!< ring slot of query 0
+  std::size_t queries_ = 0;
+  Buffer offsets_buffer_;           //!< offsets_ (device; uploaded once)
+  Buffer tables_staging_;           //!< lengths, segments, windows (upload)
+  GrowableBuffer tables_;           //!< their copy (device)
+  GrowableBuffer raw_;              //!< SADs: L rows of the segments' positions (device)
+  GrowableBuffer enhanced_;         //!< their enhancement, as raw_ (device)
+  GrowableBuffer scores_;           //!< one per window end (device)
+  Buffer result_;                   //!< window_reduce.comp's 5 uints (readback)
+  GrowableBuffer scores_readback_;  //!< scores_ when the caller asks for them (readback)
 };
 
 }  // namespace ratslam::engine::vulkan

@@ -42,6 +42,10 @@ class DistanceColumnStore {
   //! that size is 0).
   void append_frames(const std::uint8_t* bytes, const float* values, std::size_t count);
 
+  //! The backend's store of 8-bit descriptors, where they live (not fused; null otherwise): what
+  //! a backend's windowed sequence search reads (ComputeBackend::create_window_sequence_search).
+  engine::SadTemplateStore* sad_store() { return parts_.empty() ? sad_.get() : nullptr; }
+
   //! Bytes of one stored descriptor (layout().size() bytes, or floats of 4 bytes).
   std::size_t descriptor_bytes() const;
   //! Copies descriptors first, ..., first + count - 1 into `out` (count * descriptor_bytes(),

@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "sequence_matching/descriptor_distance.hpp"
+
 namespace ratslam::sequence_matching {
 namespace {
 
@@ -71,6 +73,14 @@ IndexedSequenceSearch::IndexedSequenceSearch(const DescriptorLayout& layout,
     }
 }
 
+void IndexedSequenceSearch::search_on_device(std::unique_ptr<engine::WindowSequenceSearch> device) {
+  if (!queries_.empty())
+    throw std::logic_error("IndexedSequenceSearch::search_on_device: after queries were pushed");
+  if (device && !layout_.bytes)
+    throw std::invalid_argument("IndexedSequenceSearch::search_on_device: not an 8-bit layout");
+  device_ = std::move(device);
+}
+
 void IndexedSequenceSearch::replay_stored(const std::uint8_t* bytes, const float* values) {
   replayed_.push_back(stored_maker_.next(bytes, values));
   if (replayed_.size() > static_cast<std::size_t>(params_.length)) replayed_.pop_front();
@@ -88,6 +98,7 @@ void IndexedSequenceSearch::push_query(const std::uint8_t* bytes, const float* v
   queries_.push_front(std::move(frame));
   if (queries_.size() > static_cast<std::size_t>(params_.length)) queries_.pop_back();
   index_.push_query(last_vector_);
+  if (device_) device_->push_query(bytes, n);
 }
 
 void IndexedSequenceSearch::replay_query(const std::uint8_t* bytes, const float* values,
@@ -104,11 +115,13 @@ void IndexedSequenceSearch::store_last_query() { index_.add_frame(last_vector_);
 
 void IndexedSequenceSearch::begin_traversal() {
   queries_.clear();
+  if (device_) device_->clear();
   index_.clear_queries();
 }
 
 void IndexedSequenceSearch::start_session() {
   queries_.clear();
+  if (device_) device_->clear();
   index_.clear_queries();
   session_maker_.reset();
   in_session_ = true;
@@ -277,8 +290,9 @@ IndexedSequenceSearch::Outcome IndexedSequenceSearch::search(const FrameDescript
     return outcome;
   outcome.searched = true;
 
-  std::vector<std::pair<std::size_t, float>> scored;
   windows_ = windows(end_limit, &outcome.candidates);
+  if (device_) return search_device(n, scores, outcome);
+  std::vector<std::pair<std::size_t, float>> scored;
   fill_distances(windows_, distances);
   for (const auto& [a, b] : windows_) score_window(a, b, scored);
   outcome.scored = scored.size();
@@ -290,6 +304,27 @@ IndexedSequenceSearch::Outcome IndexedSequenceSearch::search(const FrameDescript
   if (outcome.result.end >= 0)
     outcome.distance_at_end =
         queries_.front().distance.get(static_cast<std::size_t>(outcome.result.end));
+  return outcome;
+}
+
+IndexedSequenceSearch::Outcome IndexedSequenceSearch::search_device(std::size_t n,
+                                                                    std::vector<float>* scores,
+                                                                    Outcome outcome) {
+  device_windows_.clear();
+  for (const auto& [a, b] : windows_) device_windows_.push_back({a, b});
+  // The units of the column store's distances: mean |difference| per compared pixel.
+  const double scale = 1.0 / (255.0 * layout_.sad_shape.compared_pixels());
+  const engine::WindowSearchResult found = device_->search(
+      device_windows_.data(), device_windows_.size(), scale, scores ? &device_scores_ : nullptr);
+  for (const auto& [a, b] : windows_) outcome.scored += b - a;
+  if (scores) {
+    scores->assign(n, engine::SequenceResult::kNoScore);
+    std::size_t e = 0;
+    for (const auto& [a, b] : windows_)
+      for (std::size_t j = a; j < b; ++j) (*scores)[j] = device_scores_[e++];
+  }
+  outcome.result = found.result;
+  if (found.result.end >= 0) outcome.distance_at_end = sad_distance(layout_, found.sad_at_end);
   return outcome;
 }
 

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "ratslam/engine/sequence_search.hpp"
+#include "ratslam/engine/window_sequence_search.hpp"
 #include "sequence_matching/frame_descriptor.hpp"
 #include "sequence_matching/sequence_index.hpp"
 #include "sequence_matching/sequence_index_vector.hpp"
@@ -51,6 +52,13 @@ class IndexedSequenceSearch {
 
   //! layout: not fused (std::invalid_argument). params: validated, enabled (length > 0).
   IndexedSequenceSearch(const DescriptorLayout& layout, const SequenceParams& params);
+
+  //! From now on the windows are searched by `device` (the backend's windowed search over the
+  //! store's templates, window_sequence_search.hpp; 8-bit layouts), where the templates are: the
+  //! query frames go to it as they come, and only the windows and the result cross. Before any
+  //! query (std::logic_error otherwise); null keeps the host search.
+  void search_on_device(std::unique_ptr<engine::WindowSequenceSearch> device);
+  bool searches_on_device() const { return device_ != nullptr; }
 
   //! A stored frame given back in order (SequenceViewCells::restore replays every stored frame
   //! through this): its index vector is made with the stored frames' running statistics and
@@ -113,6 +121,8 @@ class IndexedSequenceSearch {
   void push_query(const std::uint8_t* bytes, const float* values, std::size_t n);
   std::vector<std::pair<std::size_t, std::size_t>> windows(std::size_t end_limit,
                                                            std::size_t* candidates);
+  //! search()'s rest on the device (search_on_device): the windows there, the result back.
+  Outcome search_device(std::size_t n, std::vector<float>* scores, Outcome outcome);
   //! scores of ends [a, b) appended to `out` as (end, score).
   void score_window(std::size_t a, std::size_t b, std::vector<std::pair<std::size_t, float>>& out);
 
@@ -136,6 +146,9 @@ class IndexedSequenceSearch {
   std::vector<std::uint8_t> line_valid_;
   std::vector<long long> enhanced_first_;
   std::vector<std::pair<std::size_t, std::size_t>> windows_;  // the last search's
+  std::unique_ptr<engine::WindowSequenceSearch> device_;      // search_on_device()
+  std::vector<engine::SequenceWindow> device_windows_;        // scratch: windows_ for it
+  std::vector<float> device_scores_;                          // scratch: its window scores
 };
 
 }  // namespace ratslam::sequence_matching

@@ -36,8 +36,15 @@ SequenceViewCells::SequenceViewCells(std::unique_ptr<ViewCells> inner,
       store_(encoder_->layout(), backend_),
       search_(make_search(*backend_, params_)) {
   if (!inner_) throw std::invalid_argument("SequenceViewCells: no front-end view cells");
-  if (params_.indexed())
-    indexed_ = std::make_unique<IndexedSequenceSearch>(encoder_->layout(), params_);
+  if (params_.indexed()) make_indexed_search();
+}
+
+void SequenceViewCells::make_indexed_search() {
+  indexed_ = std::make_unique<IndexedSequenceSearch>(encoder_->layout(), params_);
+  // Where the backend keeps the descriptors on a device, the windows are searched there.
+  if (engine::SadTemplateStore* sad = store_.sad_store())
+    indexed_->search_on_device(
+        backend_->create_window_sequence_search(*sad, params_.search_params()));
 }
 
 SequenceDecision SequenceViewCells::indexed_search(const FrameDescriptor& d,
@@ -263,7 +270,7 @@ void SequenceViewCells::restore(const ViewCellsState& state) {
   // 0 .. t-1, which do not depend on frames stored later).
   store_ = DistanceColumnStore(encoder_->layout(), backend_);
   search_ = make_search(*backend_, params_);
-  if (indexed_) indexed_ = std::make_unique<IndexedSequenceSearch>(encoder_->layout(), params_);
+  if (indexed_) make_indexed_search();
   template_of_frame_ = std::move(packed.template_of_frame);
   template_of_frame_.insert(template_of_frame_.end(), frames.templates.begin(),
                             frames.templates.end());

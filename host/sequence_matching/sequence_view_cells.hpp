@@ -154,6 +154,8 @@ class SequenceViewCells final : public ViewCells {
   void front_end_candidates(std::size_t t, bool mapping);
   //! restore(), indexed: rebuilds the index from every stored frame's bytes and floats.
   void restore_index(const std::vector<std::uint8_t>& bytes, const std::vector<float>& values);
+  //! indexed_ afresh, on the device where the backend offers a windowed search of store_.
+  void make_indexed_search();
 
   std::unique_ptr<ViewCells> inner_;
   std::unique_ptr<FrameDescriptorEncoder> encoder_;

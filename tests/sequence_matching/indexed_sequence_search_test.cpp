@@ -24,6 +24,7 @@
 #include "sequence_matching/distance_column_store.hpp"
 #include "sequence_matching/sequence_view_cells.hpp"
 #include "support/expect_error.hpp"
+#include "support/running_in_ci.hpp"
 #include "support/temp_dir.hpp"
 
 namespace ratslam::sequence_matching {
@@ -54,12 +55,15 @@ SystemConfig route_config(const std::string& search) {
   return c;
 }
 
-std::unique_ptr<SequenceViewCells> make_cells(const SystemConfig& c) {
-  std::shared_ptr<engine::ComputeBackend> backend =
-      engine::create_backend(engine::BackendKind::kCpu);
+std::unique_ptr<SequenceViewCells> make_cells(const SystemConfig& c,
+                                              std::shared_ptr<engine::ComputeBackend> backend) {
   return std::make_unique<SequenceViewCells>(std::make_unique<TemplateViewCells>(c.view, backend),
                                              make_frame_descriptor_encoder("raw", c), c.sequence,
                                              backend);
+}
+
+std::unique_ptr<SequenceViewCells> make_cells(const SystemConfig& c) {
+  return make_cells(c, engine::create_backend(engine::BackendKind::kCpu));
 }
 
 TEST(IndexedSequenceSearch, FindsThePlantedRouteWithTenCandidates) {
@@ -137,6 +141,66 @@ TEST(IndexedSequenceSearch, ResumedStateDecidesExactlyAsAnUninterruptedRun) {
       recognised += m.frame >= 0;
     }
     EXPECT_GT(recognised, 80) << "stopped at " << stop;
+  }
+}
+
+// On vulkan the windows are searched on the device (window_sequence_search.hpp: the SADs, their
+// enhancement in float, the lines and the best and second end there; the windows up, 20 bytes
+// back): the decisions are the cpu backend's (the host's double enhancement), the scores within
+// L * 1e-4, the match error exact (the same SAD, converted on the host); a state restored on
+// vulkan decides exactly as the uninterrupted vulkan run; and a searched frame reads back only
+// the window result and the front end's best (16 bytes), never a distance.
+TEST(IndexedSequenceSearch, OnVulkanTheWindowsAreSearchedOnTheDeviceAsOnCpu) {
+  std::shared_ptr<engine::ComputeBackend> vulkan;
+  try {
+    vulkan = engine::create_backend(engine::BackendKind::kVulkan);
+  } catch (const engine::BackendUnavailable& e) {
+    if (test::running_in_ci()) FAIL() << "CI=true: " << e.what();
+    GTEST_SKIP() << "no Vulkan device: " << e.what();
+  }
+  const SystemConfig c = route_config("indexed");
+  const std::vector<cv::Mat> frames = two_laps();
+  auto want = make_cells(c);
+  auto got = make_cells(c, vulkan);
+  std::vector<ViewMatch> matches;
+  std::vector<SequenceDecision> decisions;
+  int recognised = 0, searched = 0;
+  std::uint64_t most_read = 0;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const ViewMatch w = want->process(frames[f], ChannelOrder::kBGR);
+    const std::uint64_t before = vulkan->transfers().device_to_host_bytes;
+    const ViewMatch g = got->process(frames[f], ChannelOrder::kBGR);
+    const SequenceDecision &dw = want->last_decision(), &dg = got->last_decision();
+    ASSERT_EQ(dg.searched, dw.searched) << "frame " << f;
+    if (dg.searched)
+      most_read = std::max(most_read, vulkan->transfers().device_to_host_bytes - before);
+    ASSERT_EQ(dg.end, dw.end) << "frame " << f;
+    EXPECT_EQ(dg.recognised, dw.recognised) << "frame " << f;
+    EXPECT_EQ(dg.has_second, dw.has_second) << "frame " << f;
+    EXPECT_NEAR(dg.score, dw.score, c.sequence.length * 1e-4) << "frame " << f;
+    EXPECT_NEAR(dg.uniqueness, dw.uniqueness, 2e-4) << "frame " << f;
+    EXPECT_EQ(g.id, w.id) << "frame " << f;
+    EXPECT_EQ(g.frame, w.frame) << "frame " << f;
+    EXPECT_EQ(g.error, w.error) << "frame " << f;
+    matches.push_back(g);
+    decisions.push_back(dg);
+    recognised += g.frame >= 0;
+    searched += dg.searched;
+  }
+  EXPECT_GT(recognised, 100);
+  EXPECT_GT(searched, 200);
+  EXPECT_LE(most_read, 20u + 16u);
+  const std::size_t stop = kPlaces + 20;
+  auto first = make_cells(c, vulkan);
+  for (std::size_t f = 0; f < stop; ++f) first->process(frames[f], ChannelOrder::kBGR);
+  auto resumed = make_cells(c, vulkan);
+  resumed->restore(first->state());
+  for (std::size_t f = stop; f < frames.size(); ++f) {
+    const ViewMatch m = resumed->process(frames[f], ChannelOrder::kBGR);
+    ASSERT_EQ(m.id, matches[f].id) << "frame " << f;
+    ASSERT_EQ(m.frame, matches[f].frame) << "frame " << f;
+    ASSERT_EQ(resumed->last_decision().end, decisions[f].end) << "frame " << f;
+    ASSERT_EQ(resumed->last_decision().score, decisions[f].score) << "frame " << f;
   }
 }
 

@@ -14,6 +14,7 @@
 #include "ratslam/engine/posecell_step.hpp"
 #include "ratslam/engine/sad_match.hpp"
 #include "ratslam/engine/sequence_search.hpp"
+#include "ratslam/engine/window_sequence_search.hpp"
 
 namespace ratslam::engine {
 
@@ -67,6 +68,16 @@ class ComputeBackend {
   //! std::invalid_argument for invalid params.
   virtual std::unique_ptr<SequenceSearch> create_sequence_search(
       const SequenceSearchParams& params) = 0;
+  //! The windowed search over `store`'s templates (window_sequence_search.hpp), where the store
+  //! keeps them; `store` must outlive it. Null when this backend has none (reference, cpu: their
+  //! templates are in host memory, where the host computes the windows itself) or `store` is not
+  //! one of its own. Throws std::invalid_argument for invalid params.
+  virtual std::unique_ptr<WindowSequenceSearch> create_window_sequence_search(
+      SadTemplateStore& store, const SequenceSearchParams& params) {
+    (void)store;
+    params.validate();
+    return nullptr;
+  }
 
   //! One attractor step on `grid` (dim_th*dim_xy*dim_xy values, layout in posecell_step.hpp),
   //! in place. The reference and cpu backends compute in double; vulkan in float (agrees within
