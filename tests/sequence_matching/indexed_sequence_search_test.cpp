@@ -23,8 +23,8 @@
 #include "sequence_matching/descriptor_distance.hpp"
 #include "sequence_matching/distance_column_store.hpp"
 #include "sequence_matching/sequence_view_cells.hpp"
+#include "sequence_matching/vulkan_decisions.hpp"
 #include "support/expect_error.hpp"
-#include "support/running_in_ci.hpp"
 #include "support/temp_dir.hpp"
 
 namespace ratslam::sequence_matching {
@@ -151,13 +151,7 @@ TEST(IndexedSequenceSearch, ResumedStateDecidesExactlyAsAnUninterruptedRun) {
 // vulkan decides exactly as the uninterrupted vulkan run; and a searched frame reads back only
 // the window result and the front end's best (16 bytes), never a distance.
 TEST(IndexedSequenceSearch, OnVulkanTheWindowsAreSearchedOnTheDeviceAsOnCpu) {
-  std::shared_ptr<engine::ComputeBackend> vulkan;
-  try {
-    vulkan = engine::create_backend(engine::BackendKind::kVulkan);
-  } catch (const engine::BackendUnavailable& e) {
-    if (test::running_in_ci()) FAIL() << "CI=true: " << e.what();
-    GTEST_SKIP() << "no Vulkan device: " << e.what();
-  }
+  RATSLAM_SEQUENCE_VULKAN_OR_SKIP(vulkan);
   const SystemConfig c = route_config("indexed");
   const std::vector<cv::Mat> frames = two_laps();
   auto want = make_cells(c);
@@ -175,13 +169,9 @@ TEST(IndexedSequenceSearch, OnVulkanTheWindowsAreSearchedOnTheDeviceAsOnCpu) {
     if (dg.searched)
       most_read = std::max(most_read, vulkan->transfers().device_to_host_bytes - before);
     ASSERT_EQ(dg.end, dw.end) << "frame " << f;
-    EXPECT_EQ(dg.recognised, dw.recognised) << "frame " << f;
-    EXPECT_EQ(dg.has_second, dw.has_second) << "frame " << f;
-    EXPECT_NEAR(dg.score, dw.score, c.sequence.length * 1e-4) << "frame " << f;
-    EXPECT_NEAR(dg.uniqueness, dw.uniqueness, 2e-4) << "frame " << f;
-    EXPECT_EQ(g.id, w.id) << "frame " << f;
-    EXPECT_EQ(g.frame, w.frame) << "frame " << f;
-    EXPECT_EQ(g.error, w.error) << "frame " << f;
+    test::expect_decided_alike(dw, dg, c.sequence.length, static_cast<int>(f));
+    test::expect_matched_alike(w, g, static_cast<int>(f));
+    EXPECT_EQ(g.error, w.error) << "frame " << f;  // the same SAD, converted on the host
     matches.push_back(g);
     decisions.push_back(dg);
     recognised += g.frame >= 0;

@@ -17,6 +17,7 @@
 #include "registry/frontend_registry.hpp"
 #include "sequence_matching/block_look_frame.hpp"
 #include "sequence_matching/sequence_state.hpp"
+#include "sequence_matching/vulkan_decisions.hpp"
 #include "slam/angle_constants.hpp"
 #include "support/expect_error.hpp"
 #include "support/running_in_ci.hpp"
@@ -171,13 +172,7 @@ TEST(SequenceViewCells, PanoramicRecognitionCarriesTheRotation) {
 // the cpu backend's, which takes each column through the host. Straight and panoramic (the second
 // lap turned), mapping and then localising a second session.
 TEST(SequenceViewCells, VulkanDecidesAsCpuWithTheColumnsOnTheDevice) {
-  std::shared_ptr<engine::ComputeBackend> vulkan;
-  try {
-    vulkan = engine::create_backend(engine::BackendKind::kVulkan);
-  } catch (const engine::BackendUnavailable& e) {
-    if (test::running_in_ci()) FAIL() << "CI=true: " << e.what();
-    GTEST_SKIP() << "no Vulkan device: " << e.what();
-  }
+  RATSLAM_SEQUENCE_VULKAN_OR_SKIP(vulkan);
   for (bool panoramic : {false, true}) {
     SCOPED_TRACE(panoramic ? "panoramic" : "straight");
     SystemConfig c = route_config(14);
@@ -199,20 +194,8 @@ TEST(SequenceViewCells, VulkanDecidesAsCpuWithTheColumnsOnTheDevice) {
     auto got = cells_on(vulkan);
     int recognised = 0;
     auto expect_same = [&](const ViewMatch& w, const ViewMatch& g, int f) {
-      const SequenceDecision &dw = want->last_decision(), &dg = got->last_decision();
-      EXPECT_EQ(dg.searched, dw.searched) << "frame " << f;
-      EXPECT_EQ(dg.end, dw.end) << "frame " << f;
-      EXPECT_EQ(dg.recognised, dw.recognised) << "frame " << f;
-      EXPECT_NEAR(dg.score, dw.score, c.sequence.length * 1e-4) << "frame " << f;
-      EXPECT_NEAR(dg.uniqueness, dw.uniqueness, 2e-4) << "frame " << f;
-      EXPECT_EQ(g.id, w.id) << "frame " << f;
-      EXPECT_EQ(g.frame, w.frame) << "frame " << f;
-      EXPECT_EQ(g.sequence, w.sequence) << "frame " << f;
-      EXPECT_EQ(g.relative_rad, w.relative_rad) << "frame " << f;
-      if (std::isinf(w.error))  // the first frame: nothing to match
-        EXPECT_EQ(g.error, w.error) << "frame " << f;
-      else
-        EXPECT_NEAR(g.error, w.error, 1e-6 * w.error) << "frame " << f;
+      test::expect_decided_alike(want->last_decision(), got->last_decision(), c.sequence.length, f);
+      test::expect_matched_alike(w, g, f);
       recognised += g.sequence ? 1 : 0;
     };
     for (int f = 0; f < static_cast<int>(frames.size()); ++f) {
