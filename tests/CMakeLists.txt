@@ -64,6 +64,16 @@ foreach(test_source ${RATSLAM_TEST_SOURCES})
   endif()
 endforeach()
 
+# Every shipped configs/*.ini loads and validates: `ratslam config` reads it as a run would and
+# exits non-zero naming the key on a bad one.
+if(NOT RATSLAM_SANITIZE)
+  file(GLOB RATSLAM_SHIPPED_CONFIGS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/*.ini)
+  foreach(config ${RATSLAM_SHIPPED_CONFIGS})
+    get_filename_component(config_name ${config} NAME_WE)
+    add_test(NAME shipped_config.${config_name} COMMAND ratslam config --config ${config})
+  endforeach()
+endif()
+
 # The CMake package: install the project, build a consumer against it.
 add_subdirectory(package)
 add_subdirectory(layering)  # an upward include between the host's layers fails to compile
