@@ -29,6 +29,7 @@
 
 #include "cpu/cpu_kernels.hpp"
 #include "index_list_check.hpp"
+#include "ratslam/engine/huge_page_allocator.hpp"
 #include "read_range_check.hpp"
 
 namespace ratslam::engine::cpu {
@@ -213,10 +214,11 @@ class SadStore final : public SadTemplateStore {
   bool prune_;
   std::size_t height_ = 0, pixels_ = 0, stride_ = 0, run_ = 0, query_start_ = 0;
   int offsets_ = 0, sums_per_template_ = 0;
-  std::vector<int> centre_first_;        // the offsets by distance from no shift (min_sads)
-  std::vector<std::uint8_t> columns_;    // stride_ bytes per template
-  std::vector<std::uint64_t> totals_;    // pixel sum per template (prefilter)
-  std::vector<std::uint32_t> region_;    // region sum per template and offset (pruning)
+  std::vector<int> centre_first_;  // the offsets by distance from no shift (min_sads)
+  // Read at random by the index's windows at a million frames: on huge pages.
+  std::vector<std::uint8_t, HugePageAllocator<std::uint8_t>> columns_;   // stride_ bytes a template
+  std::vector<std::uint64_t, HugePageAllocator<std::uint64_t>> totals_;  // pixel sums (prefilter)
+  std::vector<std::uint32_t, HugePageAllocator<std::uint32_t>> region_;  // per offset (pruning)
   std::vector<std::uint32_t> block_lo_;  // per block and offset: min and max region sum
   std::vector<std::uint32_t> block_hi_;
 };

@@ -139,6 +139,10 @@ void SequenceIndex::make_retrievable(std::size_t n) {
     if (graph_->cur_element_count == capacity_) {
       capacity_ *= 2;
       graph_->resizeIndex(capacity_);
+      // Read at random by every query: its pages touched from now on are huge ones (the ones
+      // already there are left to the kernel's background collapse, not copied in a frame).
+      engine::advise_huge_pages(graph_->data_level0_memory_,
+                                capacity_ * graph_->size_data_per_element_, false);
     }
     const std::uint64_t end = inserted_;
     graph_->addPoint(&end, end);
@@ -223,6 +227,8 @@ void SequenceIndex::load_graph(const std::string& path, const GraphState& state)
       throw std::runtime_error("SequenceIndex::load_graph: " + path +
                                " does not hold the ends in frame order");
   graph->level_generator_ = generator;
+  engine::advise_huge_pages(graph->data_level0_memory_,
+                            state.capacity * graph->size_data_per_element_, true);
   graph_ = std::move(graph);
   inserted_ = state.retrievable;
   capacity_ = state.capacity;

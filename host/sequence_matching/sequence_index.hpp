@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "ratslam/engine/huge_page_allocator.hpp"
+
 namespace hnswlib {
 template <typename T>
 class HierarchicalNSW;
@@ -82,7 +84,7 @@ class SequenceIndex {
  private:
   struct Space;
   std::size_t dimension_, frames_;
-  std::vector<std::int8_t> vectors_;              // frame-major, quantised
+  std::vector<std::int8_t, engine::HugePageAllocator<std::int8_t>> vectors_;  // frame-major, int8
   std::deque<std::vector<std::int8_t>> queries_;  // newest first, at most F, quantised
   std::vector<std::int8_t> query_run_;            // the F queries oldest first (when F are there)
   std::unique_ptr<Space> space_;
