@@ -92,8 +92,6 @@ void VulkanSadStore::record_stretches(VkCommandBuffer cmd, const Buffer& ring, s
   for (std::size_t c = 0; c < chunks_.size(); ++c) {
     if (bucket[c + 1] == bucket[c]) continue;
     SadStretchesPush push{};
-    push.first_stretch = static_cast<std::uint32_t>(bucket[c]);
-    push.stretch_count = static_cast<std::uint32_t>(bucket[c + 1] - bucket[c]);
     // The chunk's stretches cover its entries in order only when they are contiguous in the
     // output; a chunk whose pieces are not (ranges out of order) is dispatched piece by piece.
     bool contiguous = true;

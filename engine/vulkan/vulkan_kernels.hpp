@@ -10,6 +10,7 @@
 // thread-safe: one store is used from one thread at a time.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -294,7 +295,10 @@ class VulkanWindowSequenceSearch final : public WindowSequenceSearch {
 
   void push_query(const std::uint8_t* query, std::size_t n) override;
   std::size_t queries() const override { return queries_; }
-  void clear() override { queries_ = 0; }
+  void clear() override {
+    queries_ = 0;
+    std::fill(pending_.begin(), pending_.end(), std::uint8_t{0});  // nothing of them goes up
+  }
   WindowSearchResult search(const SequenceWindow* windows, std::size_t count, double scale,
                             std::vector<float>* scores) override;
 
