@@ -20,7 +20,7 @@
 namespace ratslam::engine::vulkan {
 namespace {
 
-struct EnhancePush {  // shaders/window_enhancement.comp `Push`
+struct WindowEnhancePush {  // shaders/window_enhancement.comp `Push`
   std::uint32_t group_base;
   std::uint32_t positions;
   std::uint32_t columns;
@@ -30,7 +30,7 @@ struct EnhancePush {  // shaders/window_enhancement.comp `Push`
   float scale;
 };
 
-struct LinesPush {  // shaders/window_lines.comp `Push`
+struct WindowLinesPush {  // shaders/window_lines.comp `Push`
   std::uint32_t group_base;
   std::uint32_t ends;
   std::uint32_t positions;
@@ -39,7 +39,7 @@ struct LinesPush {  // shaders/window_lines.comp `Push`
   std::uint32_t segments_at;
 };
 
-struct ReducePush {  // shaders/window_reduce.comp `Push`
+struct WindowReducePush {  // shaders/window_reduce.comp `Push`
   std::uint32_t group_base;
   std::uint32_t ends;
   std::uint32_t windows_at;
@@ -48,9 +48,9 @@ struct ReducePush {  // shaders/window_reduce.comp `Push`
   std::uint32_t radius;
 };
 
-constexpr std::uint32_t kNoEnd = 0xFFFFFFFFu;
+constexpr std::uint32_t kNoWindowEnd = 0xFFFFFFFFu;
 
-const SequenceSearchParams& checked(const SequenceSearchParams& params) {
+const SequenceSearchParams& checked_window_params(const SequenceSearchParams& params) {
   params.validate();
   return params;
 }
@@ -60,20 +60,20 @@ const SequenceSearchParams& checked(const SequenceSearchParams& params) {
 VulkanWindowSequenceSearch::VulkanWindowSequenceSearch(std::shared_ptr<Context> context,
                                                        VulkanSadStore& store,
                                                        const SequenceSearchParams& params)
-    : WindowSequenceSearch(checked(params)),
+    : WindowSequenceSearch(checked_window_params(params)),
       context_(std::move(context)),
       store_(&store),
       length_(static_cast<std::size_t>(params.length)),
       offsets_(params.line_offsets()),
       commands_(*context_),
       enhance_(*context_, Kernel::kWindowEnhancement, {context_->limits().local_size}, 3,
-               sizeof(EnhancePush)),
+               sizeof(WindowEnhancePush)),
       lines_(*context_, Kernel::kWindowLines,
              {context_->limits().local_size, static_cast<std::uint32_t>(length_),
               static_cast<std::uint32_t>(params.speeds.size())},
-             4, sizeof(LinesPush)),
+             4, sizeof(WindowLinesPush)),
       reduce_(*context_, Kernel::kWindowReduce, {context_->limits().local_size}, 4,
-              sizeof(ReducePush)),
+              sizeof(WindowReducePush)),
       pending_(length_, 0),
       lengths_(length_, 0),
       tables_(*context_, MemoryUse::kDevice, "window_search.tables", false),
@@ -203,35 +203,35 @@ WindowSearchResult VulkanWindowSequenceSearch::search(const SequenceWindow* wind
                    VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
   };
   compute_to_compute();
-  const EnhancePush enhance{0,
-                            static_cast<std::uint32_t>(positions),
-                            static_cast<std::uint32_t>(length_),
-                            static_cast<std::uint32_t>(segments_at),
-                            static_cast<std::uint32_t>(segments.size()),
-                            static_cast<std::uint32_t>(radius),
-                            static_cast<float>(scale)};
+  const WindowEnhancePush enhance{0,
+                                  static_cast<std::uint32_t>(positions),
+                                  static_cast<std::uint32_t>(length_),
+                                  static_cast<std::uint32_t>(segments_at),
+                                  static_cast<std::uint32_t>(segments.size()),
+                                  static_cast<std::uint32_t>(radius),
+                                  static_cast<float>(scale)};
   enhance_.bind(cmd, enhance_.make_set({&raw_.buffer(), &tables_.buffer(), &enhanced_.buffer()}),
                 &enhance, sizeof(enhance));
   dispatch_sliced(cmd, enhance_, ceil_div(positions * length_, local));
   compute_to_compute();
-  const LinesPush lines{0,
-                        static_cast<std::uint32_t>(ends),
-                        static_cast<std::uint32_t>(positions),
-                        static_cast<std::uint32_t>(windows_at),
-                        static_cast<std::uint32_t>(count),
-                        static_cast<std::uint32_t>(segments_at)};
+  const WindowLinesPush lines{0,
+                              static_cast<std::uint32_t>(ends),
+                              static_cast<std::uint32_t>(positions),
+                              static_cast<std::uint32_t>(windows_at),
+                              static_cast<std::uint32_t>(count),
+                              static_cast<std::uint32_t>(segments_at)};
   lines_.bind(cmd,
               lines_.make_set(
                   {&enhanced_.buffer(), &tables_.buffer(), &offsets_buffer_, &scores_.buffer()}),
               &lines, sizeof(lines));
   dispatch_sliced(cmd, lines_, ceil_div(ends, local));
   compute_to_compute();
-  const ReducePush reduce{0,
-                          static_cast<std::uint32_t>(ends),
-                          static_cast<std::uint32_t>(windows_at),
-                          static_cast<std::uint32_t>(count),
-                          static_cast<std::uint32_t>(segments_at),
-                          static_cast<std::uint32_t>(params_.uniqueness_radius)};
+  const WindowReducePush reduce{0,
+                                static_cast<std::uint32_t>(ends),
+                                static_cast<std::uint32_t>(windows_at),
+                                static_cast<std::uint32_t>(count),
+                                static_cast<std::uint32_t>(segments_at),
+                                static_cast<std::uint32_t>(params_.uniqueness_radius)};
   reduce_.bind(cmd,
                reduce_.make_set({&scores_.buffer(), &tables_.buffer(), &raw_.buffer(), &result_}),
                &reduce, sizeof(reduce));
@@ -250,11 +250,11 @@ WindowSearchResult VulkanWindowSequenceSearch::search(const SequenceWindow* wind
   commands_.submit_and_wait();
 
   const auto* r = static_cast<const std::uint32_t*>(result_.mapped());
-  if (r[0] != kNoEnd) {
+  if (r[0] != kNoWindowEnd) {
     out.result.end = r[0];
     std::memcpy(&out.result.score, &r[1], sizeof(float));
     out.sad_at_end = r[4];
-    if (r[2] != kNoEnd) {
+    if (r[2] != kNoWindowEnd) {
       out.result.second_end = r[2];
       std::memcpy(&out.result.second_score, &r[3], sizeof(float));
     }
