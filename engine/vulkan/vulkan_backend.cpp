@@ -32,10 +32,7 @@ class VulkanBackend final : public ComputeBackend {
   std::unique_ptr<WindowSequenceSearch> create_window_sequence_search(
       SadTemplateStore& store, const SequenceSearchParams& params) override {
     auto* own = dynamic_cast<vulkan::VulkanSadStore*>(&store);
-    if (!own) {
-      params.validate();
-      return nullptr;
-    }
+    if (!own) return ComputeBackend::create_window_sequence_search(store, params);  // not ours
     return std::make_unique<vulkan::VulkanWindowSequenceSearch>(context_, *own, params);
   }
   void posecell_step(double* grid, const PoseCellStepParams& params) override {

@@ -5,8 +5,12 @@
 
 namespace ratslam::sequence_matching {
 
+double sad_scale(const DescriptorLayout& layout) {
+  return 1.0 / (255.0 * layout.sad_shape.compared_pixels());
+}
+
 float sad_distance(const DescriptorLayout& layout, std::uint32_t sad) {
-  return static_cast<float>(sad * (1.0 / (255.0 * layout.sad_shape.compared_pixels())));
+  return static_cast<float>(sad * sad_scale(layout));
 }
 
 float descriptor_distance(const DescriptorLayout& layout, const void* query, const void* stored) {

@@ -10,6 +10,10 @@
 
 namespace ratslam::sequence_matching {
 
+//! An 8-bit layout's SAD-to-distance factor, 1 / (255 * compared pixels): what a backend that
+//! computes the distances itself is given (SequenceSearch::push_sad_column, the windowed search).
+double sad_scale(const DescriptorLayout& layout);
+
 //! An 8-bit layout's best SAD (engine::best_sad, SadTemplateStore::min_sads) in the column's
 //! units: sad / (255 * compared pixels), rounded to float as the column rounds it.
 float sad_distance(const DescriptorLayout& layout, std::uint32_t sad);

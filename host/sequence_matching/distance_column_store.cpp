@@ -197,8 +197,7 @@ void DistanceColumnStore::push_column(const FrameDescriptor& query, engine::Sequ
     throw std::invalid_argument("DistanceColumnStore: a query of " + std::to_string(have) +
                                 " values, expected " + std::to_string(layout_.size()));
   if (sad_)  // the units of columns(): mean |difference| per compared pixel
-    search.push_sad_column(*sad_, query.bytes.data(), n,
-                           1.0 / (255.0 * layout_.sad_shape.compared_pixels()));
+    search.push_sad_column(*sad_, query.bytes.data(), n, sad_scale(layout_));
   else
     search.push_gist_column(*gist_, query.values.data(), n);
 }

@@ -312,10 +312,10 @@ IndexedSequenceSearch::Outcome IndexedSequenceSearch::search_device(std::size_t 
                                                                     Outcome outcome) {
   device_windows_.clear();
   for (const auto& [a, b] : windows_) device_windows_.push_back({a, b});
-  // The units of the column store's distances: mean |difference| per compared pixel.
-  const double scale = 1.0 / (255.0 * layout_.sad_shape.compared_pixels());
-  const engine::WindowSearchResult found = device_->search(
-      device_windows_.data(), device_windows_.size(), scale, scores ? &device_scores_ : nullptr);
+  // In the column store's units (mean |difference| per compared pixel), as sad_distance.
+  const engine::WindowSearchResult found =
+      device_->search(device_windows_.data(), device_windows_.size(), sad_scale(layout_),
+                      scores ? &device_scores_ : nullptr);
   for (const auto& [a, b] : windows_) outcome.scored += b - a;
   if (scores) {
     scores->assign(n, engine::SequenceResult::kNoScore);

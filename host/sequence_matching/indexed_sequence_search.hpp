@@ -58,7 +58,6 @@ class IndexedSequenceSearch {
   //! query frames go to it as they come, and only the windows and the result cross. Before any
   //! query (std::logic_error otherwise); null keeps the host search.
   void search_on_device(std::unique_ptr<engine::WindowSequenceSearch> device);
-  bool searches_on_device() const { return device_ != nullptr; }
 
   //! A stored frame given back in order (SequenceViewCells::restore replays every stored frame
   //! through this): its index vector is made with the stored frames' running statistics and
