@@ -92,11 +92,12 @@ if(FFTW3F_FOUND)
 endif()
 ratslam_add_layer(sequence_matching LINKS ratslam_frontends)
 target_include_directories(ratslam_sequence_matching SYSTEM PRIVATE ${HNSWLIB_INCLUDE_DIR})
-# The indexed search's inner loops (the host SAD over every window's frames, the index's int8
-# dot products): -O3 lets the compiler vectorise them whatever the build type
-# (bench/indexed_sequence_bench.cpp measures it).
+# The indexed search's inner loops (the host SAD over every window's frames, the windows'
+# enhancement, the index's int8 dot products): -O3 lets the compiler vectorise them whatever the
+# build type (bench/indexed_sequence_bench.cpp measures it).
 set_source_files_properties(${CMAKE_SOURCE_DIR}/host/sequence_matching/descriptor_distance.cpp
                             ${CMAKE_SOURCE_DIR}/host/sequence_matching/sequence_index.cpp
+                            ${CMAKE_SOURCE_DIR}/host/sequence_matching/column_enhancement.cpp
                             PROPERTIES COMPILE_OPTIONS -O3)
 # A whole run's configuration (core + front-end + sequence parameters) and its INI form.
 ratslam_add_layer(config LINKS ratslam_sequence_matching ratslam_frontends ratslam_io)

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "sequence_matching/column_enhancement.hpp"
 #include "sequence_matching/descriptor_distance.hpp"
 
 namespace ratslam::sequence_matching {
@@ -209,10 +210,11 @@ void IndexedSequenceSearch::score_window(std::size_t a, std::size_t b,
     if (r.lo > r.hi) continue;
     enhanced_[k].resize(static_cast<std::size_t>(r.hi - r.lo + 1));
     bool copied = false;  // raw_ holds the reach's distances
-    for (long long i = r.lo; i <= r.hi; ++i) {
-      float& e = enhanced_[k][static_cast<std::size_t>(i - r.lo)];
+    for (long long i = r.lo; i <= r.hi;) {
       if (q.enhanced.has(static_cast<std::size_t>(i))) {
-        e = q.enhanced.get(static_cast<std::size_t>(i));
+        enhanced_[k][static_cast<std::size_t>(i - r.lo)] =
+            q.enhanced.get(static_cast<std::size_t>(i));
+        ++i;
         continue;
       }
       if (!copied) {
@@ -222,21 +224,13 @@ void IndexedSequenceSearch::score_window(std::size_t a, std::size_t b,
               q.distance.get(static_cast<std::size_t>(w));
         copied = true;
       }
-      const long long w_lo = std::max(0LL, i - radius), w_hi = std::min(n - 1, i + radius);
-      double sum = 0.0;
-      for (long long w = w_lo; w <= w_hi; ++w) sum += raw_[static_cast<std::size_t>(w - r.raw_lo)];
-      const double count = static_cast<double>(w_hi - w_lo + 1);
-      const double mean = sum / count;
-      double squares = 0.0;
-      for (long long w = w_lo; w <= w_hi; ++w) {
-        const double d = raw_[static_cast<std::size_t>(w - r.raw_lo)] - mean;
-        squares += d * d;
-      }
-      const double spread = std::sqrt(squares / count);
-      const double d = raw_[static_cast<std::size_t>(i - r.raw_lo)];
-      e = spread <= 1e-12 * std::max(1.0, std::abs(mean)) ? 0.0f
-                                                          : static_cast<float>((d - mean) / spread);
-      q.enhanced.set(static_cast<std::size_t>(i), e);
+      // The run of entries not yet enhanced, enhanced together.
+      long long last = i;
+      while (last < r.hi && !q.enhanced.has(static_cast<std::size_t>(last + 1))) ++last;
+      float* run = enhanced_[k].data() + (i - r.lo);
+      enhance_entries(raw_.data(), r.raw_lo, n, radius, i, last, run);
+      for (long long e = i; e <= last; ++e) q.enhanced.set(static_cast<std::size_t>(e), run[e - i]);
+      i = last + 1;
     }
   }
   // The lines, one speed at a time and over the window's ends together: each end's sum adds the
