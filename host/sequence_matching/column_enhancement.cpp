@@ -3,28 +3,19 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 namespace ratslam::sequence_matching {
 namespace {
 
 // Built for AVX2 and for baseline x86-64, picked at load time (as engine/cpu/sad_match.cpp).
-// Not FMA: a fused multiply-add would round the squares differently from the reference.
+// No FMA clone: a fused multiply-add would round the squares otherwise than the baseline does.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define RATSLAM_ENHANCE_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define RATSLAM_ENHANCE_CLONES
 #endif
 
-constexpr int kLanes = 4;
-using Doubles = double __attribute__((vector_size(kLanes * sizeof(double))));
-using Floats = float __attribute__((vector_size(kLanes * sizeof(float))));
-
-Doubles load(const float* p) {
-  Floats f;
-  std::memcpy(&f, p, sizeof(f));
-  return __builtin_convertvector(f, Doubles);
-}
+constexpr int kLanes = 4;  // entries at a time: plain arrays the compiler vectorises
 
 float enhanced(double d, double mean, double squares, double count) {
   const double spread = std::sqrt(squares / count);
@@ -59,14 +50,15 @@ RATSLAM_ENHANCE_CLONES void enhance_entries(const float* raw, long long raw_lo, 
   const double count = static_cast<double>(2 * radius + 1);
   for (; i + kLanes - 1 <= whole_hi; i += kLanes) {
     const float* window = raw + (i - radius - raw_lo);  // lane j's window starts at window + j
-    Doubles sum = {};
-    for (long long t = 0; t <= 2 * radius; ++t) sum += load(window + t);
-    const Doubles mean = sum / count;
-    Doubles squares = {};
-    for (long long t = 0; t <= 2 * radius; ++t) {
-      const Doubles d = load(window + t) - mean;
-      squares += d * d;
-    }
+    double sum[kLanes] = {}, mean[kLanes], squares[kLanes] = {};
+    for (long long t = 0; t <= 2 * radius; ++t)
+      for (int j = 0; j < kLanes; ++j) sum[j] += window[t + j];
+    for (int j = 0; j < kLanes; ++j) mean[j] = sum[j] / count;
+    for (long long t = 0; t <= 2 * radius; ++t)
+      for (int j = 0; j < kLanes; ++j) {
+        const double d = window[t + j] - mean[j];
+        squares[j] += d * d;
+      }
     for (int j = 0; j < kLanes; ++j)
       out[i + j - from] = enhanced(raw[i + j - raw_lo], mean[j], squares[j], count);
   }
