@@ -10,7 +10,15 @@ double sad_scale(const DescriptorLayout& layout) {
 }
 
 float sad_distance(const DescriptorLayout& layout, std::uint32_t sad) {
-  return static_cast<float>(sad * sad_scale(layout));
+  float d = 0.0f;
+  sad_distances(layout, &sad, 1, &d);
+  return d;
+}
+
+void sad_distances(const DescriptorLayout& layout, const std::uint32_t* sads, std::size_t n,
+                   float* out) {
+  const double scale = sad_scale(layout);
+  for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<float>(sads[i] * scale);
 }
 
 float descriptor_distance(const DescriptorLayout& layout, const void* query, const void* stored) {

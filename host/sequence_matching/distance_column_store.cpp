@@ -102,8 +102,7 @@ void DistanceColumnStore::distances(const std::uint8_t* query, const engine::Sto
   if (sad_) {
     sad_scratch_.resize(total);
     sad_->min_sads(query, ranges, count, sad_scratch_.data());
-    const double scale = sad_scale(layout_);  // sad_distance's factor, once per call
-    for (std::size_t i = 0; i < total; ++i) out[i] = static_cast<float>(sad_scratch_[i] * scale);
+    sad_distances(layout_, sad_scratch_.data(), total, out);
     return;
   }
   std::vector<std::uint8_t> stored;

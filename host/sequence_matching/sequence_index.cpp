@@ -36,7 +36,7 @@ constexpr std::size_t kFirstCapacity = 1024;  // graph slots before the first gr
 constexpr float kScale = 127.0f;
 
 // Built for AVX-512 (x86-64-v4), AVX2 and baseline x86-64, picked at load time (as
-// engine/cpu/sad_match.cpp). The graph's distances are a tenth of a frame at a million frames;
+// engine/cpu/sad_match.cpp). The graph's distances are ~13 % of a frame's CPU at a million frames;
 // the AVX-512 form took 0.17 ms off the sequence part there (docs/performance.md).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define RATSLAM_DOT_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
