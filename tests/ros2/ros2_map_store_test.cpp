@@ -38,7 +38,9 @@ void live_run(test::RawRos2Publisher& publisher, const std::vector<std::string>&
   ASSERT_TRUE(publisher.wait_for_run()) << run.err();
   publisher.play(first, count, t0);
   ASSERT_EQ(run.wait(std::chrono::seconds(120)), 0) << run.err();  // ASan: slow
-  if (args[0] == "run") EXPECT_EQ(publisher.poses() - poses, count);
+  if (args[0] == "run") {
+    EXPECT_EQ(publisher.poses() - poses, count);
+  }
 }
 
 TEST(Ros2MapStoreTest, RunResumeExtendAndLocaliseLive) {
