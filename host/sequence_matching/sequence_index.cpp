@@ -22,6 +22,7 @@
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace ratslam::sequence_matching {
 namespace {
@@ -56,6 +57,14 @@ std::vector<std::int8_t> quantise(const std::vector<float>& v) {
   for (std::size_t i = 0; i < v.size(); ++i)
     out[i] = static_cast<std::int8_t>(std::lround(std::clamp(v[i], -1.0f, 1.0f) * kScale));
   return out;
+}
+
+// hnswlib keeps a label -> id map for updates and deletions, neither of which the index does:
+// an item's label is its id (ends are inserted once, in frame order; load_graph checks it), and
+// searches read labels from the level-0 block. The map's node per item (about 40 bytes with its
+// bucket, 40 MB at a million frames) is dropped after every insertion and load.
+void forget_labels(hnswlib::HierarchicalNSW<float>& graph) {
+  std::unordered_map<hnswlib::labeltype, hnswlib::tableint>().swap(graph.label_lookup_);
 }
 
 }  // namespace
@@ -148,6 +157,7 @@ void SequenceIndex::make_retrievable(std::size_t n) {
     }
     const std::uint64_t end = inserted_;
     graph_->addPoint(&end, end);
+    forget_labels(*graph_);
   }
 }
 
@@ -229,6 +239,7 @@ void SequenceIndex::load_graph(const std::string& path, const GraphState& state)
       throw std::runtime_error("SequenceIndex::load_graph: " + path +
                                " does not hold the ends in frame order");
   graph->level_generator_ = generator;
+  forget_labels(*graph);
   engine::advise_huge_pages(graph->data_level0_memory_,
                             state.capacity * graph->size_data_per_element_, true);
   graph_ = std::move(graph);
