@@ -93,7 +93,9 @@ void SequenceParams::validate() const {
   if (length > 0)
     check_rule(exclude_recent >= length, "sequence.exclude_recent",
                "must be >= sequence.length (" + std::to_string(length) + "), got " +
-                   std::to_string(exclude_recent));
+                   std::to_string(exclude_recent) +
+                   " (a line's frames must not reach into the query's own): set it to " +
+                   std::to_string(length) + " or more");
 }
 
 std::vector<double> SequenceParams::speeds() const {
