@@ -61,8 +61,9 @@ std::vector<std::int8_t> quantise(const std::vector<float>& v) {
 
 // hnswlib keeps a label -> id map for updates and deletions, neither of which the index does:
 // an item's label is its id (ends are inserted once, in frame order; load_graph checks it), and
-// searches read labels from the level-0 block. The map's node per item (about 40 bytes with its
-// bucket, 40 MB at a million frames) is dropped after every insertion and load.
+// searches read labels from the level-0 block. The map (a node and a bucket per item; 22 bytes a
+// frame less resident at 300k frames, docs/performance.md) is dropped after every insertion and
+// load.
 void forget_labels(hnswlib::HierarchicalNSW<float>& graph) {
   std::unordered_map<hnswlib::labeltype, hnswlib::tableint>().swap(graph.label_lookup_);
 }
