@@ -1,7 +1,8 @@
 // `ratslam tune`: search a declared space of settings on a calibration set (a reference and a
-// query traversal with ground truth), choose on the first part of the queries, report on the
-// rest, and write the chosen INI and a report (host/tune/). For batch schedulers the same work
-// splits into --trials-out (the trial list), --run-trial K (one trial) and --merge (the pick).
+// query traversal, or one sequence that revisits itself, with ground truth), choose on the first
+// part of the queries, report on the rest, and write the chosen INI and a report (host/tune/). For
+// batch schedulers the same work splits into --trials-out (the trial list), --run-trial K (one
+// trial) and --merge (the pick).
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -20,6 +21,7 @@
 #include "io/frame_source.hpp"
 #include "io/output_folder.hpp"
 #include "tune/calibration.hpp"
+#include "tune/sequence_calibration.hpp"
 #include "tune/tune_report.hpp"
 #include "tune/tune_spec.hpp"
 
@@ -35,8 +37,9 @@ using Clock = std::chrono::steady_clock;
 constexpr const char* kTuneDefaultPreset = "gardens_point";
 
 struct TuneArguments {
-  std::string reference_dir, query_dir, ground_truth, space_file, out_dir;
+  std::string reference_dir, query_dir, images_dir, ground_truth, space_file, out_dir;
   long long tolerance = -1;
+  long long min_gap = 10;
   double split = 0.5;
   std::string frontend = "raw";
   ConfigChoice config;
@@ -60,18 +63,26 @@ nlohmann::json read_json(const std::string& path) {
 }
 
 tune::TuneSpec spec_of(const TuneArguments& args) {
-  if (args.reference_dir.empty() || args.query_dir.empty() || args.ground_truth.empty())
-    throw InputError("tune needs --reference, --query and --ground-truth (or --trials FILE)");
+  const bool one_sequence = !args.images_dir.empty();
+  if (one_sequence && (!args.reference_dir.empty() || !args.query_dir.empty()))
+    throw InputError("tune: give --images (one sequence) or --reference and --query, not both");
+  if ((!one_sequence && (args.reference_dir.empty() || args.query_dir.empty())) ||
+      args.ground_truth.empty())
+    throw InputError(
+        "tune needs --reference, --query and --ground-truth, or --images and --ground-truth "
+        "(or --trials FILE)");
   tune::TuneSpec spec;
   LabelledConfig base = args.config.resolve_one(kTuneDefaultPreset);
   spec.base = tune::tune_base_config(base.config);
   spec.base_label = base.label;
   spec.default_frontend = args.frontend;
-  spec.set.reference_images = list_image_folder(args.reference_dir);
-  spec.set.query_images = list_image_folder(args.query_dir);
+  if (!one_sequence) spec.set.reference_images = list_image_folder(args.reference_dir);
+  spec.set.query_images = list_image_folder(one_sequence ? args.images_dir : args.query_dir);
   spec.set.ground_truth = args.ground_truth;
   spec.set.tolerance = args.tolerance;
   spec.set.split = args.split;
+  spec.set.min_gap = static_cast<std::size_t>(args.min_gap);
+  if (one_sequence) tune::split_one_sequence(spec.set);  // reads the ground truth now
   spec.set.choose_queries();  // a split that leaves a part empty fails now
   spec.space = args.space_file.empty() ? tune::default_search_space()
                                        : tune::load_search_space(args.space_file);
@@ -152,9 +163,15 @@ void execute(const TuneArguments& args) {
         throw InputError("--merge: no " + trial_file_name(k) + " in the folders given (trial " +
                          std::to_string(k) + ", " + trials[k].label() + ")");
   } else {
-    spdlog::info("tune: {} trials on {} references and {} queries (choose: the first {}), base {}",
-                 trials.size(), spec.set.reference_images.size(), spec.set.query_images.size(),
-                 spec.set.choose_queries(), spec.base_label);
+    if (spec.set.one_sequence())
+      spdlog::info("tune: {} trials on one sequence of {} frames (choose: the first {}), base {}",
+                   trials.size(), spec.set.query_images.size(), spec.set.choose_queries(),
+                   spec.base_label);
+    else
+      spdlog::info(
+          "tune: {} trials on {} references and {} queries (choose: the first {}), base {}",
+          trials.size(), spec.set.reference_images.size(), spec.set.query_images.size(),
+          spec.set.choose_queries(), spec.base_label);
     results = tune::run_trials(spec.set, trials, spec.base, spec.default_frontend);
   }
   write_outputs(args, spec, results, std::chrono::duration<double>(Clock::now() - start).count());
@@ -168,19 +185,31 @@ void add_tune_command(CLI::App& app) {
   auto args = std::make_shared<TuneArguments>();
   CLI::App* cmd = app.add_subcommand(
       "tune",
-      "Search a space of settings on a calibration set (reference + query traversals with "
-      "ground truth): choose on the first part of the queries, report on the rest, write the "
-      "chosen INI and a report");
+      "Search a space of settings on a calibration set (reference + query traversals, or one "
+      "sequence that revisits itself, with ground truth): choose on the first part of the "
+      "queries, report on the rest, write the chosen INI and a report");
   cmd->add_option("--reference", args->reference_dir, "reference image folder (natural order)");
   cmd->add_option("--query", args->query_dir, "query image folder (natural order)");
+  cmd->add_option("--images", args->images_dir,
+                  "instead of --reference and --query: one sequence that revisits itself "
+                  "(natural order), each frame matched online against the earlier ones as "
+                  "`ratslam eval --sequence` does");
   cmd->add_option("--ground-truth", args->ground_truth,
-                  "correspondence CSV (index,<reference folder>,<query folder>,...)")
+                  "correspondence CSV (index,<reference folder>,<query folder>,...); with "
+                  "--images a pair list CSV (query_image,matching_image) or an N x N matrix image")
       ->check(CLI::ExistingFile);
   cmd->add_option("--tolerance", args->tolerance,
-                  "places either side that still count as the true place (default 3)")
+                  "places either side that still count as the true place (default 3; 0 with "
+                  "--images)")
       ->check(CLI::Range(0LL, 100000LL));
+  cmd->add_option("--min-gap", args->min_gap,
+                  "with --images: a frame closes a loop only onto frames at least this many "
+                  "earlier (as eval's --min-gap)")
+      ->capture_default_str()
+      ->check(CLI::Range(0LL, 1000000LL));
   cmd->add_option("--split", args->split,
-                  "fraction of the queries, from the first, that chooses; the rest reports")
+                  "fraction of the queries (with --images: of the frames with a true place), "
+                  "from the first, that chooses; the rest reports")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 0.99));
   cmd->add_option("--space", args->space_file,

@@ -15,6 +15,7 @@
 #include "io/frame_source.hpp"
 #include "registry/frontend_registry.hpp"
 #include "sequence_matching/batch_sequence_matcher.hpp"
+#include "tune/sequence_calibration.hpp"
 
 namespace ratslam::tune {
 namespace {
@@ -49,6 +50,13 @@ std::shared_ptr<const EncodedSet> encode_set(const CalibrationSet& set, const st
 }  // namespace
 
 std::size_t CalibrationSet::choose_queries() const {
+  if (one_sequence()) {
+    if (choose_frames == 0 || choose_frames >= query_images.size())
+      throw std::invalid_argument("tune: the one-sequence split (" + std::to_string(choose_frames) +
+                                  " of " + std::to_string(query_images.size()) +
+                                  " frames choose) leaves one part empty");
+    return choose_frames;
+  }
   if (!(split > 0.0 && split < 1.0))
     throw std::invalid_argument("tune: the split must lie strictly between 0 and 1, not " +
                                 std::to_string(split));
@@ -124,6 +132,7 @@ PartScores score_part(const EncodedSet& encoded, std::size_t first_query, std::s
 
 TrialResult run_trial(const CalibrationSet& set, const Trial& trial, const SystemConfig& base,
                       const std::string& default_frontend, EncodingCache* cache) {
+  if (set.one_sequence()) return run_sequence_trial(set, trial, base, default_frontend);
   const auto start = Clock::now();
   TrialResult r;
   r.index = trial.index;
@@ -158,10 +167,11 @@ TrialResult run_trial(const CalibrationSet& set, const Trial& trial, const Syste
 std::vector<TrialResult> run_trials(const CalibrationSet& set, const std::vector<Trial>& trials,
                                     const SystemConfig& base, const std::string& default_frontend) {
   EncodingCache cache;
-  // Every distinct encoding first, one after another (each on all cores): a trial task that
+  // Every distinct encoding first (pairs only: a one-sequence trial runs the online view cells,
+  // which encode as they go), one after another (each on all cores): a trial task that
   // waited inside another's encoding would hold its thread idle, or, stolen by the encoding
   // thread itself, wait on its own call_once.
-  for (const Trial& t : trials) {
+  for (const Trial& t : set.one_sequence() ? std::vector<Trial>{} : trials) {
     try {
       cache.get(set, t.frontend(default_frontend), t.config(base));
     } catch (const ConfigError&) {

@@ -1,12 +1,14 @@
 // The calibration set of `ratslam tune` and one trial's scores on it.
 //
 // A calibration set is a reference traversal and a query traversal with ground truth (the
-// `ratslam match` inputs). Its queries are split in two at `split` (a fraction of the query
-// count): the first part (queries 0 .. m-1) chooses, the second (m .. n-1) reports. Each part is
-// matched as a traversal of its own against all the references, so nothing of the report part
-// (not even as the earlier frames of a sequence, nor in the contrast enhancement, which runs
-// along the references) reaches a score of the choose part. The scores are `ratslam match`'s:
-// the batch sequence matcher and its uniqueness sweep against the ground truth.
+// `ratslam match` inputs), or one sequence that revisits itself (sequence_calibration.hpp: the
+// `ratslam eval` inputs of one folder; what follows here is the pair form). Its queries are split
+// in two at `split` (a fraction of the query count): the first part (queries 0 .. m-1) chooses, the
+// second (m .. n-1) reports. Each part is matched as a traversal of its own against all the
+// references, so nothing of the report part (not even as the earlier frames of a sequence, nor in
+// the contrast enhancement, which runs along the references) reaches a score of the choose part.
+// The scores are `ratslam match`'s: the batch sequence matcher and its uniqueness sweep against the
+// ground truth.
 #pragma once
 
 #include <cstddef>
@@ -25,14 +27,22 @@
 namespace ratslam::tune {
 
 struct CalibrationSet {
-  std::vector<std::string> reference_images;  //!< full paths, in order
-  std::vector<std::string> query_images;      //!< full paths, in order
-  std::string ground_truth;                   //!< correspondence CSV (match --ground-truth)
-  long long tolerance = -1;                   //!< places either side; < 0: 3
-  double split = 0.5;  //!< fraction of the queries (from the first) that chooses, in (0, 1)
+  std::vector<std::string> reference_images;  //!< full paths, in order; empty: one sequence
+  std::vector<std::string> query_images;      //!< full paths, in order (one sequence: its frames)
+  //! Pairs: correspondence CSV (match --ground-truth). One sequence: a pair list CSV or a matrix
+  //! image, as `eval --ground-truth` reads them for one folder.
+  std::string ground_truth;
+  long long tolerance = -1;  //!< places either side; < 0: 3 for pairs, 0 for one sequence
+  double split = 0.5;        //!< fraction of the queries (from the first) that chooses, in (0, 1)
+  //! One sequence: frame q may close a loop onto frames at least min_gap earlier (eval's
+  //! --min-gap).
+  std::size_t min_gap = 10;
+  //! One sequence: frames 0 .. choose_frames-1 choose (split_one_sequence sets it).
+  std::size_t choose_frames = 0;
 
-  //! m: the queries 0 .. m-1 choose. Throws std::invalid_argument for a split that leaves a
-  //! part empty.
+  bool one_sequence() const { return reference_images.empty(); }
+  //! m: the queries 0 .. m-1 choose (one sequence: the frames). Throws std::invalid_argument for
+  //! a split that leaves a part empty.
   std::size_t choose_queries() const;
 };
 

@@ -51,14 +51,27 @@ std::string report_md(const TuneSpec& spec, const std::vector<TrialResult>& resu
   const TrialResult& c = results[chosen];
   const std::size_t m = spec.set.choose_queries();
   std::ostringstream out;
-  out << "# ratslam tune\n\n"
-      << spec.set.reference_images.size() << " references, " << spec.set.query_images.size()
-      << " queries; base configuration " << spec.base_label << "; " << results.size()
-      << " trials in " << fixed3(seconds) << " s.\n\n"
-      << "**Split.** Queries 0.." << m - 1 << " choose (matched alone against every reference), "
-      << "queries " << m << ".." << spec.set.query_images.size() - 1
-      << " report (matched alone too); the pick reads the choose part only.\n\n"
-      << "**Chosen:** trial " << c.index << ", " << c.label << " (front end " << c.frontend
+  out << "# ratslam tune\n\n";
+  if (spec.set.one_sequence())
+    out << "One sequence of " << spec.set.query_images.size()
+        << " frames revisiting itself (loops at least " << spec.set.min_gap
+        << " frames back); base configuration " << spec.base_label << "; " << results.size()
+        << " trials in " << fixed3(seconds) << " s.\n\n"
+        << "**Split.** Frames 0.." << m - 1 << " choose, frames " << m << ".."
+        << spec.set.query_images.size() - 1 << " report ("
+        << c.choose.curve.front().counts.positives << " and "
+        << c.report.curve.front().counts.positives
+        << " frames with a true place): each frame is matched online against the earlier "
+           "frames only, so no report frame reaches a choice; the pick reads the choose part "
+           "only.\n\n";
+  else
+    out << spec.set.reference_images.size() << " references, " << spec.set.query_images.size()
+        << " queries; base configuration " << spec.base_label << "; " << results.size()
+        << " trials in " << fixed3(seconds) << " s.\n\n"
+        << "**Split.** Queries 0.." << m - 1 << " choose (matched alone against every reference), "
+        << "queries " << m << ".." << spec.set.query_images.size() - 1
+        << " report (matched alone too); the pick reads the choose part only.\n\n";
+  out << "**Chosen:** trial " << c.index << ", " << c.label << " (front end " << c.frontend
       << "), uniqueness threshold " << c.choose.summary.threshold_at_best_f1 << ": choose best F1 "
       << fixed3(c.choose.summary.best_f1) << "; report F1 at that threshold "
       << fixed3(c.report_at_chosen_threshold.f1) << " (P "
@@ -130,6 +143,7 @@ void write_tune_outputs(const std::string& out, const TuneSpec& spec,
       {"chosen_frontend", c.frontend},
       {"chosen_settings", c.label},
       {"chosen_threshold", c.choose.summary.threshold_at_best_f1},
+      {"one_sequence", spec.set.one_sequence()},
       {"choose_queries", spec.set.choose_queries()},
       {"report_queries", spec.set.query_images.size() - spec.set.choose_queries()},
       {"choose_best_f1", c.choose.summary.best_f1},

@@ -1,6 +1,8 @@
 // The spec and the trial results as JSON.
 #include "tune/tune_spec.hpp"
 
+#include <stdexcept>
+
 #include "config/ini_config.hpp"
 
 namespace ratslam::tune {
@@ -68,6 +70,8 @@ json spec_json(const TuneSpec& spec) {
           {"ground_truth", spec.set.ground_truth},
           {"tolerance", spec.set.tolerance},
           {"split", spec.set.split},
+          {"min_gap", spec.set.min_gap},
+          {"choose_frames", spec.set.choose_frames},
           {"base_config", format_ini_config(spec.base)},
           {"base_label", spec.base_label},
           {"default_frontend", spec.default_frontend},
@@ -83,6 +87,10 @@ TuneSpec spec_from_json(const json& j) {
     s.set.ground_truth = j.at("ground_truth").get<std::string>();
     s.set.tolerance = j.at("tolerance").get<long long>();
     s.set.split = j.at("split").get<double>();
+    // One-sequence sets (no reference images) carry their split; pair lists may lack both.
+    s.set.min_gap = j.value("min_gap", s.set.min_gap);
+    s.set.choose_frames = j.value("choose_frames", s.set.choose_frames);
+    if (s.set.one_sequence()) s.set.choose_queries();  // a split that leaves a part empty
     s.base =
         parse_ini_config(j.at("base_config").get<std::string>(), "the trials file's base_config");
     s.base_label = j.at("base_label").get<std::string>();
@@ -94,6 +102,8 @@ TuneSpec spec_from_json(const json& j) {
   } catch (const json::exception& e) {
     throw SearchSpaceError(std::string("trials file: ") + e.what());
   } catch (const ConfigError& e) {
+    throw SearchSpaceError(std::string("trials file: ") + e.what());
+  } catch (const std::invalid_argument& e) {
     throw SearchSpaceError(std::string("trials file: ") + e.what());
   }
 }

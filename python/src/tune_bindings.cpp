@@ -13,6 +13,7 @@
 #include "io/frame_source.hpp"
 #include "io/output_folder.hpp"
 #include "tune/calibration.hpp"
+#include "tune/sequence_calibration.hpp"
 #include "tune/tune_report.hpp"
 #include "tune/tune_spec.hpp"
 
@@ -46,10 +47,15 @@ class TuneTrials {
 };
 
 tune::TuneSpec make_spec(const std::string& reference, const std::string& query,
-                         const std::string& ground_truth, const std::string& space,
-                         const std::string& config, const std::string& preset,
-                         const std::string& frontend, double split, long long tolerance) {
+                         const std::string& images, const std::string& ground_truth,
+                         const std::string& space, const std::string& config,
+                         const std::string& preset, const std::string& frontend, double split,
+                         long long tolerance, std::size_t min_gap) {
   tune::TuneSpec spec;
+  if (!images.empty() && (!reference.empty() || !query.empty()))
+    throw py::value_error("give images= (one sequence) or reference and query, not both");
+  if (images.empty() && (reference.empty() || query.empty()))
+    throw py::value_error("give reference and query, or images= (one sequence)");
   if (!config.empty() && !preset.empty())
     throw py::value_error("give config= or preset=, not both");
   spec.base = tune::tune_base_config(config.empty()
@@ -57,11 +63,13 @@ tune::TuneSpec make_spec(const std::string& reference, const std::string& query,
                                          : load_ini_config(config));
   spec.base_label = config.empty() ? (preset.empty() ? "gardens_point" : preset) : config;
   spec.default_frontend = frontend;
-  spec.set.reference_images = list_image_folder(reference);
-  spec.set.query_images = list_image_folder(query);
+  if (images.empty()) spec.set.reference_images = list_image_folder(reference);
+  spec.set.query_images = list_image_folder(images.empty() ? query : images);
   spec.set.ground_truth = ground_truth;
   spec.set.tolerance = tolerance;
   spec.set.split = split;
+  spec.set.min_gap = min_gap;
+  if (!images.empty()) tune::split_one_sequence(spec.set);
   spec.set.choose_queries();
   spec.space = space.empty() ? tune::default_search_space() : tune::load_search_space(space);
   return spec;
@@ -84,9 +92,9 @@ void bind_tune(py::module_& m) {
       [](const std::string& reference, const std::string& query, const std::string& ground_truth,
          const std::string& out_dir, const std::string& space, const std::string& config,
          const std::string& preset, const std::string& frontend, double split, long long tolerance,
-         const py::object& client, bool overwrite) {
-        const tune::TuneSpec spec = make_spec(reference, query, ground_truth, space, config, preset,
-                                              frontend, split, tolerance);
+         const py::object& client, bool overwrite, const std::string& images, std::size_t min_gap) {
+        const tune::TuneSpec spec = make_spec(reference, query, images, ground_truth, space, config,
+                                              preset, frontend, split, tolerance, min_gap);
         const std::vector<tune::Trial> trials =
             tune::enumerate_trials(spec.space, spec.base, spec.default_frontend);
         OutputFolder folder(out_dir, tune::tune_output_files(), overwrite);
@@ -119,10 +127,12 @@ void bind_tune(py::module_& m) {
       py::arg("reference"), py::arg("query"), py::arg("ground_truth"), py::arg("out_dir"),
       py::arg("space") = "", py::arg("config") = "", py::arg("preset") = "",
       py::arg("frontend") = "raw", py::arg("split") = 0.5, py::arg("tolerance") = -1,
-      py::arg("client") = py::none(), py::arg("overwrite") = false,
+      py::arg("client") = py::none(), py::arg("overwrite") = false, py::arg("images") = "",
+      py::arg("min_gap") = 10,
       R"(`ratslam tune` from Python: search a space (space: INI/JSON file; '' the default) on a
-reference and a query folder with ground truth, choose on the first `split` of the queries,
-report on the rest, write chosen.ini, trials.csv, report.md, ... into out_dir. config / preset:
+reference and a query folder with ground truth (or, with reference = query = '' and images=, one
+sequence that revisits itself, loops at least min_gap frames back, as `ratslam tune --images`),
+choose on the first `split` of the queries, report on the rest, write chosen.ini, trials.csv, report.md, ... into out_dir. config / preset:
 the base configuration (default preset gardens_point). client: a dask.distributed Client: the
 trials run on its workers (each a TuneTrials call), the pick here, the same as without one.
 Returns {'chosen_trial', 'chosen_frontend', 'chosen_settings', 'chosen_threshold', ...}.)");

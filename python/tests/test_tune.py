@@ -60,3 +60,27 @@ def test_dask_cluster_picks_as_the_local_path(route):
     assert (route / "dask" / "chosen.ini").read_text() == \
         (route / "local" / "chosen.ini").read_text()
     assert (route / "dask" / "trials.csv").read_text().count("\n") == 5
+
+
+def test_tune_one_sequence_revisiting_itself(route):
+    """images=: the reference's frames then the query's in one folder, a pair list; the split
+    comes after half of the revisit frames."""
+    seq = route / "seq"
+    seq.mkdir()
+    pairs = ["query_image,matching_image"]
+    for f in range(60):
+        src = route / ("ref" if f < 30 else "qry") / ("img%02d.pgm" % (f % 30))
+        (seq / ("f%02d.pgm" % f)).write_bytes(src.read_bytes())
+        if f >= 30:
+            pairs.append("f%02d.pgm,f%02d.pgm" % (f, f - 30))
+    (route / "pairs.csv").write_text("\n".join(pairs) + "\n")
+    summary = ratslam.tune("", "", str(route / "pairs.csv"), str(route / "one"),
+                           images=str(seq), min_gap=10, space=str(route / "space.ini"),
+                           config=str(route / "tiny.ini"))
+    assert summary["trials"] == 4
+    report = (route / "one" / "report.md").read_text()
+    assert "One sequence of 60 frames" in report
+    assert "Frames 0..44 choose" in report
+    with pytest.raises(ValueError, match="not both"):
+        ratslam.tune(str(route / "ref"), "", str(route / "pairs.csv"), str(route / "x"),
+                     images=str(seq))

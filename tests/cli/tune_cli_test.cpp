@@ -3,6 +3,7 @@
 // problem.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -95,6 +96,58 @@ TEST_F(TuneCli, BadSpaceIsNamed) {
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("speed_min"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("trial 1"), std::string::npos) << r.output;
+}
+
+// One sequence that revisits itself (--images): a route of 60 frames (12 looks, each shown
+// several times, runs of 3 unique) driven twice in one folder, with a pair list; the split after
+// half the revisit frames, the same trials through the batch path, and the two forms of input
+// refused together.
+TEST_F(TuneCli, OneSequenceRevisitingItself) {
+  const ratslam::test::RepeatingRoute route = ratslam::test::make_repeating_route(60, 12, 3);
+  const fs::path loop = dir_.path() / "loop";
+  fs::create_directories(loop);
+  std::ofstream pairs(dir_.str("pairs.csv"));
+  pairs << "query_image,matching_image\n";
+  auto name = [](int f) {
+    char n[16];
+    std::snprintf(n, sizeof(n), "%03d.png", f);
+    return std::string(n);
+  };
+  for (int f = 0; f < 120; ++f) {
+    // The first pass noisy, the revisit noise-free: no two frames are identical.
+    cv::imwrite((loop / name(f)).string(), f < 60 ? route.queries[f] : route.references[f - 60]);
+    if (f >= 60) pairs << name(f) << "," << name(f - 60) << "\n";
+  }
+  pairs.close();
+  std::ofstream(dir_.str("base_one.ini"))
+      << "[ratslam]\ntemplate_x_size=16\ntemplate_y_size=8\nvt_shift_match=0\n"
+         "vt_step_match=1\nvt_match_threshold=0.001\n[sequence]\nuniqueness_radius=2\n";
+  const std::string inputs = "tune --images " + loop.string() + " --ground-truth " +
+                             dir_.str("pairs.csv") + " --min-gap 10 --config " +
+                             dir_.str("base_one.ini") + " --space " + dir_.str("space.json");
+  const auto local = run_cli_capturing(inputs + " --out " + dir_.str("one"));
+  ASSERT_EQ(local.status, 0) << local.output;
+  const std::string report = read_text(dir_.path() / "one" / "report.md");
+  EXPECT_NE(report.find("One sequence of 120 frames"), std::string::npos) << report;
+  EXPECT_NE(report.find("Frames 0..89 choose, frames 90..119 report (30 and 30"), std::string::npos)
+      << report;
+  const auto summary = nlohmann::json::parse(read_text(dir_.path() / "one" / "summary.json"));
+  EXPECT_TRUE(summary["one_sequence"].get<bool>());
+  EXPECT_GT(summary["choose_best_f1"].get<double>(), 0.8);  // the revisit is found
+
+  const std::string trials = dir_.str("one_trials.json");
+  ASSERT_EQ(run_cli_capturing(inputs + " --trials-out " + trials).status, 0);
+  const auto one = run_cli_capturing("tune --trials " + trials + " --run-trial 1 --out " +
+                                     dir_.str("one_batch"));
+  ASSERT_EQ(one.status, 0) << one.output;
+  const auto batch = nlohmann::json::parse(read_text(dir_.path() / "one_batch" / "trial_1.json"));
+  EXPECT_EQ(batch["choose"], summary["trials"][1]["choose"]);
+  EXPECT_EQ(batch["report"], summary["trials"][1]["report"]);
+
+  const auto both =
+      run_cli_capturing(inputs + " --reference " + route_.reference + " --out " + dir_.str("both"));
+  EXPECT_NE(both.status, 0);
+  EXPECT_NE(both.output.find("not both"), std::string::npos) << both.output;
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "support/expect_error.hpp"
 #include "support/temp_dir.hpp"
 #include "tune/calibration.hpp"
+#include "tune/sequence_calibration.hpp"
 #include "tune/tune_report.hpp"
 #include "tune/tune_spec.hpp"
 
@@ -201,6 +202,124 @@ TEST(Tune, ATrialThatDoesNotFitFailsAlone) {
   EXPECT_TRUE(r[0].error.empty());
   EXPECT_NE(r[1].error.find("longer than the 20 query frames"), std::string::npos) << r[1].error;
   EXPECT_EQ(pick_trial(r), 0u);
+}
+
+// One sequence revisiting itself: places 0 .. kPlaces-1 (a look of their own each), then the
+// same places again (frames kPlaces .. 2 kPlaces-1, other jitter; `report_look_offset` != 0
+// gives the revisit frames of the report part other looks). Ground truth: a pair list, frame
+// kPlaces + p shows frame p's place.
+CalibrationSet make_sequence_set(const test::TempDir& dir, const std::string& folder,
+                                 int report_look_offset) {
+  std::filesystem::create_directories(dir.path() / folder);
+  CalibrationSet set;
+  std::ofstream truth(dir.str("pairs_" + folder + ".csv"));
+  truth << "query_image,matching_image\n";
+  for (int f = 0; f < 2 * kPlaces; ++f) {
+    const int p = f % kPlaces;
+    int look = p;
+    if (f >= kPlaces + kPlaces / 2) look += 100 * report_look_offset;
+    const std::string path = dir.str(folder + "/" + image_name(f));
+    cv::imwrite(path, place_image(look, f < kPlaces ? p : 1000 + p));
+    set.query_images.push_back(path);
+    if (f >= kPlaces) truth << image_name(f) << "," << image_name(p) << "\n";
+  }
+  truth.close();
+  set.ground_truth = dir.str("pairs_" + folder + ".csv");
+  set.min_gap = 10;
+  set.split = 0.5;
+  split_one_sequence(set);
+  return set;
+}
+
+// The frames no sequence decides go to the raw front end (as in eval); a threshold below the
+// jitter keeps it from matching the repeated looks, so what is scored is the sequences'.
+SystemConfig sequence_base() {
+  SystemConfig c = tiny_base();
+  c.view.vt_match_threshold = 0.001;
+  c.sequence.exclude_recent = 10;
+  return c;
+}
+
+// The split is in time, after half of the frames with a true place; changing every report
+// frame changes no score of the choose part (each frame reads only earlier ones), and the
+// report's scores do change.
+TEST(TuneOneSequence, ReportFramesNeverChoose) {
+  test::TempDir dir("ratslam_tune_seq");
+  const CalibrationSet same = make_sequence_set(dir, "seq", 0);
+  const CalibrationSet other = make_sequence_set(dir, "sex", 4);
+  EXPECT_TRUE(same.one_sequence());
+  // 40 revisit frames (40..79); the 20th is frame 59: frames 0..59 choose.
+  EXPECT_EQ(same.choose_queries(), 60u);
+  EXPECT_EQ(sequence_ground_truth(same).tolerance(), 0);
+  const SystemConfig base = sequence_base();
+  const std::vector<Trial> trials = enumerate_trials(tiny_space(), base, "raw");
+  const std::vector<TrialResult> a = run_trials(same, trials, base, "raw");
+  const std::vector<TrialResult> b = run_trials(other, trials, base, "raw");
+  ASSERT_EQ(a.size(), 4u);
+  bool report_differs = false;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_TRUE(a[k].error.empty()) << a[k].error;
+    ASSERT_EQ(a[k].choose.curve.size(), b[k].choose.curve.size());
+    for (std::size_t i = 0; i < a[k].choose.curve.size(); ++i) {
+      EXPECT_EQ(a[k].choose.curve[i].counts.true_matches, b[k].choose.curve[i].counts.true_matches);
+      EXPECT_EQ(a[k].choose.curve[i].counts.false_matches,
+                b[k].choose.curve[i].counts.false_matches);
+      EXPECT_EQ(a[k].choose.curve[i].counts.positives, 20u);
+      EXPECT_EQ(a[k].report.curve[i].counts.positives, 20u);
+    }
+    report_differs = report_differs || a[k].report.summary.best_f1 != b[k].report.summary.best_f1;
+  }
+  EXPECT_TRUE(report_differs);
+  EXPECT_EQ(pick_trial(a), pick_trial(b));
+  // The revisit is found: the pick is good on both parts of the unchanged set.
+  const TrialResult& chosen = a[pick_trial(a)];
+  EXPECT_GT(chosen.choose.summary.best_f1, 0.8);
+  EXPECT_GT(chosen.report_at_chosen_threshold.f1, 0.8);
+  EXPECT_EQ(chosen.report.queries, 20u);
+  // The report point is the choose part's threshold's.
+  EXPECT_EQ(chosen.report_at_chosen_threshold.threshold,
+            chosen.choose.summary.threshold_at_best_f1);
+}
+
+TEST(TuneOneSequence, SpecThroughJsonAndBadSplits) {
+  test::TempDir dir("ratslam_tune_seq");
+  TuneSpec spec;
+  spec.set = make_sequence_set(dir, "seq", 0);
+  spec.set.min_gap = 12;
+  spec.base = sequence_base();
+  spec.space = tiny_space();
+  const TuneSpec back = spec_from_json(nlohmann::json::parse(spec_json(spec).dump()));
+  EXPECT_TRUE(back.set.one_sequence());
+  EXPECT_EQ(back.set.min_gap, 12u);
+  EXPECT_EQ(back.set.choose_queries(), spec.set.choose_queries());
+  const Trial t = enumerate_trials(back.space, back.base, "raw").front();
+  const TrialResult a = run_trial(spec.set, t, spec.base, "raw", nullptr);
+  const TrialResult b = run_trial(back.set, t, back.base, "raw", nullptr);
+  EXPECT_EQ(a.choose.summary.best_f1, b.choose.summary.best_f1);
+  EXPECT_EQ(a.report_at_chosen_threshold.f1, b.report_at_chosen_threshold.f1);
+  write_tune_outputs(dir.str(), spec, {a}, 0, 1.0);
+  std::ifstream report(dir.str("report.md"));
+  const std::string text((std::istreambuf_iterator<char>(report)), {});
+  EXPECT_NE(text.find("One sequence of 80 frames"), std::string::npos) << text;
+
+  // A trials file whose split leaves a part empty, a loop gap no frame can have, a sequence
+  // longer than the choose part.
+  nlohmann::json j = spec_json(spec);
+  j["choose_frames"] = 80;
+  test::expect_error_mentioning<SearchSpaceError>([&] { spec_from_json(j); },
+                                                  {"trials file", "leaves one part empty"});
+  CalibrationSet far = spec.set;
+  far.min_gap = 100;
+  test::expect_error_mentioning<std::invalid_argument>([&] { split_one_sequence(far); },
+                                                       {"0 frame(s) with a true place", "100"});
+  const SearchSpace longer = parse_search_space_ini("[space]\nsequence.length = 4, 70\n", "s");
+  SystemConfig wide = sequence_base();
+  wide.sequence.exclude_recent = 70;
+  const std::vector<TrialResult> r =
+      run_trials(spec.set, enumerate_trials(longer, wide, "raw"), wide, "raw");
+  EXPECT_TRUE(r[0].error.empty()) << r[0].error;
+  EXPECT_NE(r[1].error.find("longer than the 60 frames of the choose part"), std::string::npos)
+      << r[1].error;
 }
 
 }  // namespace
