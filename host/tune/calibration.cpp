@@ -130,17 +130,24 @@ PartScores score_part(const EncodedSet& encoded, std::size_t first_query, std::s
   return s;
 }
 
+TrialSetup set_up_trial(const Trial& trial, const SystemConfig& base,
+                        const std::string& default_frontend) {
+  TrialSetup s;
+  s.result.index = trial.index;
+  s.result.label = trial.label();
+  s.result.frontend = trial.frontend(default_frontend);
+  s.config = trial.config(base);
+  s.config.sequence.exclude_recent =
+      std::max(s.config.sequence.exclude_recent, s.config.sequence.length);
+  s.config.sequence.validate();
+  return s;
+}
+
 TrialResult run_trial(const CalibrationSet& set, const Trial& trial, const SystemConfig& base,
                       const std::string& default_frontend, EncodingCache* cache) {
   if (set.one_sequence()) return run_sequence_trial(set, trial, base, default_frontend);
   const auto start = Clock::now();
-  TrialResult r;
-  r.index = trial.index;
-  r.label = trial.label();
-  r.frontend = trial.frontend(default_frontend);
-  SystemConfig config = trial.config(base);
-  config.sequence.exclude_recent = std::max(config.sequence.exclude_recent, config.sequence.length);
-  config.sequence.validate();
+  auto [r, config] = set_up_trial(trial, base, default_frontend);
   const std::size_t m = set.choose_queries();
   try {
     // Each part must hold a whole sequence, and the window must fit the references.

@@ -90,6 +90,15 @@ class EncodingCache {
 //! The key an encoding is shared under.
 std::string encoding_key(const std::string& frontend, const SystemConfig& config);
 
+//! A trial before it is scored: its result's index, label and front end, and its configuration
+//! (`base` with the trial's settings, exclude_recent raised to L as `ratslam match` does).
+struct TrialSetup {
+  TrialResult result;
+  SystemConfig config;
+};
+TrialSetup set_up_trial(const Trial& trial, const SystemConfig& base,
+                        const std::string& default_frontend);
+
 //! Runs trial `trial` (front end default `default_frontend`) on `set`: its configuration is
 //! `base` with the trial's settings; exclude_recent is raised to L as `ratslam match` does. A
 //! trial whose settings do not fit the data (a sequence longer than a part, an enhancement window

@@ -69,13 +69,7 @@ void split_one_sequence(CalibrationSet& set) {
 TrialResult run_sequence_trial(const CalibrationSet& set, const Trial& trial,
                                const SystemConfig& base, const std::string& default_frontend) {
   const auto start = Clock::now();
-  TrialResult r;
-  r.index = trial.index;
-  r.label = trial.label();
-  r.frontend = trial.frontend(default_frontend);
-  SystemConfig config = trial.config(base);
-  config.sequence.exclude_recent = std::max(config.sequence.exclude_recent, config.sequence.length);
-  config.validate();
+  auto [r, config] = set_up_trial(trial, base, default_frontend);
   const std::size_t c = set.choose_queries();
   const std::size_t n = set.query_images.size();
   if (static_cast<std::size_t>(config.sequence.length) > c) {

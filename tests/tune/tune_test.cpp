@@ -125,6 +125,25 @@ TEST(SearchSpace, ProductOrderAndFiles) {
                                                   {"raw+semantic", "sequences"});
 }
 
+// Trials `a` and `b` of two sets that differ only in the report part: every choose score is the
+// same (checked here); returns whether some report score differs (so the check can fail).
+bool same_choose_scores_other_report(const std::vector<TrialResult>& a,
+                                     const std::vector<TrialResult>& b) {
+  bool report_differs = false;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_TRUE(a[k].error.empty()) << a[k].error;
+    EXPECT_EQ(a[k].choose.curve.size(), b[k].choose.curve.size()) << k;
+    for (std::size_t i = 0; i < std::min(a[k].choose.curve.size(), b[k].choose.curve.size()); ++i) {
+      EXPECT_EQ(a[k].choose.curve[i].threshold, b[k].choose.curve[i].threshold);
+      EXPECT_EQ(a[k].choose.curve[i].counts.true_matches, b[k].choose.curve[i].counts.true_matches);
+      EXPECT_EQ(a[k].choose.curve[i].counts.false_matches,
+                b[k].choose.curve[i].counts.false_matches);
+    }
+    report_differs = report_differs || a[k].report.summary.best_f1 != b[k].report.summary.best_f1;
+  }
+  return report_differs;
+}
+
 // The property the split promises: changing every query of the report part changes no score of
 // the choose part, hence no choice; the report scores do change (the test can fail).
 TEST(Tune, ReportPartNeverChooses) {
@@ -136,19 +155,7 @@ TEST(Tune, ReportPartNeverChooses) {
   const std::vector<TrialResult> a = run_trials(same, trials, base, "raw");
   const std::vector<TrialResult> b = run_trials(other, trials, base, "raw");
   ASSERT_EQ(a.size(), 4u);
-  bool report_differs = false;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    ASSERT_TRUE(a[k].error.empty()) << a[k].error;
-    ASSERT_EQ(a[k].choose.curve.size(), b[k].choose.curve.size()) << k;
-    for (std::size_t i = 0; i < a[k].choose.curve.size(); ++i) {
-      EXPECT_EQ(a[k].choose.curve[i].threshold, b[k].choose.curve[i].threshold);
-      EXPECT_EQ(a[k].choose.curve[i].counts.true_matches, b[k].choose.curve[i].counts.true_matches);
-      EXPECT_EQ(a[k].choose.curve[i].counts.false_matches,
-                b[k].choose.curve[i].counts.false_matches);
-    }
-    report_differs = report_differs || a[k].report.summary.best_f1 != b[k].report.summary.best_f1;
-  }
-  EXPECT_TRUE(report_differs);
+  EXPECT_TRUE(same_choose_scores_other_report(a, b));
   EXPECT_EQ(pick_trial(a), pick_trial(b));
   // The sequences find this route: the pick is good on both parts of the unchanged set.
   const TrialResult& chosen = a[pick_trial(a)];
@@ -256,20 +263,12 @@ TEST(TuneOneSequence, ReportFramesNeverChoose) {
   const std::vector<TrialResult> a = run_trials(same, trials, base, "raw");
   const std::vector<TrialResult> b = run_trials(other, trials, base, "raw");
   ASSERT_EQ(a.size(), 4u);
-  bool report_differs = false;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    ASSERT_TRUE(a[k].error.empty()) << a[k].error;
-    ASSERT_EQ(a[k].choose.curve.size(), b[k].choose.curve.size());
-    for (std::size_t i = 0; i < a[k].choose.curve.size(); ++i) {
-      EXPECT_EQ(a[k].choose.curve[i].counts.true_matches, b[k].choose.curve[i].counts.true_matches);
-      EXPECT_EQ(a[k].choose.curve[i].counts.false_matches,
-                b[k].choose.curve[i].counts.false_matches);
-      EXPECT_EQ(a[k].choose.curve[i].counts.positives, 20u);
-      EXPECT_EQ(a[k].report.curve[i].counts.positives, 20u);
+  EXPECT_TRUE(same_choose_scores_other_report(a, b));
+  for (const TrialResult& r : a)
+    for (std::size_t i = 0; i < r.choose.curve.size(); ++i) {
+      EXPECT_EQ(r.choose.curve[i].counts.positives, 20u);
+      EXPECT_EQ(r.report.curve[i].counts.positives, 20u);
     }
-    report_differs = report_differs || a[k].report.summary.best_f1 != b[k].report.summary.best_f1;
-  }
-  EXPECT_TRUE(report_differs);
   EXPECT_EQ(pick_trial(a), pick_trial(b));
   // The revisit is found: the pick is good on both parts of the unchanged set.
   const TrialResult& chosen = a[pick_trial(a)];
