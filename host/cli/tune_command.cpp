@@ -37,7 +37,9 @@ using Clock = std::chrono::steady_clock;
 constexpr const char* kTuneDefaultPreset = "gardens_point";
 
 struct TuneArguments {
-  std::string reference_dir, query_dir, images_dir, ground_truth, space_file, out_dir;
+  // Repeatable: pairs by order, then the one-sequence sets; one ground truth for all or one each.
+  std::vector<std::string> reference_dirs, query_dirs, images_dirs, ground_truths;
+  std::string space_file, out_dir;
   long long tolerance = -1;
   long long min_gap = 10;
   double split = 0.5;
@@ -63,27 +65,41 @@ nlohmann::json read_json(const std::string& path) {
 }
 
 tune::TuneSpec spec_of(const TuneArguments& args) {
-  const bool one_sequence = !args.images_dir.empty();
-  if (one_sequence && (!args.reference_dir.empty() || !args.query_dir.empty()))
-    throw InputError("tune: give --images (one sequence) or --reference and --query, not both");
-  if ((!one_sequence && (args.reference_dir.empty() || args.query_dir.empty())) ||
-      args.ground_truth.empty())
+  if (args.reference_dirs.size() != args.query_dirs.size())
+    throw InputError("tune: " + std::to_string(args.reference_dirs.size()) + " --reference and " +
+                     std::to_string(args.query_dirs.size()) +
+                     " --query folders: give them in pairs");
+  const std::size_t sets = args.reference_dirs.size() + args.images_dirs.size();
+  if (sets == 0 || args.ground_truths.empty())
     throw InputError(
         "tune needs --reference, --query and --ground-truth, or --images and --ground-truth "
         "(or --trials FILE)");
+  if (args.ground_truths.size() != 1 && args.ground_truths.size() != sets)
+    throw InputError("tune: " + std::to_string(args.ground_truths.size()) +
+                     " --ground-truth files for " + std::to_string(sets) +
+                     " calibration sets: give one for all, or one per set (pairs first)");
   tune::TuneSpec spec;
   LabelledConfig base = args.config.resolve_one(kTuneDefaultPreset);
   spec.base = tune::tune_base_config(base.config);
   spec.base_label = base.label;
   spec.default_frontend = args.frontend;
-  if (!one_sequence) spec.set.reference_images = list_image_folder(args.reference_dir);
-  spec.set.query_images = list_image_folder(one_sequence ? args.images_dir : args.query_dir);
-  spec.set.ground_truth = args.ground_truth;
-  spec.set.tolerance = args.tolerance;
-  spec.set.split = args.split;
-  spec.set.min_gap = static_cast<std::size_t>(args.min_gap);
-  if (one_sequence) tune::split_one_sequence(spec.set);  // reads the ground truth now
-  spec.set.choose_queries();  // a split that leaves a part empty fails now
+  for (std::size_t k = 0; k < sets; ++k) {
+    tune::CalibrationSet set;
+    const bool pair = k < args.reference_dirs.size();
+    if (pair) {
+      set.reference_images = list_image_folder(args.reference_dirs[k]);
+      set.query_images = list_image_folder(args.query_dirs[k]);
+    } else {
+      set.query_images = list_image_folder(args.images_dirs[k - args.reference_dirs.size()]);
+    }
+    set.ground_truth = args.ground_truths[args.ground_truths.size() == 1 ? 0 : k];
+    set.tolerance = args.tolerance;
+    set.split = args.split;
+    set.min_gap = static_cast<std::size_t>(args.min_gap);
+    if (!pair) tune::split_one_sequence(set);  // reads the ground truth now
+    set.choose_queries();                      // a split that leaves a part empty fails now
+    spec.sets.push_back(std::move(set));
+  }
   spec.space = args.space_file.empty() ? tune::default_search_space()
                                        : tune::load_search_space(args.space_file);
   return spec;
@@ -135,7 +151,7 @@ void execute(const TuneArguments& args) {
                        std::to_string(trials.size() - 1) + ")");
     OutputFolder folder(args.out_dir, {trial_file_name(k)}, args.overwrite);
     const tune::TrialResult r =
-        tune::run_trial(spec.set, trials[k], spec.base, spec.default_frontend, nullptr);
+        tune::run_trial(spec.sets, trials[k], spec.base, spec.default_frontend);
     write_file_atomically((fs::path(folder.path()) / trial_file_name(k)).string(),
                           tune::trial_result_json(r).dump(1) + "\n");
     folder.commit();
@@ -163,16 +179,17 @@ void execute(const TuneArguments& args) {
         throw InputError("--merge: no " + trial_file_name(k) + " in the folders given (trial " +
                          std::to_string(k) + ", " + trials[k].label() + ")");
   } else {
-    if (spec.set.one_sequence())
-      spdlog::info("tune: {} trials on one sequence of {} frames (choose: the first {}), base {}",
-                   trials.size(), spec.set.query_images.size(), spec.set.choose_queries(),
-                   spec.base_label);
-    else
-      spdlog::info(
-          "tune: {} trials on {} references and {} queries (choose: the first {}), base {}",
-          trials.size(), spec.set.reference_images.size(), spec.set.query_images.size(),
-          spec.set.choose_queries(), spec.base_label);
-    results = tune::run_trials(spec.set, trials, spec.base, spec.default_frontend);
+    for (std::size_t k = 0; k < spec.sets.size(); ++k) {
+      const tune::CalibrationSet& set = spec.sets[k];
+      if (set.one_sequence())
+        spdlog::info("tune: set {}: one sequence of {} frames (choose: the first {})", k + 1,
+                     set.query_images.size(), set.choose_queries());
+      else
+        spdlog::info("tune: set {}: {} references and {} queries (choose: the first {})", k + 1,
+                     set.reference_images.size(), set.query_images.size(), set.choose_queries());
+    }
+    spdlog::info("tune: {} trials, base {}", trials.size(), spec.base_label);
+    results = tune::run_trials(spec.sets, trials, spec.base, spec.default_frontend);
   }
   write_outputs(args, spec, results, std::chrono::duration<double>(Clock::now() - start).count());
 }
@@ -188,15 +205,18 @@ void add_tune_command(CLI::App& app) {
       "Search a space of settings on a calibration set (reference + query traversals, or one "
       "sequence that revisits itself, with ground truth): choose on the first part of the "
       "queries, report on the rest, write the chosen INI and a report");
-  cmd->add_option("--reference", args->reference_dir, "reference image folder (natural order)");
-  cmd->add_option("--query", args->query_dir, "query image folder (natural order)");
-  cmd->add_option("--images", args->images_dir,
-                  "instead of --reference and --query: one sequence that revisits itself "
-                  "(natural order), each frame matched online against the earlier ones as "
-                  "`ratslam eval --sequence` does");
-  cmd->add_option("--ground-truth", args->ground_truth,
-                  "correspondence CSV (index,<reference folder>,<query folder>,...); with "
-                  "--images a pair list CSV (query_image,matching_image) or an N x N matrix image")
+  cmd->add_option("--reference", args->reference_dirs,
+                  "reference image folder (natural order); repeat with --query for several "
+                  "pairs, scored as one calibration set");
+  cmd->add_option("--query", args->query_dirs, "query image folder (natural order)");
+  cmd->add_option("--images", args->images_dirs,
+                  "one sequence that revisits itself (natural order), each frame matched online "
+                  "against the earlier ones as `ratslam eval --sequence` does; repeatable, and "
+                  "with pairs");
+  cmd->add_option("--ground-truth", args->ground_truths,
+                  "correspondence CSV (index,<reference folder>,<query folder>,...); for --images "
+                  "a pair list CSV (query_image,matching_image) or an N x N matrix image; one for "
+                  "every set, or one per set (the pairs first)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--tolerance", args->tolerance,
                   "places either side that still count as the true place (default 3; 0 with "

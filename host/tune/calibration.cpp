@@ -103,7 +103,7 @@ std::shared_ptr<const EncodedSet> EncodingCache::get(const CalibrationSet& set,
 
 PartScores score_part(const EncodedSet& encoded, std::size_t first_query, std::size_t queries,
                       const SystemConfig& config, const CalibrationSet& set,
-                      const double* fixed_threshold) {
+                      const double* fixed_threshold, const std::vector<double>* grid) {
   const std::size_t n = encoded.references.size();
   std::shared_ptr<engine::ComputeBackend> backend(
       engine::create_backend(engine::BackendKind::kCpu));
@@ -118,7 +118,7 @@ PartScores score_part(const EncodedSet& encoded, std::size_t first_query, std::s
       set.query_images.begin() + static_cast<std::ptrdiff_t>(first_query + queries));
   const eval::LoopGroundTruth truth =
       sm::load_batch_ground_truth(set.ground_truth, set.reference_images, images, set.tolerance);
-  std::vector<double> thresholds = sm::exact_uniqueness_thresholds(matches);
+  std::vector<double> thresholds = grid ? *grid : sm::exact_uniqueness_thresholds(matches);
   if (thresholds.empty()) thresholds = {config.sequence.uniqueness_threshold};
   PartScores s;
   s.queries = queries;
@@ -144,7 +144,8 @@ TrialSetup set_up_trial(const Trial& trial, const SystemConfig& base,
 }
 
 TrialResult run_trial(const CalibrationSet& set, const Trial& trial, const SystemConfig& base,
-                      const std::string& default_frontend, EncodingCache* cache) {
+                      const std::string& default_frontend, EncodingCache* cache,
+                      const std::vector<double>* thresholds) {
   if (set.one_sequence()) return run_sequence_trial(set, trial, base, default_frontend);
   const auto start = Clock::now();
   auto [r, config] = set_up_trial(trial, base, default_frontend);
@@ -162,17 +163,18 @@ TrialResult run_trial(const CalibrationSet& set, const Trial& trial, const Syste
   EncodingCache own;
   const std::shared_ptr<const EncodedSet> encoded =
       (cache ? *cache : own).get(set, r.frontend, config);
-  r.choose = score_part(*encoded, 0, m, config, set);
+  r.choose = score_part(*encoded, 0, m, config, set, nullptr, thresholds);
   // The report part also at the threshold the choose part picked: the honest figure.
   const double chosen = r.choose.summary.threshold_at_best_f1;
-  r.report = score_part(*encoded, m, set.query_images.size() - m, config, set, &chosen);
+  r.report = score_part(*encoded, m, set.query_images.size() - m, config, set, &chosen, thresholds);
   r.report_at_chosen_threshold = r.report.at_fixed_threshold;
   r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return r;
 }
 
 std::vector<TrialResult> run_trials(const CalibrationSet& set, const std::vector<Trial>& trials,
-                                    const SystemConfig& base, const std::string& default_frontend) {
+                                    const SystemConfig& base, const std::string& default_frontend,
+                                    const std::vector<double>* thresholds) {
   EncodingCache cache;
   // Every distinct encoding first (pairs only: a one-sequence trial runs the online view cells,
   // which encode as they go), one after another (each on all cores): a trial task that
@@ -187,7 +189,7 @@ std::vector<TrialResult> run_trials(const CalibrationSet& set, const std::vector
   }
   std::vector<TrialResult> results(trials.size());
   tbb::parallel_for(std::size_t{0}, trials.size(), [&](std::size_t i) {
-    results[i] = run_trial(set, trials[i], base, default_frontend, &cache);
+    results[i] = run_trial(set, trials[i], base, default_frontend, &cache, thresholds);
   });
   return results;
 }

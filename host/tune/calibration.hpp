@@ -64,6 +64,9 @@ struct TrialResult {
   //! The report part at the choose part's best-F1 threshold: the honest figure.
   eval::PrPoint report_at_chosen_threshold;
   double seconds = 0.0;
+  //! Several calibration sets (calibration_sets.hpp): each set's own scores, in the spec's order;
+  //! the fields above are their sum. Empty for one set.
+  std::vector<TrialResult> per_set;
 };
 
 //! Every frame's descriptor of one front end with one configuration, shared by the trials that
@@ -103,19 +106,25 @@ TrialSetup set_up_trial(const Trial& trial, const SystemConfig& base,
 //! `base` with the trial's settings; exclude_recent is raised to L as `ratslam match` does. A
 //! trial whose settings do not fit the data (a sequence longer than a part, an enhancement window
 //! wider than the references) comes back with `error` set, not thrown; bad input files throw.
-//! `cache` may be null (encode for this trial alone).
+//! `cache` may be null (encode for this trial alone). `thresholds` (may be null): the sweep's
+//! uniqueness thresholds for a pair set (default: every distinct outcome's); a one-sequence set
+//! always sweeps eval's default grid.
 TrialResult run_trial(const CalibrationSet& set, const Trial& trial, const SystemConfig& base,
-                      const std::string& default_frontend, EncodingCache* cache);
+                      const std::string& default_frontend, EncodingCache* cache,
+                      const std::vector<double>* thresholds = nullptr);
 
 //! Matches queries first_query .. first_query + queries - 1 alone (a traversal of their own)
-//! against every reference and sweeps them against their ground truth; fixed_threshold (may be
-//! null): also the point at that uniqueness threshold.
+//! against every reference and sweeps them against their ground truth at `thresholds` (null:
+//! every distinct outcome's); fixed_threshold (may be null): also the point at that threshold.
 PartScores score_part(const EncodedSet& encoded, std::size_t first_query, std::size_t queries,
                       const SystemConfig& config, const CalibrationSet& set,
-                      const double* fixed_threshold = nullptr);
+                      const double* fixed_threshold = nullptr,
+                      const std::vector<double>* thresholds = nullptr);
 
 //! Every trial, in parallel on all cores (TBB), sharing encodings; results in trial order.
+//! `thresholds`: as run_trial's.
 std::vector<TrialResult> run_trials(const CalibrationSet& set, const std::vector<Trial>& trials,
-                                    const SystemConfig& base, const std::string& default_frontend);
+                                    const SystemConfig& base, const std::string& default_frontend,
+                                    const std::vector<double>* thresholds = nullptr);
 
 }  // namespace ratslam::tune

@@ -49,28 +49,42 @@ std::string trials_csv(const std::vector<TrialResult>& results, std::size_t chos
 std::string report_md(const TuneSpec& spec, const std::vector<TrialResult>& results,
                       std::size_t chosen, double seconds) {
   const TrialResult& c = results[chosen];
-  const std::size_t m = spec.set.choose_queries();
   std::ostringstream out;
-  out << "# ratslam tune\n\n";
-  if (spec.set.one_sequence())
-    out << "One sequence of " << spec.set.query_images.size()
-        << " frames revisiting itself (loops at least " << spec.set.min_gap
-        << " frames back); base configuration " << spec.base_label << "; " << results.size()
-        << " trials in " << fixed3(seconds) << " s.\n\n"
-        << "**Split.** Frames 0.." << m - 1 << " choose, frames " << m << ".."
-        << spec.set.query_images.size() - 1 << " report ("
-        << c.choose.curve.front().counts.positives << " and "
-        << c.report.curve.front().counts.positives
-        << " frames with a true place): each frame is matched online against the earlier "
-           "frames only, so no report frame reaches a choice; the pick reads the choose part "
-           "only.\n\n";
-  else
-    out << spec.set.reference_images.size() << " references, " << spec.set.query_images.size()
-        << " queries; base configuration " << spec.base_label << "; " << results.size()
-        << " trials in " << fixed3(seconds) << " s.\n\n"
-        << "**Split.** Queries 0.." << m - 1 << " choose (matched alone against every reference), "
-        << "queries " << m << ".." << spec.set.query_images.size() - 1
-        << " report (matched alone too); the pick reads the choose part only.\n\n";
+  out << "# ratslam tune\n\n"
+      << "Base configuration " << spec.base_label << "; " << results.size() << " trials in "
+      << fixed3(seconds) << " s; the pick reads the choose part only.\n\n";
+  for (std::size_t k = 0; k < spec.sets.size(); ++k) {
+    const CalibrationSet& set = spec.sets[k];
+    const std::size_t m = set.choose_queries();
+    const TrialResult& own = c.per_set.empty() ? c : c.per_set[k];
+    out << "**Calibration set " << k + 1 << ".** ";
+    if (set.one_sequence())
+      out << "One sequence of " << set.query_images.size()
+          << " frames revisiting itself (loops at least " << set.min_gap
+          << " frames back). Frames 0.." << m - 1 << " choose, frames " << m << ".."
+          << set.query_images.size() - 1 << " report (" << own.choose.curve.front().counts.positives
+          << " and " << own.report.curve.front().counts.positives
+          << " frames with a true place): each frame is matched online against the earlier "
+             "frames only, so no report frame reaches a choice.\n\n";
+    else
+      out << set.reference_images.size() << " references, " << set.query_images.size()
+          << " queries. Queries 0.." << m - 1
+          << " choose (matched alone against every reference), queries " << m << ".."
+          << set.query_images.size() - 1 << " report (matched alone too).\n\n";
+  }
+  if (spec.sets.size() > 1) {
+    out << "Several sets: each swept on the same uniqueness grid and their counts summed "
+           "(calibration_sets.hpp). The chosen trial on each set at the chosen threshold:\n\n"
+        << "| set | choose F1 (P / R) | report F1 (P / R) |\n|---|---|---|\n";
+    for (std::size_t k = 0; k < c.per_set.size(); ++k) {
+      const eval::PrPoint& a = c.per_set[k].choose.curve.at(c.choose.summary.best_index);
+      const eval::PrPoint& b = c.per_set[k].report.curve.at(c.choose.summary.best_index);
+      out << "| " << k + 1 << " | " << fixed3(a.f1) << " (" << fixed3(a.precision) << " / "
+          << fixed3(a.recall) << ") | " << fixed3(b.f1) << " (" << fixed3(b.precision) << " / "
+          << fixed3(b.recall) << ") |\n";
+    }
+    out << "\n";
+  }
   out << "**Chosen:** trial " << c.index << ", " << c.label << " (front end " << c.frontend
       << "), uniqueness threshold " << c.choose.summary.threshold_at_best_f1 << ": choose best F1 "
       << fixed3(c.choose.summary.best_f1) << "; report F1 at that threshold "
@@ -138,19 +152,21 @@ void write_tune_outputs(const std::string& out, const TuneSpec& spec,
   write_file_atomically((dir / "report.md").string(), report_md(spec, results, chosen, seconds));
   nlohmann::json trials = nlohmann::json::array();
   for (const TrialResult& r : results) trials.push_back(trial_result_json(r));
-  nlohmann::json summary = {
-      {"chosen_trial", c.index},
-      {"chosen_frontend", c.frontend},
-      {"chosen_settings", c.label},
-      {"chosen_threshold", c.choose.summary.threshold_at_best_f1},
-      {"one_sequence", spec.set.one_sequence()},
-      {"choose_queries", spec.set.choose_queries()},
-      {"report_queries", spec.set.query_images.size() - spec.set.choose_queries()},
-      {"choose_best_f1", c.choose.summary.best_f1},
-      {"report_f1_at_chosen_threshold", c.report_at_chosen_threshold.f1},
-      {"report_best_f1", c.report.summary.best_f1},
-      {"seconds", seconds},
-      {"trials", trials}};
+  nlohmann::json sets = nlohmann::json::array();
+  for (const CalibrationSet& set : spec.sets)
+    sets.push_back({{"one_sequence", set.one_sequence()},
+                    {"choose_queries", set.choose_queries()},
+                    {"report_queries", set.query_images.size() - set.choose_queries()}});
+  nlohmann::json summary = {{"chosen_trial", c.index},
+                            {"chosen_frontend", c.frontend},
+                            {"chosen_settings", c.label},
+                            {"chosen_threshold", c.choose.summary.threshold_at_best_f1},
+                            {"sets", sets},
+                            {"choose_best_f1", c.choose.summary.best_f1},
+                            {"report_f1_at_chosen_threshold", c.report_at_chosen_threshold.f1},
+                            {"report_best_f1", c.report.summary.best_f1},
+                            {"seconds", seconds},
+                            {"trials", trials}};
   write_file_atomically((dir / "summary.json").string(), summary.dump(1) + "\n");
 }
 

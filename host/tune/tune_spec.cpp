@@ -65,13 +65,16 @@ json spec_json(const TuneSpec& spec) {
     for (const auto& [s, v] : t.settings) settings[s] = v;
     trials.push_back({{"index", k}, {"settings", settings}});
   }
-  return {{"reference_images", spec.set.reference_images},
-          {"query_images", spec.set.query_images},
-          {"ground_truth", spec.set.ground_truth},
-          {"tolerance", spec.set.tolerance},
-          {"split", spec.set.split},
-          {"min_gap", spec.set.min_gap},
-          {"choose_frames", spec.set.choose_frames},
+  json sets = json::array();
+  for (const CalibrationSet& set : spec.sets)
+    sets.push_back({{"reference_images", set.reference_images},
+                    {"query_images", set.query_images},
+                    {"ground_truth", set.ground_truth},
+                    {"tolerance", set.tolerance},
+                    {"split", set.split},
+                    {"min_gap", set.min_gap},
+                    {"choose_frames", set.choose_frames}});
+  return {{"sets", sets},
           {"base_config", format_ini_config(spec.base)},
           {"base_label", spec.base_label},
           {"default_frontend", spec.default_frontend},
@@ -82,15 +85,19 @@ json spec_json(const TuneSpec& spec) {
 TuneSpec spec_from_json(const json& j) {
   try {
     TuneSpec s;
-    s.set.reference_images = j.at("reference_images").get<std::vector<std::string>>();
-    s.set.query_images = j.at("query_images").get<std::vector<std::string>>();
-    s.set.ground_truth = j.at("ground_truth").get<std::string>();
-    s.set.tolerance = j.at("tolerance").get<long long>();
-    s.set.split = j.at("split").get<double>();
-    // One-sequence sets (no reference images) carry their split; pair lists may lack both.
-    s.set.min_gap = j.value("min_gap", s.set.min_gap);
-    s.set.choose_frames = j.value("choose_frames", s.set.choose_frames);
-    if (s.set.one_sequence()) s.set.choose_queries();  // a split that leaves a part empty
+    for (const json& js : j.at("sets")) {
+      CalibrationSet set;
+      set.reference_images = js.at("reference_images").get<std::vector<std::string>>();
+      set.query_images = js.at("query_images").get<std::vector<std::string>>();
+      set.ground_truth = js.at("ground_truth").get<std::string>();
+      set.tolerance = js.at("tolerance").get<long long>();
+      set.split = js.at("split").get<double>();
+      set.min_gap = js.at("min_gap").get<std::size_t>();
+      set.choose_frames = js.at("choose_frames").get<std::size_t>();
+      set.choose_queries();  // a split that leaves a part empty
+      s.sets.push_back(std::move(set));
+    }
+    if (s.sets.empty()) throw std::invalid_argument("no calibration set");
     s.base =
         parse_ini_config(j.at("base_config").get<std::string>(), "the trials file's base_config");
     s.base_label = j.at("base_label").get<std::string>();
@@ -118,6 +125,11 @@ json trial_result_json(const TrialResult& r) {
     j["choose"] = part_json(r.choose);
     j["report"] = part_json(r.report);
   }
+  if (!r.per_set.empty()) {
+    json sets = json::array();
+    for (const TrialResult& s : r.per_set) sets.push_back(trial_result_json(s));
+    j["sets"] = sets;
+  }
   return j;
 }
 
@@ -129,6 +141,14 @@ TrialResult trial_result_from_json(const json& j) {
     r.frontend = j.at("frontend").get<std::string>();
     r.error = j.at("error").get<std::string>();
     r.seconds = j.at("seconds").get<double>();
+    if (j.contains("sets")) {
+      // Several sets: the sum is recomputed from them (the record is the sets' curves).
+      std::vector<TrialResult> per_set;
+      for (const json& s : j.at("sets")) per_set.push_back(trial_result_from_json(s));
+      TrialResult pooled = pool_trial_results(std::move(per_set));
+      pooled.seconds = r.seconds;
+      return pooled;
+    }
     if (r.error.empty()) {
       r.choose = part_from_json(j.at("choose"));
       r.report = part_from_json(j.at("report"));
@@ -136,6 +156,8 @@ TrialResult trial_result_from_json(const json& j) {
     }
     return r;
   } catch (const json::exception& e) {
+    throw SearchSpaceError(std::string("trial result: ") + e.what());
+  } catch (const std::invalid_argument& e) {
     throw SearchSpaceError(std::string("trial result: ") + e.what());
   }
 }

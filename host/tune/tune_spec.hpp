@@ -10,12 +10,14 @@
 
 #include "config/system_config.hpp"
 #include "tune/calibration.hpp"
+#include "tune/calibration_sets.hpp"
 #include "tune/search_space.hpp"
 
 namespace ratslam::tune {
 
 struct TuneSpec {
-  CalibrationSet set;
+  //! One or more (calibration_sets.hpp: several are scored as one).
+  std::vector<CalibrationSet> sets;
   SearchSpace space;
   SystemConfig base;
   std::string base_label = "gardens_point";  //!< where `base` came from (preset or file)

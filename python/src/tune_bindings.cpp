@@ -35,7 +35,7 @@ class TuneTrials {
       throw py::index_error("trial " + std::to_string(k) + " does not exist");
     py::gil_scoped_release release;
     return tune::trial_result_json(
-               tune::run_trial(spec_.set, trials_[k], spec_.base, spec_.default_frontend, nullptr))
+               tune::run_trial(spec_.sets, trials_[k], spec_.base, spec_.default_frontend))
         .dump();
   }
   const std::string& text() const { return text_; }
@@ -46,16 +46,36 @@ class TuneTrials {
   std::vector<tune::Trial> trials_;
 };
 
-tune::TuneSpec make_spec(const std::string& reference, const std::string& query,
-                         const std::string& images, const std::string& ground_truth,
+// A str ('' for none) or a list of str.
+std::vector<std::string> folders(const py::object& value, const char* name) {
+  if (value.is_none()) return {};
+  if (py::isinstance<py::str>(value)) {
+    const auto s = value.cast<std::string>();
+    return s.empty() ? std::vector<std::string>{} : std::vector<std::string>{s};
+  }
+  try {
+    return value.cast<std::vector<std::string>>();
+  } catch (const py::cast_error&) {
+    throw py::type_error(std::string(name) + " must be a str or a list of str");
+  }
+}
+
+tune::TuneSpec make_spec(const py::object& reference, const py::object& query,
+                         const py::object& images, const py::object& ground_truth,
                          const std::string& space, const std::string& config,
                          const std::string& preset, const std::string& frontend, double split,
                          long long tolerance, std::size_t min_gap) {
+  const std::vector<std::string> refs = folders(reference, "reference");
+  const std::vector<std::string> queries = folders(query, "query");
+  const std::vector<std::string> sequences = folders(images, "images");
+  const std::vector<std::string> truths = folders(ground_truth, "ground_truth");
+  if (refs.size() != queries.size())
+    throw py::value_error("give reference and query folders in pairs");
+  const std::size_t sets = refs.size() + sequences.size();
+  if (sets == 0) throw py::value_error("give reference and query, or images= (one sequence)");
+  if (truths.size() != 1 && truths.size() != sets)
+    throw py::value_error("give one ground_truth for every set, or one per set (pairs first)");
   tune::TuneSpec spec;
-  if (!images.empty() && (!reference.empty() || !query.empty()))
-    throw py::value_error("give images= (one sequence) or reference and query, not both");
-  if (images.empty() && (reference.empty() || query.empty()))
-    throw py::value_error("give reference and query, or images= (one sequence)");
   if (!config.empty() && !preset.empty())
     throw py::value_error("give config= or preset=, not both");
   spec.base = tune::tune_base_config(config.empty()
@@ -63,14 +83,23 @@ tune::TuneSpec make_spec(const std::string& reference, const std::string& query,
                                          : load_ini_config(config));
   spec.base_label = config.empty() ? (preset.empty() ? "gardens_point" : preset) : config;
   spec.default_frontend = frontend;
-  if (images.empty()) spec.set.reference_images = list_image_folder(reference);
-  spec.set.query_images = list_image_folder(images.empty() ? query : images);
-  spec.set.ground_truth = ground_truth;
-  spec.set.tolerance = tolerance;
-  spec.set.split = split;
-  spec.set.min_gap = min_gap;
-  if (!images.empty()) tune::split_one_sequence(spec.set);
-  spec.set.choose_queries();
+  for (std::size_t k = 0; k < sets; ++k) {
+    tune::CalibrationSet set;
+    const bool pair = k < refs.size();
+    if (pair) {
+      set.reference_images = list_image_folder(refs[k]);
+      set.query_images = list_image_folder(queries[k]);
+    } else {
+      set.query_images = list_image_folder(sequences[k - refs.size()]);
+    }
+    set.ground_truth = truths[truths.size() == 1 ? 0 : k];
+    set.tolerance = tolerance;
+    set.split = split;
+    set.min_gap = min_gap;
+    if (!pair) tune::split_one_sequence(set);
+    set.choose_queries();
+    spec.sets.push_back(std::move(set));
+  }
   spec.space = space.empty() ? tune::default_search_space() : tune::load_search_space(space);
   return spec;
 }
@@ -89,10 +118,10 @@ void bind_tune(py::module_& m) {
           [](const py::tuple& state) { return TuneTrials(state[0].cast<std::string>()); }));
   m.def(
       "tune",
-      [](const std::string& reference, const std::string& query, const std::string& ground_truth,
+      [](const py::object& reference, const py::object& query, const py::object& ground_truth,
          const std::string& out_dir, const std::string& space, const std::string& config,
          const std::string& preset, const std::string& frontend, double split, long long tolerance,
-         const py::object& client, bool overwrite, const std::string& images, std::size_t min_gap) {
+         const py::object& client, bool overwrite, const py::object& images, std::size_t min_gap) {
         const tune::TuneSpec spec = make_spec(reference, query, images, ground_truth, space, config,
                                               preset, frontend, split, tolerance, min_gap);
         const std::vector<tune::Trial> trials =
@@ -101,7 +130,7 @@ void bind_tune(py::module_& m) {
         std::vector<tune::TrialResult> results;
         if (client.is_none()) {
           py::gil_scoped_release release;
-          results = tune::run_trials(spec.set, trials, spec.base, spec.default_frontend);
+          results = tune::run_trials(spec.sets, trials, spec.base, spec.default_frontend);
         } else {
           const py::object runner = py::cast(TuneTrials(tune::spec_json(spec).dump()));
           py::list ks;
@@ -131,7 +160,8 @@ void bind_tune(py::module_& m) {
       py::arg("min_gap") = 10,
       R"(`ratslam tune` from Python: search a space (space: INI/JSON file; '' the default) on a
 reference and a query folder with ground truth (or, with reference = query = '' and images=, one
-sequence that revisits itself, loops at least min_gap frames back, as `ratslam tune --images`),
+sequence that revisits itself, loops at least min_gap frames back, as `ratslam tune --images`;
+each may be a list: several calibration sets scored as one, ground_truth one or one per set),
 choose on the first `split` of the queries, report on the rest, write chosen.ini, trials.csv, report.md, ... into out_dir. config / preset:
 the base configuration (default preset gardens_point). client: a dask.distributed Client: the
 trials run on its workers (each a TuneTrials call), the pick here, the same as without one.

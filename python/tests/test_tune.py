@@ -81,6 +81,13 @@ def test_tune_one_sequence_revisiting_itself(route):
     report = (route / "one" / "report.md").read_text()
     assert "One sequence of 60 frames" in report
     assert "Frames 0..44 choose" in report
-    with pytest.raises(ValueError, match="not both"):
+    with pytest.raises(ValueError, match="in pairs"):
         ratslam.tune(str(route / "ref"), "", str(route / "pairs.csv"), str(route / "x"),
                      images=str(seq))
+    # The pair and the sequence as one calibration: lists, one ground truth per set.
+    both = ratslam.tune([str(route / "ref")], [str(route / "qry")],
+                        [str(route / "truth.csv"), str(route / "pairs.csv")], str(route / "both"),
+                        images=[str(seq)], min_gap=10, tolerance=1,
+                        space=str(route / "space.ini"), config=str(route / "tiny.ini"))
+    assert both["trials"] == 4
+    assert "**Calibration set 2.** One sequence" in (route / "both" / "report.md").read_text()

@@ -132,7 +132,7 @@ TEST_F(TuneCli, OneSequenceRevisitingItself) {
   EXPECT_NE(report.find("Frames 0..89 choose, frames 90..119 report (30 and 30"), std::string::npos)
       << report;
   const auto summary = nlohmann::json::parse(read_text(dir_.path() / "one" / "summary.json"));
-  EXPECT_TRUE(summary["one_sequence"].get<bool>());
+  EXPECT_TRUE(summary["sets"][0]["one_sequence"].get<bool>());
   EXPECT_GT(summary["choose_best_f1"].get<double>(), 0.8);  // the revisit is found
 
   const std::string trials = dir_.str("one_trials.json");
@@ -144,10 +144,28 @@ TEST_F(TuneCli, OneSequenceRevisitingItself) {
   EXPECT_EQ(batch["choose"], summary["trials"][1]["choose"]);
   EXPECT_EQ(batch["report"], summary["trials"][1]["report"]);
 
-  const auto both =
-      run_cli_capturing(inputs + " --reference " + route_.reference + " --out " + dir_.str("both"));
-  EXPECT_NE(both.status, 0);
-  EXPECT_NE(both.output.find("not both"), std::string::npos) << both.output;
+  // A reference folder without its query is refused, naming the pairing.
+  const auto unpaired = run_cli_capturing(inputs + " --reference " + route_.reference + " --out " +
+                                          dir_.str("unpaired"));
+  EXPECT_NE(unpaired.status, 0);
+  EXPECT_NE(unpaired.output.find("in pairs"), std::string::npos) << unpaired.output;
+
+  // The pair and the loop as one calibration: both listed, one ground truth each.
+  const auto both = run_cli_capturing(
+      "tune --reference " + route_.reference + " --query " + route_.query + " --images " +
+      loop.string() + " --ground-truth " + route_.ground_truth + " --ground-truth " +
+      dir_.str("pairs.csv") + " --min-gap 10 --config " + dir_.str("base_one.ini") + " --space " +
+      dir_.str("space.json") + " --out " + dir_.str("both"));
+  ASSERT_EQ(both.status, 0) << both.output;
+  const std::string both_report = read_text(dir_.path() / "both" / "report.md");
+  EXPECT_NE(both_report.find("**Calibration set 1.** 60 references, 60 queries"), std::string::npos)
+      << both_report;
+  EXPECT_NE(both_report.find("**Calibration set 2.** One sequence of 120 frames"),
+            std::string::npos)
+      << both_report;
+  const auto pooled = nlohmann::json::parse(read_text(dir_.path() / "both" / "summary.json"));
+  EXPECT_EQ(pooled["sets"].size(), 2u);
+  EXPECT_EQ(pooled["trials"][0]["sets"].size(), 2u);
 }
 
 }  // namespace

@@ -8,9 +8,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
+#include "eval/sequence_eval_frontend.hpp"
+#include "eval/threshold_sweep.hpp"
 #include "support/expect_error.hpp"
 #include "support/temp_dir.hpp"
 #include "tune/calibration.hpp"
+#include "tune/calibration_sets.hpp"
 #include "tune/sequence_calibration.hpp"
 #include "tune/tune_report.hpp"
 #include "tune/tune_spec.hpp"
@@ -170,17 +173,18 @@ TEST(Tune, ReportPartNeverChooses) {
 TEST(Tune, TrialsThroughJsonPickAsLocally) {
   test::TempDir dir("ratslam_tune");
   TuneSpec spec;
-  spec.set = make_set(dir, "qry", 0);
+  spec.sets = {make_set(dir, "qry", 0)};
   spec.base = tiny_base();
   spec.space = tiny_space();
   const std::vector<Trial> trials = enumerate_trials(spec.space, spec.base, "raw");
-  const std::vector<TrialResult> local = run_trials(spec.set, trials, spec.base, "raw");
+  const std::vector<TrialResult> local = run_trials(spec.sets.front(), trials, spec.base, "raw");
 
   const TuneSpec back = spec_from_json(nlohmann::json::parse(spec_json(spec).dump()));
   const std::vector<Trial> back_trials = enumerate_trials(back.space, back.base, "raw");
   std::vector<TrialResult> merged;
   for (const Trial& t : back_trials) {
-    const TrialResult r = run_trial(back.set, t, back.base, back.default_frontend, nullptr);
+    const TrialResult r =
+        run_trial(back.sets.front(), t, back.base, back.default_frontend, nullptr);
     merged.push_back(trial_result_from_json(nlohmann::json::parse(trial_result_json(r).dump())));
   }
   ASSERT_EQ(merged.size(), local.size());
@@ -283,17 +287,17 @@ TEST(TuneOneSequence, ReportFramesNeverChoose) {
 TEST(TuneOneSequence, SpecThroughJsonAndBadSplits) {
   test::TempDir dir("ratslam_tune_seq");
   TuneSpec spec;
-  spec.set = make_sequence_set(dir, "seq", 0);
-  spec.set.min_gap = 12;
+  spec.sets = {make_sequence_set(dir, "seq", 0)};
+  spec.sets.front().min_gap = 12;
   spec.base = sequence_base();
   spec.space = tiny_space();
   const TuneSpec back = spec_from_json(nlohmann::json::parse(spec_json(spec).dump()));
-  EXPECT_TRUE(back.set.one_sequence());
-  EXPECT_EQ(back.set.min_gap, 12u);
-  EXPECT_EQ(back.set.choose_queries(), spec.set.choose_queries());
+  EXPECT_TRUE(back.sets.front().one_sequence());
+  EXPECT_EQ(back.sets.front().min_gap, 12u);
+  EXPECT_EQ(back.sets.front().choose_queries(), spec.sets.front().choose_queries());
   const Trial t = enumerate_trials(back.space, back.base, "raw").front();
-  const TrialResult a = run_trial(spec.set, t, spec.base, "raw", nullptr);
-  const TrialResult b = run_trial(back.set, t, back.base, "raw", nullptr);
+  const TrialResult a = run_trial(spec.sets.front(), t, spec.base, "raw", nullptr);
+  const TrialResult b = run_trial(back.sets.front(), t, back.base, "raw", nullptr);
   EXPECT_EQ(a.choose.summary.best_f1, b.choose.summary.best_f1);
   EXPECT_EQ(a.report_at_chosen_threshold.f1, b.report_at_chosen_threshold.f1);
   write_tune_outputs(dir.str(), spec, {a}, 0, 1.0);
@@ -304,10 +308,10 @@ TEST(TuneOneSequence, SpecThroughJsonAndBadSplits) {
   // A trials file whose split leaves a part empty, a loop gap no frame can have, a sequence
   // longer than the choose part.
   nlohmann::json j = spec_json(spec);
-  j["choose_frames"] = 80;
+  j["sets"][0]["choose_frames"] = 80;
   test::expect_error_mentioning<SearchSpaceError>([&] { spec_from_json(j); },
                                                   {"trials file", "leaves one part empty"});
-  CalibrationSet far = spec.set;
+  CalibrationSet far = spec.sets.front();
   far.min_gap = 100;
   test::expect_error_mentioning<std::invalid_argument>([&] { split_one_sequence(far); },
                                                        {"0 frame(s) with a true place", "100"});
@@ -315,10 +319,60 @@ TEST(TuneOneSequence, SpecThroughJsonAndBadSplits) {
   SystemConfig wide = sequence_base();
   wide.sequence.exclude_recent = 70;
   const std::vector<TrialResult> r =
-      run_trials(spec.set, enumerate_trials(longer, wide, "raw"), wide, "raw");
+      run_trials(spec.sets.front(), enumerate_trials(longer, wide, "raw"), wide, "raw");
   EXPECT_TRUE(r[0].error.empty()) << r[0].error;
   EXPECT_NE(r[1].error.find("longer than the 60 frames of the choose part"), std::string::npos)
       << r[1].error;
+}
+
+// Several sets: each swept on the common grid as it would be alone, and the trial's counts their
+// sum at every threshold; the pick reads the sum; through JSON the sum is rebuilt from the sets.
+TEST(TuneSeveralSets, CountsAreTheSetsSummed) {
+  test::TempDir dir("ratslam_tune_sets");
+  TuneSpec spec;
+  spec.sets = {make_set(dir, "qry", 0), make_sequence_set(dir, "seq", 0)};
+  spec.base = sequence_base();
+  spec.space = tiny_space();
+  const std::vector<Trial> trials = enumerate_trials(spec.space, spec.base, "raw");
+  const std::vector<TrialResult> pooled = run_trials(spec.sets, trials, spec.base, "raw");
+  ASSERT_EQ(pooled.size(), 4u);
+  const std::vector<double> grid = eval::parse_thresholds(eval::kDefaultSequenceThresholds);
+  for (const TrialResult& r : pooled) {
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    ASSERT_EQ(r.per_set.size(), 2u);
+    const TrialResult pair =
+        run_trial(spec.sets[0], trials[r.index], spec.base, "raw", nullptr, &grid);
+    EXPECT_EQ(r.per_set[0].choose.summary.best_f1, pair.choose.summary.best_f1);
+    ASSERT_EQ(r.choose.curve.size(), grid.size());
+    for (std::size_t i = 0; i < grid.size(); ++i) {
+      const auto& a = r.per_set[0].choose.curve[i].counts;
+      const auto& b = r.per_set[1].choose.curve[i].counts;
+      EXPECT_EQ(r.choose.curve[i].counts.true_matches, a.true_matches + b.true_matches);
+      EXPECT_EQ(r.choose.curve[i].counts.false_matches, a.false_matches + b.false_matches);
+      EXPECT_EQ(r.choose.curve[i].counts.positives, 20u + 20u);
+      EXPECT_EQ(r.report.curve[i].counts.positives, 20u + 20u);
+    }
+    EXPECT_EQ(r.report_at_chosen_threshold.threshold, r.choose.summary.threshold_at_best_f1);
+    const TrialResult back =
+        trial_result_from_json(nlohmann::json::parse(trial_result_json(r).dump()));
+    EXPECT_EQ(back.choose.summary.best_f1, r.choose.summary.best_f1);
+    EXPECT_EQ(back.report_at_chosen_threshold.f1, r.report_at_chosen_threshold.f1);
+    EXPECT_EQ(back.per_set.size(), 2u);
+  }
+  // The batch path (spec through JSON, one trial on every set) gives the same.
+  const TuneSpec spec_back = spec_from_json(nlohmann::json::parse(spec_json(spec).dump()));
+  ASSERT_EQ(spec_back.sets.size(), 2u);
+  const TrialResult one = run_trial(spec_back.sets, trials[1], spec_back.base, "raw");
+  EXPECT_EQ(one.choose.summary.best_f1, pooled[1].choose.summary.best_f1);
+  // A trial that fails on one set fails, naming the set.
+  std::vector<TrialResult> parts = pooled[0].per_set;
+  parts[1].error = "too long";
+  EXPECT_EQ(pool_trial_results(parts).error, "calibration set 2: too long");
+  write_tune_outputs(dir.str(), spec, pooled, pick_trial(pooled), 1.0);
+  std::ifstream report(dir.str("report.md"));
+  const std::string text((std::istreambuf_iterator<char>(report)), {});
+  EXPECT_NE(text.find("**Calibration set 2.** One sequence of 80 frames"), std::string::npos)
+      << text;
 }
 
 }  // namespace

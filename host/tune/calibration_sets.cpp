@@ -1,0 +1,92 @@
+// Several calibration sets: each on the common grid, then their counts summed.
+#include "tune/calibration_sets.hpp"
+
+#include <stdexcept>
+
+#include "eval/sequence_eval_frontend.hpp"
+#include "eval/threshold_sweep.hpp"
+
+namespace ratslam::tune {
+namespace {
+
+const std::vector<double>& common_grid() {
+  static const std::vector<double> grid = eval::parse_thresholds(eval::kDefaultSequenceThresholds);
+  return grid;
+}
+
+PartScores pool_parts(const std::vector<TrialResult>& per_set, PartScores TrialResult::*part) {
+  PartScores pooled;
+  pooled.curve = (per_set.front().*part).curve;
+  for (eval::PrPoint& p : pooled.curve) p.counts = eval::MatchCounts{};
+  for (const TrialResult& r : per_set) {
+    const PartScores& s = r.*part;
+    if (s.curve.size() != pooled.curve.size())
+      throw std::invalid_argument("tune: the calibration sets were swept on different grids");
+    pooled.queries += s.queries;
+    for (std::size_t i = 0; i < s.curve.size(); ++i) {
+      if (s.curve[i].threshold != pooled.curve[i].threshold)
+        throw std::invalid_argument("tune: the calibration sets were swept on different grids");
+      eval::MatchCounts& c = pooled.curve[i].counts;
+      c.true_matches += s.curve[i].counts.true_matches;
+      c.false_matches += s.curve[i].counts.false_matches;
+      c.positives += s.curve[i].counts.positives;
+      c.view_cells += s.curve[i].counts.view_cells;
+    }
+  }
+  for (eval::PrPoint& p : pooled.curve) p = eval::make_pr_point(p.threshold, p.counts);
+  pooled.summary = eval::summarise_curve(pooled.curve);
+  return pooled;
+}
+
+}  // namespace
+
+TrialResult pool_trial_results(std::vector<TrialResult> per_set) {
+  if (per_set.empty()) throw std::invalid_argument("tune: no calibration set");
+  TrialResult r;
+  r.index = per_set.front().index;
+  r.label = per_set.front().label;
+  r.frontend = per_set.front().frontend;
+  for (std::size_t k = 0; k < per_set.size(); ++k) {
+    r.seconds += per_set[k].seconds;
+    if (r.error.empty() && !per_set[k].error.empty())
+      r.error = "calibration set " + std::to_string(k + 1) + ": " + per_set[k].error;
+  }
+  if (r.error.empty()) {
+    r.choose = pool_parts(per_set, &TrialResult::choose);
+    r.report = pool_parts(per_set, &TrialResult::report);
+    // The choose part's threshold is a grid value: the report's point there is the honest one.
+    r.report.at_fixed_threshold = r.report.curve.at(r.choose.summary.best_index);
+    r.report_at_chosen_threshold = r.report.at_fixed_threshold;
+  }
+  r.per_set = std::move(per_set);
+  return r;
+}
+
+TrialResult run_trial(const std::vector<CalibrationSet>& sets, const Trial& trial,
+                      const SystemConfig& base, const std::string& default_frontend) {
+  if (sets.empty()) throw std::invalid_argument("tune: no calibration set");
+  if (sets.size() == 1) return run_trial(sets.front(), trial, base, default_frontend, nullptr);
+  std::vector<TrialResult> per_set;
+  for (const CalibrationSet& set : sets)
+    per_set.push_back(run_trial(set, trial, base, default_frontend, nullptr, &common_grid()));
+  return pool_trial_results(std::move(per_set));
+}
+
+std::vector<TrialResult> run_trials(const std::vector<CalibrationSet>& sets,
+                                    const std::vector<Trial>& trials, const SystemConfig& base,
+                                    const std::string& default_frontend) {
+  if (sets.empty()) throw std::invalid_argument("tune: no calibration set");
+  if (sets.size() == 1) return run_trials(sets.front(), trials, base, default_frontend);
+  std::vector<std::vector<TrialResult>> by_set;
+  for (const CalibrationSet& set : sets)
+    by_set.push_back(run_trials(set, trials, base, default_frontend, &common_grid()));
+  std::vector<TrialResult> pooled;
+  for (std::size_t k = 0; k < trials.size(); ++k) {
+    std::vector<TrialResult> per_set;
+    for (const std::vector<TrialResult>& results : by_set) per_set.push_back(results[k]);
+    pooled.push_back(pool_trial_results(std::move(per_set)));
+  }
+  return pooled;
+}
+
+}  // namespace ratslam::tune

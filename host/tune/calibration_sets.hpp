@@ -1,0 +1,33 @@
+// Several calibration sets scored as one: a stretch of each condition the route will meet (a day
+// pair and a night pair, a loop of the robot's own), so that tune's pick must be good on all of
+// them. Each set is split and matched as it would be alone (calibration.hpp,
+// sequence_calibration.hpp), every set on the same uniqueness grid (eval's default, 0:3:61), and
+// a trial's score on a part is the sum of the sets' counts at each threshold: true and false
+// matches and the frames with a true place, pooled, so a set weighs by its revisit frames. The
+// pick reads the pooled choose parts only; the chosen threshold is one grid value for every set.
+// With one set, the set's own scores (pairs: every distinct outcome's threshold) are used as
+// before.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tune/calibration.hpp"
+
+namespace ratslam::tune {
+
+//! The sum of per-set results of one trial on the same grid (their per_set is the input); an
+//! error of any set is the trial's, prefixed with the set's number. Throws std::invalid_argument
+//! when the sets' grids differ.
+TrialResult pool_trial_results(std::vector<TrialResult> per_set);
+
+//! Trial `trial` on every set (see above); `sets` must not be empty.
+TrialResult run_trial(const std::vector<CalibrationSet>& sets, const Trial& trial,
+                      const SystemConfig& base, const std::string& default_frontend);
+
+//! Every trial on every set, in parallel (TBB), results in trial order.
+std::vector<TrialResult> run_trials(const std::vector<CalibrationSet>& sets,
+                                    const std::vector<Trial>& trials, const SystemConfig& base,
+                                    const std::string& default_frontend);
+
+}  // namespace ratslam::tune
