@@ -1,6 +1,7 @@
 // The search space: its files, its product and the checks of each trial.
 #include "tune/search_space.hpp"
 
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -44,8 +45,23 @@ std::string Trial::frontend(const std::string& default_frontend) const {
 
 SystemConfig Trial::config(const SystemConfig& base) const {
   std::vector<std::string> assignments;
-  for (const auto& [setting, value] : settings)
-    if (setting != "frontend") assignments.push_back(setting + "=" + value);
+  bool sets_exclude_recent = false;
+  long long length = -1;
+  for (const auto& [setting, value] : settings) {
+    if (setting == "frontend") continue;
+    assignments.push_back(setting + "=" + value);
+    sets_exclude_recent = sets_exclude_recent || setting == "sequence.exclude_recent";
+    if (setting == "sequence.length") {
+      char* end = nullptr;
+      length = std::strtoll(value.c_str(), &end, 10);
+      if (end == value.c_str() || *end != '\0') length = -1;  // the parser names it below
+    }
+  }
+  // Tune raises exclude_recent to L as `ratslam match` does (a line must not reach into the
+  // query's own frames), so a length axis longer than the base's exclude_recent is a trial, not
+  // an error; a space that sets exclude_recent itself is taken as it is.
+  if (!sets_exclude_recent && length > base.sequence.exclude_recent)
+    assignments.push_back("sequence.exclude_recent=" + std::to_string(length));
   return apply_config_overrides(base, assignments);
 }
 

@@ -43,7 +43,9 @@ struct Trial {
   std::vector<std::pair<std::string, std::string>> settings;
   //! The front end (the `frontend` setting, else `default_frontend`).
   std::string frontend(const std::string& default_frontend) const;
-  //! `base` with every INI setting applied (apply_config_overrides); throws ConfigError.
+  //! `base` with every INI setting applied (apply_config_overrides); throws ConfigError. A
+  //! sequence.length above the base's exclude_recent raises exclude_recent to it (as tune's
+  //! matching does) unless the trial sets exclude_recent itself.
   SystemConfig config(const SystemConfig& base) const;
   //! "frontend=raw sequence.length=10" (the table's and the log's form).
   std::string label() const;

@@ -123,6 +123,18 @@ TEST(SearchSpace, ProductOrderAndFiles) {
   const SearchSpace bad = parse_search_space_ini("[space]\nsequence.speed_min = 0.8, -1\n", "b");
   test::expect_error_mentioning<SearchSpaceError>(
       [&] { enumerate_trials(bad, tiny_base(), "raw"); }, {"trial 1", "speed_min"});
+  // A length above the base's exclude_recent raises it (tune's matching would), unless the
+  // trial sets exclude_recent: then a value below L is the trial's error.
+  SystemConfig short_recent = tiny_base();
+  short_recent.sequence.exclude_recent = 4;
+  const SearchSpace longer = parse_search_space_ini("[space]\nsequence.length = 3, 8\n", "l");
+  const std::vector<Trial> raised = enumerate_trials(longer, short_recent, "raw");
+  EXPECT_EQ(raised[0].config(short_recent).sequence.exclude_recent, 4);
+  EXPECT_EQ(raised[1].config(short_recent).sequence.exclude_recent, 8);
+  const SearchSpace own =
+      parse_search_space_ini("[space]\nsequence.length = 8\nsequence.exclude_recent = 5\n", "o");
+  test::expect_error_mentioning<SearchSpaceError>(
+      [&] { enumerate_trials(own, short_recent, "raw"); }, {"trial 0", "exclude_recent"});
   const SearchSpace fe = parse_search_space_ini("[space]\nfrontend = raw+semantic\n", "f");
   test::expect_error_mentioning<SearchSpaceError>([&] { enumerate_trials(fe, tiny_base(), "raw"); },
                                                   {"raw+semantic", "sequences"});
