@@ -42,6 +42,7 @@ struct TuneArguments {
   std::string space_file, out_dir;
   long long tolerance = -1;
   long long min_gap = 10;
+  bool same_queries = false;
   double split = 0.5;
   std::string frontend = "raw";
   ConfigChoice config;
@@ -102,6 +103,9 @@ tune::TuneSpec spec_of(const TuneArguments& args) {
   }
   spec.space = args.space_file.empty() ? tune::default_search_space()
                                        : tune::load_search_space(args.space_file);
+  if (args.same_queries)
+    tune::score_same_queries(
+        spec.sets, tune::enumerate_trials(spec.space, spec.base, spec.default_frontend), spec.base);
   return spec;
 }
 
@@ -227,6 +231,10 @@ void add_tune_command(CLI::App& app) {
                   "earlier (as eval's --min-gap)")
       ->capture_default_str()
       ->check(CLI::Range(0LL, 1000000LL));
+  cmd->add_flag("--same-queries", args->same_queries,
+                "pairs: score every trial on the same queries, those from the space's longest L "
+                "- 1 of each part on (the first L - 1 of a part have no sequence; on a short "
+                "calibration stretch that loss would favour short sequences)");
   cmd->add_option("--split", args->split,
                   "fraction of the queries (with --images: of the frames with a true place), "
                   "from the first, that chooses; the rest reports")

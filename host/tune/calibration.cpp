@@ -112,16 +112,19 @@ PartScores score_part(const EncodedSet& encoded, std::size_t first_query, std::s
   const std::vector<sm::FrameDescriptor> part(
       encoded.queries.begin() + static_cast<std::ptrdiff_t>(first_query),
       encoded.queries.begin() + static_cast<std::ptrdiff_t>(first_query + queries));
-  const std::vector<sm::SequenceMatch> matches = matcher.match(part, nullptr);
+  std::vector<sm::SequenceMatch> matches = matcher.match(part, nullptr);
+  // The first skip_queries are the sequences' history only (CalibrationSet::skip_queries).
+  const std::size_t skip = std::min(set.skip_queries, queries);
+  matches.erase(matches.begin(), matches.begin() + static_cast<std::ptrdiff_t>(skip));
   const std::vector<std::string> images(
-      set.query_images.begin() + static_cast<std::ptrdiff_t>(first_query),
+      set.query_images.begin() + static_cast<std::ptrdiff_t>(first_query + skip),
       set.query_images.begin() + static_cast<std::ptrdiff_t>(first_query + queries));
   const eval::LoopGroundTruth truth =
       sm::load_batch_ground_truth(set.ground_truth, set.reference_images, images, set.tolerance);
   std::vector<double> thresholds = grid ? *grid : sm::exact_uniqueness_thresholds(matches);
   if (thresholds.empty()) thresholds = {config.sequence.uniqueness_threshold};
   PartScores s;
-  s.queries = queries;
+  s.queries = queries - skip;
   s.curve = sm::sweep_uniqueness(matches, truth, n, thresholds);
   s.summary = eval::summarise_curve(s.curve);
   if (fixed_threshold)

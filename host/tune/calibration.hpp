@@ -39,6 +39,12 @@ struct CalibrationSet {
   std::size_t min_gap = 10;
   //! One sequence: frames 0 .. choose_frames-1 choose (split_one_sequence sets it).
   std::size_t choose_frames = 0;
+  //! Pairs: the first skip_queries queries of each part are matched (the sequences' history) but
+  //! not scored. `tune --same-queries` sets it to the space's longest L - 1, so that every trial
+  //! is scored on the same queries, the ones each can decide: the L - 1 queries a part starts
+  //! without a decision are the calibration stretch's shortness, not a property of the setting
+  //! (a route of thousands of frames loses the same L - 1 once).
+  std::size_t skip_queries = 0;
 
   bool one_sequence() const { return reference_images.empty(); }
   //! m: the queries 0 .. m-1 choose (one sequence: the frames). Throws std::invalid_argument for

@@ -1,6 +1,7 @@
 // Several calibration sets: each on the common grid, then their counts summed.
 #include "tune/calibration_sets.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "eval/sequence_eval_frontend.hpp"
@@ -60,6 +61,23 @@ TrialResult pool_trial_results(std::vector<TrialResult> per_set) {
   }
   r.per_set = std::move(per_set);
   return r;
+}
+
+void score_same_queries(std::vector<CalibrationSet>& sets, const std::vector<Trial>& trials,
+                        const SystemConfig& base) {
+  int longest = 0;
+  for (const Trial& t : trials) longest = std::max(longest, t.config(base).sequence.length);
+  for (CalibrationSet& set : sets) {
+    if (set.one_sequence() || longest < 1) continue;
+    const std::size_t m = set.choose_queries();
+    const auto skip = static_cast<std::size_t>(longest - 1);
+    if (skip >= m || skip >= set.query_images.size() - m)
+      throw std::invalid_argument("tune --same-queries: the longest sequence (" +
+                                  std::to_string(longest) + ") leaves no query of a part of " +
+                                  std::to_string(std::min(m, set.query_images.size() - m)) +
+                                  " to score");
+    set.skip_queries = skip;
+  }
 }
 
 TrialResult run_trial(const std::vector<CalibrationSet>& sets, const Trial& trial,

@@ -21,6 +21,11 @@ namespace ratslam::tune {
 //! when the sets' grids differ.
 TrialResult pool_trial_results(std::vector<TrialResult> per_set);
 
+//! `tune --same-queries`: every pair set's skip_queries = the longest sequence of `trials` - 1
+//! (CalibrationSet::skip_queries). Throws std::invalid_argument when a part would keep no query.
+void score_same_queries(std::vector<CalibrationSet>& sets, const std::vector<Trial>& trials,
+                        const SystemConfig& base);
+
 //! Trial `trial` on every set (see above); `sets` must not be empty.
 TrialResult run_trial(const std::vector<CalibrationSet>& sets, const Trial& trial,
                       const SystemConfig& base, const std::string& default_frontend);

@@ -70,7 +70,12 @@ std::string report_md(const TuneSpec& spec, const std::vector<TrialResult>& resu
       out << set.reference_images.size() << " references, " << set.query_images.size()
           << " queries. Queries 0.." << m - 1
           << " choose (matched alone against every reference), queries " << m << ".."
-          << set.query_images.size() - 1 << " report (matched alone too).\n\n";
+          << set.query_images.size() - 1 << " report (matched alone too)"
+          << (set.skip_queries > 0
+                  ? "; each part scored from its query " + std::to_string(set.skip_queries) +
+                        " on (--same-queries: the queries every trial decides)"
+                  : std::string())
+          << ".\n\n";
   }
   if (spec.sets.size() > 1) {
     out << "Several sets: each swept on the same uniqueness grid and their counts summed "

@@ -73,7 +73,8 @@ json spec_json(const TuneSpec& spec) {
                     {"tolerance", set.tolerance},
                     {"split", set.split},
                     {"min_gap", set.min_gap},
-                    {"choose_frames", set.choose_frames}});
+                    {"choose_frames", set.choose_frames},
+                    {"skip_queries", set.skip_queries}});
   return {{"sets", sets},
           {"base_config", format_ini_config(spec.base)},
           {"base_label", spec.base_label},
@@ -94,6 +95,7 @@ TuneSpec spec_from_json(const json& j) {
       set.split = js.at("split").get<double>();
       set.min_gap = js.at("min_gap").get<std::size_t>();
       set.choose_frames = js.at("choose_frames").get<std::size_t>();
+      set.skip_queries = js.at("skip_queries").get<std::size_t>();
       set.choose_queries();  // a split that leaves a part empty
       s.sets.push_back(std::move(set));
     }

@@ -64,7 +64,7 @@ tune::TuneSpec make_spec(const py::object& reference, const py::object& query,
                          const py::object& images, const py::object& ground_truth,
                          const std::string& space, const std::string& config,
                          const std::string& preset, const std::string& frontend, double split,
-                         long long tolerance, std::size_t min_gap) {
+                         long long tolerance, std::size_t min_gap, bool same_queries) {
   const std::vector<std::string> refs = folders(reference, "reference");
   const std::vector<std::string> queries = folders(query, "query");
   const std::vector<std::string> sequences = folders(images, "images");
@@ -101,6 +101,9 @@ tune::TuneSpec make_spec(const py::object& reference, const py::object& query,
     spec.sets.push_back(std::move(set));
   }
   spec.space = space.empty() ? tune::default_search_space() : tune::load_search_space(space);
+  if (same_queries)
+    tune::score_same_queries(
+        spec.sets, tune::enumerate_trials(spec.space, spec.base, spec.default_frontend), spec.base);
   return spec;
 }
 
@@ -121,9 +124,11 @@ void bind_tune(py::module_& m) {
       [](const py::object& reference, const py::object& query, const py::object& ground_truth,
          const std::string& out_dir, const std::string& space, const std::string& config,
          const std::string& preset, const std::string& frontend, double split, long long tolerance,
-         const py::object& client, bool overwrite, const py::object& images, std::size_t min_gap) {
-        const tune::TuneSpec spec = make_spec(reference, query, images, ground_truth, space, config,
-                                              preset, frontend, split, tolerance, min_gap);
+         const py::object& client, bool overwrite, const py::object& images, std::size_t min_gap,
+         bool same_queries) {
+        const tune::TuneSpec spec =
+            make_spec(reference, query, images, ground_truth, space, config, preset, frontend,
+                      split, tolerance, min_gap, same_queries);
         const std::vector<tune::Trial> trials =
             tune::enumerate_trials(spec.space, spec.base, spec.default_frontend);
         OutputFolder folder(out_dir, tune::tune_output_files(), overwrite);
@@ -157,7 +162,7 @@ void bind_tune(py::module_& m) {
       py::arg("space") = "", py::arg("config") = "", py::arg("preset") = "",
       py::arg("frontend") = "raw", py::arg("split") = 0.5, py::arg("tolerance") = -1,
       py::arg("client") = py::none(), py::arg("overwrite") = false, py::arg("images") = "",
-      py::arg("min_gap") = 10,
+      py::arg("min_gap") = 10, py::arg("same_queries") = false,
       R"(`ratslam tune` from Python: search a space (space: INI/JSON file; '' the default) on a
 reference and a query folder with ground truth (or, with reference = query = '' and images=, one
 sequence that revisits itself, loops at least min_gap frames back, as `ratslam tune --images`;

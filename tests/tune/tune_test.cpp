@@ -387,5 +387,33 @@ TEST(TuneSeveralSets, CountsAreTheSetsSummed) {
       << text;
 }
 
+// --same-queries: every pair set is scored from the space's longest L - 1 of each part on, so a
+// trial of L = 2 is scored on the same queries as one of L = 5 (not on its extra 3); a length
+// that leaves a part nothing to score is refused.
+TEST(TuneSameQueries, EveryTrialScoredOnTheQueriesTheLongestDecides) {
+  test::TempDir dir("ratslam_tune_same");
+  std::vector<CalibrationSet> sets = {make_set(dir, "qry", 0), make_sequence_set(dir, "seq", 0)};
+  const SystemConfig base = sequence_base();
+  const std::vector<Trial> trials = enumerate_trials(tiny_space(), base, "raw");
+  const std::vector<TrialResult> all = run_trials(sets.front(), trials, base, "raw");
+  score_same_queries(sets, trials, base);
+  EXPECT_EQ(sets[0].skip_queries, 4u);  // L = 2, 5
+  EXPECT_EQ(sets[1].skip_queries, 0u);  // one sequence: not a pair
+  const std::vector<TrialResult> same = run_trials(sets.front(), trials, base, "raw");
+  for (std::size_t k = 0; k < trials.size(); ++k) {
+    EXPECT_EQ(all[k].choose.queries, 20u);
+    EXPECT_EQ(same[k].choose.queries, 16u);
+    EXPECT_EQ(same[k].report.queries, 16u);
+    EXPECT_EQ(same[k].choose.curve.front().counts.positives, 16u);
+  }
+  const SearchSpace longer = parse_search_space_ini("[space]\nsequence.length = 21\n", "l");
+  SystemConfig wide = base;
+  wide.sequence.exclude_recent = 21;
+  std::vector<CalibrationSet> again = {make_set(dir, "qry", 0)};
+  test::expect_error_mentioning<std::invalid_argument>(
+      [&] { score_same_queries(again, enumerate_trials(longer, wide, "raw"), wide); },
+      {"--same-queries", "21", "part of 20"});
+}
+
 }  // namespace
 }  // namespace ratslam::tune
