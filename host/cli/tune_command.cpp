@@ -124,6 +124,12 @@ void write_outputs(const TuneArguments& args, const tune::TuneSpec& spec,
   tune::write_tune_outputs(folder.path().string(), spec, results, chosen, seconds);
   folder.commit();
   log_pick(results[chosen]);
+  const std::size_t tied = tune::tied_trials(results, chosen).size();
+  if (tied > 1)
+    spdlog::warn(
+        "{} trials tie at the chosen trial's choose best F1: the choose part cannot tell them "
+        "apart (report.md lists them); a longer or harder calibration set would decide",
+        tied);
   spdlog::info("outputs in {}", args.out_dir);
 }
 

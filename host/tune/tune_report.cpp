@@ -90,6 +90,15 @@ std::string report_md(const TuneSpec& spec, const std::vector<TrialResult>& resu
     }
     out << "\n";
   }
+  const std::vector<std::size_t> tied = tied_trials(results, chosen);
+  if (tied.size() > 1) {
+    out << "**Tie.** " << tied.size() << " trials reach the same choose best F1 ("
+        << fixed3(c.choose.summary.best_f1) << "; trials";
+    for (std::size_t i : tied) out << " " << results[i].index;
+    out << "): the choose part cannot tell them apart and the pick is the tie-break (the lowest "
+           "trial index). A longer or harder calibration set would decide; their report "
+           "column shows the spread.\n\n";
+  }
   out << "**Chosen:** trial " << c.index << ", " << c.label << " (front end " << c.frontend
       << "), uniqueness threshold " << c.choose.summary.threshold_at_best_f1 << ": choose best F1 "
       << fixed3(c.choose.summary.best_f1) << "; report F1 at that threshold "
@@ -129,6 +138,15 @@ std::size_t pick_trial(const std::vector<TrialResult>& results) {
   return best;
 }
 
+std::vector<std::size_t> tied_trials(const std::vector<TrialResult>& results, std::size_t chosen) {
+  std::vector<std::size_t> tied = {chosen};
+  for (std::size_t i = 0; i < results.size(); ++i)
+    if (i != chosen && results[i].error.empty() &&
+        results[i].choose.summary.best_f1 == results[chosen].choose.summary.best_f1)
+      tied.push_back(i);
+  return tied;
+}
+
 SystemConfig chosen_config(const TuneSpec& spec, const TrialResult& chosen) {
   SystemConfig c = trial_of(spec.space, chosen.index).config(spec.base);
   c.sequence.uniqueness_threshold = chosen.choose.summary.threshold_at_best_f1;
@@ -157,6 +175,8 @@ void write_tune_outputs(const std::string& out, const TuneSpec& spec,
   write_file_atomically((dir / "report.md").string(), report_md(spec, results, chosen, seconds));
   nlohmann::json trials = nlohmann::json::array();
   for (const TrialResult& r : results) trials.push_back(trial_result_json(r));
+  nlohmann::json tied_indices = nlohmann::json::array();
+  for (std::size_t i : tied_trials(results, chosen)) tied_indices.push_back(results[i].index);
   nlohmann::json sets = nlohmann::json::array();
   for (const CalibrationSet& set : spec.sets)
     sets.push_back({{"one_sequence", set.one_sequence()},
@@ -166,6 +186,7 @@ void write_tune_outputs(const std::string& out, const TuneSpec& spec,
                             {"chosen_frontend", c.frontend},
                             {"chosen_settings", c.label},
                             {"chosen_threshold", c.choose.summary.threshold_at_best_f1},
+                            {"tied_trials", tied_indices},
                             {"sets", sets},
                             {"choose_best_f1", c.choose.summary.best_f1},
                             {"report_f1_at_chosen_threshold", c.report_at_chosen_threshold.f1},

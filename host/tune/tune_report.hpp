@@ -16,6 +16,9 @@ namespace ratslam::tune {
 
 //! The index into `results` of the chosen trial. Throws SearchSpaceError when every trial failed.
 std::size_t pick_trial(const std::vector<TrialResult>& results);
+//! The trials (indices into `results`) whose choose best F1 equals the chosen one's, the chosen
+//! first: more than one means the choose part cannot tell them apart (the pick is the tie-break).
+std::vector<std::size_t> tied_trials(const std::vector<TrialResult>& results, std::size_t chosen);
 
 //! The chosen configuration: `spec.base` with the trial's settings and the threshold.
 SystemConfig chosen_config(const TuneSpec& spec, const TrialResult& chosen);

@@ -155,6 +155,7 @@ void bind_tune(py::module_& m) {
             {"chosen_threshold", results[chosen].choose.summary.threshold_at_best_f1},
             {"choose_best_f1", results[chosen].choose.summary.best_f1},
             {"report_f1_at_chosen_threshold", results[chosen].report_at_chosen_threshold.f1},
+            {"tied_trials", tune::tied_trials(results, chosen).size()},
             {"trials", trials.size()}};
         return py::module_::import("json").attr("loads")(summary.dump());
       },

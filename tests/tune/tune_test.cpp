@@ -415,5 +415,21 @@ TEST(TuneSameQueries, EveryTrialScoredOnTheQueriesTheLongestDecides) {
       {"--same-queries", "21", "part of 20"});
 }
 
+// The pick's tie: every trial at the chosen one's choose best F1 is named (failed ones are not),
+// the chosen first; the pick is the lowest index among them.
+TEST(TunePick, TiesAreNamed) {
+  std::vector<TrialResult> r(5);
+  const double f1[] = {0.5, 0.9, 0.7, 0.9, 0.9};
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    r[i].index = i;
+    r[i].choose.summary.best_f1 = f1[i];
+  }
+  r[4].error = "failed";
+  ASSERT_EQ(pick_trial(r), 1u);
+  EXPECT_EQ(tied_trials(r, 1), (std::vector<std::size_t>{1, 3}));
+  r[3].choose.summary.best_f1 = 0.89;
+  EXPECT_EQ(tied_trials(r, 1), (std::vector<std::size_t>{1}));
+}
+
 }  // namespace
 }  // namespace ratslam::tune
