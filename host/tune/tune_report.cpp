@@ -94,10 +94,12 @@ std::string report_md(const TuneSpec& spec, const std::vector<TrialResult>& resu
   if (tied.size() > 1) {
     out << "**Tie.** " << tied.size() << " trials reach the same choose best F1 ("
         << fixed3(c.choose.summary.best_f1) << "; trials";
-    for (std::size_t i : tied) out << " " << results[i].index;
-    out << "): the choose part cannot tell them apart and the pick is the tie-break (the lowest "
-           "trial index). A longer or harder calibration set would decide; their report "
-           "column shows the spread.\n\n";
+    for (std::size_t i : tied)
+      out << " " << results[i].index << " (best at " << best_f1_plateau(results[i])
+          << " thresholds)";
+    out << "): the choose part cannot tell them apart by F1; the pick is the one whose best F1 "
+           "holds at the most thresholds, then the lowest trial index. A longer or harder "
+           "calibration set would decide; their report column shows the spread.\n\n";
   }
   out << "**Chosen:** trial " << c.index << ", " << c.label << " (front end " << c.frontend
       << "), uniqueness threshold " << c.choose.summary.threshold_at_best_f1 << ": choose best F1 "
@@ -126,13 +128,22 @@ std::string report_md(const TuneSpec& spec, const std::vector<TrialResult>& resu
 
 }  // namespace
 
+std::size_t best_f1_plateau(const TrialResult& r) {
+  std::size_t n = 0;
+  for (const eval::PrPoint& p : r.choose.curve) n += p.f1 == r.choose.summary.best_f1 ? 1 : 0;
+  return n;
+}
+
 std::size_t pick_trial(const std::vector<TrialResult>& results) {
   std::size_t best = results.size();
   for (std::size_t i = 0; i < results.size(); ++i) {
     if (!results[i].error.empty()) continue;
-    if (best == results.size() ||
-        results[i].choose.summary.best_f1 > results[best].choose.summary.best_f1)
+    if (best == results.size()) {
       best = i;
+      continue;
+    }
+    const double f = results[i].choose.summary.best_f1, g = results[best].choose.summary.best_f1;
+    if (f > g || (f == g && best_f1_plateau(results[i]) > best_f1_plateau(results[best]))) best = i;
   }
   if (best == results.size()) throw SearchSpaceError("tune: every trial failed");
   return best;

@@ -1,9 +1,11 @@
 // The pick of `ratslam tune` and what it writes: the chosen INI, the table of every trial, the
 // chosen trial's curves on both parts, a Markdown report and summary.json.
 //
-// The pick reads the choose part only: the trial with the highest best F1 there (ties: the lower
-// trial index); its uniqueness threshold at that best F1 becomes the chosen INI's
-// `[sequence] uniqueness_threshold`. The report part is reported, never read by the pick.
+// The pick reads the choose part only: the trial with the highest best F1 there; among equal
+// ones the one whose best F1 holds at the most thresholds of its sweep (best_f1_plateau: the
+// setting least sensitive to its threshold), then the lower trial index. Its uniqueness
+// threshold at that best F1 becomes the chosen INI's `[sequence] uniqueness_threshold`. The
+// report part is reported, never read by the pick.
 #pragma once
 
 #include <cstddef>
@@ -16,6 +18,8 @@ namespace ratslam::tune {
 
 //! The index into `results` of the chosen trial. Throws SearchSpaceError when every trial failed.
 std::size_t pick_trial(const std::vector<TrialResult>& results);
+//! The thresholds of the trial's choose sweep at which its F1 equals its best F1.
+std::size_t best_f1_plateau(const TrialResult& r);
 //! The trials (indices into `results`) whose choose best F1 equals the chosen one's, the chosen
 //! first: more than one means the choose part cannot tell them apart (the pick is the tie-break).
 std::vector<std::size_t> tied_trials(const std::vector<TrialResult>& results, std::size_t chosen);

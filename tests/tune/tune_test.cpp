@@ -416,7 +416,8 @@ TEST(TuneSameQueries, EveryTrialScoredOnTheQueriesTheLongestDecides) {
 }
 
 // The pick's tie: every trial at the chosen one's choose best F1 is named (failed ones are not),
-// the chosen first; the pick is the lowest index among them.
+// the chosen first; the pick among them holds its best F1 at the most thresholds, then is the
+// lowest index.
 TEST(TunePick, TiesAreNamed) {
   std::vector<TrialResult> r(5);
   const double f1[] = {0.5, 0.9, 0.7, 0.9, 0.9};
@@ -427,7 +428,20 @@ TEST(TunePick, TiesAreNamed) {
   r[4].error = "failed";
   ASSERT_EQ(pick_trial(r), 1u);
   EXPECT_EQ(tied_trials(r, 1), (std::vector<std::size_t>{1, 3}));
+  // Among equal best F1s, the one that holds it at more thresholds.
+  auto curve = [](std::vector<double> f1s) {
+    std::vector<eval::PrPoint> c;
+    for (double f : f1s) c.push_back({0.0, 1.0, 0.0, f, {}});
+    return c;
+  };
+  r[1].choose.curve = curve({0.2, 0.9, 0.5});
+  r[3].choose.curve = curve({0.9, 0.9, 0.4});
+  EXPECT_EQ(best_f1_plateau(r[1]), 1u);
+  EXPECT_EQ(best_f1_plateau(r[3]), 2u);
+  EXPECT_EQ(pick_trial(r), 3u);
+  EXPECT_EQ(tied_trials(r, 3), (std::vector<std::size_t>{3, 1}));
   r[3].choose.summary.best_f1 = 0.89;
+  EXPECT_EQ(pick_trial(r), 1u);
   EXPECT_EQ(tied_trials(r, 1), (std::vector<std::size_t>{1}));
 }
 
