@@ -85,6 +85,7 @@ TrialResult run_trial(const std::vector<CalibrationSet>& sets, const Trial& tria
   if (sets.empty()) throw std::invalid_argument("tune: no calibration set");
   if (sets.size() == 1) return run_trial(sets.front(), trial, base, default_frontend, nullptr);
   std::vector<TrialResult> per_set;
+  per_set.reserve(sets.size());
   for (const CalibrationSet& set : sets)
     per_set.push_back(run_trial(set, trial, base, default_frontend, nullptr, &common_grid()));
   return pool_trial_results(std::move(per_set));
@@ -96,11 +97,14 @@ std::vector<TrialResult> run_trials(const std::vector<CalibrationSet>& sets,
   if (sets.empty()) throw std::invalid_argument("tune: no calibration set");
   if (sets.size() == 1) return run_trials(sets.front(), trials, base, default_frontend);
   std::vector<std::vector<TrialResult>> by_set;
+  by_set.reserve(sets.size());
   for (const CalibrationSet& set : sets)
     by_set.push_back(run_trials(set, trials, base, default_frontend, &common_grid()));
   std::vector<TrialResult> pooled;
+  pooled.reserve(trials.size());
   for (std::size_t k = 0; k < trials.size(); ++k) {
     std::vector<TrialResult> per_set;
+    per_set.reserve(by_set.size());
     for (const std::vector<TrialResult>& results : by_set) per_set.push_back(results[k]);
     pooled.push_back(pool_trial_results(std::move(per_set)));
   }
