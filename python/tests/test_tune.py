@@ -56,6 +56,14 @@ def test_dask_cluster_picks_as_the_local_path(route):
             distributed.Client(cluster) as client:
         assert len(client.scheduler_info()["workers"]) == 2
         remote = tune_into(route, "dask", client=client)
+        # Two sets (the pair twice, other tolerances) through the workers: the per-set results
+        # travel as JSON and are summed here as the local path sums them.
+        two = dict(space=str(route / "space.ini"), config=str(route / "tiny.ini"), tolerance=1)
+        sets = ([str(route / "ref")] * 2, [str(route / "qry")] * 2, str(route / "truth.csv"))
+        remote_sets = ratslam.tune(*sets, str(route / "dask_sets"), client=client, **two)
+    local_sets = ratslam.tune(*sets, str(route / "local_sets"), **two)
+    assert remote_sets == local_sets
+    assert (route / "dask_sets" / "report.md").read_text().count("**Calibration set") == 2
     assert remote == local
     assert (route / "dask" / "chosen.ini").read_text() == \
         (route / "local" / "chosen.ini").read_text()
