@@ -40,7 +40,7 @@ struct TuneArguments {
   // Repeatable: pairs by order, then the one-sequence sets; one ground truth for all or one each.
   std::vector<std::string> reference_dirs, query_dirs, images_dirs, ground_truths;
   std::string space_file, out_dir;
-  long long tolerance = -1;
+  std::vector<long long> tolerances;  // none: each set's default; one for all, or one per set
   long long min_gap = 10;
   bool same_queries = false;
   double split = 0.5;
@@ -79,6 +79,10 @@ tune::TuneSpec spec_of(const TuneArguments& args) {
     throw InputError("tune: " + std::to_string(args.ground_truths.size()) +
                      " --ground-truth files for " + std::to_string(sets) +
                      " calibration sets: give one for all, or one per set (pairs first)");
+  if (args.tolerances.size() > 1 && args.tolerances.size() != sets)
+    throw InputError("tune: " + std::to_string(args.tolerances.size()) +
+                     " --tolerance values for " + std::to_string(sets) +
+                     " calibration sets: give one for all, or one per set (pairs first)");
   tune::TuneSpec spec;
   LabelledConfig base = args.config.resolve_one(kTuneDefaultPreset);
   spec.base = tune::tune_base_config(base.config);
@@ -94,7 +98,8 @@ tune::TuneSpec spec_of(const TuneArguments& args) {
       set.query_images = list_image_folder(args.images_dirs[k - args.reference_dirs.size()]);
     }
     set.ground_truth = args.ground_truths[args.ground_truths.size() == 1 ? 0 : k];
-    set.tolerance = args.tolerance;
+    if (!args.tolerances.empty())
+      set.tolerance = args.tolerances[args.tolerances.size() == 1 ? 0 : k];
     set.split = args.split;
     set.min_gap = static_cast<std::size_t>(args.min_gap);
     if (!pair) tune::split_one_sequence(set);  // reads the ground truth now
@@ -228,9 +233,9 @@ void add_tune_command(CLI::App& app) {
                   "a pair list CSV (query_image,matching_image) or an N x N matrix image; one for "
                   "every set, or one per set (the pairs first)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--tolerance", args->tolerance,
+  cmd->add_option("--tolerance", args->tolerances,
                   "places either side that still count as the true place (default 3; 0 with "
-                  "--images)")
+                  "--images); one for every set, or one per set (the pairs first)")
       ->check(CLI::Range(0LL, 100000LL));
   cmd->add_option("--min-gap", args->min_gap,
                   "with --images: a frame closes a loop only onto frames at least this many "

@@ -64,7 +64,7 @@ tune::TuneSpec make_spec(const py::object& reference, const py::object& query,
                          const py::object& images, const py::object& ground_truth,
                          const std::string& space, const std::string& config,
                          const std::string& preset, const std::string& frontend, double split,
-                         long long tolerance, std::size_t min_gap, bool same_queries) {
+                         const py::object& tolerance, std::size_t min_gap, bool same_queries) {
   const std::vector<std::string> refs = folders(reference, "reference");
   const std::vector<std::string> queries = folders(query, "query");
   const std::vector<std::string> sequences = folders(images, "images");
@@ -75,6 +75,17 @@ tune::TuneSpec make_spec(const py::object& reference, const py::object& query,
   if (sets == 0) throw py::value_error("give reference and query, or images= (one sequence)");
   if (truths.size() != 1 && truths.size() != sets)
     throw py::value_error("give one ground_truth for every set, or one per set (pairs first)");
+  std::vector<long long> tolerances;
+  if (py::isinstance<py::int_>(tolerance))
+    tolerances = {tolerance.cast<long long>()};
+  else
+    try {
+      tolerances = tolerance.cast<std::vector<long long>>();
+    } catch (const py::cast_error&) {
+      throw py::type_error("tolerance must be an int or a list of int");
+    }
+  if (tolerances.size() != 1 && tolerances.size() != sets)
+    throw py::value_error("give one tolerance for every set, or one per set (pairs first)");
   tune::TuneSpec spec;
   if (!config.empty() && !preset.empty())
     throw py::value_error("give config= or preset=, not both");
@@ -93,7 +104,7 @@ tune::TuneSpec make_spec(const py::object& reference, const py::object& query,
       set.query_images = list_image_folder(sequences[k - refs.size()]);
     }
     set.ground_truth = truths[truths.size() == 1 ? 0 : k];
-    set.tolerance = tolerance;
+    set.tolerance = tolerances.size() == 1 ? tolerances[0] : tolerances[k];
     set.split = split;
     set.min_gap = min_gap;
     if (!pair) tune::split_one_sequence(set);
@@ -123,9 +134,9 @@ void bind_tune(py::module_& m) {
       "tune",
       [](const py::object& reference, const py::object& query, const py::object& ground_truth,
          const std::string& out_dir, const std::string& space, const std::string& config,
-         const std::string& preset, const std::string& frontend, double split, long long tolerance,
-         const py::object& client, bool overwrite, const py::object& images, std::size_t min_gap,
-         bool same_queries) {
+         const std::string& preset, const std::string& frontend, double split,
+         const py::object& tolerance, const py::object& client, bool overwrite,
+         const py::object& images, std::size_t min_gap, bool same_queries) {
         const tune::TuneSpec spec =
             make_spec(reference, query, images, ground_truth, space, config, preset, frontend,
                       split, tolerance, min_gap, same_queries);

@@ -150,12 +150,13 @@ TEST_F(TuneCli, OneSequenceRevisitingItself) {
   EXPECT_NE(unpaired.status, 0);
   EXPECT_NE(unpaired.output.find("in pairs"), std::string::npos) << unpaired.output;
 
-  // The pair and the loop as one calibration: both listed, one ground truth each.
+  // The pair and the loop as one calibration: both listed, a ground truth and a tolerance each.
   const auto both = run_cli_capturing(
       "tune --reference " + route_.reference + " --query " + route_.query + " --images " +
       loop.string() + " --ground-truth " + route_.ground_truth + " --ground-truth " +
-      dir_.str("pairs.csv") + " --min-gap 10 --config " + dir_.str("base_one.ini") + " --space " +
-      dir_.str("space.json") + " --out " + dir_.str("both"));
+      dir_.str("pairs.csv") + " --tolerance 0 --tolerance 0 --min-gap 10 --config " +
+      dir_.str("base_one.ini") + " --space " + dir_.str("space.json") + " --out " +
+      dir_.str("both"));
   ASSERT_EQ(both.status, 0) << both.output;
   const std::string both_report = read_text(dir_.path() / "both" / "report.md");
   EXPECT_NE(both_report.find("**Calibration set 1.** 60 references, 60 queries"), std::string::npos)
@@ -163,6 +164,15 @@ TEST_F(TuneCli, OneSequenceRevisitingItself) {
   EXPECT_NE(both_report.find("**Calibration set 2.** One sequence of 120 frames"),
             std::string::npos)
       << both_report;
+  // Tolerances as ground truths: one for all or one per set; another count is named.
+  const auto three = run_cli_capturing(
+      "tune --reference " + route_.reference + " --query " + route_.query + " --images " +
+      loop.string() + " --ground-truth " + route_.ground_truth + " --ground-truth " +
+      dir_.str("pairs.csv") + " --tolerance 0 --tolerance 0 --tolerance 1 --config " +
+      dir_.str("base_one.ini") + " --out " + dir_.str("three"));
+  EXPECT_NE(three.status, 0);
+  EXPECT_NE(three.output.find("3 --tolerance values for 2 calibration sets"), std::string::npos)
+      << three.output;
   const auto pooled = nlohmann::json::parse(read_text(dir_.path() / "both" / "summary.json"));
   EXPECT_EQ(pooled["sets"].size(), 2u);
   EXPECT_EQ(pooled["trials"][0]["sets"].size(), 2u);
