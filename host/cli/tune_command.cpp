@@ -66,46 +66,26 @@ nlohmann::json read_json(const std::string& path) {
 }
 
 tune::TuneSpec spec_of(const TuneArguments& args) {
-  if (args.reference_dirs.size() != args.query_dirs.size())
-    throw InputError("tune: " + std::to_string(args.reference_dirs.size()) + " --reference and " +
-                     std::to_string(args.query_dirs.size()) +
-                     " --query folders: give them in pairs");
-  const std::size_t sets = args.reference_dirs.size() + args.images_dirs.size();
-  if (sets == 0 || args.ground_truths.empty())
-    throw InputError(
-        "tune needs --reference, --query and --ground-truth, or --images and --ground-truth "
-        "(or --trials FILE)");
-  if (args.ground_truths.size() != 1 && args.ground_truths.size() != sets)
-    throw InputError("tune: " + std::to_string(args.ground_truths.size()) +
-                     " --ground-truth files for " + std::to_string(sets) +
-                     " calibration sets: give one for all, or one per set (pairs first)");
-  if (args.tolerances.size() > 1 && args.tolerances.size() != sets)
-    throw InputError("tune: " + std::to_string(args.tolerances.size()) +
-                     " --tolerance values for " + std::to_string(sets) +
-                     " calibration sets: give one for all, or one per set (pairs first)");
+  tune::CalibrationInputs in;
+  in.reference_folders = args.reference_dirs;
+  in.query_folders = args.query_dirs;
+  in.sequence_folders = args.images_dirs;
+  in.ground_truths = args.ground_truths;
+  in.tolerances = args.tolerances;
+  in.split = args.split;
+  in.min_gap = static_cast<std::size_t>(args.min_gap);
   tune::TuneSpec spec;
+  try {
+    spec.sets = tune::make_calibration_sets(in);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string(e.what()) +
+                     " (--reference/--query, --images, --ground-truth, --tolerance; or --trials "
+                     "FILE)");
+  }
   LabelledConfig base = args.config.resolve_one(kTuneDefaultPreset);
   spec.base = tune::tune_base_config(base.config);
   spec.base_label = base.label;
   spec.default_frontend = args.frontend;
-  for (std::size_t k = 0; k < sets; ++k) {
-    tune::CalibrationSet set;
-    const bool pair = k < args.reference_dirs.size();
-    if (pair) {
-      set.reference_images = list_image_folder(args.reference_dirs[k]);
-      set.query_images = list_image_folder(args.query_dirs[k]);
-    } else {
-      set.query_images = list_image_folder(args.images_dirs[k - args.reference_dirs.size()]);
-    }
-    set.ground_truth = args.ground_truths[args.ground_truths.size() == 1 ? 0 : k];
-    if (!args.tolerances.empty())
-      set.tolerance = args.tolerances[args.tolerances.size() == 1 ? 0 : k];
-    set.split = args.split;
-    set.min_gap = static_cast<std::size_t>(args.min_gap);
-    if (!pair) tune::split_one_sequence(set);  // reads the ground truth now
-    set.choose_queries();                      // a split that leaves a part empty fails now
-    spec.sets.push_back(std::move(set));
-  }
   spec.space = args.space_file.empty() ? tune::default_search_space()
                                        : tune::load_search_space(args.space_file);
   if (args.same_queries)

@@ -6,6 +6,8 @@
 
 #include "eval/sequence_eval_frontend.hpp"
 #include "eval/threshold_sweep.hpp"
+#include "io/frame_source.hpp"
+#include "tune/sequence_calibration.hpp"
 
 namespace ratslam::tune {
 namespace {
@@ -39,7 +41,47 @@ PartScores pool_parts(const std::vector<TrialResult>& per_set, PartScores TrialR
   return pooled;
 }
 
+// "N <what> for M calibration sets" unless N is 1 (or, where allowed, 0) or M.
+void check_count(std::size_t n, std::size_t sets, bool none_allowed, const char* what) {
+  if (n == sets || n == 1 || (none_allowed && n == 0)) return;
+  throw std::invalid_argument("tune: " + std::to_string(n) + " " + what + " for " +
+                              std::to_string(sets) +
+                              " calibration sets: give one for all, or one per set (pairs first)");
+}
+
 }  // namespace
+
+std::vector<CalibrationSet> make_calibration_sets(const CalibrationInputs& in) {
+  if (in.reference_folders.size() != in.query_folders.size())
+    throw std::invalid_argument("tune: " + std::to_string(in.reference_folders.size()) +
+                                " reference and " + std::to_string(in.query_folders.size()) +
+                                " query folders: give them in pairs");
+  const std::size_t n = in.reference_folders.size() + in.sequence_folders.size();
+  if (n == 0 || in.ground_truths.empty())
+    throw std::invalid_argument(
+        "tune needs reference and query folders with a ground truth, or a sequence folder with "
+        "one");
+  check_count(in.ground_truths.size(), n, false, "ground truths");
+  check_count(in.tolerances.size(), n, true, "tolerances");
+  std::vector<CalibrationSet> sets(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    CalibrationSet& set = sets[k];
+    const bool pair = k < in.reference_folders.size();
+    if (pair) {
+      set.reference_images = list_image_folder(in.reference_folders[k]);
+      set.query_images = list_image_folder(in.query_folders[k]);
+    } else {
+      set.query_images = list_image_folder(in.sequence_folders[k - in.reference_folders.size()]);
+    }
+    set.ground_truth = in.ground_truths[in.ground_truths.size() == 1 ? 0 : k];
+    if (!in.tolerances.empty()) set.tolerance = in.tolerances[in.tolerances.size() == 1 ? 0 : k];
+    set.split = in.split;
+    set.min_gap = in.min_gap;
+    if (!pair) split_one_sequence(set);  // reads the ground truth now
+    set.choose_queries();                // a split that leaves a part empty fails now
+  }
+  return sets;
+}
 
 TrialResult pool_trial_results(std::vector<TrialResult> per_set) {
   if (per_set.empty()) throw std::invalid_argument("tune: no calibration set");

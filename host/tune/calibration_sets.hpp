@@ -16,6 +16,22 @@
 
 namespace ratslam::tune {
 
+//! What a user names the sets by (the CLI's repeated options, the Python lists).
+struct CalibrationInputs {
+  std::vector<std::string> reference_folders, query_folders;  //!< pairs, by order
+  std::vector<std::string> sequence_folders;  //!< one-sequence sets, after the pairs
+  std::vector<std::string> ground_truths;     //!< one for all sets, or one per set
+  std::vector<long long> tolerances;          //!< none (each set's default), one, or one per set
+  double split = 0.5;
+  std::size_t min_gap = 10;
+};
+
+//! The sets, the pairs first, each split (a one-sequence set reads its ground truth now).
+//! Throws std::invalid_argument naming a count that does not fit (folders not in pairs, no set,
+//! ground truths or tolerances neither one nor one per set) or a split that leaves a part empty;
+//! InputError for a folder without images.
+std::vector<CalibrationSet> make_calibration_sets(const CalibrationInputs& in);
+
 //! The sum of per-set results of one trial on the same grid (their per_set is the input); an
 //! error of any set is the trial's, prefixed with the set's number. Throws std::invalid_argument
 //! when the sets' grids differ.

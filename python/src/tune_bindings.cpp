@@ -65,52 +65,31 @@ tune::TuneSpec make_spec(const py::object& reference, const py::object& query,
                          const std::string& space, const std::string& config,
                          const std::string& preset, const std::string& frontend, double split,
                          const py::object& tolerance, std::size_t min_gap, bool same_queries) {
-  const std::vector<std::string> refs = folders(reference, "reference");
-  const std::vector<std::string> queries = folders(query, "query");
-  const std::vector<std::string> sequences = folders(images, "images");
-  const std::vector<std::string> truths = folders(ground_truth, "ground_truth");
-  if (refs.size() != queries.size())
-    throw py::value_error("give reference and query folders in pairs");
-  const std::size_t sets = refs.size() + sequences.size();
-  if (sets == 0) throw py::value_error("give reference and query, or images= (one sequence)");
-  if (truths.size() != 1 && truths.size() != sets)
-    throw py::value_error("give one ground_truth for every set, or one per set (pairs first)");
-  std::vector<long long> tolerances;
-  if (py::isinstance<py::int_>(tolerance))
-    tolerances = {tolerance.cast<long long>()};
-  else
+  tune::CalibrationInputs in;
+  in.reference_folders = folders(reference, "reference");
+  in.query_folders = folders(query, "query");
+  in.sequence_folders = folders(images, "images");
+  in.ground_truths = folders(ground_truth, "ground_truth");
+  if (py::isinstance<py::int_>(tolerance)) {
+    if (tolerance.cast<long long>() >= 0) in.tolerances = {tolerance.cast<long long>()};
+  } else {
     try {
-      tolerances = tolerance.cast<std::vector<long long>>();
+      in.tolerances = tolerance.cast<std::vector<long long>>();
     } catch (const py::cast_error&) {
       throw py::type_error("tolerance must be an int or a list of int");
     }
-  if (tolerances.size() != 1 && tolerances.size() != sets)
-    throw py::value_error("give one tolerance for every set, or one per set (pairs first)");
-  tune::TuneSpec spec;
+  }
+  in.split = split;
+  in.min_gap = min_gap;
   if (!config.empty() && !preset.empty())
     throw py::value_error("give config= or preset=, not both");
+  tune::TuneSpec spec;
+  spec.sets = tune::make_calibration_sets(in);  // std::invalid_argument: ValueError
   spec.base = tune::tune_base_config(config.empty()
                                          ? preset_config(preset.empty() ? "gardens_point" : preset)
                                          : load_ini_config(config));
   spec.base_label = config.empty() ? (preset.empty() ? "gardens_point" : preset) : config;
   spec.default_frontend = frontend;
-  for (std::size_t k = 0; k < sets; ++k) {
-    tune::CalibrationSet set;
-    const bool pair = k < refs.size();
-    if (pair) {
-      set.reference_images = list_image_folder(refs[k]);
-      set.query_images = list_image_folder(queries[k]);
-    } else {
-      set.query_images = list_image_folder(sequences[k - refs.size()]);
-    }
-    set.ground_truth = truths[truths.size() == 1 ? 0 : k];
-    set.tolerance = tolerances.size() == 1 ? tolerances[0] : tolerances[k];
-    set.split = split;
-    set.min_gap = min_gap;
-    if (!pair) tune::split_one_sequence(set);
-    set.choose_queries();
-    spec.sets.push_back(std::move(set));
-  }
   spec.space = space.empty() ? tune::default_search_space() : tune::load_search_space(space);
   if (same_queries)
     tune::score_same_queries(

@@ -171,7 +171,7 @@ TEST_F(TuneCli, OneSequenceRevisitingItself) {
       dir_.str("pairs.csv") + " --tolerance 0 --tolerance 0 --tolerance 1 --config " +
       dir_.str("base_one.ini") + " --out " + dir_.str("three"));
   EXPECT_NE(three.status, 0);
-  EXPECT_NE(three.output.find("3 --tolerance values for 2 calibration sets"), std::string::npos)
+  EXPECT_NE(three.output.find("3 tolerances for 2 calibration sets"), std::string::npos)
       << three.output;
   const auto pooled = nlohmann::json::parse(read_text(dir_.path() / "both" / "summary.json"));
   EXPECT_EQ(pooled["sets"].size(), 2u);
