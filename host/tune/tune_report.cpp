@@ -108,7 +108,11 @@ std::string report_md(const TuneSpec& spec, const std::vector<TrialResult>& resu
       << fixed3(c.report_at_chosen_threshold.precision) << ", R "
       << fixed3(c.report_at_chosen_threshold.recall) << "), report best F1 "
       << fixed3(c.report.summary.best_f1) << " (oracle).\n\n"
-      << "Use it as `--config chosen.ini --frontend " << c.frontend << "`.\n\n"
+      << "Use it as `ratslam run --config chosen.ini --frontend " << c.frontend
+      << "` (run takes its [sequence] length), and `ratslam eval --config chosen.ini "
+         "--frontend "
+      << c.frontend << " --sequence " << chosen_config(spec, c).sequence.length
+      << "` (eval and match need --sequence).\n\n"
       << "| trial | settings | choose best F1 | threshold | choose AUC | report F1 at threshold | "
          "report best F1 | s |\n|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < results.size(); ++i) {
@@ -177,7 +181,8 @@ void write_tune_outputs(const std::string& out, const TuneSpec& spec,
   const fs::path dir(out);
   const TrialResult& c = results.at(chosen);
   const std::string ini = "# ratslam tune: trial " + std::to_string(c.index) + " (" + c.label +
-                          "); use with --frontend " + c.frontend + "\n" +
+                          "); use with --frontend " + c.frontend + " (eval, match: --sequence " +
+                          std::to_string(chosen_config(spec, c).sequence.length) + ")\n" +
                           format_ini_config(chosen_config(spec, c));
   write_file_atomically((dir / "chosen.ini").string(), ini);
   write_file_atomically((dir / "trials.csv").string(), trials_csv(results, chosen));
