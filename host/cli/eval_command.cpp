@@ -62,8 +62,16 @@ void execute(EvalArguments& args) {
     throw std::invalid_argument("eval needs --images and --ground-truth (or --tuc)");
   eval::EvalOptions& o = args.options;
   o.configs.clear();
-  for (LabelledConfig& c : args.config.resolve_all("general"))
+  for (LabelledConfig& c : args.config.resolve_all("general")) {
+    // eval's sequences are what --sequence L turns on (one L for every configuration); a
+    // configuration's own [sequence] length (a tuned chosen.ini) is not used without it.
+    if (o.sequence_length == 0 && c.config.sequence.length > 0)
+      spdlog::warn(
+          "{} has [sequence] length = {}, but eval matches sequences only with --sequence L: "
+          "evaluating the front end alone (add --sequence {} for its sequences)",
+          c.label, c.config.sequence.length, c.config.sequence.length);
     o.configs.push_back({c.label, std::move(c.config)});
+  }
   if (!args.map_solver.empty())
     for (eval::EvalConfiguration& c : o.configs) {
       c.config.experience_map.map_solver = args.map_solver;

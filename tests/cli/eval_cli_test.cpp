@@ -61,6 +61,28 @@ TEST(EvalCli, WritesSummaryCurvesAndReport) {
   EXPECT_NE(page.find("Warning, raw_tiny: the recall"), std::string::npos);
 }
 
+// A configuration with its own [sequence] length (a tuned chosen.ini) evaluated without
+// --sequence: eval says that it evaluates the front end alone, and how to get the sequences.
+TEST(EvalCli, AConfigsOwnSequenceLengthIsNamedWithoutSequence) {
+  ratslam::test::TempDir dir;
+  const auto data = ratslam::test::make_tiny_traversals(dir.path() / "data", 8);
+  const std::string ini = dir.str("seq.ini");
+  std::ofstream(ini) << "[ratslam]\ntemplate_x_size=16\ntemplate_y_size=8\nvt_shift_match=1\n"
+                        "vt_step_match=1\n[sequence]\nlength=3\n";
+  const std::string common = "eval --images " + data.lap_a + " --images " + data.lap_b +
+                             " --ground-truth " + data.ground_truth +
+                             " --tolerance 0 --frontend raw --no-runs --config " + ini;
+  const Result alone = run(common + " --out " + dir.str("alone"));
+  ASSERT_EQ(alone.status, 0) << alone.output;
+  EXPECT_NE(alone.output.find("[sequence] length = 3, but eval matches sequences only with "
+                              "--sequence L"),
+            std::string::npos)
+      << alone.output;
+  const Result with = run(common + " --sequence 3 --out " + dir.str("with"));
+  ASSERT_EQ(with.status, 0) << with.output;
+  EXPECT_EQ(with.output.find("matches sequences only with"), std::string::npos) << with.output;
+}
+
 TEST(EvalCli, ErrorsNameTheProblem) {
   ratslam::test::TempDir dir;
   const auto data = ratslam::test::make_tiny_traversals(dir.path() / "data", 3);
