@@ -139,10 +139,7 @@ TrialSetup set_up_trial(const Trial& trial, const SystemConfig& base,
   s.result.index = trial.index;
   s.result.label = trial.label();
   s.result.frontend = trial.frontend(default_frontend);
-  s.config = trial.config(base);
-  s.config.sequence.exclude_recent =
-      std::max(s.config.sequence.exclude_recent, s.config.sequence.length);
-  s.config.sequence.validate();
+  s.config = trial.config(base);  // validated, exclude_recent already at least L
   return s;
 }
 
@@ -183,13 +180,14 @@ std::vector<TrialResult> run_trials(const CalibrationSet& set, const std::vector
   // which encode as they go), one after another (each on all cores): a trial task that
   // waited inside another's encoding would hold its thread idle, or, stolen by the encoding
   // thread itself, wait on its own call_once.
-  for (const Trial& t : set.one_sequence() ? std::vector<Trial>{} : trials) {
-    try {
-      cache.get(set, t.frontend(default_frontend), t.config(base));
-    } catch (const ConfigError&) {
-      // run_trial reports it for that trial
+  if (!set.one_sequence())
+    for (const Trial& t : trials) {
+      try {
+        cache.get(set, t.frontend(default_frontend), t.config(base));
+      } catch (const ConfigError&) {
+        // run_trial reports it for that trial
+      }
     }
-  }
   std::vector<TrialResult> results(trials.size());
   tbb::parallel_for(std::size_t{0}, trials.size(), [&](std::size_t i) {
     results[i] = run_trial(set, trials[i], base, default_frontend, &cache, thresholds);

@@ -100,7 +100,7 @@ class EncodingCache {
 std::string encoding_key(const std::string& frontend, const SystemConfig& config);
 
 //! A trial before it is scored: its result's index, label and front end, and its configuration
-//! (`base` with the trial's settings, exclude_recent raised to L as `ratslam match` does).
+//! (Trial::config: `base` with the trial's settings, exclude_recent raised to L where needed).
 struct TrialSetup {
   TrialResult result;
   SystemConfig config;
@@ -109,7 +109,7 @@ TrialSetup set_up_trial(const Trial& trial, const SystemConfig& base,
                         const std::string& default_frontend);
 
 //! Runs trial `trial` (front end default `default_frontend`) on `set`: its configuration is
-//! `base` with the trial's settings; exclude_recent is raised to L as `ratslam match` does. A
+//! `base` with the trial's settings (Trial::config, which raises exclude_recent to L). A
 //! trial whose settings do not fit the data (a sequence longer than a part, an enhancement window
 //! wider than the references) comes back with `error` set, not thrown; bad input files throw.
 //! `cache` may be null (encode for this trial alone). `thresholds` (may be null): the sweep's

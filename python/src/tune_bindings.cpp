@@ -157,8 +157,9 @@ void bind_tune(py::module_& m) {
       R"(`ratslam tune` from Python: search a space (space: INI/JSON file; '' the default) on a
 reference and a query folder with ground truth (or, with reference = query = '' and images=, one
 sequence that revisits itself, loops at least min_gap frames back, as `ratslam tune --images`;
-each may be a list: several calibration sets scored as one, ground_truth one or one per set),
-choose on the first `split` of the queries, report on the rest, write chosen.ini, trials.csv, report.md, ... into out_dir. config / preset:
+each may be a list: several calibration sets scored as one, ground_truth and tolerance one or
+one per set; same_queries: as --same-queries), choose on the first `split` of the queries,
+report on the rest, write chosen.ini, trials.csv, report.md, ... into out_dir. config / preset:
 the base configuration (default preset gardens_point). client: a dask.distributed Client: the
 trials run on its workers (each a TuneTrials call), the pick here, the same as without one.
 Returns {'chosen_trial', 'chosen_frontend', 'chosen_settings', 'chosen_threshold', ...}.)");
