@@ -43,6 +43,8 @@ struct TuneArguments {
   std::vector<long long> tolerances;  // none: each set's default; one for all, or one per set
   long long min_gap = 10;
   bool same_queries = false;
+  std::string objective = "view";  // --objective view|map
+  double map_precision = 0.95;     // --map-precision
   double split = 0.5;
   std::string frontend = "raw";
   ConfigChoice config;
@@ -86,6 +88,8 @@ tune::TuneSpec spec_of(const TuneArguments& args) {
   spec.base = tune::tune_base_config(base.config);
   spec.base_label = base.label;
   spec.default_frontend = args.frontend;
+  spec.objective.map = args.objective == "map";
+  spec.objective.min_map_precision = args.map_precision;
   spec.space = args.space_file.empty() ? tune::default_search_space()
                                        : tune::load_search_space(args.space_file);
   if (args.same_queries)
@@ -100,21 +104,27 @@ void log_pick(const tune::TrialResult& c) {
       "threshold {:.3f}, report best F1 {:.3f}",
       c.index, c.label, c.choose.summary.best_f1, c.choose.summary.threshold_at_best_f1,
       c.report_at_chosen_threshold.f1, c.report.summary.best_f1);
+  if (c.choose_map && c.report_map)
+    spdlog::info(
+        "chosen trial's map: choose {:.3f} at the true place (map precision {:.3f}), report "
+        "{:.3f} ({:.3f})",
+        c.choose_map->localised_fraction(), c.choose_map->precision(),
+        c.report_map->localised_fraction(), c.report_map->precision());
 }
 
 void write_outputs(const TuneArguments& args, const tune::TuneSpec& spec,
                    const std::vector<tune::TrialResult>& results, double seconds) {
   OutputFolder folder(args.out_dir, tune::tune_output_files(), args.overwrite);
-  const std::size_t chosen = tune::pick_trial(results);
+  const std::size_t chosen = tune::pick_trial(results, spec.objective);
   tune::write_tune_outputs(folder.path().string(), spec, results, chosen, seconds);
   folder.commit();
   log_pick(results[chosen]);
-  const std::size_t tied = tune::tied_trials(results, chosen).size();
+  const std::size_t tied = tune::tied_trials(results, chosen, spec.objective).size();
   if (tied > 1)
     spdlog::warn(
-        "{} trials tie at the chosen trial's choose best F1: the choose part cannot tell them "
+        "{} trials tie at the chosen trial's choose {}: the choose part cannot tell them "
         "apart (report.md lists them); a longer or harder calibration set would decide",
-        tied);
+        tied, spec.objective.map ? "map" : "best F1");
   spdlog::info("outputs in {}", args.out_dir);
 }
 
@@ -146,7 +156,7 @@ void execute(const TuneArguments& args) {
                        std::to_string(trials.size() - 1) + ")");
     OutputFolder folder(args.out_dir, {trial_file_name(k)}, args.overwrite);
     const tune::TrialResult r =
-        tune::run_trial(spec.sets, trials[k], spec.base, spec.default_frontend);
+        tune::run_trial(spec.sets, trials[k], spec.base, spec.default_frontend, spec.objective);
     write_file_atomically((fs::path(folder.path()) / trial_file_name(k)).string(),
                           tune::trial_result_json(r).dump(1) + "\n");
     folder.commit();
@@ -184,7 +194,7 @@ void execute(const TuneArguments& args) {
                      set.reference_images.size(), set.query_images.size(), set.choose_queries());
     }
     spdlog::info("tune: {} trials, base {}", trials.size(), spec.base_label);
-    results = tune::run_trials(spec.sets, trials, spec.base, spec.default_frontend);
+    results = tune::run_trials(spec.sets, trials, spec.base, spec.default_frontend, spec.objective);
   }
   write_outputs(args, spec, results, std::chrono::duration<double>(Clock::now() - start).count());
 }
@@ -226,6 +236,19 @@ void add_tune_command(CLI::App& app) {
                 "pairs: score every trial on the same queries, those from the space's longest L "
                 "- 1 of each part on (the first L - 1 of a part have no sequence; on a short "
                 "calibration stretch that loss would favour short sequences)");
+  cmd->add_option("--objective", args->objective,
+                  "what the pick reads on the choose part: view (the view cells' best F1) or map "
+                  "(each trial also runs the whole system at its choose best-F1 threshold, and "
+                  "the pick is the most frames on the map at the true place at --map-precision; "
+                  "the only objective that can choose the map's own keys, e.g. "
+                  "ratslam.exp_anchor_uniqueness)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"view", "map"}));
+  cmd->add_option("--map-precision", args->map_precision,
+                  "with --objective map: the map precision (localised / (localised + wrong)) a "
+                  "trial must reach on the choose part to compete on frames localised")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--split", args->split,
                   "fraction of the queries (with --images: of the frames with a true place), "
                   "from the first, that chooses; the rest reports")

@@ -71,8 +71,16 @@ std::size_t CalibrationSet::choose_queries() const {
 
 std::string encoding_key(const std::string& frontend, const SystemConfig& config) {
   std::string key = frontend;
-  for (const ConfigEntry& e : config_entries(config))
-    if (e.section != "sequence") key += "|" + e.section + "." + e.key + "=" + e.value;
+  for (const ConfigEntry& e : config_entries(config)) {
+    // What a frame's descriptor cannot depend on: the sequence search, visual odometry, the pose
+    // cells, the experience map and its solver (a map-key axis of --objective map then shares
+    // one encoding).
+    const bool map_only =
+        e.section == "ratslam" &&
+        (e.key.rfind("pc_", 0) == 0 || e.key.rfind("exp_", 0) == 0 || e.key.rfind("map_", 0) == 0);
+    if (e.section != "sequence" && e.section != "visual_odometry" && !map_only)
+      key += "|" + e.section + "." + e.key + "=" + e.value;
+  }
   return key;
 }
 

@@ -16,6 +16,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,29 @@ struct CalibrationSet {
   std::size_t choose_queries() const;
 };
 
+//! One part's map-level counts (tune --objective map: map_calibration.hpp), by eval's rules
+//! (eval/map_localisation.hpp).
+struct MapCounts {
+  std::size_t frames = 0;  //!< frames with a true place
+  std::size_t localised = 0, wrong = 0, made_new = 0;
+
+  double localised_fraction() const {
+    return frames == 0 ? 0.0 : static_cast<double>(localised) / static_cast<double>(frames);
+  }
+  double precision() const {
+    return localised + wrong == 0
+               ? 1.0
+               : static_cast<double>(localised) / static_cast<double>(localised + wrong);
+  }
+  MapCounts& operator+=(const MapCounts& o) {
+    frames += o.frames;
+    localised += o.localised;
+    wrong += o.wrong;
+    made_new += o.made_new;
+    return *this;
+  }
+};
+
 //! One part's scores: the exact uniqueness sweep's curve and its summary.
 struct PartScores {
   std::vector<eval::PrPoint> curve;
@@ -70,6 +94,9 @@ struct TrialResult {
   //! The report part at the choose part's best-F1 threshold: the honest figure.
   eval::PrPoint report_at_chosen_threshold;
   double seconds = 0.0;
+  //! tune --objective map: each part's map at the choose part's best-F1 threshold (empty
+  //! otherwise, or when the trial failed).
+  std::optional<MapCounts> choose_map, report_map;
   //! Several calibration sets (calibration_sets.hpp): each set's own scores, in the spec's order;
   //! the fields above are their sum. Empty for one set.
   std::vector<TrialResult> per_set;

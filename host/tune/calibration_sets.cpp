@@ -1,7 +1,10 @@
 // Several calibration sets: each on the common grid, then their counts summed.
 #include "tune/calibration_sets.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
+#include <chrono>
 #include <stdexcept>
 
 #include "eval/sequence_eval_frontend.hpp"
@@ -39,6 +42,32 @@ PartScores pool_parts(const std::vector<TrialResult>& per_set, PartScores TrialR
   for (eval::PrPoint& p : pooled.curve) p = eval::make_pr_point(p.threshold, p.counts);
   pooled.summary = eval::summarise_curve(pooled.curve);
   return pooled;
+}
+
+// The map objective's step after the view sweep (map_calibration.hpp): every set at the (pooled)
+// choose part's best-F1 threshold, their counts summed.
+void add_map_scores(const std::vector<CalibrationSet>& sets, const Trial& trial,
+                    const SystemConfig& base, TrialResult& r) {
+  if (!r.error.empty()) return;
+  const auto start = std::chrono::steady_clock::now();
+  const double threshold = r.choose.summary.threshold_at_best_f1;
+  const SystemConfig config = trial.config(base);
+  MapCounts choose, report;
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    TrialResult& own = r.per_set.empty() ? r : r.per_set[k];
+    score_trial_map(sets[k], config, threshold, own);
+    if (!own.error.empty()) {
+      if (&own != &r) r.error = "calibration set " + std::to_string(k + 1) + ": " + own.error;
+      r.choose_map.reset();
+      r.report_map.reset();
+      return;
+    }
+    choose += *own.choose_map;
+    report += *own.report_map;
+  }
+  r.choose_map = choose;
+  r.report_map = report;
+  r.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 // "N <what> for M calibration sets" unless N is 1 (or, where allowed, 0) or M.
@@ -100,6 +129,19 @@ TrialResult pool_trial_results(std::vector<TrialResult> per_set) {
     // The choose part's threshold is a grid value: the report's point there is the honest one.
     r.report.at_fixed_threshold = r.report.curve.at(r.choose.summary.best_index);
     r.report_at_chosen_threshold = r.report.at_fixed_threshold;
+    // The map objective's counts (each set's at the pooled threshold), when every set has them.
+    const bool maps = std::all_of(per_set.begin(), per_set.end(), [](const TrialResult& s) {
+      return s.choose_map && s.report_map;
+    });
+    if (maps) {
+      MapCounts choose, report;
+      for (const TrialResult& s : per_set) {
+        choose += *s.choose_map;
+        report += *s.report_map;
+      }
+      r.choose_map = choose;
+      r.report_map = report;
+    }
   }
   r.per_set = std::move(per_set);
   return r;
@@ -123,33 +165,47 @@ void score_same_queries(std::vector<CalibrationSet>& sets, const std::vector<Tri
 }
 
 TrialResult run_trial(const std::vector<CalibrationSet>& sets, const Trial& trial,
-                      const SystemConfig& base, const std::string& default_frontend) {
+                      const SystemConfig& base, const std::string& default_frontend,
+                      const TuneObjective& objective) {
   if (sets.empty()) throw std::invalid_argument("tune: no calibration set");
-  if (sets.size() == 1) return run_trial(sets.front(), trial, base, default_frontend, nullptr);
-  std::vector<TrialResult> per_set;
-  per_set.reserve(sets.size());
-  for (const CalibrationSet& set : sets)
-    per_set.push_back(run_trial(set, trial, base, default_frontend, nullptr, &common_grid()));
-  return pool_trial_results(std::move(per_set));
+  TrialResult r;
+  if (sets.size() == 1) {
+    r = run_trial(sets.front(), trial, base, default_frontend, nullptr);
+  } else {
+    std::vector<TrialResult> per_set;
+    per_set.reserve(sets.size());
+    for (const CalibrationSet& set : sets)
+      per_set.push_back(run_trial(set, trial, base, default_frontend, nullptr, &common_grid()));
+    r = pool_trial_results(std::move(per_set));
+  }
+  if (objective.map) add_map_scores(sets, trial, base, r);
+  return r;
 }
 
 std::vector<TrialResult> run_trials(const std::vector<CalibrationSet>& sets,
                                     const std::vector<Trial>& trials, const SystemConfig& base,
-                                    const std::string& default_frontend) {
+                                    const std::string& default_frontend,
+                                    const TuneObjective& objective) {
   if (sets.empty()) throw std::invalid_argument("tune: no calibration set");
-  if (sets.size() == 1) return run_trials(sets.front(), trials, base, default_frontend);
-  std::vector<std::vector<TrialResult>> by_set;
-  by_set.reserve(sets.size());
-  for (const CalibrationSet& set : sets)
-    by_set.push_back(run_trials(set, trials, base, default_frontend, &common_grid()));
   std::vector<TrialResult> pooled;
-  pooled.reserve(trials.size());
-  for (std::size_t k = 0; k < trials.size(); ++k) {
-    std::vector<TrialResult> per_set;
-    per_set.reserve(by_set.size());
-    for (const std::vector<TrialResult>& results : by_set) per_set.push_back(results[k]);
-    pooled.push_back(pool_trial_results(std::move(per_set)));
+  if (sets.size() == 1) {
+    pooled = run_trials(sets.front(), trials, base, default_frontend);
+  } else {
+    std::vector<std::vector<TrialResult>> by_set;
+    by_set.reserve(sets.size());
+    for (const CalibrationSet& set : sets)
+      by_set.push_back(run_trials(set, trials, base, default_frontend, &common_grid()));
+    pooled.reserve(trials.size());
+    for (std::size_t k = 0; k < trials.size(); ++k) {
+      std::vector<TrialResult> per_set;
+      per_set.reserve(by_set.size());
+      for (const std::vector<TrialResult>& results : by_set) per_set.push_back(results[k]);
+      pooled.push_back(pool_trial_results(std::move(per_set)));
+    }
   }
+  if (objective.map)
+    tbb::parallel_for(std::size_t{0}, trials.size(),
+                      [&](std::size_t k) { add_map_scores(sets, trials[k], base, pooled[k]); });
   return pooled;
 }
 

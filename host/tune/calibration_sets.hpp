@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "tune/calibration.hpp"
+#include "tune/map_calibration.hpp"
 
 namespace ratslam::tune {
 
@@ -42,13 +43,16 @@ TrialResult pool_trial_results(std::vector<TrialResult> per_set);
 void score_same_queries(std::vector<CalibrationSet>& sets, const std::vector<Trial>& trials,
                         const SystemConfig& base);
 
-//! Trial `trial` on every set (see above); `sets` must not be empty.
+//! Trial `trial` on every set (see above); `sets` must not be empty. With objective.map, then
+//! each set's map at the pooled choose part's best-F1 threshold (map_calibration.hpp), summed.
 TrialResult run_trial(const std::vector<CalibrationSet>& sets, const Trial& trial,
-                      const SystemConfig& base, const std::string& default_frontend);
+                      const SystemConfig& base, const std::string& default_frontend,
+                      const TuneObjective& objective = {});
 
 //! Every trial on every set, in parallel (TBB), results in trial order.
 std::vector<TrialResult> run_trials(const std::vector<CalibrationSet>& sets,
                                     const std::vector<Trial>& trials, const SystemConfig& base,
-                                    const std::string& default_frontend);
+                                    const std::string& default_frontend,
+                                    const TuneObjective& objective = {});
 
 }  // namespace ratslam::tune

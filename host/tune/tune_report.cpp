@@ -25,11 +25,18 @@ std::string csv_field(const std::string& s) {
   return q + "\"";
 }
 
+// "0.825 / 0.959": the fraction on the map at the true place / map precision.
+std::string map_cell(const std::optional<MapCounts>& m) {
+  return m ? fixed3(m->localised_fraction()) + " / " + fixed3(m->precision()) : std::string();
+}
+
 std::string trials_csv(const std::vector<TrialResult>& results, std::size_t chosen) {
   std::ostringstream out;
   out << "trial,settings,frontend,chosen,choose_best_f1,choose_threshold,choose_auc,"
          "choose_recall_at_100_precision,report_best_f1,report_f1_at_chosen_threshold,"
-         "report_precision_at_chosen_threshold,report_recall_at_chosen_threshold,seconds,error\n";
+         "report_precision_at_chosen_threshold,report_recall_at_chosen_threshold,"
+         "choose_map_localised,choose_map_precision,report_map_localised,report_map_precision,"
+         "seconds,error\n";
   for (std::size_t i = 0; i < results.size(); ++i) {
     const TrialResult& r = results[i];
     out << r.index << "," << csv_field(r.label) << "," << csv_field(r.frontend) << ","
@@ -41,6 +48,11 @@ std::string trials_csv(const std::vector<TrialResult>& results, std::size_t chos
           << r.report_at_chosen_threshold.precision << "," << r.report_at_chosen_threshold.recall;
     else
       out << ",,,,,,,";
+    if (r.error.empty() && r.choose_map && r.report_map)
+      out << "," << r.choose_map->localised_fraction() << "," << r.choose_map->precision() << ","
+          << r.report_map->localised_fraction() << "," << r.report_map->precision();
+    else
+      out << ",,,,";
     out << "," << r.seconds << "," << csv_field(r.error) << "\n";
   }
   return out.str();
@@ -52,7 +64,16 @@ std::string report_md(const TuneSpec& spec, const std::vector<TrialResult>& resu
   std::ostringstream out;
   out << "# ratslam tune\n\n"
       << "Base configuration " << spec.base_label << "; " << results.size() << " trials in "
-      << fixed3(seconds) << " s; the pick reads the choose part only.\n\n";
+      << fixed3(seconds) << " s; the pick reads the choose part only"
+      << (spec.objective.map
+              ? std::string(", by its map (--objective map): the most frames on the map at the "
+                            "true place at map precision >= ") +
+                    fixed3(spec.objective.min_map_precision) +
+                    ", from a full RatSLAM run of each part at the trial's choose best-F1 "
+                    "threshold (map_calibration.hpp); map columns: at the true place / map "
+                    "precision"
+              : std::string(", by its view cells' best F1"))
+      << ".\n\n";
   for (std::size_t k = 0; k < spec.sets.size(); ++k) {
     const CalibrationSet& set = spec.sets[k];
     const std::size_t m = set.choose_queries();
@@ -80,18 +101,31 @@ std::string report_md(const TuneSpec& spec, const std::vector<TrialResult>& resu
   if (spec.sets.size() > 1) {
     out << "Several sets: each swept on the same uniqueness grid and their counts summed "
            "(calibration_sets.hpp). The chosen trial on each set at the chosen threshold:\n\n"
-        << "| set | choose F1 (P / R) | report F1 (P / R) |\n|---|---|---|\n";
+        << "| set | choose F1 (P / R) | report F1 (P / R) |"
+        << (spec.objective.map ? " choose map | report map |\n|---|---|---|---|---|\n"
+                               : "\n|---|---|---|\n");
     for (std::size_t k = 0; k < c.per_set.size(); ++k) {
       const eval::PrPoint& a = c.per_set[k].choose.curve.at(c.choose.summary.best_index);
       const eval::PrPoint& b = c.per_set[k].report.curve.at(c.choose.summary.best_index);
       out << "| " << k + 1 << " | " << fixed3(a.f1) << " (" << fixed3(a.precision) << " / "
           << fixed3(a.recall) << ") | " << fixed3(b.f1) << " (" << fixed3(b.precision) << " / "
-          << fixed3(b.recall) << ") |\n";
+          << fixed3(b.recall) << ") |";
+      if (spec.objective.map)
+        out << " " << map_cell(c.per_set[k].choose_map) << " | "
+            << map_cell(c.per_set[k].report_map) << " |";
+      out << "\n";
     }
     out << "\n";
   }
-  const std::vector<std::size_t> tied = tied_trials(results, chosen);
-  if (tied.size() > 1) {
+  const std::vector<std::size_t> tied = tied_trials(results, chosen, spec.objective);
+  if (tied.size() > 1 && spec.objective.map) {
+    out << "**Tie.** " << tied.size() << " trials' choose maps rank the same ("
+        << map_cell(c.choose_map) << "; trials";
+    for (std::size_t i : tied) out << " " << results[i].index;
+    out << "): the pick among them is by the view cells' choose best F1, then the plateau of "
+           "thresholds at it, then the lowest trial index. A longer or harder calibration set "
+           "would decide; their report columns show the spread.\n\n";
+  } else if (tied.size() > 1) {
     out << "**Tie.** " << tied.size() << " trials reach the same choose best F1 ("
         << fixed3(c.choose.summary.best_f1) << "; trials";
     for (std::size_t i : tied)
@@ -107,23 +141,33 @@ std::string report_md(const TuneSpec& spec, const std::vector<TrialResult>& resu
       << fixed3(c.report_at_chosen_threshold.f1) << " (P "
       << fixed3(c.report_at_chosen_threshold.precision) << ", R "
       << fixed3(c.report_at_chosen_threshold.recall) << "), report best F1 "
-      << fixed3(c.report.summary.best_f1) << " (oracle).\n\n"
+      << fixed3(c.report.summary.best_f1) << " (oracle)"
+      << (c.choose_map && c.report_map
+              ? "; map at that threshold: choose " + map_cell(c.choose_map) + ", report " +
+                    map_cell(c.report_map)
+              : std::string())
+      << ".\n\n"
       << "Use it as `ratslam run --config chosen.ini --frontend " << c.frontend
       << "` (run takes its [sequence] length), and `ratslam eval --config chosen.ini "
          "--frontend "
       << c.frontend << " --sequence " << chosen_config(spec, c).sequence.length
       << "` (eval and match need --sequence).\n\n"
       << "| trial | settings | choose best F1 | threshold | choose AUC | report F1 at threshold | "
-         "report best F1 | s |\n|---|---|---|---|---|---|---|---|\n";
+         "report best F1 |"
+      << (spec.objective.map ? " choose map | report map |" : "")
+      << " s |\n|---|---|---|---|---|---|---|" << (spec.objective.map ? "---|---|" : "")
+      << "---|\n";
   for (std::size_t i = 0; i < results.size(); ++i) {
     const TrialResult& r = results[i];
     out << "| " << r.index << (i == chosen ? " **chosen**" : "") << " | " << r.label << " | ";
     if (r.error.empty())
       out << fixed3(r.choose.summary.best_f1) << " | " << r.choose.summary.threshold_at_best_f1
           << " | " << fixed3(r.choose.summary.auc) << " | "
-          << fixed3(r.report_at_chosen_threshold.f1) << " | " << fixed3(r.report.summary.best_f1);
+          << fixed3(r.report_at_chosen_threshold.f1) << " | " << fixed3(r.report.summary.best_f1)
+          << (spec.objective.map ? " | " + map_cell(r.choose_map) + " | " + map_cell(r.report_map)
+                                 : std::string());
     else
-      out << "failed: " << r.error << " | | | |";
+      out << "failed: " << r.error << " | | | |" << (spec.objective.map ? " | |" : "");
     out << " | " << fixed3(r.seconds) << " |\n";
   }
   out << "\nCurves of the chosen trial: pr_choose.csv, pr_report.csv (threshold = uniqueness).\n";
@@ -138,13 +182,41 @@ std::size_t best_f1_plateau(const TrialResult& r) {
   return n;
 }
 
-std::size_t pick_trial(const std::vector<TrialResult>& results) {
+namespace {
+
+// The map objective's order of two trials' choose maps: 1 when a is better, -1 when b is, 0 when
+// the map cannot tell them apart (map_calibration.hpp).
+int compare_maps(const TrialResult& a, const TrialResult& b, const TuneObjective& objective) {
+  const MapCounts &x = *a.choose_map, &y = *b.choose_map;
+  const bool x_meets = x.precision() >= objective.min_map_precision;
+  const bool y_meets = y.precision() >= objective.min_map_precision;
+  if (x_meets != y_meets) return x_meets ? 1 : -1;
+  const double u = x_meets ? x.localised_fraction() : x.precision();
+  const double v = y_meets ? y.localised_fraction() : y.precision();
+  return u > v ? 1 : (u < v ? -1 : 0);
+}
+
+bool has_map(const TrialResult& r) { return r.choose_map.has_value(); }
+
+}  // namespace
+
+std::size_t pick_trial(const std::vector<TrialResult>& results, const TuneObjective& objective) {
   std::size_t best = results.size();
   for (std::size_t i = 0; i < results.size(); ++i) {
     if (!results[i].error.empty()) continue;
+    if (objective.map && !has_map(results[i]))
+      throw SearchSpaceError("tune --objective map: trial " + std::to_string(results[i].index) +
+                             " has no map scores (run with the view objective?)");
     if (best == results.size()) {
       best = i;
       continue;
+    }
+    if (objective.map) {
+      const int order = compare_maps(results[i], results[best], objective);
+      if (order != 0) {
+        if (order > 0) best = i;
+        continue;
+      }
     }
     const double f = results[i].choose.summary.best_f1, g = results[best].choose.summary.best_f1;
     if (f > g || (f == g && best_f1_plateau(results[i]) > best_f1_plateau(results[best]))) best = i;
@@ -153,11 +225,14 @@ std::size_t pick_trial(const std::vector<TrialResult>& results) {
   return best;
 }
 
-std::vector<std::size_t> tied_trials(const std::vector<TrialResult>& results, std::size_t chosen) {
+std::vector<std::size_t> tied_trials(const std::vector<TrialResult>& results, std::size_t chosen,
+                                     const TuneObjective& objective) {
   std::vector<std::size_t> tied = {chosen};
   for (std::size_t i = 0; i < results.size(); ++i)
     if (i != chosen && results[i].error.empty() &&
-        results[i].choose.summary.best_f1 == results[chosen].choose.summary.best_f1)
+        (objective.map
+             ? compare_maps(results[i], results[chosen], objective) == 0
+             : results[i].choose.summary.best_f1 == results[chosen].choose.summary.best_f1))
       tied.push_back(i);
   return tied;
 }
@@ -192,7 +267,8 @@ void write_tune_outputs(const std::string& out, const TuneSpec& spec,
   nlohmann::json trials = nlohmann::json::array();
   for (const TrialResult& r : results) trials.push_back(trial_result_json(r));
   nlohmann::json tied_indices = nlohmann::json::array();
-  for (std::size_t i : tied_trials(results, chosen)) tied_indices.push_back(results[i].index);
+  for (std::size_t i : tied_trials(results, chosen, spec.objective))
+    tied_indices.push_back(results[i].index);
   nlohmann::json sets = nlohmann::json::array();
   for (const CalibrationSet& set : spec.sets)
     sets.push_back({{"one_sequence", set.one_sequence()},
@@ -207,8 +283,18 @@ void write_tune_outputs(const std::string& out, const TuneSpec& spec,
                             {"choose_best_f1", c.choose.summary.best_f1},
                             {"report_f1_at_chosen_threshold", c.report_at_chosen_threshold.f1},
                             {"report_best_f1", c.report.summary.best_f1},
+                            {"objective", spec.objective.map ? "map" : "view"},
                             {"seconds", seconds},
                             {"trials", trials}};
+  if (spec.objective.map) {
+    summary["min_map_precision"] = spec.objective.min_map_precision;
+    if (c.choose_map && c.report_map) {
+      summary["choose_map_localised"] = c.choose_map->localised_fraction();
+      summary["choose_map_precision"] = c.choose_map->precision();
+      summary["report_map_localised"] = c.report_map->localised_fraction();
+      summary["report_map_precision"] = c.report_map->precision();
+    }
+  }
   write_file_atomically((dir / "summary.json").string(), summary.dump(1) + "\n");
 }
 

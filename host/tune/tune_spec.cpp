@@ -46,6 +46,19 @@ PartScores part_from_json(const json& j) {
   return s;
 }
 
+json map_json(const MapCounts& m) { return {m.frames, m.localised, m.wrong, m.made_new}; }
+
+MapCounts map_from_json(const json& j) {
+  MapCounts m;
+  m.frames = j.at(0).get<std::size_t>();
+  m.localised = j.at(1).get<std::size_t>();
+  m.wrong = j.at(2).get<std::size_t>();
+  m.made_new = j.at(3).get<std::size_t>();
+  if (m.localised + m.wrong + m.made_new != m.frames)
+    throw std::invalid_argument("map counts that do not add up to their frames");
+  return m;
+}
+
 }  // namespace
 
 SystemConfig tune_base_config(SystemConfig base) {
@@ -79,6 +92,8 @@ json spec_json(const TuneSpec& spec) {
           {"base_config", format_ini_config(spec.base)},
           {"base_label", spec.base_label},
           {"default_frontend", spec.default_frontend},
+          {"objective",
+           {{"map", spec.objective.map}, {"min_map_precision", spec.objective.min_map_precision}}},
           {"space", space},
           {"trials", trials}};
 }
@@ -104,6 +119,11 @@ TuneSpec spec_from_json(const json& j) {
         parse_ini_config(j.at("base_config").get<std::string>(), "the trials file's base_config");
     s.base_label = j.at("base_label").get<std::string>();
     s.default_frontend = j.at("default_frontend").get<std::string>();
+    if (j.contains("objective")) {  // a list written before the map objective: the view's
+      s.objective.map = j.at("objective").at("map").get<bool>();
+      s.objective.min_map_precision = j.at("objective").at("min_map_precision").get<double>();
+      s.objective.validate();
+    }
     for (const json& a : j.at("space"))
       s.space.axes.push_back(
           {a.at("setting").get<std::string>(), a.at("values").get<std::vector<std::string>>()});
@@ -126,6 +146,10 @@ json trial_result_json(const TrialResult& r) {
   if (r.error.empty()) {
     j["choose"] = part_json(r.choose);
     j["report"] = part_json(r.report);
+    if (r.choose_map && r.report_map) {
+      j["choose_map"] = map_json(*r.choose_map);
+      j["report_map"] = map_json(*r.report_map);
+    }
   }
   if (!r.per_set.empty()) {
     json sets = json::array();
@@ -155,6 +179,10 @@ TrialResult trial_result_from_json(const json& j) {
       r.choose = part_from_json(j.at("choose"));
       r.report = part_from_json(j.at("report"));
       r.report_at_chosen_threshold = r.report.at_fixed_threshold;
+      if (j.contains("choose_map")) {
+        r.choose_map = map_from_json(j.at("choose_map"));
+        r.report_map = map_from_json(j.at("report_map"));
+      }
     }
     return r;
   } catch (const json::exception& e) {

@@ -22,6 +22,7 @@ struct TuneSpec {
   SystemConfig base;
   std::string base_label = "gardens_point";  //!< where `base` came from (preset or file)
   std::string default_frontend = "raw";      //!< without a `frontend` axis
+  TuneObjective objective;                   //!< what the pick reads (map_calibration.hpp)
 };
 
 //! The sequence length of a base configuration without one (`ratslam match`'s default).

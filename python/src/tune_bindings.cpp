@@ -34,8 +34,8 @@ class TuneTrials {
     if (k >= trials_.size())
       throw py::index_error("trial " + std::to_string(k) + " does not exist");
     py::gil_scoped_release release;
-    return tune::trial_result_json(
-               tune::run_trial(spec_.sets, trials_[k], spec_.base, spec_.default_frontend))
+    return tune::trial_result_json(tune::run_trial(spec_.sets, trials_[k], spec_.base,
+                                                   spec_.default_frontend, spec_.objective))
         .dump();
   }
   const std::string& text() const { return text_; }
@@ -64,7 +64,8 @@ tune::TuneSpec make_spec(const py::object& reference, const py::object& query,
                          const py::object& images, const py::object& ground_truth,
                          const std::string& space, const std::string& config,
                          const std::string& preset, const std::string& frontend, double split,
-                         const py::object& tolerance, std::size_t min_gap, bool same_queries) {
+                         const py::object& tolerance, std::size_t min_gap, bool same_queries,
+                         const std::string& objective, double map_precision) {
   tune::CalibrationInputs in;
   in.reference_folders = folders(reference, "reference");
   in.query_folders = folders(query, "query");
@@ -90,6 +91,11 @@ tune::TuneSpec make_spec(const py::object& reference, const py::object& query,
                                          : load_ini_config(config));
   spec.base_label = config.empty() ? (preset.empty() ? "gardens_point" : preset) : config;
   spec.default_frontend = frontend;
+  if (objective != "view" && objective != "map")
+    throw py::value_error("objective must be 'view' or 'map', not '" + objective + "'");
+  spec.objective.map = objective == "map";
+  spec.objective.min_map_precision = map_precision;
+  spec.objective.validate();  // std::invalid_argument: ValueError
   spec.space = space.empty() ? tune::default_search_space() : tune::load_search_space(space);
   if (same_queries)
     tune::score_same_queries(
@@ -115,17 +121,19 @@ void bind_tune(py::module_& m) {
          const std::string& out_dir, const std::string& space, const std::string& config,
          const std::string& preset, const std::string& frontend, double split,
          const py::object& tolerance, const py::object& client, bool overwrite,
-         const py::object& images, std::size_t min_gap, bool same_queries) {
+         const py::object& images, std::size_t min_gap, bool same_queries,
+         const std::string& objective, double map_precision) {
         const tune::TuneSpec spec =
             make_spec(reference, query, images, ground_truth, space, config, preset, frontend,
-                      split, tolerance, min_gap, same_queries);
+                      split, tolerance, min_gap, same_queries, objective, map_precision);
         const std::vector<tune::Trial> trials =
             tune::enumerate_trials(spec.space, spec.base, spec.default_frontend);
         OutputFolder folder(out_dir, tune::tune_output_files(), overwrite);
         std::vector<tune::TrialResult> results;
         if (client.is_none()) {
           py::gil_scoped_release release;
-          results = tune::run_trials(spec.sets, trials, spec.base, spec.default_frontend);
+          results =
+              tune::run_trials(spec.sets, trials, spec.base, spec.default_frontend, spec.objective);
         } else {
           const py::object runner = py::cast(TuneTrials(tune::spec_json(spec).dump()));
           py::list ks;
@@ -135,7 +143,7 @@ void bind_tune(py::module_& m) {
             results.push_back(
                 tune::trial_result_from_json(nlohmann::json::parse(text.cast<std::string>())));
         }
-        const std::size_t chosen = tune::pick_trial(results);
+        const std::size_t chosen = tune::pick_trial(results, spec.objective);
         tune::write_tune_outputs(folder.path().string(), spec, results, chosen, 0.0);
         folder.commit();
         nlohmann::json summary = {
@@ -145,20 +153,29 @@ void bind_tune(py::module_& m) {
             {"chosen_threshold", results[chosen].choose.summary.threshold_at_best_f1},
             {"choose_best_f1", results[chosen].choose.summary.best_f1},
             {"report_f1_at_chosen_threshold", results[chosen].report_at_chosen_threshold.f1},
-            {"tied_trials", tune::tied_trials(results, chosen).size()},
-            {"trials", trials.size()}};
+            {"tied_trials", tune::tied_trials(results, chosen, spec.objective).size()},
+            {"trials", trials.size()},
+            {"objective", spec.objective.map ? "map" : "view"}};
+        if (results[chosen].choose_map && results[chosen].report_map) {
+          summary["choose_map_localised"] = results[chosen].choose_map->localised_fraction();
+          summary["choose_map_precision"] = results[chosen].choose_map->precision();
+          summary["report_map_localised"] = results[chosen].report_map->localised_fraction();
+          summary["report_map_precision"] = results[chosen].report_map->precision();
+        }
         return py::module_::import("json").attr("loads")(summary.dump());
       },
       py::arg("reference"), py::arg("query"), py::arg("ground_truth"), py::arg("out_dir"),
       py::arg("space") = "", py::arg("config") = "", py::arg("preset") = "",
       py::arg("frontend") = "raw", py::arg("split") = 0.5, py::arg("tolerance") = -1,
       py::arg("client") = py::none(), py::arg("overwrite") = false, py::arg("images") = "",
-      py::arg("min_gap") = 10, py::arg("same_queries") = false,
+      py::arg("min_gap") = 10, py::arg("same_queries") = false, py::arg("objective") = "view",
+      py::arg("map_precision") = 0.95,
       R"(`ratslam tune` from Python: search a space (space: INI/JSON file; '' the default) on a
 reference and a query folder with ground truth (or, with reference = query = '' and images=, one
 sequence that revisits itself, loops at least min_gap frames back, as `ratslam tune --images`;
 each may be a list: several calibration sets scored as one, ground_truth and tolerance one or
-one per set; same_queries: as --same-queries), choose on the first `split` of the queries,
+one per set; same_queries: as --same-queries; objective 'view' or 'map' and map_precision: as
+--objective and --map-precision), choose on the first `split` of the queries,
 report on the rest, write chosen.ini, trials.csv, report.md, ... into out_dir. config / preset:
 the base configuration (default preset gardens_point). client: a dask.distributed Client: the
 trials run on its workers (each a TuneTrials call), the pick here, the same as without one.

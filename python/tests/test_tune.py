@@ -47,6 +47,26 @@ def test_tune_locally_writes_the_chosen_ini(route):
     assert "uniqueness_threshold=" in ini.replace(" ", "")
 
 
+def test_tune_by_the_map(route):
+    """objective='map': each trial's map on both parts, the pick by the choose part's map."""
+    (route / "map_space.ini").write_text(
+        "[space]\nratslam.exp_anchor = template, reseat\nsequence.length = 2\n")
+    summary = ratslam.tune(str(route / "ref"), str(route / "qry"), str(route / "truth.csv"),
+                           str(route / "map"), space=str(route / "map_space.ini"),
+                           config=str(route / "tiny.ini"), tolerance=1, objective="map",
+                           map_precision=0.9)
+    assert summary["objective"] == "map"
+    assert 0.0 <= summary["choose_map_localised"] <= 1.0
+    assert 0.0 <= summary["report_map_precision"] <= 1.0
+    assert "choose map" in (route / "map" / "report.md").read_text()
+    with pytest.raises(ValueError, match="objective"):
+        ratslam.tune(str(route / "ref"), str(route / "qry"), str(route / "truth.csv"),
+                     str(route / "bad"), objective="maps")
+    with pytest.raises(ValueError, match="map precision"):
+        ratslam.tune(str(route / "ref"), str(route / "qry"), str(route / "truth.csv"),
+                     str(route / "bad"), objective="map", map_precision=1.5)
+
+
 @pytest.mark.filterwarnings("ignore::DeprecationWarning")  # tornado, inside distributed
 def test_dask_cluster_picks_as_the_local_path(route):
     distributed = pytest.importorskip("distributed")

@@ -88,6 +88,51 @@ TEST_F(TuneCli, BatchSchedulerPathPicksAsTheLocalPath) {
   EXPECT_FALSE(fs::exists(dir_.path() / "merged2" / "chosen.ini"));
 }
 
+// --objective map: every trial also runs the whole system on each part; the pick, the report
+// and the batch path (the objective travels in the trials file) read the choose part's map.
+TEST_F(TuneCli, MapObjectiveLocallyAndThroughTheBatchPath) {
+  std::ofstream(dir_.str("map_space.ini"))
+      << "[space]\nratslam.exp_anchor = template, reseat\nsequence.length = 3\n";
+  const std::string in = "tune --reference " + route_.reference + " --query " + route_.query +
+                         " --ground-truth " + route_.ground_truth + " --tolerance 0 --config " +
+                         dir_.str("base.ini") + " --space " + dir_.str("map_space.ini") +
+                         " --objective map --map-precision 0.9";
+  const auto local = run_cli_capturing(in + " --out " + dir_.str("map_local"));
+  ASSERT_EQ(local.status, 0) << local.output;
+  const auto s = nlohmann::json::parse(read_text(dir_.path() / "map_local" / "summary.json"));
+  EXPECT_EQ(s["objective"], "map");
+  EXPECT_EQ(s["min_map_precision"], 0.9);
+  ASSERT_TRUE(s.contains("choose_map_localised")) << s.dump(1);
+  EXPECT_EQ(s["trials"].size(), 2u);
+  for (const auto& t : s["trials"]) EXPECT_TRUE(t.contains("choose_map")) << t.dump();
+  const std::string report = read_text(dir_.path() / "map_local" / "report.md");
+  EXPECT_NE(report.find("by its map (--objective map)"), std::string::npos) << report;
+  EXPECT_NE(read_text(dir_.path() / "map_local" / "trials.csv").find("choose_map_localised"),
+            std::string::npos);
+
+  const std::string trials = dir_.str("map_trials.json");
+  ASSERT_EQ(run_cli_capturing(in + " --trials-out " + trials).status, 0);
+  for (int k = 0; k < 2; ++k)
+    ASSERT_EQ(run_cli_capturing("tune --trials " + trials + " --run-trial " + std::to_string(k) +
+                                " --out " + dir_.str("map_parts") + " --overwrite")
+                  .status,
+              0);
+  const auto merged = run_cli_capturing("tune --trials " + trials + " --merge " +
+                                        dir_.str("map_parts") + " --out " + dir_.str("map_merged"));
+  ASSERT_EQ(merged.status, 0) << merged.output;
+  const auto m = nlohmann::json::parse(read_text(dir_.path() / "map_merged" / "summary.json"));
+  EXPECT_EQ(m["objective"], "map");
+  EXPECT_EQ(m["chosen_trial"], s["chosen_trial"]);
+  EXPECT_EQ(m["choose_map_localised"], s["choose_map_localised"]);
+
+  const auto bad = run_cli_capturing(in + " --objective maps --out " + dir_.str("map_bad"));
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.output.find("--objective"), std::string::npos) << bad.output;
+  const auto far = run_cli_capturing(in + " --map-precision 2 --out " + dir_.str("map_bad"));
+  EXPECT_NE(far.status, 0);
+  EXPECT_NE(far.output.find("--map-precision"), std::string::npos) << far.output;
+}
+
 TEST_F(TuneCli, BadSpaceIsNamed) {
   std::ofstream(dir_.str("bad.ini")) << "[space]\nsequence.speed_min = 0.8, -2\n";
   const auto r = run_cli_capturing("tune --reference " + route_.reference + " --query " +

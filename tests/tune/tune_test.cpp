@@ -14,6 +14,7 @@
 #include "support/temp_dir.hpp"
 #include "tune/calibration.hpp"
 #include "tune/calibration_sets.hpp"
+#include "tune/map_calibration.hpp"
 #include "tune/sequence_calibration.hpp"
 #include "tune/tune_report.hpp"
 #include "tune/tune_spec.hpp"
@@ -443,6 +444,130 @@ TEST(TunePick, TiesAreNamed) {
   r[3].choose.summary.best_f1 = 0.89;
   EXPECT_EQ(pick_trial(r), 1u);
   EXPECT_EQ(tied_trials(r, 1), (std::vector<std::size_t>{1}));
+}
+
+// --objective map: a trial's choose part ranks by its map; the map's own keys do not change the
+// view cells, so only the map can choose them.
+TEST(TunePick, MapObjectiveRanksTheChooseMapFirst) {
+  auto trial = [](std::size_t index, double f1, std::size_t localised, std::size_t wrong) {
+    TrialResult r;
+    r.index = index;
+    r.choose.summary.best_f1 = f1;
+    MapCounts m;
+    m.frames = 100;
+    m.localised = localised;
+    m.wrong = wrong;
+    m.made_new = 100 - localised - wrong;
+    r.choose_map = m;
+    r.report_map = m;
+    return r;
+  };
+  TuneObjective map;
+  map.map = true;
+  map.min_map_precision = 0.95;
+  // Precision 0.958 / 0.900 / 0.976 / 0.976: the third and fourth reach 0.95 and localise 80;
+  // the view's best F1 breaks their tie.
+  std::vector<TrialResult> r = {trial(0, 0.9, 70, 3), trial(1, 0.9, 90, 10), trial(2, 0.7, 80, 2),
+                                trial(3, 0.8, 80, 2)};
+  EXPECT_EQ(pick_trial(r), 0u);  // the view objective: the highest best F1, then the index
+  EXPECT_EQ(pick_trial(r, map), 3u);
+  EXPECT_EQ(tied_trials(r, 3, map), (std::vector<std::size_t>{3, 2}));
+  // None reaches the precision asked: the highest map precision.
+  map.min_map_precision = 0.99;
+  EXPECT_EQ(pick_trial(r, map), 3u);
+  r[1].choose_map->wrong = 0;
+  r[1].choose_map->made_new = 10;
+  EXPECT_EQ(pick_trial(r, map), 1u);  // precision 1, the only one at 0.99
+  // A trial without map scores cannot be ranked by its map.
+  r[2].choose_map.reset();
+  test::expect_error_mentioning<SearchSpaceError>([&] { pick_trial(r, map); },
+                                                  {"--objective map", "trial 2"});
+  map.min_map_precision = 1.5;
+  EXPECT_THROW(map.validate(), std::invalid_argument);
+}
+
+// One sequence revisiting itself: one full run, its choose frames scored apart from its report
+// frames (as many with a true place as the view's parts); changing every report frame changes
+// no choose map; the counts go through JSON; the map key exp_anchor (which the view cells never
+// read) moves the map and so the map objective's pick.
+TEST(TuneMap, TheChooseMapReadsNoReportFrame) {
+  test::TempDir dir("ratslam_tune_map");
+  const CalibrationSet same = make_sequence_set(dir, "seq", 0);
+  const CalibrationSet other = make_sequence_set(dir, "sex", 4);
+  const SystemConfig base = sequence_base();
+  const SearchSpace space = parse_search_space_ini(
+      "[space]\nratslam.exp_anchor = template, reseat\nratslam.exp_anchor_uniqueness = 0\n", "m");
+  const std::vector<Trial> trials = enumerate_trials(space, base, "raw");
+  TuneObjective map;
+  map.map = true;
+  const std::vector<TrialResult> a =
+      run_trials(std::vector<CalibrationSet>{same}, trials, base, "raw", map);
+  const std::vector<TrialResult> b =
+      run_trials(std::vector<CalibrationSet>{other}, trials, base, "raw", map);
+  ASSERT_EQ(a.size(), 2u);
+  bool report_differs = false;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_TRUE(a[k].error.empty()) << a[k].error;
+    ASSERT_TRUE(a[k].choose_map && a[k].report_map && b[k].choose_map);
+    EXPECT_EQ(a[k].choose_map->frames, 20u);
+    EXPECT_EQ(a[k].report_map->frames, 20u);
+    EXPECT_EQ(a[k].choose_map->localised, b[k].choose_map->localised);
+    EXPECT_EQ(a[k].choose_map->wrong, b[k].choose_map->wrong);
+    report_differs = report_differs || a[k].report_map->localised != b[k].report_map->localised;
+    const TrialResult back =
+        trial_result_from_json(nlohmann::json::parse(trial_result_json(a[k]).dump()));
+    ASSERT_TRUE(back.choose_map && back.report_map);
+    EXPECT_EQ(back.choose_map->localised, a[k].choose_map->localised);
+    EXPECT_EQ(back.report_map->made_new, a[k].report_map->made_new);
+  }
+  EXPECT_TRUE(report_differs);
+  // The view cells are the same in both trials (a tie the view objective breaks by index) ...
+  EXPECT_EQ(a[0].choose.summary.best_f1, a[1].choose.summary.best_f1);
+  EXPECT_EQ(pick_trial(a), 0u);
+  // ... the maps are not: a sequence match re-seats the packet on the matched experience.
+  EXPECT_GT(a[1].choose_map->localised, a[0].choose_map->localised);
+  EXPECT_EQ(pick_trial(a, map), 1u);
+  // The spec's objective goes through JSON.
+  TuneSpec spec;
+  spec.sets = {same};
+  spec.base = base;
+  spec.space = space;
+  spec.objective = map;
+  spec.objective.min_map_precision = 0.9;
+  const TuneSpec back = spec_from_json(nlohmann::json::parse(spec_json(spec).dump()));
+  EXPECT_TRUE(back.objective.map);
+  EXPECT_EQ(back.objective.min_map_precision, 0.9);
+  write_tune_outputs(dir.str(), spec, a, pick_trial(a, map), 1.0);
+  std::ifstream report(dir.str("report.md"));
+  const std::string text((std::istreambuf_iterator<char>(report)), {});
+  EXPECT_NE(text.find("by its map (--objective map)"), std::string::npos) << text;
+  EXPECT_NE(text.find("| choose map | report map |"), std::string::npos) << text;
+}
+
+// Pairs: each part a traversal after the references; its frames with a true place are the
+// part's queries (tolerance 1, every query has a place).
+TEST(TuneMap, PairPartsAreScoredApart) {
+  test::TempDir dir("ratslam_tune_map_pair");
+  std::vector<CalibrationSet> sets = {make_set(dir, "qry", 0)};
+  SystemConfig base = tiny_base();
+  base.pose_cells.exp_anchor = "reseat";  // a sequence match names the matched experience
+  base.sequence.exclude_recent = 4;       // the online run searches the stream's last 40 + q
+  const std::vector<Trial> trials =
+      enumerate_trials(parse_search_space_ini("[space]\nsequence.length = 4\n", "p"), base, "raw");
+  TuneObjective map;
+  map.map = true;
+  const TrialResult r = run_trial(sets, trials[0], base, "raw", map);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  ASSERT_TRUE(r.choose_map && r.report_map);
+  EXPECT_EQ(r.choose_map->frames, 20u);
+  EXPECT_EQ(r.report_map->frames, 20u);
+  EXPECT_EQ(r.choose_map->localised + r.choose_map->wrong + r.choose_map->made_new, 20u);
+  EXPECT_GT(r.choose_map->localised, 10u);
+  // --same-queries scores the map from the same query on as the view.
+  score_same_queries(sets, trials, base);
+  const TrialResult same = run_trial(sets, trials[0], base, "raw", map);
+  EXPECT_EQ(same.choose_map->frames, 17u);
+  EXPECT_EQ(same.report_map->frames, 17u);
 }
 
 }  // namespace
