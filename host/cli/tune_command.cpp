@@ -45,6 +45,7 @@ struct TuneArguments {
   bool same_queries = false;
   std::string objective = "view";  // --objective view|map
   double map_precision = 0.95;     // --map-precision
+  std::string pick = "pooled";     // --pick pooled|worst-set
   double split = 0.5;
   std::string frontend = "raw";
   ConfigChoice config;
@@ -90,6 +91,12 @@ tune::TuneSpec spec_of(const TuneArguments& args) {
   spec.default_frontend = args.frontend;
   spec.objective.map = args.objective == "map";
   spec.objective.min_map_precision = args.map_precision;
+  spec.objective.worst_set = args.pick == "worst-set";
+  try {
+    spec.objective.validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string(e.what()) + " (--objective, --pick)");
+  }
   spec.space = args.space_file.empty() ? tune::default_search_space()
                                        : tune::load_search_space(args.space_file);
   if (args.same_queries)
@@ -249,6 +256,13 @@ void add_tune_command(CLI::App& app) {
                   "trial must reach on the choose part to compete on frames localised")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--pick", args->pick,
+                  "several sets: pooled (the best F1 of their summed counts, where the set with "
+                  "the most frames weighs most) or worst-set (the smallest largest shortfall of a "
+                  "trial on any one set from that set's best trial: a setting good on every "
+                  "condition)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"pooled", "worst-set"}));
   cmd->add_option("--split", args->split,
                   "fraction of the queries (with --images: of the frames with a true place), "
                   "from the first, that chooses; the rest reports")

@@ -126,6 +126,10 @@ void TuneObjective::validate() const {
   if (!(min_map_precision >= 0.0 && min_map_precision <= 1.0))
     throw std::invalid_argument("tune: the map precision to reach must lie in [0, 1], not " +
                                 std::to_string(min_map_precision));
+  if (map && worst_set)
+    throw std::invalid_argument(
+        "tune: the worst-set pick reads the view cells' F1; it does not combine with the map "
+        "objective");
 }
 
 void score_trial_map(const CalibrationSet& set, const SystemConfig& config, double threshold,

@@ -28,10 +28,15 @@ namespace ratslam::tune {
 
 struct TuneObjective {
   bool map = false;  //!< false: the view cells' best F1 (the default); true: the map (above)
+  //! Several calibration sets, the view objective: pick the trial whose largest shortfall on any
+  //! one set (that set's best choose F1 over every trial, less the trial's) is the smallest,
+  //! instead of the best F1 of the pooled counts, where the set with the most frames weighs most
+  //! (`tune --pick worst-set`; tune_report.hpp). Not with `map`.
+  bool worst_set = false;
   //! The map precision (localised / (localised + wrong)) a trial must reach on the choose part
   //! to compete on frames localised, in [0, 1].
   double min_map_precision = 0.95;
-  //! Throws std::invalid_argument for a precision outside [0, 1] or NaN.
+  //! Throws std::invalid_argument for a precision outside [0, 1] or NaN, or map with worst_set.
   void validate() const;
 };
 

@@ -1,8 +1,10 @@
 // The pick and the tuning's outputs.
 #include "tune/tune_report.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "config/ini_config.hpp"
@@ -72,7 +74,11 @@ std::string report_md(const TuneSpec& spec, const std::vector<TrialResult>& resu
                     ", from a full RatSLAM run of each part at the trial's choose best-F1 "
                     "threshold (map_calibration.hpp); map columns: at the true place / map "
                     "precision"
-              : std::string(", by its view cells' best F1"))
+              : std::string(spec.objective.worst_set
+                                ? ", by its worst set (--pick worst-set): the smallest largest "
+                                  "shortfall of the trial's choose best F1 on any one set from "
+                                  "that set's best over every trial, then the pooled best F1"
+                                : ", by its view cells' best F1"))
       << ".\n\n";
   for (std::size_t k = 0; k < spec.sets.size(); ++k) {
     const CalibrationSet& set = spec.sets[k];
@@ -116,6 +122,20 @@ std::string report_md(const TuneSpec& spec, const std::vector<TrialResult>& resu
       out << "\n";
     }
     out << "\n";
+    if (spec.objective.worst_set) {
+      // Each set's best over every trial, and the chosen trial's own (at its own threshold).
+      out << "| set | best choose F1 of any trial | the chosen trial's | shortfall |\n"
+          << "|---|---|---|---|\n";
+      for (std::size_t k = 0; k < c.per_set.size(); ++k) {
+        double best = 0.0;
+        for (const TrialResult& r : results)
+          if (r.error.empty()) best = std::max(best, r.per_set.at(k).choose.summary.best_f1);
+        const double own = c.per_set[k].choose.summary.best_f1;
+        out << "| " << k + 1 << " | " << fixed3(best) << " | " << fixed3(own) << " | "
+            << fixed3(best - own) << " |\n";
+      }
+      out << "\n";
+    }
   }
   const std::vector<std::size_t> tied = tied_trials(results, chosen, spec.objective);
   if (tied.size() > 1 && spec.objective.map) {
@@ -125,6 +145,10 @@ std::string report_md(const TuneSpec& spec, const std::vector<TrialResult>& resu
     out << "): the pick among them is by the view cells' choose best F1, then the plateau of "
            "thresholds at it, then the lowest trial index. A longer or harder calibration set "
            "would decide; their report columns show the spread.\n\n";
+  } else if (tied.size() > 1 && spec.objective.worst_set) {
+    out << "**Tie.** " << tied.size() << " trials have the same worst-set shortfall; the pick "
+        << "among them is by the pooled choose best F1, its plateau, then the lowest trial "
+           "index.\n\n";
   } else if (tied.size() > 1) {
     out << "**Tie.** " << tied.size() << " trials reach the same choose best F1 ("
         << fixed3(c.choose.summary.best_f1) << "; trials";
@@ -155,8 +179,12 @@ std::string report_md(const TuneSpec& spec, const std::vector<TrialResult>& resu
       << "| trial | settings | choose best F1 | threshold | choose AUC | report F1 at threshold | "
          "report best F1 |"
       << (spec.objective.map ? " choose map | report map |" : "")
+      << (spec.objective.worst_set ? " worst-set shortfall |" : "")
       << " s |\n|---|---|---|---|---|---|---|" << (spec.objective.map ? "---|---|" : "")
-      << "---|\n";
+      << (spec.objective.worst_set ? "---|" : "") << "---|\n";
+  const std::vector<double> shortfall = spec.objective.worst_set
+                                            ? worst_set_shortfalls(results)
+                                            : std::vector<double>(results.size(), 0.0);
   for (std::size_t i = 0; i < results.size(); ++i) {
     const TrialResult& r = results[i];
     out << "| " << r.index << (i == chosen ? " **chosen**" : "") << " | " << r.label << " | ";
@@ -165,9 +193,11 @@ std::string report_md(const TuneSpec& spec, const std::vector<TrialResult>& resu
           << " | " << fixed3(r.choose.summary.auc) << " | "
           << fixed3(r.report_at_chosen_threshold.f1) << " | " << fixed3(r.report.summary.best_f1)
           << (spec.objective.map ? " | " + map_cell(r.choose_map) + " | " + map_cell(r.report_map)
-                                 : std::string());
+                                 : std::string())
+          << (spec.objective.worst_set ? " | " + fixed3(shortfall[i]) : std::string());
     else
-      out << "failed: " << r.error << " | | | |" << (spec.objective.map ? " | |" : "");
+      out << "failed: " << r.error << " | | | |" << (spec.objective.map ? " | |" : "")
+          << (spec.objective.worst_set ? " |" : "");
     out << " | " << fixed3(r.seconds) << " |\n";
   }
   out << "\nCurves of the chosen trial: pr_choose.csv, pr_report.csv (threshold = uniqueness).\n";
@@ -198,9 +228,41 @@ int compare_maps(const TrialResult& a, const TrialResult& b, const TuneObjective
 
 bool has_map(const TrialResult& r) { return r.choose_map.has_value(); }
 
+// A trial's choose best F1 on each set (one set: its own).
+std::vector<double> set_f1s(const TrialResult& r) {
+  if (r.per_set.empty()) return {r.choose.summary.best_f1};
+  std::vector<double> f1;
+  for (const TrialResult& s : r.per_set) f1.push_back(s.choose.summary.best_f1);
+  return f1;
+}
+
 }  // namespace
 
+std::vector<double> worst_set_shortfalls(const std::vector<TrialResult>& results) {
+  std::vector<double> best;
+  for (const TrialResult& r : results) {
+    if (!r.error.empty()) continue;
+    const std::vector<double> f1 = set_f1s(r);
+    if (best.empty()) best.assign(f1.size(), 0.0);
+    if (f1.size() != best.size())
+      throw SearchSpaceError("tune: the trials were scored on different numbers of sets");
+    for (std::size_t k = 0; k < f1.size(); ++k) best[k] = std::max(best[k], f1[k]);
+  }
+  std::vector<double> shortfall(results.size(), std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (!results[i].error.empty()) continue;
+    const std::vector<double> f1 = set_f1s(results[i]);
+    shortfall[i] = 0.0;
+    for (std::size_t k = 0; k < f1.size(); ++k)
+      shortfall[i] = std::max(shortfall[i], best[k] - f1[k]);
+  }
+  return shortfall;
+}
+
 std::size_t pick_trial(const std::vector<TrialResult>& results, const TuneObjective& objective) {
+  objective.validate();
+  const std::vector<double> shortfall =
+      objective.worst_set ? worst_set_shortfalls(results) : std::vector<double>();
   std::size_t best = results.size();
   for (std::size_t i = 0; i < results.size(); ++i) {
     if (!results[i].error.empty()) continue;
@@ -218,6 +280,10 @@ std::size_t pick_trial(const std::vector<TrialResult>& results, const TuneObject
         continue;
       }
     }
+    if (objective.worst_set && shortfall[i] != shortfall[best]) {
+      if (shortfall[i] < shortfall[best]) best = i;
+      continue;
+    }
     const double f = results[i].choose.summary.best_f1, g = results[best].choose.summary.best_f1;
     if (f > g || (f == g && best_f1_plateau(results[i]) > best_f1_plateau(results[best]))) best = i;
   }
@@ -227,13 +293,17 @@ std::size_t pick_trial(const std::vector<TrialResult>& results, const TuneObject
 
 std::vector<std::size_t> tied_trials(const std::vector<TrialResult>& results, std::size_t chosen,
                                      const TuneObjective& objective) {
+  const std::vector<double> shortfall =
+      objective.worst_set ? worst_set_shortfalls(results) : std::vector<double>();
   std::vector<std::size_t> tied = {chosen};
-  for (std::size_t i = 0; i < results.size(); ++i)
-    if (i != chosen && results[i].error.empty() &&
-        (objective.map
-             ? compare_maps(results[i], results[chosen], objective) == 0
-             : results[i].choose.summary.best_f1 == results[chosen].choose.summary.best_f1))
-      tied.push_back(i);
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (i == chosen || !results[i].error.empty()) continue;
+    const bool same = objective.map ? compare_maps(results[i], results[chosen], objective) == 0
+                      : objective.worst_set ? shortfall[i] == shortfall[chosen]
+                                            : results[i].choose.summary.best_f1 ==
+                                                  results[chosen].choose.summary.best_f1;
+    if (same) tied.push_back(i);
+  }
   return tied;
 }
 
@@ -284,8 +354,11 @@ void write_tune_outputs(const std::string& out, const TuneSpec& spec,
                             {"report_f1_at_chosen_threshold", c.report_at_chosen_threshold.f1},
                             {"report_best_f1", c.report.summary.best_f1},
                             {"objective", spec.objective.map ? "map" : "view"},
+                            {"pick", spec.objective.worst_set ? "worst-set" : "pooled"},
                             {"seconds", seconds},
                             {"trials", trials}};
+  if (spec.objective.worst_set)
+    summary["worst_set_shortfall"] = worst_set_shortfalls(results).at(chosen);
   if (spec.objective.map) {
     summary["min_map_precision"] = spec.objective.min_map_precision;
     if (c.choose_map && c.report_map) {

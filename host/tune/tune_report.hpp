@@ -6,7 +6,8 @@
 // setting least sensitive to its threshold), then the lower trial index. With the map objective
 // (map_calibration.hpp) the choose part's map ranks first: at or above the map precision asked,
 // the most frames on the map at the true place; below it, the highest map precision; the view
-// rules then break ties. Its uniqueness
+// rules then break ties. With the worst-set pick (several sets) the smallest largest shortfall
+// from any set's best (worst_set_shortfalls) ranks first, then the rules above. Its uniqueness
 // threshold at that best F1 becomes the chosen INI's `[sequence] uniqueness_threshold`. The
 // report part is reported, never read by the pick.
 #pragma once
@@ -23,6 +24,10 @@ namespace ratslam::tune {
 //! (or, with the map objective, when a trial has no map scores).
 std::size_t pick_trial(const std::vector<TrialResult>& results,
                        const TuneObjective& objective = {});
+//! The worst-set pick's figure of each trial (NaN for a failed one): the largest, over the
+//! calibration sets, of the set's best choose F1 among the trials that ran less the trial's own
+//! choose F1 on that set. 0: the trial is the best on every set.
+std::vector<double> worst_set_shortfalls(const std::vector<TrialResult>& results);
 //! The thresholds of the trial's choose sweep at which its F1 equals its best F1.
 std::size_t best_f1_plateau(const TrialResult& r);
 //! The trials (indices into `results`) whose choose best F1 equals the chosen one's (the map

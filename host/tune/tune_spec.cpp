@@ -93,7 +93,9 @@ json spec_json(const TuneSpec& spec) {
           {"base_label", spec.base_label},
           {"default_frontend", spec.default_frontend},
           {"objective",
-           {{"map", spec.objective.map}, {"min_map_precision", spec.objective.min_map_precision}}},
+           {{"map", spec.objective.map},
+            {"min_map_precision", spec.objective.min_map_precision},
+            {"worst_set", spec.objective.worst_set}}},
           {"space", space},
           {"trials", trials}};
 }
@@ -122,6 +124,7 @@ TuneSpec spec_from_json(const json& j) {
     if (j.contains("objective")) {  // a list written before the map objective: the view's
       s.objective.map = j.at("objective").at("map").get<bool>();
       s.objective.min_map_precision = j.at("objective").at("min_map_precision").get<double>();
+      s.objective.worst_set = j.at("objective").at("worst_set").get<bool>();
       s.objective.validate();
     }
     for (const json& a : j.at("space"))

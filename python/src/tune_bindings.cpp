@@ -65,7 +65,8 @@ tune::TuneSpec make_spec(const py::object& reference, const py::object& query,
                          const std::string& space, const std::string& config,
                          const std::string& preset, const std::string& frontend, double split,
                          const py::object& tolerance, std::size_t min_gap, bool same_queries,
-                         const std::string& objective, double map_precision) {
+                         const std::string& objective, double map_precision,
+                         const std::string& pick) {
   tune::CalibrationInputs in;
   in.reference_folders = folders(reference, "reference");
   in.query_folders = folders(query, "query");
@@ -95,6 +96,9 @@ tune::TuneSpec make_spec(const py::object& reference, const py::object& query,
     throw py::value_error("objective must be 'view' or 'map', not '" + objective + "'");
   spec.objective.map = objective == "map";
   spec.objective.min_map_precision = map_precision;
+  if (pick != "pooled" && pick != "worst-set")
+    throw py::value_error("pick must be 'pooled' or 'worst-set', not '" + pick + "'");
+  spec.objective.worst_set = pick == "worst-set";
   spec.objective.validate();  // std::invalid_argument: ValueError
   spec.space = space.empty() ? tune::default_search_space() : tune::load_search_space(space);
   if (same_queries)
@@ -122,10 +126,10 @@ void bind_tune(py::module_& m) {
          const std::string& preset, const std::string& frontend, double split,
          const py::object& tolerance, const py::object& client, bool overwrite,
          const py::object& images, std::size_t min_gap, bool same_queries,
-         const std::string& objective, double map_precision) {
+         const std::string& objective, double map_precision, const std::string& pick) {
         const tune::TuneSpec spec =
             make_spec(reference, query, images, ground_truth, space, config, preset, frontend,
-                      split, tolerance, min_gap, same_queries, objective, map_precision);
+                      split, tolerance, min_gap, same_queries, objective, map_precision, pick);
         const std::vector<tune::Trial> trials =
             tune::enumerate_trials(spec.space, spec.base, spec.default_frontend);
         OutputFolder folder(out_dir, tune::tune_output_files(), overwrite);
@@ -155,7 +159,8 @@ void bind_tune(py::module_& m) {
             {"report_f1_at_chosen_threshold", results[chosen].report_at_chosen_threshold.f1},
             {"tied_trials", tune::tied_trials(results, chosen, spec.objective).size()},
             {"trials", trials.size()},
-            {"objective", spec.objective.map ? "map" : "view"}};
+            {"objective", spec.objective.map ? "map" : "view"},
+            {"pick", spec.objective.worst_set ? "worst-set" : "pooled"}};
         if (results[chosen].choose_map && results[chosen].report_map) {
           summary["choose_map_localised"] = results[chosen].choose_map->localised_fraction();
           summary["choose_map_precision"] = results[chosen].choose_map->precision();
@@ -169,13 +174,13 @@ void bind_tune(py::module_& m) {
       py::arg("frontend") = "raw", py::arg("split") = 0.5, py::arg("tolerance") = -1,
       py::arg("client") = py::none(), py::arg("overwrite") = false, py::arg("images") = "",
       py::arg("min_gap") = 10, py::arg("same_queries") = false, py::arg("objective") = "view",
-      py::arg("map_precision") = 0.95,
+      py::arg("map_precision") = 0.95, py::arg("pick") = "pooled",
       R"(`ratslam tune` from Python: search a space (space: INI/JSON file; '' the default) on a
 reference and a query folder with ground truth (or, with reference = query = '' and images=, one
 sequence that revisits itself, loops at least min_gap frames back, as `ratslam tune --images`;
 each may be a list: several calibration sets scored as one, ground_truth and tolerance one or
 one per set; same_queries: as --same-queries; objective 'view' or 'map' and map_precision: as
---objective and --map-precision), choose on the first `split` of the queries,
+--objective and --map-precision; pick 'pooled' or 'worst-set': as --pick), choose on the first `split` of the queries,
 report on the rest, write chosen.ini, trials.csv, report.md, ... into out_dir. config / preset:
 the base configuration (default preset gardens_point). client: a dask.distributed Client: the
 trials run on its workers (each a TuneTrials call), the pick here, the same as without one.

@@ -131,6 +131,10 @@ TEST_F(TuneCli, MapObjectiveLocallyAndThroughTheBatchPath) {
   const auto far = run_cli_capturing(in + " --map-precision 2 --out " + dir_.str("map_bad"));
   EXPECT_NE(far.status, 0);
   EXPECT_NE(far.output.find("--map-precision"), std::string::npos) << far.output;
+  const auto both = run_cli_capturing(in + " --pick worst-set --out " + dir_.str("map_bad"));
+  EXPECT_NE(both.status, 0);
+  EXPECT_NE(both.output.find("worst-set pick"), std::string::npos) << both.output;
+  EXPECT_FALSE(fs::exists(dir_.path() / "map_bad" / "chosen.ini"));
 }
 
 TEST_F(TuneCli, BadSpaceIsNamed) {

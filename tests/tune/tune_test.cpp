@@ -3,6 +3,7 @@
 // batch schedulers (same pick as the local path).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -484,6 +485,41 @@ TEST(TunePick, MapObjectiveRanksTheChooseMapFirst) {
                                                   {"--objective map", "trial 2"});
   map.min_map_precision = 1.5;
   EXPECT_THROW(map.validate(), std::invalid_argument);
+}
+
+// --pick worst-set: the trial whose largest shortfall from any set's best is the smallest, not
+// the best of the pooled counts (where the set with the most frames weighs most).
+TEST(TunePick, WorstSetMinimisesTheLargestShortfall) {
+  // Two sets' choose best F1 per trial: set 1 is the large one (the pooled F1 follows it).
+  const double f1[][2] = {{0.95, 0.40}, {0.90, 0.85}, {0.80, 0.88}, {0.90, 0.85}};
+  const double pooled[] = {0.90, 0.89, 0.81, 0.88};
+  std::vector<TrialResult> r(4);
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    r[i].index = i;
+    r[i].choose.summary.best_f1 = pooled[i];
+    r[i].per_set.resize(2);
+    for (std::size_t k = 0; k < 2; ++k) r[i].per_set[k].choose.summary.best_f1 = f1[i][k];
+  }
+  TuneObjective worst;
+  worst.worst_set = true;
+  EXPECT_EQ(pick_trial(r), 0u);  // pooled: set 1 decides
+  // Set bests 0.95 and 0.88: shortfalls 0.48, 0.05, 0.15, 0.05; trials 1 and 3 tie, the pooled
+  // F1 breaks it.
+  const std::vector<double> s = worst_set_shortfalls(r);
+  EXPECT_NEAR(s[0], 0.48, 1e-12);
+  EXPECT_NEAR(s[1], 0.05, 1e-12);
+  EXPECT_NEAR(s[2], 0.15, 1e-12);
+  EXPECT_EQ(pick_trial(r, worst), 1u);
+  EXPECT_EQ(tied_trials(r, 1, worst), (std::vector<std::size_t>{1, 3}));
+  // A failed trial neither competes nor sets a set's best.
+  r[1].error = "failed";
+  r[3].per_set[1].choose.summary.best_f1 = 0.80;
+  EXPECT_TRUE(std::isnan(worst_set_shortfalls(r)[1]));
+  EXPECT_NEAR(worst_set_shortfalls(r)[3], 0.08, 1e-12);  // 0.95 - 0.90, 0.88 - 0.80
+  EXPECT_EQ(pick_trial(r, worst), 3u);
+  TuneObjective both = worst;
+  both.map = true;
+  EXPECT_THROW(both.validate(), std::invalid_argument);
 }
 
 // One sequence revisiting itself: one full run, its choose frames scored apart from its report
