@@ -62,6 +62,12 @@ def test_tune_by_the_map(route):
     with pytest.raises(ValueError, match="objective"):
         ratslam.tune(str(route / "ref"), str(route / "qry"), str(route / "truth.csv"),
                      str(route / "bad"), objective="maps")
+    with pytest.raises(ValueError, match="pick"):
+        ratslam.tune(str(route / "ref"), str(route / "qry"), str(route / "truth.csv"),
+                     str(route / "bad"), pick="worst")
+    with pytest.raises(ValueError, match="worst-set pick"):
+        ratslam.tune(str(route / "ref"), str(route / "qry"), str(route / "truth.csv"),
+                     str(route / "bad"), objective="map", pick="worst-set")
     with pytest.raises(ValueError, match="map precision"):
         ratslam.tune(str(route / "ref"), str(route / "qry"), str(route / "truth.csv"),
                      str(route / "bad"), objective="map", map_precision=1.5)
