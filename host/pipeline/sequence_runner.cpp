@@ -301,7 +301,7 @@ RunSummary run_sequence(const SystemConfig& config, const SequenceInput& input,
   check_run_options(options);
   std::shared_ptr<engine::ComputeBackend> backend =
       engine::create_backend(options.backend, options.backend_options);
-  spdlog::info("compute backend: {}", backend->name());
+  if (!options.quiet) spdlog::info("compute backend: {}", backend->name());
   RatSlamSystem system = options.make_view_cells
                              ? RatSlamSystem(config, options.make_view_cells(config), backend)
                              : RatSlamSystem(config, backend);

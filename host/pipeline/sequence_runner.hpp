@@ -48,8 +48,11 @@ struct SequenceInput {
 };
 
 struct RunOptions {
-  std::string out_dir;        //!< created if missing; removed again if the run fails
-  bool progress = true;       //!< progress line on stderr (only drawn on a terminal)
+  std::string out_dir;   //!< created if missing; removed again if the run fails
+  bool progress = true;  //!< progress line on stderr (only drawn on a terminal)
+  //! No info lines of the run itself (the backend's name): for callers that run many small
+  //! runs and report them together (tune --objective map). Warnings still show.
+  bool quiet = false;
   bool plots = true;          //!< write map.png and templates.png
   bool keep_results = false;  //!< fill RunSummary::results (one FrameResult per frame)
   //! Also write OpenRatSLAM's vt_id.dat, em_id.dat, pose.dat and map.dat (io/openratslam_export)

@@ -68,6 +68,7 @@ std::vector<int> run_map(const SystemConfig& trial_config, const std::string& fr
   RunOptions run;
   run.out_dir = scratch.path().string();
   run.progress = false;
+  run.quiet = true;  // one line per run would bury the trials' own
   run.plots = false;
   run.keep_results = true;
   run.front_end = frontend;
