@@ -124,7 +124,7 @@ TuneSpec spec_from_json(const json& j) {
     if (j.contains("objective")) {  // a list written before the map objective: the view's
       s.objective.map = j.at("objective").at("map").get<bool>();
       s.objective.min_map_precision = j.at("objective").at("min_map_precision").get<double>();
-      s.objective.worst_set = j.at("objective").at("worst_set").get<bool>();
+      s.objective.worst_set = j.at("objective").value("worst_set", false);
       s.objective.validate();
     }
     for (const json& a : j.at("space"))
