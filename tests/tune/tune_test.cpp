@@ -447,6 +447,24 @@ TEST(TunePick, TiesAreNamed) {
   EXPECT_EQ(tied_trials(r, 1), (std::vector<std::size_t>{1}));
 }
 
+// The encoding cache's key leaves out what no descriptor reads (pose cells, experience map, its
+// solver, visual odometry, the sequence search), so a map-key axis encodes once; the front end's
+// own keys still split it.
+TEST(TuneEncoding, MapOnlyKeysShareAnEncoding) {
+  const SystemConfig a = tiny_base();
+  SystemConfig map = a;
+  map.pose_cells.exp_anchor = "reseat";
+  map.pose_cells.exp_delta_pc_threshold = 0.5;
+  map.pose_cells.pc_vt_inject_energy = 0.3;
+  map.visual_odometry.camera_fov_deg = 70.0;
+  map.sequence.map_uniqueness_threshold = 0.5;
+  EXPECT_EQ(encoding_key("raw", a), encoding_key("raw", map));
+  SystemConfig view = a;
+  view.view.template_x_size = 24;
+  EXPECT_NE(encoding_key("raw", a), encoding_key("raw", view));
+  EXPECT_NE(encoding_key("raw", a), encoding_key("gist", a));
+}
+
 // --objective map: a trial's choose part ranks by its map; the map's own keys do not change the
 // view cells, so only the map can choose them.
 TEST(TunePick, MapObjectiveRanksTheChooseMapFirst) {
