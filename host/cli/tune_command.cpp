@@ -89,11 +89,8 @@ tune::TuneSpec spec_of(const TuneArguments& args) {
   spec.base = tune::tune_base_config(base.config);
   spec.base_label = base.label;
   spec.default_frontend = args.frontend;
-  spec.objective.map = args.objective == "map";
-  spec.objective.min_map_precision = args.map_precision;
-  spec.objective.worst_set = args.pick == "worst-set";
   try {
-    spec.objective.validate();
+    spec.objective = tune::make_tune_objective(args.objective, args.map_precision, args.pick);
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string(e.what()) + " (--objective, --pick)");
   }

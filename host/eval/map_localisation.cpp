@@ -19,6 +19,19 @@ const char* map_placement_name(MapPlacement p) {
   return "-";
 }
 
+MapCounts MapLocalisationScores::counts_of(std::size_t first, std::size_t last) const {
+  MapCounts c;
+  for (std::size_t f = first; f < last; ++f) {
+    const MapPlacement p = placement.at(f);
+    if (p == MapPlacement::kNotScored) continue;
+    ++c.frames;
+    if (p == MapPlacement::kLocalised) ++c.localised;
+    if (p == MapPlacement::kWrong) ++c.wrong;
+    if (p == MapPlacement::kNew) ++c.made_new;
+  }
+  return c;
+}
+
 MapLocalisationScores score_map_localisation(const std::vector<int>& experience_of_frame,
                                              const LoopGroundTruth& truth) {
   if (experience_of_frame.size() != truth.frames())
@@ -38,17 +51,14 @@ MapLocalisationScores score_map_localisation(const std::vector<int>& experience_
       s.maker[f] = maker_of[e];
     }
     if (!truth.has_true_place(f)) continue;
-    ++s.frames;
     const long long m = s.maker[f];
     MapPlacement p = MapPlacement::kNew;
     if (m >= 0 && truth.counts(f, static_cast<std::size_t>(m)))
       p = truth.correct(f, static_cast<std::size_t>(m)) ? MapPlacement::kLocalised
                                                         : MapPlacement::kWrong;
     s.placement[f] = p;
-    if (p == MapPlacement::kLocalised) ++s.localised;
-    if (p == MapPlacement::kWrong) ++s.wrong;
-    if (p == MapPlacement::kNew) ++s.made_new;
   }
+  static_cast<MapCounts&>(s) = s.counts_of(0, n);
   return s;
 }
 

@@ -30,12 +30,10 @@ enum class MapPlacement {
 //! "localised", "wrong", "new" or "-" (not scored): the names map_frames_*.csv uses.
 const char* map_placement_name(MapPlacement p);
 
-struct MapLocalisationScores {
+//! The counts of a set of frames (a run, or a part of one: `ratslam tune --objective map`).
+struct MapCounts {
   std::size_t frames = 0;  //!< frames with a true place
   std::size_t localised = 0, wrong = 0, made_new = 0;
-  //! Per frame of the run: its placement and the frame that made its experience (-1: none).
-  std::vector<MapPlacement> placement;
-  std::vector<long long> maker;
 
   double localised_fraction() const { return fraction(localised); }
   double wrong_fraction() const { return fraction(wrong); }
@@ -43,11 +41,27 @@ struct MapLocalisationScores {
   double precision() const {
     return localised + wrong == 0 ? 1.0 : static_cast<double>(localised) / (localised + wrong);
   }
+  MapCounts& operator+=(const MapCounts& o) {
+    frames += o.frames;
+    localised += o.localised;
+    wrong += o.wrong;
+    made_new += o.made_new;
+    return *this;
+  }
 
  private:
   double fraction(std::size_t n) const {
     return frames == 0 ? 0.0 : static_cast<double>(n) / static_cast<double>(frames);
   }
+};
+
+struct MapLocalisationScores : MapCounts {
+  //! Per frame of the run: its placement and the frame that made its experience (-1: none).
+  std::vector<MapPlacement> placement;
+  std::vector<long long> maker;
+
+  //! The counts of frames first .. last-1 alone.
+  MapCounts counts_of(std::size_t first, std::size_t last) const;
 };
 
 //! experience_of_frame: the experience each frame of the run sits on after its step (-1: none),

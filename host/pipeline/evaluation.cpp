@@ -240,32 +240,21 @@ void run_full_map(EvalEntry& e, const std::vector<ViewMatch>& best,
                   const std::vector<EvalFrame>& frames, const Perturbation& perturbation,
                   const LoopGroundTruth& truth, const EvalOptions& options, const fs::path& out) {
   const double t = e.result.summary.threshold_at_best_f1;
-  SystemConfig config = e.config;
-  if (options.sequence_length > 0)  // the sweep was over uniqueness; the front end keeps its own
-    config.sequence.uniqueness_threshold = t;
-  else
-    config.view.vt_match_threshold = t;
-  SequenceInput input;
-  input.frame_source = [&frames, &perturbation, &options] {
-    return open_eval_frames(frames, perturbation, options.perturb_from_segment);
-  };
   RunOptions run;
   run.out_dir = (out / "runs" / e.result.name).string();
   run.progress = false;
-  run.keep_results = true;
   run.backend = options.backend;
   run.backend_options = options.backend_options;
-  const EvalFrontEnd& fe = *e.frontend;
-  run.make_view_cells = [&fe, t](const SystemConfig& c) { return fe.make_view_cells(c, t); };
   // A recognised match less unique than the map's threshold for it ([sequence]
   // map_uniqueness_threshold*) is left to the front end: the run's views are those handed on,
   // the replay at t itself when neither map threshold lies above t.
-  const sequence_matching::SequenceParams& sp = config.sequence;
+  const sequence_matching::SequenceParams& sp = e.config.sequence;
   const bool map_asks_more = std::max(sp.map_threshold(false), sp.map_threshold(true)) > t;
   const std::vector<ViewMatch> expected =
       options.sequence_length > 0 && map_asks_more ? e.frontend->replay_handed_over(t) : best;
   try {
-    const RunSummary rs = run_sequence(config, input, run);
+    const RunSummary rs = run_full_system(e.config, *e.frontend, t, options.sequence_length > 0,
+                                          frames, run, perturbation, options.perturb_from_segment);
     for (std::size_t f = 0; f < rs.results.size(); ++f)
       if (rs.results[f].view.id != expected[f].id ||
           rs.results[f].view.is_new != expected[f].is_new)
@@ -311,6 +300,7 @@ EvalResult run_evaluation(const EvalOptions& options) {
   const Perturbation perturbation = parse_perturbation(options.perturb);
   const std::vector<EvalFrame> frames = list_eval_frames(options.image_folders);
   std::vector<FrameOrigin> origins;
+  origins.reserve(frames.size());
   for (const EvalFrame& f : frames) origins.push_back(f.origin);
   const LoopGroundTruth truth = LoopGroundTruth::load(
       options.ground_truth, origins, options.tolerance, options.min_gap, options.positive_radius);
@@ -353,6 +343,22 @@ EvalResult run_evaluation(const EvalOptions& options) {
   write_file_atomically((out / "summary.json").string(), eval_summary_json(result).dump(1) + "\n");
   folder.commit();
   return result;
+}
+
+RunSummary run_full_system(SystemConfig config, const EvalFrontEnd& fe, double t, bool sequences,
+                           const std::vector<EvalFrame>& frames, RunOptions run,
+                           const Perturbation& perturbation, std::size_t perturb_from_segment) {
+  if (sequences)  // the sweep was over uniqueness; the front end keeps its own threshold
+    config.sequence.uniqueness_threshold = t;
+  else
+    config.view.vt_match_threshold = t;
+  SequenceInput input;
+  input.frame_source = [&frames, &perturbation, perturb_from_segment] {
+    return open_eval_frames(frames, perturbation, perturb_from_segment);
+  };
+  run.keep_results = true;
+  run.make_view_cells = [&fe, t](const SystemConfig& c) { return fe.make_view_cells(c, t); };
+  return run_sequence(config, input, run);
 }
 
 nlohmann::json eval_summary_json(const EvalResult& r) {

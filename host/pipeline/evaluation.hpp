@@ -27,10 +27,13 @@
 #include <vector>
 
 #include "config/system_config.hpp"
+#include "eval/eval_frames.hpp"
+#include "eval/eval_frontend.hpp"
 #include "eval/ground_truth.hpp"
 #include "eval/loop_closure_metrics.hpp"
 #include "eval/map_localisation.hpp"
 #include "eval/recall_at_n.hpp"
+#include "pipeline/sequence_runner.hpp"
 #include "ratslam/engine/backend.hpp"
 
 namespace ratslam::eval {
@@ -115,6 +118,15 @@ struct EvalResult {
 //! Runs the evaluation and writes every output (atomically). Throws GroundTruthError,
 //! InputError, ConfigError, PerturbationError or std::invalid_argument naming the problem.
 EvalResult run_evaluation(const EvalOptions& options);
+
+//! The whole system over `frames` (perturbed from perturb_from_segment on) with `fe`'s view cells
+//! at threshold `t`: `[sequence] uniqueness_threshold` when `sequences`, else vt_match_threshold.
+//! Eval's full run at the best threshold, and tune's map runs; `run` names the output folder and
+//! the backend (keep_results and make_view_cells are set here). Throws as run_sequence does.
+RunSummary run_full_system(SystemConfig config, const EvalFrontEnd& fe, double t, bool sequences,
+                           const std::vector<EvalFrame>& frames, RunOptions run,
+                           const Perturbation& perturbation = Perturbation(),
+                           std::size_t perturb_from_segment = 0);
 
 //! Writes pr_NAME.csv (header threshold,precision,recall,f1,true_matches,false_matches,
 //! positives,view_cells; one row per point) atomically; `ratslam match` writes the same file.

@@ -22,6 +22,7 @@
 
 #include "config/system_config.hpp"
 #include "eval/loop_closure_metrics.hpp"
+#include "eval/map_localisation.hpp"
 #include "sequence_matching/frame_descriptor.hpp"
 #include "tune/search_space.hpp"
 
@@ -53,28 +54,8 @@ struct CalibrationSet {
   std::size_t choose_queries() const;
 };
 
-//! One part's map-level counts (tune --objective map: map_calibration.hpp), by eval's rules
-//! (eval/map_localisation.hpp).
-struct MapCounts {
-  std::size_t frames = 0;  //!< frames with a true place
-  std::size_t localised = 0, wrong = 0, made_new = 0;
-
-  double localised_fraction() const {
-    return frames == 0 ? 0.0 : static_cast<double>(localised) / static_cast<double>(frames);
-  }
-  double precision() const {
-    return localised + wrong == 0
-               ? 1.0
-               : static_cast<double>(localised) / static_cast<double>(localised + wrong);
-  }
-  MapCounts& operator+=(const MapCounts& o) {
-    frames += o.frames;
-    localised += o.localised;
-    wrong += o.wrong;
-    made_new += o.made_new;
-    return *this;
-  }
-};
+//! One part's map-level counts (tune --objective map: map_calibration.hpp), by eval's rules.
+using MapCounts = eval::MapCounts;
 
 //! One part's scores: the exact uniqueness sweep's curve and its summary.
 struct PartScores {

@@ -44,6 +44,20 @@ PartScores pool_parts(const std::vector<TrialResult>& per_set, PartScores TrialR
   return pooled;
 }
 
+// The sum of the per-set maps into r (the map objective), when every set has them.
+void pool_maps(TrialResult& r) {
+  const bool maps = std::all_of(r.per_set.begin(), r.per_set.end(),
+                                [](const TrialResult& s) { return s.choose_map && s.report_map; });
+  if (!maps) return;
+  MapCounts choose, report;
+  for (const TrialResult& s : r.per_set) {
+    choose += *s.choose_map;
+    report += *s.report_map;
+  }
+  r.choose_map = choose;
+  r.report_map = report;
+}
+
 // The map objective's step after the view sweep (map_calibration.hpp): every set at the (pooled)
 // choose part's best-F1 threshold, their counts summed.
 void add_map_scores(const std::vector<CalibrationSet>& sets, const Trial& trial,
@@ -52,21 +66,18 @@ void add_map_scores(const std::vector<CalibrationSet>& sets, const Trial& trial,
   const auto start = std::chrono::steady_clock::now();
   const double threshold = r.choose.summary.threshold_at_best_f1;
   const SystemConfig config = trial.config(base);
-  MapCounts choose, report;
-  for (std::size_t k = 0; k < sets.size(); ++k) {
-    TrialResult& own = r.per_set.empty() ? r : r.per_set[k];
-    score_trial_map(sets[k], config, threshold, own);
-    if (!own.error.empty()) {
-      if (&own != &r) r.error = "calibration set " + std::to_string(k + 1) + ": " + own.error;
-      r.choose_map.reset();
-      r.report_map.reset();
-      return;
+  if (r.per_set.empty()) {
+    score_trial_map(sets.front(), config, threshold, r);
+  } else {
+    for (std::size_t k = 0; k < sets.size(); ++k) {
+      score_trial_map(sets[k], config, threshold, r.per_set[k]);
+      if (!r.per_set[k].error.empty()) {
+        r.error = "calibration set " + std::to_string(k + 1) + ": " + r.per_set[k].error;
+        return;
+      }
     }
-    choose += *own.choose_map;
-    report += *own.report_map;
+    pool_maps(r);
   }
-  r.choose_map = choose;
-  r.report_map = report;
   r.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
@@ -129,21 +140,9 @@ TrialResult pool_trial_results(std::vector<TrialResult> per_set) {
     // The choose part's threshold is a grid value: the report's point there is the honest one.
     r.report.at_fixed_threshold = r.report.curve.at(r.choose.summary.best_index);
     r.report_at_chosen_threshold = r.report.at_fixed_threshold;
-    // The map objective's counts (each set's at the pooled threshold), when every set has them.
-    const bool maps = std::all_of(per_set.begin(), per_set.end(), [](const TrialResult& s) {
-      return s.choose_map && s.report_map;
-    });
-    if (maps) {
-      MapCounts choose, report;
-      for (const TrialResult& s : per_set) {
-        choose += *s.choose_map;
-        report += *s.report_map;
-      }
-      r.choose_map = choose;
-      r.report_map = report;
-    }
   }
   r.per_set = std::move(per_set);
+  if (r.error.empty()) pool_maps(r);  // the map objective's counts, each set's at that threshold
   return r;
 }
 

@@ -14,7 +14,7 @@
 #include "eval/batch_match_scoring.hpp"
 #include "eval/eval_frames.hpp"
 #include "eval/map_localisation.hpp"
-#include "pipeline/sequence_runner.hpp"
+#include "pipeline/evaluation.hpp"
 #include "registry/frontend_registry.hpp"
 #include "tune/sequence_calibration.hpp"
 
@@ -53,55 +53,24 @@ std::vector<eval::EvalFrame> frames_of(const std::vector<std::string>& images, s
   return frames;
 }
 
-// The experience each frame sits on after a full run over `frames` (eval's run_full_map, less
-// its outputs): the trial's front end as sequence view cells at `threshold`.
-std::vector<int> run_map(const SystemConfig& trial_config, const std::string& frontend,
+// The experience each frame sits on after eval's full run over `frames` (without its outputs):
+// the trial's front end as sequence view cells at `threshold`.
+std::vector<int> run_map(const SystemConfig& config, const std::string& frontend,
                          const std::vector<eval::EvalFrame>& frames, double threshold) {
-  SystemConfig config = trial_config;
-  config.sequence.uniqueness_threshold = threshold;
-  config.validate();
   const std::unique_ptr<eval::EvalFrontEnd> fe =
       eval::make_sequence_eval_frontend(frontend, config);
-  SequenceInput input;
-  input.frame_source = [&frames] { return eval::open_eval_frames(frames); };
   const ScratchFolder scratch;
   RunOptions run;
   run.out_dir = scratch.path().string();
   run.progress = false;
   run.quiet = true;  // one line per run would bury the trials' own
   run.plots = false;
-  run.keep_results = true;
   run.front_end = frontend;
-  run.make_view_cells = [&fe, threshold](const SystemConfig& c) {
-    return fe->make_view_cells(c, threshold);
-  };
-  const RunSummary rs = run_sequence(config, input, run);
+  const RunSummary rs = eval::run_full_system(config, *fe, threshold, true, frames, run);
   std::vector<int> experiences;
   experiences.reserve(rs.results.size());
   for (const FrameResult& r : rs.results) experiences.push_back(r.experience_id);
   return experiences;
-}
-
-// The counts of frames first .. last-1.
-MapCounts count(const eval::MapLocalisationScores& s, std::size_t first, std::size_t last) {
-  MapCounts c;
-  for (std::size_t f = first; f < last; ++f) {
-    switch (s.placement.at(f)) {
-      case eval::MapPlacement::kNotScored:
-        continue;
-      case eval::MapPlacement::kLocalised:
-        ++c.localised;
-        break;
-      case eval::MapPlacement::kWrong:
-        ++c.wrong;
-        break;
-      case eval::MapPlacement::kNew:
-        ++c.made_new;
-        break;
-    }
-    ++c.frames;
-  }
-  return c;
 }
 
 // Pairs: the references, then queries first .. first+queries-1 as the next traversal; scored from
@@ -117,8 +86,8 @@ MapCounts pair_part_map(const CalibrationSet& set, const SystemConfig& config,
   const std::vector<int> experiences =
       run_map(config, frontend, frames_of(part, 1, frames_of(set.reference_images, 0)), threshold);
   const std::size_t refs = set.reference_images.size();
-  return count(eval::score_map_localisation(experiences, truth),
-               refs + std::min(set.skip_queries, queries), refs + queries);
+  return eval::score_map_localisation(experiences, truth)
+      .counts_of(refs + std::min(set.skip_queries, queries), refs + queries);
 }
 
 }  // namespace
@@ -133,6 +102,20 @@ void TuneObjective::validate() const {
         "objective");
 }
 
+TuneObjective make_tune_objective(const std::string& objective, double min_map_precision,
+                                  const std::string& pick) {
+  if (objective != "view" && objective != "map")
+    throw std::invalid_argument("tune: the objective is 'view' or 'map', not '" + objective + "'");
+  if (pick != "pooled" && pick != "worst-set")
+    throw std::invalid_argument("tune: the pick is 'pooled' or 'worst-set', not '" + pick + "'");
+  TuneObjective o;
+  o.map = objective == "map";
+  o.min_map_precision = min_map_precision;
+  o.worst_set = pick == "worst-set";
+  o.validate();
+  return o;
+}
+
 void score_trial_map(const CalibrationSet& set, const SystemConfig& config, double threshold,
                      TrialResult& r) {
   try {
@@ -141,8 +124,8 @@ void score_trial_map(const CalibrationSet& set, const SystemConfig& config, doub
       const eval::MapLocalisationScores s = eval::score_map_localisation(
           run_map(config, r.frontend, frames_of(set.query_images, 0), threshold), truth);
       const std::size_t c = set.choose_queries();
-      r.choose_map = count(s, 0, c);
-      r.report_map = count(s, c, set.query_images.size());
+      r.choose_map = s.counts_of(0, c);
+      r.report_map = s.counts_of(c, set.query_images.size());
     } else {
       const std::size_t m = set.choose_queries();
       r.choose_map = pair_part_map(set, config, r.frontend, threshold, 0, m);

@@ -38,7 +38,15 @@ struct TuneObjective {
   double min_map_precision = 0.95;
   //! Throws std::invalid_argument for a precision outside [0, 1] or NaN, or map with worst_set.
   void validate() const;
+  //! The names `tune` takes and writes: "view" / "map", "pooled" / "worst-set".
+  const char* objective_name() const { return map ? "map" : "view"; }
+  const char* pick_name() const { return worst_set ? "worst-set" : "pooled"; }
 };
+
+//! From those names (--objective, --pick; Python objective=, pick=), validated. Throws
+//! std::invalid_argument naming a bad name or value.
+TuneObjective make_tune_objective(const std::string& objective, double min_map_precision,
+                                  const std::string& pick);
 
 //! Scores the trial `r` (its view-level sweep done, no error) on `set` with `config` (the trial's
 //! configuration) at uniqueness threshold `threshold`: fills r.choose_map and r.report_map. A

@@ -353,8 +353,8 @@ void write_tune_outputs(const std::string& out, const TuneSpec& spec,
                             {"choose_best_f1", c.choose.summary.best_f1},
                             {"report_f1_at_chosen_threshold", c.report_at_chosen_threshold.f1},
                             {"report_best_f1", c.report.summary.best_f1},
-                            {"objective", spec.objective.map ? "map" : "view"},
-                            {"pick", spec.objective.worst_set ? "worst-set" : "pooled"},
+                            {"objective", spec.objective.objective_name()},
+                            {"pick", spec.objective.pick_name()},
                             {"seconds", seconds},
                             {"trials", trials}};
   if (spec.objective.worst_set)

@@ -92,14 +92,8 @@ tune::TuneSpec make_spec(const py::object& reference, const py::object& query,
                                          : load_ini_config(config));
   spec.base_label = config.empty() ? (preset.empty() ? "gardens_point" : preset) : config;
   spec.default_frontend = frontend;
-  if (objective != "view" && objective != "map")
-    throw py::value_error("objective must be 'view' or 'map', not '" + objective + "'");
-  spec.objective.map = objective == "map";
-  spec.objective.min_map_precision = map_precision;
-  if (pick != "pooled" && pick != "worst-set")
-    throw py::value_error("pick must be 'pooled' or 'worst-set', not '" + pick + "'");
-  spec.objective.worst_set = pick == "worst-set";
-  spec.objective.validate();  // std::invalid_argument: ValueError
+  // std::invalid_argument: ValueError
+  spec.objective = tune::make_tune_objective(objective, map_precision, pick);
   spec.space = space.empty() ? tune::default_search_space() : tune::load_search_space(space);
   if (same_queries)
     tune::score_same_queries(
@@ -159,8 +153,8 @@ void bind_tune(py::module_& m) {
             {"report_f1_at_chosen_threshold", results[chosen].report_at_chosen_threshold.f1},
             {"tied_trials", tune::tied_trials(results, chosen, spec.objective).size()},
             {"trials", trials.size()},
-            {"objective", spec.objective.map ? "map" : "view"},
-            {"pick", spec.objective.worst_set ? "worst-set" : "pooled"}};
+            {"objective", spec.objective.objective_name()},
+            {"pick", spec.objective.pick_name()}};
         if (results[chosen].choose_map && results[chosen].report_map) {
           summary["choose_map_localised"] = results[chosen].choose_map->localised_fraction();
           summary["choose_map_precision"] = results[chosen].choose_map->precision();
