@@ -58,6 +58,7 @@
 //                    differs. Prints a digest of every driven frame's decisions (view cell,
 //                    matched frame, experience action and experience), so that two backends or
 //                    two builds started from one store can be compared.
+#include <malloc.h>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -852,6 +853,15 @@ int run(const Options& o) {
         solves.not_converged, solves.failed, mean_bytes(w.transfer_front),
         mean_bytes(w.transfer_sequence),
         moved_per_frame - mean_bytes(w.transfer_front) - mean_bytes(w.transfer_sequence));
+    // glibc's view of the heap: what is allocated (arena and mmapped blocks) against what the
+    // arenas hold free, so the resident set splits into live data, fragmentation and the rest.
+    const struct mallinfo2 heap = mallinfo2();
+    std::printf(
+        "          (heap MB: in use %.1f (of it mmapped blocks %.1f), free in arenas %.1f, arena "
+        "top %.1f)\n",
+        static_cast<double>(heap.uordblks + heap.hblkhd) / 1e6,
+        static_cast<double>(heap.hblkhd) / 1e6, static_cast<double>(heap.fordblks) / 1e6,
+        static_cast<double>(heap.keepcost) / 1e6);
     std::printf("          (decisions of frames %zu .. %zu: digest %016llx)\n", first, f,
                 static_cast<unsigned long long>(digest));
     std::fflush(stdout);
