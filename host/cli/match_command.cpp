@@ -230,11 +230,12 @@ struct MatchedQueries {
 // search (with ground truth, its references ranked by score), behind a progress bar when asked.
 MatchedQueries match_queries(const sm::DescriptorLayout& layout,
                              std::shared_ptr<engine::ComputeBackend> backend,
-                             const engine::SequenceSearchParams& search,
-                             const EncodedFolders& encoded, sm::BatchDifferenceImage& image,
-                             const eval::LoopGroundTruth* truth, bool progress) {
+                             const sm::SequenceParams& sequence, const EncodedFolders& encoded,
+                             sm::BatchDifferenceImage& image, const eval::LoopGroundTruth* truth,
+                             bool progress) {
   const auto start = Clock::now();
-  sm::BatchSequenceMatcher matcher(layout, std::move(backend), search);
+  sm::BatchSequenceMatcher matcher(layout, std::move(backend), sequence.search_params());
+  matcher.set_start_length(sequence.start_length);
   matcher.add_references(encoded.references);
   std::unique_ptr<ProgressBar> bar;
   if (progress) bar = std::make_unique<ProgressBar>(static_cast<long long>(encoded.queries.size()));
@@ -414,9 +415,8 @@ void execute(const MatchArguments& args) {
 
   // Stage 2: the difference matrix in tiles and the sequence search of every query.
   sm::BatchDifferenceImage image(encoded.queries.size(), encoded.references.size());
-  const MatchedQueries matched =
-      match_queries(encoder->layout(), backend, seq.search_params(), encoded, image,
-                    inputs.truth.get(), !args.no_progress);
+  const MatchedQueries matched = match_queries(encoder->layout(), backend, seq, encoded, image,
+                                               inputs.truth.get(), !args.no_progress);
   const std::vector<sm::SequenceMatch>& matches = matched.matches;
   const sm::BatchMatchTimings& t = matched.timings;
   const Decisions decisions = count_decisions(matches, seq.uniqueness_threshold);

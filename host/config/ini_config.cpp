@@ -128,6 +128,7 @@ const KeyEntry kKeys[] = {
     RATSLAM_INI_KEY("sequence", sequence, map_uniqueness_threshold_other_traversal),
     RATSLAM_INI_KEY("sequence", sequence, exclude_recent),
     RATSLAM_INI_KEY("sequence", sequence, single_frame_loops),
+    RATSLAM_INI_KEY("sequence", sequence, start_length),
     RATSLAM_INI_KEY("sequence", sequence, search),
     RATSLAM_INI_KEY("sequence", sequence, index_candidates),
     RATSLAM_INI_KEY("sequence", sequence, index_window),

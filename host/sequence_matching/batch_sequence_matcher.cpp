@@ -50,6 +50,13 @@ void BatchSequenceMatcher::check_fits(const engine::SequenceSearchParams& params
   check_resident_ring(params.length, references, ring_limit_bytes);
 }
 
+void BatchSequenceMatcher::set_start_length(int frames) {
+  if (frames < 0 || frames == 1)
+    throw std::invalid_argument("sequence.start_length must be 0 (off) or at least 2 frames, got " +
+                                std::to_string(frames));
+  start_length_ = frames;
+}
+
 std::size_t BatchSequenceMatcher::tile_queries_for(std::size_t references) {
   constexpr std::size_t kMaxValues = std::size_t{1} << 24;
   constexpr std::size_t kMaxRows = 512;
@@ -69,6 +76,9 @@ std::vector<SequenceMatch> BatchSequenceMatcher::match(
   std::unique_ptr<engine::SequenceSearch> search = backend_->create_sequence_search(params_);
 
   std::vector<SequenceMatch> out(queries.size());
+  const auto length = static_cast<std::size_t>(params_.length);
+  const bool starts = start_length_ > 0 && static_cast<std::size_t>(start_length_) < length;
+  std::vector<std::vector<float>> start_columns;  // starts: the first L - 1 queries' raw columns
   std::vector<float> distances, end_scores;
   std::vector<std::uint8_t> packed_bytes;
   std::vector<float> packed_values;
@@ -100,9 +110,25 @@ std::vector<SequenceMatch> BatchSequenceMatcher::match(
 
     const auto search_start = Clock::now();
     for (std::size_t q = 0; q < count; ++q) {
-      search->push_column(distances.data() + q * n, n);
-      if (search->columns() < static_cast<std::size_t>(params_.length)) continue;
-      const engine::SequenceResult r = search->search(0, n, scores ? &end_scores : nullptr);
+      const float* column = distances.data() + q * n;
+      search->push_column(column, n);
+      const std::size_t columns = search->columns();
+      engine::SequenceResult r;
+      if (columns == length) {
+        r = search->search(0, n, scores ? &end_scores : nullptr);
+      } else if (starts) {
+        // The traversal's first queries: a search of the c columns there are, made for this
+        // query (as SequenceViewCells does online).
+        start_columns.emplace_back(column, column + n);
+        if (columns < static_cast<std::size_t>(start_length_)) continue;
+        engine::SequenceSearchParams p = params_;
+        p.length = static_cast<int>(columns);
+        const std::unique_ptr<engine::SequenceSearch> start = backend_->create_sequence_search(p);
+        for (const std::vector<float>& c : start_columns) start->push_column(c.data(), n);
+        r = start->search(0, n, scores ? &end_scores : nullptr);
+      } else {
+        continue;
+      }
       if (scores) scores(first + q, end_scores);
       SequenceMatch& m = out[first + q];
       if (r.end < 0) continue;  // no valid line anywhere: no decision
@@ -110,7 +136,7 @@ std::vector<SequenceMatch> BatchSequenceMatcher::match(
       m.second_end = r.second_end;
       m.score = r.score;
       m.second_score = r.second_score;
-      m.uniqueness = sequence_uniqueness(r, params_.length).value;
+      m.uniqueness = sequence_uniqueness(r, static_cast<int>(columns)).value;
     }
     timings_.sequence_search_s += seconds_since(search_start);
     if (progress) progress(first + count);

@@ -93,6 +93,12 @@ class BatchSequenceMatcher {
                                    const std::function<void(std::size_t)>& progress = {},
                                    const EndScoresSink& scores = {});
 
+  //! SequenceParams::start_length: from the frames-th query on, the first L - 1 queries (the
+  //! query traversal's start) are searched with the sequence they have, c < L queries, as the
+  //! online view cells search a traversal's first frames; 0 (the default) leaves them
+  //! undecided. Values >= L change nothing; 1 or below 0: std::invalid_argument.
+  void set_start_length(int frames);
+
   //! The stage times of the last match().
   const BatchMatchTimings& timings() const { return timings_; }
 
@@ -101,6 +107,7 @@ class BatchSequenceMatcher {
   std::shared_ptr<engine::ComputeBackend> backend_;
   engine::SequenceSearchParams params_;
   std::size_t tile_queries_;
+  int start_length_ = 0;
   BatchMatchTimings timings_;
 };
 

@@ -57,6 +57,14 @@ struct SequenceParams {
   //! and that the front end matched to a template not active within the last exclude_recent
   //! frames stays at the previous frame's template (no loop closure by one frame alone).
   bool single_frame_loops = true;
+  //! `start_length` (exhaustive search, online and `ratslam match`; ours): the first L - 1 frames
+  //! of a traversal (in batch, the first L - 1 queries) have no sequence of L frames. 0 (the
+  //! default) leaves them to the front end, as before; a value S >= 2 searches each of them from
+  //! the S-th frame of the traversal on with the sequence it has, c < L frames (the same lines
+  //! over its c columns; uniqueness = (second - best) / c), so a traversal's first stretch is
+  //! matched as soon as a short sequence exists. S >= L changes nothing (every frame with a
+  //! sequence already has L frames), so one value serves every L.
+  int start_length = 0;
   //! `search` (online only): "exhaustive" (the default) computes every stored frame's distance
   //! and searches every end, O(stored frames) per frame; "indexed" retrieves `index_candidates`
   //! ends from an approximate nearest-neighbour index of short sequences (hnswlib;

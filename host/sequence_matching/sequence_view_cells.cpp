@@ -60,16 +60,16 @@ SequenceDecision SequenceViewCells::indexed_search(const FrameDescriptor& d,
   if (!found.searched) return decision;
   // Only the windows' distances are computed: the best end's is kept for the match error.
   if (found.result.end >= 0) indexed_distance_ = found.distance_at_end;
-  return decide(found.result);
+  return decide(found.result, params_.length);
 }
 
-SequenceDecision SequenceViewCells::decide(const engine::SequenceResult& r) const {
+SequenceDecision SequenceViewCells::decide(const engine::SequenceResult& r, int length) const {
   SequenceDecision decision;
   decision.searched = true;
   if (r.end < 0) return decision;
   decision.end = r.end;
   decision.score = r.score;
-  const SequenceUniqueness u = sequence_uniqueness(r, params_.length);  // the shared rule
+  const SequenceUniqueness u = sequence_uniqueness(r, length);  // the shared rule
   decision.has_second = u.has_second;
   decision.uniqueness = u.value;
   decision.recognised = decision.recognised_at(params_.uniqueness_threshold);
@@ -84,9 +84,44 @@ SequenceDecision SequenceViewCells::search(const FrameDescriptor& d, std::size_t
   if (n == 0) return decision;      // the first frame has nothing to compare with
   store_.push_column(d, *search_);  // on the backend: the column stays where the frames are
   const std::size_t window = 2 * static_cast<std::size_t>(params_.enhancement_radius) + 1;
-  if (search_->columns() < static_cast<std::size_t>(params_.length) || n < window || end_limit == 0)
+  if (n < window || end_limit == 0) return decision;
+  const std::size_t columns = search_->columns();  // this traversal's frames, at most L
+  if (columns == static_cast<std::size_t>(params_.length))
+    return decide(search_->search(0, end_limit, keep_scores_ ? &scores_ : nullptr), params_.length);
+  if (params_.start_length == 0 || columns < static_cast<std::size_t>(params_.start_length))
     return decision;
-  return decide(search_->search(0, end_limit, keep_scores_ ? &scores_ : nullptr));
+  return decide(search_start(d, columns, end_limit), static_cast<int>(columns));
+}
+
+engine::SequenceResult SequenceViewCells::search_start(const FrameDescriptor& d, std::size_t c,
+                                                       std::size_t end_limit) {
+  // A search of c frames made for this frame alone: the traversal's first c - 1 frames' columns
+  // are made again from the store as they were (frame t against frames [0, t)), then this one's.
+  // Only the first L - 1 frames of a traversal come here, so the cost stays at the traversal's
+  // start.
+  SequenceParams p = params_;
+  p.length = static_cast<int>(c);
+  p.start_length = 0;
+  p.index_frames = 0;
+  p.exclude_recent = std::max(p.exclude_recent, p.length);
+  const std::unique_ptr<engine::SequenceSearch> start = make_search(*backend_, p);
+  const std::size_t n = store_.size();
+  for (std::size_t t = n - (c - 1); t < n; ++t) store_.push_column(stored_descriptor(t), *start, t);
+  store_.push_column(d, *start);
+  return start->search(0, end_limit, keep_scores_ ? &scores_ : nullptr);
+}
+
+FrameDescriptor SequenceViewCells::stored_descriptor(std::size_t t) const {
+  const std::size_t byte_size = encoder_->layout().byte_size();
+  const std::size_t value_size = encoder_->layout().value_size();
+  std::vector<std::uint8_t> row(store_.descriptor_bytes());
+  store_.read(t, 1, row.data());
+  FrameDescriptor frame;
+  frame.bytes.assign(row.begin(), row.begin() + static_cast<std::ptrdiff_t>(byte_size));
+  frame.values.resize(value_size);
+  if (value_size > 0)
+    std::memcpy(frame.values.data(), row.data() + byte_size, value_size * sizeof(float));
+  return frame;
 }
 
 ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {

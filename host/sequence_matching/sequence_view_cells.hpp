@@ -105,8 +105,9 @@ class SequenceViewCells final : public ViewCells {
   //! columns from them, so the next frame decides exactly as in the run that saved the state.
   void restore(const ViewCellsState& state) override;
   //! No sequence spans the boundary: the resident columns are dropped, and the next search comes
-  //! once L frames of the new traversal are in (the frames before it still decide as the front
-  //! end alone). Saved and restored with the state.
+  //! once L frames of the new traversal are in (start_length frames with
+  //! SequenceParams::start_length; the frames before it still decide as the front end alone).
+  //! Saved and restored with the state.
   void begin_traversal() override;
   std::vector<MapObject> last_frame_objects() const override {
     return inner_->last_frame_objects();
@@ -138,8 +139,15 @@ class SequenceViewCells final : public ViewCells {
   }
   //! The view of query `d` recognising the last search's best end (the template active there).
   ViewMatch sequence_match(const FrameDescriptor& d);
-  //! A searched frame's decision from the search's best and second end (the shared rule).
-  SequenceDecision decide(const engine::SequenceResult& r) const;
+  //! A searched frame's decision from the search's best and second end over sequences of
+  //! `length` frames (the shared rule).
+  SequenceDecision decide(const engine::SequenceResult& r, int length) const;
+  //! start_length: query `d` (not stored yet) and the c - 1 stored frames before it, the
+  //! traversal's first c < L, searched as a sequence of c frames over [0, end_limit).
+  engine::SequenceResult search_start(const FrameDescriptor& d, std::size_t c,
+                                      std::size_t end_limit);
+  //! Stored frame t's descriptor, as the encoder gave it.
+  FrameDescriptor stored_descriptor(std::size_t t) const;
   void append_frame(const FrameDescriptor& d, int template_id);
   //! The newest column's distance to stored frame j (the match error), read from the search.
   float newest_distance(std::size_t j) const;

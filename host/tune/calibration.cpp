@@ -116,6 +116,7 @@ PartScores score_part(const EncodedSet& encoded, std::size_t first_query, std::s
   std::shared_ptr<engine::ComputeBackend> backend(
       engine::create_backend(engine::BackendKind::kCpu));
   sm::BatchSequenceMatcher matcher(encoded.layout, backend, config.sequence.search_params());
+  matcher.set_start_length(config.sequence.start_length);
   matcher.add_references(encoded.references);
   const std::vector<sm::FrameDescriptor> part(
       encoded.queries.begin() + static_cast<std::ptrdiff_t>(first_query),

@@ -99,6 +99,43 @@ TEST(BatchSequenceMatcher, FindsEveryTrueMatchWhereSingleFramesAreAmbiguous) {
   }
 }
 
+// start_length: query q < L - 1 (q + 1 >= S) is searched as a sequence of its q + 1 queries,
+// exactly as a matcher of length q + 1 searches it, whatever the tiling; the rest are unchanged.
+TEST(BatchSequenceMatcher, StartLengthSearchesTheFirstQueriesWithTheirSequence) {
+  const int length = 8, start = 3;
+  const test::RepeatingRoute route = test::make_repeating_route(60, 4, 6);
+  const auto encoder = make_frame_descriptor_encoder("raw", route_config());
+  const auto references = encode_all(*encoder, route.references);
+  const auto queries = encode_all(*encoder, route.queries);
+  BatchSequenceMatcher plain(encoder->layout(), reference_backend(), route_search(length));
+  plain.add_references(references);
+  const auto without = plain.match(queries);
+  BatchSequenceMatcher started(encoder->layout(), reference_backend(), route_search(length), 2);
+  started.add_references(references);
+  started.set_start_length(start);
+  const auto with = started.match(queries);
+  for (std::size_t q = 0; q < queries.size(); ++q) {
+    if (q + 1 >= static_cast<std::size_t>(length)) {
+      EXPECT_EQ(with[q].reference, without[q].reference) << "query " << q;
+      EXPECT_EQ(with[q].uniqueness, without[q].uniqueness) << "query " << q;
+      continue;
+    }
+    if (q + 1 < static_cast<std::size_t>(start)) {
+      EXPECT_FALSE(with[q].decided()) << "query " << q;
+      continue;
+    }
+    BatchSequenceMatcher shorter(encoder->layout(), reference_backend(),
+                                 route_search(static_cast<int>(q) + 1));
+    shorter.add_references(references);
+    const auto want = shorter.match(queries);
+    EXPECT_EQ(with[q].reference, want[q].reference) << "query " << q;
+    EXPECT_EQ(with[q].score, want[q].score) << "query " << q;
+    EXPECT_EQ(with[q].uniqueness, want[q].uniqueness) << "query " << q;
+  }
+  test::expect_error_mentioning<std::invalid_argument>([&] { started.set_start_length(1); },
+                                                       {"sequence.start_length", "1"});
+}
+
 TEST(BatchSequenceMatcher, TilesAndTheRowSinkDoNotChangeTheResult) {
   const test::RepeatingRoute route = test::make_repeating_route(40, 4, 6, 11);
   const auto encoder = make_frame_descriptor_encoder("raw", route_config());

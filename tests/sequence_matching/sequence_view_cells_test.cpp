@@ -272,6 +272,114 @@ TEST(SequenceViewCells, NoSequenceSpansATraversalBoundary) {
   EXPECT_EQ(wrong, 0);
 }
 
+// start_length: the second traversal's frames from its S-th on are searched with the sequence
+// they have (c = S .. L - 1 frames) and recognised at their own place, where without it the first
+// L - 1 get no sequence; the frames with L columns decide exactly as without it.
+TEST(SequenceViewCells, StartLengthMatchesATraversalsFirstFrames) {
+  SystemConfig c = route_config(14);
+  SystemConfig started = c;
+  started.sequence.start_length = 5;
+  const std::vector<cv::Mat> frames = two_laps();
+  auto plain = make_cells(c);
+  auto cells = make_cells(started);
+  int correct = 0, wrong = 0, start_correct = 0;
+  for (int f = 0; f < static_cast<int>(frames.size()); ++f) {
+    if (f == kPlaces) {
+      plain->begin_traversal();
+      cells->begin_traversal();
+    }
+    const ViewMatch p = plain->process(frames[f], ChannelOrder::kBGR);
+    const ViewMatch m = cells->process(frames[f], ChannelOrder::kBGR);
+    const SequenceDecision& d = cells->last_decision();
+    if (f < kPlaces) {
+      EXPECT_EQ(m.frame, p.frame) << "frame " << f;  // the first traversal has no earlier one
+      continue;
+    }
+    const int into = f - kPlaces;  // frames of the second traversal before this one
+    EXPECT_EQ(d.searched, into + 1 >= 5) << "frame " << f;
+    if (into + 1 >= c.sequence.length) {
+      EXPECT_EQ(m.id, p.id) << "frame " << f;
+      EXPECT_EQ(m.frame, p.frame) << "frame " << f;
+      EXPECT_EQ(d.uniqueness, plain->last_decision().uniqueness) << "frame " << f;
+    }
+    // A short sequence's best end is the frame's own place; whether it is unique enough to be
+    // recognised grows with its length.
+    if (d.searched && into + 1 < c.sequence.length) {
+      EXPECT_EQ(d.end, into) << "frame " << f;
+    }
+    if (m.frame >= 0 && m.sequence) {
+      (m.frame == into ? correct : wrong)++;
+      if (into + 1 < c.sequence.length && m.frame == into) ++start_correct;
+    }
+  }
+  EXPECT_EQ(wrong, 0);
+  // Of the traversal's frames 4 .. 12 (sequences of 5 .. 13 frames), at least the last five
+  // (9 .. 13 frames: uniqueness 1.24 .. 1.49 here against the threshold 1.05) are recognised.
+  EXPECT_GE(start_correct, 5);
+  EXPECT_EQ(correct, kPlaces - (c.sequence.length - 1) + start_correct);
+}
+
+// A start frame with c columns decides as view cells of length c do at that frame: the short
+// search is the definition's search over the traversal's first c frames.
+TEST(SequenceViewCells, StartFramesSearchAsASequenceOfTheirLength) {
+  SystemConfig c = route_config(14);
+  c.sequence.start_length = 5;
+  const std::vector<cv::Mat> frames = two_laps();
+  auto cells = make_cells(c);
+  std::vector<std::unique_ptr<SequenceViewCells>> shorter;  // L = 5 .. 13, no start_length
+  for (int length = 5; length < c.sequence.length; ++length) {
+    SystemConfig s = route_config(length);
+    s.sequence.exclude_recent = c.sequence.exclude_recent;
+    shorter.push_back(make_cells(s));
+  }
+  for (int f = 0; f < kPlaces + c.sequence.length; ++f) {
+    if (f == kPlaces) {
+      cells->begin_traversal();
+      for (auto& s : shorter) s->begin_traversal();
+    }
+    cells->process(frames[f], ChannelOrder::kBGR);
+    for (auto& s : shorter) s->process(frames[f], ChannelOrder::kBGR);
+    const int columns = f - kPlaces + 1;
+    if (f < kPlaces || columns < 5 || columns >= c.sequence.length) continue;
+    const SequenceDecision& got = cells->last_decision();
+    const SequenceDecision& want = shorter[static_cast<std::size_t>(columns - 5)]->last_decision();
+    EXPECT_TRUE(got.searched) << "frame " << f;
+    EXPECT_EQ(got.end, want.end) << "frame " << f;
+    EXPECT_EQ(got.score, want.score) << "frame " << f;
+    EXPECT_EQ(got.uniqueness, want.uniqueness) << "frame " << f;
+  }
+}
+
+// A state saved inside the start stretch resumes exactly: the short search is made from the
+// stored frames, so a restored run decides those frames as the uninterrupted one.
+TEST(SequenceViewCells, StartLengthResumesExactly) {
+  SystemConfig c = route_config(14);
+  c.sequence.start_length = 5;
+  const std::vector<cv::Mat> frames = two_laps();
+  auto whole = make_cells(c);
+  std::vector<ViewMatch> expected;
+  std::vector<double> uniqueness;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    if (f == kPlaces) whole->begin_traversal();
+    expected.push_back(whole->process(frames[f], ChannelOrder::kBGR));
+    uniqueness.push_back(whole->last_decision().uniqueness);
+  }
+  auto first = make_cells(c);
+  const std::size_t stop = kPlaces + 7;  // within the second traversal's first L - 1 frames
+  for (std::size_t f = 0; f < stop; ++f) {
+    if (f == kPlaces) first->begin_traversal();
+    first->process(frames[f], ChannelOrder::kBGR);
+  }
+  auto resumed = make_cells(c);
+  resumed->restore(first->state());
+  for (std::size_t f = stop; f < frames.size(); ++f) {
+    const ViewMatch m = resumed->process(frames[f], ChannelOrder::kBGR);
+    EXPECT_EQ(m.id, expected[f].id) << "frame " << f;
+    EXPECT_EQ(m.frame, expected[f].frame) << "frame " << f;
+    EXPECT_EQ(resumed->last_decision().uniqueness, uniqueness[f]) << "frame " << f;
+  }
+}
+
 // A state saved inside the blind stretch after a traversal boundary resumes exactly: the
 // boundary travels with the state, so the restored search does not reach back across it.
 TEST(SequenceViewCells, ResumedStateKeepsTheTraversalBoundary) {
@@ -629,6 +737,18 @@ TEST(SequenceParams, ErrorsNameTheKeyAndValue) {
   p.length = 60;  // exclude_recent 50 < L
   test::expect_error_mentioning<ParameterError>([&] { p.validate(); },
                                                 {"sequence.exclude_recent", "60"});
+  p = SequenceParams{};
+  p.length = 10;
+  p.start_length = 1;  // a sequence of one frame is the front end's job
+  test::expect_error_mentioning<ParameterError>([&] { p.validate(); },
+                                                {"sequence.start_length", "1"});
+  p.start_length = 5;
+  p.search = "indexed";
+  test::expect_error_mentioning<ParameterError>([&] { p.validate(); },
+                                                {"sequence.start_length", "indexed"});
+  p.search = "exhaustive";
+  p.start_length = 40;  // >= L: nothing to do, and valid (one value for every L)
+  EXPECT_NO_THROW(p.validate());
   p = SequenceParams{};
   p.speed_min = 0.8;
   p.speed_max = 1.2;
