@@ -227,6 +227,8 @@ TEST(IniConfig, GeneralPresetHasNoPixelRegions) {
   EXPECT_EQ(c.sequence.map_uniqueness_threshold_other_traversal, 0.0);
   EXPECT_EQ(c.sequence.map_threshold(true), 0.0);
   EXPECT_EQ(c.sequence.map_threshold(false), 0.25);
+  EXPECT_EQ(c.sequence.start_length, 5);  // a traversal's first frames: a sequence from the 5th
+  EXPECT_EQ(SystemConfig{}.sequence.start_length, 0);  // elsewhere, as before
 }
 
 TEST(IniConfig, CrlfWhitespaceAndCommentsAccepted) {
