@@ -411,14 +411,15 @@ const Preset kPresets[] = {
     // experiences) and sequences that may close a loop 20 frames back, so a single sequence
     // revisiting itself soon (RTAB-Map's samples: 40 frames) is searchable, and that reach the
     // map only as unique as a jump must be (exp_anchor_uniqueness), unless they match a frame of
-    // an earlier traversal, and a traversal's first frames searched with a sequence from its
-    // fifth frame on (chosen on day_left -> day_right; docs/results.md, "The default preset",
-    // "A threshold for the map", "Matches of an earlier traversal", "A traversal's first frames").
+    // an earlier traversal, a traversal's first frames searched with a sequence from its fifth
+    // frame on, and a +-20-frame enhancement window (both chosen on day_left -> day_right;
+    // docs/results.md, "The default preset", "A threshold for the map", "Matches of an earlier
+    // traversal", "A traversal's first frames", "The sequence settings again").
     {"general",
      "[general]\ntopic_root=general\n"
      "[ratslam]\nexp_delta_pc_threshold=0.5\nexp_anchor=reseat\nexp_anchor_uniqueness=0.25\n"
      "[sequence]\nexclude_recent=20\nmap_uniqueness_threshold=0.25\n"
-     "map_uniqueness_threshold_other_traversal=0\nstart_length=5\n",
+     "map_uniqueness_threshold_other_traversal=0\nstart_length=5\nenhancement_radius=20\n",
      "gardens_point"},
     // The TUC SLAM runs (map-only: wheel odometry at 10 Hz, external loop candidates; about
     // 0.4 m/s indoors). Wrap extent 30 * 0.5 m = 15 m, shorter than the corridor: the

@@ -228,6 +228,7 @@ TEST(IniConfig, GeneralPresetHasNoPixelRegions) {
   EXPECT_EQ(c.sequence.map_threshold(true), 0.0);
   EXPECT_EQ(c.sequence.map_threshold(false), 0.25);
   EXPECT_EQ(c.sequence.start_length, 5);  // a traversal's first frames: a sequence from the 5th
+  EXPECT_EQ(c.sequence.enhancement_radius, 20);
   EXPECT_EQ(SystemConfig{}.sequence.start_length, 0);  // elsewhere, as before
 }
 
