@@ -350,22 +350,19 @@ TEST(SequenceViewCells, StartFramesSearchAsASequenceOfTheirLength) {
   }
 }
 
-// A state saved inside the start stretch resumes exactly: the short search is made from the
-// stored frames, so a restored run decides those frames as the uninterrupted one.
-TEST(SequenceViewCells, StartLengthResumesExactly) {
-  SystemConfig c = route_config(14);
-  c.sequence.start_length = 5;
+// Two laps as two traversals, whole and again saved `stop` frames in and restored: the restored
+// view cells decide every later frame as the whole run did (searched or not, view, uniqueness).
+void expect_resume_inside_the_second_traversal(const SystemConfig& c, std::size_t stop) {
   const std::vector<cv::Mat> frames = two_laps();
   auto whole = make_cells(c);
   std::vector<ViewMatch> expected;
-  std::vector<double> uniqueness;
+  std::vector<SequenceDecision> decided;
   for (std::size_t f = 0; f < frames.size(); ++f) {
     if (f == kPlaces) whole->begin_traversal();
     expected.push_back(whole->process(frames[f], ChannelOrder::kBGR));
-    uniqueness.push_back(whole->last_decision().uniqueness);
+    decided.push_back(whole->last_decision());
   }
   auto first = make_cells(c);
-  const std::size_t stop = kPlaces + 7;  // within the second traversal's first L - 1 frames
   for (std::size_t f = 0; f < stop; ++f) {
     if (f == kPlaces) first->begin_traversal();
     first->process(frames[f], ChannelOrder::kBGR);
@@ -374,39 +371,25 @@ TEST(SequenceViewCells, StartLengthResumesExactly) {
   resumed->restore(first->state());
   for (std::size_t f = stop; f < frames.size(); ++f) {
     const ViewMatch m = resumed->process(frames[f], ChannelOrder::kBGR);
+    EXPECT_EQ(resumed->last_decision().searched, decided[f].searched) << "frame " << f;
+    EXPECT_EQ(resumed->last_decision().uniqueness, decided[f].uniqueness) << "frame " << f;
     EXPECT_EQ(m.id, expected[f].id) << "frame " << f;
     EXPECT_EQ(m.frame, expected[f].frame) << "frame " << f;
-    EXPECT_EQ(resumed->last_decision().uniqueness, uniqueness[f]) << "frame " << f;
   }
 }
 
 // A state saved inside the blind stretch after a traversal boundary resumes exactly: the
 // boundary travels with the state, so the restored search does not reach back across it.
 TEST(SequenceViewCells, ResumedStateKeepsTheTraversalBoundary) {
-  const SystemConfig c = route_config(14);
-  const std::vector<cv::Mat> frames = two_laps();
-  auto whole = make_cells(c);
-  std::vector<ViewMatch> expected;
-  std::vector<bool> searched;
-  for (std::size_t f = 0; f < frames.size(); ++f) {
-    if (f == kPlaces) whole->begin_traversal();
-    expected.push_back(whole->process(frames[f], ChannelOrder::kBGR));
-    searched.push_back(whole->last_decision().searched);
-  }
-  auto first = make_cells(c);
-  const std::size_t stop = kPlaces + 5;  // 5 frames into the second traversal
-  for (std::size_t f = 0; f < stop; ++f) {
-    if (f == kPlaces) first->begin_traversal();
-    first->process(frames[f], ChannelOrder::kBGR);
-  }
-  auto resumed = make_cells(c);
-  resumed->restore(first->state());
-  for (std::size_t f = stop; f < frames.size(); ++f) {
-    const ViewMatch m = resumed->process(frames[f], ChannelOrder::kBGR);
-    EXPECT_EQ(resumed->last_decision().searched, searched[f]) << "frame " << f;
-    EXPECT_EQ(m.id, expected[f].id) << "frame " << f;
-    EXPECT_EQ(m.frame, expected[f].frame) << "frame " << f;
-  }
+  expect_resume_inside_the_second_traversal(route_config(14), kPlaces + 5);
+}
+
+// A state saved inside the start stretch resumes exactly: the short search is made from the
+// stored frames, so a restored run decides those frames as the uninterrupted one.
+TEST(SequenceViewCells, StartLengthResumesExactly) {
+  SystemConfig c = route_config(14);
+  c.sequence.start_length = 5;
+  expect_resume_inside_the_second_traversal(c, kPlaces + 7);
 }
 
 TEST(SequenceEvalFrontEnd, ReplayBeginsTraversalsAsTheOnlineViewCells) {
