@@ -91,13 +91,9 @@ void SequenceParams::validate() const {
                "must be <= sequence.length (" + std::to_string(length) + "), got " +
                    std::to_string(index_frames));
   check_range("sequence.start_length", start_length, 0, 100000);
-  if (start_length != 0) {
+  if (start_length != 0)
     check_rule(start_length >= 2, "sequence.start_length",
                "must be 0 (off) or at least 2 frames, got " + std::to_string(start_length));
-    check_rule(search == "exhaustive", "sequence.start_length",
-               "needs sequence.search = exhaustive (got start_length " +
-                   std::to_string(start_length) + " with search = " + search + ")");
-  }
   if (length > 0)
     check_rule(exclude_recent >= length, "sequence.exclude_recent",
                "must be >= sequence.length (" + std::to_string(length) + "), got " +

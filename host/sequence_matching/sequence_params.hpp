@@ -63,7 +63,9 @@ struct SequenceParams {
   //! the S-th frame of the traversal on with the sequence it has, c < L frames (the same lines
   //! over its c columns; uniqueness = (second - best) / c), so a traversal's first stretch is
   //! matched as soon as a short sequence exists. S >= L changes nothing (every frame with a
-  //! sequence already has L frames), so one value serves every L.
+  //! sequence already has L frames), so one value serves every L. With search = indexed it has
+  //! no effect: the short search reads every stored frame's distance, which the indexed search
+  //! exists not to do (a traversal's first L - 1 frames go to the front end there, as before).
   int start_length = 0;
   //! `search` (online only): "exhaustive" (the default) computes every stored frame's distance
   //! and searches every end, O(stored frames) per frame; "indexed" retrieves `index_candidates`

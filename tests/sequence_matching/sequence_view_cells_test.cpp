@@ -725,12 +725,10 @@ TEST(SequenceParams, ErrorsNameTheKeyAndValue) {
   p.start_length = 1;  // a sequence of one frame is the front end's job
   test::expect_error_mentioning<ParameterError>([&] { p.validate(); },
                                                 {"sequence.start_length", "1"});
-  p.start_length = 5;
-  p.search = "indexed";
-  test::expect_error_mentioning<ParameterError>([&] { p.validate(); },
-                                                {"sequence.start_length", "indexed"});
-  p.search = "exhaustive";
   p.start_length = 40;  // >= L: nothing to do, and valid (one value for every L)
+  EXPECT_NO_THROW(p.validate());
+  p.start_length = 5;
+  p.search = "indexed";  // valid, without effect there (the default preset has start_length 5)
   EXPECT_NO_THROW(p.validate());
   p = SequenceParams{};
   p.speed_min = 0.8;
