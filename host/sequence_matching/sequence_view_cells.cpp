@@ -83,45 +83,53 @@ SequenceDecision SequenceViewCells::search(const FrameDescriptor& d, std::size_t
   const std::size_t n = store_.size();
   if (n == 0) return decision;      // the first frame has nothing to compare with
   store_.push_column(d, *search_);  // on the backend: the column stays where the frames are
-  const std::size_t window = 2 * static_cast<std::size_t>(params_.enhancement_radius) + 1;
-  if (n < window || end_limit == 0) return decision;
   const std::size_t columns = search_->columns();  // this traversal's frames, at most L
-  if (columns == static_cast<std::size_t>(params_.length))
-    return decide(search_->search(0, end_limit, keep_scores_ ? &scores_ : nullptr), params_.length);
-  if (params_.start_length == 0 || columns < static_cast<std::size_t>(params_.start_length))
+  const std::size_t window = 2 * static_cast<std::size_t>(params_.enhancement_radius) + 1;
+  engine::SequenceResult r;
+  int length = params_.length;
+  if (n < window || end_limit == 0) {
+    remember_query(d, n);
     return decision;
-  return decide(search_start(d, columns, end_limit), static_cast<int>(columns));
+  }
+  if (columns == static_cast<std::size_t>(params_.length)) {
+    r = search_->search(0, end_limit, keep_scores_ ? &scores_ : nullptr);
+  } else if (params_.start_length > 0 &&
+             columns >= static_cast<std::size_t>(params_.start_length)) {
+    r = search_start(d, columns, end_limit);
+    length = static_cast<int>(columns);
+  } else {
+    remember_query(d, n);
+    return decision;
+  }
+  remember_query(d, n);
+  return decide(r, length);
+}
+
+void SequenceViewCells::remember_query(const FrameDescriptor& d, std::size_t against) {
+  if (params_.start_length == 0 || params_.start_length >= params_.length) return;
+  recent_queries_.emplace_back(d, against);
+  while (recent_queries_.size() + 1 > static_cast<std::size_t>(params_.length))
+    recent_queries_.pop_front();
 }
 
 engine::SequenceResult SequenceViewCells::search_start(const FrameDescriptor& d, std::size_t c,
                                                        std::size_t end_limit) {
-  // A search of c frames made for this frame alone: the traversal's first c - 1 frames' columns
-  // are made again from the store as they were (frame t against frames [0, t)), then this one's.
-  // Only the first L - 1 frames of a traversal come here, so the cost stays at the traversal's
-  // start.
+  // A search of c frames made for this frame alone: the traversal's (or session's) first c - 1
+  // query frames' columns are made again as they were (each against the stored frames it was
+  // compared with), then this one's. Only the first L - 1 frames of a traversal or session come
+  // here, so the cost stays at its start.
   SequenceParams p = params_;
   p.length = static_cast<int>(c);
   p.start_length = 0;
   p.index_frames = 0;
   p.exclude_recent = std::max(p.exclude_recent, p.length);
   const std::unique_ptr<engine::SequenceSearch> start = make_search(*backend_, p);
-  const std::size_t n = store_.size();
-  for (std::size_t t = n - (c - 1); t < n; ++t) store_.push_column(stored_descriptor(t), *start, t);
+  if (recent_queries_.size() < c - 1)
+    throw std::logic_error("SequenceViewCells: the start search lacks its query frames");
+  for (std::size_t k = recent_queries_.size() - (c - 1); k < recent_queries_.size(); ++k)
+    store_.push_column(recent_queries_[k].first, *start, recent_queries_[k].second);
   store_.push_column(d, *start);
   return start->search(0, end_limit, keep_scores_ ? &scores_ : nullptr);
-}
-
-FrameDescriptor SequenceViewCells::stored_descriptor(std::size_t t) const {
-  const std::size_t byte_size = encoder_->layout().byte_size();
-  const std::size_t value_size = encoder_->layout().value_size();
-  std::vector<std::uint8_t> row(store_.descriptor_bytes());
-  store_.read(t, 1, row.data());
-  FrameDescriptor frame;
-  frame.bytes.assign(row.begin(), row.begin() + static_cast<std::ptrdiff_t>(byte_size));
-  frame.values.resize(value_size);
-  if (value_size > 0)
-    std::memcpy(frame.values.data(), row.data() + byte_size, value_size * sizeof(float));
-  return frame;
 }
 
 ViewMatch SequenceViewCells::process(const cv::Mat& image, ChannelOrder order) {
@@ -190,6 +198,7 @@ ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order)
   if (!localising_) {  // the resident columns were the mapping run's: a new session starts
     last_recognised_ = -1;
     search_->clear();
+    recent_queries_.clear();
     if (indexed_) indexed_->start_session();
     localising_ = true;
   }
@@ -305,6 +314,7 @@ void SequenceViewCells::restore(const ViewCellsState& state) {
   // 0 .. t-1, which do not depend on frames stored later).
   store_ = DistanceColumnStore(encoder_->layout(), backend_);
   search_ = make_search(*backend_, params_);
+  recent_queries_.clear();
   if (indexed_) make_indexed_search();
   template_of_frame_ = std::move(packed.template_of_frame);
   template_of_frame_.insert(template_of_frame_.end(), frames.templates.begin(),
@@ -357,6 +367,7 @@ void SequenceViewCells::restore(const ViewCellsState& state) {
     frame.values.assign(values.begin() + static_cast<std::ptrdiff_t>(t * value_size),
                         values.begin() + static_cast<std::ptrdiff_t>((t + 1) * value_size));
     store_.push_column(frame, *search_, t);
+    remember_query(frame, t);
   }
 }
 
@@ -369,6 +380,7 @@ std::size_t SequenceViewCells::first_resident_frame(std::size_t n) const {
 
 void SequenceViewCells::begin_traversal() {
   search_->clear();
+  recent_queries_.clear();
   if (indexed_) indexed_->begin_traversal();
   traversal_start_ = store_.size();
   last_ = SequenceDecision{};

@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <vector>
 
@@ -142,12 +143,14 @@ class SequenceViewCells final : public ViewCells {
   //! A searched frame's decision from the search's best and second end over sequences of
   //! `length` frames (the shared rule).
   SequenceDecision decide(const engine::SequenceResult& r, int length) const;
-  //! start_length: query `d` (not stored yet) and the c - 1 stored frames before it, the
-  //! traversal's first c < L, searched as a sequence of c frames over [0, end_limit).
+  //! start_length: query `d` and the c - 1 query frames before it (recent_queries_), the
+  //! traversal's or session's first c < L, searched as a sequence of c frames over
+  //! [0, end_limit).
   engine::SequenceResult search_start(const FrameDescriptor& d, std::size_t c,
                                       std::size_t end_limit);
-  //! Stored frame t's descriptor, as the encoder gave it.
-  FrameDescriptor stored_descriptor(std::size_t t) const;
+  //! start_length: remembers a query frame whose column was pushed against `against` stored
+  //! frames (the newest L - 1 are kept).
+  void remember_query(const FrameDescriptor& d, std::size_t against);
   void append_frame(const FrameDescriptor& d, int template_id);
   //! The newest column's distance to stored frame j (the match error), read from the search.
   float newest_distance(std::size_t j) const;
@@ -171,6 +174,10 @@ class SequenceViewCells final : public ViewCells {
   std::shared_ptr<engine::ComputeBackend> backend_;
   DistanceColumnStore store_;  // every stored frame's descriptor: their only copy
   std::unique_ptr<engine::SequenceSearch> search_;
+  // start_length (exhaustive): the query frames behind the resident columns, oldest first, each
+  // with the stored frames its column was made against. Mapping, they are the newest stored
+  // frames; localising, they are stored nowhere else.
+  std::deque<std::pair<FrameDescriptor, std::size_t>> recent_queries_;
   std::vector<int> template_of_frame_;
   std::vector<long long> last_active_;  // template id -> last frame it was active at
   SequenceDecision last_;

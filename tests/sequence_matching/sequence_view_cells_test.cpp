@@ -537,6 +537,34 @@ TEST(SequenceViewCells, LocalisesASecondSessionWithoutLearning) {
   EXPECT_EQ(wrong, 0);
 }
 
+// start_length while localising: the session's query frames are stored nowhere, so the short
+// search of a session's first frames is made from the session's own queries, and their best ends
+// are their places (a search made from the map's newest frames instead would not be).
+TEST(SequenceViewCells, StartLengthLocalisesASessionsFirstFrames) {
+  SystemConfig c = route_config(14);
+  c.sequence.start_length = 5;
+  const std::vector<cv::Mat> frames = two_laps();
+  auto cells = make_cells(c);
+  for (int f = 0; f < kPlaces; ++f) cells->process(frames[f], ChannelOrder::kBGR);
+  int start_correct = 0, wrong = 0;
+  for (int f = kPlaces; f < 2 * kPlaces; ++f) {
+    const ViewMatch m = cells->recognise(frames[f], ChannelOrder::kBGR);
+    const int into = f - kPlaces;
+    const SequenceDecision& d = cells->last_decision();
+    if (into + 1 < c.sequence.length) {
+      EXPECT_EQ(d.searched, into + 1 >= 5) << "frame " << f;
+      if (d.searched) {
+        EXPECT_EQ(d.end, into) << "frame " << f;
+      }
+      if (m.sequence && m.frame == into) ++start_correct;
+    }
+    if (m.sequence && m.frame != into) ++wrong;
+  }
+  EXPECT_GE(start_correct, 5);
+  EXPECT_EQ(wrong, 0);
+  EXPECT_EQ(cells->frames(), static_cast<std::size_t>(kPlaces));
+}
+
 TEST(SequenceEvalFrontEnd, ReplayDecidesAsTheOnlineViewCells) {
   SystemConfig c = route_config(14);
   const std::vector<cv::Mat> frames = two_laps();
