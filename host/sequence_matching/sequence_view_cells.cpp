@@ -85,31 +85,29 @@ SequenceDecision SequenceViewCells::search(const FrameDescriptor& d, std::size_t
   store_.push_column(d, *search_);  // on the backend: the column stays where the frames are
   const std::size_t columns = search_->columns();  // this traversal's frames, at most L
   const std::size_t window = 2 * static_cast<std::size_t>(params_.enhancement_radius) + 1;
-  engine::SequenceResult r;
-  int length = params_.length;
-  if (n < window || end_limit == 0) {
-    remember_query(d, n);
-    return decision;
-  }
-  if (columns == static_cast<std::size_t>(params_.length)) {
-    r = search_->search(0, end_limit, keep_scores_ ? &scores_ : nullptr);
-  } else if (params_.start_length > 0 &&
-             columns >= static_cast<std::size_t>(params_.start_length)) {
-    r = search_start(d, columns, end_limit);
-    length = static_cast<int>(columns);
-  } else {
-    remember_query(d, n);
-    return decision;
+  if (n >= window && end_limit > 0) {
+    if (columns == static_cast<std::size_t>(params_.length))
+      decision =
+          decide(search_->search(0, end_limit, keep_scores_ ? &scores_ : nullptr), params_.length);
+    else if (params_.start_length > 0 && columns >= static_cast<std::size_t>(params_.start_length))
+      decision = decide(search_start(d, columns, end_limit), static_cast<int>(columns));
   }
   remember_query(d, n);
-  return decide(r, length);
+  return decision;
 }
 
 void SequenceViewCells::remember_query(const FrameDescriptor& d, std::size_t against) {
-  if (params_.start_length == 0 || params_.start_length >= params_.length) return;
+  // Only a start search reads them, and only while the traversal has fewer than L columns: past
+  // its first L - 2 frames nothing is kept (and nothing copied) until the columns are dropped.
+  if (params_.start_length == 0 || params_.start_length >= params_.length ||
+      search_->columns() + 1 >= static_cast<std::size_t>(params_.length))
+    return;
   recent_queries_.emplace_back(d, against);
-  while (recent_queries_.size() + 1 > static_cast<std::size_t>(params_.length))
-    recent_queries_.pop_front();
+}
+
+void SequenceViewCells::drop_columns() {
+  search_->clear();
+  recent_queries_.clear();
 }
 
 engine::SequenceResult SequenceViewCells::search_start(const FrameDescriptor& d, std::size_t c,
@@ -197,8 +195,7 @@ ViewMatch SequenceViewCells::recognise(const cv::Mat& image, ChannelOrder order)
   if (!indexed_) check_resident_ring(params_.length, store_.size());
   if (!localising_) {  // the resident columns were the mapping run's: a new session starts
     last_recognised_ = -1;
-    search_->clear();
-    recent_queries_.clear();
+    drop_columns();
     if (indexed_) indexed_->start_session();
     localising_ = true;
   }
@@ -379,8 +376,7 @@ std::size_t SequenceViewCells::first_resident_frame(std::size_t n) const {
 }
 
 void SequenceViewCells::begin_traversal() {
-  search_->clear();
-  recent_queries_.clear();
+  drop_columns();
   if (indexed_) indexed_->begin_traversal();
   traversal_start_ = store_.size();
   last_ = SequenceDecision{};

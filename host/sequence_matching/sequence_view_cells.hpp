@@ -149,8 +149,10 @@ class SequenceViewCells final : public ViewCells {
   engine::SequenceResult search_start(const FrameDescriptor& d, std::size_t c,
                                       std::size_t end_limit);
   //! start_length: remembers a query frame whose column was pushed against `against` stored
-  //! frames (the newest L - 1 are kept).
+  //! frames, while a later frame's start search may read it.
   void remember_query(const FrameDescriptor& d, std::size_t against);
+  //! Drops the resident columns and the query frames behind them (a new traversal or session).
+  void drop_columns();
   void append_frame(const FrameDescriptor& d, int template_id);
   //! The newest column's distance to stored frame j (the match error), read from the search.
   float newest_distance(std::size_t j) const;
@@ -174,9 +176,9 @@ class SequenceViewCells final : public ViewCells {
   std::shared_ptr<engine::ComputeBackend> backend_;
   DistanceColumnStore store_;  // every stored frame's descriptor: their only copy
   std::unique_ptr<engine::SequenceSearch> search_;
-  // start_length (exhaustive): the query frames behind the resident columns, oldest first, each
-  // with the stored frames its column was made against. Mapping, they are the newest stored
-  // frames; localising, they are stored nowhere else.
+  // start_length (exhaustive): the traversal's first L - 2 query frames, oldest first, each with
+  // the stored frames its column was made against. Mapping, they are stored frames too;
+  // localising, they are stored nowhere else.
   std::deque<std::pair<FrameDescriptor, std::size_t>> recent_queries_;
   std::vector<int> template_of_frame_;
   std::vector<long long> last_active_;  // template id -> last frame it was active at
