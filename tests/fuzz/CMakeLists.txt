@@ -3,7 +3,9 @@
 # like the tests. Each also runs as a CTest test for a bounded time, starting from the seed corpus
 # tests/fuzz/corpus/X/ (if there is one); inputs it discovers go to <build>/tests/fuzz/X_corpus/,
 # crashes to <build>/tests/fuzz/X-crash-*. docs/reliability.md says how to run them longer.
-set(RATSLAM_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzzer runs as a CTest test")
+# 10 s each: the seed corpus replays first, then some mutation; CI's 25 minutes on two cores are
+# the limit (nine fuzzers). Longer runs: -DRATSLAM_FUZZ_SECONDS=600 or docs/reliability.md.
+set(RATSLAM_FUZZ_SECONDS 10 CACHE STRING "Seconds each fuzzer runs as a CTest test")
 
 # Coverage feedback for libFuzzer inside the host's layer libraries (the code under test), not
 # only in the small fuzzer sources.
