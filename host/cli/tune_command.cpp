@@ -41,6 +41,7 @@ struct TuneArguments {
   std::vector<std::string> reference_dirs, query_dirs, images_dirs, ground_truths;
   std::string space_file, out_dir;
   std::vector<long long> tolerances;  // none: each set's default; one for all, or one per set
+  std::vector<std::string> fixed;     // --fixed: as tolerances
   long long min_gap = 10;
   bool same_queries = false;
   std::string objective = "view";  // --objective view|map
@@ -75,6 +76,7 @@ tune::TuneSpec spec_of(const TuneArguments& args) {
   in.sequence_folders = args.images_dirs;
   in.ground_truths = args.ground_truths;
   in.tolerances = args.tolerances;
+  in.fixed = args.fixed;
   in.split = args.split;
   in.min_gap = static_cast<std::size_t>(args.min_gap);
   tune::TuneSpec spec;
@@ -82,8 +84,8 @@ tune::TuneSpec spec_of(const TuneArguments& args) {
     spec.sets = tune::make_calibration_sets(in);
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string(e.what()) +
-                     " (--reference/--query, --images, --ground-truth, --tolerance; or --trials "
-                     "FILE)");
+                     " (--reference/--query, --images, --ground-truth, --tolerance, --fixed; or "
+                     "--trials FILE)");
   }
   LabelledConfig base = args.config.resolve_one(kTuneDefaultPreset);
   spec.base = tune::tune_base_config(base.config);
@@ -96,9 +98,7 @@ tune::TuneSpec spec_of(const TuneArguments& args) {
   }
   spec.space = args.space_file.empty() ? tune::default_search_space()
                                        : tune::load_search_space(args.space_file);
-  if (args.same_queries)
-    tune::score_same_queries(
-        spec.sets, tune::enumerate_trials(spec.space, spec.base, spec.default_frontend), spec.base);
+  tune::prepare_tune_trials(spec, args.same_queries);
   return spec;
 }
 
@@ -231,6 +231,11 @@ void add_tune_command(CLI::App& app) {
                   "places either side that still count as the true place (default 3; 0 with "
                   "--images); one for every set, or one per set (the pairs first)")
       ->check(CLI::Range(0LL, 100000LL));
+  cmd->add_option("--fixed", args->fixed,
+                  "settings every trial gets on a set, after its own: what each route decides "
+                  "rather than the tuned configuration, e.g. 'frontend=gist sequence.length=10' "
+                  "(space-separated setting=value, settings as --space names them; not one the "
+                  "space varies); one for every set, or one per set (the pairs first)");
   cmd->add_option("--min-gap", args->min_gap,
                   "with --images: a frame closes a loop only onto frames at least this many "
                   "earlier (as eval's --min-gap)")

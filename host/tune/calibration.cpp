@@ -142,13 +142,20 @@ PartScores score_part(const EncodedSet& encoded, std::size_t first_query, std::s
   return s;
 }
 
-TrialSetup set_up_trial(const Trial& trial, const SystemConfig& base,
+Trial trial_on(const Trial& trial, const CalibrationSet& set) {
+  Trial t = trial;
+  t.settings.insert(t.settings.end(), set.fixed.begin(), set.fixed.end());
+  return t;
+}
+
+TrialSetup set_up_trial(const Trial& trial, const CalibrationSet& set, const SystemConfig& base,
                         const std::string& default_frontend) {
+  const Trial t = trial_on(trial, set);
   TrialSetup s;
   s.result.index = trial.index;
   s.result.label = trial.label();
-  s.result.frontend = trial.frontend(default_frontend);
-  s.config = trial.config(base);  // validated, exclude_recent already at least L
+  s.result.frontend = t.frontend(default_frontend);
+  s.config = t.config(base);  // validated, exclude_recent already at least L
   return s;
 }
 
@@ -157,7 +164,7 @@ TrialResult run_trial(const CalibrationSet& set, const Trial& trial, const Syste
                       const std::vector<double>* thresholds) {
   if (set.one_sequence()) return run_sequence_trial(set, trial, base, default_frontend);
   const auto start = Clock::now();
-  auto [r, config] = set_up_trial(trial, base, default_frontend);
+  auto [r, config] = set_up_trial(trial, set, base, default_frontend);
   const std::size_t m = set.choose_queries();
   try {
     // Each part must hold a whole sequence, and the window must fit the references.
@@ -192,7 +199,8 @@ std::vector<TrialResult> run_trials(const CalibrationSet& set, const std::vector
   if (!set.one_sequence())
     for (const Trial& t : trials) {
       try {
-        cache.get(set, t.frontend(default_frontend), t.config(base));
+        const TrialSetup setup = set_up_trial(t, set, base, default_frontend);
+        cache.get(set, setup.result.frontend, setup.config);
       } catch (const ConfigError&) {
         // run_trial reports it for that trial
       }

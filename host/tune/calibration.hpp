@@ -47,6 +47,11 @@ struct CalibrationSet {
   //! without a decision are the calibration stretch's shortness, not a property of the setting
   //! (a route of thousands of frames loses the same L - 1 once).
   std::size_t skip_queries = 0;
+  //! Settings every trial gets on this set (`tune --fixed`), after its own: what a route decides
+  //! for itself rather than a preset (its front end, its sequence length), in the trials' form
+  //! (`frontend` or `section.key`, then the value). None may be a setting the space varies
+  //! (check_fixed_settings).
+  std::vector<std::pair<std::string, std::string>> fixed;
 
   bool one_sequence() const { return reference_images.empty(); }
   //! m: the queries 0 .. m-1 choose (one sequence: the frames). Throws std::invalid_argument for
@@ -113,7 +118,11 @@ struct TrialSetup {
   TrialResult result;
   SystemConfig config;
 };
-TrialSetup set_up_trial(const Trial& trial, const SystemConfig& base,
+//! `trial` as it runs on `set`: its settings, then the set's fixed ones.
+Trial trial_on(const Trial& trial, const CalibrationSet& set);
+//! The setup of trial_on(trial, set); the result's label is the trial's own (without the set's
+//! fixed settings), so the pooled trials of several sets keep one label.
+TrialSetup set_up_trial(const Trial& trial, const CalibrationSet& set, const SystemConfig& base,
                         const std::string& default_frontend);
 
 //! Runs trial `trial` (front end default `default_frontend`) on `set`: its configuration is

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <sstream>
 #include <stdexcept>
 
 #include "eval/sequence_eval_frontend.hpp"
@@ -65,12 +66,11 @@ void add_map_scores(const std::vector<CalibrationSet>& sets, const Trial& trial,
   if (!r.error.empty()) return;
   const auto start = std::chrono::steady_clock::now();
   const double threshold = r.choose.summary.threshold_at_best_f1;
-  const SystemConfig config = trial.config(base);
   if (r.per_set.empty()) {
-    score_trial_map(sets.front(), config, threshold, r);
+    score_trial_map(sets.front(), trial_on(trial, sets.front()).config(base), threshold, r);
   } else {
     for (std::size_t k = 0; k < sets.size(); ++k) {
-      score_trial_map(sets[k], config, threshold, r.per_set[k]);
+      score_trial_map(sets[k], trial_on(trial, sets[k]).config(base), threshold, r.per_set[k]);
       if (!r.per_set[k].error.empty()) {
         r.error = "calibration set " + std::to_string(k + 1) + ": " + r.per_set[k].error;
         return;
@@ -91,6 +91,49 @@ void check_count(std::size_t n, std::size_t sets, bool none_allowed, const char*
 
 }  // namespace
 
+std::vector<std::pair<std::string, std::string>> parse_fixed_settings(const std::string& text) {
+  std::vector<std::pair<std::string, std::string>> fixed;
+  std::istringstream in(text);
+  for (std::string token; in >> token;) {
+    const std::size_t eq = token.find('=');
+    const std::string setting = token.substr(0, eq);
+    if (eq == std::string::npos || eq == 0 || eq + 1 == token.size() ||
+        (setting != "frontend" && setting.find('.') == std::string::npos))
+      throw std::invalid_argument("tune: fixed setting '" + token +
+                                  "' is not frontend=NAME or section.key=value");
+    for (const auto& f : fixed)
+      if (f.first == setting)
+        throw std::invalid_argument("tune: fixed setting '" + setting + "' given twice in '" +
+                                    text + "'");
+    fixed.emplace_back(setting, token.substr(eq + 1));
+  }
+  if (fixed.empty()) throw std::invalid_argument("tune: a fixed setting list is empty");
+  return fixed;
+}
+
+void check_fixed_settings(const std::vector<CalibrationSet>& sets, const std::vector<Trial>& trials,
+                          const SystemConfig& base, const std::string& default_frontend) {
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    if (sets[k].fixed.empty()) continue;
+    const std::string set = "calibration set " + std::to_string(k + 1);
+    for (const Trial& t : trials) {
+      for (const auto& [setting, value] : sets[k].fixed)
+        for (const auto& [varied, unused] : t.settings)
+          if (varied == setting)
+            throw SearchSpaceError(set + " fixes '" + setting +
+                                   "', which the search space varies: give it one or the other");
+      std::vector<SearchAxis> axes;  // one trial's settings with the set's, as a space of one
+      for (const auto& [setting, value] : trial_on(t, sets[k]).settings)
+        axes.push_back({setting, {value}});
+      try {
+        enumerate_trials(SearchSpace{axes}, base, default_frontend);
+      } catch (const SearchSpaceError& e) {
+        throw SearchSpaceError(set + ", with its fixed settings: " + e.what());
+      }
+    }
+  }
+}
+
 std::vector<CalibrationSet> make_calibration_sets(const CalibrationInputs& in) {
   if (in.reference_folders.size() != in.query_folders.size())
     throw std::invalid_argument("tune: " + std::to_string(in.reference_folders.size()) +
@@ -103,6 +146,7 @@ std::vector<CalibrationSet> make_calibration_sets(const CalibrationInputs& in) {
         "one");
   check_count(in.ground_truths.size(), n, false, "ground truths");
   check_count(in.tolerances.size(), n, true, "tolerances");
+  check_count(in.fixed.size(), n, true, "fixed settings");
   std::vector<CalibrationSet> sets(n);
   for (std::size_t k = 0; k < n; ++k) {
     CalibrationSet& set = sets[k];
@@ -115,6 +159,7 @@ std::vector<CalibrationSet> make_calibration_sets(const CalibrationInputs& in) {
     }
     set.ground_truth = in.ground_truths[in.ground_truths.size() == 1 ? 0 : k];
     if (!in.tolerances.empty()) set.tolerance = in.tolerances[in.tolerances.size() == 1 ? 0 : k];
+    if (!in.fixed.empty()) set.fixed = parse_fixed_settings(in.fixed[in.fixed.size() == 1 ? 0 : k]);
     set.split = in.split;
     set.min_gap = in.min_gap;
     if (!pair) split_one_sequence(set);  // reads the ground truth now
@@ -129,6 +174,14 @@ TrialResult pool_trial_results(std::vector<TrialResult> per_set) {
   r.index = per_set.front().index;
   r.label = per_set.front().label;
   r.frontend = per_set.front().frontend;
+  // Sets with front ends of their own (tune --fixed): each set's, in order.
+  for (std::size_t k = 1; k < per_set.size(); ++k)
+    if (per_set[k].frontend != per_set.front().frontend) {
+      r.frontend.clear();
+      for (const TrialResult& s : per_set)
+        r.frontend += (r.frontend.empty() ? "" : "|") + s.frontend;
+      break;
+    }
   for (std::size_t k = 0; k < per_set.size(); ++k) {
     r.seconds += per_set[k].seconds;
     if (r.error.empty() && !per_set[k].error.empty())
@@ -148,9 +201,10 @@ TrialResult pool_trial_results(std::vector<TrialResult> per_set) {
 
 void score_same_queries(std::vector<CalibrationSet>& sets, const std::vector<Trial>& trials,
                         const SystemConfig& base) {
-  int longest = 0;
-  for (const Trial& t : trials) longest = std::max(longest, t.config(base).sequence.length);
   for (CalibrationSet& set : sets) {
+    int longest = 0;  // of this set's trials (its fixed settings may set L)
+    for (const Trial& t : trials)
+      longest = std::max(longest, trial_on(t, set).config(base).sequence.length);
     if (set.one_sequence() || longest < 1) continue;
     const std::size_t m = set.choose_queries();
     const auto skip = static_cast<std::size_t>(longest - 1);

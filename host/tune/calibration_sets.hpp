@@ -10,6 +10,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tune/calibration.hpp"
@@ -23,6 +24,8 @@ struct CalibrationInputs {
   std::vector<std::string> sequence_folders;  //!< one-sequence sets, after the pairs
   std::vector<std::string> ground_truths;     //!< one for all sets, or one per set
   std::vector<long long> tolerances;          //!< none (each set's default), one, or one per set
+  //! none, one for all, or one per set: settings every trial gets on the set (parse_fixed_settings)
+  std::vector<std::string> fixed;
   double split = 0.5;
   std::size_t min_gap = 10;
 };
@@ -32,6 +35,16 @@ struct CalibrationInputs {
 //! ground truths or tolerances neither one nor one per set) or a split that leaves a part empty;
 //! InputError for a folder without images.
 std::vector<CalibrationSet> make_calibration_sets(const CalibrationInputs& in);
+
+//! `tune --fixed`'s text, "frontend=gist sequence.length=10": space-separated setting=value
+//! pairs (settings as the space names them). Throws std::invalid_argument naming a bad token, a
+//! setting given twice, or an empty list.
+std::vector<std::pair<std::string, std::string>> parse_fixed_settings(const std::string& text);
+
+//! Throws SearchSpaceError naming the set when a set fixes a setting a trial varies, or when a
+//! trial with a set's fixed settings is not a valid trial (enumerate_trials' checks).
+void check_fixed_settings(const std::vector<CalibrationSet>& sets, const std::vector<Trial>& trials,
+                          const SystemConfig& base, const std::string& default_frontend);
 
 //! The sum of per-set results of one trial on the same grid (their per_set is the input); an
 //! error of any set is the trial's, prefixed with the set's number. Throws std::invalid_argument

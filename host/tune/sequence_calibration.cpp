@@ -69,7 +69,7 @@ void split_one_sequence(CalibrationSet& set) {
 TrialResult run_sequence_trial(const CalibrationSet& set, const Trial& trial,
                                const SystemConfig& base, const std::string& default_frontend) {
   const auto start = Clock::now();
-  auto [r, config] = set_up_trial(trial, base, default_frontend);
+  auto [r, config] = set_up_trial(trial, set, base, default_frontend);
   const std::size_t c = set.choose_queries();
   const std::size_t n = set.query_images.size();
   if (static_cast<std::size_t>(config.sequence.length) > c) {

@@ -14,6 +14,21 @@
 namespace ratslam::tune {
 namespace {
 
+// Each calibration set's fixed settings (tune --fixed), "set 1: frontend=gist sequence.length=40;
+// set 2: ..."; empty when no set has any.
+std::string fixed_settings_text(const TuneSpec& spec) {
+  std::string text;
+  bool any = false;
+  for (std::size_t k = 0; k < spec.sets.size(); ++k) {
+    std::string set = "set " + std::to_string(k + 1) + ":";
+    for (const auto& [setting, value] : spec.sets[k].fixed) set += " " + setting + "=" + value;
+    if (spec.sets[k].fixed.empty()) set += " none";
+    any = any || !spec.sets[k].fixed.empty();
+    text += (text.empty() ? "" : "; ") + set;
+  }
+  return any ? text : std::string();
+}
+
 std::string fixed3(double v) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(3) << v;
@@ -170,13 +185,19 @@ std::string report_md(const TuneSpec& spec, const std::vector<TrialResult>& resu
               ? "; map at that threshold: choose " + map_cell(c.choose_map) + ", report " +
                     map_cell(c.report_map)
               : std::string())
-      << ".\n\n"
-      << "Use it as `ratslam run --config chosen.ini --frontend " << c.frontend
-      << "` (run takes its [sequence] length), and `ratslam eval --config chosen.ini "
-         "--frontend "
-      << c.frontend << " --sequence " << chosen_config(spec, c).sequence.length
-      << "` (eval and match need --sequence).\n\n"
-      << "| trial | settings | choose best F1 | threshold | choose AUC | report F1 at threshold | "
+      << ".\n\n";
+  if (const std::string fixed = fixed_settings_text(spec); !fixed.empty())
+    out << "Use it as `ratslam eval --config chosen.ini` with each route's own settings, as the "
+           "calibration sets fixed them (`--fixed`; `frontend` is `--frontend`, "
+           "`sequence.length` is `--sequence`): "
+        << fixed << ".\n\n";
+  else
+    out << "Use it as `ratslam run --config chosen.ini --frontend " << c.frontend
+        << "` (run takes its [sequence] length), and `ratslam eval --config chosen.ini "
+           "--frontend "
+        << c.frontend << " --sequence " << chosen_config(spec, c).sequence.length
+        << "` (eval and match need --sequence).\n\n";
+  out << "| trial | settings | choose best F1 | threshold | choose AUC | report F1 at threshold | "
          "report best F1 |"
       << (spec.objective.map ? " choose map | report map |" : "")
       << (spec.objective.worst_set ? " worst-set shortfall |" : "")
@@ -325,10 +346,13 @@ void write_tune_outputs(const std::string& out, const TuneSpec& spec,
   namespace fs = std::filesystem;
   const fs::path dir(out);
   const TrialResult& c = results.at(chosen);
+  const std::string fixed = fixed_settings_text(spec);
+  const std::string use =
+      fixed.empty() ? "use with --frontend " + c.frontend + " (eval, match: --sequence " +
+                          std::to_string(chosen_config(spec, c).sequence.length) + ")"
+                    : "use with each route's own front end and --sequence, as tuned: " + fixed;
   const std::string ini = "# ratslam tune: trial " + std::to_string(c.index) + " (" + c.label +
-                          "); use with --frontend " + c.frontend + " (eval, match: --sequence " +
-                          std::to_string(chosen_config(spec, c).sequence.length) + ")\n" +
-                          format_ini_config(chosen_config(spec, c));
+                          "); " + use + "\n" + format_ini_config(chosen_config(spec, c));
   write_file_atomically((dir / "chosen.ini").string(), ini);
   write_file_atomically((dir / "trials.csv").string(), trials_csv(results, chosen));
   eval::write_pr_csv(c.choose.curve, (dir / "pr_choose.csv").string());

@@ -59,7 +59,22 @@ MapCounts map_from_json(const json& j) {
   return m;
 }
 
+// A list of settings as an object (nlohmann's sorts its keys): the settings of one list are
+// distinct, so their order does not change the configuration they make (Trial::config).
+json settings_json(const std::vector<std::pair<std::string, std::string>>& settings) {
+  json j = json::object();
+  for (const auto& [s, v] : settings) j[s] = v;
+  return j;
+}
+
 }  // namespace
+
+std::vector<Trial> prepare_tune_trials(TuneSpec& spec, bool same_queries) {
+  std::vector<Trial> trials = enumerate_trials(spec.space, spec.base, spec.default_frontend);
+  check_fixed_settings(spec.sets, trials, spec.base, spec.default_frontend);
+  if (same_queries) score_same_queries(spec.sets, trials, spec.base);
+  return trials;
+}
 
 SystemConfig tune_base_config(SystemConfig base) {
   if (base.sequence.length == 0) base.sequence.length = kDefaultTuneSequenceLength;
@@ -74,9 +89,7 @@ json spec_json(const TuneSpec& spec) {
   json trials = json::array();
   for (std::size_t k = 0; k < spec.space.trials(); ++k) {
     const Trial t = trial_of(spec.space, k);
-    json settings = json::object();
-    for (const auto& [s, v] : t.settings) settings[s] = v;
-    trials.push_back({{"index", k}, {"settings", settings}});
+    trials.push_back({{"index", k}, {"settings", settings_json(t.settings)}});
   }
   json sets = json::array();
   for (const CalibrationSet& set : spec.sets)
@@ -87,7 +100,8 @@ json spec_json(const TuneSpec& spec) {
                     {"split", set.split},
                     {"min_gap", set.min_gap},
                     {"choose_frames", set.choose_frames},
-                    {"skip_queries", set.skip_queries}});
+                    {"skip_queries", set.skip_queries},
+                    {"fixed", settings_json(set.fixed)}});
   return {{"sets", sets},
           {"base_config", format_ini_config(spec.base)},
           {"base_label", spec.base_label},
@@ -113,6 +127,9 @@ TuneSpec spec_from_json(const json& j) {
       set.min_gap = js.at("min_gap").get<std::size_t>();
       set.choose_frames = js.at("choose_frames").get<std::size_t>();
       set.skip_queries = js.at("skip_queries").get<std::size_t>();
+      if (js.contains("fixed"))  // a list written before tune --fixed: none
+        for (const auto& [setting, value] : js.at("fixed").items())
+          set.fixed.emplace_back(setting, value.get<std::string>());
       set.choose_queries();  // a split that leaves a part empty
       s.sets.push_back(std::move(set));
     }

@@ -31,6 +31,13 @@ inline constexpr int kDefaultTuneSequenceLength = 10;
 //! preset such as gardens_point), so that every trial matches sequences.
 SystemConfig tune_base_config(SystemConfig base);
 
+//! The spec's trials, checked (enumerate_trials, then each set's fixed settings:
+//! check_fixed_settings); with same_queries, every pair set then scores the same queries
+//! (score_same_queries). What the CLI and the Python module do once the spec has its sets, base
+//! and space. Throws SearchSpaceError, or std::invalid_argument for same_queries on too short a
+//! set.
+std::vector<Trial> prepare_tune_trials(TuneSpec& spec, bool same_queries);
+
 //! The spec and its trial list (index and settings of each; informative: the space decides).
 nlohmann::json spec_json(const TuneSpec& spec);
 //! Reads spec_json's document back; throws SearchSpaceError naming what is missing or wrong.

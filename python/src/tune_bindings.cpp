@@ -47,7 +47,7 @@ class TuneTrials {
 };
 
 // A str ('' for none) or a list of str.
-std::vector<std::string> folders(const py::object& value, const char* name) {
+std::vector<std::string> string_list(const py::object& value, const char* name) {
   if (value.is_none()) return {};
   if (py::isinstance<py::str>(value)) {
     const auto s = value.cast<std::string>();
@@ -66,12 +66,12 @@ tune::TuneSpec make_spec(const py::object& reference, const py::object& query,
                          const std::string& preset, const std::string& frontend, double split,
                          const py::object& tolerance, std::size_t min_gap, bool same_queries,
                          const std::string& objective, double map_precision,
-                         const std::string& pick) {
+                         const std::string& pick, const py::object& fixed) {
   tune::CalibrationInputs in;
-  in.reference_folders = folders(reference, "reference");
-  in.query_folders = folders(query, "query");
-  in.sequence_folders = folders(images, "images");
-  in.ground_truths = folders(ground_truth, "ground_truth");
+  in.reference_folders = string_list(reference, "reference");
+  in.query_folders = string_list(query, "query");
+  in.sequence_folders = string_list(images, "images");
+  in.ground_truths = string_list(ground_truth, "ground_truth");
   if (py::isinstance<py::int_>(tolerance)) {
     if (tolerance.cast<long long>() >= 0) in.tolerances = {tolerance.cast<long long>()};
   } else {
@@ -81,6 +81,7 @@ tune::TuneSpec make_spec(const py::object& reference, const py::object& query,
       throw py::type_error("tolerance must be an int or a list of int");
     }
   }
+  in.fixed = string_list(fixed, "fixed");
   in.split = split;
   in.min_gap = min_gap;
   if (!config.empty() && !preset.empty())
@@ -95,9 +96,7 @@ tune::TuneSpec make_spec(const py::object& reference, const py::object& query,
   // std::invalid_argument: ValueError
   spec.objective = tune::make_tune_objective(objective, map_precision, pick);
   spec.space = space.empty() ? tune::default_search_space() : tune::load_search_space(space);
-  if (same_queries)
-    tune::score_same_queries(
-        spec.sets, tune::enumerate_trials(spec.space, spec.base, spec.default_frontend), spec.base);
+  tune::prepare_tune_trials(spec, same_queries);
   return spec;
 }
 
@@ -120,10 +119,11 @@ void bind_tune(py::module_& m) {
          const std::string& preset, const std::string& frontend, double split,
          const py::object& tolerance, const py::object& client, bool overwrite,
          const py::object& images, std::size_t min_gap, bool same_queries,
-         const std::string& objective, double map_precision, const std::string& pick) {
-        const tune::TuneSpec spec =
-            make_spec(reference, query, images, ground_truth, space, config, preset, frontend,
-                      split, tolerance, min_gap, same_queries, objective, map_precision, pick);
+         const std::string& objective, double map_precision, const std::string& pick,
+         const py::object& fixed) {
+        const tune::TuneSpec spec = make_spec(reference, query, images, ground_truth, space, config,
+                                              preset, frontend, split, tolerance, min_gap,
+                                              same_queries, objective, map_precision, pick, fixed);
         const std::vector<tune::Trial> trials =
             tune::enumerate_trials(spec.space, spec.base, spec.default_frontend);
         OutputFolder folder(out_dir, tune::tune_output_files(), overwrite);
@@ -168,13 +168,14 @@ void bind_tune(py::module_& m) {
       py::arg("frontend") = "raw", py::arg("split") = 0.5, py::arg("tolerance") = -1,
       py::arg("client") = py::none(), py::arg("overwrite") = false, py::arg("images") = "",
       py::arg("min_gap") = 10, py::arg("same_queries") = false, py::arg("objective") = "view",
-      py::arg("map_precision") = 0.95, py::arg("pick") = "pooled",
+      py::arg("map_precision") = 0.95, py::arg("pick") = "pooled", py::arg("fixed") = py::none(),
       R"(`ratslam tune` from Python: search a space (space: INI/JSON file; '' the default) on a
 reference and a query folder with ground truth (or, with reference = query = '' and images=, one
 sequence that revisits itself, loops at least min_gap frames back, as `ratslam tune --images`;
 each may be a list: several calibration sets scored as one, ground_truth and tolerance one or
 one per set; same_queries: as --same-queries; objective 'view' or 'map' and map_precision: as
---objective and --map-precision; pick 'pooled' or 'worst-set': as --pick), choose on the first `split` of the queries,
+--objective and --map-precision; pick 'pooled' or 'worst-set': as --pick; fixed: a str or a
+list of str, one for all sets or one per set, as --fixed), choose on the first `split` of the queries,
 report on the rest, write chosen.ini, trials.csv, report.md, ... into out_dir. config / preset:
 the base configuration (default preset gardens_point). client: a dask.distributed Client: the
 trials run on its workers (each a TuneTrials call), the pick here, the same as without one.

@@ -73,6 +73,23 @@ def test_tune_by_the_map(route):
                      str(route / "bad"), objective="map", map_precision=1.5)
 
 
+def test_tune_with_fixed_settings(route):
+    """fixed=: a set's own settings (as --fixed); one the space varies is refused."""
+    (route / "radius.ini").write_text("[space]\nsequence.enhancement_radius = 2, 5\n")
+    summary = ratslam.tune(str(route / "ref"), str(route / "qry"), str(route / "truth.csv"),
+                           str(route / "fixed"), space=str(route / "radius.ini"),
+                           config=str(route / "tiny.ini"), tolerance=1,
+                           fixed="sequence.length=4")
+    assert summary["trials"] == 2
+    first = (route / "fixed" / "chosen.ini").read_text().splitlines()[0]
+    assert "as tuned: set 1: sequence.length=4" in first
+    with pytest.raises(RuntimeError, match="fixes 'sequence.length'"):
+        ratslam.tune(str(route / "ref"), str(route / "qry"), str(route / "truth.csv"),
+                     str(route / "clash"), space=str(route / "space.ini"),
+                     config=str(route / "tiny.ini"), tolerance=1, fixed="sequence.length=4")
+    assert not (route / "clash").exists()
+
+
 @pytest.mark.filterwarnings("ignore::DeprecationWarning")  # tornado, inside distributed
 def test_dask_cluster_picks_as_the_local_path(route):
     distributed = pytest.importorskip("distributed")

@@ -147,6 +147,37 @@ TEST_F(TuneCli, BadSpaceIsNamed) {
   EXPECT_NE(r.output.find("trial 1"), std::string::npos) << r.output;
 }
 
+// --fixed: a route's own settings on its set. Applied (the chosen INI names them, the space's
+// other keys are tuned), refused naming the problem when the space varies the same key or the
+// count does not fit the sets; a refusal writes nothing.
+TEST_F(TuneCli, FixedSettingsAreAppliedOrRefused) {
+  std::ofstream(dir_.str("radius.ini")) << "[space]\nsequence.enhancement_radius = 3, 6\n";
+  const std::string sets = "tune --reference " + route_.reference + " --query " + route_.query +
+                           " --ground-truth " + route_.ground_truth + " --tolerance 0 --config " +
+                           dir_.str("base.ini");
+  const auto ok = run_cli_capturing(sets + " --space " + dir_.str("radius.ini") +
+                                    " --fixed 'sequence.length=8' --out " + dir_.str("fixed"));
+  ASSERT_EQ(ok.status, 0) << ok.output;
+  const std::string ini = read_text(dir_.path() / "fixed" / "chosen.ini");
+  EXPECT_NE(ini.find("as tuned: set 1: sequence.length=8"), std::string::npos) << ini;
+  EXPECT_NE(read_text(dir_.path() / "fixed" / "trials.csv").find("sequence.enhancement_radius=6"),
+            std::string::npos);
+  const auto clash =
+      run_cli_capturing(inputs() + " --fixed 'sequence.length=8' --out " + dir_.str("clash"));
+  EXPECT_NE(clash.status, 0);
+  EXPECT_NE(clash.output.find("calibration set 1 fixes 'sequence.length'"), std::string::npos)
+      << clash.output;
+  const auto count = run_cli_capturing(inputs() +
+                                       " --fixed 'frontend=raw' --fixed "
+                                       "'frontend=gist' --out " +
+                                       dir_.str("count"));
+  EXPECT_NE(count.status, 0);
+  EXPECT_NE(count.output.find("2 fixed settings for 1 calibration sets"), std::string::npos)
+      << count.output;
+  EXPECT_FALSE(fs::exists(dir_.path() / "clash"));
+  EXPECT_FALSE(fs::exists(dir_.path() / "count"));
+}
+
 // One sequence that revisits itself (--images): a route of 60 frames (12 looks, each shown
 // several times, runs of 3 unique) driven twice in one folder, with a pair list; the split after
 // half the revisit frames, the same trials through the batch path, and the two forms of input

@@ -417,6 +417,100 @@ TEST(TuneSameQueries, EveryTrialScoredOnTheQueriesTheLongestDecides) {
       {"--same-queries", "21", "part of 20"});
 }
 
+// tune --fixed: a set's fixed settings are what every trial gets on that set alone (as if the
+// space had them on that set), the trial keeps its own label, --same-queries counts each set's
+// own L, and the spec's JSON keeps them. A setting the space varies, or one that makes a trial
+// invalid, is refused naming the set.
+TEST(TuneFixed, ASetsFixedSettingsAreItsOwnAlone) {
+  test::TempDir dir("ratslam_tune_fixed");
+  std::vector<CalibrationSet> sets = {make_set(dir, "qry", 0), make_set(dir, "qry2", 0)};
+  sets[1].fixed = parse_fixed_settings("sequence.length=7");
+  const SystemConfig base = tiny_base();  // L = 4
+  const SearchSpace space =
+      parse_search_space_ini("[space]\nsequence.enhancement_radius = 2, 6\n", "radius");
+  const std::vector<Trial> trials = enumerate_trials(space, base, "raw");
+  check_fixed_settings(sets, trials, base, "raw");
+  const std::vector<TrialResult> pooled = run_trials(sets, trials, base, "raw");
+  const std::vector<double> grid = eval::parse_thresholds(eval::kDefaultSequenceThresholds);
+  CalibrationSet plain = sets[1];
+  plain.fixed.clear();
+  for (std::size_t k = 0; k < trials.size(); ++k) {
+    const TrialResult& r = pooled[k];
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    EXPECT_EQ(r.label, trials[k].label());
+    EXPECT_EQ(r.per_set[1].label, trials[k].label());
+    Trial with_length = trials[k];
+    with_length.settings.emplace_back("sequence.length", "7");
+    const TrialResult alone_7 = run_trial(plain, with_length, base, "raw", nullptr, &grid);
+    const TrialResult alone_4 = run_trial(plain, trials[k], base, "raw", nullptr, &grid);
+    const TrialResult first = run_trial(sets[0], trials[k], base, "raw", nullptr, &grid);
+    for (std::size_t i = 0; i < grid.size(); ++i) {
+      EXPECT_EQ(r.per_set[1].choose.curve[i].counts.true_matches,
+                alone_7.choose.curve[i].counts.true_matches);
+      EXPECT_EQ(r.per_set[1].report.curve[i].counts.false_matches,
+                alone_7.report.curve[i].counts.false_matches);
+      EXPECT_EQ(r.per_set[0].choose.curve[i].counts.true_matches,
+                first.choose.curve[i].counts.true_matches);
+    }
+    // L = 7 decides 3 queries fewer per part than L = 4: the fixed length was applied.
+    EXPECT_EQ(alone_7.choose.curve.front().counts.true_matches +
+                  alone_7.choose.curve.front().counts.false_matches + 3,
+              alone_4.choose.curve.front().counts.true_matches +
+                  alone_4.choose.curve.front().counts.false_matches);
+  }
+  // The set's own front end: its setup's, and the pooled trial names each set's.
+  std::vector<CalibrationSet> by_frontend = sets;
+  by_frontend[1].fixed = parse_fixed_settings("frontend=gist sequence.length=7");
+  EXPECT_EQ(set_up_trial(trials[0], by_frontend[1], base, "raw").result.frontend, "gist");
+  EXPECT_EQ(set_up_trial(trials[0], by_frontend[1], base, "raw").config.sequence.length, 7);
+  std::vector<TrialResult> parts = pooled[0].per_set;
+  parts[1].frontend = "gist";
+  EXPECT_EQ(pool_trial_results(parts).frontend, "raw|gist");
+  // --same-queries: each set's longest L - 1.
+  score_same_queries(sets, trials, base);
+  EXPECT_EQ(sets[0].skip_queries, 3u);
+  EXPECT_EQ(sets[1].skip_queries, 6u);
+  // Through the spec's JSON.
+  TuneSpec spec;
+  spec.sets = by_frontend;
+  spec.base = base;
+  spec.space = space;
+  const TuneSpec back = spec_from_json(nlohmann::json::parse(spec_json(spec).dump()));
+  ASSERT_EQ(back.sets.size(), 2u);
+  EXPECT_TRUE(back.sets[0].fixed.empty());
+  const std::vector<std::pair<std::string, std::string>> want = {{"frontend", "gist"},
+                                                                 {"sequence.length", "7"}};
+  EXPECT_EQ(back.sets[1].fixed, want);
+  // The chosen INI says which settings each set had.
+  spec.sets = sets;
+  write_tune_outputs(dir.str(), spec, pooled, pick_trial(pooled), 1.0);
+  std::ifstream ini(dir.str("chosen.ini"));
+  std::string first_line;
+  std::getline(ini, first_line);
+  EXPECT_NE(first_line.find("set 1: none; set 2: sequence.length=7"), std::string::npos)
+      << first_line;
+  // Refusals.
+  std::vector<CalibrationSet> clash = sets;
+  clash[1].fixed = parse_fixed_settings("sequence.enhancement_radius=3");
+  test::expect_error_mentioning<SearchSpaceError>(
+      [&] { check_fixed_settings(clash, trials, base, "raw"); },
+      {"calibration set 2", "sequence.enhancement_radius", "varies"});
+  clash[1].fixed = parse_fixed_settings("sequence.length=-3");
+  test::expect_error_mentioning<SearchSpaceError>(
+      [&] { check_fixed_settings(clash, trials, base, "raw"); },
+      {"calibration set 2, with its fixed settings", "length"});
+  clash[1].fixed = parse_fixed_settings("frontend=semantic");
+  test::expect_error_mentioning<SearchSpaceError>(
+      [&] { check_fixed_settings(clash, trials, base, "raw"); }, {"calibration set 2", "semantic"});
+  test::expect_error_mentioning<std::invalid_argument>(
+      [] { parse_fixed_settings("frontend=gist length=7"); }, {"'length=7'"});
+  test::expect_error_mentioning<std::invalid_argument>(
+      [] { parse_fixed_settings("sequence.length=7 sequence.length=8"); },
+      {"sequence.length", "twice"});
+  test::expect_error_mentioning<std::invalid_argument>([] { parse_fixed_settings("  "); },
+                                                       {"empty"});
+}
+
 // The pick's tie: every trial at the chosen one's choose best F1 is named (failed ones are not),
 // the chosen first; the pick among them holds its best F1 at the most thresholds, then is the
 // lowest index.
