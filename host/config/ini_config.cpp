@@ -412,14 +412,19 @@ const Preset kPresets[] = {
     // revisiting itself soon (RTAB-Map's samples: 40 frames) is searchable, and that reach the
     // map only as unique as a jump must be (exp_anchor_uniqueness), unless they match a frame of
     // an earlier traversal, a traversal's first frames searched with a sequence from its fifth
-    // frame on, and a +-20-frame enhancement window (both chosen on day_left -> day_right;
-    // docs/results.md, "The default preset", "A threshold for the map", "Matches of an earlier
-    // traversal", "A traversal's first frames", "The sequence settings again").
+    // frame on, and a +-20-frame enhancement window (both chosen on day_left -> day_right, and
+    // both what `tune --pick worst-set` picks on all five development rows with each row's own
+    // front end and L), and that tuning's uniqueness threshold, 0.15, for the runs that decide at
+    // one threshold (run, localise; eval and match sweep it); docs/results.md, "The default
+    // preset", "A threshold for the map", "Matches of an earlier traversal", "A traversal's first
+    // frames", "The sequence settings again", "general's start_length and radius by ratslam
+    // tune").
     {"general",
      "[general]\ntopic_root=general\n"
      "[ratslam]\nexp_delta_pc_threshold=0.5\nexp_anchor=reseat\nexp_anchor_uniqueness=0.25\n"
      "[sequence]\nexclude_recent=20\nmap_uniqueness_threshold=0.25\n"
-     "map_uniqueness_threshold_other_traversal=0\nstart_length=5\nenhancement_radius=20\n",
+     "map_uniqueness_threshold_other_traversal=0\nstart_length=5\nenhancement_radius=20\n"
+     "uniqueness_threshold=0.15\n",
      "gardens_point"},
     // The TUC SLAM runs (map-only: wheel odometry at 10 Hz, external loop candidates; about
     // 0.4 m/s indoors). Wrap extent 30 * 0.5 m = 15 m, shorter than the corridor: the
