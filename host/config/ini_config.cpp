@@ -69,6 +69,7 @@ const KeyEntry kKeys[] = {
     RATSLAM_INI_KEY("ratslam", pose_cells, exp_anchor_energy),
     RATSLAM_INI_KEY("ratslam", pose_cells, exp_anchor_uniqueness),
     RATSLAM_INI_KEY("ratslam", pose_cells, exp_anchor_window),
+    RATSLAM_INI_KEY("ratslam", pose_cells, exp_localise),
 
     RATSLAM_INI_KEY("ratslam", experience_map, exp_correction),
     RATSLAM_INI_KEY("ratslam", experience_map, exp_loops),
@@ -422,6 +423,7 @@ const Preset kPresets[] = {
     {"general",
      "[general]\ntopic_root=general\n"
      "[ratslam]\nexp_delta_pc_threshold=0.5\nexp_anchor=reseat\nexp_anchor_uniqueness=0.25\n"
+     "exp_localise=mapping\n"
      "[sequence]\nexclude_recent=20\nmap_uniqueness_threshold=0.25\n"
      "map_uniqueness_threshold_other_traversal=0\nstart_length=5\nenhancement_radius=20\n"
      "uniqueness_threshold=0.15\n",

@@ -60,6 +60,37 @@ int ExperienceActionSelector::nearest_experience(const PoseCellPose& best, int v
   return nearest;
 }
 
+int ExperienceActionSelector::localise_by_mapping_rule(const PoseCellPose& best, int view_id,
+                                                       double view_delta_th_cells, int current,
+                                                       int previous_view,
+                                                       double* distance_out) const {
+  if (distance_out) *distance_out = std::numeric_limits<double>::infinity();
+  if (view_id < 0 || static_cast<std::size_t>(view_id) >= experiences_of_view_.size()) return -1;
+  const PoseCellPose corrected = heading_corrected(best, view_delta_th_cells);
+  const double threshold = params_.exp_delta_pc_threshold;
+  const bool known = current >= 0 && static_cast<std::size_t>(current) < experiences_.size();
+  if (known) {  // select()'s stay
+    const double d = distance(corrected, experiences_[current].pose);
+    if (!(d > threshold || view_id != previous_view)) {
+      if (distance_out) *distance_out = d;
+      return current;
+    }
+  }
+  int nearest = -1;  // select()'s nearest other, strictly within the threshold
+  double nearest_delta = std::numeric_limits<double>::infinity();
+  for (int id : experiences_of_view_[view_id]) {
+    if (known && id == current) continue;
+    const double d = distance(corrected, experiences_[id].pose);
+    if (d < nearest_delta) {
+      nearest_delta = d;
+      nearest = id;
+    }
+  }
+  if (nearest < 0 || !(nearest_delta < threshold)) return -1;
+  if (distance_out) *distance_out = nearest_delta;
+  return nearest;
+}
+
 double ExperienceActionSelector::distance_to(const PoseCellPose& best, int id,
                                              double view_delta_th_cells) const {
   const Record& r = experiences_.at(id);

@@ -60,6 +60,16 @@ class ExperienceActionSelector {
   int nearest_experience(const PoseCellPose& best, int view_id, double view_delta_th_cells,
                          double* distance) const;
 
+  //! Localisation by the mapping rule (PoseCellParams::exp_localise = mapping): the experience
+  //! select() would put the robot on for view `view_id` without an anchor, from experience
+  //! `current` (-1: none) after view `previous_view`, without learning and without the loop
+  //! gate: `current` while the view is unchanged and the packet is within
+  //! exp_delta_pc_threshold of it, else the view's nearest other experience within the
+  //! threshold, else -1 (where select() makes a new experience). `distance` (if not null)
+  //! receives the pose-cell distance to the result (infinity for -1).
+  int localise_by_mapping_rule(const PoseCellPose& best, int view_id, double view_delta_th_cells,
+                               int current, int previous_view, double* distance) const;
+
   //! Pose-cell distance from `best` (heading corrected as in select) to experience `id`.
   //! Throws std::out_of_range for an unknown id.
   double distance_to(const PoseCellPose& best, int id, double view_delta_th_cells) const;

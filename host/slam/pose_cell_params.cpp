@@ -55,6 +55,8 @@ void PoseCellParams::validate() const {
   check_non_negative("exp_anchor_energy", exp_anchor_energy);
   check_non_negative("exp_anchor_uniqueness", exp_anchor_uniqueness);
   check_range("exp_anchor_window", exp_anchor_window, 0, 1000000);
+  check_rule(exp_localise == "nearest" || exp_localise == "mapping", "exp_localise",
+             "must be nearest or mapping, got '" + exp_localise + "'");
   anchor_kind();
 }
 

@@ -51,11 +51,22 @@ struct PoseCellParams {
   //! `exp_anchor_window` (ours), frames: how far apart (in the frames that made them) the
   //! anchored and the current experience may be for a match to count as a continuation.
   int exp_anchor_window = 10;
+  //! `exp_localise` (ours; `ratslam localise`, RatSlamSystem::localise): which experience a
+  //! frame that no anchor places is put on. "nearest" (default, as before): the recognised
+  //! view's experience nearest the packet, however far. "mapping": the one a mapping run's rule
+  //! (ExperienceActionSelector::select) would take from the experience the last frame was put
+  //! on: it while the view is unchanged and the packet within exp_delta_pc_threshold of it, else
+  //! the view's nearest other experience within the threshold, else none (where mapping would
+  //! make a new experience: the frame is at no place of the map). A weak sequence match then
+  //! also anchors only where it continues that experience (exp_anchor_uniqueness), as mapping.
+  std::string exp_localise = "nearest";
 
   //! Throws ParameterError naming the key if a value is out of range.
   void validate() const;
   //! exp_anchor as an enum; throws ParameterError as validate() does.
   ExperienceAnchorKind anchor_kind() const;
+  //! exp_localise is "mapping" (validate() checks it is one of the two).
+  bool localises_by_mapping_rule() const { return exp_localise == "mapping"; }
 };
 
 }  // namespace ratslam

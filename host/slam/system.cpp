@@ -50,7 +50,7 @@ FrameResult RatSlamSystem::step(const cv::Mat& image, ChannelOrder order, const 
   result.time = time_;
 
   result.view = view_cells_->process(image, order);
-  const int anchor = anchored_experience(result.view);
+  const int anchor = anchored_experience(result.view, map_.current_id());
   inject_view(result.view, anchor);
 
   // OpenRatSLAM runs the dynamics on every odometry message except the first.
@@ -93,20 +93,29 @@ LocalisationResult RatSlamSystem::localise(const cv::Mat& image, ChannelOrder or
   LocalisationResult result;
   result.frame = frame;
   result.view = view_cells_->recognise(image, order);
-  const int anchor = anchored_experience(result.view);
+  const bool mapping_rule = config_.pose_cells.localises_by_mapping_rule();
+  const int anchor =
+      anchored_experience(result.view, mapping_rule ? localised_experience_ : map_.current_id());
   if (result.view.id >= 0) inject_view(result.view, anchor);
   pose_cells_.on_odometry(motion.vtrans, motion.vrot, motion.dt);
   result.pose_cells = pose_cells_.best();
   result.pose_cell_distance = std::numeric_limits<double>::infinity();
+  const double view_delta_th = pose_cells_.view_delta_th_cells();
   if (anchor >= 0 && anchor_kind_ == ExperienceAnchorKind::kReseat) {
     // The matched frame names the place; the distance says how far the packet was.
     result.experience_id = anchor;
-    result.pose_cell_distance =
-        selector_.distance_to(result.pose_cells, anchor, pose_cells_.view_delta_th_cells());
-  } else if (result.view.id >= 0)
-    result.experience_id =
-        selector_.nearest_experience(result.pose_cells, result.view.id,
-                                     pose_cells_.view_delta_th_cells(), &result.pose_cell_distance);
+    result.pose_cell_distance = selector_.distance_to(result.pose_cells, anchor, view_delta_th);
+  } else if (mapping_rule) {
+    result.experience_id = selector_.localise_by_mapping_rule(
+        result.pose_cells, result.view.id, view_delta_th, localised_experience_, localised_view_,
+        &result.pose_cell_distance);
+  } else if (result.view.id >= 0) {
+    result.experience_id = selector_.nearest_experience(result.pose_cells, result.view.id,
+                                                        view_delta_th, &result.pose_cell_distance);
+  }
+  // Mapping, an unrecognised view would be a new template and experience: no known place.
+  localised_experience_ = result.experience_id;
+  localised_view_ = result.view.id;
   if (result.experience_id >= 0) {
     const Experience& e = map_.experiences()[result.experience_id];
     result.map_x = e.x;
@@ -116,7 +125,7 @@ LocalisationResult RatSlamSystem::localise(const cv::Mat& image, ChannelOrder or
   return result;
 }
 
-int RatSlamSystem::anchored_experience(const ViewMatch& view) const {
+int RatSlamSystem::anchored_experience(const ViewMatch& view, int current) const {
   if (anchor_kind_ == ExperienceAnchorKind::kTemplate || !view.sequence || view.frame < 0 ||
       static_cast<std::size_t>(view.frame) >= frame_experiences_.size())
     return -1;
@@ -135,7 +144,6 @@ int RatSlamSystem::anchored_experience(const ViewMatch& view) const {
     return target;
   // Less unique than a jump needs: still taken where it continues the place the robot is at
   // (a revisit already joined), never as a jump to somewhere else.
-  const int current = map_.current_id();
   if (current < 0 || static_cast<std::size_t>(current) >= made_at_.size()) return -1;
   const auto a = static_cast<long long>(made_at_[target]);
   const auto b = static_cast<long long>(made_at_[current]);

@@ -111,7 +111,9 @@ class RatSlamSystem {
  private:
   //! exp_anchor: the experience a match naming earlier frame `view.frame` puts the robot on, the
   //! one made nearest that frame (-1: none, the template's view cell decides as OpenRatSLAM's).
-  int anchored_experience(const ViewMatch& view) const;
+  //! `current`: the experience the robot is on (the map's; localising by the mapping rule, the
+  //! last frame's placement), for a weak match's continuation.
+  int anchored_experience(const ViewMatch& view, int current) const;
   //! The view's input to the pose cells: the template's injection, or the anchored place's.
   void inject_view(const ViewMatch& view, int anchor);
 
@@ -128,6 +130,9 @@ class RatSlamSystem {
   std::vector<int> latest_made_;        // per frame: the experience made last up to it
   std::vector<std::size_t> made_at_;    // per experience: the frame it was first current after
   std::size_t frames_ = 0;
+  // Localising by the mapping rule (exp_localise = mapping): the last frame's placement and view.
+  int localised_experience_ = -1;
+  int localised_view_ = -1;
   double time_ = 0.0;
 };
 

@@ -363,9 +363,9 @@ void MapStore::check_same_run(const SystemConfig& config, const std::string& fro
     fail("made with front end '" + front_end_ + "', not '" + front_end + "'");
   const std::vector<ConfigEntry> stored = config_entries(config_), given = config_entries(config);
   // Keys that cannot change the map: topic_root only names ROS topics, index_localise_scan only
-  // chooses what localisation compares with.
+  // chooses what localisation compares with, exp_localise only how it places a frame.
   const auto compared = [](const ConfigEntry& e) {
-    return e.key != "topic_root" && e.key != "index_localise_scan";
+    return e.key != "topic_root" && e.key != "index_localise_scan" && e.key != "exp_localise";
   };
   for (std::size_t i = 0; i < stored.size(); ++i)
     if (compared(stored[i]) && stored[i].value != given[i].value)

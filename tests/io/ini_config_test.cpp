@@ -230,6 +230,7 @@ TEST(IniConfig, GeneralPresetHasNoPixelRegions) {
   EXPECT_EQ(c.sequence.start_length, 5);  // a traversal's first frames: a sequence from the 5th
   EXPECT_EQ(c.sequence.enhancement_radius, 20);
   EXPECT_EQ(c.sequence.uniqueness_threshold, 0.15);  // tune's pick on the development rows
+  EXPECT_EQ(c.pose_cells.exp_localise, "mapping");   // localise places as mapping would
   EXPECT_EQ(SystemConfig{}.sequence.uniqueness_threshold, 0.5);
   EXPECT_EQ(SystemConfig{}.sequence.start_length, 0);  // elsewhere, as before
 }

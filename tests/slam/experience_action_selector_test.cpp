@@ -159,4 +159,49 @@ TEST(ExperienceActionSelector, AnchorRefusedByTheGateFallsBackToThePoseCellRule)
 }
 
 }  // namespace
+// exp_localise = mapping: what select() would do from a given experience and view, without
+// learning: staying is `current`, a switch its destination, a new node -1. Checked against
+// select() itself on copies restored to that experience and view, over a scripted map and a
+// grid of packets, views and starting points (the distance too).
+TEST(ExperienceActionSelector, LocalisingByTheMappingRuleIsSelectWithoutLearning) {
+  ExperienceActionSelector s{PoseCellParams{}};
+  // Experiences of views 0..2 at a few places (some views at two places).
+  const double xs[] = {5, 9, 12, 5.5, 15, 9.5};
+  const int views[] = {0, 1, 2, 1, 0, 2};
+  for (int k = 0; k < 6; ++k) s.select(pose(xs[k], 10, 18), views[k], 0.0);
+  ASSERT_EQ(s.size(), 6u);
+  const ExperienceSelectorState base = s.state();
+  int stays = 0, switches = 0, nones = 0;
+  for (double x = 4.0; x <= 16.0; x += 0.75)
+    for (int view = 0; view < 3; ++view)
+      for (int current = -1; current < 6; ++current)
+        for (int previous = -1; previous < 3; ++previous) {
+          ExperienceActionSelector copy{PoseCellParams{}};
+          copy.restore({base.experiences, current, previous});
+          const PoseCellPose p = pose(x, 10.5, 18);
+          double d = 0.0;
+          const int got = s.localise_by_mapping_rule(p, view, 0.0, current, previous, &d);
+          const ExperienceAction a = copy.select(p, view, 0.0);
+          const int want = a.type == Type::kNone         ? current
+                           : a.type == Type::kCreateNode ? -1
+                                                         : a.dest_id;
+          ASSERT_EQ(got, want) << "x " << x << " view " << view << " from " << current
+                               << " after view " << previous;
+          if (got >= 0)
+            EXPECT_DOUBLE_EQ(d, s.distance_to(p, got, 0.0));
+          else
+            EXPECT_TRUE(std::isinf(d));
+          stays += a.type == Type::kNone;
+          switches += a.type == Type::kCreateEdge || a.type == Type::kSetNode;
+          nones += a.type == Type::kCreateNode;
+        }
+  EXPECT_GT(stays, 0);  // every branch was reached
+  EXPECT_GT(switches, 0);
+  EXPECT_GT(nones, 0);
+  // An unrecognised view is no place (mapping would make a new template and experience).
+  EXPECT_EQ(s.localise_by_mapping_rule(pose(5, 10, 18), -1, 0.0, 0, 0, nullptr), -1);
+  // Nothing was learned.
+  EXPECT_EQ(s.size(), 6u);
+}
+
 }  // namespace ratslam

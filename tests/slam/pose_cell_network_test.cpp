@@ -612,5 +612,15 @@ TEST(PoseCellParams, ExpAnchorTakesItsThreeNamesOnly) {
   EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "exp_anchor");
 }
 
+TEST(PoseCellParams, ExpLocaliseTakesItsTwoNamesOnly) {
+  PoseCellParams p;
+  EXPECT_FALSE(p.localises_by_mapping_rule());  // nearest, as before
+  p.exp_localise = "mapping";
+  EXPECT_TRUE(p.localises_by_mapping_rule());
+  EXPECT_NO_THROW(p.validate());
+  p.exp_localise = "nearest_within";
+  EXPECT_ERROR_MENTIONING(ParameterError, p.validate(), "exp_localise");
+}
+
 }  // namespace
 }  // namespace ratslam

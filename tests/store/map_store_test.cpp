@@ -647,6 +647,7 @@ TEST_F(MapStoreTest, ResumeWithAnotherConfigurationNamesTheKey) {
   const MapStore store = MapStore::open(path, false);
   SystemConfig scanning = config_;
   scanning.sequence.index_localise_scan = "every";
+  scanning.pose_cells.exp_localise = "mapping";
   EXPECT_NO_THROW(store.check_same_run(scanning, "raw"));
   scanning.sequence.index_window = 7;
   EXPECT_ERROR_MENTIONING(MapStoreError, store.check_same_run(scanning, "raw"), {"index_window"});
