@@ -99,6 +99,14 @@ tune::TuneSpec spec_of(const TuneArguments& args) {
   spec.space = args.space_file.empty() ? tune::default_search_space()
                                        : tune::load_search_space(args.space_file);
   tune::prepare_tune_trials(spec, args.same_queries);
+  // --same-queries skips each part's first L - 1 queries, the only ones start_length changes.
+  for (const tune::SearchAxis& axis : spec.space.axes)
+    if (args.same_queries && axis.setting == "sequence.start_length" && axis.values.size() > 1)
+      spdlog::warn(
+          "--same-queries skips the queries sequence.start_length changes (each pair part's "
+          "first L - 1): on pairs every start_length will score the same; drop --same-queries to "
+          "tune it (with L fixed per set, --fixed, no trial has more undecided queries than "
+          "another)");
   return spec;
 }
 

@@ -176,6 +176,15 @@ TEST_F(TuneCli, FixedSettingsAreAppliedOrRefused) {
       << count.output;
   EXPECT_FALSE(fs::exists(dir_.path() / "clash"));
   EXPECT_FALSE(fs::exists(dir_.path() / "count"));
+  // start_length with --same-queries: scored the same whatever its value, so tune says so.
+  std::ofstream(dir_.str("start.ini")) << "[space]\nsequence.start_length = 0, 2\n";
+  const auto same =
+      run_cli_capturing(sets + " --space " + dir_.str("start.ini") +
+                        " --fixed 'sequence.length=8' --same-queries --out " + dir_.str("same"));
+  ASSERT_EQ(same.status, 0) << same.output;
+  EXPECT_NE(same.output.find("every start_length will score the same"), std::string::npos)
+      << same.output;
+  EXPECT_EQ(ok.output.find("every start_length"), std::string::npos);
 }
 
 // One sequence that revisits itself (--images): a route of 60 frames (12 looks, each shown
