@@ -42,20 +42,27 @@ double ExperienceActionSelector::distance(const PoseCellPose& a, const PoseCellP
   return std::sqrt(dx * dx + dy * dy + dth * dth);
 }
 
-int ExperienceActionSelector::nearest_experience(const PoseCellPose& best, int view_id,
-                                                 double view_delta_th_cells,
-                                                 double* distance_out) const {
-  if (view_id < 0 || static_cast<std::size_t>(view_id) >= experiences_of_view_.size()) return -1;
-  const PoseCellPose corrected = heading_corrected(best, view_delta_th_cells);
+std::pair<int, double> ExperienceActionSelector::nearest_of_view(const PoseCellPose& corrected,
+                                                                 int view_id, int excluded) const {
   int nearest = -1;
   double nearest_delta = std::numeric_limits<double>::infinity();
   for (int id : experiences_of_view_[view_id]) {
+    if (id == excluded) continue;
     const double d = distance(corrected, experiences_[id].pose);
     if (d < nearest_delta) {
       nearest_delta = d;
       nearest = id;
     }
   }
+  return {nearest, nearest_delta};
+}
+
+int ExperienceActionSelector::nearest_experience(const PoseCellPose& best, int view_id,
+                                                 double view_delta_th_cells,
+                                                 double* distance_out) const {
+  if (view_id < 0 || static_cast<std::size_t>(view_id) >= experiences_of_view_.size()) return -1;
+  const auto [nearest, nearest_delta] =
+      nearest_of_view(heading_corrected(best, view_delta_th_cells), view_id, -1);
   if (distance_out) *distance_out = nearest_delta;
   return nearest;
 }
@@ -76,16 +83,8 @@ int ExperienceActionSelector::localise_by_mapping_rule(const PoseCellPose& best,
       return current;
     }
   }
-  int nearest = -1;  // select()'s nearest other, strictly within the threshold
-  double nearest_delta = std::numeric_limits<double>::infinity();
-  for (int id : experiences_of_view_[view_id]) {
-    if (known && id == current) continue;
-    const double d = distance(corrected, experiences_[id].pose);
-    if (d < nearest_delta) {
-      nearest_delta = d;
-      nearest = id;
-    }
-  }
+  // select()'s nearest other, strictly within the threshold.
+  const auto [nearest, nearest_delta] = nearest_of_view(corrected, view_id, known ? current : -1);
   if (nearest < 0 || !(nearest_delta < threshold)) return -1;
   if (distance_out) *distance_out = nearest_delta;
   return nearest;
@@ -185,16 +184,7 @@ ExperienceAction ExperienceActionSelector::select(const PoseCellPose& best, int 
   }
 
   // Nearest other experience of this view; the current one is excluded (we are leaving it).
-  int nearest = -1;
-  double nearest_delta = std::numeric_limits<double>::max();
-  for (int id : candidates) {
-    if (id == current_) continue;
-    const double d = distance(corrected, experiences_[id].pose);
-    if (d < nearest_delta) {
-      nearest_delta = d;
-      nearest = id;
-    }
-  }
+  auto [nearest, nearest_delta] = nearest_of_view(corrected, view_id, current_);
   // Detached there is no link to gate: a recognised place only switches (below).
   if (gate && current_ >= 0 && nearest >= 0 && nearest_delta < threshold && !gate(nearest)) {
     // Rejected: the next nearest within the threshold, in the same order, until one passes.

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <utility>
 #include <vector>
 
 #include "slam/experience_action.hpp"
@@ -93,6 +94,10 @@ class ExperienceActionSelector {
   //! The stored poses are uncorrected; the current heading is taken back by the view's offset so
   //! that a panoramic view seen rotated still matches its experience.
   PoseCellPose heading_corrected(const PoseCellPose& best, double view_delta_th_cells) const;
+  //! View `view_id`'s experience nearest `corrected` (a heading-corrected pose) but `excluded`,
+  //! the first in creation order among equals, and its distance; (-1, infinity) if none.
+  std::pair<int, double> nearest_of_view(const PoseCellPose& corrected, int view_id,
+                                         int excluded) const;
 
   PoseCellParams params_;
   std::vector<Record> experiences_;
